@@ -1,0 +1,120 @@
+cmake_minimum_required(VERSION 3.22)
+# C is enabled because CMake's FindHDF5 needs it.
+project(dicamp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DICAMP_WITH_MPI "Build MPI scale-out of dicamp run (when OpenMPI is found)" ON)
+option(DICAMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DICAMP_NAN_INIT "Debug aid: initialise Eigen matrices with NaN" OFF)
+option(DICAMP_BUILD_TESTS "Build the test suite" ON)
+option(DICAMP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(DICAMP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(TBB REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(Boost REQUIRED COMPONENTS program_options)
+find_package(tomlplusplus REQUIRED)
+find_package(Threads REQUIRED)
+if(DICAMP_WITH_MPI)
+  find_package(MPI COMPONENTS C)
+endif()
+
+# Git commit recorded with every result (STYLE.md 11).
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE DICAMP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT DICAMP_GIT_COMMIT)
+  set(DICAMP_GIT_COMMIT "unknown")
+endif()
+
+# ---- dicamp_core: physics, Eigen only, no file I/O -------------------------------------------
+file(GLOB DICAMP_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/core/*.cpp)
+add_library(dicamp_core STATIC ${DICAMP_CORE_SOURCES})
+add_library(dicamp::core ALIAS dicamp_core)
+target_include_directories(dicamp_core PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(dicamp_core PUBLIC Eigen3::Eigen)
+if(DICAMP_NAN_INIT)
+  target_compile_definitions(dicamp_core PUBLIC EIGEN_INITIALIZE_MATRICES_BY_NAN)
+endif()
+
+# ---- dicamp_postproc: fatigue and envelope algorithms, no file I/O, no core ------------------
+file(GLOB DICAMP_POSTPROC_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/postproc/*.cpp)
+add_library(dicamp_postproc STATIC ${DICAMP_POSTPROC_SOURCES})
+add_library(dicamp::postproc ALIAS dicamp_postproc)
+target_include_directories(dicamp_postproc PUBLIC ${CMAKE_SOURCE_DIR})
+
+# ---- dicamp_campaign: all I/O (configs, SQLite, HDF5, CSV, report) and the CLI ---------------
+file(GLOB DICAMP_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/*.cpp)
+list(FILTER DICAMP_CAMPAIGN_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(dicamp_campaign STATIC ${DICAMP_CAMPAIGN_SOURCES})
+add_library(dicamp::campaign ALIAS dicamp_campaign)
+target_include_directories(dicamp_campaign PUBLIC ${CMAKE_SOURCE_DIR})
+target_include_directories(dicamp_campaign PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(dicamp_campaign
+  PUBLIC dicamp_core dicamp_postproc
+  PRIVATE TBB::tbb SQLite::SQLite3 ${HDF5_C_LIBRARIES} Boost::program_options
+          tomlplusplus::tomlplusplus Threads::Threads)
+target_compile_definitions(dicamp_campaign PRIVATE
+  DICAMP_VERSION="${PROJECT_VERSION}" DICAMP_GIT_COMMIT="${DICAMP_GIT_COMMIT}"
+  DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(DICAMP_WITH_MPI AND MPI_C_FOUND)
+  target_link_libraries(dicamp_campaign PRIVATE MPI::MPI_C)
+  target_compile_definitions(dicamp_campaign PUBLIC DICAMP_HAVE_MPI=1)
+endif()
+
+add_executable(dicamp ${CMAKE_SOURCE_DIR}/campaign/main.cpp)
+target_link_libraries(dicamp PRIVATE dicamp_campaign)
+
+# ---- tests ----------------------------------------------------------------------------------
+if(DICAMP_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # One executable per test file: tests/<tier>/test_<name>.cpp -> <tier>_<name>, labelled <tier>.
+  function(dicamp_add_test tier file)
+    get_filename_component(stem ${file} NAME_WE)
+    string(REGEX REPLACE "^test_" "" name ${stem})
+    set(target ${tier}_${name})
+    add_executable(${target} ${file})
+    target_link_libraries(${target} PRIVATE dicamp_campaign GTest::gtest GTest::gtest_main)
+    target_compile_definitions(${target} PRIVATE
+      DICAMP_EXE="$<TARGET_FILE:dicamp>" DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      DICAMP_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")
+    if(tier STREQUAL "system")
+      add_dependencies(${target} dicamp)
+    endif()
+    gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+      PROPERTIES LABELS ${tier} TEST_PREFIX "${tier}.")
+  endfunction()
+  foreach(tier unit validation system)
+    file(GLOB tier_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${tier}/test_*.cpp)
+    foreach(f ${tier_files})
+      dicamp_add_test(${tier} ${f})
+    endforeach()
+  endforeach()
+  file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
+endif()
+
+if(DICAMP_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/bench/bench_*.cpp)
+  foreach(f ${bench_files})
+    get_filename_component(stem ${f} NAME_WE)
+    add_executable(${stem} ${f})
+    target_link_libraries(${stem} PRIVATE dicamp_campaign benchmark::benchmark)
+    target_compile_definitions(${stem} PRIVATE DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  endforeach()
+endif()

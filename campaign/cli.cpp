@@ -1,0 +1,75 @@
+#include "campaign/cli.hpp"
+
+#include <array>
+#include <boost/program_options.hpp>
+#include <exception>
+#include <iostream>
+#include <string_view>
+
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+struct Subcommand {
+  std::string_view name;
+  std::string_view summary;
+  int (*run)(const std::vector<std::string>&);
+};
+
+// The single table of subcommands: it serves dispatch, `dicamp --help` and the
+// "valid subcommands are ..." error.
+constexpr std::array kSubcommands{
+    Subcommand{"seaway", "synthesize a 6-DOF ship-motion record for a sea state, heading, speed",
+               &cmd_seaway},
+};
+
+void print_usage(std::ostream& os) {
+  os << "usage: dicamp <subcommand> [options]\n"
+        "       dicamp --version | --help\n\n"
+        "dicamp: helicopter/ship dynamic interface campaign engine.\n\nsubcommands:\n";
+  for (const auto& s : kSubcommands) os << "  " << s.name << "  " << s.summary << "\n";
+  os << "\n`dicamp <subcommand> --help` describes each one.\n"
+        "Exit codes: 0 ok, 1 run-time failure, 2 bad input or usage.\n";
+}
+
+}  // namespace
+
+int run_cli(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage(std::cerr);
+    return kExitBadInput;
+  }
+  const std::string_view first = argv[1];
+  if (first == "--help" || first == "-h") {
+    print_usage(std::cout);
+    return kExitOk;
+  }
+  if (first == "--version") {
+    std::cout << "dicamp " << DICAMP_VERSION << " (commit " << DICAMP_GIT_COMMIT << ")\n";
+    return kExitOk;
+  }
+  for (const auto& s : kSubcommands) {
+    if (s.name != first) continue;
+    std::vector<std::string> args(argv + 2, argv + argc);
+    try {
+      return s.run(args);
+    } catch (const boost::program_options::error& e) {
+      std::cerr << "dicamp " << s.name << ": " << e.what() << " (see `dicamp " << s.name
+                << " --help`)\n";
+      return kExitBadInput;
+    } catch (const InputError& e) {
+      std::cerr << "dicamp " << s.name << ": error: " << e.what() << "\n";
+      return kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "dicamp " << s.name << ": failed: " << e.what() << "\n";
+      return kExitRunFailure;
+    }
+  }
+  std::cerr << "dicamp: unknown subcommand '" << first << "'; valid subcommands are:";
+  for (const auto& s : kSubcommands) std::cerr << " " << s.name;
+  std::cerr << "\n";
+  return kExitBadInput;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,19 @@
+// The thin `dicamp` command line: one table of subcommands, each a function that parses its own
+// options with Boost.Program_options. Exit codes: 0 ok, 1 run-time failure, 2 bad input/usage.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace dicamp::campaign {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailure = 1;
+inline constexpr int kExitBadInput = 2;
+
+int run_cli(int argc, char** argv);
+
+// Subcommands (cli_*.cpp). Each receives the arguments after the subcommand name.
+int cmd_seaway(const std::vector<std::string>& args);
+
+}  // namespace dicamp::campaign
