@@ -1,0 +1,215 @@
+#include "core/ship_motion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace dicamp::core {
+
+HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_interval)
+    : harmonics_(std::move(harmonics)) {
+  for (auto& v : re_) v.reserve(harmonics_.size());
+  for (auto& v : im_) v.reserve(harmonics_.size());
+  for (const auto& h : harmonics_) {
+    we_.push_back(h.omega_e);
+    for (int c = 0; c < kMotionChannels; ++c) {
+      re_[c].push_back(h.amp[c].real());
+      im_[c].push_back(h.amp[c].imag());
+    }
+  }
+  if (node_interval > 0.0) {
+    h_ = node_interval;
+    return;
+  }
+  // Highest |we| among components that matter for any channel's acceleration (>= 1e-3 of the
+  // largest contribution): the tail beyond carries no acceleration worth resolving.
+  std::array<double, kMotionChannels> peak{};
+  for (const auto& h : harmonics_)
+    for (int c = 0; c < kMotionChannels; ++c)
+      peak[c] = std::max(peak[c], std::abs(h.amp[c]) * h.omega_e * h.omega_e);
+  double we_max = 0.0;
+  for (const auto& h : harmonics_)
+    for (int c = 0; c < kMotionChannels; ++c)
+      if (peak[c] > 0 && std::abs(h.amp[c]) * h.omega_e * h.omega_e >= 1e-3 * peak[c])
+        we_max = std::max(we_max, std::abs(h.omega_e));
+  h_ = we_max > 0 ? std::min(0.1, 0.25 / we_max) : 0.1;
+}
+
+void HarmonicSource::fill_nodes(std::int64_t first, int count, MotionNode* out) const {
+  const std::size_t n = we_.size();
+  // Phasors e^{i we t} at the first node, exact; then rotated by e^{i we h} per node.
+  thread_local std::vector<double> pr, pi, rr, ri;
+  pr.resize(n); pi.resize(n); rr.resize(n); ri.resize(n);
+  const double t0 = static_cast<double>(first) * h_;
+  for (std::size_t i = 0; i < n; ++i) {
+    pr[i] = std::cos(we_[i] * t0);
+    pi[i] = std::sin(we_[i] * t0);
+    rr[i] = std::cos(we_[i] * h_);
+    ri[i] = std::sin(we_[i] * h_);
+  }
+  for (int k = 0; k < count; ++k) {
+    auto& node = out[k].v;
+    for (int c = 0; c < kMotionChannels; ++c) {
+      const double* ar = re_[c].data();
+      const double* ai = im_[c].data();
+      double q = 0.0, qd = 0.0, qdd = 0.0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const double xr = ar[i] * pr[i] - ai[i] * pi[i];
+        const double xi = ar[i] * pi[i] + ai[i] * pr[i];
+        q += xr;
+        qd -= we_[i] * xi;
+        qdd -= we_[i] * we_[i] * xr;
+      }
+      node[c] = {q, qd, qdd};
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      const double a = pr[i] * rr[i] - pi[i] * ri[i];
+      pi[i] = pr[i] * ri[i] + pi[i] * rr[i];
+      pr[i] = a;
+    }
+  }
+}
+
+MotionSample HarmonicSource::evaluate_exact(double t) const {
+  std::array<std::array<double, 3>, kMotionChannels> acc{};
+  for (const auto& h : harmonics_) {
+    const std::complex<double> p = std::polar(1.0, h.omega_e * t);
+    for (int c = 0; c < kMotionChannels; ++c) {
+      const std::complex<double> x = h.amp[c] * p;
+      acc[c][0] += x.real();
+      acc[c][1] -= h.omega_e * x.imag();
+      acc[c][2] -= h.omega_e * h.omega_e * x.real();
+    }
+  }
+  MotionSample s;
+  s.wave = acc[0][0];
+  s.wave_rate = acc[0][1];
+  for (int d = 0; d < 6; ++d) {
+    s.q[d] = acc[1 + d][0];
+    s.qd[d] = acc[1 + d][1];
+    s.qdd[d] = acc[1 + d][2];
+  }
+  return s;
+}
+
+SampledSource::SampledSource(std::vector<double> t, std::array<std::vector<double>, 6> dofs,
+                             std::vector<double> wave)
+    : t_(std::move(t)) {
+  const std::size_t n = t_.size();
+  std::vector<double> dts(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) dts[i] = t_[i + 1] - t_[i];
+  std::nth_element(dts.begin(), dts.begin() + dts.size() / 2, dts.end());
+  h_ = dts[dts.size() / 2];
+  t_begin_ = t_.front();
+  t_end_ = t_.back();
+  if (wave.empty()) wave.assign(n, 0.0);
+  s_[0].y = std::move(wave);
+  for (int d = 0; d < 6; ++d) s_[1 + d].y = std::move(dofs[d]);
+  // Natural cubic spline second derivatives (tridiagonal solve, Thomas algorithm).
+  for (auto& sp : s_) {
+    sp.m.assign(n, 0.0);
+    if (n < 3) continue;
+    std::vector<double> c(n, 0.0), d(n, 0.0);
+    for (std::size_t i = 1; i + 1 < n; ++i) {
+      const double h0 = t_[i] - t_[i - 1], h1 = t_[i + 1] - t_[i];
+      const double a = h0 / 6.0, b = (h0 + h1) / 3.0, cc = h1 / 6.0;
+      const double r = (sp.y[i + 1] - sp.y[i]) / h1 - (sp.y[i] - sp.y[i - 1]) / h0;
+      const double den = b - a * c[i - 1];
+      c[i] = cc / den;
+      d[i] = (r - a * d[i - 1]) / den;
+    }
+    for (std::size_t i = n - 2; i >= 1; --i) sp.m[i] = d[i] - c[i] * sp.m[i + 1];
+  }
+}
+
+std::array<double, 3> SampledSource::eval(int channel, double t) const {
+  const auto& sp = s_[channel];
+  if (t <= t_.front() || t >= t_.back()) {
+    const std::size_t i = t <= t_.front() ? 0 : t_.size() - 1;
+    return {sp.y[i], 0.0, 0.0};
+  }
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
+  const double h = t_[i + 1] - t_[i];
+  const double a = (t_[i + 1] - t) / h, b = (t - t_[i]) / h;
+  const double y = a * sp.y[i] + b * sp.y[i + 1] +
+                   ((a * a * a - a) * sp.m[i] + (b * b * b - b) * sp.m[i + 1]) * h * h / 6.0;
+  const double yd = (sp.y[i + 1] - sp.y[i]) / h -
+                    (3.0 * a * a - 1.0) / 6.0 * h * sp.m[i] + (3.0 * b * b - 1.0) / 6.0 * h * sp.m[i + 1];
+  const double ydd = a * sp.m[i] + b * sp.m[i + 1];
+  return {y, yd, ydd};
+}
+
+void SampledSource::fill_nodes(std::int64_t first, int count, MotionNode* out) const {
+  for (int k = 0; k < count; ++k) {
+    const double t = static_cast<double>(first + k) * h_;
+    for (int c = 0; c < kMotionChannels; ++c) out[k].v[c] = eval(c, t);
+  }
+}
+
+MotionEvaluator::MotionEvaluator(std::shared_ptr<const MotionSource> source, int window_nodes)
+    : source_(std::move(source)),
+      window_(static_cast<std::size_t>(std::max(window_nodes, 16))),
+      inv_h_(1.0 / source_->node_interval()) {
+  refill(0);
+}
+
+void MotionEvaluator::refill(std::int64_t first_node) {
+  first_ = first_node;
+  source_->fill_nodes(first_, static_cast<int>(window_.size()), window_.data());
+  ++refills_;
+}
+
+MotionSample MotionEvaluator::operator()(double t) {
+  const double x = t * inv_h_;
+  const double fl = std::floor(x);
+  const std::int64_t seg = static_cast<std::int64_t>(fl);
+  const std::int64_t last = first_ + static_cast<std::int64_t>(window_.size()) - 2;
+  if (seg < first_ || seg > last) {
+    // Keep a margin behind t: rejected steps and dense output look back a little.
+    refill(seg - static_cast<std::int64_t>(window_.size() / 16));
+  }
+  const MotionNode& n0 = window_[static_cast<std::size_t>(seg - first_)];
+  const MotionNode& n1 = window_[static_cast<std::size_t>(seg - first_ + 1)];
+  const double u = x - fl;
+  const double h = source_->node_interval();
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+  // Quintic Hermite basis on [0, 1] and its first and second derivatives.
+  const double b[6] = {1 - 10 * u3 + 15 * u4 - 6 * u5,   u - 6 * u3 + 8 * u4 - 3 * u5,
+                       0.5 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5,
+                       -4 * u3 + 7 * u4 - 3 * u5,         0.5 * (u3 - 2 * u4 + u5)};
+  const double d1[6] = {-30 * u2 + 60 * u3 - 30 * u4,        1 - 18 * u2 + 32 * u3 - 15 * u4,
+                        0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4), 30 * u2 - 60 * u3 + 30 * u4,
+                        -12 * u2 + 28 * u3 - 15 * u4,        0.5 * (3 * u2 - 8 * u3 + 5 * u4)};
+  const double d2[6] = {-60 * u + 180 * u2 - 120 * u3,     -36 * u + 96 * u2 - 60 * u3,
+                        0.5 * (2 - 18 * u + 36 * u2 - 20 * u3), 60 * u - 180 * u2 + 120 * u3,
+                        -24 * u + 84 * u2 - 60 * u3,       0.5 * (6 * u - 24 * u2 + 20 * u3)};
+  const double ih = 1.0 / h, ih2 = ih * ih;
+  double r[kMotionChannels][3];
+  for (int c = 0; c < kMotionChannels; ++c) {
+    const auto& a = n0.v[c];
+    const auto& z = n1.v[c];
+    // Hermite data scaled to the unit interval: value, h * slope, h^2 * curvature.
+    const double p[6] = {a[0], h * a[1], h * h * a[2], z[0], h * z[1], h * h * z[2]};
+    double v = 0, vd = 0, vdd = 0;
+    for (int j = 0; j < 6; ++j) {
+      v += b[j] * p[j];
+      vd += d1[j] * p[j];
+      vdd += d2[j] * p[j];
+    }
+    r[c][0] = v;
+    r[c][1] = vd * ih;
+    r[c][2] = vdd * ih2;
+  }
+  MotionSample s;
+  s.wave = r[0][0];
+  s.wave_rate = r[0][1];
+  for (int d = 0; d < 6; ++d) {
+    s.q[d] = r[1 + d][0];
+    s.qd[d] = r[1 + d][1];
+    s.qdd[d] = r[1 + d][2];
+  }
+  return s;
+}
+
+}  // namespace dicamp::core

@@ -1,0 +1,95 @@
+// Deck-point kinematics: velocity and acceleration against finite differences of position.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/kinematics.hpp"
+#include "core/seaway.hpp"
+#include "core/ship_motion.hpp"
+
+using namespace dicamp::core;
+
+namespace {
+
+// Large, non-small-angle motions on every DOF so the rotation terms matter.
+std::shared_ptr<HarmonicSource> wild_motion() {
+  std::array<Sinusoid, 6> s{};
+  s[kSurge] = {0.8, 11.0, 0.1};
+  s[kSway] = {1.1, 9.0, 0.7};
+  s[kHeave] = {1.6, 7.5, 1.3};
+  s[kRoll] = {deg2rad(14), 10.5, 0.2};
+  s[kPitch] = {deg2rad(5), 6.8, 2.1};
+  s[kYaw] = {deg2rad(4), 13.0, -0.5};
+  return std::make_shared<HarmonicSource>(sinusoidal_motion(s));
+}
+
+}  // namespace
+
+TEST(Kinematics, DeckPointDerivativesMatchFiniteDifferences) {
+  auto src = wild_motion();
+  const Vec3 r_S(-45.0, 6.0, -5.0);
+  auto at = [&](double t) { return point_kinematics(ship_kinematics(src->evaluate_exact(t)), r_S); };
+  const double h = 1e-4;
+  for (double t : {0.0, 3.7, 12.2, 40.05}) {
+    const PointKinematics c = at(t), m = at(t - h), p = at(t + h);
+    const Vec3 v_fd = (p.p_E - m.p_E) / (2 * h);
+    const Vec3 a_fd = (p.v_E - m.v_E) / (2 * h);
+    // Central differences: truncation ~ h^2/6 |d3x/dt3| ~ 1e-9 relative; issue tolerance 1e-6.
+    EXPECT_LT((v_fd - c.v_E).norm(), 1e-6 * c.v_E.norm()) << t;
+    EXPECT_LT((a_fd - c.a_E).norm(), 1e-6 * c.a_E.norm()) << t;
+    // Ship-axes forms are the same vectors rotated.
+    const ShipKinematics k = ship_kinematics(src->evaluate_exact(t));
+    EXPECT_LT((k.R_ES * c.v_S - c.v_E).norm(), 1e-12 * c.v_E.norm());
+    EXPECT_LT((k.R_ES * c.a_S - c.a_E).norm(), 1e-12 * c.a_E.norm());
+  }
+}
+
+TEST(Kinematics, AngularVelocityMatchesRotationDerivative) {
+  auto src = wild_motion();
+  const double h = 1e-5;
+  for (double t : {1.0, 8.3}) {
+    const ShipKinematics k = ship_kinematics(src->evaluate_exact(t));
+    const Mat3 Rp = ship_kinematics(src->evaluate_exact(t + h)).R_ES;
+    const Mat3 Rm = ship_kinematics(src->evaluate_exact(t - h)).R_ES;
+    const Mat3 W = k.R_ES.transpose() * (Rp - Rm) / (2 * h);  // skew(w_S)
+    EXPECT_NEAR(W(2, 1), k.w_S.x(), 1e-8);
+    EXPECT_NEAR(W(0, 2), k.w_S.y(), 1e-8);
+    EXPECT_NEAR(W(1, 0), k.w_S.z(), 1e-8);
+    const Vec3 dw_fd = (ship_kinematics(src->evaluate_exact(t + h)).w_S -
+                        ship_kinematics(src->evaluate_exact(t - h)).w_S) / (2 * h);
+    EXPECT_LT((dw_fd - k.dw_S).norm(), 1e-6 * k.dw_S.norm());
+  }
+}
+
+TEST(MotionTable, QuinticHermiteIsExactForQuinticsAcrossSegments) {
+  // A sampled source tabulates spline values; instead check the evaluator on a harmonic source at
+  // a fine interval against the direct sum (C2 continuity at nodes included).
+  auto src = wild_motion();
+  MotionEvaluator ev(std::make_shared<HarmonicSource>(src->harmonics(), 0.02), 64);
+  for (double t = 0; t < 30; t += 0.0137) {
+    const MotionSample a = ev(t), b = src->evaluate_exact(t);
+    // (we h)^6/46080 with we ~ 0.9 rad/s, h = 0.02: ~1e-16 of the amplitude; 1e-10 absolute.
+    EXPECT_NEAR((a.q - b.q).norm(), 0.0, 1e-10);
+    EXPECT_NEAR((a.qdd - b.qdd).norm(), 0.0, 1e-7);
+  }
+  EXPECT_GT(ev.refills(), 5);  // the 64-node window was refilled along the way
+}
+
+TEST(MotionTable, MeasuredRecordSplineInterpolatesSamples) {
+  std::vector<double> t;
+  std::array<std::vector<double>, 6> d;
+  for (int i = 0; i <= 400; ++i) {
+    const double ti = 0.1 * i;
+    t.push_back(ti);
+    for (int k = 0; k < 6; ++k) d[k].push_back(std::sin(0.7 * ti + k));
+  }
+  MotionEvaluator ev(std::make_shared<SampledSource>(t, d));
+  for (int i = 20; i < 380; i += 7) {
+    const MotionSample s = ev(t[i]);
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(s.q[k], d[k][i], 1e-12);
+  }
+  // Between samples, velocity and acceleration of the C2 spline approximate the smooth signal.
+  const MotionSample s = ev(20.05);
+  EXPECT_NEAR(s.qd[0], 0.7 * std::cos(0.7 * 20.05), 1e-4);
+  EXPECT_NEAR(s.qdd[0], -0.49 * std::sin(0.7 * 20.05), 1e-3);
+}
