@@ -54,10 +54,10 @@ Rao6 interpolate(const RaoTable& t, double omega, double heading_rad, double spe
 
 // Main particulars for the parametric monohull model.
 struct HullParams {
-  double length_m = 110.0;             // length between perpendiculars
+  double length_m = 109.0;             // length between perpendiculars
   double beam_m = 14.8;                // moulded beam
   double draught_m = 4.1;
-  double block_coefficient = 0.47;
+  double block_coefficient = 0.472;
   double waterplane_coefficient = 0.0;  // 0: estimated as (1 + 2 Cb)/3
   double gm_m = 1.1;                    // transverse metacentric height
   double roll_damping_ratio = 0.08;     // added viscous roll damping / critical (bilge keels...)
