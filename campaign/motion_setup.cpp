@@ -1,0 +1,32 @@
+#include "campaign/motion_setup.hpp"
+
+#include "campaign/motion_io.hpp"
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+
+BuiltMotion build_motion(const MotionSpec& spec, const ShipConfig& ship) {
+  BuiltMotion m;
+  switch (spec.kind) {
+    case MotionKind::seaway: {
+      if (auto e = core::validate(spec.seaway)) throw InputError(*e);
+      const auto waves = core::discretize_seaway(spec.seaway);
+      m.harmonics = core::ship_response(waves, rao_function(ship), spec.seaway.speed_m_s);
+      m.source = std::make_shared<core::HarmonicSource>(m.harmonics, spec.node_interval_s);
+      break;
+    }
+    case MotionKind::sinusoidal:
+      m.harmonics = core::sinusoidal_motion(spec.sinusoids);
+      m.source = std::make_shared<core::HarmonicSource>(m.harmonics, spec.node_interval_s);
+      break;
+    case MotionKind::measured: {
+      MeasuredMotion rec = read_motion_csv(spec.measured_file);
+      m.source = std::make_shared<core::SampledSource>(std::move(rec.t), std::move(rec.dofs),
+                                                       std::move(rec.wave));
+      break;
+    }
+  }
+  return m;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,98 @@
+#include "campaign/ship_config.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "campaign/motion_io.hpp"
+#include "campaign/toml_reader.hpp"
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+
+ShipConfig load_ship_config(const std::string& path) {
+  const TomlDocument doc = TomlDocument::parse_file(path);
+  TomlTableReader root = doc.root();
+  ShipConfig s;
+  s.path = path;
+  {
+    TomlTableReader ship = root.required_table("ship");
+    s.name = ship.required_string("name");
+    s.displacement_kg = 1000.0 * ship.optional_double("displacement_t", 0.0, Rule::non_negative());
+    ship.finish();
+  }
+  {
+    TomlTableReader hull = root.required_table("hull");
+    auto& h = s.hull;
+    h.length_m = hull.required_double("length_m", Rule::positive());
+    h.beam_m = hull.required_double("beam_m", Rule::positive());
+    h.draught_m = hull.required_double("draught_m", Rule::positive());
+    h.block_coefficient = hull.required_double("block_coefficient", Rule::range(0.3, 1.0));
+    h.waterplane_coefficient =
+        hull.optional_double("waterplane_coefficient", 0.0, Rule::range(0.0, 1.0));
+    h.gm_m = hull.required_double("gm_m", Rule::positive());
+    h.roll_damping_ratio = hull.optional_double("roll_damping_ratio", 0.08, Rule::range(0.0, 0.99));
+    h.roll_period_s = hull.optional_double("roll_period_s", 0.0, Rule::non_negative());
+    h.roll_aft_beam_ratio = hull.optional_double("roll_aft_beam_ratio", 0.0, Rule::range(0.0, 1.0));
+    if (hull.has("rao_file")) {
+      s.rao_file = hull.path_relative_to_file("rao_file");
+      s.rao = std::make_shared<core::RaoTable>(read_rao_csv(s.rao_file));
+    }
+    if (auto e = core::validate(h)) hull.fail("length_m", *e);
+    if (s.displacement_kg > 0) {
+      const double from_hull =
+          core::kSeawaterDensity * h.length_m * h.beam_m * h.draught_m * h.block_coefficient;
+      if (std::abs(from_hull / s.displacement_kg - 1.0) > 0.05) {
+        std::ostringstream os;
+        os << "= " << h.block_coefficient << ": rho L B T Cb = " << from_hull / 1000.0
+           << " t differs from ship.displacement_t = " << s.displacement_kg / 1000.0
+           << " t by more than 5%";
+        hull.fail("block_coefficient", os.str());
+      }
+    }
+    hull.finish();
+  }
+  if (auto deck = root.optional_table("deck")) {
+    const auto p = deck->double_array("landing_spot_m", 3);
+    s.landing_spot_S = core::Vec3(p[0], p[1], p[2]);
+    deck->finish();
+  }
+  root.finish();
+  return s;
+}
+
+core::RaoFunction rao_function(const ShipConfig& ship) {
+  if (ship.rao) {
+    auto tab = ship.rao;
+    return [tab](double w, double h, double u) { return core::interpolate(*tab, w, h, u); };
+  }
+  const core::HullParams hull = ship.hull;
+  return [hull](double w, double h, double u) { return core::parametric_rao(hull, w, h, u); };
+}
+
+std::vector<core::SeaState> read_sea_state_table(const TomlTableReader& root,
+                                                 const std::string& key) {
+  std::vector<core::SeaState> out;
+  for (auto& t : root.table_array(key)) {
+    core::SeaState s;
+    s.name = t.required_string("name");
+    s.hs_m = t.required_double("hs_m", Rule::positive());
+    s.tp_s = t.required_double("tp_s", Rule::positive());
+    s.wind_speed_m_s = core::knots2ms(t.optional_double("wind_speed_kn", 0.0, Rule::non_negative()));
+    for (const auto& prev : out)
+      if (prev.name == s.name) t.fail("name", "\"" + s.name + "\": duplicate sea state name");
+    t.finish();
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::vector<core::SeaState> load_sea_state_table(const std::string& path) {
+  const TomlDocument doc = TomlDocument::parse_file(path);
+  TomlTableReader root = doc.root();
+  auto table = read_sea_state_table(root, "sea_state");
+  if (table.empty()) root.fail("sea_state", "no [[sea_state]] entries");
+  root.finish();
+  return table;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,40 @@
+// Ship description file (configs/ships/*.toml): hull particulars for the parametric RAO model or
+// an RAO table, and named deck points.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/rao.hpp"
+#include "core/sea_state.hpp"
+#include "core/seaway.hpp"
+#include "core/types.hpp"
+
+namespace dicamp::campaign {
+
+class TomlTableReader;
+
+struct ShipConfig {
+  std::string path;
+  std::string name;
+  double displacement_kg = 0.0;
+  core::HullParams hull;
+  std::shared_ptr<const core::RaoTable> rao;  // null: parametric model from `hull`
+  std::string rao_file;
+  core::Vec3 landing_spot_S = core::Vec3::Zero();
+};
+
+ShipConfig load_ship_config(const std::string& path);
+
+// The ship's RAO lookup: the table when given, else the parametric hull model.
+core::RaoFunction rao_function(const ShipConfig& ship);
+
+// A user sea-state table: [[sea_state]] entries with name, hs_m, tp_s, wind_speed_kn.
+std::vector<core::SeaState> read_sea_state_table(const TomlTableReader& root,
+                                                 const std::string& key);
+std::vector<core::SeaState> load_sea_state_table(const std::string& path);
+
+}  // namespace dicamp::campaign
