@@ -1,0 +1,253 @@
+#include "campaign/h5_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "campaign/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace fs = std::filesystem;
+using dicamp::RunError;
+using namespace dicamp::campaign;
+
+namespace {
+
+std::string scratch(const std::string& name) {
+  const fs::path dir = fs::path(DICAMP_TEST_TMP) / "h5_io";
+  fs::create_directories(dir);
+  return (dir / name).string();
+}
+
+// The RunError message of f(); fails the test if it does not throw one.
+template <class F>
+std::string run_error(F&& f) {
+  try {
+    f();
+  } catch (const RunError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "no RunError";
+  return {};
+}
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+}  // namespace
+
+TEST(H5Io, RoundTripDoublesInt64sStringsAndAttributes) {
+  const std::string path = scratch("roundtrip.h5");
+  const std::vector<double> d = {0.0, -1.5, 1.0 / 3.0, std::numeric_limits<double>::max(),
+                                 std::numeric_limits<double>::denorm_min()};
+  const std::vector<std::int64_t> n = {0, -1, std::numeric_limits<std::int64_t>::max(),
+                                       std::numeric_limits<std::int64_t>::min()};
+  const std::vector<std::string> s = {"surge", "", "Größe ✓", "a much longer string with spaces"};
+  {
+    H5Writer w(path);
+    w.create_group("/case/meta");
+    w.create_group("/case/meta");  // idempotent
+    w.write("/case/motion", d);
+    w.write("case/counts", n);  // relative == absolute
+    w.write_strings("/case/meta/dof_names", s);
+    w.write("/deep/er/x", std::span<const double>(d.data(), 2));  // parents created
+    w.set_attr("/", "dicamp_version", "0.1.0");
+    w.set_attr("/", "seed", std::int64_t{42});
+    w.set_attr("/case", "hs_m", 2.5);
+    w.set_attr("/case", "steps", 1000);           // int -> int64
+    w.set_attr("/case", "cases", std::size_t{7});  // size_t -> int64
+    w.set_attr("/case/motion", "unit", std::string_view("m"));
+    w.set_attr("/case", "hs_m", 3.5);  // replaces
+    w.set_attr("/case", "empty", "");
+    w.close();
+    w.close();  // no-op
+    EXPECT_THROW(w.write("/more", d), RunError);
+  }
+  H5Reader r(path);
+  std::vector<std::size_t> dims;
+  EXPECT_EQ(r.read_doubles("/case/motion", &dims), d);
+  EXPECT_EQ(dims, std::vector<std::size_t>{d.size()});
+  EXPECT_EQ(r.read_int64s("/case/counts"), n);
+  EXPECT_EQ(r.read_strings("/case/meta/dof_names"), s);
+  EXPECT_EQ(r.read_doubles("/deep/er/x").size(), 2u);
+  EXPECT_EQ(r.attr_string("/", "dicamp_version"), "0.1.0");
+  EXPECT_EQ(r.attr_int("/", "seed"), 42);
+  EXPECT_EQ(r.attr_double("/case", "hs_m"), 3.5);
+  EXPECT_EQ(r.attr_int("/case", "steps"), 1000);
+  EXPECT_EQ(r.attr_int("/case", "cases"), 7);
+  EXPECT_EQ(r.attr_double("/case", "steps"), 1000.0);  // integer attribute read as double
+  EXPECT_EQ(r.attr_string("/case/motion", "unit"), "m");
+  EXPECT_EQ(r.attr_string("/case", "empty"), "");
+  EXPECT_TRUE(r.has_attr("/case", "hs_m"));
+  EXPECT_FALSE(r.has_attr("/case", "tp_s"));
+  EXPECT_FALSE(r.has_attr("/nope", "x"));
+  EXPECT_TRUE(r.exists("/"));
+  EXPECT_TRUE(r.exists("/case/meta/dof_names"));
+  EXPECT_TRUE(r.exists("case/meta"));
+  EXPECT_FALSE(r.exists("/case/nothing"));
+  EXPECT_FALSE(r.exists("/missing/parent/x"));
+  EXPECT_EQ(r.list("/"), (std::vector<std::string>{"case", "deep"}));
+  EXPECT_EQ(r.list("/case"), (std::vector<std::string>{"counts", "meta", "motion"}));
+}
+
+TEST(H5Io, TwoDimensionalDims) {
+  const std::string path = scratch("dims.h5");
+  std::vector<double> m(4 * 6);
+  for (std::size_t i = 0; i < m.size(); ++i) m[i] = static_cast<double>(i);
+  std::vector<std::int64_t> k = {1, 2, 3, 4, 5, 6};
+  {
+    H5Writer w(path);
+    w.write("/rao", m, {4, 6});
+    w.write("/k", k, {3, 2});
+    w.write("/empty", std::span<const double>{}, {0, 6});
+    EXPECT_TRUE(contains(run_error([&] { w.write("/bad", m, {5, 6}); }), "/bad"));
+  }
+  H5Reader r(path);
+  std::vector<std::size_t> dims;
+  EXPECT_EQ(r.read_doubles("/rao", &dims), m);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{4, 6}));
+  EXPECT_EQ(r.read_int64s("/k", &dims), k);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{3, 2}));
+  EXPECT_TRUE(r.read_doubles("/empty", &dims).empty());
+  EXPECT_EQ(dims, (std::vector<std::size_t>{0, 6}));
+  EXPECT_EQ(r.read_doubles("/k"), (std::vector<double>{1, 2, 3, 4, 5, 6}));  // int -> double
+  EXPECT_TRUE(contains(run_error([&] { r.read_int64s("/rao"); }), "not an integer dataset"));
+}
+
+TEST(H5Io, CompressedChunkedRoundTripIsSmaller) {
+  const std::string plain = scratch("plain.h5");
+  const std::string packed = scratch("packed.h5");
+  const std::size_t rows = 50000, cols = 6;
+  std::vector<double> data(rows * cols);
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = std::sin(0.001 * static_cast<double>(i / cols)) * 0.25;
+  std::vector<std::int64_t> ids(rows);
+  for (std::size_t i = 0; i < rows; ++i) ids[i] = static_cast<std::int64_t>(i % 17);
+  {
+    H5Writer w(plain);
+    w.write("/motion", data, {rows, cols});
+  }
+  {
+    H5Writer w(packed);
+    WriteOptions opt;
+    opt.compress = true;
+    opt.deflate_level = 6;
+    w.write("/motion", data, {rows, cols}, opt);
+    opt.chunk_rows = 1000;
+    opt.shuffle = false;
+    w.write("/ids", ids, {}, opt);
+    WriteOptions chunk_only;
+    chunk_only.chunk_rows = 7;  // chunked, not compressed, rows not a multiple of the chunk
+    w.write("/chunked", std::span<const double>(data.data(), 100), {50, 2}, chunk_only);
+    WriteOptions bad;
+    bad.compress = true;
+    bad.deflate_level = 11;
+    EXPECT_TRUE(contains(run_error([&] { w.write("/bad", data, {rows, cols}, bad); }),
+                         "deflate level 11"));
+    w.close();
+  }
+  H5Reader r(packed);
+  std::vector<std::size_t> dims;
+  EXPECT_EQ(r.read_doubles("/motion", &dims), data);
+  EXPECT_EQ(dims, (std::vector<std::size_t>{rows, cols}));
+  EXPECT_EQ(r.read_int64s("/ids"), ids);
+  EXPECT_EQ(r.read_doubles("/chunked"), std::vector<double>(data.begin(), data.begin() + 100));
+  EXPECT_LT(fs::file_size(packed), fs::file_size(plain) / 2)
+      << "plain " << fs::file_size(plain) << " packed " << fs::file_size(packed);
+}
+
+TEST(H5Io, MissingDatasetAndAttributeErrorsNameFileAndObject) {
+  const std::string path = scratch("missing.h5");
+  {
+    H5Writer w(path);
+    w.write("/a/x", std::vector<double>{1.0});
+    w.set_attr("/a", "n", std::int64_t{1});
+    EXPECT_TRUE(contains(run_error([&] { w.set_attr("/nowhere", "k", 1.0); }), "/nowhere"));
+    const std::string dup = run_error([&] { w.write("/a/x", std::vector<double>{2.0}); });
+    EXPECT_TRUE(contains(dup, path + ": /a/x: cannot create dataset")) << dup;
+    EXPECT_TRUE(contains(run_error([&] { w.create_group("/a/x"); }), "/a/x: exists and is not a group"));
+  }
+  H5Reader r(path);
+  EXPECT_EQ(run_error([&] { r.read_doubles("/a/y"); }), path + ": /a/y: no such dataset");
+  EXPECT_EQ(run_error([&] { r.read_strings("/b/c"); }), path + ": /b/c: no such dataset");
+  EXPECT_EQ(run_error([&] { r.read_int64s("a/z"); }), path + ": /a/z: no such dataset");
+  EXPECT_EQ(run_error([&] { r.attr_double("/a", "hs_m"); }),
+            path + ": /a attribute 'hs_m': no such attribute");
+  EXPECT_EQ(run_error([&] { r.attr_string("/a", "n"); }), path + ": /a attribute 'n': is not a string");
+  EXPECT_EQ(run_error([&] { r.list("/a/x"); }), path + ": /a/x: is not a group");
+  EXPECT_EQ(run_error([&] { r.read_strings("/a/x"); }), path + ": /a/x: is not a string dataset");
+}
+
+TEST(H5Io, OpeningNonHdf5OrMissingFileThrows) {
+  const std::string text = scratch("not_hdf5.h5");
+  std::ofstream(text) << "time_s,heave_m\n0,1\n";
+  EXPECT_EQ(run_error([&] { H5Reader r(text); }), text + ": not an HDF5 file");
+  const std::string missing = scratch("absent.h5");
+  const std::string msg = run_error([&] { H5Reader r(missing); });
+  EXPECT_TRUE(contains(msg, missing)) << msg;
+  EXPECT_TRUE(contains(msg, "No such file")) << msg;
+  const std::string no_dir = scratch("no/such/dir/x.h5");
+  const std::string create = run_error([&] { H5Writer w(no_dir); });
+  EXPECT_TRUE(contains(create, no_dir + ": cannot create HDF5 file")) << create;
+}
+
+TEST(H5Io, NoHdf5ErrorStackPrintedInAnyThread) {
+  const std::string path = scratch("quiet.h5");
+  { H5Writer w(path); }
+  testing::internal::CaptureStderr();
+  std::thread t([&] {
+    H5Reader r(path);
+    EXPECT_THROW(r.read_doubles("/nothing"), RunError);
+    EXPECT_THROW(r.attr_int("/", "nothing"), RunError);
+    EXPECT_THROW(H5Writer w(scratch("no/dir/y.h5")), RunError);
+  });
+  t.join();
+  EXPECT_THROW(H5Writer w(scratch("no/dir/z.h5")), RunError);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+}
+
+TEST(H5Io, AtomicWriteThroughTempPath) {
+  const std::string final_path = scratch("atomic.h5");
+  fs::remove(final_path);
+  {
+    AtomicFile out(final_path);
+    H5Writer w(out.temp_path());
+    w.write("/x", std::vector<double>{1, 2, 3});
+    w.close();
+    EXPECT_FALSE(fs::exists(final_path));
+    out.commit();
+  }
+  EXPECT_EQ(H5Reader(final_path).read_doubles("/x"), (std::vector<double>{1, 2, 3}));
+  {  // abandoned: nothing left behind
+    AtomicFile out(scratch("abandoned.h5"));
+    H5Writer w(out.temp_path());
+    w.write("/x", std::vector<double>{1});
+  }
+  EXPECT_FALSE(fs::exists(scratch("abandoned.h5")));
+}
+
+TEST(H5Io, ConcurrentWritersOnSeparateFiles) {
+  // Thread-safe HDF5 serialises the calls; separate writers must not interfere.
+  std::vector<std::thread> threads;
+  for (int k = 0; k < 4; ++k) {
+    threads.emplace_back([k] {
+      const std::string path = scratch("thread" + std::to_string(k) + ".h5");
+      H5Writer w(path);
+      for (int i = 0; i < 20; ++i)
+        w.write("/g/d" + std::to_string(i), std::vector<double>(100, k + 0.5 * i));
+      w.set_attr("/g", "k", k);
+      w.close();
+    });
+  }
+  for (auto& t : threads) t.join();
+  for (int k = 0; k < 4; ++k) {
+    H5Reader r(scratch("thread" + std::to_string(k) + ".h5"));
+    EXPECT_EQ(r.attr_int("/g", "k"), k);
+    EXPECT_EQ(r.read_doubles("/g/d19")[99], k + 0.5 * 19);
+    EXPECT_EQ(r.list("/g").size(), 20u);
+  }
+}
