@@ -1,0 +1,149 @@
+// Strict TOML configuration reading on toml++ (kept out of this header): every error is an
+// InputError naming file, line and dotted key, in the form
+//   configs/quickstart.toml:14: sea_states[2].hs_m = -1: must be > 0
+//   case.toml:7: hull.lenght_m: unknown key (valid keys: length_m, beam_m)
+//   case.toml:3: hull.beam_m: missing required key
+//
+// Usage: one TomlTableReader per table; every key the loader asks about (read, has(), an
+// optional_* that fell back) becomes a valid key; finish() rejects all others.
+//
+//   const TomlDocument doc = TomlDocument::parse_file(path);
+//   const TomlTableReader root = doc.root();
+//   const TomlTableReader hull = root.required_table("hull");
+//   ship.length_m = hull.required_double("length_m", Rule::positive());
+//   for (const TomlTableReader& s : root.table_array("sea_states")) ...
+//   root.finish();  // checks root and, recursively, every table handed out from it
+//
+// Keys are single TOML keys (no dotted traversal): use required_table() to descend.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace dicamp::campaign {
+
+// A numeric bound. Empty = any finite value. Designated initialisers work:
+// Rule{.min = 0, .max = 360, .max_exclusive = true} -> "must be in [0, 360)".
+struct Rule {
+  std::optional<double> min{}, max{};
+  bool min_exclusive = false, max_exclusive = false;
+
+  static Rule positive() { return {.min = 0.0, .min_exclusive = true}; }  // "must be > 0"
+  static Rule non_negative() { return {.min = 0.0}; }                     // "must be >= 0"
+  static Rule range(double lo, double hi) { return {.min = lo, .max = hi}; }  // "must be in [lo, hi]"
+
+  bool allows(double v) const;
+  std::string describe() const;  // "must be > 0", "must be in [0, 1]", "" when unbounded
+};
+
+namespace detail {
+struct TomlDoc;
+struct TomlTableState;
+}  // namespace detail
+
+class TomlTableReader;
+
+class TomlDocument {
+ public:
+  // InputError "no such file: path", or "path:line:col: <toml++ description>" on bad syntax.
+  static TomlDocument parse_file(const std::string& path);
+  // The same for text in memory; `path` is used in messages and for relative paths.
+  static TomlDocument parse_string(std::string_view text, const std::string& path);
+
+  const std::string& path() const;
+  // The root table. Every call returns a handle on the same reader state.
+  TomlTableReader root() const;
+
+ private:
+  TomlDocument() = default;
+  std::shared_ptr<detail::TomlTableState> root_;
+};
+
+// A handle on one table of a document: copies share the record of keys read and keep the
+// document alive. Reading methods are const (the record is bookkeeping, not table state).
+class TomlTableReader {
+ public:
+  const std::string& file() const;
+  const std::string& prefix() const;           // "", "hull", "gear.stations[1]"
+  std::string dotted(std::string_view key) const;  // "gear.stations[1].x_m"
+  int line() const;                            // line where the table starts (1 for the root)
+
+  // Numbers: integers are accepted where doubles are asked; NaN and inf are rejected.
+  double required_double(std::string_view key, const Rule& rule = {}) const;
+  double optional_double(std::string_view key, double fallback, const Rule& rule = {}) const;
+  std::int64_t required_int64(std::string_view key, const Rule& rule = {}) const;
+  std::int64_t optional_int64(std::string_view key, std::int64_t fallback,
+                              const Rule& rule = {}) const;
+  bool required_bool(std::string_view key) const;
+  bool optional_bool(std::string_view key, bool fallback) const;
+  std::string required_string(std::string_view key) const;
+  std::string optional_string(std::string_view key, std::string fallback) const;
+
+  // Required array of numbers; expected_size 0 accepts any length (including empty).
+  // `rule` applies to each element.
+  std::vector<double> double_array(std::string_view key, std::size_t expected_size = 0,
+                                   const Rule& rule = {}) const;
+
+  // Sub-tables (standard, dotted-key or inline). Asking twice for the same key returns a handle
+  // on the same reader, so keys read through either count.
+  std::optional<TomlTableReader> optional_table(std::string_view key) const;
+  TomlTableReader required_table(std::string_view key) const;
+  // Array of tables ([[key]] or an inline array of inline tables), prefixes "key[i]".
+  // Absent key: empty vector.
+  std::vector<TomlTableReader> table_array(std::string_view key) const;
+
+  // A required string naming a file, resolved against the TOML file's directory unless
+  // absolute ("configs/a.toml" + "rao.csv" -> "configs/rao.csv"). Must not be empty.
+  std::string path_relative_to_file(std::string_view key) const;
+
+  // Enumerations through one name table: {{"dry", Deck::dry}, {"wet", Deck::wet}}.
+  // Error: `file:9: deck.surface = "wett": unknown value (valid values are dry, wet)`.
+  template <class E, std::size_t K>
+  E required_enum(std::string_view key,
+                  const std::array<std::pair<std::string_view, E>, K>& names) const {
+    std::array<std::string_view, K> n{};
+    for (std::size_t i = 0; i < K; ++i) n[i] = names[i].first;
+    return names[enum_index(key, n)].second;
+  }
+  template <class E, std::size_t K>
+  E optional_enum(std::string_view key, E fallback,
+                  const std::array<std::pair<std::string_view, E>, K>& names) const {
+    return has(key) ? required_enum(key, names) : fallback;
+  }
+
+  bool has(std::string_view key) const;  // also marks the key as valid
+  int line_of(std::string_view key) const;  // line of the value, or of the table if absent
+
+  // Raises a key-level InputError in the common format: "file:line: dotted = value: rule"
+  // (value shown when the key is present), for checks the loader does itself.
+  [[noreturn]] void fail(std::string_view key, std::string_view rule) const;
+
+  // Throws InputError for the first key (by line) never asked about, listing the valid keys
+  // and any further unknown keys; then finish()es every table handed out by this reader.
+  void finish() const;
+
+ private:
+  friend class TomlDocument;
+  explicit TomlTableReader(std::shared_ptr<detail::TomlTableState> state);
+  std::size_t enum_index(std::string_view key, std::span<const std::string_view> names) const;
+
+  std::shared_ptr<detail::TomlTableState> state_;
+};
+
+// The name of `value` in an enum name table (for dumping resolved configs); "" if absent.
+template <class E, std::size_t K>
+std::string_view enum_name(E value, const std::array<std::pair<std::string_view, E>, K>& names) {
+  for (const auto& [name, v] : names)
+    if (v == value) return name;
+  return {};
+}
+
+}  // namespace dicamp::campaign
