@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "campaign/cli.hpp"
+#include "campaign/motion_io.hpp"
 #include "campaign/motion_setup.hpp"
 #include "campaign/record_output.hpp"
 #include "campaign/ship_config.hpp"

@@ -175,13 +175,19 @@ TEST(CliSeawayBadInput, ShipFileKeyErrorsNameLineAndKey) {
   EXPECT_NE(r.err.find("neg.toml:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("hull.gm_m"), std::string::npos) << r.err;
 
+  // A misspelt optional key is an unknown key; a misspelt required key is also reported missing.
   std::string typo = ship;
-  typo.replace(typo.find("beam_m"), 6, "bean_m");
+  typo.replace(typo.find("roll_damping_ratio"), 18, "roll_damping");
   write_text(d + "/typo.toml", typo);
   r = run_dicamp("seaway --sea-state 3 --ship " + d + "/typo.toml --stats");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("typo.toml:"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("bean_m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("typo.toml:22: hull.roll_damping: unknown key"), std::string::npos) << r.err;
+  std::string missing = ship;
+  missing.replace(missing.find("beam_m"), 6, "bean_m");
+  write_text(d + "/missing.toml", missing);
+  r = run_dicamp("seaway --sea-state 3 --ship " + d + "/missing.toml --stats");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("missing.toml:16: hull.beam_m: missing required key"), std::string::npos) << r.err;
 
   write_text(d + "/syntax.toml", "[hull\nlength_m = 3\n");
   r = run_dicamp("seaway --sea-state 3 --ship " + d + "/syntax.toml --stats");
