@@ -107,8 +107,8 @@ CsvTable read_numeric_csv(const std::string& path) {
           throw InputError(where(path, line_no) + "header column " + std::to_string(i + 1) +
                            " has no name");
         if (!seen.insert(fields[i]).second)
-          throw InputError(where(path, line_no) + "duplicate column '" +
-                           std::string(fields[i]) + "'");
+          throw InputError(where(path, line_no) + "duplicate column '" + std::string(fields[i]) +
+                           "'");
         double ignored;
         if (parse_double(fields[i], ignored) != NumberStatus::ok) all_numeric = false;
       }

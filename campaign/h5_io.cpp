@@ -13,7 +13,8 @@
 
 namespace dicamp::campaign {
 
-static_assert(std::is_same_v<hid_t, std::int64_t>, "opaque handles in h5_io.hpp assume int64 hid_t");
+static_assert(std::is_same_v<hid_t, std::int64_t>,
+              "opaque handles in h5_io.hpp assume int64 hid_t");
 
 namespace {
 
@@ -281,8 +282,9 @@ void H5Writer::write_numeric(const std::string& path, const void* data, std::siz
     constexpr std::size_t kAutoChunkBytes = 256 * 1024;
     constexpr std::size_t kMaxChunkBytes = 0xFFFFFFFFu;  // HDF5's 4 GiB chunk limit
     const std::size_t row_bytes = kElement * (count / dims[0]);
-    std::size_t rows = options.chunk_rows > 0 ? options.chunk_rows
-                                              : std::max<std::size_t>(1, kAutoChunkBytes / row_bytes);
+    std::size_t rows = options.chunk_rows > 0
+                           ? options.chunk_rows
+                           : std::max<std::size_t>(1, kAutoChunkBytes / row_bytes);
     rows = std::min(rows, dims[0]);
     if (row_bytes > kMaxChunkBytes / rows)
       fail(path_, p, "chunk of " + std::to_string(rows) + " rows exceeds HDF5's 4 GiB limit",
@@ -332,8 +334,7 @@ void H5Writer::write_strings(const std::string& path, const std::vector<std::str
   Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
   if (!space.ok()) fail(path_, p, "cannot create dataspace");
   const Id lcpl = intermediate_groups_lcpl(path_, p);
-  Id ds(H5Dcreate2(file_, p.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT,
-                   H5P_DEFAULT),
+  Id ds(H5Dcreate2(file_, p.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
         H5Dclose);
   if (!ds.ok()) fail(path_, p, "cannot create dataset");
   if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
@@ -442,8 +443,7 @@ std::vector<T> read_numeric(const std::string& file_path, hid_t file, const std:
   std::vector<T> out(element_count(file_path, p, space.get()));
   if (dims != nullptr) *dims = extent(file_path, p, space.get());
   const hid_t mem_type = kWantDouble ? H5T_NATIVE_DOUBLE : H5T_NATIVE_INT64;
-  if (!out.empty() &&
-      H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
+  if (!out.empty() && H5Dread(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     fail(file_path, p, "cannot read dataset");
   return out;
 }
@@ -529,8 +529,9 @@ std::string H5Reader::attr_string(const std::string& object_path, const std::str
   if (H5Tget_class(type.get()) != H5T_STRING) fail(path_, label, "is not a string", false);
   Id space(H5Aget_space(attr.get()), H5Sclose);
   if (!space.ok()) fail(path_, label, "cannot read dataspace");
-  auto values = read_string_values(path_, label, type.get(), space.get(),
-                                   [&](hid_t mem, void* buf) { return H5Aread(attr.get(), mem, buf); });
+  auto values =
+      read_string_values(path_, label, type.get(), space.get(),
+                         [&](hid_t mem, void* buf) { return H5Aread(attr.get(), mem, buf); });
   if (values.size() != 1) fail(path_, label, "is not a single value", false);
   return std::move(values.front());
 }

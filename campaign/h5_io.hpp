@@ -27,9 +27,9 @@
 namespace dicamp::campaign {
 
 struct WriteOptions {
-  bool compress = false;     // chunked + deflate (gzip); RunError if the filter is unavailable
-  int deflate_level = 4;     // 0..9
-  bool shuffle = true;       // byte shuffle before deflate (only with compress)
+  bool compress = false;  // chunked + deflate (gzip); RunError if the filter is unavailable
+  int deflate_level = 4;  // 0..9
+  bool shuffle = true;    // byte shuffle before deflate (only with compress)
   // Chunk extent along the first dimension (other dimensions whole). > 0 makes the dataset
   // chunked even without compression; 0 = automatic (~256 KiB chunks) when compressing.
   std::size_t chunk_rows = 0;
@@ -38,7 +38,7 @@ struct WriteOptions {
 class H5Writer {
  public:
   explicit H5Writer(const std::string& path);  // creates or truncates the file
-  ~H5Writer();                                  // closes the file; never throws
+  ~H5Writer();                                 // closes the file; never throws
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
   H5Writer(H5Writer&& other) noexcept;
@@ -69,9 +69,9 @@ class H5Writer {
   // Any other integer type (int, std::size_t, ...) is stored as int64; RunError if it does not
   // fit. bool is deliberately not accepted: store 0/1 explicitly.
   template <class T>
-    requires(std::numeric_limits<T>::is_integer && !std::is_same_v<T, bool> &&
-             !std::is_same_v<T, std::int64_t>)
-  void set_attr(const std::string& object_path, const std::string& name, T value) {
+  requires(std::numeric_limits<T>::is_integer && !std::is_same_v<T, bool> &&
+           !std::is_same_v<T, std::int64_t>) void set_attr(const std::string& object_path,
+                                                           const std::string& name, T value) {
     if constexpr (static_cast<std::uintmax_t>(std::numeric_limits<T>::max()) >
                   static_cast<std::uintmax_t>(std::numeric_limits<std::int64_t>::max())) {
       if (value > static_cast<T>(std::numeric_limits<std::int64_t>::max()))

@@ -6,7 +6,7 @@
 // diverge between translation units; these checks catch a build that drops the definitions.
 #include <toml++/toml.h>
 #if TOML_HEADER_ONLY
-#error "toml++ must be used as Debian's compiled library: define TOML_HEADER_ONLY=0 (link tomlplusplus::tomlplusplus)"
+#error "use Debian's compiled toml++: TOML_HEADER_ONLY=0 (link tomlplusplus::tomlplusplus)"
 #endif
 #if !TOML_EXCEPTIONS
 #error "Debian's libtomlplusplus is built with exceptions (toml::v3::ex); TOML_EXCEPTIONS must be 1"
@@ -60,11 +60,21 @@ std::string toml_quoted(std::string_view s) {
   std::string out = "\"";
   for (const char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      case '\r': out += "\\r"; break;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      case '\r':
+        out += "\\r";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           char buf[8];
@@ -81,8 +91,8 @@ std::string toml_quoted(std::string_view s) {
 // A key as it appears in a dotted path: bare if it can be, quoted otherwise.
 std::string key_part(std::string_view key) {
   const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
-    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
-           c == '_' || c == '-';
+    return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
+           c == '-';
   });
   return bare ? std::string(key) : toml_quoted(key);
 }
@@ -110,9 +120,12 @@ std::string render(const toml::node& node) {
     out = "{...}";
   } else {
     std::ostringstream os;
-    if (const auto* d = node.as_date()) os << *d;
-    else if (const auto* t = node.as_time()) os << *t;
-    else if (const auto* dt = node.as_date_time()) os << *dt;
+    if (const auto* d = node.as_date())
+      os << *d;
+    else if (const auto* t = node.as_time())
+      os << *t;
+    else if (const auto* dt = node.as_date_time())
+      os << *dt;
     out = os.str();
   }
   if (out.size() > kMax) out = out.substr(0, kMax - 3) + "...";
@@ -167,8 +180,8 @@ double number_of(const TomlTableState& s, const std::string& dotted, const toml:
   return v;
 }
 
-std::int64_t integer_of(const TomlTableState& s, const std::string& dotted,
-                        const toml::node& node, const Rule& rule) {
+std::int64_t integer_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,
+                        const Rule& rule) {
   const auto* i = node.as_integer();
   if (i == nullptr) fail_value(s, dotted, node, "expected an integer");
   const std::int64_t v = i->get();
@@ -182,15 +195,14 @@ bool bool_of(const TomlTableState& s, const std::string& dotted, const toml::nod
   return b->get();
 }
 
-std::string string_of(const TomlTableState& s, const std::string& dotted,
-                      const toml::node& node) {
+std::string string_of(const TomlTableState& s, const std::string& dotted, const toml::node& node) {
   const auto* str = node.as_string();
   if (str == nullptr) fail_value(s, dotted, node, "expected a string");
   return str->get();
 }
 
-std::shared_ptr<TomlTableState> child_state(const TomlTableState& parent,
-                                            const toml::table& table, std::string prefix) {
+std::shared_ptr<TomlTableState> child_state(const TomlTableState& parent, const toml::table& table,
+                                            std::string prefix) {
   auto child = std::make_shared<TomlTableState>();
   child->doc = parent.doc;
   child->table = &table;
@@ -227,8 +239,7 @@ TomlDocument TomlDocument::parse_string(std::string_view text, const std::string
     doc->root = toml::parse(text, std::string_view(path));
   } catch (const toml::parse_error& e) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
-                     std::to_string(e.source().begin.column) + ": " +
-                     std::string(e.description()));
+                     std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
   }
   TomlDocument out;
   out.root_ = std::make_shared<TomlTableState>();
@@ -253,9 +264,7 @@ TomlTableReader::TomlTableReader(std::shared_ptr<TomlTableState> state)
 
 const std::string& TomlTableReader::file() const { return state_->doc->path; }
 const std::string& TomlTableReader::prefix() const { return state_->prefix; }
-std::string TomlTableReader::dotted(std::string_view key) const {
-  return dotted_of(*state_, key);
-}
+std::string TomlTableReader::dotted(std::string_view key) const { return dotted_of(*state_, key); }
 int TomlTableReader::line() const { return state_->line; }
 
 double TomlTableReader::required_double(std::string_view key, const Rule& rule) const {
@@ -318,8 +327,7 @@ std::vector<double> TomlTableReader::double_array(std::string_view key, std::siz
   std::vector<double> out;
   out.reserve(array->size());
   for (std::size_t i = 0; i < array->size(); ++i)
-    out.push_back(
-        number_of(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), rule));
+    out.push_back(number_of(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), rule));
   return out;
 }
 
@@ -404,19 +412,19 @@ void TomlTableReader::finish() const {
   for (const auto& [key, node] : *s.table) {
     if (std::find(s.used.begin(), s.used.end(), key.str()) != s.used.end()) continue;
     const auto key_line = static_cast<int>(key.source().begin.line);
-    unknown.push_back({std::string(key.str()), key_line > 0 ? key_line : line_of_node(node, s.line)});
+    unknown.push_back(
+        {std::string(key.str()), key_line > 0 ? key_line : line_of_node(node, s.line)});
   }
   if (!unknown.empty()) {
     std::stable_sort(unknown.begin(), unknown.end(),
                      [](const Unknown& a, const Unknown& b) { return a.line < b.line; });
-    std::string msg = location(s, unknown.front().line) + dotted(unknown.front().key) +
-                      ": unknown key (";
+    std::string msg =
+        location(s, unknown.front().line) + dotted(unknown.front().key) + ": unknown key (";
     if (s.used.empty()) {
       msg += "no keys are expected here";
     } else {
       msg += "valid keys: ";
-      for (std::size_t i = 0; i < s.used.size(); ++i)
-        msg += (i ? ", " : "") + key_part(s.used[i]);
+      for (std::size_t i = 0; i < s.used.size(); ++i) msg += (i ? ", " : "") + key_part(s.used[i]);
     }
     msg += ")";
     for (std::size_t i = 1; i < unknown.size(); ++i)

@@ -38,7 +38,8 @@ struct Rule {
 
   static Rule positive() { return {.min = 0.0, .min_exclusive = true}; }  // "must be > 0"
   static Rule non_negative() { return {.min = 0.0}; }                     // "must be >= 0"
-  static Rule range(double lo, double hi) { return {.min = lo, .max = hi}; }  // "must be in [lo, hi]"
+  // "must be in [lo, hi]"
+  static Rule range(double lo, double hi) { return {.min = lo, .max = hi}; }
 
   bool allows(double v) const;
   std::string describe() const;  // "must be > 0", "must be in [0, 1]", "" when unbounded
@@ -72,9 +73,9 @@ class TomlDocument {
 class TomlTableReader {
  public:
   const std::string& file() const;
-  const std::string& prefix() const;           // "", "hull", "gear.stations[1]"
+  const std::string& prefix() const;               // "", "hull", "gear.stations[1]"
   std::string dotted(std::string_view key) const;  // "gear.stations[1].x_m"
-  int line() const;                            // line where the table starts (1 for the root)
+  int line() const;                                // line where the table starts (1 for the root)
 
   // Numbers: integers are accepted where doubles are asked; NaN and inf are rejected.
   double required_double(std::string_view key, const Rule& rule = {}) const;
@@ -119,7 +120,7 @@ class TomlTableReader {
     return has(key) ? required_enum(key, names) : fallback;
   }
 
-  bool has(std::string_view key) const;  // also marks the key as valid
+  bool has(std::string_view key) const;     // also marks the key as valid
   int line_of(std::string_view key) const;  // line of the value, or of the table if absent
 
   // Raises a key-level InputError in the common format: "file:line: dotted = value: rule"

@@ -1,5 +1,3 @@
-#include "campaign/atomic_file.hpp"
-
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -8,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "campaign/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;

@@ -1,5 +1,3 @@
-#include "campaign/csv_io.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <limits>
 #include <sstream>
 
+#include "campaign/csv_io.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -107,10 +106,8 @@ TEST(CsvRead, RejectsTrailingGarbageNanInfAndEmptyFields) {
             scratch_dir() + "/g4.csv:2: column 'b' = '': not a number");
   EXPECT_EQ(error_of(write_text("g5.csv", h + "1e999,1\n")),
             scratch_dir() + "/g5.csv:2: column 'a' = '1e999': out of range for a double");
-  EXPECT_NE(error_of(write_text("g6.csv", h + "1,0x10\n")).find("not a number"),
-            std::string::npos);
-  EXPECT_NE(error_of(write_text("g7.csv", h + "1,+-2\n")).find("not a number"),
-            std::string::npos);
+  EXPECT_NE(error_of(write_text("g6.csv", h + "1,0x10\n")).find("not a number"), std::string::npos);
+  EXPECT_NE(error_of(write_text("g7.csv", h + "1,+-2\n")).find("not a number"), std::string::npos);
   EXPECT_NE(error_of(write_text("g8.csv", h + "1,2 # note\n")).find("not a number"),
             std::string::npos);
   EXPECT_NE(error_of(write_text("g9.csv", h + "1,1 000\n")).find("not a number"),
@@ -149,6 +146,7 @@ TEST(CsvRead, BadHeaders) {
 
 TEST(CsvWrite, RoundTripIsBitExact) {
   const std::string path = scratch_dir() + "/roundtrip.csv";
+  fs::remove(path);  // scratch survives between runs
   const std::vector<double> tricky = {0.1,
                                       1.0 / 3.0,
                                       -2.5e-310,  // subnormal
@@ -167,9 +165,9 @@ TEST(CsvWrite, RoundTripIsBitExact) {
     w.commit();
   }
   const std::string text = slurp(path);
-  EXPECT_EQ(text.rfind("# written by test\n# line two\n# units: s, m, m\nt_s,x_m,y_m\n0,0.1,-0.1\n",
-                       0),
-            0u)
+  EXPECT_EQ(
+      text.rfind("# written by test\n# line two\n# units: s, m, m\nt_s,x_m,y_m\n0,0.1,-0.1\n", 0),
+      0u)
       << text;
   const CsvTable t = read_numeric_csv(path);
   ASSERT_EQ(t.rows.size(), tricky.size());

@@ -1,5 +1,3 @@
-#include "campaign/h5_io.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <thread>
 
 #include "campaign/atomic_file.hpp"
+#include "campaign/h5_io.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -59,7 +58,7 @@ TEST(H5Io, RoundTripDoublesInt64sStringsAndAttributes) {
     w.set_attr("/", "dicamp_version", "0.1.0");
     w.set_attr("/", "seed", std::int64_t{42});
     w.set_attr("/case", "hs_m", 2.5);
-    w.set_attr("/case", "steps", 1000);           // int -> int64
+    w.set_attr("/case", "steps", 1000);            // int -> int64
     w.set_attr("/case", "cases", std::size_t{7});  // size_t -> int64
     w.set_attr("/case/motion", "unit", std::string_view("m"));
     w.set_attr("/case", "hs_m", 3.5);  // replaces
@@ -124,7 +123,8 @@ TEST(H5Io, CompressedChunkedRoundTripIsSmaller) {
   const std::string packed = scratch("packed.h5");
   const std::size_t rows = 50000, cols = 6;
   std::vector<double> data(rows * cols);
-  for (std::size_t i = 0; i < data.size(); ++i) data[i] = std::sin(0.001 * static_cast<double>(i / cols)) * 0.25;
+  for (std::size_t i = 0; i < data.size(); ++i)
+    data[i] = std::sin(0.001 * static_cast<double>(i / cols)) * 0.25;
   std::vector<std::int64_t> ids(rows);
   for (std::size_t i = 0; i < rows; ++i) ids[i] = static_cast<std::int64_t>(i % 17);
   {
@@ -146,7 +146,9 @@ TEST(H5Io, CompressedChunkedRoundTripIsSmaller) {
     WriteOptions bad;
     bad.compress = true;
     bad.deflate_level = 11;
-    EXPECT_TRUE(contains(run_error([&] { w.write("/bad", data, {rows, cols}, bad); }),
+    EXPECT_TRUE(contains(run_error([&] {
+                           w.write("/bad", data, {rows, cols}, bad);
+                         }),
                          "deflate level 11"));
     w.close();
   }
@@ -169,7 +171,8 @@ TEST(H5Io, MissingDatasetAndAttributeErrorsNameFileAndObject) {
     EXPECT_TRUE(contains(run_error([&] { w.set_attr("/nowhere", "k", 1.0); }), "/nowhere"));
     const std::string dup = run_error([&] { w.write("/a/x", std::vector<double>{2.0}); });
     EXPECT_TRUE(contains(dup, path + ": /a/x: cannot create dataset")) << dup;
-    EXPECT_TRUE(contains(run_error([&] { w.create_group("/a/x"); }), "/a/x: exists and is not a group"));
+    EXPECT_TRUE(
+        contains(run_error([&] { w.create_group("/a/x"); }), "/a/x: exists and is not a group"));
   }
   H5Reader r(path);
   EXPECT_EQ(run_error([&] { r.read_doubles("/a/y"); }), path + ": /a/y: no such dataset");
@@ -177,7 +180,8 @@ TEST(H5Io, MissingDatasetAndAttributeErrorsNameFileAndObject) {
   EXPECT_EQ(run_error([&] { r.read_int64s("a/z"); }), path + ": /a/z: no such dataset");
   EXPECT_EQ(run_error([&] { r.attr_double("/a", "hs_m"); }),
             path + ": /a attribute 'hs_m': no such attribute");
-  EXPECT_EQ(run_error([&] { r.attr_string("/a", "n"); }), path + ": /a attribute 'n': is not a string");
+  EXPECT_EQ(run_error([&] { r.attr_string("/a", "n"); }),
+            path + ": /a attribute 'n': is not a string");
   EXPECT_EQ(run_error([&] { r.list("/a/x"); }), path + ": /a/x: is not a group");
   EXPECT_EQ(run_error([&] { r.read_strings("/a/x"); }), path + ": /a/x: is not a string dataset");
 }

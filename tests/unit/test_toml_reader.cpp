@@ -1,10 +1,9 @@
-#include "campaign/toml_reader.hpp"
-
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
+#include "campaign/toml_reader.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -34,8 +33,8 @@ std::string input_error(F&& f) {
 }
 
 enum class Surface { dry, wet, oily };
-constexpr std::array<std::pair<std::string_view, Surface>, 3> kSurfaceNames{{
-    {"dry", Surface::dry}, {"wet", Surface::wet}, {"oily", Surface::oily}}};
+constexpr std::array<std::pair<std::string_view, Surface>, 3> kSurfaceNames{
+    {{"dry", Surface::dry}, {"wet", Surface::wet}, {"oily", Surface::oily}}};
 
 }  // namespace
 
@@ -125,16 +124,16 @@ TEST(TomlReader, RuleViolationNamesFileLineAndDottedKey) {
             path + ":14: sea_states[2].hs_m = -1: must be > 0");
   EXPECT_EQ(input_error([&] { seas[2].required_double("tp_s", Rule::range(0, 1)); }),
             path + ":15: sea_states[2].tp_s = 9: must be in [0, 1]");
-  EXPECT_EQ(input_error([&] { seas[2].optional_int64("tp_s", 1, {.max = 5, .max_exclusive = true}); }),
-            path + ":15: sea_states[2].tp_s = 9: must be < 5");
+  EXPECT_EQ(
+      input_error([&] { seas[2].optional_int64("tp_s", 1, {.max = 5, .max_exclusive = true}); }),
+      path + ":15: sea_states[2].tp_s = 9: must be < 5");
 }
 
 TEST(TomlReader, RuleDescriptions) {
   EXPECT_EQ(Rule::positive().describe(), "must be > 0");
   EXPECT_EQ(Rule::non_negative().describe(), "must be >= 0");
   EXPECT_EQ(Rule::range(0, 1).describe(), "must be in [0, 1]");
-  EXPECT_EQ((Rule{.min = 0, .max = 360, .max_exclusive = true}).describe(),
-            "must be in [0, 360)");
+  EXPECT_EQ((Rule{.min = 0, .max = 360, .max_exclusive = true}).describe(), "must be in [0, 360)");
   EXPECT_EQ((Rule{.min = 0.5, .max = 2.25, .min_exclusive = true}).describe(),
             "must be in (0.5, 2.25]");
   EXPECT_EQ((Rule{.max = 10}).describe(), "must be <= 10");
@@ -177,8 +176,7 @@ table = { a = 1 }
             path + ":4: hull.count = 2.5: expected an array of numbers");
   EXPECT_EQ(input_error([&] { hull.required_double("table"); }),
             path + ":9: hull.table = {...}: expected a number");
-  EXPECT_EQ(input_error([&] { root.required_table("n"); }),
-            path + ":1: n = 3: expected a table");
+  EXPECT_EQ(input_error([&] { root.required_table("n"); }), path + ":1: n = 3: expected a table");
   EXPECT_EQ(input_error([&] { root.table_array("hull"); }),
             path + ":2: hull = {...}: expected an array of tables");
 }
@@ -252,8 +250,9 @@ x_mm = 3.0
   {  // a table nobody asked about is an unknown key of its parent; several are listed
     const auto root = TomlDocument::parse_file(path).root();
     EXPECT_EQ(input_error([&] { root.finish(); }),
-              path + ":1: mass_kg: unknown key (no keys are expected here); also unknown: "
-                     "colour (line 2), gear (line 3)");
+              path +
+                  ":1: mass_kg: unknown key (no keys are expected here); also unknown: "
+                  "colour (line 2), gear (line 3)");
   }
 }
 
