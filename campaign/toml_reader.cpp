@@ -162,8 +162,37 @@ const toml::node* lookup(TomlTableState& s, std::string_view key) {
                    std::string(rule));
 }
 
+// Levenshtein distance, for "did you mean" hints on misspelt keys.
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
 [[noreturn]] void fail_missing(const TomlTableState& s, std::string_view key) {
-  throw InputError(location(s, s.line) + dotted_of(s, key) + ": missing required key");
+  // A present key that no loader asked for and that is close to the missing one is most likely
+  // its misspelling: say so, with its line, instead of only "missing".
+  std::string hint;
+  std::size_t best = std::max<std::size_t>(2, key.size() / 4) + 1;
+  for (const auto& [k, node] : *s.table) {
+    const std::string_view name = k.str();
+    if (std::find(s.used.begin(), s.used.end(), name) != s.used.end()) continue;
+    if (const std::size_t d = edit_distance(name, key); d < best) {
+      best = d;
+      hint = " (found unknown key '" + std::string(name) + "' at line " +
+             std::to_string(line_of_node(node, s.line)) + ": misspelt?)";
+    }
+  }
+  throw InputError(location(s, s.line) + dotted_of(s, key) + ": missing required key" + hint);
 }
 
 double number_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,

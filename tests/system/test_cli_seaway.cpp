@@ -187,7 +187,8 @@ TEST(CliSeawayBadInput, ShipFileKeyErrorsNameLineAndKey) {
   write_text(d + "/missing.toml", missing);
   r = run_dicamp("seaway --sea-state 3 --ship " + d + "/missing.toml --stats");
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("missing.toml:16: hull.beam_m: missing required key"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("missing.toml:16: hull.beam_m: missing required key (found unknown key "
+                       "'bean_m' at line 18: misspelt?)"), std::string::npos) << r.err;
 
   write_text(d + "/syntax.toml", "[hull\nlength_m = 3\n");
   r = run_dicamp("seaway --sea-state 3 --ship " + d + "/syntax.toml --stats");
@@ -203,4 +204,17 @@ TEST(CliSeawayBadInput, UnknownOutputFormatAndSpectrum) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("valid values are bretschneider, ittc, jonswap, pierson_moskowitz"),
             std::string::npos) << r.err;
+}
+
+TEST(CliSeaway, UserSeaStateTable) {
+  const std::string d = scratch_dir("seaway_table");
+  write_text(d + "/ss.toml", "[[sea_state]]\nname = \"6\"\nhs_m = 5.0\ntp_s = 12.4\nwind_speed_kn = 50\n");
+  const auto r = run_dicamp("seaway --sea-state-table " + d + "/ss.toml --sea-state 6 "
+                            "--duration 3600 --rate 2 --stats");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Hs at reference point (m)                4.99"), std::string::npos) << r.out;
+  write_text(d + "/bad.toml", "[[sea_state]]\nname = \"6\"\nhs_m = -5.0\ntp_s = 12.4\n");
+  const auto b = run_dicamp("seaway --sea-state-table " + d + "/bad.toml --sea-state 6 --stats");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("bad.toml:3: sea_state[0].hs_m = -5: must be > 0"), std::string::npos) << b.err;
 }

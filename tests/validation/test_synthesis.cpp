@@ -153,3 +153,24 @@ TEST(Synthesis, TableEvaluatorMatchesDirectSum) {
     EXPECT_LT(worst, 1e-5) << "heading " << hdeg << " node interval " << src->node_interval();
   }
 }
+
+TEST(Synthesis, Heading60And300AreMirrorImages) {
+  // Same seed, long-crested: the components are identical, so the port/starboard symmetry of the
+  // RAOs must give identical heave/pitch/surge and sign-reversed sway/roll/yaw records.
+  const HullParams hull;
+  auto record = [&](double hdeg) {
+    SeawayParams p;
+    p.spectrum = {SpectrumKind::bretschneider, 3.25, 9.7};
+    p.heading_rad = deg2rad(hdeg);
+    p.speed_m_s = knots2ms(15);
+    const auto h = ship_response(discretize_seaway(p),
+        [&](double w, double hd, double s) { return parametric_rao(hull, w, hd, s); }, p.speed_m_s);
+    return HarmonicSource(h);
+  };
+  const HarmonicSource a = record(60), b = record(300);
+  for (double t = 0; t < 600; t += 7.3) {
+    const MotionSample x = a.evaluate_exact(t), y = b.evaluate_exact(t);
+    for (int d : {kSurge, kHeave, kPitch}) EXPECT_NEAR(x.q[d], y.q[d], 1e-12) << d;
+    for (int d : {kSway, kRoll, kYaw}) EXPECT_NEAR(x.q[d], -y.q[d], 1e-12) << d;
+  }
+}
