@@ -1,0 +1,169 @@
+#include "campaign/aircraft_config.hpp"
+
+#include "campaign/toml_reader.hpp"
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+using core::Vec3;
+
+Vec3 vec3(const TomlTableReader& t, std::string_view key) {
+  const auto v = t.double_array(key, 3);
+  return Vec3(v[0], v[1], v[2]);
+}
+
+core::OleoDampingCurve read_damping(const TomlTableReader& t, std::string_view key) {
+  core::OleoDampingCurve c;
+  const auto stages = t.table_array(key);
+  if (stages.size() > static_cast<std::size_t>(core::kMaxOleoStages))
+    t.fail(key, "at most " + std::to_string(core::kMaxOleoStages) + " damping stages");
+  for (const auto& s : stages) {
+    auto& st = c.stages[static_cast<std::size_t>(c.stage_count++)];
+    st.v_start_m_s = s.required_double("v_start_m_s", Rule::non_negative());
+    st.coefficient = s.required_double("coefficient", Rule::non_negative());
+    st.exponent = s.optional_double("exponent", 1.0, Rule::range(0.5, 3.0));
+    s.finish();
+  }
+  return c;
+}
+
+core::OleoParams read_oleo(const TomlTableReader& t) {
+  core::OleoParams o;
+  o.spring_model = t.optional_enum("spring", core::OleoSpringModel::gas, core::kOleoSpringModelNames);
+  o.stroke_max_m = t.required_double("stroke_max_m", Rule::positive());
+  if (o.spring_model == core::OleoSpringModel::gas) {
+    o.piston_area_m2 = t.required_double("piston_area_m2", Rule::positive());
+    o.precharge_pressure_pa = t.required_double("precharge_pressure_pa", Rule::positive());
+    o.gas_volume_m3 = t.required_double("gas_volume_m3", Rule::positive());
+    o.polytropic_exponent = t.optional_double("polytropic_exponent", 1.3, Rule::range(1.0, 1.67));
+    o.atmospheric_pressure_pa = t.optional_double("atmospheric_pressure_pa", 101325.0, Rule::non_negative());
+  } else {
+    o.linear_stiffness_n_m = t.required_double("linear_stiffness_n_m", Rule::positive());
+  }
+  o.extension_stiffness_n_m = t.required_double("extension_stiffness_n_m", Rule::positive());
+  o.transition_m = t.optional_double("transition_m", 1e-3, Rule::positive());
+  o.bottoming_stiffness_n_m = t.required_double("bottoming_stiffness_n_m", Rule::positive());
+  const auto stages = t.table_array("stiffness_stage");
+  for (const auto& s : stages) {
+    if (o.stiffness_stage_count == core::kMaxOleoStages) t.fail("stiffness_stage", "at most 4 stages");
+    auto& st = o.stiffness_stages[static_cast<std::size_t>(o.stiffness_stage_count++)];
+    st.start_m = s.required_double("start_m", Rule::non_negative());
+    st.stiffness_n_m = s.required_double("stiffness_n_m", Rule::positive());
+    s.finish();
+  }
+  o.compression_damping = read_damping(t, "compression_damping");
+  o.extension_damping = read_damping(t, "extension_damping");
+  for (auto [key, curve] : {std::pair{"compression_relief", &o.compression_damping},
+                            std::pair{"extension_relief", &o.extension_damping}}) {
+    if (auto r = t.optional_table(key)) {
+      curve->relief.enabled = true;
+      curve->relief.crack_force_n = r->required_double("crack_force_n", Rule::positive());
+      curve->relief.open_damping_n_s_m = r->required_double("open_damping_n_s_m", Rule::non_negative());
+      r->finish();
+    }
+  }
+  o.seal_friction_n = t.optional_double("seal_friction_n", 0.0, Rule::non_negative());
+  o.bearing_friction_coeff = t.optional_double("bearing_friction_coeff", 0.0, Rule::range(0.0, 1.0));
+  o.friction_decay_s_m = t.optional_double("friction_decay_s_m", 100.0, Rule::positive());
+  if (auto e = core::validate(o)) t.fail("stroke_max_m", *e);
+  t.finish();
+  return o;
+}
+
+core::TireParams read_tire(const TomlTableReader& t) {
+  core::TireParams p;
+  p.radius_m = t.required_double("radius_m", Rule::positive());
+  const auto stages = t.table_array("stiffness_stage");
+  if (stages.empty()) t.fail("stiffness_stage", "at least one [[...tire.stiffness_stage]] is required");
+  if (stages.size() > 4) t.fail("stiffness_stage", "at most 4 stages");
+  p.stage_count = 0;
+  for (const auto& s : stages) {
+    auto& st = p.stages[static_cast<std::size_t>(p.stage_count++)];
+    st.start_m = s.required_double("start_m", Rule::non_negative());
+    st.k1 = s.required_double("k1_n_m", Rule::positive());
+    st.k2 = s.optional_double("k2_n_m2", 0.0);
+    st.k3 = s.optional_double("k3_n_m3", 0.0);
+    s.finish();
+  }
+  p.vertical_damping_n_s_m = t.optional_double("vertical_damping_n_s_m", 3000.0, Rule::non_negative());
+  p.damping_ramp_m = t.optional_double("damping_ramp_m", 0.002, Rule::positive());
+  p.longitudinal_stiffness_n_m = t.required_double("longitudinal_stiffness_n_m", Rule::positive());
+  p.lateral_stiffness_n_m = t.required_double("lateral_stiffness_n_m", Rule::positive());
+  p.longitudinal_damping_n_s_m = t.optional_double("longitudinal_damping_n_s_m", 0.0, Rule::non_negative());
+  p.lateral_damping_n_s_m = t.optional_double("lateral_damping_n_s_m", 0.0, Rule::non_negative());
+  p.rolling_resistance = t.optional_double("rolling_resistance", 0.02, Rule::range(0.0, 0.5));
+  p.max_deflection_m = t.required_double("max_deflection_m", Rule::positive());
+  if (auto e = core::validate(p)) t.fail("radius_m", *e);
+  t.finish();
+  return p;
+}
+
+}  // namespace
+
+core::AircraftModel read_aircraft(const TomlTableReader& root) {
+  core::AircraftModel m;
+  {
+    const TomlTableReader a = root.required_table("aircraft");
+    m.name = a.required_string("name");
+    m.mass_kg = a.required_double("mass_kg", Rule::positive());
+    const TomlTableReader in = a.required_table("inertia");
+    const double ixx = in.required_double("ixx_kg_m2", Rule::positive());
+    const double iyy = in.required_double("iyy_kg_m2", Rule::positive());
+    const double izz = in.required_double("izz_kg_m2", Rule::positive());
+    // Products of inertia as integrals (ixz = int x z dm); the tensor holds their negatives.
+    const double ixy = in.optional_double("ixy_kg_m2", 0.0), ixz = in.optional_double("ixz_kg_m2", 0.0),
+                 iyz = in.optional_double("iyz_kg_m2", 0.0);
+    m.inertia_A << ixx, -ixy, -ixz, -ixy, iyy, -iyz, -ixz, -iyz, izz;
+    in.finish();
+    a.finish();
+  }
+  const auto stations = root.table_array("station");
+  if (stations.empty()) root.fail("station", "at least one [[station]] is required");
+  if (stations.size() > static_cast<std::size_t>(core::kMaxStations))
+    root.fail("station", "at most 3 suspension stations");
+  for (const auto& s : stations) {
+    core::StationParams st;
+    st.name = s.required_string("name");
+    st.kind = s.optional_enum("kind", core::StationKind::cantilever, core::kStationKindNames);
+    st.attach_A = vec3(s, "attach_m");
+    st.unsprung_mass_kg = s.required_double("unsprung_mass_kg", Rule::positive());
+    if (st.kind == core::StationKind::cantilever) {
+      const Vec3 axis = s.has("axis") ? vec3(s, "axis") : Vec3::UnitZ();
+      if (!(axis.norm() > 0)) s.fail("axis", "must not be zero");
+      st.axis_A = axis.normalized();
+      st.extended_length_m = s.required_double("extended_length_m", Rule::positive());
+    } else {
+      st.arm_length_m = s.required_double("arm_length_m", Rule::positive());
+      st.arm_angle_extended_rad = core::deg2rad(s.required_double("arm_angle_extended_deg", Rule::range(-80, 80)));
+      st.arm_leading = s.optional_bool("arm_leading", false);
+      st.stroke_per_rad_m = s.required_double("stroke_per_rad_m", Rule::positive());
+    }
+    st.wheels = static_cast<int>(s.optional_int64("wheels", 1, Rule::range(1, 2)));
+    st.wheel_spacing_m = s.optional_double("wheel_spacing_m", 0.0, Rule::non_negative());
+    if (st.wheels == 2 && !(st.wheel_spacing_m > 0)) s.fail("wheel_spacing_m", "must be > 0 for twin wheels");
+    st.brakes = s.optional_bool("brakes", false);
+    st.swivel = s.optional_enum("swivel", core::Swivel::fixed, core::kSwivelNames);
+    st.swivel_angle_rad = core::deg2rad(s.optional_double("swivel_angle_deg", 0.0, Rule::range(-180, 180)));
+    st.oleo = read_oleo(s.required_table("oleo"));
+    st.tire = read_tire(s.required_table("tire"));
+    for (const auto& prev : m.stations)
+      if (prev.name == st.name) s.fail("name", "\"" + st.name + "\": duplicate station name");
+    if (st.kind == core::StationKind::cantilever && !(st.extended_length_m > st.oleo.stroke_max_m))
+      s.fail("extended_length_m", "must exceed the oleo's stroke_max_m");
+    s.finish();
+    m.stations.push_back(st);
+  }
+  if (auto e = core::validate(m)) root.fail("aircraft", *e);
+  return m;
+}
+
+std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path) {
+  const TomlDocument doc = TomlDocument::parse_file(path);
+  const TomlTableReader root = doc.root();
+  auto m = std::make_shared<core::AircraftModel>(read_aircraft(root));
+  root.finish();
+  return m;
+}
+
+}  // namespace dicamp::campaign

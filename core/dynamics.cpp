@@ -1,0 +1,331 @@
+#include "core/dynamics.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
+#include <cmath>
+
+namespace dicamp::core {
+namespace {
+
+using namespace state_index;
+using Mat9 = Eigen::Matrix<double, 9, 9>;
+using Vec9 = Eigen::Matrix<double, 9, 1>;
+
+Mat3 skew(const Vec3& v) {
+  Mat3 m;
+  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return m;
+}
+
+// Smooth 0 -> 1 ramp (C2 quintic) and its first two derivatives.
+void ramp(double t, double T, double& r, double& rd, double& rdd) {
+  if (T <= 0.0 || t >= T) { r = 1.0; rd = rdd = 0.0; return; }
+  if (t <= 0.0) { r = rd = rdd = 0.0; return; }
+  const double u = t / T;
+  r = u * u * u * (10 - 15 * u + 6 * u * u);
+  rd = 30 * u * u * (1 - u) * (1 - u) / T;
+  rdd = 60 * u * (1 - u) * (1 - 2 * u) / (T * T);
+}
+
+Vec3 wheel_offset_A(const StationParams& s, int j) {
+  if (s.wheels < 2) return Vec3::Zero();
+  return Vec3(0.0, (j == 0 ? -0.5 : 0.5) * s.wheel_spacing_m, 0.0);
+}
+
+WheelMode wheel_mode(const DynamicsContext& ctx, const StationParams& s) {
+  if (s.swivel == Swivel::free_castor) return WheelMode::free_castor;
+  return ctx.brakes_on && s.brakes ? WheelMode::braked : WheelMode::free_rolling;
+}
+
+}  // namespace
+
+void prepare_context(DynamicsContext& ctx) {
+  // The configured inertia is the whole aircraft's; the unsprung point masses carry their own
+  // share at the axles (fully extended), so the sprung body gets the remainder.
+  Mat3 I = ctx.model->inertia_A;
+  for (const auto& s : ctx.model->stations) {
+    const Vec3 r = station_geometry(s, 0.0).axle_A;
+    I -= s.unsprung_mass_kg * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
+  }
+  ctx.inertia_body_A = I;
+}
+
+MotionSample ship_motion_at(const DynamicsContext& ctx, double t) {
+  if (!ctx.motion) return ctx.fixed_ship;
+  MotionSample m = (*ctx.motion)(t);
+  if (ctx.ramp_s > 0.0 && t < ctx.ramp_s) {
+    double r, rd, rdd;
+    ramp(t, ctx.ramp_s, r, rd, rdd);
+    const Vec6 q = m.q, qd = m.qd;
+    m.q = r * q;
+    m.qd = r * qd + rd * q;
+    m.qdd = r * m.qdd + 2 * rd * qd + rdd * q;
+    m.wave *= r;
+  }
+  return m;
+}
+
+void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, State& dx,
+                       Evaluation* eval) {
+  const AircraftModel& model = *ctx.model;
+  const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, t));
+  const Vec3 p = x.segment<3>(kPosition);
+  const Quat quat(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]);
+  const Mat3 R = quat.normalized().toRotationMatrix();
+  const Vec3 v = x.segment<3>(kVelocity);
+  const Vec3 w_A = x.segment<3>(kOmega);
+  const Vec3 w = R * w_A;
+  const Vec3 gz(0.0, 0.0, kGravity);
+  const Mat3 I_E = R * ctx.inertia_body_A * R.transpose();
+
+  Mat9 M = Mat9::Zero();
+  Vec9 b = Vec9::Zero();
+  const double m_body = model.sprung_mass();
+  M.block<3, 3>(0, 0) = m_body * Mat3::Identity();
+  M.block<3, 3>(3, 3) = I_E;
+  b.segment<3>(0) = m_body * gz;
+  b.segment<3>(3) = -w.cross(I_E * w);
+
+  dx.setZero();
+  const int n_st = static_cast<int>(model.stations.size());
+  for (int i = 0; i < n_st; ++i) {
+    const StationParams& st = model.stations[i];
+    const double qi = x[kStation + i], qdi = x[kStationRate + i];
+    const StationGeometry g = station_geometry(st, qi);
+    const Vec3 r = R * g.axle_A, J = R * g.J_A, dJ = R * g.dJ_A;
+    const Vec3 v_axle = v + w.cross(r) + J * qdi;
+    const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + dJ * (qdi * qdi);
+    const WheelMode mode = wheel_mode(ctx, st);
+    const Vec3 x_S = K.R_ES.transpose() * R.col(0);  // aircraft x axis in ship axes
+    double heading = std::atan2(x_S.y(), x_S.x());
+    if (st.swivel == Swivel::locked) heading += st.swivel_angle_rad;
+
+    Vec3 Fg = Vec3::Zero(), tau = Vec3::Zero();
+    for (int j = 0; j < st.wheels; ++j) {
+      const int k = i * kMaxWheelsPerStation + j;
+      const Vec3 off = R * wheel_offset_A(st, j);
+      const Vec3 p_w = p + r + off;
+      const Vec3 v_w = v_axle + w.cross(off);
+      const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
+      const Vec3 v_rel = K.R_ES.transpose() * (v_w - K.v_E) - K.w_S.cross(r_S);
+      const double defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
+      const Vec3 pc_S(r_S.x(), r_S.y(), ctx.deck.z_S);
+      const Vec3 pc_E = K.p_E + K.R_ES * pc_S;
+      // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
+      const Vec3 v_c_E = v_w + w.cross(pc_E - p_w);
+      const Vec3 u_S = K.R_ES.transpose() * (v_c_E - K.v_E) - K.w_S.cross(pc_S);
+      const double fz = tire_vertical_force(st.tire, defl, v_rel.z());
+      const Vec2 f = x.segment<2>(kTire + 2 * k);
+      const TireHorizontal th =
+          tire_horizontal(st.tire, ctx.deck.friction, mode, heading, f, u_S.head<2>(), fz);
+      dx.segment<2>(kTire + 2 * k) = th.f_rate;
+      const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
+      Fg += F_E;
+      tau += (pc_E - (p + r)).cross(F_E);
+      if (eval) {
+        WheelState& ws = eval->stations[i].wheels[j];
+        ws.contact = fz > 0.0;
+        ws.deflection = defl;
+        ws.deflection_rate = v_rel.z();
+        ws.fz = fz;
+        const double ch = std::cos(heading), sh = std::sin(heading);
+        ws.fx_wheel = ch * th.force.x() + sh * th.force.y();
+        ws.fy_wheel = -sh * th.force.x() + ch * th.force.y();
+        ws.sliding = th.sliding;
+        ws.friction_limit = th.limit;
+        ws.force_E = F_E;
+        ws.contact_S = pc_S;
+      }
+    }
+    const double mu = st.unsprung_mass_kg;
+    const Vec3 G = Fg + mu * gz;
+    const Vec3 Jn = J.normalized();
+    const double bearing_normal = (G - G.dot(Jn) * Jn).norm();
+    const OleoForces oleo = oleo_force(st.oleo, g.stroke, g.dstroke_dq * qdi, bearing_normal);
+
+    const Mat3 rx = skew(r);
+    M.block<3, 3>(0, 0) += mu * Mat3::Identity();
+    M.block<3, 3>(0, 3) -= mu * rx;
+    M.block<3, 3>(3, 0) += mu * rx;
+    M.block<3, 3>(3, 3) -= mu * rx * rx;
+    M.block<3, 1>(0, 6 + i) = mu * J;
+    M.block<1, 3>(6 + i, 0) = mu * J.transpose();
+    const Vec3 rJ = r.cross(J);
+    M.block<3, 1>(3, 6 + i) = mu * rJ;
+    M.block<1, 3>(6 + i, 3) = mu * rJ.transpose();
+    M(6 + i, 6 + i) = mu * J.squaredNorm();
+    b.segment<3>(0) += G - mu * c;
+    b.segment<3>(3) += r.cross(G) + tau - mu * r.cross(c);
+    b[6 + i] = J.dot(G) - oleo.total * g.dstroke_dq - mu * J.dot(c);
+    if (eval) {
+      StationState& ss = eval->stations[i];
+      ss.q = qi;
+      ss.q_rate = qdi;
+      ss.stroke = g.stroke;
+      ss.stroke_rate = g.dstroke_dq * qdi;
+      ss.oleo = oleo;
+    }
+  }
+  // Frozen DOFs and unused station slots: identity rows, zero acceleration.
+  auto freeze = [&](int k) {
+    M.row(k).setZero();
+    M.col(k).setZero();
+    M(k, k) = 1.0;
+    b[k] = 0.0;
+  };
+  for (int k = 0; k < 3; ++k) {
+    if (!ctx.dofs.translation[k]) freeze(k);
+    if (!ctx.dofs.rotation[k]) freeze(3 + k);
+  }
+  for (int i = 0; i < kMaxStations; ++i)
+    if (i >= n_st || !ctx.dofs.station[i]) freeze(6 + i);
+
+  const Vec9 acc = M.llt().solve(b);
+  const Vec3 a = acc.segment<3>(0), alpha = acc.segment<3>(3);
+
+  dx.segment<3>(kPosition) = v;
+  dx.segment<3>(kVelocity) = a;
+  dx.segment<3>(kOmega) = R.transpose() * alpha;
+  // q' = 1/2 q (x) (0, w_A), plus a gentle pull back onto |q| = 1 against integration drift.
+  const double qw = x[kQuat], qx = x[kQuat + 1], qy = x[kQuat + 2], qz = x[kQuat + 3];
+  const double pw = w_A.x(), pq = w_A.y(), pr = w_A.z();
+  const double drift = 1.0 - (qw * qw + qx * qx + qy * qy + qz * qz);
+  dx[kQuat] = 0.5 * (-qx * pw - qy * pq - qz * pr) + drift * qw;
+  dx[kQuat + 1] = 0.5 * (qw * pw + qy * pr - qz * pq) + drift * qx;
+  dx[kQuat + 2] = 0.5 * (qw * pq + qz * pw - qx * pr) + drift * qy;
+  dx[kQuat + 3] = 0.5 * (qw * pr + qx * pq - qy * pw) + drift * qz;
+  for (int i = 0; i < n_st; ++i) {
+    dx[kStation + i] = ctx.dofs.station[i] ? x[kStationRate + i] : 0.0;
+    dx[kStationRate + i] = acc[6 + i];
+  }
+  if (eval) {
+    eval->ship = K;
+    eval->R_EA = R;
+    eval->accel_E = a;
+    eval->alpha_E = alpha;
+  }
+}
+
+double mechanical_energy(const DynamicsContext& ctx, const State& x) {
+  const AircraftModel& model = *ctx.model;
+  const Vec3 p = x.segment<3>(kPosition), v = x.segment<3>(kVelocity), w_A = x.segment<3>(kOmega);
+  const Quat quat(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]);
+  const Mat3 R = quat.normalized().toRotationMatrix();
+  const Vec3 w = R * w_A;
+  double e = 0.5 * model.sprung_mass() * v.squaredNorm() + 0.5 * w_A.dot(ctx.inertia_body_A * w_A) -
+             model.sprung_mass() * kGravity * p.z();
+  const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, 0.0));
+  for (std::size_t i = 0; i < model.stations.size(); ++i) {
+    const StationParams& st = model.stations[i];
+    const double qi = x[kStation + i], qdi = x[kStationRate + i];
+    const StationGeometry g = station_geometry(st, qi);
+    const Vec3 r = R * g.axle_A;
+    const Vec3 v_axle = v + w.cross(r) + R * g.J_A * qdi;
+    e += 0.5 * st.unsprung_mass_kg * v_axle.squaredNorm() -
+         st.unsprung_mass_kg * kGravity * (p + r).z();
+    // Oleo spring energy by Gauss-Legendre (8 points per 1 mm panel): exact to ~1e-12 for these
+    // smooth curves.
+    const double s = g.stroke;
+    const int panels = std::max(1, static_cast<int>(std::ceil(std::abs(s) / 1e-3)));
+    static const double gx[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
+    static const double gw[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    const double h = s / panels;
+    for (int k = 0; k < panels; ++k) {
+      const double mid = (k + 0.5) * h;
+      for (int j = 0; j < 4; ++j)
+        for (double sgn : {-1.0, 1.0})
+          e += 0.5 * h * gw[j] * oleo_spring_force(st.oleo, mid + sgn * 0.5 * h * gx[j]);
+    }
+    for (int j = 0; j < st.wheels; ++j) {
+      const int k = static_cast<int>(i) * kMaxWheelsPerStation + j;
+      const Vec3 off = R * wheel_offset_A(st, j);
+      const Vec3 r_S = K.R_ES.transpose() * (p + r + off - K.p_E);
+      e += tire_vertical_energy(st.tire, r_S.z() + st.tire.radius_m - ctx.deck.z_S);
+      // Horizontal elastic energy 1/2 f^T K^-1 f (wheel axes).
+      const Vec3 x_S = K.R_ES.transpose() * R.col(0);
+      double heading = std::atan2(x_S.y(), x_S.x());
+      if (st.swivel == Swivel::locked) heading += st.swivel_angle_rad;
+      const Vec2 f = x.segment<2>(kTire + 2 * k);
+      const double fx = std::cos(heading) * f.x() + std::sin(heading) * f.y();
+      const double fy = -std::sin(heading) * f.x() + std::cos(heading) * f.y();
+      const WheelMode mode = wheel_mode(ctx, st);
+      if (mode == WheelMode::braked) e += 0.5 * fx * fx / st.tire.longitudinal_stiffness_n_m;
+      if (mode != WheelMode::free_castor) e += 0.5 * fy * fy / st.tire.lateral_stiffness_n_m;
+    }
+  }
+  return e;
+}
+
+State static_equilibrium(const DynamicsContext& ctx, const Placement& pl) {
+  const AircraftModel& model = *ctx.model;
+  const int n = static_cast<int>(model.stations.size());
+  // 1. Body load on each station from statics of the footprint (x-y of the axles).
+  Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, n);
+  for (int i = 0; i < n; ++i) {
+    const Vec3 r = station_geometry(model.stations[i], 0.0).axle_A;
+    A.col(i) << 1.0, r.x(), r.y();
+  }
+  const Vec3 rhs(model.sprung_mass() * kGravity, 0.0, 0.0);
+  const Eigen::VectorXd body_load = A.completeOrthogonalDecomposition().solve(rhs);
+
+  State x = State::Zero();
+  x[kQuat] = 1.0;
+  std::array<double, kMaxStations> target_axle_z{};
+  for (int i = 0; i < n; ++i) {
+    const StationParams& st = model.stations[i];
+    const double tire_load = (body_load[i] + st.unsprung_mass_kg * kGravity) / st.wheels;
+    const double defl = tire_static_deflection(st.tire, tire_load);
+    target_axle_z[i] = ctx.deck.z_S - (st.tire.radius_m - defl);
+    // 2. Station coordinate where the oleo carries the body load: F(s(q)) s'(q) = -B J_z(q).
+    auto residual = [&](double q) {
+      const StationGeometry g = station_geometry(st, q);
+      return oleo_spring_force(st.oleo, g.stroke) * g.dstroke_dq + body_load[i] * g.J_A.z();
+    };
+    const double q_max = st.kind == StationKind::cantilever ? st.oleo.stroke_max_m
+                                                            : st.oleo.stroke_max_m / st.stroke_per_rad_m;
+    double lo = -0.05 * q_max, hi = q_max;
+    if (residual(hi) < 0) {
+      lo = hi;  // bottomed: the load exceeds the oleo's full-stroke force
+    } else {
+      for (int it = 0; it < 100; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (residual(mid) < 0 ? lo : hi) = mid;
+      }
+    }
+    x[kStation + i] = 0.5 * (lo + hi);
+  }
+  // 3. Height, roll and pitch putting each axle at its target height (Gauss-Newton).
+  Vec3 z_phi_theta = Vec3::Zero();
+  auto axle_heights = [&](const Vec3& s) {
+    const Mat3 R = rotation_from_euler(s.y(), s.z(), pl.yaw_rad);
+    Eigen::VectorXd h(n);
+    for (int i = 0; i < n; ++i)
+      h[i] = s.x() + (R * station_geometry(model.stations[i], x[kStation + i]).axle_A).z() -
+             target_axle_z[i];
+    return h;
+  };
+  for (int it = 0; it < 20; ++it) {
+    const Eigen::VectorXd r0 = axle_heights(z_phi_theta);
+    Eigen::Matrix<double, Eigen::Dynamic, 3> Jm(n, 3);
+    for (int k = 0; k < 3; ++k) {
+      Vec3 d = z_phi_theta;
+      d[k] += 1e-7;
+      Jm.col(k) = (axle_heights(d) - r0) / 1e-7;
+    }
+    if (!ctx.dofs.rotation[0]) Jm.col(1).setZero();
+    if (!ctx.dofs.rotation[1]) Jm.col(2).setZero();
+    const Vec3 step = Jm.completeOrthogonalDecomposition().solve(r0);
+    z_phi_theta -= step;
+    if (step.norm() < 1e-13) break;
+  }
+  const Mat3 R = rotation_from_euler(z_phi_theta.y(), z_phi_theta.z(), pl.yaw_rad);
+  const Quat q(R);
+  x.segment<3>(kPosition) = Vec3(pl.x_S, pl.y_S, z_phi_theta.x());
+  x[kQuat] = q.w();
+  x[kQuat + 1] = q.x();
+  x[kQuat + 2] = q.y();
+  x[kQuat + 3] = q.z();
+  return x;
+}
+
+}  // namespace dicamp::core

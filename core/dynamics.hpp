@@ -1,0 +1,108 @@
+// Equations of motion of the aircraft on a moving deck (000_fdd086fde935aa02.txt, "Governing
+// dynamics"; 002_bd756fbd0791414c.txt eqs 1-4): ship 6 DOF prescribed, aircraft 6 DOF rigid body,
+// one generalized coordinate per suspension station (stroke, or arm angle) carrying the
+// unsprung point mass at the axle, plus two tire-deformation states per wheel.
+//
+// The rigid body and the unsprung point masses are solved together (a 9x9 symmetric mass matrix
+// assembled per evaluation and factorised by Cholesky): the exact Newton-Euler equations of the
+// multibody, so the energy balance holds to integration accuracy. Forces are free functions of
+// the parameters and the state (STYLE.md 1); nothing allocates.
+#pragma once
+
+#include <array>
+
+#include "core/aircraft.hpp"
+#include "core/kinematics.hpp"
+#include "core/oleo.hpp"
+#include "core/ship_motion.hpp"
+#include "core/tire.hpp"
+
+namespace dicamp::core {
+
+// State layout. Pose and velocity are kept as separate blocks (STYLE.md 2): the quaternion is
+// only ever advanced through its kinematic equation, never added to a velocity.
+namespace state_index {
+inline constexpr int kPosition = 0;   // CG position, earth axes (3)
+inline constexpr int kQuat = 3;       // body->earth unit quaternion w, x, y, z (4)
+inline constexpr int kVelocity = 7;   // CG velocity, earth axes (3)
+inline constexpr int kOmega = 10;     // angular velocity, body axes (3)
+inline constexpr int kStation = 13;   // generalized coordinate per station (3)
+inline constexpr int kStationRate = 16;
+inline constexpr int kTire = 19;      // elastic horizontal tire force per wheel, deck axes (2 x 6)
+inline constexpr int kSize = 31;
+}  // namespace state_index
+
+using State = Eigen::Matrix<double, state_index::kSize, 1>;
+
+// DOF subsets: drop tests (ship fixed, aircraft vertical only), gagged oleos, aircraft fixed.
+struct DofMask {
+  std::array<bool, 3> translation{true, true, true};  // earth x, y, z
+  std::array<bool, 3> rotation{true, true, true};     // about earth x, y, z
+  std::array<bool, kMaxStations> station{true, true, true};
+};
+
+struct DeckParams {
+  double z_S = 0.0;  // deck plane height in ship axes (z down): flat deck z_S = const
+  DeckFriction friction;
+};
+
+// What the dynamics needs besides the model: operating configuration and the ship.
+struct DynamicsContext {
+  const AircraftModel* model = nullptr;
+  DeckParams deck;
+  DofMask dofs;
+  bool brakes_on = true;
+  MotionEvaluator* motion = nullptr;  // null: ship fixed at `fixed_ship`
+  MotionSample fixed_ship;
+  double ramp_s = 0.0;                // ship motion fades in over [0, ramp_s]
+  Mat3 inertia_body_A = Mat3::Identity();  // sprung-body inertia (precomputed)
+};
+
+// Fills the precomputed parts of the context (sprung inertia without the point masses).
+void prepare_context(DynamicsContext& ctx);
+
+struct WheelState {
+  bool contact = false;
+  double deflection = 0.0, deflection_rate = 0.0;
+  double fz = 0.0;                  // N, >= 0
+  double fx_wheel = 0.0, fy_wheel = 0.0;  // horizontal force in wheel axes (long, lat)
+  bool sliding = false;
+  double friction_limit = 0.0;
+  Vec3 force_E = Vec3::Zero();      // on the tire from the deck
+  Vec3 contact_S = Vec3::Zero();    // contact point, ship axes
+};
+
+struct StationState {
+  double q = 0.0, q_rate = 0.0, stroke = 0.0, stroke_rate = 0.0;
+  OleoForces oleo{};
+  std::array<WheelState, kMaxWheelsPerStation> wheels{};
+};
+
+// Everything an output sample needs, computed along with the derivative.
+struct Evaluation {
+  ShipKinematics ship;
+  Mat3 R_EA;
+  Vec3 accel_E = Vec3::Zero(), alpha_E = Vec3::Zero();
+  std::array<StationState, kMaxStations> stations{};
+};
+
+MotionSample ship_motion_at(const DynamicsContext& ctx, double t);
+
+// dx/dt at (t, x); `eval` (optional) receives the forces and kinematics.
+void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, State& dxdt,
+                       Evaluation* eval = nullptr);
+
+// Total mechanical energy (kinetic + gravity + oleo springs + tire springs) for a FIXED ship:
+// the conserved quantity of the energy-drift validation.
+double mechanical_energy(const DynamicsContext& ctx, const State& x);
+
+struct Placement {
+  double x_S = 0.0, y_S = 0.0;  // aircraft CG over the deck, ship axes
+  double yaw_rad = 0.0;         // alignment relative to the ship centreline
+};
+
+// Static equilibrium on the level, fixed deck: station loads from statics, tire deflections and
+// oleo strokes from the force curves, attitude and height from the three axle heights.
+State static_equilibrium(const DynamicsContext& ctx, const Placement& placement);
+
+}  // namespace dicamp::core

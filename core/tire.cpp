@@ -1,0 +1,183 @@
+#include "core/tire.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace dicamp::core {
+namespace {
+
+// Force and stiffness at the end of each stage, so a deflection evaluates in O(stages).
+double stage_force(const TireStage& s, double d) { return d * (s.k1 + d * (s.k2 + d * s.k3)); }
+double stage_stiffness(const TireStage& s, double d) { return s.k1 + d * (2 * s.k2 + 3 * d * s.k3); }
+double stage_energy(const TireStage& s, double d) {
+  return d * d * (s.k1 / 2 + d * (s.k2 / 3 + d * s.k3 / 4));
+}
+
+double smoothstep(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3.0 - 2.0 * x);
+}
+
+}  // namespace
+
+std::optional<std::string> validate(const TireParams& p) {
+  std::ostringstream os;
+  if (!(p.radius_m > 0)) os << "radius_m = " << p.radius_m << ": must be > 0";
+  else if (p.stage_count < 1 || p.stage_count > 4) os << "stages: " << p.stage_count << " given, 1 to 4 allowed";
+  else if (p.stages[0].start_m != 0.0) os << "stages[0].start_m = " << p.stages[0].start_m << ": must be 0";
+  else if (!(p.vertical_damping_n_s_m >= 0)) os << "vertical_damping_n_s_m = " << p.vertical_damping_n_s_m << ": must be >= 0";
+  else if (!(p.damping_ramp_m > 0)) os << "damping_ramp_m = " << p.damping_ramp_m << ": must be > 0";
+  else if (!(p.longitudinal_stiffness_n_m >= 0)) os << "longitudinal_stiffness_n_m = " << p.longitudinal_stiffness_n_m << ": must be >= 0";
+  else if (!(p.lateral_stiffness_n_m >= 0)) os << "lateral_stiffness_n_m = " << p.lateral_stiffness_n_m << ": must be >= 0";
+  else if (!(p.longitudinal_damping_n_s_m >= 0 && p.lateral_damping_n_s_m >= 0)) os << "horizontal damping: must be >= 0";
+  else if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 1)) os << "rolling_resistance = " << p.rolling_resistance << ": must be in [0, 1)";
+  else if (!(p.max_deflection_m > 0 && p.max_deflection_m < p.radius_m)) os << "max_deflection_m = " << p.max_deflection_m << ": must be in (0, radius_m)";
+  else {
+    for (int i = 0; i < p.stage_count; ++i) {
+      const TireStage& s = p.stages[i];
+      if (i > 0 && !(s.start_m > p.stages[i - 1].start_m)) {
+        os << "stages[" << i << "].start_m = " << s.start_m << ": stage starts must increase";
+        return os.str();
+      }
+      // Stiffness must stay positive over the stage (checked at its ends and a few points).
+      const double end = i + 1 < p.stage_count ? p.stages[i + 1].start_m - s.start_m
+                                               : std::max(p.max_deflection_m - s.start_m, 1e-3);
+      for (int k = 0; k <= 8; ++k) {
+        if (!(stage_stiffness(s, end * k / 8.0) > 0)) {
+          os << "stages[" << i << "]: stiffness k1 + 2 k2 d + 3 k3 d^2 = "
+             << stage_stiffness(s, end * k / 8.0) << " at d = " << end * k / 8.0 << ": must be > 0";
+          return os.str();
+        }
+      }
+    }
+    return std::nullopt;
+  }
+  return os.str();
+}
+
+namespace {
+// Index of the stage holding deflection d and the force accumulated before it.
+int stage_of(const TireParams& p, double d, double& f0) {
+  f0 = 0.0;
+  int i = 0;
+  while (i + 1 < p.stage_count && d > p.stages[i + 1].start_m) {
+    f0 += stage_force(p.stages[i], p.stages[i + 1].start_m - p.stages[i].start_m);
+    ++i;
+  }
+  return i;
+}
+}  // namespace
+
+double tire_vertical_force(const TireParams& p, double d, double rate) {
+  if (d <= 0.0) return 0.0;
+  double f0;
+  const int i = stage_of(p, d, f0);
+  const double spring = f0 + stage_force(p.stages[i], d - p.stages[i].start_m);
+  const double damping = p.vertical_damping_n_s_m * rate * smoothstep(d / p.damping_ramp_m);
+  return std::max(0.0, spring + damping);  // the deck never pulls the tire down
+}
+
+double tire_vertical_stiffness(const TireParams& p, double d) {
+  if (d <= 0.0) return 0.0;
+  double f0;
+  const int i = stage_of(p, d, f0);
+  return stage_stiffness(p.stages[i], d - p.stages[i].start_m);
+}
+
+double tire_vertical_energy(const TireParams& p, double d) {
+  if (d <= 0.0) return 0.0;
+  double e = 0.0, f0 = 0.0;
+  int i = 0;
+  while (i + 1 < p.stage_count && d > p.stages[i + 1].start_m) {
+    const double len = p.stages[i + 1].start_m - p.stages[i].start_m;
+    e += f0 * len + stage_energy(p.stages[i], len);
+    f0 += stage_force(p.stages[i], len);
+    ++i;
+  }
+  const double x = d - p.stages[i].start_m;
+  return e + f0 * x + stage_energy(p.stages[i], x);
+}
+
+double tire_static_deflection(const TireParams& p, double load) {
+  if (load <= 0.0) return 0.0;
+  double d = load / std::max(p.stages[0].k1, 1.0);
+  for (int it = 0; it < 60; ++it) {
+    const double r = tire_vertical_force(p, d, 0.0) - load;
+    const double k = std::max(tire_vertical_stiffness(p, d), 1e-6);
+    const double step = r / k;
+    d = std::max(d - step, 0.5 * d);
+    if (std::abs(step) < 1e-14 * std::max(d, 1e-6)) break;
+  }
+  return d;
+}
+
+DeckFriction deck_friction(DeckSurface s) {
+  switch (s) {
+    case DeckSurface::dry: return {0.80, 0.70};
+    case DeckSurface::wet: return {0.60, 0.50};
+    case DeckSurface::oily: return {0.35, 0.30};
+  }
+  return {};
+}
+
+std::optional<std::string> validate(const DeckFriction& f) {
+  std::ostringstream os;
+  if (!(f.mu_static > 0 && f.mu_static < 3)) os << "mu_static = " << f.mu_static << ": must be in (0, 3)";
+  else if (!(f.mu_dynamic > 0 && f.mu_dynamic <= f.mu_static))
+    os << "mu_dynamic = " << f.mu_dynamic << ": must be in (0, mu_static]";
+  else if (!(f.stribeck_velocity_m_s > 0)) os << "stribeck_velocity_m_s: must be > 0";
+  else if (!(f.relaxation_s > 0)) os << "relaxation_s: must be > 0";
+  else return std::nullopt;
+  return os.str();
+}
+
+TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
+                               double heading, const Vec2& f, const Vec2& u, double fz) {
+  TireHorizontal out{Vec2::Zero(), Vec2::Zero(), false, 0.0};
+  const double c = std::cos(heading), s = std::sin(heading);
+  const Vec2 ex(c, s), ey(-s, c);  // wheel longitudinal and lateral axes in deck axes
+  const double kx = mode == WheelMode::braked ? p.longitudinal_stiffness_n_m : 0.0;
+  const double ky = mode == WheelMode::free_castor ? 0.0 : p.lateral_stiffness_n_m;
+  const double ux = ex.dot(u), uy = ey.dot(u);
+  // Sticking rate in deck axes: -K u with K = kx ex ex^T + ky ey ey^T.
+  Vec2 rate = -(kx * ux) * ex - (ky * uy) * ey;
+
+  if (!(fz > 0.0)) {
+    // Airborne: no contact force at all, and the residual deformation is released so that a
+    // touchdown starts from none.
+    out.f_rate = -f / deck.relaxation_s;
+    return out;
+  }
+  const double mu = deck.mu_dynamic + (deck.mu_static - deck.mu_dynamic) *
+                                          std::exp(-u.norm() / deck.stribeck_velocity_m_s);
+  const double limit = mu * std::max(fz, 0.0);
+  out.limit = limit;
+  const double fn = f.norm();
+  if (fn > 0.0) {
+    const Vec2 n = f / fn;
+    // Elastic up to 90% of the limit, then the outward rate is blended out over the last 10%.
+    constexpr double kElastic = 0.9;
+    const double ratio = limit > 0.0 ? fn / limit : 2.0;
+    const double alpha = smoothstep((ratio - kElastic) / (1.0 - kElastic));
+    const double outward = n.dot(rate);
+    if (outward > 0.0) rate -= alpha * outward * n;
+    if (fn > limit) rate -= (fn - limit) / deck.relaxation_s * n;
+    out.sliding = alpha > 0.5 && u.norm() > deck.stribeck_velocity_m_s;
+  }
+  out.f_rate = rate;
+  // Damping acts on the deformation rate (so a sliding tire is not loaded beyond mu Fz).
+  const double tx = kx > 0 ? p.longitudinal_damping_n_s_m / kx : 0.0;
+  const double ty = ky > 0 ? p.lateral_damping_n_s_m / ky : 0.0;
+  out.force = f + tx * ex.dot(rate) * ex + ty * ey.dot(rate) * ey;
+  // Rolling resistance opposes rolling (smoothed through zero speed).
+  constexpr double kRollSmoothing = 0.05;  // m/s
+  if (mode == WheelMode::free_rolling && fz > 0) {
+    out.force -= p.rolling_resistance * fz * std::tanh(ux / kRollSmoothing) * ex;
+  } else if (mode == WheelMode::free_castor && fz > 0) {
+    out.force -= p.rolling_resistance * fz / std::sqrt(u.squaredNorm() + kRollSmoothing * kRollSmoothing) * u;
+  }
+  return out;
+}
+
+}  // namespace dicamp::core

@@ -1,0 +1,87 @@
+// Tire model for the dynamic interface (000_fdd086fde935aa02.txt, "Tire forces"):
+// multistage cubic vertical stiffness with linear damping; longitudinal and lateral stiffness
+// with contact-point tracking; sliding when the horizontal resultant reaches the friction limit;
+// lift-off releases the residual deformation and touchdown starts from none; brakes on =
+// longitudinal stiffness, brakes off = free rolling with rolling resistance; free castor.
+//
+// Contact-point tracking is written in force form (an elastoplastic friction element): the state
+// f is the elastic horizontal force the deck applies to the tire, in DECK axes (the anchor point
+// is fixed on the deck, so the state must not turn with the wheel). While sticking
+// df/dt = -K u (u: contact-point velocity relative to the deck); approaching the friction circle
+// |f| = mu Fz the outward part of that rate is blended out smoothly, so |f| stays on the circle
+// and the contact point slides; if the circle shrinks (load drops, lift-off) f relaxes onto it
+// with a short time constant. No discontinuity reaches the integrator, so step control never
+// stalls on stick/slip.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include <Eigen/Core>
+
+namespace dicamp::core {
+
+using Vec2 = Eigen::Vector2d;
+
+struct TireStage {
+  double start_m = 0.0;  // deflection where the stage begins
+  double k1 = 0.0, k2 = 0.0, k3 = 0.0;  // F = F(start) + k1 d + k2 d^2 + k3 d^3, d = defl - start
+};
+
+struct TireParams {
+  double radius_m = 0.3;  // unloaded rolling radius
+  std::array<TireStage, 4> stages{{{0.0, 8.0e5, 0.0, 0.0}}};
+  int stage_count = 1;
+  double vertical_damping_n_s_m = 3000.0;
+  double damping_ramp_m = 0.002;   // damping fades in over the first mm of deflection: no force
+                                   // jump at touchdown
+  double longitudinal_stiffness_n_m = 4.0e5;
+  double lateral_stiffness_n_m = 3.0e5;
+  double longitudinal_damping_n_s_m = 800.0;
+  double lateral_damping_n_s_m = 600.0;
+  double rolling_resistance = 0.02;   // Fx / Fz when rolling free
+  double max_deflection_m = 0.15;     // for limit checks and validation
+};
+
+std::optional<std::string> validate(const TireParams& p);
+
+// Vertical force (>= 0, N) for a deflection (m, > 0 in contact) and its rate (m/s).
+double tire_vertical_force(const TireParams& p, double deflection, double deflection_rate);
+double tire_vertical_stiffness(const TireParams& p, double deflection);  // dF/d(deflection)
+double tire_vertical_energy(const TireParams& p, double deflection);     // integral of F(d) dd
+// Deflection carrying a static load (Newton on the stiffness curve).
+double tire_static_deflection(const TireParams& p, double load_n);
+
+enum class DeckSurface { dry, wet, oily };
+inline constexpr std::array<std::pair<std::string_view, DeckSurface>, 3> kDeckSurfaceNames{{
+    {"dry", DeckSurface::dry}, {"wet", DeckSurface::wet}, {"oily", DeckSurface::oily}}};
+
+struct DeckFriction {
+  double mu_static = 0.8;
+  double mu_dynamic = 0.7;
+  double stribeck_velocity_m_s = 0.02;  // mu falls from static to dynamic over this slip speed
+  double relaxation_s = 0.005;          // time constant pulling f back onto a shrinking circle
+};
+// Typical non-skid flight-deck coefficients (assumed; see README): dry 0.80/0.70,
+// wet 0.60/0.50, oily 0.35/0.30 (static/dynamic).
+DeckFriction deck_friction(DeckSurface s);
+std::optional<std::string> validate(const DeckFriction& f);
+
+enum class WheelMode { braked, free_rolling, free_castor };
+
+struct TireHorizontal {
+  Vec2 force;      // on the tire from the deck, deck axes (N): elastic + damping + rolling
+  Vec2 f_rate;     // d(state)/dt
+  bool sliding;    // at the friction limit and slipping
+  double limit;    // mu Fz
+};
+
+// heading: wheel plane direction in the deck plane (rad from deck x). u: contact-point velocity
+// relative to the deck, deck axes. f: the elastic-force state, deck axes.
+TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
+                               double heading, const Vec2& f, const Vec2& u, double fz);
+
+}  // namespace dicamp::core
