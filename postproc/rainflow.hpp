@@ -1,0 +1,324 @@
+// Turning points and rainflow cycle counting to ASTM E1049-85 (reapproved 2011), section 5.4.4,
+// both streaming so that memory does not grow with the record length.
+//
+// Pipeline: samples -> TurningPointExtractor -> RainflowCounter -> sink(const Cycle&).
+// The sink is any callable taking `const Cycle&` (a lambda, a CycleMatrixSink, ...). It is a
+// template parameter rather than a std::function so that counting into matrix bins inlines into
+// the per-sample loop: the 1e8 samples/s target leaves ~30 clock cycles per sample.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace dicamp::postproc {
+
+// One rainflow cycle or half cycle, in the units of the counted signal.
+struct Cycle {
+  double range;  // |to - from|
+  double mean;   // (from + to) / 2
+  double count;  // 1.0 for a closed cycle, 0.5 for a half cycle of the residual
+  double from;   // the turning point the (half) cycle starts at
+  double to;     // the turning point it reverses at
+};
+
+inline Cycle make_cycle(double from, double to, double count) {
+  return Cycle{std::abs(to - from), 0.5 * (from + to), count, from, to};
+}
+
+// What to do with the residual (the turning points that never close into a full cycle).
+enum class ResidualMode {
+  // ASTM E1049 5.4.4: every residual range is one half cycle (steps 5 and 6 of the standard).
+  half_cycles,
+  // The record is one block of a history that repeats indefinitely: the residual is closed as
+  // the block would be in steady state (ASTM E1049 5.4.5: start the residual at its largest
+  // |value|, count full cycles only). The result is full cycles only, and it equals
+  // count(block twice) - count(block once) with half_cycles, counts merged per (from, to).
+  repeat,
+};
+
+struct RainflowOptions {
+  // Hysteresis gate, in signal units (>= 0). A reversal is accepted only when the signal
+  // retreats from the running extremum by strictly more than `gate`, so reversals of size
+  // <= gate are discarded. With gate = 0 every strict reversal is kept and plateaus collapse to
+  // one point. Every counted cycle then has range > gate.
+  double gate = 0.0;
+  ResidualMode residual = ResidualMode::half_cycles;
+};
+
+std::optional<std::string> validate(const RainflowOptions& options);
+
+// Streaming turning-point (peak/valley) extraction with a hysteresis gate.
+//
+// The first sample is always the first turning point (the start of the history). The direction
+// is fixed by the first later sample that departs from it by more than `gate`. From then on the
+// extractor tracks the running extremum and emits it when the signal retreats from it by more
+// than `gate`. finish() emits the last extremum (the end of the history) and resets the object.
+// NaN samples are skipped. Memory is constant: O(1) state plus a fixed stack buffer per push.
+class TurningPointExtractor {
+ public:
+  // Throws std::invalid_argument for a gate that validate(RainflowOptions) would reject.
+  explicit TurningPointExtractor(double gate = 0.0);
+
+  template <class Out>
+  void push(double sample, Out&& out);
+
+  // Same result as pushing the samples one by one; this is the fast path.
+  template <class Out>
+  void push(std::span<const double> samples, Out&& out);
+
+  template <class Out>
+  void finish(Out&& out);
+
+  void reset();
+  double gate() const { return gate_; }
+
+ private:
+  template <class Out>
+  void push_before_direction(double sample, Out& out);
+
+  double gate_;
+  double first_ = 0.0;      // first accepted sample, already emitted
+  double extremum_ = 0.0;   // running max (rising) or min (falling), not yet emitted
+  double direction_ = 0.0;  // +1 rising, -1 falling, 0 until the first departure > gate
+  bool started_ = false;
+};
+
+// Streaming three-point rainflow counter of ASTM E1049 5.4.4 over turning points.
+//
+// The stack holds the points not yet discarded; its ranges strictly decrease from bottom to
+// top, so its depth is bounded by the number of distinct nested ranges, not by the record
+// length. In repeat mode the points the standard would count as leading half cycles are kept
+// (their ranges strictly increase, so they are bounded the same way) for closing at finish().
+// Points that do not reverse (equal to or beyond the last point in the same direction) replace
+// the top of the stack, so a raw series gives the same cycles as its turning points.
+// Input values must not be NaN (the extractor drops them).
+class RainflowCounter {
+ public:
+  explicit RainflowCounter(ResidualMode mode = ResidualMode::half_cycles);
+
+  template <class Sink>
+  void push(double point, Sink&& sink);
+
+  template <class Sink>
+  void push(std::span<const double> points, Sink&& sink);
+
+  // Emits the residual as the mode says and resets the counter for a new record.
+  template <class Sink>
+  void finish(Sink&& sink);
+
+  void reset();
+  ResidualMode mode() const { return mode_; }
+  // The points still on the stack (the converging part of the residual).
+  std::span<const double> stack() const { return {stack_.data(), size_}; }
+
+ private:
+  // A block closed on itself: no point is a history start, so no half cycles (ASTM 5.4.5).
+  struct Periodic {};
+  explicit RainflowCounter(Periodic);
+
+  template <class Sink>
+  void push_point(double point, Sink& sink);
+  template <class Sink>
+  void start_point_rule(Sink& sink);
+  // Repeat mode: the full cycles that close when head_ + stack repeats.
+  std::vector<Cycle> close_repeating_residual() const;
+
+  ResidualMode mode_;
+  bool periodic_ = false;
+  std::vector<double> stack_;  // storage; the live part is [0, size_)
+  std::size_t size_ = 0;
+  std::vector<double> head_;   // repeat mode: leading points discarded by step 5
+};
+
+// Extractor and counter chained: samples in, cycles out.
+class RainflowStream {
+ public:
+  // Throws std::invalid_argument for options that validate() rejects.
+  explicit RainflowStream(const RainflowOptions& options = {});
+
+  template <class Sink>
+  void push(std::span<const double> samples, Sink&& sink) {
+    extractor_.push(samples, [&](double tp) { counter_.push(tp, sink); });
+  }
+  template <class Sink>
+  void push(double sample, Sink&& sink) {
+    extractor_.push(sample, [&](double tp) { counter_.push(tp, sink); });
+  }
+  template <class Sink>
+  void finish(Sink&& sink) {
+    extractor_.finish([&](double tp) { counter_.push(tp, sink); });
+    counter_.finish(sink);
+  }
+
+ private:
+  TurningPointExtractor extractor_;
+  RainflowCounter counter_;
+};
+
+// Batch helpers over a whole record.
+std::vector<double> extract_turning_points(std::span<const double> samples, double gate = 0.0);
+// `points` may be turning points or a raw series (same result for gate 0).
+std::vector<Cycle> count_cycles(std::span<const double> points,
+                                ResidualMode mode = ResidualMode::half_cycles);
+// Extraction with options.gate, then counting.
+std::vector<Cycle> rainflow(std::span<const double> samples, const RainflowOptions& options = {});
+
+// ---- implementation of the templates ---------------------------------------------------------
+
+template <class Out>
+void TurningPointExtractor::push_before_direction(double sample, Out& out) {
+  if (std::isnan(sample)) return;
+  if (!started_) {
+    started_ = true;
+    first_ = sample;
+    out(sample);
+    return;
+  }
+  if (sample - first_ > gate_) {
+    direction_ = 1.0;
+    extremum_ = sample;
+  } else if (first_ - sample > gate_) {
+    direction_ = -1.0;
+    extremum_ = sample;
+  }
+}
+
+template <class Out>
+void TurningPointExtractor::push(double sample, Out&& out) {
+  if (direction_ == 0.0) {
+    push_before_direction(sample, out);
+    return;
+  }
+  // Signed so that one comparison pair serves both directions: d > 0 extends the extremum,
+  // -d > gate is a confirmed reversal. NaN gives neither.
+  const double d = direction_ * (sample - extremum_);
+  if (-d > gate_) {
+    out(extremum_);
+    direction_ = -direction_;
+    extremum_ = sample;
+  } else if (d > 0.0) {
+    extremum_ = sample;
+  }
+}
+
+template <class Out>
+void TurningPointExtractor::push(std::span<const double> samples, Out&& out) {
+  std::size_t i = 0;
+  while (i < samples.size() && direction_ == 0.0) push_before_direction(samples[i++], out);
+  if (i == samples.size()) return;
+
+  // Branch-free inner loop: white noise makes two samples in three a turning point, so a
+  // branch on "is this a reversal" would mispredict constantly. Candidates are written to a
+  // small buffer unconditionally and the write cursor advances only on a reversal; the
+  // buffer is then drained to `out`, whose work (the rainflow stack) is branchy anyway.
+  constexpr std::size_t kBlock = 512;
+  double buffer[kBlock];
+  double direction = direction_;
+  double extremum = extremum_;
+  const double gate = gate_;
+  while (i < samples.size()) {
+    const std::size_t end = std::min(samples.size(), i + kBlock);
+    std::size_t n = 0;
+    for (; i < end; ++i) {
+      const double x = samples[i];
+      const double d = direction * (x - extremum);
+      const bool reversal = -d > gate;
+      const bool extends = d > 0.0;
+      buffer[n] = extremum;
+      n += reversal;
+      extremum = (reversal | extends) ? x : extremum;
+      direction = reversal ? -direction : direction;
+    }
+    for (std::size_t k = 0; k < n; ++k) out(buffer[k]);
+  }
+  direction_ = direction;
+  extremum_ = extremum;
+}
+
+template <class Out>
+void TurningPointExtractor::finish(Out&& out) {
+  if (direction_ != 0.0) out(extremum_);
+  reset();
+}
+
+template <class Sink>
+void RainflowCounter::start_point_rule(Sink& sink) {
+  double* s = stack_.data();
+  if (mode_ == ResidualMode::half_cycles) {
+    sink(make_cycle(s[0], s[1], 0.5));
+  } else if (head_.size() >= 2 && head_[head_.size() - 2] == s[0]) {
+    // The kept head would read a, b, a: (b, a) is enclosed by the ranges on both sides, so
+    // it is a full cycle of the repeated history whatever comes later. Closing it now keeps
+    // the head strictly diverging, hence bounded (a constant-amplitude record would
+    // otherwise keep every point).
+    sink(make_cycle(head_.back(), s[0], 1.0));
+    head_.pop_back();
+  } else {
+    head_.push_back(s[0]);
+  }
+  s[0] = s[1];
+  s[1] = s[2];
+  size_ = 2;
+}
+
+template <class Sink>
+void RainflowCounter::push_point(double point, Sink& sink) {
+  std::size_t n = size_;
+  double* s = stack_.data();
+  if (n >= 2 && (point - s[n - 1]) * (s[n - 1] - s[n - 2]) >= 0.0) {
+    s[n - 1] = point;  // not a reversal: the last point moves on
+  } else if (n == 1 && point == s[0]) {
+    return;
+  } else {
+    if (n == stack_.size()) {
+      stack_.resize(2 * n);
+      s = stack_.data();
+    }
+    s[n++] = point;
+  }
+  // ASTM E1049 5.4.4 steps 2-5: X is the newest range, Y the one before it.
+  while (n >= 3) {
+    const double x = std::abs(s[n - 1] - s[n - 2]);
+    const double y = std::abs(s[n - 2] - s[n - 3]);
+    if (x < y) break;
+    if (n == 3 && !periodic_) {
+      // Y contains the starting point S (the bottom of the stack).
+      size_ = n;
+      start_point_rule(sink);
+      n = size_;
+    } else {
+      sink(make_cycle(s[n - 3], s[n - 2], 1.0));
+      s[n - 3] = s[n - 1];
+      n -= 2;
+    }
+  }
+  size_ = n;
+}
+
+template <class Sink>
+void RainflowCounter::push(double point, Sink&& sink) {
+  push_point(point, sink);
+}
+
+template <class Sink>
+void RainflowCounter::push(std::span<const double> points, Sink&& sink) {
+  for (double p : points) push_point(p, sink);
+}
+
+template <class Sink>
+void RainflowCounter::finish(Sink&& sink) {
+  if (mode_ == ResidualMode::half_cycles) {
+    // Step 6: each range not yet counted is one half cycle.
+    for (std::size_t i = 0; i + 1 < size_; ++i) sink(make_cycle(stack_[i], stack_[i + 1], 0.5));
+  } else {
+    for (const Cycle& c : close_repeating_residual()) sink(c);
+  }
+  reset();
+}
+
+}  // namespace dicamp::postproc
