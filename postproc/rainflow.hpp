@@ -13,6 +13,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace dicamp::postproc {
@@ -58,16 +59,28 @@ std::optional<std::string> validate(const RainflowOptions& options);
 // is fixed by the first later sample that departs from it by more than `gate`. From then on the
 // extractor tracks the running extremum and emits it when the signal retreats from it by more
 // than `gate`. finish() emits the last extremum (the end of the history) and resets the object.
-// NaN samples are skipped. Memory is constant: O(1) state plus a fixed stack buffer per push.
+// NaN samples are skipped. Memory is constant: O(1) state plus fixed stack buffers per push.
+//
+// With gate > 0 the work is done in two stages: first every strict reversal (gate 0), then the
+// gate over those points only. The result is the same as gating the samples directly, because
+// every running extremum and every retreat beyond the gate is reached at a strict reversal;
+// it is cheaper because the gate-0 test needs no state carried from sample to sample.
+//
+// `out` is called with each turning point (a double) or, if it accepts a
+// std::span<const double>, with blocks of at most kBlock consecutive turning points: the fast
+// path, which lets the consumer keep its own state in registers across a block.
 class TurningPointExtractor {
  public:
+  static constexpr std::size_t kBlock = 512;
+
   // Throws std::invalid_argument for a gate that validate(RainflowOptions) would reject.
   explicit TurningPointExtractor(double gate = 0.0);
 
   template <class Out>
-  void push(double sample, Out&& out);
+  void push(double sample, Out&& out) {
+    push(std::span<const double>(&sample, 1), out);
+  }
 
-  // Same result as pushing the samples one by one; this is the fast path.
   template <class Out>
   void push(std::span<const double> samples, Out&& out);
 
@@ -78,14 +91,36 @@ class TurningPointExtractor {
   double gate() const { return gate_; }
 
  private:
+  struct Stage {
+    double first = 0.0;      // first accepted input, already emitted
+    double extremum = 0.0;   // running max (rising) or min (falling), not yet emitted
+    double direction = 0.0;  // +1 rising, -1 falling, 0 until the first departure > gate
+    bool started = false;
+  };
+
+  // Runs `count` inputs through one stage and writes the turning points it confirms to `out`
+  // (at most `count` of them); returns how many.
+  static std::size_t run(Stage& stage, double gate, const double* in, std::size_t count,
+                         double* out);
+  // The per-sample loop without a data-dependent branch.
+  static std::size_t scan(Stage& stage, double gate, const double* in, std::size_t count,
+                          double* out);
+  // Gate 0 shortcut: with no plateau, input i-1 is a turning point exactly when the
+  // differences before and after it change sign. Returns false, with the stage untouched, if
+  // the block has a zero or NaN difference.
+  static bool scan_no_gate(Stage& stage, const double* in, std::size_t count, double* out,
+                           std::size_t& n);
+  // Both stages over one block; `scratch` holds the gate-0 points. Returns the count in `out`.
+  std::size_t process(const double* in, std::size_t count, double* scratch, double* out);
+  // The extrema still pending in both stages (at most 2), then a reset.
+  std::size_t flush(double* out);
+
   template <class Out>
-  void push_before_direction(double sample, Out& out);
+  static void deliver(Out& out, const double* points, std::size_t n);
 
   double gate_;
-  double first_ = 0.0;      // first accepted sample, already emitted
-  double extremum_ = 0.0;   // running max (rising) or min (falling), not yet emitted
-  double direction_ = 0.0;  // +1 rising, -1 falling, 0 until the first departure > gate
-  bool started_ = false;
+  Stage raw_;    // gate 0: every strict reversal
+  Stage gated_;  // gate_ over raw_'s turning points; unused when gate_ == 0
 };
 
 // Streaming three-point rainflow counter of ASTM E1049 5.4.4 over turning points.
@@ -122,9 +157,8 @@ class RainflowCounter {
   explicit RainflowCounter(Periodic);
 
   template <class Sink>
-  void push_point(double point, Sink& sink);
-  template <class Sink>
   void start_point_rule(Sink& sink);
+  void grow();
   // Repeat mode: the full cycles that close when head_ + stack repeats.
   std::vector<Cycle> close_repeating_residual() const;
 
@@ -171,79 +205,28 @@ std::vector<Cycle> rainflow(std::span<const double> samples, const RainflowOptio
 // ---- implementation of the templates ---------------------------------------------------------
 
 template <class Out>
-void TurningPointExtractor::push_before_direction(double sample, Out& out) {
-  if (std::isnan(sample)) return;
-  if (!started_) {
-    started_ = true;
-    first_ = sample;
-    out(sample);
-    return;
-  }
-  if (sample - first_ > gate_) {
-    direction_ = 1.0;
-    extremum_ = sample;
-  } else if (first_ - sample > gate_) {
-    direction_ = -1.0;
-    extremum_ = sample;
-  }
-}
-
-template <class Out>
-void TurningPointExtractor::push(double sample, Out&& out) {
-  if (direction_ == 0.0) {
-    push_before_direction(sample, out);
-    return;
-  }
-  // Signed so that one comparison pair serves both directions: d > 0 extends the extremum,
-  // -d > gate is a confirmed reversal. NaN gives neither.
-  const double d = direction_ * (sample - extremum_);
-  if (-d > gate_) {
-    out(extremum_);
-    direction_ = -direction_;
-    extremum_ = sample;
-  } else if (d > 0.0) {
-    extremum_ = sample;
+void TurningPointExtractor::deliver(Out& out, const double* points, std::size_t n) {
+  if constexpr (std::is_invocable_v<Out&, std::span<const double>>) {
+    if (n > 0) out(std::span<const double>(points, n));
+  } else {
+    for (std::size_t k = 0; k < n; ++k) out(points[k]);
   }
 }
 
 template <class Out>
 void TurningPointExtractor::push(std::span<const double> samples, Out&& out) {
-  std::size_t i = 0;
-  while (i < samples.size() && direction_ == 0.0) push_before_direction(samples[i++], out);
-  if (i == samples.size()) return;
-
-  // Branch-free inner loop: white noise makes two samples in three a turning point, so a
-  // branch on "is this a reversal" would mispredict constantly. Candidates are written to a
-  // small buffer unconditionally and the write cursor advances only on a reversal; the
-  // buffer is then drained to `out`, whose work (the rainflow stack) is branchy anyway.
-  constexpr std::size_t kBlock = 512;
-  double buffer[kBlock];
-  double direction = direction_;
-  double extremum = extremum_;
-  const double gate = gate_;
-  while (i < samples.size()) {
-    const std::size_t end = std::min(samples.size(), i + kBlock);
-    std::size_t n = 0;
-    for (; i < end; ++i) {
-      const double x = samples[i];
-      const double d = direction * (x - extremum);
-      const bool reversal = -d > gate;
-      const bool extends = d > 0.0;
-      buffer[n] = extremum;
-      n += reversal;
-      extremum = (reversal | extends) ? x : extremum;
-      direction = reversal ? -direction : direction;
-    }
-    for (std::size_t k = 0; k < n; ++k) out(buffer[k]);
+  double scratch[kBlock];
+  double points[kBlock];
+  for (std::size_t i = 0; i < samples.size(); i += kBlock) {
+    const std::size_t count = std::min(kBlock, samples.size() - i);
+    deliver(out, points, process(samples.data() + i, count, scratch, points));
   }
-  direction_ = direction;
-  extremum_ = extremum;
 }
 
 template <class Out>
 void TurningPointExtractor::finish(Out&& out) {
-  if (direction_ != 0.0) out(extremum_);
-  reset();
+  double points[2];
+  deliver(out, points, flush(points));
 }
 
 template <class Sink>
@@ -263,38 +246,42 @@ void RainflowCounter::start_point_rule(Sink& sink) {
   }
   s[0] = s[1];
   s[1] = s[2];
-  size_ = 2;
 }
 
 template <class Sink>
-void RainflowCounter::push_point(double point, Sink& sink) {
+void RainflowCounter::push(std::span<const double> points, Sink&& sink) {
+  // Stack size and storage live in locals for the whole span; only the rare paths (growth,
+  // the start-point rule) go through the members.
   std::size_t n = size_;
+  std::size_t capacity = stack_.size();
   double* s = stack_.data();
-  if (n >= 2 && (point - s[n - 1]) * (s[n - 1] - s[n - 2]) >= 0.0) {
-    s[n - 1] = point;  // not a reversal: the last point moves on
-  } else if (n == 1 && point == s[0]) {
-    return;
-  } else {
-    if (n == stack_.size()) {
-      stack_.resize(2 * n);
-      s = stack_.data();
-    }
-    s[n++] = point;
-  }
-  // ASTM E1049 5.4.4 steps 2-5: X is the newest range, Y the one before it.
-  while (n >= 3) {
-    const double x = std::abs(s[n - 1] - s[n - 2]);
-    const double y = std::abs(s[n - 2] - s[n - 3]);
-    if (x < y) break;
-    if (n == 3 && !periodic_) {
-      // Y contains the starting point S (the bottom of the stack).
-      size_ = n;
-      start_point_rule(sink);
-      n = size_;
+  for (const double point : points) {
+    if (n >= 2 && (point - s[n - 1]) * (s[n - 1] - s[n - 2]) >= 0.0) {
+      s[n - 1] = point;  // not a reversal: the last point moves on
+    } else if (n == 1 && point == s[0]) {
+      continue;
     } else {
-      sink(make_cycle(s[n - 3], s[n - 2], 1.0));
-      s[n - 3] = s[n - 1];
-      n -= 2;
+      if (n == capacity) [[unlikely]] {
+        grow();
+        capacity = stack_.size();
+        s = stack_.data();
+      }
+      s[n++] = point;
+    }
+    // ASTM E1049 5.4.4 steps 2-5: X is the newest range, Y the one before it.
+    while (n >= 3) {
+      const double x = std::abs(s[n - 1] - s[n - 2]);
+      const double y = std::abs(s[n - 2] - s[n - 3]);
+      if (x < y) break;
+      if (n == 3 && !periodic_) [[unlikely]] {
+        // Y contains the starting point S (the bottom of the stack).
+        start_point_rule(sink);
+        n = 2;
+      } else {
+        sink(make_cycle(s[n - 3], s[n - 2], 1.0));
+        s[n - 3] = s[n - 1];
+        n -= 2;
+      }
     }
   }
   size_ = n;
@@ -302,12 +289,7 @@ void RainflowCounter::push_point(double point, Sink& sink) {
 
 template <class Sink>
 void RainflowCounter::push(double point, Sink&& sink) {
-  push_point(point, sink);
-}
-
-template <class Sink>
-void RainflowCounter::push(std::span<const double> points, Sink&& sink) {
-  for (double p : points) push_point(p, sink);
+  push(std::span<const double>(&point, 1), sink);
 }
 
 template <class Sink>

@@ -74,6 +74,33 @@ std::vector<double> reference_turning_points(const std::vector<double>& x) {
   return tp;
 }
 
+// The documented gate semantics, one sample at a time: first sample, then the running
+// extremum, confirmed when the signal retreats from it by more than the gate.
+std::vector<double> reference_gated(const std::vector<double>& x, double gate) {
+  std::vector<double> tp;
+  double extremum = 0.0;
+  int direction = 0;
+  for (double v : x) {
+    if (std::isnan(v)) continue;
+    if (tp.empty()) {
+      tp.push_back(v);
+    } else if (direction == 0) {
+      if (std::abs(v - tp[0]) > gate) {
+        direction = v > tp[0] ? 1 : -1;
+        extremum = v;
+      }
+    } else if (direction * (v - extremum) > 0) {
+      extremum = v;
+    } else if (direction * (extremum - v) > gate) {
+      tp.push_back(extremum);
+      direction = -direction;
+      extremum = v;
+    }
+  }
+  if (direction != 0) tp.push_back(extremum);
+  return tp;
+}
+
 // ASTM E1049 5.4.4 as written: h holds the peaks and valleys not yet discarded, the first
 // `read` of them have been read, s is the index of the starting point S.
 std::vector<pp::Cycle> reference_astm(std::vector<double> h) {
@@ -297,6 +324,34 @@ TEST(TurningPoints, PlateausCollapseAndNanIsSkipped) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(pp::extract_turning_points(std::vector<double>{nan, 0, 1, 1, 1, nan, 0, 0, 2}),
             (std::vector<double>{0, 1, 0, 2}));
+}
+
+TEST(TurningPoints, NanInsideLongBlocksIsSkippedOnBothPaths) {
+  // Long enough for the block loops (gate 0 shortcut and gated scan), NaN at block edges too.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto clean = history(Kind::white, 9, 3000);
+  std::vector<double> dirty;
+  for (std::size_t i = 0; i < clean.size(); ++i) {
+    if (i % 511 == 0 || i % 97 == 5) dirty.push_back(nan);
+    dirty.push_back(clean[i]);
+  }
+  for (double gate : {0.0, 0.2}) {
+    EXPECT_EQ(pp::extract_turning_points(dirty, gate), pp::extract_turning_points(clean, gate));
+  }
+}
+
+TEST(TurningPoints, GatedExtractionMatchesTheOneStageReference) {
+  // The extractor gates the gate-0 turning points instead of the samples; the result must be
+  // the same as the literal per-sample definition.
+  for (Kind kind : {Kind::white, Kind::walk, Kind::integers}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      for (double gate : {0.0, 0.05, 0.3, 1.0, 2.5}) {
+        const auto x = history(kind, seed, 4000);
+        EXPECT_EQ(pp::extract_turning_points(x, gate), reference_gated(x, gate))
+            << "kind " << static_cast<int>(kind) << " seed " << seed << " gate " << gate;
+      }
+    }
+  }
 }
 
 TEST(TurningPoints, EveryCountedRangeExceedsTheGate) {
