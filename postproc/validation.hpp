@@ -8,7 +8,8 @@
 
 namespace dicamp::postproc {
 
-// Shortest text that reads back to the same double, so the user sees exactly the rejected value.
+// Shortest text that reads back to the same double, so the user sees exactly the rejected value
+// ("3e8", "0.1", "-1").
 std::string number_text(double value);
 
 // "prefix.field" (or "field" when prefix is empty).
