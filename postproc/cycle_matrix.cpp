@@ -10,10 +10,11 @@
 namespace dicamp::postproc {
 
 std::optional<std::string> validate(const BinSpec& bins, std::string_view name) {
-  if (bins.n < 1)
-    return field_error(field_name(name, "n"), bins.n, "must be >= 1");
-  if (!std::isfinite(bins.lo)) return field_error(field_name(name, "lo"), bins.lo, "must be finite");
-  if (!std::isfinite(bins.hi)) return field_error(field_name(name, "hi"), bins.hi, "must be finite");
+  if (bins.n < 1) return field_error(field_name(name, "n"), bins.n, "must be >= 1");
+  if (!std::isfinite(bins.lo))
+    return field_error(field_name(name, "lo"), bins.lo, "must be finite");
+  if (!std::isfinite(bins.hi))
+    return field_error(field_name(name, "hi"), bins.hi, "must be finite");
   if (!(bins.hi > bins.lo))
     return field_error(field_name(name, "hi"), bins.hi,
                        "must be > " + field_name(name, "lo") + " = " + number_text(bins.lo));
@@ -115,7 +116,8 @@ double repeats_per_design_life(const Exposure& e) {
 
 double design_life_years(const Exposure& e) { return e.design_life_events / e.events_per_year; }
 
-void radial_resultant(std::span<const double> fx, std::span<const double> fy, std::span<double> out) {
+void radial_resultant(std::span<const double> fx, std::span<const double> fy,
+                      std::span<double> out) {
   if (fx.size() != fy.size() || fx.size() != out.size())
     throw std::invalid_argument("radial_resultant: fx, fy and out must have the same length");
   for (std::size_t i = 0; i < fx.size(); ++i) out[i] = std::sqrt(fx[i] * fx[i] + fy[i] * fy[i]);

@@ -116,10 +116,10 @@ void scale(CycleMatrix& matrix, double factor);
 // part of each embarked cycle (the reference paper 002: 10,000 s records, 480 embarked cycles
 // a year, 12,000 over the design life, phases of a few minutes per cycle, Tables 2-3).
 struct Exposure {
-  double record_duration_s = 0.0;      // length of the record the case matrix was counted over
-  double duration_per_event_s = 0.0;   // time spent in this condition per embarked cycle
-  double events_per_year = 0.0;        // embarked cycles per year (480 in the paper)
-  double design_life_events = 0.0;     // embarked cycles over the design life (12,000)
+  double record_duration_s = 0.0;     // length of the record the case matrix was counted over
+  double duration_per_event_s = 0.0;  // time spent in this condition per embarked cycle
+  double events_per_year = 0.0;       // embarked cycles per year (480 in the paper)
+  double design_life_events = 0.0;    // embarked cycles over the design life (12,000)
 };
 
 std::optional<std::string> validate(const Exposure& e);
@@ -135,7 +135,8 @@ double design_life_years(const Exposure& e);
 // radial probe load is the resultant of its longitudinal and lateral components). The sizes
 // must match (std::invalid_argument otherwise). Plain sqrt, not hypot: loads are far from
 // overflow and hypot costs several times more per sample.
-void radial_resultant(std::span<const double> fx, std::span<const double> fy, std::span<double> out);
+void radial_resultant(std::span<const double> fx, std::span<const double> fy,
+                      std::span<double> out);
 std::vector<double> radial_resultant(std::span<const double> fx, std::span<const double> fy);
 
 // Exceedance curve: cycles whose value is >= level, levels ascending (cycles non-increasing).

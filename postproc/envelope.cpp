@@ -26,11 +26,14 @@ std::optional<std::string> validate(const HeadingGrid& g, std::string_view prefi
   if (!(g.step_deg > 0.0) || !(g.step_deg <= 360.0))
     return field_error(name, g.step_deg, "must be > 0 and <= 360");
   const double n = 360.0 / g.step_deg;
-  if (std::abs(n - std::round(n)) > 1e-9 * n) return field_error(name, g.step_deg, "must divide 360");
+  if (std::abs(n - std::round(n)) > 1e-9 * n)
+    return field_error(name, g.step_deg, "must divide 360");
   return std::nullopt;
 }
 
-int heading_count(const HeadingGrid& g) { return static_cast<int>(std::lround(360.0 / g.step_deg)); }
+int heading_count(const HeadingGrid& g) {
+  return static_cast<int>(std::lround(360.0 / g.step_deg));
+}
 
 double grid_heading_deg(const HeadingGrid& g, int index) { return index * g.step_deg; }
 
@@ -42,7 +45,8 @@ int heading_index(const HeadingGrid& g, double heading_deg) {
 }
 
 std::optional<std::string> validate(const SpeedGrid& g, std::string_view prefix) {
-  if (!std::isfinite(g.min_kn)) return field_error(field_name(prefix, "min_kn"), g.min_kn, "must be finite");
+  if (!std::isfinite(g.min_kn))
+    return field_error(field_name(prefix, "min_kn"), g.min_kn, "must be finite");
   if (!(g.step_kn > 0.0) || !std::isfinite(g.step_kn))
     return field_error(field_name(prefix, "step_kn"), g.step_kn, "must be > 0");
   if (g.n < 1) return field_error(field_name(prefix, "n"), g.n, "must be >= 1");
@@ -60,8 +64,9 @@ PolarGrid polar_peak_grid(std::span<const PeakRecord> records, int n_sea_states,
   grid.headings = headings;
   grid.n_sea_states = n_sea_states;
   grid.n_headings = heading_count(headings);
-  grid.peak.assign(static_cast<std::size_t>(n_sea_states) * static_cast<std::size_t>(grid.n_headings),
-                   std::numeric_limits<double>::quiet_NaN());
+  grid.peak.assign(
+      static_cast<std::size_t>(n_sea_states) * static_cast<std::size_t>(grid.n_headings),
+      std::numeric_limits<double>::quiet_NaN());
   for (const PeakRecord& r : records) {
     if (r.sea_state < 0 || r.sea_state >= n_sea_states || !std::isfinite(r.heading_deg) ||
         std::isnan(r.value)) {

@@ -53,7 +53,8 @@ struct PolarGrid {
   int n_sea_states = 0;
   int n_headings = 0;
   std::vector<double> peak;  // [sea_state * n_headings + heading]; NaN where no case fell
-  std::size_t ignored = 0;   // records with an unknown sea state, a non-finite heading or a NaN value
+  std::size_t ignored =
+      0;  // records with an unknown sea state, a non-finite heading or a NaN value
 
   double at(int sea_state, int heading) const {
     return peak[static_cast<std::size_t>(sea_state) * static_cast<std::size_t>(n_headings) +

@@ -36,7 +36,8 @@ std::optional<std::string> check_points(std::string_view prefix, const std::vect
   return std::nullopt;
 }
 
-std::optional<std::string> check_slopes(std::string_view prefix, const std::vector<double>& slopes) {
+std::optional<std::string> check_slopes(std::string_view prefix,
+                                        const std::vector<double>& slopes) {
   for (std::size_t i = 0; i < slopes.size(); ++i)
     if (!positive(slopes[i]))
       return field_error(indexed_name(prefix, "slopes", i), slopes[i], "slopes must be > 0");
@@ -50,9 +51,11 @@ std::optional<std::string> check_tail(std::string_view prefix, const SnTailParam
   if (tail.kind == SnTail::endurance_limit && !positive(tail.endurance_stress_pa))
     return field_error(field_name(name, "endurance_stress_pa"), tail.endurance_stress_pa,
                        "must be > 0 for an endurance limit");
-  if (tail.kind == SnTail::cutoff && !(tail.cutoff_cycles > first_cycles && std::isfinite(tail.cutoff_cycles)))
-    return field_error(field_name(name, "cutoff_cycles"), tail.cutoff_cycles,
-                       "must be finite and > the first point's cycles = " + number_text(first_cycles));
+  if (tail.kind == SnTail::cutoff &&
+      !(tail.cutoff_cycles > first_cycles && std::isfinite(tail.cutoff_cycles)))
+    return field_error(
+        field_name(name, "cutoff_cycles"), tail.cutoff_cycles,
+        "must be finite and > the first point's cycles = " + number_text(first_cycles));
   return std::nullopt;
 }
 
@@ -73,7 +76,8 @@ std::optional<std::string> validate(const HotspotTransfer& t, std::string_view p
   if (!std::isfinite(t.radial_pa_per_n))
     return field_error(field_name(prefix, "radial_pa_per_n"), t.radial_pa_per_n, "must be finite");
   if (!std::isfinite(t.vertical_pa_per_n))
-    return field_error(field_name(prefix, "vertical_pa_per_n"), t.vertical_pa_per_n, "must be finite");
+    return field_error(field_name(prefix, "vertical_pa_per_n"), t.vertical_pa_per_n,
+                       "must be finite");
   if (!std::isfinite(t.offset_pa))
     return field_error(field_name(prefix, "offset_pa"), t.offset_pa, "must be finite");
   return std::nullopt;
@@ -82,7 +86,8 @@ std::optional<std::string> validate(const HotspotTransfer& t, std::string_view p
 void hotspot_stress(const HotspotTransfer& t, std::span<const double> radial_n,
                     std::span<const double> vertical_n, std::span<double> out_pa) {
   if (radial_n.size() != vertical_n.size() || radial_n.size() != out_pa.size())
-    throw std::invalid_argument("hotspot_stress: radial, vertical and out must have the same length");
+    throw std::invalid_argument(
+        "hotspot_stress: radial, vertical and out must have the same length");
   for (std::size_t i = 0; i < radial_n.size(); ++i)
     out_pa[i] = t.radial_pa_per_n * radial_n[i] + t.vertical_pa_per_n * vertical_n[i] + t.offset_pa;
 }
@@ -128,7 +133,8 @@ std::vector<StressCycle> stress_cycles(const CycleMatrix& load, double pa_per_un
 
 std::optional<std::string> validate(const MeanStressCorrection& c, std::string_view prefix) {
   if (c.rule == MeanStressRule::soderberg && !positive(c.yield_pa))
-    return field_error(field_name(prefix, "yield_pa"), c.yield_pa, "must be > 0 for the Soderberg rule");
+    return field_error(field_name(prefix, "yield_pa"), c.yield_pa,
+                       "must be > 0 for the Soderberg rule");
   if ((c.rule == MeanStressRule::goodman || c.rule == MeanStressRule::gerber) &&
       !positive(c.ultimate_pa))
     return field_error(field_name(prefix, "ultimate_pa"), c.ultimate_pa,
@@ -139,8 +145,7 @@ std::optional<std::string> validate(const MeanStressCorrection& c, std::string_v
 
 EquivalentAmplitude equivalent_amplitude(const MeanStressCorrection& c, double amplitude_pa,
                                          double mean_pa) {
-  if (c.rule == MeanStressRule::none ||
-      (mean_pa < 0.0 && c.compressive == CompressiveMean::ignore))
+  if (c.rule == MeanStressRule::none || (mean_pa < 0.0 && c.compressive == CompressiveMean::ignore))
     return {amplitude_pa, false};
   double denominator = 1.0;
   if (c.rule == MeanStressRule::soderberg) denominator = 1.0 - mean_pa / c.yield_pa;
@@ -193,7 +198,8 @@ std::optional<std::string> validate(const SnCurve& c, std::string_view prefix) {
            count_text(c.stress_pa.size()) + " points: sizes must match";
   if (auto e = check_slopes(prefix, c.slopes)) return e;
   for (std::size_t k = 0; k + 1 < c.stress_pa.size(); ++k) {
-    const double expected = c.cycles[k] * std::pow(c.stress_pa[k + 1] / c.stress_pa[k], -c.slopes[k]);
+    const double expected =
+        c.cycles[k] * std::pow(c.stress_pa[k + 1] / c.stress_pa[k], -c.slopes[k]);
     if (!(std::abs(c.cycles[k + 1] - expected) <= 1e-9 * expected))
       return field_error(indexed_name(prefix, "cycles", k + 1), c.cycles[k + 1],
                          "not on the segment above it (" + number_text(expected) + " expected)");
@@ -212,7 +218,8 @@ SnCurve make_sn_curve(const BasquinParams& p) {
   for (std::size_t k = 0; k < p.knee_cycles.size(); ++k) {
     // The knee's stress on the segment above it, so that the curve is continuous.
     const double n = p.knee_cycles[k];
-    c.stress_pa.push_back(c.stress_pa.back() * std::pow(n / c.cycles.back(), -1.0 / c.slopes.back()));
+    c.stress_pa.push_back(c.stress_pa.back() *
+                          std::pow(n / c.cycles.back(), -1.0 / c.slopes.back()));
     c.cycles.push_back(n);
     c.slopes.push_back(p.slopes[k + 1]);
   }
@@ -248,10 +255,13 @@ double stress_at_cycles(const SnCurve& c, double cycles) {
 // ---- working curve ---------------------------------------------------------------------------
 
 std::optional<std::string> validate(const SnModifiers& m, std::string_view prefix) {
-  const std::pair<const char*, double> factors[] = {
-      {"surface", m.surface},         {"size", m.size},           {"impact", m.impact},
-      {"reliability", m.reliability}, {"temperature", m.temperature}, {"corrosion", m.corrosion},
-      {"flaw", m.flaw}};
+  const std::pair<const char*, double> factors[] = {{"surface", m.surface},
+                                                    {"size", m.size},
+                                                    {"impact", m.impact},
+                                                    {"reliability", m.reliability},
+                                                    {"temperature", m.temperature},
+                                                    {"corrosion", m.corrosion},
+                                                    {"flaw", m.flaw}};
   for (const auto& [name, value] : factors)
     if (!positive(value)) return field_error(field_name(prefix, name), value, "must be > 0");
   if (!(m.life_reduction >= 1.0) || !std::isfinite(m.life_reduction))
@@ -292,7 +302,8 @@ DamageResult miner_damage(std::span<const StressCycle> cycles, const FatigueMode
   for (const StressCycle& c : cycles) {
     if (c.count == 0.0) continue;
     r.cycles += c.count;
-    const EquivalentAmplitude e = equivalent_amplitude(model.mean_stress, c.amplitude_pa, c.mean_pa);
+    const EquivalentAmplitude e =
+        equivalent_amplitude(model.mean_stress, c.amplitude_pa, c.mean_pa);
     if (e.static_failure) {
       r.static_failure_cycles += c.count;
       continue;

@@ -166,7 +166,7 @@ struct SnModifiers {
   double reliability = 1.0;
   double temperature = 1.0;
   double corrosion = 1.0;
-  double flaw = 1.0;  // degradation for initial flaws (fatigue flaw tolerance)
+  double flaw = 1.0;            // degradation for initial flaws (fatigue flaw tolerance)
   double life_reduction = 1.0;  // f >= 1
   double life_reduction_below_cycles = 1e4;
   LifeReductionJoin join = LifeReductionJoin::fade;

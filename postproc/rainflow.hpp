@@ -166,7 +166,7 @@ class RainflowCounter {
   bool periodic_ = false;
   std::vector<double> stack_;  // storage; the live part is [0, size_)
   std::size_t size_ = 0;
-  std::vector<double> head_;   // repeat mode: leading points discarded by step 5
+  std::vector<double> head_;  // repeat mode: leading points discarded by step 5
 };
 
 // Extractor and counter chained: samples in, cycles out.

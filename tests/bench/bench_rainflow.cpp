@@ -148,7 +148,10 @@ void kinds(benchmark::internal::Benchmark* b) {
 
 }  // namespace
 
-BENCHMARK(BM_RainflowIntoMatrix)->Apply(kinds_and_gates)->Iterations(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RainflowIntoMatrix)
+    ->Apply(kinds_and_gates)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TurningPointsOnly)->Apply(kinds)->Iterations(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Generate)->Apply(kinds)->Unit(benchmark::kMillisecond);
 

@@ -6,13 +6,13 @@
 // records, 480 embarked cycles a year, 12,000 over the design life, 2.5-minute phases (Table 3).
 // Tolerance: bin counts of halves and ones are exact in binary; scaled counts are compared to
 // 4 ulp (EXPECT_DOUBLE_EQ) or 1e-14 relative, because each multiply or divide rounds once.
-#include "postproc/cycle_matrix.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "postproc/cycle_matrix.hpp"
 
 namespace pp = dicamp::postproc;
 
@@ -46,7 +46,8 @@ TEST(BinSpec, ValidateNamesTheFieldAndValue) {
             "range_bins.hi = 1: must be > range_bins.lo = 2");
   EXPECT_EQ(pp::validate(pp::BinSpec{2, 2, 4}, "range_bins").value_or(""),
             "range_bins.hi = 2: must be > range_bins.lo = 2");
-  EXPECT_EQ(pp::validate(pp::BinSpec{0, INFINITY, 4}, "b").value_or(""), "b.hi = inf: must be finite");
+  EXPECT_EQ(pp::validate(pp::BinSpec{0, INFINITY, 4}, "b").value_or(""),
+            "b.hi = inf: must be finite");
 }
 
 TEST(CycleMatrix, RangeMeanOfTheAstmExample) {
@@ -122,7 +123,8 @@ TEST(CycleMatrix, AccumulateWeightsAndRejectsMismatches) {
   EXPECT_TRUE(pp::accumulate(total, other_bins, 1.0));
   const auto other_kind = pp::make_from_to_matrix({0, 10, 10});
   EXPECT_TRUE(pp::accumulate(total, other_kind, 1.0));
-  for (std::size_t i = 0; i < one.counts.size(); ++i) EXPECT_EQ(total.counts[i], 0.75 * one.counts[i]);
+  for (std::size_t i = 0; i < one.counts.size(); ++i)
+    EXPECT_EQ(total.counts[i], 0.75 * one.counts[i]);
 }
 
 TEST(Exposure, ReferencePaperNumbers) {

@@ -4,13 +4,13 @@
 // hand below (nearest-heading snapping, port/starboard mirroring h -> 360 - h). The 15 deg
 // heading step and 0-30 kn in 5 kn steps are those of the reference campaign (paper 002,
 // Table 4). Tolerance: exact; the grids only select and compare the given values.
-#include "postproc/envelope.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "postproc/envelope.hpp"
 
 namespace pp = dicamp::postproc;
 
@@ -73,35 +73,38 @@ TEST(OperatingEnvelope, AllowedForbiddenAndUnknownCells) {
   const pp::HeadingGrid headings{90.0, true};  // 0, 90, 180, 270
   const pp::SpeedGrid speeds{0.0, 10.0, 3};    // 0, 10, 20 kn
   const std::vector<pp::LimitRecord> records{
-      pp::limit_record(0.0, 0.0, 8.0, 10.0),   // within: allowed
-      pp::limit_record(0.0, 1.0, 9.5, 10.0),   // same cell (1 kn -> 0 kn), within
+      pp::limit_record(0.0, 0.0, 8.0, 10.0),  // within: allowed
+      pp::limit_record(0.0, 1.0, 9.5, 10.0),  // same cell (1 kn -> 0 kn), within
       pp::limit_record(90.0, 10.0, 9.0, 10.0),
       pp::limit_record(90.0, 10.0, 12.0, 10.0),  // one failure forbids 90 and its mirror 270
       {180.0, 20.0, true},                       // e.g. no slide: allowed
       {180.0, 0.0, false},                       // a slide: forbidden
       pp::limit_record(0.0, 20.0, std::numeric_limits<double>::quiet_NaN(), 10.0),  // no result
-      {0.0, 35.0, true},                         // beyond 20 kn + half a step: ignored
+      {0.0, 35.0, true},  // beyond 20 kn + half a step: ignored
   };
   const auto env = pp::operating_envelope(records, headings, speeds);
   EXPECT_EQ(env.ignored, 1u);
   using V = pp::Verdict;
   const V expected[4][3] = {
-      {V::allowed, V::unknown, V::forbidden},    // 0 deg
-      {V::unknown, V::forbidden, V::unknown},    // 90 deg
-      {V::forbidden, V::unknown, V::allowed},    // 180 deg
-      {V::unknown, V::forbidden, V::unknown},    // 270 deg: the mirror of 90
+      {V::allowed, V::unknown, V::forbidden},  // 0 deg
+      {V::unknown, V::forbidden, V::unknown},  // 90 deg
+      {V::forbidden, V::unknown, V::allowed},  // 180 deg
+      {V::unknown, V::forbidden, V::unknown},  // 270 deg: the mirror of 90
   };
   for (int h = 0; h < 4; ++h)
-    for (int s = 0; s < 3; ++s) EXPECT_EQ(env.at(h, s), expected[h][s]) << "heading " << h << " speed " << s;
+    for (int s = 0; s < 3; ++s)
+      EXPECT_EQ(env.at(h, s), expected[h][s]) << "heading " << h << " speed " << s;
   EXPECT_EQ(pp::limit_record(0, 0, 10.0, 10.0).within_limit, true);  // at the allowable: within
 }
 
 TEST(Envelope, ValidateGrids) {
   EXPECT_FALSE(pp::validate(pp::HeadingGrid{}));
-  EXPECT_EQ(pp::validate(pp::HeadingGrid{7.0, true}).value_or(""), "headings.step_deg = 7: must divide 360");
+  EXPECT_EQ(pp::validate(pp::HeadingGrid{7.0, true}).value_or(""),
+            "headings.step_deg = 7: must divide 360");
   EXPECT_EQ(pp::validate(pp::HeadingGrid{0.0, true}).value_or(""),
             "headings.step_deg = 0: must be > 0 and <= 360");
   EXPECT_FALSE(pp::validate(pp::SpeedGrid{}));
   EXPECT_EQ(pp::validate(pp::SpeedGrid{0.0, 5.0, 0}).value_or(""), "speeds.n = 0: must be >= 1");
-  EXPECT_EQ(pp::validate(pp::SpeedGrid{0.0, -5.0, 7}).value_or(""), "speeds.step_kn = -5: must be > 0");
+  EXPECT_EQ(pp::validate(pp::SpeedGrid{0.0, -5.0, 7}).value_or(""),
+            "speeds.step_kn = -5: must be > 0");
 }

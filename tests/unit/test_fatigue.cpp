@@ -8,13 +8,13 @@
 // Tolerances: 1e-12 relative for results that go through pow() (a few ulp per call, summed over
 // a handful of terms; 1e-12 leaves margin while catching any formula error); exact where the
 // arithmetic is exact in binary (anchors, halves, factors of 2).
-#include "postproc/fatigue.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "postproc/fatigue.hpp"
 
 namespace pp = dicamp::postproc;
 
@@ -77,18 +77,21 @@ TEST(MeanStress, SoderbergGoodmanGerberAgainstHandValues) {
 TEST(MeanStress, CompressiveMeanIgnoredOrApplied) {
   pp::MeanStressCorrection c{pp::MeanStressRule::soderberg, 400 * kMPa, 500 * kMPa,
                              pp::CompressiveMean::ignore};
-  for (auto rule : {pp::MeanStressRule::soderberg, pp::MeanStressRule::goodman,
-                    pp::MeanStressRule::gerber}) {
+  for (auto rule :
+       {pp::MeanStressRule::soderberg, pp::MeanStressRule::goodman, pp::MeanStressRule::gerber}) {
     c.rule = rule;
     EXPECT_EQ(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa);
   }
   c.compressive = pp::CompressiveMean::apply;
   c.rule = pp::MeanStressRule::soderberg;
-  expect_rel(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa / 1.5, 1e-14);
+  expect_rel(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa / 1.5,
+             1e-14);
   c.rule = pp::MeanStressRule::goodman;
-  expect_rel(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa / 1.4, 1e-14);
+  expect_rel(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa / 1.4,
+             1e-14);
   c.rule = pp::MeanStressRule::gerber;  // even in sigma_m: compression penalised like tension
-  expect_rel(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa / 0.84, 1e-14);
+  expect_rel(pp::equivalent_amplitude(c, 100 * kMPa, -200 * kMPa).amplitude_pa, 100 * kMPa / 0.84,
+             1e-14);
 }
 
 TEST(MeanStress, MeanAtTheStrengthIsAStaticFailure) {
@@ -132,7 +135,7 @@ TEST(SnCurve, KneeIsExactAtItsStressAndSlopesChangeAcrossIt) {
   ASSERT_EQ(c.stress_pa.size(), 2u);
   const double knee = c.stress_pa[1];
   expect_rel(knee, 400 * kMPa * std::pow(100.0, -1.0 / 3.0));
-  EXPECT_EQ(pp::cycles_to_failure(c, knee), 1e6);              // anchored: exact
+  EXPECT_EQ(pp::cycles_to_failure(c, knee), 1e6);  // anchored: exact
   EXPECT_EQ(pp::cycles_to_failure(c, 400 * kMPa), 1e4);
   const double above = knee * (1 + 1e-6), below = knee * (1 - 1e-6);
   expect_rel(pp::cycles_to_failure(c, above), 1e4 * std::pow(above / (400 * kMPa), -3.0));
@@ -226,8 +229,8 @@ TEST(WorkingCurve, LifeReductionStepAndFadeAtTheirBoundaries) {
 
   m.join = pp::LifeReductionJoin::fade;
   EXPECT_EQ(pp::reduced_life(m, 5e3), 1.25e3);
-  EXPECT_EQ(pp::reduced_life(m, 1e4), 2.5e3);    // full reduction up to 1e4
-  EXPECT_EQ(pp::reduced_life(m, 2e4), 1e4);      // N^2 / (4e4) in between
+  EXPECT_EQ(pp::reduced_life(m, 1e4), 2.5e3);  // full reduction up to 1e4
+  EXPECT_EQ(pp::reduced_life(m, 2e4), 1e4);    // N^2 / (4e4) in between
   expect_rel(pp::reduced_life(m, std::nextafter(4e4, 0.0)), 4e4, 1e-15);  // continuous at f * 1e4
   EXPECT_EQ(pp::reduced_life(m, 4e4), 4e4);
   EXPECT_EQ(pp::reduced_life(m, 1e7), 1e7);
@@ -262,7 +265,7 @@ TEST(Transfer, MatrixBinCentres) {
   EXPECT_EQ(s[0].mean_pa, -9.0);
   EXPECT_EQ(s[0].count, 2.0);
   auto ft = pp::make_from_to_matrix({0, 4, 4});  // centres 0.5 .. 3.5
-  ft.at(3, 0) = 1.0;                              // from 3.5 to 0.5: range 3, mean 2
+  ft.at(3, 0) = 1.0;                             // from 3.5 to 0.5: range 3, mean 2
   const auto f = pp::stress_cycles(ft, 2.0, 0.0);
   ASSERT_EQ(f.size(), 1u);
   EXPECT_EQ(f[0].amplitude_pa, 3.0);
@@ -287,7 +290,7 @@ TEST(Weighting, DamageIsLinearInCaseWeightsAndDesignLife) {
   ASSERT_GT(damage(one), 0.0);
   expect_rel(damage(total), (w1 + w2) * damage(one));
   auto doubled = total;
-  pp::scale(doubled, 2.0);  // twice the design life
+  pp::scale(doubled, 2.0);                          // twice the design life
   EXPECT_EQ(damage(doubled), 2.0 * damage(total));  // exact: every term doubles
   expect_rel(pp::fatigue_life(50.0, pp::miner_damage(pp::stress_cycles(doubled, 2e4, 0.0), model)),
              pp::fatigue_life(25.0, pp::miner_damage(pp::stress_cycles(total, 2e4, 0.0), model)));
@@ -308,7 +311,8 @@ TEST(DamageEquivalent, HandValues) {
   auto rm = pp::make_range_mean_matrix({0, 10, 5}, {-1, 1, 1});
   rm.at(3, 0) = 1e6;  // range centre 7
   expect_rel(pp::damage_equivalent(rm, p), 7.0);
-  EXPECT_EQ(pp::validate(pp::DamageEquivalentParams{0.0, 1e6}).value_or(""), "del.slope = 0: must be > 0");
+  EXPECT_EQ(pp::validate(pp::DamageEquivalentParams{0.0, 1e6}).value_or(""),
+            "del.slope = 0: must be > 0");
 }
 
 TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
@@ -317,9 +321,11 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
   t.cycles = {1e3, 1e4, 1e5};
   EXPECT_FALSE(pp::validate(t));
   t.stress_pa = {5e8, 2e8, 3e8};
-  EXPECT_EQ(pp::validate(t).value_or(""), "sn.stress_pa[2] = 3e8: stresses must decrease with cycles");
+  EXPECT_EQ(pp::validate(t).value_or(""),
+            "sn.stress_pa[2] = 3e8: stresses must decrease with cycles");
   t.stress_pa = {5e8, 4e8, 4e8};
-  EXPECT_EQ(pp::validate(t).value_or(""), "sn.stress_pa[2] = 4e8: stresses must decrease with cycles");
+  EXPECT_EQ(pp::validate(t).value_or(""),
+            "sn.stress_pa[2] = 4e8: stresses must decrease with cycles");
   t.stress_pa = {5e8, 4e8, 3e8};
   t.cycles = {1e3, 1e4, 1e4};
   EXPECT_EQ(pp::validate(t).value_or(""), "sn.cycles[2] = 10000: cycles must increase");
@@ -329,8 +335,9 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
   EXPECT_EQ(pp::validate(t).value_or(""), "sn.cycles: 2 values for 3 stresses: sizes must match");
   t.cycles = {1e3, 1e4, 1e5};
   t.tail = {pp::SnTail::cutoff, 0.0, 10.0};
-  EXPECT_EQ(pp::validate(t, "material.sn").value_or(""),
-            "material.sn.tail.cutoff_cycles = 10: must be finite and > the first point's cycles = 1000");
+  EXPECT_EQ(
+      pp::validate(t, "material.sn").value_or(""),
+      "material.sn.tail.cutoff_cycles = 10: must be finite and > the first point's cycles = 1000");
 
   pp::BasquinParams b;
   b.stress_pa = 2e8;
@@ -357,7 +364,8 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
   c.stress_pa.push_back(1e8);
   c.cycles.push_back(2e7);  // on the curve it would be 1.6e7
   c.slopes.push_back(4.0);
-  EXPECT_EQ(pp::validate(c).value_or(""), "sn.cycles[1] = 2e7: not on the segment above it (1.6e7 expected)");
+  EXPECT_EQ(pp::validate(c).value_or(""),
+            "sn.cycles[1] = 2e7: not on the segment above it (1.6e7 expected)");
 }
 
 TEST(Validate, ModifiersAndMeanStress) {
@@ -367,11 +375,14 @@ TEST(Validate, ModifiersAndMeanStress) {
   EXPECT_EQ(pp::validate(m).value_or(""), "modifiers.corrosion = 0: must be > 0");
   m.corrosion = 1.0;
   m.life_reduction = 0.5;
-  EXPECT_EQ(pp::validate(m).value_or(""), "modifiers.life_reduction = 0.5: must be >= 1 (it divides the life)");
+  EXPECT_EQ(pp::validate(m).value_or(""),
+            "modifiers.life_reduction = 0.5: must be >= 1 (it divides the life)");
   pp::MeanStressCorrection s;  // Soderberg without a yield strength
-  EXPECT_EQ(pp::validate(s).value_or(""), "mean_stress.yield_pa = 0: must be > 0 for the Soderberg rule");
+  EXPECT_EQ(pp::validate(s).value_or(""),
+            "mean_stress.yield_pa = 0: must be > 0 for the Soderberg rule");
   s.rule = pp::MeanStressRule::gerber;
-  EXPECT_EQ(pp::validate(s).value_or(""), "mean_stress.ultimate_pa = 0: must be > 0 for the Gerber rule");
+  EXPECT_EQ(pp::validate(s).value_or(""),
+            "mean_stress.ultimate_pa = 0: must be > 0 for the Gerber rule");
   s.rule = pp::MeanStressRule::none;
   EXPECT_FALSE(pp::validate(s));
 }

@@ -12,8 +12,6 @@
 //   same cycles per (from, to) pair (McInnes & Meehan 2008, Int. J. Fatigue 30).
 // Tolerance: every comparison is exact. Both sides compute ranges and means from the same
 // doubles with the same operations, so any difference is a counting difference.
-#include "postproc/rainflow.hpp"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -22,6 +20,8 @@
 #include <map>
 #include <utility>
 #include <vector>
+
+#include "postproc/rainflow.hpp"
 
 namespace pp = dicamp::postproc;
 
@@ -107,16 +107,16 @@ std::vector<pp::Cycle> reference_astm(std::vector<double> h) {
   std::vector<pp::Cycle> out;
   std::size_t read = 0, s = 0;
   while (read < h.size()) {
-    ++read;  // step 1
+    ++read;              // step 1
     while (read >= 3) {  // step 2
       const double x = std::abs(h[read - 1] - h[read - 2]);
       const double y = std::abs(h[read - 2] - h[read - 3]);
-      if (x < y) break;  // step 3
+      if (x < y) break;     // step 3
       if (read - 3 == s) {  // step 5: Y contains S
         out.push_back(pp::make_cycle(h[read - 3], h[read - 2], 0.5));
         h.erase(h.begin() + static_cast<long>(read - 3));
         read -= 1;  // S is now the second point of Y, at the same index
-      } else {  // step 4
+      } else {      // step 4
         out.push_back(pp::make_cycle(h[read - 3], h[read - 2], 1.0));
         h.erase(h.begin() + static_cast<long>(read - 3), h.begin() + static_cast<long>(read - 1));
         read -= 2;
@@ -143,7 +143,8 @@ std::vector<pp::Cycle> reference_four_point(const std::vector<double>& tp) {
       st.erase(st.end() - 3, st.end() - 1);
     }
   }
-  for (std::size_t i = 0; i + 1 < st.size(); ++i) out.push_back(pp::make_cycle(st[i], st[i + 1], 0.5));
+  for (std::size_t i = 0; i + 1 < st.size(); ++i)
+    out.push_back(pp::make_cycle(st[i], st[i + 1], 0.5));
   return out;
 }
 
@@ -196,7 +197,9 @@ const std::vector<double> kAstm{-2, 1, -3, 5, -1, 3, -4, 4, -2};
 TEST(Rainflow, AstmE1049Figure6CyclesInOrder) {
   const auto cycles = pp::count_cycles(kAstm);
   // (from, to, count, range, mean) in the order steps 1-6 produce them.
-  struct Row { double from, to, count, range, mean; };
+  struct Row {
+    double from, to, count, range, mean;
+  };
   const std::vector<Row> expected{
       {-2, 1, 0.5, 3, -0.5}, {1, -3, 0.5, 4, -1.0}, {-1, 3, 1.0, 4, 1.0}, {-3, 5, 0.5, 8, 1.0},
       {5, -4, 0.5, 9, 0.5},  {-4, 4, 0.5, 8, 0.0},  {4, -2, 0.5, 6, 1.0}};
@@ -234,8 +237,8 @@ TEST(Rainflow, RandomHistoriesMatchTheLiteralStandardAndFourPoint) {
   for (Kind kind : {Kind::white, Kind::walk, Kind::integers}) {
     for (std::uint64_t seed = 1; seed <= 6; ++seed) {
       for (std::size_t n : {10u, 11u, 57u, 1000u, 10000u}) {
-        SCOPED_TRACE(::testing::Message() << "kind " << static_cast<int>(kind) << " seed "
-                                          << seed << " n " << n);
+        SCOPED_TRACE(::testing::Message()
+                     << "kind " << static_cast<int>(kind) << " seed " << seed << " n " << n);
         const auto x = history(kind, seed, n);
         const auto tp = reference_turning_points(x);
         EXPECT_EQ(pp::extract_turning_points(x), tp);
@@ -308,16 +311,19 @@ TEST(TurningPoints, GateDropsReversalsUpToTheGateInclusive) {
   // Reversals of exactly 0.5 (2 -> 1.5) and 0.5 + 1e-9 (3 -> 2.5 - 1e-9) around gate 0.5.
   const std::vector<double> x{0, 2, 1.5, 3, 2.5 - 1e-9, 4, 0};
   EXPECT_EQ(pp::extract_turning_points(x, 0.5), (std::vector<double>{0, 3, 2.5 - 1e-9, 4, 0}));
-  EXPECT_EQ(pp::extract_turning_points(x, 0.0), (std::vector<double>{0, 2, 1.5, 3, 2.5 - 1e-9, 4, 0}));
+  EXPECT_EQ(pp::extract_turning_points(x, 0.0),
+            (std::vector<double>{0, 2, 1.5, 3, 2.5 - 1e-9, 4, 0}));
 }
 
 TEST(TurningPoints, FirstSampleStartsTheHistoryAndDirectionWaitsForTheGate) {
   // Samples within the gate of the first one do not fix the direction.
   EXPECT_EQ(pp::extract_turning_points(std::vector<double>{1, 0.8, 1.2, 3, 2}, 0.5),
             (std::vector<double>{1, 3, 2}));
-  EXPECT_EQ(pp::extract_turning_points(std::vector<double>{1, 1.2, 0.9}, 0.5), (std::vector<double>{1}));
+  EXPECT_EQ(pp::extract_turning_points(std::vector<double>{1, 1.2, 0.9}, 0.5),
+            (std::vector<double>{1}));
   EXPECT_EQ(pp::extract_turning_points(std::vector<double>{}, 0.0), (std::vector<double>{}));
-  EXPECT_EQ(pp::extract_turning_points(std::vector<double>{4, 4, 4}, 0.0), (std::vector<double>{4}));
+  EXPECT_EQ(pp::extract_turning_points(std::vector<double>{4, 4, 4}, 0.0),
+            (std::vector<double>{4}));
 }
 
 TEST(TurningPoints, PlateausCollapseAndNanIsSkipped) {
@@ -368,8 +374,8 @@ TEST(Rainflow, RepeatModeGivesFullCyclesOnlyAndTheSteadyStateBlockCount) {
   for (Kind kind : {Kind::white, Kind::walk, Kind::integers}) {
     for (std::uint64_t seed = 1; seed <= 8; ++seed) {
       for (std::size_t n : {2u, 10u, 33u, 500u, 3000u}) {
-        SCOPED_TRACE(::testing::Message() << "kind " << static_cast<int>(kind) << " seed "
-                                          << seed << " n " << n);
+        SCOPED_TRACE(::testing::Message()
+                     << "kind " << static_cast<int>(kind) << " seed " << seed << " n " << n);
         const auto block = history(kind, seed, n);
         const auto closed = pp::count_cycles(block, pp::ResidualMode::repeat);
         for (const auto& c : closed) ASSERT_EQ(c.count, 1.0);
