@@ -1,5 +1,6 @@
 #include "postproc/cycle_matrix.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numeric>

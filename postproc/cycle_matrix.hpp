@@ -9,7 +9,6 @@
 // Counts are doubles: cases are weighted by probability and exposure.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
 #include <optional>
 #include <span>

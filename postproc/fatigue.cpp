@@ -64,6 +64,12 @@ void apply_tail(SnCurve& c, const SnTailParams& tail) {
   if (tail.kind == SnTail::cutoff) c.endurance_stress_pa = stress_at_cycles(c, tail.cutoff_cycles);
 }
 
+// sigma = k F + c applied to one load cycle given by its range and mean.
+StressCycle to_stress(double range, double mean, double count, double pa_per_unit,
+                      double offset_pa) {
+  return StressCycle{0.5 * std::abs(pa_per_unit) * range, pa_per_unit * mean + offset_pa, count};
+}
+
 double damage_equivalent_sum(double sum, const DamageEquivalentParams& p) {
   return std::pow(sum / p.reference_cycles, 1.0 / p.slope);
 }
@@ -100,8 +106,7 @@ std::vector<double> hotspot_stress(const HotspotTransfer& t, std::span<const dou
 }
 
 StressCycle stress_cycle(const Cycle& load, double pa_per_unit, double offset_pa) {
-  return StressCycle{0.5 * std::abs(pa_per_unit) * load.range, pa_per_unit * load.mean + offset_pa,
-                     load.count};
+  return to_stress(load.range, load.mean, load.count, pa_per_unit, offset_pa);
 }
 
 std::vector<StressCycle> stress_cycles(std::span<const Cycle> load, double pa_per_unit,
@@ -121,9 +126,8 @@ std::vector<StressCycle> stress_cycles(const CycleMatrix& load, double pa_per_un
       if (count == 0.0) continue;
       const double a = bin_centre(load.rows, r), b = bin_centre(load.cols, c);
       const bool range_mean = load.kind == MatrixKind::range_mean;
-      const Cycle centre{range_mean ? a : std::abs(b - a), range_mean ? b : 0.5 * (a + b), count,
-                         0.0, 0.0};
-      out.push_back(stress_cycle(centre, pa_per_unit, offset_pa));
+      out.push_back(to_stress(range_mean ? a : std::abs(b - a), range_mean ? b : 0.5 * (a + b),
+                              count, pa_per_unit, offset_pa));
     }
   }
   return out;

@@ -4,7 +4,7 @@
 // Pipeline: samples -> TurningPointExtractor -> RainflowCounter -> sink(const Cycle&).
 // The sink is any callable taking `const Cycle&` (a lambda, a CycleMatrixSink, ...). It is a
 // template parameter rather than a std::function so that counting into matrix bins inlines into
-// the per-sample loop: the 1e8 samples/s target leaves ~30 clock cycles per sample.
+// the counting loop: the 1e8 samples/s target leaves a few tens of clock cycles per sample.
 #pragma once
 
 #include <algorithm>
@@ -177,19 +177,25 @@ class RainflowStream {
 
   template <class Sink>
   void push(std::span<const double> samples, Sink&& sink) {
-    extractor_.push(samples, [&](double tp) { counter_.push(tp, sink); });
+    extractor_.push(samples, to_counter(sink));
   }
   template <class Sink>
   void push(double sample, Sink&& sink) {
-    extractor_.push(sample, [&](double tp) { counter_.push(tp, sink); });
+    extractor_.push(sample, to_counter(sink));
   }
   template <class Sink>
   void finish(Sink&& sink) {
-    extractor_.finish([&](double tp) { counter_.push(tp, sink); });
+    extractor_.finish(to_counter(sink));
     counter_.finish(sink);
   }
 
  private:
+  // Blocks of turning points straight into the counter (the extractor's fast path).
+  template <class Sink>
+  auto to_counter(Sink& sink) {
+    return [this, &sink](std::span<const double> points) { counter_.push(points, sink); };
+  }
+
   TurningPointExtractor extractor_;
   RainflowCounter counter_;
 };

@@ -82,6 +82,7 @@ void BM_RainflowIntoMatrix(benchmark::State& state) {
   auto matrix = pp::make_range_mean_matrix(range_bins(kind), mean_bins(kind));
   std::size_t turning_points = 0;
   for (auto _ : state) {
+    // RainflowStream's pipeline, spelled out to count the turning points on the way.
     pp::CycleMatrixSink sink(matrix);
     pp::TurningPointExtractor extractor(gate);
     pp::RainflowCounter counter;
