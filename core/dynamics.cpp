@@ -98,6 +98,10 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const WheelMode mode = wheel_mode(ctx, st);
     const Vec3 x_S = K.R_ES.transpose() * R.col(0);  // aircraft x axis in ship axes
     double heading = std::atan2(x_S.y(), x_S.x());
+    // Heading rate of the wheel plane over the deck, from the relative angular velocity.
+    const Vec3 xd_S = (K.R_ES.transpose() * w - K.w_S).cross(x_S);
+    const double heading_rate =
+        (x_S.x() * xd_S.y() - x_S.y() * xd_S.x()) / (x_S.x() * x_S.x() + x_S.y() * x_S.y());
     if (st.swivel == Swivel::locked) heading += st.swivel_angle_rad;
 
     Vec3 Fg = Vec3::Zero(), tau = Vec3::Zero();
@@ -116,12 +120,12 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
       const Vec3 u_S = K.R_ES.transpose() * (v_c_E - K.v_E) - K.w_S.cross(pc_S);
       const double fz = tire_vertical_force(st.tire, defl, v_rel.z());
       const Vec2 f = x.segment<2>(kTire + 2 * k);
-      const TireHorizontal th =
-          tire_horizontal(st.tire, ctx.deck.friction, mode, heading, f, u_S.head<2>(), fz);
+      const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, mode, heading,
+                                                heading_rate, f, u_S.head<2>(), fz);
       dx.segment<2>(kTire + 2 * k) = th.f_rate;
       const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
       Fg += F_E;
-      tau += (pc_E - (p + r)).cross(F_E);
+      tau += (pc_E - (p + r)).cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
       if (eval) {
         WheelState& ws = eval->stations[i].wheels[j];
         ws.contact = fz > 0.0;

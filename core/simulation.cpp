@@ -105,7 +105,19 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   for (int a = 0; a < 3; ++a) out[k++] = rel[a];
   const Vec3 e = euler_zyx(ev.ship.R_ES.transpose() * ev.R_EA);
   for (int a = 0; a < 3; ++a) out[k++] = rad2deg(a == 2 ? e[a] - options_.placement.yaw_rad : e[a]);
-  out[idx_.slide] = std::hypot(rel.x(), rel.y());
+  // Slide = movement of the footprint (centroid of the tire contact points) over the deck, as
+  // Dynaface judges sliding from the change in tire contact position: leaning on the gear moves
+  // the CG but not the footprint.
+  Vec3 footprint = Vec3::Zero();
+  int n_wheels = 0;
+  for (std::size_t i = 0; i < model_->stations.size(); ++i)
+    for (int j = 0; j < model_->stations[i].wheels; ++j, ++n_wheels) footprint += ev.stations[i].wheels[j].contact_S;
+  footprint /= std::max(n_wheels, 1);
+  if (!footprint_set_) {
+    initial_footprint_S_ = footprint;
+    footprint_set_ = true;
+  }
+  out[idx_.slide] = std::hypot(footprint.x() - initial_footprint_S_.x(), footprint.y() - initial_footprint_S_.y());
   k = idx_.station;
   for (std::size_t i = 0; i < model_->stations.size(); ++i) {
     const StationState& s = ev.stations[i];
@@ -145,6 +157,9 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
     // Deck position of the CG at the start: slide and relative motion are measured from it.
     const ShipKinematics K0 = ship_kinematics(ship_motion_at(ctx_, t0));
     initial_S_ = K0.R_ES.transpose() * (x.segment<3>(kPosition) - K0.p_E);
+    footprint_set_ = false;
+    std::vector<double> scratch(static_cast<std::size_t>(nc));
+    channel_values(t0, x, scratch);  // sets the initial footprint
   }
   std::vector<bool> lifted(wheel_names_.size(), false), slid(wheel_names_.size(), false);
   bool slide_reported = false;
@@ -176,6 +191,7 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
   summary.integration = solver.integrate(rhs, NoAfterStep{}, output, t0, t1, x,
                                          1.0 / options_.output_rate_hz);
+  summary.final_state = x;
   summary.simulated_s = summary.integration.t_end - t0;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return summary;

@@ -39,6 +39,7 @@ struct SimulationSummary {
   IntegrationStats integration;
   std::vector<ChannelStats> stats;  // per channel, from t >= ramp_s
   std::vector<Event> events;
+  State final_state = State::Zero();  // state at integration.t_end (warm starts, checks)
   double simulated_s = 0.0;
   double wall_s = 0.0;
   double real_time_factor() const { return wall_s > 0 ? simulated_s / wall_s : 0.0; }
@@ -80,6 +81,8 @@ class Simulation {
   } idx_;
   std::vector<std::string> wheel_names_;
   Vec3 initial_S_ = Vec3::Zero();
+  Vec3 initial_footprint_S_ = Vec3::Zero();
+  bool footprint_set_ = false;
 };
 
 }  // namespace dicamp::core

@@ -133,15 +133,23 @@ std::optional<std::string> validate(const DeckFriction& f) {
 }
 
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
-                               double heading, const Vec2& f, const Vec2& u, double fz) {
-  TireHorizontal out{Vec2::Zero(), Vec2::Zero(), false, 0.0};
+                               double heading, double heading_rate, const Vec2& f, const Vec2& u,
+                               double fz) {
+  TireHorizontal out{Vec2::Zero(), 0.0, Vec2::Zero(), false, 0.0};
   const double c = std::cos(heading), s = std::sin(heading);
   const Vec2 ex(c, s), ey(-s, c);  // wheel longitudinal and lateral axes in deck axes
   const double kx = mode == WheelMode::braked ? p.longitudinal_stiffness_n_m : 0.0;
   const double ky = mode == WheelMode::free_castor ? 0.0 : p.lateral_stiffness_n_m;
   const double ux = ex.dot(u), uy = ey.dot(u);
-  // Sticking rate in deck axes: -K u with K = kx ex ex^T + ky ey ey^T.
+  // Sticking rate in deck axes: f = -K d with d the contact point's displacement from its anchor
+  // and K = kx ex ex^T + ky ey ey^T, so df/dt = -K u - dK/dt d.
   Vec2 rate = -(kx * ux) * ex - (ky * uy) * ey;
+  const double fx = ex.dot(f), fy = ey.dot(f);
+  const double dx = kx > 0 ? fx / kx : 0.0, dy = ky > 0 ? fy / ky : 0.0;  // -d in wheel axes
+  rate += heading_rate * (kx - ky) * (dy * ex + dx * ey);
+  // A direction without stiffness holds no force (free rolling: longitudinal).
+  if (kx == 0.0) rate -= fx / deck.relaxation_s * ex;
+  if (ky == 0.0) rate -= fy / deck.relaxation_s * ey;
 
   if (!(fz > 0.0)) {
     // Airborne: no contact force at all, and the residual deformation is released so that a
@@ -166,6 +174,7 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, Wh
     out.sliding = alpha > 0.5 && u.norm() > deck.stribeck_velocity_m_s;
   }
   out.f_rate = rate;
+  if (kx > 0.0 && ky > 0.0) out.yaw_moment = fx * fy * (1.0 / kx - 1.0 / ky);
   // Damping acts on the deformation rate (so a sliding tire is not loaded beyond mu Fz).
   const double tx = kx > 0 ? p.longitudinal_damping_n_s_m / kx : 0.0;
   const double ty = ky > 0 ? p.lateral_damping_n_s_m / ky : 0.0;

@@ -74,14 +74,20 @@ enum class WheelMode { braked, free_rolling, free_castor };
 
 struct TireHorizontal {
   Vec2 force;      // on the tire from the deck, deck axes (N): elastic + damping + rolling
+  double yaw_moment;  // about the deck normal (z down), N m: the work of anisotropic stiffness
   Vec2 f_rate;     // d(state)/dt
   bool sliding;    // at the friction limit and slipping
   double limit;    // mu Fz
 };
 
-// heading: wheel plane direction in the deck plane (rad from deck x). u: contact-point velocity
-// relative to the deck, deck axes. f: the elastic-force state, deck axes.
+// heading: wheel plane direction in the deck plane (rad from deck x), heading_rate its rate.
+// u: contact-point velocity relative to the deck, deck axes. f: the elastic-force state.
+// With longitudinal and lateral stiffness unequal, a wheel that yaws over its fixed anchor
+// changes the stored energy: the state rate carries the rotation of the deformation into wheel
+// axes, and yaw_moment = f_x f_y (1/k_x - 1/k_y) is the couple that does that work, so the
+// element is exactly conservative while it sticks.
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
-                               double heading, const Vec2& f, const Vec2& u, double fz);
+                               double heading, double heading_rate, const Vec2& f, const Vec2& u,
+                               double fz);
 
 }  // namespace dicamp::core
