@@ -44,10 +44,10 @@ struct IntegratorOptions {
   // radians when abs_tol is meant in millimetres).
   double rel_tol = 1e-6;
   double abs_tol = 1e-8;
-  double h_initial = 1e-3;  // s, clamped into [h_min, h_max]
-  double h_min = 1e-10;     // s; a step that must go below it ends the run (step_underflow)
-  double h_max = 0.05;      // s
-  double rk4_step = 1e-3;   // s; rk4 uses the largest uniform step <= this that lands on t1
+  double h_initial = 1e-3;      // s, clamped into [h_min, h_max]
+  double h_min = 1e-10;         // s; a step that must go below it ends the run (step_underflow)
+  double h_max = 0.05;          // s
+  double rk4_step = 1e-3;       // s; rk4 uses the largest uniform step <= this that lands on t1
   std::int64_t max_steps = -1;  // attempted steps (accepted + rejected); -1 = unlimited
   // PI controller of dopri5.f: h_new = h * clamp(safety * err^-(0.2 - 0.75 beta) * err_old^beta,
   // fac_min, fac_max). beta > 0 damps the step-size oscillation seen after kinks.
@@ -117,7 +117,10 @@ void check_interval(double t0, double t1, double output_dt);  // throws InputErr
 class OutputClock {
  public:
   OutputClock(double t0, double t1, double output_dt)
-      : t0_(t0), t1_(t1), dt_(output_dt), k_(1),
+      : t0_(t0),
+        t1_(t1),
+        dt_(output_dt),
+        k_(1),
         k_last_(output_dt > 0.0
                     ? static_cast<std::int64_t>(std::floor((t1 - t0) / output_dt * (1.0 + 1e-12)))
                     : 0) {}
@@ -233,8 +236,7 @@ class OdeSolver {
 
   // Runs after_step on an accepted state; false when the run must end (stats already set).
   template <class Rhs, class AfterStep>
-  bool after_accept(Rhs& rhs, AfterStep& after_step, double t, State& x,
-                    IntegrationStats& stats) {
+  bool after_accept(Rhs& rhs, AfterStep& after_step, double t, State& x, IntegrationStats& stats) {
     const StepAction action = after_step(t, x);
     if (action == StepAction::stop) {
       finish(stats, Termination::stopped_by_model, t, integrator_detail::stopped_reason(t));
@@ -252,9 +254,8 @@ class OdeSolver {
   }
 
   template <class Rhs, class AfterStep, class Output>
-  void run_dopri(Rhs& rhs, AfterStep& after_step, Output& output, double t0,
-                             double t1, State& x, integrator_detail::OutputClock& clock,
-                             IntegrationStats& stats) {
+  void run_dopri(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1, State& x,
+                 integrator_detail::OutputClock& clock, IntegrationStats& stats) {
     using namespace integrator_detail::dp;
     const IntegratorOptions& o = options_;
     const double expo1 = 0.2 - 0.75 * o.pi_beta;
@@ -353,9 +354,8 @@ class OdeSolver {
   }
 
   template <class Rhs, class AfterStep, class Output>
-  void run_rk4(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1,
-                           State& x, integrator_detail::OutputClock& clock,
-                           IntegrationStats& stats) {
+  void run_rk4(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1, State& x,
+               integrator_detail::OutputClock& clock, IntegrationStats& stats) {
     const IntegratorOptions& o = options_;
     if (t1 <= t0) return finish(stats, Termination::completed, t0);
     // A uniform step that lands exactly on t1 keeps the order tests clean and t exact.

@@ -48,8 +48,7 @@ void run(benchmark::State& state, const IntegratorOptions& options) {
   state.counters["s_per_step"] =
       benchmark::Counter(n, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["rhs_per_step"] = benchmark::Counter(static_cast<double>(rhs) / n);
-  state.counters["steps_per_run"] =
-      benchmark::Counter(n / static_cast<double>(state.iterations()));
+  state.counters["steps_per_run"] = benchmark::Counter(n / static_cast<double>(state.iterations()));
 }
 
 void BM_Dopri54_N30(benchmark::State& state) {

@@ -149,8 +149,8 @@ TEST_P(IntegratorBattery, EnergyDriftOnAHarmonicOscillatorIsBounded) {
     // An accepted step has RMS error norm <= 1, so its 4th-order estimate moves |z| = 1 by at
     // most sqrt(2) (abs_tol + rel_tol); dE/E = 2 dz/z; the propagated 5th-order solution is more
     // accurate than its estimate. Summed over all steps that bounds the drift.
-    const double bound = static_cast<double>(s1.steps_accepted) * 2.0 * std::sqrt(2.0) *
-                         (1e-8 + 1e-10);
+    const double bound =
+        static_cast<double>(s1.steps_accepted) * 2.0 * std::sqrt(2.0) * (1e-8 + 1e-10);
     EXPECT_LT(std::abs(drift1), bound);
   }
   // Drift must be secular (linear in time), not growing: twice the time, twice the drift.
@@ -386,8 +386,8 @@ TEST_P(IntegratorBattery, RecoversFromADiscontinuousContactForce) {
     // bounds it; what matters is that it is a bound, not a stall.
     EXPECT_LE(stats.steps_rejected, 25 * crossings);
     // Each accepted step adds at most sqrt(2) (abs_tol + rel_tol |z|) of error, |z| <= 4.5.
-    EXPECT_LT(worst, static_cast<double>(stats.steps_accepted) * std::sqrt(2.0) *
-                         (1e-10 + 1e-8 * 4.5));
+    EXPECT_LT(worst,
+              static_cast<double>(stats.steps_accepted) * std::sqrt(2.0) * (1e-10 + 1e-8 * 4.5));
   } else {
     // Fixed-step rk4 loses its order at a jump: a step function integrated with Simpson's
     // weights (1/6, 2/3, 1/6) is off by at most 1/3 of jump * h in velocity, and that grows
@@ -590,16 +590,16 @@ TEST(IntegratorOptionsValidation, NamesFieldValueAndRule) {
   EXPECT_EQ(validate(o), "rel_tol = -1: must be in [1e-13, 1] (double precision)");
   o = {};
   o.h_max = 1e-12;
-  EXPECT_EQ(validate(o), "h_max = 1e-12: must be finite and >= h_min = 1e-10");
+  EXPECT_EQ(validate(o), "h_max = 1e-12: must be >= h_min = 1e-10");
   o = {};
   o.abs_tol = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(validate(o), "abs_tol = nan: must be finite and > 0");
+  EXPECT_EQ(validate(o), "abs_tol = nan: must be finite");
   o = {};
   o.max_steps = 0;
   EXPECT_EQ(validate(o), "max_steps = 0: must be -1 (unlimited) or > 0");
   o = {};
   o.rk4_step = 0.0;
-  EXPECT_EQ(validate(o), "rk4_step = 0: must be finite and > 0");
+  EXPECT_EQ(validate(o), "rk4_step = 0: must be > 0");
   o = {};
   o.fac_min = 1.5;
   EXPECT_TRUE(validate(o).has_value());
