@@ -1,0 +1,263 @@
+#include "core/oleo.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/name_table.hpp"
+#include "core/validation.hpp"
+
+namespace dicamp::core {
+
+std::optional<OleoSpringModel> parse_oleo_spring_model(std::string_view name) {
+  return find_by_name(kOleoSpringModelNames, name);
+}
+
+namespace {
+
+struct SpringValue {
+  double force;
+  double stiffness;
+};
+
+// The gas law (or linear spring) for s >= 0; past full stroke the gas curve continues along its
+// tangent, keeping the force finite for any overshoot.
+SpringValue primary_spring(const OleoParams& p, double s) {
+  if (p.spring_model == OleoSpringModel::linear) {
+    return {p.linear_stiffness_n_m * s, p.linear_stiffness_n_m};
+  }
+  const double s_gas = std::min(s, p.stroke_max_m);
+  const double volume = p.gas_volume_m3 - p.piston_area_m2 * s_gas;
+  const double pressure =
+      p.precharge_pressure_pa * std::pow(p.gas_volume_m3 / volume, p.polytropic_exponent);
+  SpringValue v{p.piston_area_m2 * (pressure - p.atmospheric_pressure_pa),
+                p.polytropic_exponent * pressure * p.piston_area_m2 * p.piston_area_m2 / volume};
+  if (s > p.stroke_max_m) v.force += v.stiffness * (s - p.stroke_max_m);
+  return v;
+}
+
+SpringValue spring(const OleoParams& p, double s) {
+  const double d = p.transition_m;
+  SpringValue v{};
+  if (s >= d) {
+    v = primary_spring(p, s);
+  } else {
+    const double f_extended = primary_spring(p, 0.0).force;
+    const double k_ext = p.extension_stiffness_n_m;
+    if (s <= -d) {
+      v = {f_extended + k_ext * s, k_ext};
+    } else {
+      // Cubic Hermite from the extension line at -d to the primary curve at +d.
+      const SpringValue right = primary_spring(p, d);
+      const double y0 = f_extended - k_ext * d;
+      const double length = 2.0 * d;
+      const double u = (s + d) / length;
+      const double w = 1.0 - u;
+      v.force = (1.0 + 2.0 * u) * w * w * y0 + u * w * w * length * k_ext +
+                u * u * (3.0 - 2.0 * u) * right.force - u * u * w * length * right.stiffness;
+      v.stiffness = 6.0 * u * (u - 1.0) * (y0 - right.force) / length +
+                    (3.0 * u * u - 4.0 * u + 1.0) * k_ext +
+                    (3.0 * u * u - 2.0 * u) * right.stiffness;
+    }
+  }
+  for (int i = 0; i < p.stiffness_stage_count; ++i) {
+    const OleoStiffnessStage& stage = p.stiffness_stages[i];
+    if (s > stage.start_m) {
+      v.force += stage.stiffness_n_m * (s - stage.start_m);
+      v.stiffness += stage.stiffness_n_m;
+    }
+  }
+  if (s > p.stroke_max_m) {
+    v.force += p.bottoming_stiffness_n_m * (s - p.stroke_max_m);
+    v.stiffness += p.bottoming_stiffness_n_m;
+  }
+  return v;
+}
+
+double power(double x, double exponent) {
+  // The common exponents skip std::pow, the one expensive call per damping evaluation.
+  if (exponent == 1.0) return x;
+  if (exponent == 2.0) return x * x;
+  return std::pow(x, exponent);
+}
+
+double orifice_force(const OleoDampingCurve& curve, double speed) {
+  double force = 0.0;
+  for (int k = 0; k < curve.stage_count; ++k) {
+    const OleoDampingStage& stage = curve.stages[k];
+    const bool last = k + 1 == curve.stage_count;
+    const double v_end = last ? speed : std::min(speed, curve.stages[k + 1].v_start_m_s);
+    force += stage.coefficient *
+             (power(v_end, stage.exponent) - power(stage.v_start_m_s, stage.exponent));
+    if (v_end == speed) break;
+  }
+  return force;
+}
+
+}  // namespace
+
+double oleo_spring_force(const OleoParams& params, double stroke_m) {
+  return spring(params, stroke_m).force;
+}
+
+double oleo_spring_stiffness(const OleoParams& params, double stroke_m) {
+  return spring(params, stroke_m).stiffness;
+}
+
+double oleo_damping_force(const OleoParams& params, double velocity_m_s, double spring_force_n) {
+  if (velocity_m_s == 0.0) return 0.0;
+  const bool compressing = velocity_m_s > 0.0;
+  const OleoDampingCurve& curve =
+      compressing ? params.compression_damping : params.extension_damping;
+  const double speed = std::abs(velocity_m_s);
+  double magnitude = orifice_force(curve, speed);
+  if (curve.relief.enabled) {
+    const double spring_along_motion = compressing ? spring_force_n : -spring_force_n;
+    magnitude =
+        std::min(magnitude, std::max(curve.relief.crack_force_n - spring_along_motion, 0.0) +
+                                curve.relief.open_damping_n_s_m * speed);
+  }
+  return compressing ? magnitude : -magnitude;
+}
+
+double oleo_friction_force(const OleoParams& params, double velocity_m_s,
+                           double bearing_normal_force_n) {
+  const double f_max =
+      params.seal_friction_n + params.bearing_friction_coeff * std::abs(bearing_normal_force_n);
+  // -expm1(-x) = 1 - exp(-x) without cancellation at small speeds.
+  return std::copysign(f_max * -std::expm1(-params.friction_decay_s_m * std::abs(velocity_m_s)),
+                       velocity_m_s);
+}
+
+OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity_m_s,
+                      double bearing_normal_force_n) {
+  const SpringValue s = spring(params, stroke_m);
+  OleoForces f;
+  f.spring = s.force;
+  f.stiffness = s.stiffness;
+  f.damping = oleo_damping_force(params, velocity_m_s, s.force);
+  f.friction = oleo_friction_force(params, velocity_m_s, bearing_normal_force_n);
+  f.total = f.spring + f.damping + f.friction;
+  return f;
+}
+
+double oleo_static_stroke(const OleoParams& params, double load_n) {
+  if (!std::isfinite(load_n)) return std::numeric_limits<double>::quiet_NaN();
+  const double s_max = params.stroke_max_m;
+  // Bracket the root; every branch has positive stiffness, so widening terminates.
+  double lo = 0.0, hi = s_max;
+  for (double span = s_max; spring(params, lo).force > load_n && span < 1e12; span *= 2.0)
+    lo -= span;
+  for (double span = s_max; spring(params, hi).force < load_n && span < 1e12; span *= 2.0)
+    hi += span;
+  const double tolerance = 1e-14 * s_max;
+  double s = 0.5 * (lo + hi);
+  for (int i = 0; i < 200 && hi - lo > tolerance; ++i) {
+    const SpringValue v = spring(params, s);
+    const double residual = v.force - load_n;
+    if (residual == 0.0) return s;
+    (residual > 0.0 ? hi : lo) = s;
+    double next = s - residual / v.stiffness;
+    // Newton leaving the bracket (near a stiffness step) falls back to bisection.
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (std::abs(next - s) <= tolerance) return next;
+    s = next;
+  }
+  return s;
+}
+
+namespace {
+
+std::optional<std::string> stage_count(std::string_view field, int count) {
+  if (count >= 0 && count <= kMaxOleoStages) return std::nullopt;
+  return std::string(field) + " = " + std::to_string(count) + ": must be in [0, " +
+         std::to_string(kMaxOleoStages) + "]";
+}
+
+std::optional<std::string> validate_damping(std::string_view name, const OleoDampingCurve& c) {
+  const std::string prefix(name);
+  if (auto e = stage_count(prefix + ".stage_count", c.stage_count)) return e;
+  for (int k = 0; k < c.stage_count; ++k) {
+    const OleoDampingStage& st = c.stages[k];
+    const std::string field = prefix + ".stages[" + std::to_string(k) + "]";
+    if (k == 0) {
+      if (auto e = check_finite(field + ".v_start_m_s", st.v_start_m_s, st.v_start_m_s == 0.0,
+                                "must be 0 (the first stage starts at rest)")) {
+        return e;
+      }
+    } else {
+      const double previous = c.stages[k - 1].v_start_m_s;
+      if (auto e = check_finite(field + ".v_start_m_s", st.v_start_m_s, st.v_start_m_s > previous,
+                                "must be > stages[" + std::to_string(k - 1) + "].v_start_m_s = " +
+                                    number_text(previous) + " (breakpoints must increase)")) {
+        return e;
+      }
+    }
+    if (auto e = check_non_negative(field + ".coefficient", st.coefficient)) return e;
+    if (auto e = check_finite(field + ".exponent", st.exponent,
+                              st.exponent > 0.0 && st.exponent <= 4.0, "must be in (0, 4]")) {
+      return e;
+    }
+  }
+  if (c.relief.enabled) {
+    if (auto e = check_non_negative(prefix + ".relief.crack_force_n", c.relief.crack_force_n))
+      return e;
+    if (auto e = check_non_negative(prefix + ".relief.open_damping_n_s_m",
+                                    c.relief.open_damping_n_s_m)) {
+      return e;
+    }
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<std::string> validate(const OleoParams& p) {
+  if (auto e = check_positive("stroke_max_m", p.stroke_max_m)) return e;
+  if (p.spring_model == OleoSpringModel::gas) {
+    if (auto e = check_positive("piston_area_m2", p.piston_area_m2)) return e;
+    if (auto e = check_non_negative("atmospheric_pressure_pa", p.atmospheric_pressure_pa)) return e;
+    if (auto e = check_finite("precharge_pressure_pa", p.precharge_pressure_pa,
+                              p.precharge_pressure_pa > p.atmospheric_pressure_pa,
+                              "must be > atmospheric_pressure_pa = " +
+                                  number_text(p.atmospheric_pressure_pa) + " (it is absolute)")) {
+      return e;
+    }
+    const double swept = p.piston_area_m2 * p.stroke_max_m;
+    if (auto e = check_finite("gas_volume_m3", p.gas_volume_m3, p.gas_volume_m3 > swept,
+                              "must be > piston_area_m2 * stroke_max_m = " + number_text(swept) +
+                                  " (the gas would reach zero volume before full stroke)")) {
+      return e;
+    }
+    if (auto e = check_finite("polytropic_exponent", p.polytropic_exponent,
+                              p.polytropic_exponent >= 1.0 && p.polytropic_exponent <= 1.4,
+                              "must be in [1, 1.4] (isothermal to adiabatic)")) {
+      return e;
+    }
+  } else {
+    if (auto e = check_positive("linear_stiffness_n_m", p.linear_stiffness_n_m)) return e;
+  }
+  if (auto e = check_positive("extension_stiffness_n_m", p.extension_stiffness_n_m)) return e;
+  if (auto e = check_finite(
+          "transition_m", p.transition_m,
+          p.transition_m > 0.0 && p.transition_m < 0.5 * p.stroke_max_m,
+          "must be > 0 and < stroke_max_m / 2 = " + number_text(0.5 * p.stroke_max_m))) {
+    return e;
+  }
+  if (auto e = check_non_negative("bottoming_stiffness_n_m", p.bottoming_stiffness_n_m)) return e;
+  if (auto e = stage_count("stiffness_stage_count", p.stiffness_stage_count)) return e;
+  for (int i = 0; i < p.stiffness_stage_count; ++i) {
+    const std::string field = "stiffness_stages[" + std::to_string(i) + "]";
+    if (auto e = check_non_negative(field + ".start_m", p.stiffness_stages[i].start_m)) return e;
+    if (auto e = check_positive(field + ".stiffness_n_m", p.stiffness_stages[i].stiffness_n_m))
+      return e;
+  }
+  if (auto e = validate_damping("compression_damping", p.compression_damping)) return e;
+  if (auto e = validate_damping("extension_damping", p.extension_damping)) return e;
+  if (auto e = check_non_negative("seal_friction_n", p.seal_friction_n)) return e;
+  if (auto e = check_non_negative("bearing_friction_coeff", p.bearing_friction_coeff)) return e;
+  if (auto e = check_positive("friction_decay_s_m", p.friction_decay_s_m)) return e;
+  return std::nullopt;
+}
+
+}  // namespace dicamp::core
