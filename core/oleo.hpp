@@ -88,7 +88,9 @@ struct OleoParams {
 
   // Extension stop for s < 0: F = F(0) + extension_stiffness_n_m * s. A cubic over
   // [-transition_m, +transition_m] joins it to the primary curve matching force and stiffness
-  // at both ends, so F and dF/ds are continuous everywhere.
+  // at both ends, so F and dF/ds are continuous everywhere. At s = 0 the cubic lies
+  // (extension_stiffness_n_m - dF_gas/ds) * transition_m / 4 below F_gas(0): keep transition_m
+  // well under F_gas(0) / extension_stiffness_n_m (e.g. 0.1 mm for 14.5 kN and 5e7 N/m).
   double extension_stiffness_n_m = 0.0;
   double transition_m = 1e-3;
 
