@@ -85,6 +85,14 @@ TEST(OleoGasSpring, TransitionMatchesForceAndStiffnessOfBothBranches) {
     EXPECT_NEAR(jump, 0.0, 1e-6) << edge;
     EXPECT_NEAR(k_below, k_above, 1e-6 * std::max(k_below, k_above)) << edge;
   }
+  // Mid-band the cubic is the Hermite midpoint (y0 + y1)/2 + (2d/8)(m0 - m1) of its end data,
+  // i.e. (k_ext - k_gas) d / 4 below F_gas(0) to first order (the dip documented in oleo.hpp).
+  OleoParams no_band = p;
+  no_band.transition_m = 1e-9;
+  const double f_gas0 = oleo_spring_force(no_band, 1e-9);  // F_gas(0) to ~1e-4 N
+  const double y0 = f_gas0 - 5e7 * d, y1 = oleo_spring_force(p, d);
+  const double m1 = oleo_spring_stiffness(p, d);
+  EXPECT_NEAR(oleo_spring_force(p, 0.0), 0.5 * (y0 + y1) + 0.25 * d * (5e7 - m1), 1e-3);
   // The band ends on the branches' own values.
   EXPECT_NEAR(oleo_spring_stiffness(p, -d), 5e7, 1e-3);
   OleoParams wide = p;  // same gas curve, evaluated away from its band
