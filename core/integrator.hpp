@@ -112,24 +112,29 @@ std::string max_steps_reason(double t, std::int64_t max_steps);
 std::string stopped_reason(double t);
 void check_interval(double t0, double t1, double output_dt);  // throws InputError
 
-// Output times t0 + k * output_dt, k = 1, 2, ..., up to t1 (the last one snapped onto t1 when
-// rounding puts it a hair beyond). Computed from k, not accumulated, so 10^7 outputs do not drift.
+// Output times k * output_dt in (t0, t1]: whole multiples, so a run split into segments (a
+// resumed case) samples the same instants as an unbroken one. Each time is computed from k, not
+// accumulated, so 10^7 outputs do not drift; the last one is snapped onto t1 when rounding puts
+// it a hair beyond.
 class OutputClock {
  public:
   OutputClock(double t0, double t1, double output_dt)
-      : t0_(t0),
-        t1_(t1),
+      : t1_(t1),
         dt_(output_dt),
-        k_(1),
-        k_last_(output_dt > 0.0
-                    ? static_cast<std::int64_t>(std::floor((t1 - t0) / output_dt * (1.0 + 1e-12)))
-                    : 0) {}
+        k_(output_dt > 0.0 ? multiples_up_to(t0 / output_dt) + 1 : 1),
+        k_last_(output_dt > 0.0 ? multiples_up_to(t1 / output_dt) : 0) {}
   bool due(double t) const { return k_ <= k_last_ && time() <= t; }
-  double time() const { return std::min(t0_ + static_cast<double>(k_) * dt_, t1_); }
+  double time() const { return std::min(static_cast<double>(k_) * dt_, t1_); }
   void advance() { ++k_; }
 
  private:
-  double t0_, t1_, dt_;
+  // floor(q), forgiving the relative rounding of the division t / dt (t = 2.0, dt = 0.01 must
+  // count 200 multiples even if 2.0 / 0.01 comes out as 199.99999999999997).
+  static std::int64_t multiples_up_to(double q) {
+    return static_cast<std::int64_t>(std::floor(q + 1e-12 * std::max(1.0, std::abs(q))));
+  }
+
+  double t1_, dt_;
   std::int64_t k_, k_last_;
 };
 
@@ -163,7 +168,7 @@ inline constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 
 //   rhs(double t, const State& x, State& dxdt)
 //   after_step(double t, State& x) -> StepAction    after every accepted step, after the outputs
 //                                                  of that step (limit checks, discrete updates)
-//   output(double t, const State& x)               at t0 + k*output_dt in (t0, t1], from the
+//   output(double t, const State& x)               at k*output_dt in (t0, t1], from the
 //                                                  dense output; steps are never shortened for it
 template <int N>
 class OdeSolver {

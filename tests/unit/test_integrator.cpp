@@ -55,6 +55,13 @@ double smooth_error(Integrator method, int n) {
 
 class IntegratorBattery : public ::testing::TestWithParam<Integrator> {};
 
+}  // namespace
+
+// Test names and failure messages print the method by name.
+void PrintTo(Integrator method, std::ostream* os) { *os << integrator_name(method); }
+
+namespace {
+
 TEST_P(IntegratorBattery, ObservedOrderOfAccuracyMatchesTheMethod) {
   const Integrator method = GetParam();
   // Halving h divides the global error by 2^p. dopri54 approaches its order 5 from above on
@@ -212,6 +219,25 @@ TEST_P(IntegratorBattery, OutputTimesAreExactMultiplesAndDoNotChangeTheSteps) {
   }
   EXPECT_EQ(times.back(), 2.0);
   EXPECT_EQ(last_output, y);  // the output at t1 is the end state itself, not an interpolant
+}
+
+TEST_P(IntegratorBattery, OutputTimesAreWholeMultiplesWhateverTheStartTime) {
+  // A case resumed at t0 = 0.123 (or at an output instant, t0 = 0.1) must sample the same grid
+  // as the unbroken run: 0.15, 0.2, ... and never t0 itself.
+  IntegratorOptions o;
+  o.method = GetParam();
+  OdeSolver<2> solver(o);
+  for (double t0 : {0.123, 0.1}) {
+    std::vector<double> times;
+    Vec2 y = smooth_exact(t0);
+    solver.integrate(
+        smooth_rhs, NoAfterStep{}, [&](double t, const Vec2&) { times.push_back(t); }, t0, 1.0, y,
+        0.05);
+    ASSERT_EQ(times.size(), 18u) << t0;
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      EXPECT_DOUBLE_EQ(times[k], static_cast<double>(k + 3) * 0.05) << t0;
+    }
+  }
 }
 
 // x'' = -k(x) x with k = 1 for x > 0 and k = 100 for x < 0: the jerk jumps at every crossing.
