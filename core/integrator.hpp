@@ -336,6 +336,22 @@ class OdeSolver {
     return finish(stats, Termination::completed, t);
   }
 
+  // Outputs due in (t, t_new]: the step's end point itself, or interpolate(t_out) filling x_out_.
+  template <class Output, class Interpolate>
+  void emit_outputs(Output& output, integrator_detail::OutputClock& clock, double t_new,
+                    Interpolate&& interpolate) {
+    for (; clock.due(t_new); clock.advance()) {
+      const double t_out = clock.time();
+      if (t_out >= t_new) {
+        output(t_new, std::as_const(x_new_));
+      } else {
+        interpolate(t_out);
+        output(t_out, std::as_const(x_out_));
+      }
+    }
+  }
+
+  // Hairer's continuous extension (dopri5.f, contd5) of the step from (t, x) of length h.
   template <class Output>
   void emit_dopri_outputs(Output& output, integrator_detail::OutputClock& clock, double t,
                           double t_new, double h, const State& x) {
@@ -344,18 +360,12 @@ class OdeSolver {
     dense_bspl_ = h * k1_ - dense_diff_;
     dense_r4_ = dense_diff_ - h * k7_ - dense_bspl_;
     dense_r5_ = h * (d1 * k1_ + d3 * k3_ + d4 * k4_ + d5 * k5_ + d6 * k6_ + d7 * k7_);
-    for (; clock.due(t_new); clock.advance()) {
-      const double t_out = clock.time();
-      if (t_out >= t_new) {
-        output(t_new, std::as_const(x_new_));
-        continue;
-      }
+    emit_outputs(output, clock, t_new, [&](double t_out) {
       const double theta = (t_out - t) / h;
       const double theta1 = 1.0 - theta;
       x_out_ = x + theta * (dense_diff_ +
                             theta1 * (dense_bspl_ + theta * (dense_r4_ + theta1 * dense_r5_)));
-      output(t_out, std::as_const(x_out_));
-    }
+    });
   }
 
   template <class Rhs, class AfterStep, class Output>
@@ -388,19 +398,13 @@ class OdeSolver {
         return finish(stats, Termination::diverged_nan, t,
                       integrator_detail::nonfinite_reason(t, false));
       }
-      for (; clock.due(t_new); clock.advance()) {
-        const double t_out = clock.time();
-        if (t_out >= t_new) {
-          output(t_new, std::as_const(x_new_));
-          continue;
-        }
+      emit_outputs(output, clock, t_new, [&](double t_out) {
         // Cubic Hermite on (x, k1) and (x_new, k7): O(h^4), the order of rk4 itself.
-        const double s = (t_out - t) / h;
-        const double s2 = s * s, s3 = s2 * s;
-        x_out_ = (2.0 * s3 - 3.0 * s2 + 1.0) * x + ((s3 - 2.0 * s2 + s) * h) * k1_ +
-                 (3.0 * s2 - 2.0 * s3) * x_new_ + ((s3 - s2) * h) * k7_;
-        output(t_out, std::as_const(x_out_));
-      }
+        const double u = (t_out - t) / h;
+        const double u2 = u * u, u3 = u2 * u;
+        x_out_ = (2.0 * u3 - 3.0 * u2 + 1.0) * x + ((u3 - 2.0 * u2 + u) * h) * k1_ +
+                 (3.0 * u2 - 2.0 * u3) * x_new_ + ((u3 - u2) * h) * k7_;
+      });
       x = x_new_;
       k1_ = k7_;
       record_step(stats, h);

@@ -20,6 +20,7 @@
 #include "core/integrator.hpp"
 #include "core/oleo.hpp"
 #include "core/types.hpp"
+#include "tests/support/sample_oleo.hpp"
 
 namespace dicamp::core {
 namespace {
@@ -110,31 +111,6 @@ TEST(OleoDrop, LinearSpringPeakStrokeAndTimeMatchTheClosedForm) {
   EXPECT_LT(time_error, 1e-8);
 }
 
-// The gas oleo of the unit tests with damping, a compression relief valve and friction.
-OleoParams damped_gas_oleo() {
-  OleoParams p;
-  p.stroke_max_m = 0.25;
-  p.piston_area_m2 = 5e-3;
-  p.precharge_pressure_pa = 3e6;
-  p.gas_volume_m3 = 1.5e-3;
-  p.polytropic_exponent = 1.3;
-  p.extension_stiffness_n_m = 5e7;
-  // Narrow enough that the cubic's dip below the branches, k_ext d / 4 = 1.25 kN at s = 0, is
-  // small against the 14.5 kN extended gas force.
-  p.transition_m = 1e-4;
-  p.bottoming_stiffness_n_m = 1e8;
-  p.compression_damping.stage_count = 2;
-  p.compression_damping.stages[0] = {0.0, 2e4, 1.0};
-  p.compression_damping.stages[1] = {0.3, 5e3, 2.0};
-  p.compression_damping.relief = {true, 50e3, 3e3};
-  p.extension_damping.stage_count = 1;
-  p.extension_damping.stages[0] = {0.0, 6e4, 1.0};
-  p.seal_friction_n = 500.0;
-  p.bearing_friction_coeff = 0.1;
-  p.friction_decay_s_m = 100.0;
-  return p;
-}
-
 // Closed-form work of the gas spring from a to b (0 < a < b <= stroke_max_m):
 // integral A (p0 (V0/(V0 - A s))^n - p_atm) ds = p0 V0^n / (n - 1) [(V0 - A s)^(1-n)] - p_atm A s.
 double gas_work(const OleoParams& p, double a, double b) {
@@ -145,7 +121,7 @@ double gas_work(const OleoParams& p, double a, double b) {
 }
 
 TEST(OleoDrop, GasSpringWithDampingBalancesEnergyAtPeakStroke) {
-  const OleoParams oleo = damped_gas_oleo();
+  const OleoParams oleo = test::sample_drop_oleo();
   ASSERT_EQ(validate(oleo), std::nullopt);
   const std::vector<Sample> samples = drop(oleo);
   const Sample& peak = samples[peak_index(samples)];
@@ -188,7 +164,7 @@ TEST(OleoDrop, StaticStrokeIsAnEquilibrium) {
   // Started at oleo_static_stroke(m g) at rest, nothing moves: damping and friction vanish at
   // v = 0 and the spring carries the weight. Over 1 s the stroke may drift only by the
   // equilibrium residual (~1e-14 stroke_max_m of Newton tolerance) times k/m t^2: ~1e-12 m.
-  const OleoParams oleo = damped_gas_oleo();
+  const OleoParams oleo = test::sample_drop_oleo();
   const double s_static = oleo_static_stroke(oleo, kMass * kGravity);
   IntegratorOptions options;
   options.rel_tol = 1e-10;
