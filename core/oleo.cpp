@@ -146,10 +146,12 @@ double oleo_static_stroke(const OleoParams& params, double load_n) {
   const double s_max = params.stroke_max_m;
   // Bracket the root; every branch has positive stiffness, so widening terminates.
   double lo = 0.0, hi = s_max;
-  for (double span = s_max; spring(params, lo).force > load_n && span < 1e12; span *= 2.0)
+  for (double span = s_max; spring(params, lo).force > load_n && span < 1e12; span *= 2.0) {
     lo -= span;
-  for (double span = s_max; spring(params, hi).force < load_n && span < 1e12; span *= 2.0)
+  }
+  for (double span = s_max; spring(params, hi).force < load_n && span < 1e12; span *= 2.0) {
     hi += span;
+  }
   const double tolerance = 1e-14 * s_max;
   double s = 0.5 * (lo + hi);
   for (int i = 0; i < 200 && hi - lo > tolerance; ++i) {
