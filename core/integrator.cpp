@@ -66,13 +66,14 @@ std::string max_steps_reason(double t, std::int64_t max_steps) {
   return "max_steps = " + std::to_string(max_steps) + " reached at t = " + number_text(t) + " s";
 }
 
-std::string stopped_reason(double t) { return "stopped by the model at t = " + number_text(t) + " s"; }
+std::string stopped_reason(double t) {
+  return "stopped by the model at t = " + number_text(t) + " s";
+}
 
 void check_interval(double t0, double t1, double output_dt) {
   if (!std::isfinite(t0)) throw InputError("t0 = " + number_text(t0) + ": must be finite");
   if (!(std::isfinite(t1) && t1 >= t0)) {
-    throw InputError("t1 = " + number_text(t1) + ": must be finite and >= t0 = " +
-                     number_text(t0));
+    throw InputError("t1 = " + number_text(t1) + ": must be finite and >= t0 = " + number_text(t0));
   }
   if (!(std::isfinite(output_dt) && output_dt >= 0.0)) {
     throw InputError("output_dt = " + number_text(output_dt) +

@@ -44,10 +44,10 @@ struct IntegratorOptions {
   // radians when abs_tol is meant in millimetres).
   double rel_tol = 1e-6;
   double abs_tol = 1e-8;
-  double h_initial = 1e-3;  // s, clamped into [h_min, h_max]
-  double h_min = 1e-10;     // s; a step that must go below it ends the run (step_underflow)
-  double h_max = 0.05;      // s
-  double rk4_step = 1e-3;   // s; rk4 uses the largest uniform step <= this that lands on t1
+  double h_initial = 1e-3;      // s, clamped into [h_min, h_max]
+  double h_min = 1e-10;         // s; a step that must go below it ends the run (step_underflow)
+  double h_max = 0.05;          // s
+  double rk4_step = 1e-3;       // s; rk4 uses the largest uniform step <= this that lands on t1
   std::int64_t max_steps = -1;  // attempted steps (accepted + rejected); -1 = unlimited
   // PI controller of dopri5.f: h_new = h * clamp(safety * err^-(0.2 - 0.75 beta) * err_old^beta,
   // fac_min, fac_max). beta > 0 damps the step-size oscillation seen after kinks.
@@ -112,21 +112,29 @@ std::string max_steps_reason(double t, std::int64_t max_steps);
 std::string stopped_reason(double t);
 void check_interval(double t0, double t1, double output_dt);  // throws InputError
 
-// Output times t0 + k * output_dt, k = 1, 2, ..., up to t1 (the last one snapped onto t1 when
-// rounding puts it a hair beyond). Computed from k, not accumulated, so 10^7 outputs do not drift.
+// Output times k * output_dt in (t0, t1]: whole multiples, so a run split into segments (a
+// resumed case) samples the same instants as an unbroken one. Each time is computed from k, not
+// accumulated, so 10^7 outputs do not drift; the last one is snapped onto t1 when rounding puts
+// it a hair beyond.
 class OutputClock {
  public:
   OutputClock(double t0, double t1, double output_dt)
-      : t0_(t0), t1_(t1), dt_(output_dt), k_(1),
-        k_last_(output_dt > 0.0
-                    ? static_cast<std::int64_t>(std::floor((t1 - t0) / output_dt * (1.0 + 1e-12)))
-                    : 0) {}
+      : t1_(t1),
+        dt_(output_dt),
+        k_(output_dt > 0.0 ? multiples_up_to(t0 / output_dt) + 1 : 1),
+        k_last_(output_dt > 0.0 ? multiples_up_to(t1 / output_dt) : 0) {}
   bool due(double t) const { return k_ <= k_last_ && time() <= t; }
-  double time() const { return std::min(t0_ + static_cast<double>(k_) * dt_, t1_); }
+  double time() const { return std::min(static_cast<double>(k_) * dt_, t1_); }
   void advance() { ++k_; }
 
  private:
-  double t0_, t1_, dt_;
+  // floor(q), forgiving the relative rounding of the division t / dt (t = 2.0, dt = 0.01 must
+  // count 200 multiples even if 2.0 / 0.01 comes out as 199.99999999999997).
+  static std::int64_t multiples_up_to(double q) {
+    return static_cast<std::int64_t>(std::floor(q + 1e-12 * std::max(1.0, std::abs(q))));
+  }
+
+  double t1_, dt_;
   std::int64_t k_, k_last_;
 };
 
@@ -160,7 +168,7 @@ inline constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 
 //   rhs(double t, const State& x, State& dxdt)
 //   after_step(double t, State& x) -> StepAction    after every accepted step, after the outputs
 //                                                  of that step (limit checks, discrete updates)
-//   output(double t, const State& x)               at t0 + k*output_dt in (t0, t1], from the
+//   output(double t, const State& x)               at k*output_dt in (t0, t1], from the
 //                                                  dense output; steps are never shortened for it
 template <int N>
 class OdeSolver {
@@ -233,8 +241,7 @@ class OdeSolver {
 
   // Runs after_step on an accepted state; false when the run must end (stats already set).
   template <class Rhs, class AfterStep>
-  bool after_accept(Rhs& rhs, AfterStep& after_step, double t, State& x,
-                    IntegrationStats& stats) {
+  bool after_accept(Rhs& rhs, AfterStep& after_step, double t, State& x, IntegrationStats& stats) {
     const StepAction action = after_step(t, x);
     if (action == StepAction::stop) {
       finish(stats, Termination::stopped_by_model, t, integrator_detail::stopped_reason(t));
@@ -252,9 +259,8 @@ class OdeSolver {
   }
 
   template <class Rhs, class AfterStep, class Output>
-  void run_dopri(Rhs& rhs, AfterStep& after_step, Output& output, double t0,
-                             double t1, State& x, integrator_detail::OutputClock& clock,
-                             IntegrationStats& stats) {
+  void run_dopri(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1, State& x,
+                 integrator_detail::OutputClock& clock, IntegrationStats& stats) {
     using namespace integrator_detail::dp;
     const IntegratorOptions& o = options_;
     const double expo1 = 0.2 - 0.75 * o.pi_beta;
@@ -330,6 +336,22 @@ class OdeSolver {
     return finish(stats, Termination::completed, t);
   }
 
+  // Outputs due in (t, t_new]: the step's end point itself, or interpolate(t_out) filling x_out_.
+  template <class Output, class Interpolate>
+  void emit_outputs(Output& output, integrator_detail::OutputClock& clock, double t_new,
+                    Interpolate&& interpolate) {
+    for (; clock.due(t_new); clock.advance()) {
+      const double t_out = clock.time();
+      if (t_out >= t_new) {
+        output(t_new, std::as_const(x_new_));
+      } else {
+        interpolate(t_out);
+        output(t_out, std::as_const(x_out_));
+      }
+    }
+  }
+
+  // Hairer's continuous extension (dopri5.f, contd5) of the step from (t, x) of length h.
   template <class Output>
   void emit_dopri_outputs(Output& output, integrator_detail::OutputClock& clock, double t,
                           double t_new, double h, const State& x) {
@@ -338,24 +360,17 @@ class OdeSolver {
     dense_bspl_ = h * k1_ - dense_diff_;
     dense_r4_ = dense_diff_ - h * k7_ - dense_bspl_;
     dense_r5_ = h * (d1 * k1_ + d3 * k3_ + d4 * k4_ + d5 * k5_ + d6 * k6_ + d7 * k7_);
-    for (; clock.due(t_new); clock.advance()) {
-      const double t_out = clock.time();
-      if (t_out >= t_new) {
-        output(t_new, std::as_const(x_new_));
-        continue;
-      }
+    emit_outputs(output, clock, t_new, [&](double t_out) {
       const double theta = (t_out - t) / h;
       const double theta1 = 1.0 - theta;
       x_out_ = x + theta * (dense_diff_ +
                             theta1 * (dense_bspl_ + theta * (dense_r4_ + theta1 * dense_r5_)));
-      output(t_out, std::as_const(x_out_));
-    }
+    });
   }
 
   template <class Rhs, class AfterStep, class Output>
-  void run_rk4(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1,
-                           State& x, integrator_detail::OutputClock& clock,
-                           IntegrationStats& stats) {
+  void run_rk4(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1, State& x,
+               integrator_detail::OutputClock& clock, IntegrationStats& stats) {
     const IntegratorOptions& o = options_;
     if (t1 <= t0) return finish(stats, Termination::completed, t0);
     // A uniform step that lands exactly on t1 keeps the order tests clean and t exact.
@@ -383,19 +398,13 @@ class OdeSolver {
         return finish(stats, Termination::diverged_nan, t,
                       integrator_detail::nonfinite_reason(t, false));
       }
-      for (; clock.due(t_new); clock.advance()) {
-        const double t_out = clock.time();
-        if (t_out >= t_new) {
-          output(t_new, std::as_const(x_new_));
-          continue;
-        }
+      emit_outputs(output, clock, t_new, [&](double t_out) {
         // Cubic Hermite on (x, k1) and (x_new, k7): O(h^4), the order of rk4 itself.
-        const double s = (t_out - t) / h;
-        const double s2 = s * s, s3 = s2 * s;
-        x_out_ = (2.0 * s3 - 3.0 * s2 + 1.0) * x + ((s3 - 2.0 * s2 + s) * h) * k1_ +
-                 (3.0 * s2 - 2.0 * s3) * x_new_ + ((s3 - s2) * h) * k7_;
-        output(t_out, std::as_const(x_out_));
-      }
+        const double u = (t_out - t) / h;
+        const double u2 = u * u, u3 = u2 * u;
+        x_out_ = (2.0 * u3 - 3.0 * u2 + 1.0) * x + ((u3 - 2.0 * u2 + u) * h) * k1_ +
+                 (3.0 * u2 - 2.0 * u3) * x_new_ + ((u3 - u2) * h) * k7_;
+      });
       x = x_new_;
       k1_ = k7_;
       record_step(stats, h);

@@ -56,7 +56,8 @@ SpringValue spring(const OleoParams& p, double s) {
       v.force = (1.0 + 2.0 * u) * w * w * y0 + u * w * w * length * k_ext +
                 u * u * (3.0 - 2.0 * u) * right.force - u * u * w * length * right.stiffness;
       v.stiffness = 6.0 * u * (u - 1.0) * (y0 - right.force) / length +
-                    (3.0 * u * u - 4.0 * u + 1.0) * k_ext + (3.0 * u * u - 2.0 * u) * right.stiffness;
+                    (3.0 * u * u - 4.0 * u + 1.0) * k_ext +
+                    (3.0 * u * u - 2.0 * u) * right.stiffness;
     }
   }
   for (int i = 0; i < p.stiffness_stage_count; ++i) {
@@ -86,7 +87,8 @@ double orifice_force(const OleoDampingCurve& curve, double speed) {
     const OleoDampingStage& stage = curve.stages[k];
     const bool last = k + 1 == curve.stage_count;
     const double v_end = last ? speed : std::min(speed, curve.stages[k + 1].v_start_m_s);
-    force += stage.coefficient * (power(v_end, stage.exponent) - power(stage.v_start_m_s, stage.exponent));
+    force += stage.coefficient *
+             (power(v_end, stage.exponent) - power(stage.v_start_m_s, stage.exponent));
     if (v_end == speed) break;
   }
   return force;
@@ -105,13 +107,15 @@ double oleo_spring_stiffness(const OleoParams& params, double stroke_m) {
 double oleo_damping_force(const OleoParams& params, double velocity_m_s, double spring_force_n) {
   if (velocity_m_s == 0.0) return 0.0;
   const bool compressing = velocity_m_s > 0.0;
-  const OleoDampingCurve& curve = compressing ? params.compression_damping : params.extension_damping;
+  const OleoDampingCurve& curve =
+      compressing ? params.compression_damping : params.extension_damping;
   const double speed = std::abs(velocity_m_s);
   double magnitude = orifice_force(curve, speed);
   if (curve.relief.enabled) {
     const double spring_along_motion = compressing ? spring_force_n : -spring_force_n;
-    magnitude = std::min(magnitude, std::max(curve.relief.crack_force_n - spring_along_motion, 0.0) +
-                                        curve.relief.open_damping_n_s_m * speed);
+    magnitude =
+        std::min(magnitude, std::max(curve.relief.crack_force_n - spring_along_motion, 0.0) +
+                                curve.relief.open_damping_n_s_m * speed);
   }
   return compressing ? magnitude : -magnitude;
 }
@@ -142,8 +146,12 @@ double oleo_static_stroke(const OleoParams& params, double load_n) {
   const double s_max = params.stroke_max_m;
   // Bracket the root; every branch has positive stiffness, so widening terminates.
   double lo = 0.0, hi = s_max;
-  for (double span = s_max; spring(params, lo).force > load_n && span < 1e12; span *= 2.0) lo -= span;
-  for (double span = s_max; spring(params, hi).force < load_n && span < 1e12; span *= 2.0) hi += span;
+  for (double span = s_max; spring(params, lo).force > load_n && span < 1e12; span *= 2.0) {
+    lo -= span;
+  }
+  for (double span = s_max; spring(params, hi).force < load_n && span < 1e12; span *= 2.0) {
+    hi += span;
+  }
   const double tolerance = 1e-14 * s_max;
   double s = 0.5 * (lo + hi);
   for (int i = 0; i < 200 && hi - lo > tolerance; ++i) {
@@ -176,27 +184,28 @@ std::optional<std::string> validate_damping(std::string_view name, const OleoDam
     const std::string field = prefix + ".stages[" + std::to_string(k) + "]";
     if (k == 0) {
       if (auto e = check_finite(field + ".v_start_m_s", st.v_start_m_s, st.v_start_m_s == 0.0,
-                              "must be 0 (the first stage starts at rest)")) {
+                                "must be 0 (the first stage starts at rest)")) {
         return e;
       }
     } else {
       const double previous = c.stages[k - 1].v_start_m_s;
       if (auto e = check_finite(field + ".v_start_m_s", st.v_start_m_s, st.v_start_m_s > previous,
-                              "must be > stages[" + std::to_string(k - 1) +
-                                  "].v_start_m_s = " + number_text(previous) +
-                                  " (breakpoints must increase)")) {
+                                "must be > stages[" + std::to_string(k - 1) + "].v_start_m_s = " +
+                                    number_text(previous) + " (breakpoints must increase)")) {
         return e;
       }
     }
     if (auto e = check_non_negative(field + ".coefficient", st.coefficient)) return e;
-    if (auto e = check_finite(field + ".exponent", st.exponent, st.exponent > 0.0 && st.exponent <= 4.0,
-                            "must be in (0, 4]")) {
+    if (auto e = check_finite(field + ".exponent", st.exponent,
+                              st.exponent > 0.0 && st.exponent <= 4.0, "must be in (0, 4]")) {
       return e;
     }
   }
   if (c.relief.enabled) {
-    if (auto e = check_non_negative(prefix + ".relief.crack_force_n", c.relief.crack_force_n)) return e;
-    if (auto e = check_non_negative(prefix + ".relief.open_damping_n_s_m", c.relief.open_damping_n_s_m)) {
+    if (auto e = check_non_negative(prefix + ".relief.crack_force_n", c.relief.crack_force_n))
+      return e;
+    if (auto e = check_non_negative(prefix + ".relief.open_damping_n_s_m",
+                                    c.relief.open_damping_n_s_m)) {
       return e;
     }
   }
@@ -211,30 +220,30 @@ std::optional<std::string> validate(const OleoParams& p) {
     if (auto e = check_positive("piston_area_m2", p.piston_area_m2)) return e;
     if (auto e = check_non_negative("atmospheric_pressure_pa", p.atmospheric_pressure_pa)) return e;
     if (auto e = check_finite("precharge_pressure_pa", p.precharge_pressure_pa,
-                            p.precharge_pressure_pa > p.atmospheric_pressure_pa,
-                            "must be > atmospheric_pressure_pa = " +
-                                number_text(p.atmospheric_pressure_pa) + " (it is absolute)")) {
+                              p.precharge_pressure_pa > p.atmospheric_pressure_pa,
+                              "must be > atmospheric_pressure_pa = " +
+                                  number_text(p.atmospheric_pressure_pa) + " (it is absolute)")) {
       return e;
     }
     const double swept = p.piston_area_m2 * p.stroke_max_m;
     if (auto e = check_finite("gas_volume_m3", p.gas_volume_m3, p.gas_volume_m3 > swept,
-                            "must be > piston_area_m2 * stroke_max_m = " + number_text(swept) +
-                                " (the gas would reach zero volume before full stroke)")) {
+                              "must be > piston_area_m2 * stroke_max_m = " + number_text(swept) +
+                                  " (the gas would reach zero volume before full stroke)")) {
       return e;
     }
     if (auto e = check_finite("polytropic_exponent", p.polytropic_exponent,
-                            p.polytropic_exponent >= 1.0 && p.polytropic_exponent <= 1.4,
-                            "must be in [1, 1.4] (isothermal to adiabatic)")) {
+                              p.polytropic_exponent >= 1.0 && p.polytropic_exponent <= 1.4,
+                              "must be in [1, 1.4] (isothermal to adiabatic)")) {
       return e;
     }
   } else {
     if (auto e = check_positive("linear_stiffness_n_m", p.linear_stiffness_n_m)) return e;
   }
   if (auto e = check_positive("extension_stiffness_n_m", p.extension_stiffness_n_m)) return e;
-  if (auto e = check_finite("transition_m", p.transition_m,
-                          p.transition_m > 0.0 && p.transition_m < 0.5 * p.stroke_max_m,
-                          "must be > 0 and < stroke_max_m / 2 = " +
-                              number_text(0.5 * p.stroke_max_m))) {
+  if (auto e = check_finite(
+          "transition_m", p.transition_m,
+          p.transition_m > 0.0 && p.transition_m < 0.5 * p.stroke_max_m,
+          "must be > 0 and < stroke_max_m / 2 = " + number_text(0.5 * p.stroke_max_m))) {
     return e;
   }
   if (auto e = check_non_negative("bottoming_stiffness_n_m", p.bottoming_stiffness_n_m)) return e;
@@ -242,7 +251,8 @@ std::optional<std::string> validate(const OleoParams& p) {
   for (int i = 0; i < p.stiffness_stage_count; ++i) {
     const std::string field = "stiffness_stages[" + std::to_string(i) + "]";
     if (auto e = check_non_negative(field + ".start_m", p.stiffness_stages[i].start_m)) return e;
-    if (auto e = check_positive(field + ".stiffness_n_m", p.stiffness_stages[i].stiffness_n_m)) return e;
+    if (auto e = check_positive(field + ".stiffness_n_m", p.stiffness_stages[i].stiffness_n_m))
+      return e;
   }
   if (auto e = validate_damping("compression_damping", p.compression_damping)) return e;
   if (auto e = validate_damping("extension_damping", p.extension_damping)) return e;
