@@ -39,25 +39,23 @@ SpringValue primary_spring(const OleoParams& p, double s) {
 SpringValue spring(const OleoParams& p, double s) {
   const double d = p.transition_m;
   SpringValue v{};
-  if (s >= d) {
+  if (s >= 0.0) {
     v = primary_spring(p, s);
   } else {
-    const double f_extended = primary_spring(p, 0.0).force;
+    const SpringValue extended = primary_spring(p, 0.0);
     const double k_ext = p.extension_stiffness_n_m;
     if (s <= -d) {
-      v = {f_extended + k_ext * s, k_ext};
+      v = {extended.force + k_ext * s, k_ext};
     } else {
-      // Cubic Hermite from the extension line at -d to the primary curve at +d.
-      const SpringValue right = primary_spring(p, d);
-      const double y0 = f_extended - k_ext * d;
-      const double length = 2.0 * d;
-      const double u = (s + d) / length;
+      // Cubic Hermite from the extension line at -d to the primary curve at 0.
+      const double y0 = extended.force - k_ext * d;
+      const double u = (s + d) / d;
       const double w = 1.0 - u;
-      v.force = (1.0 + 2.0 * u) * w * w * y0 + u * w * w * length * k_ext +
-                u * u * (3.0 - 2.0 * u) * right.force - u * u * w * length * right.stiffness;
-      v.stiffness = 6.0 * u * (u - 1.0) * (y0 - right.force) / length +
+      v.force = (1.0 + 2.0 * u) * w * w * y0 + u * w * w * d * k_ext +
+                u * u * (3.0 - 2.0 * u) * extended.force - u * u * w * d * extended.stiffness;
+      v.stiffness = 6.0 * u * (u - 1.0) * (y0 - extended.force) / d +
                     (3.0 * u * u - 4.0 * u + 1.0) * k_ext +
-                    (3.0 * u * u - 2.0 * u) * right.stiffness;
+                    (3.0 * u * u - 2.0 * u) * extended.stiffness;
     }
   }
   for (int i = 0; i < p.stiffness_stage_count; ++i) {

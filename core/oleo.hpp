@@ -87,10 +87,11 @@ struct OleoParams {
   double linear_stiffness_n_m = 0.0;
 
   // Extension stop for s < 0: F = F(0) + extension_stiffness_n_m * s. A cubic over
-  // [-transition_m, +transition_m] joins it to the primary curve matching force and stiffness
-  // at both ends, so F and dF/ds are continuous everywhere. At s = 0 the cubic lies
-  // (extension_stiffness_n_m - dF_gas/ds) * transition_m / 4 below F_gas(0): keep transition_m
-  // well under F_gas(0) / extension_stiffness_n_m (e.g. 0.1 mm for 14.5 kN and 5e7 N/m).
+  // [-transition_m, 0] joins it to the primary curve, matching force and stiffness at both ends,
+  // so F and dF/ds are continuous everywhere. The band lies wholly in the extension stop: the
+  // primary (gas) curve is exact for every s >= 0, and the cubic is monotone and stays between
+  // the stop line and F(0) (its secant slope equals the stop stiffness, its end slopes are the
+  // stop's and the gas's).
   double extension_stiffness_n_m = 0.0;
   double transition_m = 1e-3;
 

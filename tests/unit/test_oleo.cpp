@@ -55,29 +55,34 @@ TEST(OleoGasSpring, TransitionMatchesForceAndStiffnessOfBothBranches) {
   // One-sided limits 1e-12 m either side of +-d. Force: what is left after removing the slope
   // over the 2e-12 m gap is rounding (~1e-10 N at 1e5 N). Stiffness: may differ by F'' * 2e-12
   // with the cubic's F'' <~ k_ext / d = 2.5e10 N/m^2, < 0.1 N/m, i.e. 1e-6 of the larger slope.
-  for (double edge : {-d, d}) {
+  for (double edge : {-d, 0.0}) {
     const double below = edge - 1e-12, above = edge + 1e-12;
     const double k_below = oleo_spring_stiffness(p, below);
     const double k_above = oleo_spring_stiffness(p, above);
     const double jump = oleo_spring_force(p, above) - oleo_spring_force(p, below) -
                         0.5 * (k_below + k_above) * (above - below);
     EXPECT_NEAR(jump, 0.0, 1e-6) << edge;
-    EXPECT_NEAR(k_below, k_above, 1e-6 * std::max(k_below, k_above)) << edge;
+    // The one-sided stiffnesses may differ by F'' * 2e-12 with the cubic's F'' <~ 2 k_ext / d
+    // = 1e11 N/m^2 for this band: < 0.5 N/m.
+    EXPECT_NEAR(k_below, k_above, 0.5) << edge;
   }
-  // Mid-band the cubic is the Hermite midpoint (y0 + y1)/2 + (2d/8)(m0 - m1) of its end data,
-  // i.e. (k_ext - k_gas) d / 4 below F_gas(0) to first order (the dip documented in oleo.hpp).
+  // The band lies in the extension stop: the gas law is exact from s = 0 on (no dip below
+  // F_gas(0)), and through the band the force rises monotonically between the stop line and
+  // F_gas(0).
   OleoParams no_band = p;
   no_band.transition_m = 1e-9;
-  const double f_gas0 = oleo_spring_force(no_band, 1e-9);  // F_gas(0) to ~1e-4 N
-  const double y0 = f_gas0 - 5e7 * d, y1 = oleo_spring_force(p, d);
-  const double m1 = oleo_spring_stiffness(p, d);
-  EXPECT_NEAR(oleo_spring_force(p, 0.0), 0.5 * (y0 + y1) + 0.25 * d * (5e7 - m1), 1e-3);
-  // The band ends on the branches' own values.
+  const double f_gas0 = oleo_spring_force(p, 0.0);
+  EXPECT_NEAR(f_gas0, oleo_spring_force(no_band, 0.0), 1e-9 * f_gas0);
+  EXPECT_NEAR(oleo_spring_force(p, 1e-4), oleo_spring_force(no_band, 1e-4), 1e-9 * f_gas0);
+  double prev = oleo_spring_force(p, -d);
+  for (double s = -d; s <= 0.0; s += d / 200) {
+    const double f = oleo_spring_force(p, s);
+    EXPECT_GE(f, prev - 1e-9);
+    EXPECT_LE(f, f_gas0 + 1e-9);
+    EXPECT_GE(f, f_gas0 + 5e7 * s - 1e-9);
+    prev = f;
+  }
   EXPECT_NEAR(oleo_spring_stiffness(p, -d), 5e7, 1e-3);
-  OleoParams wide = p;  // same gas curve, evaluated away from its band
-  wide.transition_m = 1e-4;
-  EXPECT_NEAR(oleo_spring_stiffness(p, d), oleo_spring_stiffness(wide, d), 1e-6);
-  EXPECT_NEAR(oleo_spring_force(p, d), oleo_spring_force(wide, d), 1e-6);
 }
 
 TEST(OleoGasSpring, StiffnessIsTheDerivativeOfTheForceEverywhere) {
@@ -91,7 +96,7 @@ TEST(OleoGasSpring, StiffnessIsTheDerivativeOfTheForceEverywhere) {
   // where F'' steps and a central difference is off by ds * jump(F'') / 4 ~ 100 N/m.
   const double ds = 1e-7;
   auto skip = [&](double s) {
-    for (double x : {-p.transition_m, p.transition_m, 0.18, p.stroke_max_m}) {
+    for (double x : {-p.transition_m, 0.0, 0.18, p.stroke_max_m}) {
       if (std::abs(s - x) < 2 * ds) return true;
     }
     return false;
