@@ -79,7 +79,7 @@ void read_motion(const TomlTableReader& m, CaseSpec& c) {
   m.finish();
 }
 
-void read_solver(const TomlTableReader& s, SimulationOptions& o) {
+void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftModel& model) {
   auto& in = o.integrator;
   in.method = s.optional_enum("integrator", Integrator::dopri54, kIntegratorNames);
   in.rel_tol = s.optional_double("rel_tol", 1e-6, Rule::range(1e-14, 1e-1));
@@ -89,10 +89,30 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o) {
   in.h_max = s.optional_double("h_max_s", 0.05, Rule::positive());
   in.rk4_step = s.optional_double("rk4_step_s", 1e-3, Rule::positive());
   in.max_steps = s.optional_int64("max_steps", -1);
-  if (s.has("freeze")) {
-    // e.g. freeze = ["aircraft_rotation", "aircraft_x", "station:nose"]
-    const auto v = s.optional_string("freeze_note", "");
-    (void)v;
+  // DOF subsets: freeze = ["aircraft_x", "aircraft_y", "aircraft_z", "aircraft_roll",
+  // "aircraft_pitch", "aircraft_yaw", "aircraft_translation", "aircraft_rotation",
+  // "stations", "station:<name>"]
+  for (const std::string& f : s.string_array("freeze")) {
+    static constexpr std::array<std::string_view, 6> axes{"aircraft_x", "aircraft_y", "aircraft_z",
+                                                          "aircraft_roll", "aircraft_pitch", "aircraft_yaw"};
+    bool known = false;
+    for (int k = 0; k < 6; ++k) {
+      if (f != axes[static_cast<std::size_t>(k)]) continue;
+      (k < 3 ? o.dofs.translation[static_cast<std::size_t>(k)] : o.dofs.rotation[static_cast<std::size_t>(k - 3)]) = false;
+      known = true;
+    }
+    if (f == "aircraft_translation") { o.dofs.translation = {false, false, false}; known = true; }
+    if (f == "aircraft_rotation") { o.dofs.rotation = {false, false, false}; known = true; }
+    if (f == "stations") { o.dofs.station = {false, false, false}; known = true; }
+    if (f.rfind("station:", 0) == 0) {
+      const std::string name = f.substr(8);
+      for (std::size_t i = 0; i < model.stations.size(); ++i)
+        if (model.stations[i].name == name) { o.dofs.station[i] = false; known = true; }
+      if (!known) s.fail("freeze", "\"" + f + "\": no station named " + name);
+    }
+    if (!known)
+      s.fail("freeze", "\"" + f + "\": unknown DOF (valid: aircraft_x/y/z/roll/pitch/yaw, "
+                       "aircraft_translation, aircraft_rotation, stations, station:<name>)");
   }
   if (auto e = validate(in)) s.fail("rel_tol", *e);
   s.finish();
@@ -136,7 +156,7 @@ CaseSpec read_case(const TomlTableReader& root) {
     op->finish();
   }
   read_motion(root.required_table("motion"), c);
-  if (const auto s = root.optional_table("solver")) read_solver(*s, o);
+  if (const auto s = root.optional_table("solver")) read_solver(*s, o, *c.aircraft);
   if (const auto out = root.optional_table("output")) {
     c.channels = out->optional_string("channels", "*");
     out->finish();

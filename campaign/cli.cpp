@@ -22,6 +22,8 @@ struct Subcommand {
 constexpr std::array kSubcommands{
     Subcommand{"seaway", "synthesize a 6-DOF ship-motion record for a sea state, heading, speed",
                &cmd_seaway},
+    Subcommand{"simulate", "run one case file: aircraft on the moving deck, peaks, events, time series",
+               &cmd_simulate},
 };
 
 void print_usage(std::ostream& os) {

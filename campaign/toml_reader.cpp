@@ -360,6 +360,22 @@ std::vector<double> TomlTableReader::double_array(std::string_view key, std::siz
   return out;
 }
 
+std::vector<std::string> TomlTableReader::string_array(std::string_view key) const {
+  const toml::node* node = lookup(*state_, key);
+  if (node == nullptr) return {};
+  const std::string name = dotted(key);
+  const auto* array = node->as_array();
+  if (array == nullptr) fail_value(*state_, name, *node, "expected an array of strings");
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < array->size(); ++i) {
+    const auto* str = array->get(i)->as_string();
+    if (str == nullptr)
+      fail_value(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), "expected a string");
+    out.push_back(str->get());
+  }
+  return out;
+}
+
 std::optional<TomlTableReader> TomlTableReader::optional_table(std::string_view key) const {
   const toml::node* node = lookup(*state_, key);
   if (node == nullptr) return std::nullopt;

@@ -95,6 +95,8 @@ class TomlTableReader {
 
   // Sub-tables (standard, dotted-key or inline). Asking twice for the same key returns a handle
   // on the same reader, so keys read through either count.
+  // Array of strings; empty when the key is absent.
+  std::vector<std::string> string_array(std::string_view key) const;
   std::optional<TomlTableReader> optional_table(std::string_view key) const;
   TomlTableReader required_table(std::string_view key) const;
   // Array of tables ([[key]] or an inline array of inline tables), prefixes "key[i]".

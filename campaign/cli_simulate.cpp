@@ -1,0 +1,105 @@
+// `dicamp simulate`: run one case file and print its summary (the solver's standalone driver).
+#include <boost/program_options.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "campaign/case_config.hpp"
+#include "campaign/cli.hpp"
+#include "campaign/record_output.hpp"
+#include "core/error.hpp"
+
+namespace po = boost::program_options;
+
+namespace dicamp::campaign {
+namespace {
+
+class SeriesSink : public core::ChannelSink {
+ public:
+  SeriesSink(Record& r, std::vector<int> idx) : rec_(r), idx_(std::move(idx)) {}
+  void on_sample(double t, std::span<const double> v) override {
+    rec_.columns[0].push_back(t);
+    for (std::size_t k = 0; k < idx_.size(); ++k) rec_.columns[k + 1].push_back(v[static_cast<std::size_t>(idx_[k])]);
+  }
+
+ private:
+  Record& rec_;
+  std::vector<int> idx_;
+};
+
+}  // namespace
+
+int cmd_simulate(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp simulate: run one case (aircraft on the moving deck) and print peaks, events and\n"
+      "run time; optionally write the selected channels' time series.\n\n"
+      "usage: dicamp simulate case.toml [--duration s] [--channels pattern] [--out case.h5|.csv]\n\n"
+      "options");
+  opts.add_options()("help,h", "this help")
+      ("case", po::value<std::string>(), "case file (TOML)")
+      ("duration", po::value<double>(), "override [case] duration_s (s, after the ramp-in)")
+      ("channels", po::value<std::string>(), "channels to write and print, comma-separated globs "
+                                             "(e.g. 'gear.*.oleo.force,tire.*.fz'); default [output] channels")
+      ("out", po::value<std::string>(), "time series output, .csv or .h5")
+      ("list-channels", "print the available channels and exit");
+  po::positional_options_description pos;
+  pos.add("case", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("case")) throw InputError("a case file is required (see `dicamp simulate --help`)");
+  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  if (vm.count("duration")) {
+    const double d = vm["duration"].as<double>();
+    if (!(d > 0)) throw InputError("--duration " + std::to_string(d) + ": must be > 0");
+    spec.sim.duration_s = d;
+  }
+  if (vm.count("channels")) spec.channels = vm["channels"].as<std::string>();
+  PreparedCase pc = prepare_case(spec);
+  core::Simulation& sim = *pc.simulation;
+  const auto& reg = sim.channels();
+  if (vm.count("list-channels")) {
+    for (const auto& c : reg.all()) std::cout << c.name << " [" << c.unit << "]\n";
+    return kExitOk;
+  }
+  const std::vector<int> selected = reg.select(spec.channels);
+  if (selected.empty()) throw InputError("channels '" + spec.channels + "': no channel matches (see --list-channels)");
+
+  Record rec;
+  rec.add("time_s", "s");
+  for (int i : selected) rec.add(reg[i].name, reg[i].unit);
+  rec.attributes = {{"dicamp_version", DICAMP_VERSION}, {"case", spec.path}, {"aircraft", spec.aircraft->name},
+                    {"ship", spec.ship.name}};
+  SeriesSink sink(rec, selected);
+  const core::SimulationSummary s = sim.run(vm.count("out") ? &sink : nullptr);
+
+  const auto& in = s.integration;
+  std::printf("case %s: %s at t = %.3f s (%s, %lld steps, %lld rejected, h %.2e..%.2e s)\n",
+              spec.name.c_str(), std::string(core::termination_name(in.termination)).c_str(), in.t_end,
+              std::string(core::integrator_name(spec.sim.integrator.method)).c_str(),
+              static_cast<long long>(in.steps_accepted), static_cast<long long>(in.steps_rejected),
+              in.h_min_used, in.h_max_used);
+  std::printf("run time %.2f s, real-time factor %.1f (simulated %.1f s)\n", s.wall_s,
+              s.real_time_factor(), s.simulated_s);
+  std::printf("%-34s %14s %14s %14s %14s\n", "channel", "min", "max", "mean", "std");
+  for (int i : selected) {
+    const auto& st = s.stats[static_cast<std::size_t>(i)];
+    if (st.count == 0) continue;
+    std::printf("%-34s %14.6g %14.6g %14.6g %14.6g  %s\n", reg[i].name.c_str(), st.min, st.max,
+                st.mean(), st.stddev(), reg[i].unit.c_str());
+  }
+  if (s.events.empty()) std::printf("events: none\n");
+  for (const auto& e : s.events) std::printf("event %-12s t = %9.3f s  %s\n", e.name.c_str(), e.t, e.detail.c_str());
+  if (vm.count("out")) write_record(vm["out"].as<std::string>(), rec);
+  if (in.termination != core::Termination::completed) {
+    std::fprintf(stderr, "dicamp simulate: case diverged: %s\n", in.reason.c_str());
+    return kExitRunFailure;
+  }
+  return kExitOk;
+}
+
+}  // namespace dicamp::campaign
