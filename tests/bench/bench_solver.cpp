@@ -1,0 +1,50 @@
+// Solver core cost: real-time factor (simulated seconds per CPU second, one core) of the
+// reference helicopter on the frigate's deck in sea state 5, steps per simulated second, RHS
+// evaluations per step, and heap allocations per step (must be 0).
+#include <benchmark/benchmark.h>
+
+#include "campaign/case_config.hpp"
+#include "core/simulation.hpp"
+#include "tests/support/count_allocations.hpp"
+
+using namespace dicamp;
+
+namespace {
+
+void run_case(benchmark::State& state, const std::string& file) {
+  campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/" + file);
+  spec.sim.duration_s = 120.0;
+  spec.sim.ramp_s = 10.0;
+  campaign::PreparedCase pc = campaign::prepare_case(spec);
+  double simulated = 0, steps = 0, rhs = 0, allocs_per_step = 0;
+  for (auto _ : state) {
+    test::AllocationCounter a;
+    const auto s = pc.simulation->run();
+    const auto n = a.count();
+    // A second, longer run: the difference in allocations over the difference in steps is the
+    // per-step figure, independent of the fixed set-up allocations.
+    state.PauseTiming();
+    spec.sim.duration_s = 240.0;
+    campaign::PreparedCase longer = campaign::prepare_case(spec);
+    test::AllocationCounter b;
+    const auto s2 = longer.simulation->run();
+    allocs_per_step = static_cast<double>(b.count() - n) /
+                      static_cast<double>(s2.integration.steps_accepted - s.integration.steps_accepted);
+    spec.sim.duration_s = 120.0;
+    state.ResumeTiming();
+    simulated += s.simulated_s;
+    steps += static_cast<double>(s.integration.steps_accepted);
+    rhs += static_cast<double>(s.integration.rhs_evaluations);
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+  state.counters["steps_per_sim_s"] = steps / simulated;
+  state.counters["rhs_per_step"] = rhs / steps;
+  state.counters["allocs_per_step"] = allocs_per_step;
+}
+
+void BM_UnsecuredSS5(benchmark::State& state) { run_case(state, "ss5_unsecured.toml"); }
+
+}  // namespace
+
+BENCHMARK(BM_UnsecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK_MAIN();
