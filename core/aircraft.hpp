@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/oleo.hpp"
+#include "core/securing.hpp"
 #include "core/tire.hpp"
 #include "core/types.hpp"
 
@@ -50,11 +51,29 @@ struct StationParams {
   TireParams tire;
 };
 
+// Allowables checked every output sample; 0 = not checked.
+struct AircraftLimits {
+  double roll_rel_deg = 0.0, pitch_rel_deg = 0.0;
+  double oleo_force_n = 0.0, tire_fz_n = 0.0, tire_lateral_deflection_m = 0.0;
+  double probe_radial_n = 0.0, probe_vertical_n = 0.0, lashing_n = 0.0;
+  double turnover_roll_deg = 10.0;  // relative roll that counts as a turnover event
+};
+
+struct NamedPoint {
+  std::string name;
+  Vec3 position = Vec3::Zero();
+};
+
 struct AircraftModel {
   std::string name;
   double mass_kg = 10000.0;      // total, unsprung masses included
   Mat3 inertia_A = Mat3::Identity() * 1e4;  // total inertia about the CG, aircraft axes
   std::vector<StationParams> stations;
+  ProbeParams probe;
+  AeroParams aero;
+  RotorParams rotor;
+  AircraftLimits limits;
+  std::vector<NamedPoint> points;  // named airframe points: lashing eyes, clearance points
 
   double unsprung_mass() const {
     double m = 0;

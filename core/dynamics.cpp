@@ -170,6 +170,62 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
       ss.oleo = oleo;
     }
   }
+  // External loads on the sprung body: rotor, fuselage drag, probe, lashings.
+  auto apply = [&](const Vec3& F_E, const Vec3& r_E) {
+    b.segment<3>(0) += F_E;
+    b.segment<3>(3) += r_E.cross(F_E);
+  };
+  const double thrust = rotor_thrust_fraction(ctx, t);
+  if (model.rotor.fitted && ctx.rotor.mode != RotorMode::stopped) {
+    const Vec3 r_hub = R * model.rotor.hub_A;
+    const Vec3 air_A = R.transpose() * (ctx.air_velocity_E - v - w.cross(r_hub));
+    const Vec3 F_A = rotor_force(model.rotor, ctx.rotor, model.mass_kg * kGravity, air_A, thrust);
+    apply(R * F_A, r_hub);
+    if (eval) {
+      eval->rotor_force_A = F_A;
+      eval->rotor_thrust_fraction = -F_A.z() / (model.mass_kg * kGravity);
+    }
+  }
+  {
+    const Vec3 r_cp = R * model.aero.center_of_pressure_A;
+    const Vec3 air_A = R.transpose() * (ctx.air_velocity_E - v - w.cross(r_cp));
+    const Vec3 F_A = fuselage_drag(model.aero, air_A);
+    apply(R * F_A, r_cp);
+    if (eval) {
+      eval->aero_force_A = F_A;
+      eval->air_velocity_A = air_A;
+    }
+  }
+  if (model.probe.fitted && ctx.probe.engaged) {
+    const Vec3 r_tip = R * model.probe.tip_A;
+    const Vec3 tip_S = K.R_ES.transpose() * (p + r_tip - K.p_E);
+    const Vec3 v_tip_S = K.R_ES.transpose() * (v + w.cross(r_tip) - K.v_E) - K.w_S.cross(tip_S);
+    const Vec3 traverse(ctx.probe.traverse_speed_m_s, 0.0, 0.0);
+    const Vec3 d = tip_S - (ctx.probe.anchor_S + traverse * t);
+    const ProbeForce pf = probe_force(model.probe, ctx.probe, d, v_tip_S - traverse);
+    apply(K.R_ES * pf.force_S, r_tip);
+    if (eval) {
+      eval->probe = pf;
+      eval->probe_deflection_S = d;
+    }
+  }
+  for (std::size_t k = 0; k < ctx.lashings.size() && k < static_cast<std::size_t>(kMaxLashings); ++k) {
+    const LashingParams& l = ctx.lashings[k];
+    const Vec3 r_a = R * l.aircraft_A;
+    const Vec3 deck_E = K.p_E + K.R_ES * l.deck_S;
+    const Vec3 v_deck = K.v_E + K.R_ES * K.w_S.cross(l.deck_S);
+    const Vec3 span = deck_E - (p + r_a);
+    const double len = span.norm();
+    const Vec3 dir = span / std::max(len, 1e-9);
+    const double rate = dir.dot(v_deck - v - w.cross(r_a));
+    const double tension = lashing_tension(l, len, rate);
+    apply(tension * dir, r_a);
+    if (eval) {
+      eval->lashing_tension[k] = tension;
+      eval->lashing_length[k] = len;
+    }
+  }
+
   // Frozen DOFs and unused station slots: identity rows, zero acceleration.
   auto freeze = [&](int k) {
     M.row(k).setZero();
@@ -208,6 +264,50 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     eval->accel_E = a;
     eval->alpha_E = alpha;
   }
+}
+
+double rotor_thrust_fraction(const DynamicsContext& ctx, double t) {
+  if (ctx.rotor.mode != RotorMode::descent) return ctx.rotor.thrust_fraction;
+  if (ctx.touchdown_time < 0.0 || t <= ctx.touchdown_time) return ctx.rotor.thrust_fraction;
+  return ctx.rotor.thrust_fraction * std::exp(-(t - ctx.touchdown_time) / ctx.rotor.decay_time_s);
+}
+
+namespace {
+struct Pose {
+  Vec3 p;
+  Mat3 R;
+};
+Pose pose_of(const State& x) {
+  const Quat q(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]);
+  return {x.segment<3>(kPosition), q.normalized().toRotationMatrix()};
+}
+}  // namespace
+
+Vec3 probe_tip_S(const DynamicsContext& ctx, double t, const State& x) {
+  const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, t));
+  const Pose a = pose_of(x);
+  return K.R_ES.transpose() * (a.p + a.R * ctx.model->probe.tip_A - K.p_E);
+}
+
+double lashing_length(const DynamicsContext& ctx, double t, const State& x, const LashingParams& l) {
+  const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, t));
+  const Pose a = pose_of(x);
+  return (K.p_E + K.R_ES * l.deck_S - (a.p + a.R * l.aircraft_A)).norm();
+}
+
+bool any_wheel_in_contact(const DynamicsContext& ctx, double t, const State& x) {
+  const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, t));
+  const Pose a = pose_of(x);
+  const AircraftModel& m = *ctx.model;
+  for (std::size_t i = 0; i < m.stations.size(); ++i) {
+    const StationParams& st = m.stations[i];
+    const Vec3 axle = a.p + a.R * station_geometry(st, x[kStation + static_cast<int>(i)]).axle_A;
+    for (int j = 0; j < st.wheels; ++j) {
+      const Vec3 r_S = K.R_ES.transpose() * (axle + a.R * wheel_offset_A(st, j) - K.p_E);
+      if (r_S.z() + st.tire.radius_m - ctx.deck.z_S > 0.0) return true;
+    }
+  }
+  return false;
 }
 
 double mechanical_energy(const DynamicsContext& ctx, const State& x) {
@@ -260,16 +360,36 @@ double mechanical_energy(const DynamicsContext& ctx, const State& x) {
   return e;
 }
 
+namespace {
+Mat3 R_level(const Placement& pl) { return rotation_from_euler(0.0, 0.0, pl.yaw_rad); }
+}  // namespace
+
 State static_equilibrium(const DynamicsContext& ctx, const Placement& pl) {
   const AircraftModel& model = *ctx.model;
   const int n = static_cast<int>(model.stations.size());
   // 1. Body load on each station from statics of the footprint (x-y of the axles).
   Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, n);
   for (int i = 0; i < n; ++i) {
-    const Vec3 r = station_geometry(model.stations[i], 0.0).axle_A;
+    const Vec3 r = R_level(pl) * station_geometry(model.stations[i], 0.0).axle_A;
     A.col(i) << 1.0, r.x(), r.y();
   }
-  const Vec3 rhs(model.sprung_mass() * kGravity, 0.0, 0.0);
+  // Vertical loads the gear carries besides the weight: steady rotor thrust (up), probe preload
+  // and lashing pretensions (down, their vertical share at the level starting pose).
+  Vec3 rhs(model.sprung_mass() * kGravity, 0.0, 0.0);
+  auto add_vertical = [&](double fz, const Vec3& r_A) {
+    const Vec3 r = R_level(pl) * r_A;
+    rhs += Vec3(fz, fz * r.x(), fz * r.y());
+  };
+  if (model.rotor.fitted && ctx.rotor.mode == RotorMode::turning)
+    add_vertical(-ctx.rotor.thrust_fraction * model.mass_kg * kGravity, model.rotor.hub_A);
+  if (model.probe.fitted && ctx.probe.engaged) add_vertical(ctx.probe.preload_n, model.probe.tip_A);
+  for (const auto& l : ctx.lashings) {
+    if (l.mode == LashingMode::slack) continue;
+    const Vec3 a = Vec3(pl.x_S, pl.y_S, 0.0) + R_level(pl) * l.aircraft_A;
+    const Vec3 span = l.deck_S - a;
+    if (span.norm() > 0) add_vertical(l.pretension_n * span.z() / span.norm(), l.aircraft_A);
+  }
+  // Moments are taken about the CG in the rows x, y: A holds axle x, y in the yawed frame.
   const Eigen::VectorXd body_load = A.completeOrthogonalDecomposition().solve(rhs);
 
   State x = State::Zero();

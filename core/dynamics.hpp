@@ -56,7 +56,14 @@ struct DynamicsContext {
   MotionSample fixed_ship;
   double ramp_s = 0.0;                // ship motion fades in over [0, ramp_s]
   Mat3 inertia_body_A = Mat3::Identity();  // sprung-body inertia (precomputed)
+  ProbeEngagement probe;
+  std::vector<LashingParams> lashings;  // rest lengths resolved at the start
+  RotorSetup rotor;
+  double touchdown_time = -1.0;         // first wheel contact (rotor thrust decay starts)
+  Vec3 air_velocity_E = Vec3::Zero();   // true wind plus the ship's mean speed, earth axes
 };
+
+inline constexpr int kMaxLashings = 8;
 
 // Fills the precomputed parts of the context (sprung inertia without the point masses).
 void prepare_context(DynamicsContext& ctx);
@@ -84,7 +91,22 @@ struct Evaluation {
   Mat3 R_EA;
   Vec3 accel_E = Vec3::Zero(), alpha_E = Vec3::Zero();
   std::array<StationState, kMaxStations> stations{};
+  ProbeForce probe;
+  Vec3 probe_deflection_S = Vec3::Zero();
+  std::array<double, kMaxLashings> lashing_tension{};
+  std::array<double, kMaxLashings> lashing_length{};
+  Vec3 aero_force_A = Vec3::Zero(), rotor_force_A = Vec3::Zero();
+  Vec3 air_velocity_A = Vec3::Zero();  // apparent wind at the centre of pressure
+  double rotor_thrust_fraction = 0.0;
 };
+
+// Thrust fraction of weight at t (descent: constant until touchdown, then exponential decay).
+double rotor_thrust_fraction(const DynamicsContext& ctx, double t);
+// Positions of the probe tip and the lashing ends at a state (ship axes), for resolving anchors
+// and rest lengths at the start.
+Vec3 probe_tip_S(const DynamicsContext& ctx, double t, const State& x);
+double lashing_length(const DynamicsContext& ctx, double t, const State& x, const LashingParams& l);
+bool any_wheel_in_contact(const DynamicsContext& ctx, double t, const State& x);
 
 MotionSample ship_motion_at(const DynamicsContext& ctx, double t);
 

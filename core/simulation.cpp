@@ -1,5 +1,6 @@
 #include "core/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -7,6 +8,8 @@
 namespace dicamp::core {
 namespace {
 using namespace state_index;
+
+constexpr int kWheelChannels = 6;  // fz, fx, fy, deflection, lateral_deflection, sliding
 
 // Per-component absolute-tolerance scales: the error norm compares like with like (metres,
 // radians, newtons of tire force).
@@ -24,6 +27,19 @@ Vec3 euler_zyx(const Mat3& R) {
               std::atan2(R(1, 0), R(0, 0)));
 }
 
+double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (p - (a + u * ab)).norm();
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 }  // namespace
 
 std::optional<std::string> validate(const SimulationOptions& o) {
@@ -33,6 +49,10 @@ std::optional<std::string> validate(const SimulationOptions& o) {
   else if (!(o.output_rate_hz > 0)) os << "output_rate_hz = " << o.output_rate_hz << ": must be > 0";
   else if (!(o.ramp_s >= 0)) os << "ramp_s = " << o.ramp_s << ": must be >= 0";
   else if (auto e2 = validate(o.deck.friction)) return "deck." + *e2;
+  else if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings)) os << "lashings: at most " << kMaxLashings;
+  else if (!(o.initial_height_m >= 0)) os << "initial_height_m = " << o.initial_height_m << ": must be >= 0";
+  else if (o.rotor.mode == RotorMode::descent && !(o.rotor.decay_time_s > 0))
+    os << "rotor.decay_time_s = " << o.rotor.decay_time_s << ": must be > 0";
   else return std::nullopt;
   return os.str();
 }
@@ -48,7 +68,23 @@ Simulation::Simulation(std::shared_ptr<const AircraftModel> model, SimulationOpt
   ctx_.motion = motion_.get();
   ctx_.fixed_ship = fixed_ship;
   ctx_.ramp_s = motion_source_ ? options_.ramp_s : 0.0;
+  ctx_.probe = options_.probe;
+  ctx_.lashings = options_.lashings;
+  ctx_.rotor = options_.rotor;
+  // Air velocity over the deck in the frame moving with the ship: true wind from `from_rad`
+  // relative to the bow, plus the headwind of the ship's own speed.
+  const double c = std::cos(options_.wind.from_rad), s = std::sin(options_.wind.from_rad);
+  ctx_.air_velocity_E = Vec3(-options_.wind.speed_m_s * c - options_.ship_speed_m_s,
+                             -options_.wind.speed_m_s * s, 0.0);
   prepare_context(ctx_);
+  double x_max = -1e300;
+  for (std::size_t i = 0; i < model_->stations.size(); ++i) {
+    if (model_->stations[i].attach_A.x() > x_max) {
+      x_max = model_->stations[i].attach_A.x();
+      nose_station_ = static_cast<int>(i);
+    }
+  }
+  if (model_->stations.size() < 2) nose_station_ = -1;
   build_channels();
 }
 
@@ -76,19 +112,73 @@ void Simulation::build_channels() {
     for (int j = 0; j < s.wheels; ++j) {
       const std::string w = s.wheels == 1 ? s.name : s.name + (j == 0 ? "_port" : "_stbd");
       wheel_names_.push_back(w);
+      lateral_stiffness_.push_back(s.tire.lateral_stiffness_n_m);
       const std::string t = "tire." + w;
       c.add(t + ".fz", "N");
       c.add(t + ".fx", "N");
       c.add(t + ".fy", "N");
       c.add(t + ".deflection", "m");
+      c.add(t + ".lateral_deflection", "m");
       c.add(t + ".sliding", "1");
     }
   }
   idx_.tires_fz_total = c.add("tires.fz_total", "N");
+  idx_.probe = c.size();
+  if (model_->probe.fitted && options_.probe.engaged) {
+    for (const char* n : {"fx", "fy", "fz", "radial", "vertical"}) c.add(std::string("probe.") + n, "N");
+    for (const char* n : {"dx", "dy", "dz"}) c.add(std::string("probe.") + n, "m");
+  }
+  idx_.lashing = c.size();
+  for (const auto& l : options_.lashings) c.add("lashing." + l.name + ".tension", "N");
+  idx_.aero = c.size();
+  for (const char* n : {"fx", "fy", "fz"}) c.add(std::string("aero.drag.") + n, "N");
+  c.add("aero.apparent_wind", "m/s");
+  c.add("rotor.thrust_fraction", "1");
+  idx_.clearance = c.size();
+  for (const auto& cp : options_.clearances) c.add("clearance." + cp.name, "m");
 }
 
-State Simulation::initial_state() const {
+void Simulation::resolve_securing(const State& x) {
+  if (model_->probe.fitted && ctx_.probe.engaged) ctx_.probe.anchor_S = probe_tip_S(ctx_, 0.0, x);
+  for (auto& l : ctx_.lashings) {
+    const double len = lashing_length(ctx_, 0.0, x, l);
+    switch (l.mode) {
+      case LashingMode::slack: l.rest_length_m = len + l.slack_m; break;
+      case LashingMode::pretensioned: l.rest_length_m = len - l.pretension_n / l.stiffness_n_m; break;
+      case LashingMode::active: l.rest_length_m = len; break;
+    }
+  }
+}
+
+State Simulation::initial_state() {
+  ctx_.touchdown_time = -1.0;
   State x = static_equilibrium(ctx_, options_.placement);
+  resolve_securing(x);
+  bool pretensioned = model_->probe.fitted && ctx_.probe.engaged && ctx_.probe.preload_n != 0.0;
+  for (const auto& l : ctx_.lashings) pretensioned = pretensioned || l.mode != LashingMode::slack;
+  if (pretensioned) {
+    // Settle on the still deck (ship at its t = 0 pose) and re-resolve: the pretensions move
+    // the equilibrium, which in turn changes the pretensions; three passes converge to well
+    // below 0.1% of any pretension.
+    for (int k = 0; k < 3; ++k) {
+      DynamicsContext still = ctx_;
+      still.motion = nullptr;
+      still.fixed_ship = ship_motion_at(ctx_, 0.0);
+      OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
+      auto rhs = [&still](double t, const State& s, State& d) { evaluate_dynamics(still, t, s, d); };
+      solver.integrate(rhs, 0.0, 3.0, x);
+      x.segment<3>(kVelocity).setZero();
+      x.segment<3>(kOmega).setZero();
+      x.segment<kMaxStations>(kStationRate).setZero();
+      resolve_securing(x);
+    }
+  }
+  if (options_.initial_height_m > 0.0) {
+    // Landing: gear extended, tires unloaded, above the resting pose, sinking.
+    x.segment<kMaxStations>(kStation).setZero();
+    x[kPosition + 2] -= options_.initial_height_m;
+    x[kVelocity + 2] = options_.sink_speed_m_s;
+  }
   return x;
 }
 
@@ -130,18 +220,38 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   }
   k = idx_.wheel;
   double fz_total = 0;
+  std::size_t wi = 0;
   for (std::size_t i = 0; i < model_->stations.size(); ++i) {
-    for (int j = 0; j < model_->stations[i].wheels; ++j) {
+    for (int j = 0; j < model_->stations[i].wheels; ++j, ++wi) {
       const WheelState& w = ev.stations[i].wheels[j];
       out[k++] = w.fz;
       out[k++] = w.fx_wheel;
       out[k++] = w.fy_wheel;
       out[k++] = w.deflection;
+      out[k++] = lateral_stiffness_[wi] > 0 ? w.fy_wheel / lateral_stiffness_[wi] : 0.0;
       out[k++] = w.sliding ? 1.0 : 0.0;
       fz_total += w.fz;
     }
   }
   out[idx_.tires_fz_total] = fz_total;
+  k = idx_.probe;
+  if (model_->probe.fitted && options_.probe.engaged) {
+    for (int a = 0; a < 3; ++a) out[k++] = ev.probe.force_S[a];
+    out[k++] = ev.probe.radial;
+    out[k++] = ev.probe.vertical;
+    for (int a = 0; a < 3; ++a) out[k++] = ev.probe_deflection_S[a];
+  }
+  k = idx_.lashing;
+  for (std::size_t l = 0; l < options_.lashings.size(); ++l) out[k++] = ev.lashing_tension[l];
+  k = idx_.aero;
+  for (int a = 0; a < 3; ++a) out[k++] = ev.aero_force_A[a];
+  out[k++] = ev.air_velocity_A.norm();
+  out[k++] = ev.rotor_thrust_fraction;
+  k = idx_.clearance;
+  for (const auto& cp : options_.clearances) {
+    const Vec3 p_S = ev.ship.R_ES.transpose() * (x.segment<3>(kPosition) + ev.R_EA * cp.aircraft_A - ev.ship.p_E);
+    out[k++] = point_segment_distance(p_S, cp.object_a_S, cp.object_b_S);
+  }
 }
 
 SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
@@ -154,43 +264,120 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   const double t1 = (motion_source_ ? options_.ramp_s : 0.0) + options_.duration_s;
   const double stats_from = motion_source_ ? options_.ramp_s : 0.0;
   {
-    // Deck position of the CG at the start: slide and relative motion are measured from it.
+    // Deck position of the CG and footprint at the start: slide and relative motion are
+    // measured from them.
     const ShipKinematics K0 = ship_kinematics(ship_motion_at(ctx_, t0));
     initial_S_ = K0.R_ES.transpose() * (x.segment<3>(kPosition) - K0.p_E);
     footprint_set_ = false;
-    std::vector<double> scratch(static_cast<std::size_t>(nc));
-    channel_values(t0, x, scratch);  // sets the initial footprint
+    channel_values(t0, x, values);
   }
-  std::vector<bool> lifted(wheel_names_.size(), false), slid(wheel_names_.size(), false);
-  bool slide_reported = false;
+  const std::size_t n_wheels = wheel_names_.size();
+  std::vector<bool> lifted(n_wheels, false), slid(n_wheels, false), in_contact(n_wheels, false);
+  for (std::size_t w = 0; w < n_wheels; ++w)
+    in_contact[w] = values[static_cast<std::size_t>(idx_.wheel) + kWheelChannels * w] > 0.0;
+  bool slide_reported = false, turnover_reported = false, pitchback_reported = false;
+  bool touchdown_reported = false;
+  const AircraftLimits& lim = model_->limits;
+  // Limit checks: (channel index, allowable) pairs, each reported once.
+  struct Check {
+    int channel;
+    double allowable;
+  };
+  std::vector<Check> checks;
+  auto add_checks = [&](const std::string& pattern, double allowable) {
+    if (allowable > 0)
+      for (int c : channels_.select(pattern)) checks.push_back({c, allowable});
+  };
+  add_checks("aircraft.roll_rel_deg", lim.roll_rel_deg);
+  add_checks("aircraft.pitch_rel_deg", lim.pitch_rel_deg);
+  add_checks("gear.*.oleo.force", lim.oleo_force_n);
+  add_checks("tire.*.fz", lim.tire_fz_n);
+  add_checks("tire.*.lateral_deflection", lim.tire_lateral_deflection_m);
+  add_checks("probe.radial", lim.probe_radial_n);
+  add_checks("probe.vertical", lim.probe_vertical_n);
+  add_checks("lashing.*.tension", lim.lashing_n);
+  std::vector<bool> exceeded(checks.size(), false);
+  std::string stop_reason;
+  const int roll_rel = idx_.aircraft + 3;
+  const bool descent = model_->rotor.fitted && ctx_.rotor.mode == RotorMode::descent;
 
   auto rhs = [this](double t, const State& s, State& d) { evaluate_dynamics(ctx_, t, s, d); };
   auto output = [&](double t, const State& s) {
     channel_values(t, s, values);
     if (sink) sink->on_sample(t, values);
-    if (t < stats_from - 1e-12) return;
-    for (int c = 0; c < nc; ++c) summary.stats[static_cast<std::size_t>(c)].add(t, values[static_cast<std::size_t>(c)]);
-    if (!slide_reported && values[static_cast<std::size_t>(idx_.slide)] > options_.slide_threshold_m) {
-      slide_reported = true;
-      std::ostringstream os;
-      os << "CG moved " << values[static_cast<std::size_t>(idx_.slide)] << " m over the deck";
-      summary.events.push_back({"first_slide", t, os.str()});
-    }
-    for (std::size_t w = 0; w < wheel_names_.size(); ++w) {
-      const std::size_t base = static_cast<std::size_t>(idx_.wheel) + 5 * w;
-      if (!lifted[w] && values[base] == 0.0) {
+    // Blow-up: a case that capsizes or falls through the deck ends, marked failed.
+    const double roll = std::abs(values[static_cast<std::size_t>(roll_rel)]);
+    if (stop_reason.empty() && roll > 60.0) stop_reason = "blow-up: relative roll " + fmt(roll) + " deg > 60 deg";
+    for (std::size_t w = 0; w < n_wheels; ++w) {
+      const std::size_t base = static_cast<std::size_t>(idx_.wheel) + kWheelChannels * w;
+      const bool contact = values[base] > 0.0;
+      if (!lifted[w] && in_contact[w] && !contact) {
         lifted[w] = true;
         summary.events.push_back({"lift_off", t, wheel_names_[w]});
       }
-      if (!slid[w] && values[base + 4] > 0.5) {
+      in_contact[w] = contact;
+      if (!slid[w] && values[base + 5] > 0.5 && t >= stats_from) {
         slid[w] = true;
         summary.events.push_back({"tire_slide", t, wheel_names_[w]});
       }
     }
+    if (descent && !touchdown_reported) {
+      for (std::size_t w = 0; w < n_wheels; ++w) {
+        if (in_contact[w]) {
+          summary.events.push_back({"touchdown", t, wheel_names_[w]});
+          touchdown_reported = true;
+          break;
+        }
+      }
+    }
+    if (t < stats_from - 1e-12) return;
+    for (int c = 0; c < nc; ++c) summary.stats[static_cast<std::size_t>(c)].add(t, values[static_cast<std::size_t>(c)]);
+    if (!slide_reported && values[static_cast<std::size_t>(idx_.slide)] > options_.slide_threshold_m) {
+      slide_reported = true;
+      summary.events.push_back({"first_slide", t, "footprint moved " + fmt(values[static_cast<std::size_t>(idx_.slide)]) + " m over the deck"});
+    }
+    if (!turnover_reported && roll > lim.turnover_roll_deg) {
+      turnover_reported = true;
+      summary.events.push_back({"turnover", t, "relative roll " + fmt(roll) + " deg"});
+    }
+    if (!pitchback_reported && nose_station_ >= 0) {
+      bool nose_up = true, others_down = false;
+      std::size_t w = 0;
+      for (std::size_t i = 0; i < model_->stations.size(); ++i)
+        for (int j = 0; j < model_->stations[i].wheels; ++j, ++w) {
+          if (static_cast<int>(i) == nose_station_) nose_up = nose_up && !in_contact[w];
+          else others_down = others_down || in_contact[w];
+        }
+      if (nose_up && others_down) {
+        pitchback_reported = true;
+        summary.events.push_back({"pitchback", t, model_->stations[static_cast<std::size_t>(nose_station_)].name + " off the deck"});
+      }
+    }
+    for (std::size_t k = 0; k < checks.size(); ++k) {
+      const double v = std::abs(values[static_cast<std::size_t>(checks[k].channel)]);
+      if (!exceeded[k] && v > checks[k].allowable) {
+        exceeded[k] = true;
+        const std::string what = channels_[checks[k].channel].name + " = " + fmt(v) + " " +
+                                 channels_[checks[k].channel].unit + " > allowable " + fmt(checks[k].allowable);
+        summary.events.push_back({"limit_exceeded", t, what});
+        if (options_.stop_on_limit && stop_reason.empty()) stop_reason = "limit exceeded: " + what;
+      }
+    }
+  };
+  auto after_step = [&](double t, State& s) {
+    if (!stop_reason.empty()) return StepAction::stop;
+    if (descent && ctx_.touchdown_time < 0.0 && any_wheel_in_contact(ctx_, t, s)) {
+      ctx_.touchdown_time = t;  // the rotor thrust starts to decay: the derivative changes
+      return StepAction::state_changed;
+    }
+    return StepAction::proceed;
   };
   OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
-  summary.integration = solver.integrate(rhs, NoAfterStep{}, output, t0, t1, x,
-                                         1.0 / options_.output_rate_hz);
+  summary.integration = solver.integrate(rhs, after_step, output, t0, t1, x, 1.0 / options_.output_rate_hz);
+  if (summary.integration.termination == Termination::stopped_by_model) {
+    summary.stop_reason = stop_reason;
+    summary.integration.reason = stop_reason + " at t = " + fmt(summary.integration.t_end) + " s";
+  }
   summary.final_state = x;
   summary.simulated_s = summary.integration.t_end - t0;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

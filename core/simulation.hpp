@@ -1,7 +1,8 @@
-// One case of the aircraft-on-deck model: static equilibrium, integration with the adaptive
-// (or fixed-step) integrator, output channels at a fixed rate from the dense output, running
-// statistics and events. A Simulation is the per-case workspace (not thread-safe); the model and
-// the motion source it refers to are immutable and may be shared between threads.
+// One case of the aircraft-on-deck model: static equilibrium (settled with the securing devices'
+// pretensions), integration with the adaptive (or fixed-step) integrator, output channels at a
+// fixed rate from the dense output, running statistics, limit checks and events. A Simulation is
+// the per-case workspace (not thread-safe); the model and the motion source it refers to are
+// immutable and may be shared between threads.
 #pragma once
 
 #include <memory>
@@ -15,6 +16,18 @@
 
 namespace dicamp::core {
 
+struct WindSetup {
+  double speed_m_s = 0.0;  // true wind
+  double from_rad = 0.0;   // direction it blows FROM, relative to the ship's bow (90 = starboard)
+};
+
+// Minimum distance between an airframe point and a ship object (a segment; a point when a = b).
+struct ClearancePair {
+  std::string name;  // channel clearance.<name>
+  Vec3 aircraft_A = Vec3::Zero();
+  Vec3 object_a_S = Vec3::Zero(), object_b_S = Vec3::Zero();
+};
+
 struct SimulationOptions {
   IntegratorOptions integrator;
   double duration_s = 600.0;      // after the ramp-in
@@ -24,15 +37,27 @@ struct SimulationOptions {
   bool brakes_on = true;
   DeckParams deck;
   Placement placement;
-  double slide_threshold_m = 0.05;  // CG movement over the deck that counts as a slide
+  double slide_threshold_m = 0.05;  // footprint movement over the deck that counts as a slide
+  // Securing, rotor and wind.
+  ProbeEngagement probe;
+  std::vector<LashingParams> lashings;
+  RotorSetup rotor;
+  WindSetup wind;
+  double ship_speed_m_s = 0.0;      // mean speed: adds -U x to the air velocity over the deck
+  // Landing: start this far above the resting height, sinking at this speed, gear extended.
+  double initial_height_m = 0.0;
+  double sink_speed_m_s = 0.0;
+  std::vector<ClearancePair> clearances;
+  bool stop_on_limit = false;       // end the case at the first limit exceedance
 };
 
 std::optional<std::string> validate(const SimulationOptions& o);
 
 struct Event {
-  std::string name;    // "first_slide", "lift_off", "tire_slide"
+  std::string name;    // first_slide, tire_slide, lift_off, turnover, pitchback, touchdown,
+                       // limit_exceeded
   double t = 0.0;
-  std::string detail;  // which wheel, by how much
+  std::string detail;  // which wheel or channel, by how much
 };
 
 struct SimulationSummary {
@@ -42,7 +67,9 @@ struct SimulationSummary {
   State final_state = State::Zero();  // state at integration.t_end (warm starts, checks)
   double simulated_s = 0.0;
   double wall_s = 0.0;
+  std::string stop_reason;            // limit or blow-up that ended the case early
   double real_time_factor() const { return wall_s > 0 ? simulated_s / wall_s : 0.0; }
+  bool completed() const { return integration.termination == Termination::completed; }
 };
 
 // Receives every output sample (all channels, registry order).
@@ -54,14 +81,16 @@ class ChannelSink {
 
 class Simulation {
  public:
-  // motion: null for a fixed ship at `fixed_ship` (drop tests, static checks).
+  // motion: null for a fixed ship at `fixed_ship` (drop tests, static heel and trim).
   Simulation(std::shared_ptr<const AircraftModel> model, SimulationOptions options,
              std::shared_ptr<const MotionSource> motion, MotionSample fixed_ship = {});
 
   const ChannelRegistry& channels() const { return channels_; }
   const DynamicsContext& context() const { return ctx_; }
   const SimulationOptions& options() const { return options_; }
-  State initial_state() const;
+  // Static equilibrium, then (with pretensioned lashings or an engaged probe) settled on the
+  // still deck with the anchors and rest lengths re-resolved, so the pretensions hold at rest.
+  State initial_state();
 
   SimulationSummary run(ChannelSink* sink = nullptr) { return run_from(initial_state(), sink); }
   SimulationSummary run_from(State x0, ChannelSink* sink);
@@ -70,6 +99,7 @@ class Simulation {
 
  private:
   void build_channels();
+  void resolve_securing(const State& x);
   std::shared_ptr<const AircraftModel> model_;
   SimulationOptions options_;
   std::shared_ptr<const MotionSource> motion_source_;
@@ -78,8 +108,11 @@ class Simulation {
   ChannelRegistry channels_;
   struct Index {
     int ship = -1, aircraft = -1, slide = -1, station = -1, wheel = -1, tires_fz_total = -1;
+    int probe = -1, lashing = -1, aero = -1, clearance = -1;
   } idx_;
   std::vector<std::string> wheel_names_;
+  std::vector<double> lateral_stiffness_;  // per wheel, for the lateral deflection channel
+  int nose_station_ = -1;                  // forward-most station: pitchback = it lifts off
   Vec3 initial_S_ = Vec3::Zero();
   Vec3 initial_footprint_S_ = Vec3::Zero();
   bool footprint_set_ = false;
