@@ -154,6 +154,53 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
     s.finish();
     m.stations.push_back(st);
   }
+  if (const auto pr = root.optional_table("probe")) {
+    m.probe.fitted = true;
+    m.probe.tip_A = vec3(*pr, "tip_m");
+    m.probe.vertical_stiffness_n_m = pr->required_double("vertical_stiffness_n_m", Rule::positive());
+    m.probe.radial_stiffness_n_m = pr->required_double("radial_stiffness_n_m", Rule::positive());
+    m.probe.vertical_damping_n_s_m = pr->optional_double("vertical_damping_n_s_m", 0.0, Rule::non_negative());
+    m.probe.radial_damping_n_s_m = pr->optional_double("radial_damping_n_s_m", 0.0, Rule::non_negative());
+    pr->finish();
+  }
+  if (const auto ae = root.optional_table("aero")) {
+    m.aero.frontal_area_m2 = ae->required_double("frontal_area_m2", Rule::non_negative());
+    m.aero.side_area_m2 = ae->required_double("side_area_m2", Rule::non_negative());
+    m.aero.plan_area_m2 = ae->optional_double("plan_area_m2", 0.0, Rule::non_negative());
+    m.aero.cd_frontal = ae->optional_double("cd_frontal", 1.0, Rule::non_negative());
+    m.aero.cd_side = ae->optional_double("cd_side", 1.0, Rule::non_negative());
+    m.aero.cd_plan = ae->optional_double("cd_plan", 1.0, Rule::non_negative());
+    m.aero.center_of_pressure_A = vec3(*ae, "center_of_pressure_m");
+    ae->finish();
+  }
+  if (const auto ro = root.optional_table("rotor")) {
+    m.rotor.fitted = true;
+    m.rotor.hub_A = vec3(*ro, "hub_m");
+    m.rotor.max_force_fraction = ro->optional_double("max_force_fraction", 0.3, Rule::range(0.0, 1.0));
+    m.rotor.reference_wind_speed_m_s = core::knots2ms(ro->optional_double("reference_wind_speed_kn", 35.0, Rule::positive()));
+    m.rotor.aoa_saturation_rad = core::deg2rad(ro->optional_double("aoa_saturation_deg", 10.0, Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}));
+    ro->finish();
+  }
+  if (const auto li = root.optional_table("limits")) {
+    auto& l = m.limits;
+    l.roll_rel_deg = li->optional_double("roll_rel_deg", 0.0, Rule::non_negative());
+    l.pitch_rel_deg = li->optional_double("pitch_rel_deg", 0.0, Rule::non_negative());
+    l.oleo_force_n = li->optional_double("oleo_force_n", 0.0, Rule::non_negative());
+    l.tire_fz_n = li->optional_double("tire_fz_n", 0.0, Rule::non_negative());
+    l.tire_lateral_deflection_m = li->optional_double("tire_lateral_deflection_m", 0.0, Rule::non_negative());
+    l.probe_radial_n = li->optional_double("probe_radial_n", 0.0, Rule::non_negative());
+    l.probe_vertical_n = li->optional_double("probe_vertical_n", 0.0, Rule::non_negative());
+    l.lashing_n = li->optional_double("lashing_n", 0.0, Rule::non_negative());
+    l.turnover_roll_deg = li->optional_double("turnover_roll_deg", 10.0, Rule::positive());
+    li->finish();
+  }
+  for (const auto& pt : root.table_array("point")) {
+    core::NamedPoint np{pt.required_string("name"), vec3(pt, "position_m")};
+    for (const auto& prev : m.points)
+      if (prev.name == np.name) pt.fail("name", "\"" + np.name + "\": duplicate point name");
+    pt.finish();
+    m.points.push_back(np);
+  }
   if (auto e = core::validate(m)) root.fail("aircraft", *e);
   return m;
 }

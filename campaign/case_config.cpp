@@ -118,6 +118,106 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
   s.finish();
 }
 
+constexpr std::array<std::pair<std::string_view, RotorMode>, 3> kRotorModeNames{{
+    {"stopped", RotorMode::stopped}, {"turning", RotorMode::turning}, {"descent", RotorMode::descent}}};
+
+enum class SwivelSetting { as_fitted, aligned, misaligned };
+constexpr std::array<std::pair<std::string_view, SwivelSetting>, 3> kSwivelSettingNames{{
+    {"as_fitted", SwivelSetting::as_fitted}, {"aligned", SwivelSetting::aligned},
+    {"misaligned", SwivelSetting::misaligned}}};
+
+constexpr std::array<std::pair<std::string_view, LashingMode>, 3> kLashingModeNames{{
+    {"slack", LashingMode::slack}, {"pretensioned", LashingMode::pretensioned}, {"active", LashingMode::active}}};
+
+bool find_aircraft_point(const AircraftModel& m, const std::string& name, Vec3& out) {
+  for (const auto& p : m.points)
+    if (p.name == name) { out = p.position; return true; }
+  if (name.rfind("gear:", 0) == 0) {  // gear restraint: the axle of a station at full extension
+    for (const auto& s : m.stations)
+      if (s.name == name.substr(5)) { out = station_geometry(s, 0.0).axle_A; return true; }
+  }
+  if (name == "probe" && m.probe.fitted) { out = m.probe.tip_A; return true; }
+  return false;
+}
+
+// Configuration keys that change the aircraft for this case: weight and CG, servicing, swivel.
+void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
+  if (op.has("mass_kg")) {
+    const double m = op.required_double("mass_kg", Rule::positive());
+    a.inertia_A *= m / a.mass_kg;  // same radii of gyration
+    a.mass_kg = m;
+  }
+  if (op.has("cg_offset_m")) {
+    // Moving the CG by d moves every point's position relative to it by -d.
+    const auto d = op.double_array("cg_offset_m", 3);
+    const Vec3 off(d[0], d[1], d[2]);
+    for (auto& s : a.stations) s.attach_A -= off;
+    a.probe.tip_A -= off;
+    a.rotor.hub_A -= off;
+    a.aero.center_of_pressure_A -= off;
+    for (auto& p : a.points) p.position -= off;
+  }
+  const double tire = op.optional_double("tire_servicing", 1.0, Rule::range(0.5, 1.5));
+  const double oleo = op.optional_double("oleo_servicing", 1.0, Rule::range(0.5, 1.5));
+  for (auto& s : a.stations) {
+    for (int k = 0; k < s.tire.stage_count; ++k) {
+      auto& st = s.tire.stages[static_cast<std::size_t>(k)];
+      st.k1 *= tire; st.k2 *= tire; st.k3 *= tire;
+    }
+    s.oleo.precharge_pressure_pa *= oleo;  // under/over-serviced pre-charge
+  }
+  const SwivelSetting sw = op.optional_enum("swivel", SwivelSetting::as_fitted, kSwivelSettingNames);
+  const double angle = deg2rad(op.optional_double("swivel_angle_deg", 90.0, Rule::range(-180.0, 180.0)));
+  for (auto& s : a.stations) {
+    if (s.swivel != Swivel::free_castor || sw == SwivelSetting::as_fitted) continue;
+    s.swivel = Swivel::locked;
+    s.swivel_angle_rad = sw == SwivelSetting::aligned ? 0.0 : angle;
+  }
+  if (auto e = validate(a)) op.fail("mass_kg", *e);
+}
+
+void read_securing(const TomlTableReader& t, CaseSpec& c) {
+  auto& o = c.sim;
+  if (t.has("probe")) {
+    const std::string state = t.required_string("probe");
+    if (state != "engaged" && state != "free") t.fail("probe", "\"" + state + "\": unknown value (valid values are engaged, free)");
+    o.probe.engaged = state == "engaged";
+    if (o.probe.engaged && !c.aircraft->probe.fitted) t.fail("probe", "\"engaged\": the aircraft has no [probe]");
+  }
+  o.probe.preload_n = t.optional_double("probe_preload_n", 0.0, Rule::non_negative());
+  o.probe.traverse_speed_m_s = t.optional_double("traverse_speed_m_s", 0.0, Rule::range(-2.0, 2.0));
+  for (const auto& l : t.table_array("lashing")) {
+    LashingParams lp;
+    lp.name = l.required_string("name");
+    const std::string ap = l.required_string("aircraft_point");
+    if (!find_aircraft_point(*c.aircraft, ap, lp.aircraft_A))
+      l.fail("aircraft_point", "\"" + ap + "\": no such [[point]] in the aircraft file (or gear:<station>, probe)");
+    if (l.has("deck_point")) {
+      const std::string dp = l.required_string("deck_point");
+      bool found = false;
+      for (const auto& [n, p] : c.ship.points)
+        if (n == dp) { lp.deck_S = p; found = true; }
+      if (!found) l.fail("deck_point", "\"" + dp + "\": no such [[deck.point]] in the ship file");
+    } else {
+      const auto v = l.double_array("deck_m", 3);
+      lp.deck_S = Vec3(v[0], v[1], v[2]);
+    }
+    lp.mode = l.optional_enum("mode", LashingMode::slack, kLashingModeNames);
+    lp.stiffness_n_m = l.required_double("stiffness_n_m", Rule::positive());
+    lp.damping_n_s_m = l.optional_double("damping_n_s_m", 0.0, Rule::non_negative());
+    lp.slack_m = l.optional_double("slack_m", 0.0, Rule::non_negative());
+    lp.pretension_n = l.optional_double("pretension_n", 0.0, Rule::non_negative());
+    if (lp.mode != LashingMode::slack && !(lp.pretension_n > 0)) l.fail("pretension_n", "must be > 0 for a pretensioned or active lashing");
+    if (lp.mode != LashingMode::slack && lp.slack_m > 0) l.fail("slack_m", "contradicts mode = \"" + std::string(l.optional_string("mode", "")) + "\" (a pretensioned lashing has no slack)");
+    for (const auto& prev : o.lashings)
+      if (prev.name == lp.name) l.fail("name", "\"" + lp.name + "\": duplicate lashing name");
+    l.finish();
+    o.lashings.push_back(lp);
+  }
+  if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings)) t.fail("lashing", "at most 8 lashings");
+  t.finish();
+}
+
 }  // namespace
 
 CaseSpec read_case(const TomlTableReader& root) {
@@ -140,7 +240,31 @@ CaseSpec read_case(const TomlTableReader& root) {
   o.deck.z_S = c.ship.landing_spot_S.z();
   o.placement.x_S = c.ship.landing_spot_S.x();
   o.placement.y_S = c.ship.landing_spot_S.y();
+  double wind_default_kn = 0.0;
+  if (const auto mt = root.optional_table("motion")) {
+    if (mt->has("sea_state")) {
+      if (const SeaState* ss = find_sea_state(builtin_sea_states(), mt->optional_string("sea_state", "")))
+        wind_default_kn = ms2knots(ss->wind_speed_m_s);
+    }
+  }
+  AircraftModel aircraft = *c.aircraft;
   if (const auto op = root.optional_table("operation")) {
+    read_operation_aircraft(*op, aircraft);
+    o.rotor.mode = op->optional_enum("rotor", RotorMode::stopped, kRotorModeNames);
+    if (o.rotor.mode != RotorMode::stopped && !aircraft.rotor.fitted)
+      op->fail("rotor", "the aircraft has no [rotor]");
+    o.rotor.thrust_fraction = op->optional_double("thrust_fraction", 0.0, Rule::range(0.0, 1.5));
+    o.rotor.decay_time_s = op->optional_double("thrust_decay_s", 2.0, Rule::positive());
+    o.initial_height_m = op->optional_double("initial_height_m", 0.0, Rule::non_negative());
+    o.sink_speed_m_s = op->optional_double("sink_speed_m_s", 0.0, Rule::range(-10.0, 10.0));
+    o.stop_on_limit = op->optional_bool("stop_on_limit", false);
+    if (op->has("position")) {
+      const std::string name = op->required_string("position");
+      bool found = false;
+      for (const auto& [n, xy] : c.ship.positions)
+        if (n == name) { o.placement.x_S = xy.x(); o.placement.y_S = xy.y(); found = true; }
+      if (!found) op->fail("position", "\"" + name + "\": no such position in the ship's [deck.positions]");
+    }
     o.brakes_on = op->optional_enum("brakes", OnOff::on, kOnOffNames) == OnOff::on;
     o.deck.friction = deck_friction(op->optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames));
     o.deck.friction.mu_static = op->optional_double("mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
@@ -155,7 +279,32 @@ CaseSpec read_case(const TomlTableReader& root) {
     o.slide_threshold_m = op->optional_double("slide_threshold_m", 0.05, Rule::positive());
     op->finish();
   }
+  c.aircraft = std::make_shared<AircraftModel>(std::move(aircraft));
   read_motion(root.required_table("motion"), c);
+  if (!c.fixed_ship && c.motion.kind == MotionKind::seaway) o.ship_speed_m_s = c.motion.seaway.speed_m_s;
+  const double wave_heading = c.fixed_ship || c.motion.kind != MotionKind::seaway ? 0.0 : c.motion.seaway.heading_rad;
+  o.wind.speed_m_s = knots2ms(wind_default_kn);
+  o.wind.from_rad = wave_heading;
+  if (const auto w = root.optional_table("wind")) {
+    o.wind.speed_m_s = knots2ms(w->optional_double("speed_kn", wind_default_kn, Rule::range(0.0, 150.0)));
+    // Direction relative to the waves (developing seas: aligned; the probe study adds +-30 deg).
+    o.wind.from_rad = wave_heading + deg2rad(w->optional_double("offset_deg", 0.0, Rule::range(-180.0, 180.0)));
+    w->finish();
+  }
+  if (const auto sec = root.optional_table("securing")) read_securing(*sec, c);
+  for (const auto& cl : root.table_array("clearance")) {
+    ClearancePair cp;
+    cp.name = cl.required_string("name");
+    const std::string ap = cl.required_string("aircraft_point");
+    if (!find_aircraft_point(*c.aircraft, ap, cp.aircraft_A)) cl.fail("aircraft_point", "\"" + ap + "\": no such [[point]] in the aircraft file");
+    const std::string obj = cl.required_string("ship_object");
+    bool found = false;
+    for (const auto& ob : c.ship.objects)
+      if (ob.name == obj) { cp.object_a_S = ob.a; cp.object_b_S = ob.b; found = true; }
+    if (!found) cl.fail("ship_object", "\"" + obj + "\": no such [[deck.object]] in the ship file");
+    cl.finish();
+    c.sim.clearances.push_back(cp);
+  }
   if (const auto s = root.optional_table("solver")) read_solver(*s, o, *c.aircraft);
   if (const auto out = root.optional_table("output")) {
     c.channels = out->optional_string("channels", "*");

@@ -54,6 +54,32 @@ ShipConfig load_ship_config(const std::string& path) {
   if (auto deck = root.optional_table("deck")) {
     const auto p = deck->double_array("landing_spot_m", 3);
     s.landing_spot_S = core::Vec3(p[0], p[1], p[2]);
+    if (const auto pos = deck->optional_table("positions")) {
+      for (const char* name : {"dla", "traverse", "hangar", "launch", "recovery"}) {
+        if (!pos->has(name)) continue;
+        const auto xy = pos->double_array(name, 2);
+        s.positions.emplace_back(name, core::Vec3(xy[0], xy[1], s.landing_spot_S.z()));
+      }
+      pos->finish();
+    }
+    for (const auto& pt : deck->table_array("point")) {
+      const auto v = pt.double_array("position_m", 3);
+      s.points.emplace_back(pt.required_string("name"), core::Vec3(v[0], v[1], v[2]));
+      pt.finish();
+    }
+    for (const auto& ob : deck->table_array("object")) {
+      ShipConfig::Object o;
+      o.name = ob.required_string("name");
+      const auto a = ob.double_array("a_m", 3);
+      o.a = core::Vec3(a[0], a[1], a[2]);
+      o.b = o.a;
+      if (ob.has("b_m")) {
+        const auto b = ob.double_array("b_m", 3);
+        o.b = core::Vec3(b[0], b[1], b[2]);
+      }
+      ob.finish();
+      s.objects.push_back(o);
+    }
     deck->finish();
   }
   root.finish();

@@ -25,6 +25,15 @@ struct ShipConfig {
   std::shared_ptr<const core::RaoTable> rao;  // null: parametric model from `hull`
   std::string rao_file;
   core::Vec3 landing_spot_S = core::Vec3::Zero();
+  // Named aircraft positions on deck (x, y in ship axes): dla, traverse point, hangar, ...
+  std::vector<std::pair<std::string, core::Vec3>> positions;
+  // Named deck fittings (lashing eyes, RSD, grid) and ship objects for clearance (segments).
+  std::vector<std::pair<std::string, core::Vec3>> points;
+  struct Object {
+    std::string name;
+    core::Vec3 a = core::Vec3::Zero(), b = core::Vec3::Zero();
+  };
+  std::vector<Object> objects;
 };
 
 ShipConfig load_ship_config(const std::string& path);

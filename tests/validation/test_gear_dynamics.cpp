@@ -207,6 +207,7 @@ TEST(EnergyConservation, UndampedModelOnFixedDeckDriftsLessThan1e5) {
     s.tire.lateral_damping_n_s_m = 0;
     s.tire.rolling_resistance = 0;
   }
+  m.aero = {};  // fuselage drag in still air damps the motion too
   auto model = std::make_shared<AircraftModel>(m);
   SimulationOptions o;
   o.duration_s = 1.0;
