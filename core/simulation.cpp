@@ -129,7 +129,10 @@ void Simulation::build_channels() {
     for (const char* n : {"dx", "dy", "dz"}) c.add(std::string("probe.") + n, "m");
   }
   idx_.lashing = c.size();
-  for (const auto& l : options_.lashings) c.add("lashing." + l.name + ".tension", "N");
+  for (const auto& l : options_.lashings) {
+    c.add("lashing." + l.name + ".tension", "N");
+    c.add("lashing." + l.name + ".length", "m");
+  }
   idx_.aero = c.size();
   for (const char* n : {"fx", "fy", "fz"}) c.add(std::string("aero.drag.") + n, "N");
   c.add("aero.apparent_wind", "m/s");
@@ -158,19 +161,28 @@ State Simulation::initial_state() {
   for (const auto& l : ctx_.lashings) pretensioned = pretensioned || l.mode != LashingMode::slack;
   if (pretensioned) {
     // Settle on the still deck (ship at its t = 0 pose) and re-resolve: the pretensions move
-    // the equilibrium, which in turn changes the pretensions; three passes converge to well
-    // below 0.1% of any pretension.
-    for (int k = 0; k < 3; ++k) {
-      DynamicsContext still = ctx_;
-      still.motion = nullptr;
-      still.fixed_ship = ship_motion_at(ctx_, 0.0);
+    // the equilibrium, which in turn changes the pretensions. Stiff lashings converge slowly
+    // (they dominate the horizontal stiffness), so repeat until every pretension holds to 1e-5.
+    DynamicsContext still = ctx_;
+    still.motion = nullptr;
+    still.fixed_ship = ship_motion_at(ctx_, 0.0);
+    for (int pass = 0; pass < 40; ++pass) {
+      still.probe = ctx_.probe;
+      still.lashings = ctx_.lashings;
       OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
       auto rhs = [&still](double t, const State& s, State& d) { evaluate_dynamics(still, t, s, d); };
-      solver.integrate(rhs, 0.0, 3.0, x);
+      solver.integrate(rhs, 0.0, 2.0, x);
       x.segment<3>(kVelocity).setZero();
       x.segment<3>(kOmega).setZero();
       x.segment<kMaxStations>(kStationRate).setZero();
+      double worst = 0.0;
+      for (const auto& l : ctx_.lashings) {
+        if (l.mode == LashingMode::slack) continue;
+        const double len = lashing_length(ctx_, 0.0, x, l);
+        worst = std::max(worst, std::abs(lashing_tension(l, len, 0.0) - l.pretension_n) / l.pretension_n);
+      }
       resolve_securing(x);
+      if (worst < 1e-5 && pass > 0) break;
     }
   }
   if (options_.initial_height_m > 0.0) {
@@ -242,7 +254,10 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
     for (int a = 0; a < 3; ++a) out[k++] = ev.probe_deflection_S[a];
   }
   k = idx_.lashing;
-  for (std::size_t l = 0; l < options_.lashings.size(); ++l) out[k++] = ev.lashing_tension[l];
+  for (std::size_t l = 0; l < options_.lashings.size(); ++l) {
+    out[k++] = ev.lashing_tension[l];
+    out[k++] = ev.lashing_length[l];
+  }
   k = idx_.aero;
   for (int a = 0; a < 3; ++a) out[k++] = ev.aero_force_A[a];
   out[k++] = ev.air_velocity_A.norm();

@@ -107,3 +107,42 @@ TEST(CliSimulateBadInput, UnknownKeyAndBadFreeze) {
   EXPECT_NE(r.err.find("solver.freeze"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no station named tail"), std::string::npos) << r.err;
 }
+
+TEST(CliSimulate, DivergingCaseExitsOneWithReasonAndTime) {
+  const std::string d = scratch_dir("sim_diverge");
+  const auto r = run_dicamp("simulate " + write_case(d, kAircraft, "[solver]\nmax_steps = 200\n"));
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("case diverged"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("t = "), std::string::npos) << r.err;
+}
+
+TEST(CliSimulate, LimitExceedanceStopsTheCaseWhenAsked) {
+  const std::string d = scratch_dir("sim_limit");
+  const std::string a = aircraft_with(d, "roll_rel_deg = 5.0", "roll_rel_deg = 0.01");
+  const std::string c = write_case(d, a);
+  std::string text = slurp(c);
+  text.replace(text.find("[operation]\n"), 12, "[operation]\nstop_on_limit = true\n");
+  write_text(c, text);
+  const auto r = run_dicamp("simulate " + c);
+  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
+  EXPECT_NE(r.err.find("limit exceeded: aircraft.roll_rel_deg"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("event limit_exceeded"), std::string::npos) << r.out;
+}
+
+TEST(CliSimulateBadInput, SecuringReferencesMustExist) {
+  const std::string d = scratch_dir("sim_securing");
+  const std::string c = write_case(d, kAircraft, "[securing]\nprobe = \"engaged\"\n[[securing.lashing]]\n"
+                                                 "name = \"l1\"\naircraft_point = \"nowhere\"\n"
+                                                 "deck_point = \"eye_fwd_left\"\nstiffness_n_m = 1e6\n");
+  auto r = run_dicamp("simulate " + c);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("case.toml:" + std::to_string(line_of(c, "aircraft_point")) +
+                       ": securing.lashing[0].aircraft_point = \"nowhere\""), std::string::npos) << r.err;
+  const std::string c2 = write_case(d, kAircraft, "[securing]\n[[securing.lashing]]\nname = \"l1\"\n"
+                                                  "aircraft_point = \"lash_fwd_left\"\ndeck_point = \"eye_fwd_left\"\n"
+                                                  "stiffness_n_m = 1e6\nmode = \"pretensioned\"\npretension_n = 1e4\nslack_m = 0.1\n");
+  r = run_dicamp("simulate " + c2);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("securing.lashing[0].slack_m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("contradicts"), std::string::npos) << r.err;
+}
