@@ -24,6 +24,8 @@ constexpr std::array kSubcommands{
                &cmd_seaway},
     Subcommand{"simulate", "run one case file: aircraft on the moving deck, peaks, events, time series",
                &cmd_simulate},
+    Subcommand{"quasistatic", "quasi-static DI check of a case: turnover, pitchback, slide margins over the motion",
+               &cmd_quasistatic},
 };
 
 void print_usage(std::ostream& os) {

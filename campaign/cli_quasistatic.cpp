@@ -1,0 +1,191 @@
+// `dicamp quasistatic`: the quasi-static DI check (core/quasistatic.hpp) of a case file's
+// aircraft, placement, deck friction and ship motion; minimum margins and their time series.
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "campaign/case_config.hpp"
+#include "campaign/cli.hpp"
+#include "campaign/motion_setup.hpp"
+#include "campaign/record_output.hpp"
+#include "core/error.hpp"
+#include "core/quasistatic.hpp"
+#include "core/validation.hpp"
+
+namespace po = boost::program_options;
+
+namespace dicamp::campaign {
+namespace {
+
+using core::rad2deg;
+
+double flag_value(const po::variables_map& vm, const std::string& flag, double fallback, bool positive,
+                  double max = 1e300) {
+  if (!vm.count(flag)) return fallback;
+  const double v = vm[flag].as<double>();
+  const bool ok = std::isfinite(v) && (positive ? v > 0 : v >= 0) && v <= max;
+  if (!ok)
+    throw InputError("--" + flag + " " + core::number_text(v) + ": must be " + (positive ? "> 0" : ">= 0") +
+                     (max < 1e300 ? " and <= " + core::number_text(max) : ""));
+  return v;
+}
+
+Record margins_record(const core::QuasiStaticSeries& r, const std::vector<core::MotionSample>& motion) {
+  Record rec;
+  auto column = [&](const std::string& name, const std::string& unit, auto&& value) {
+    rec.add(name, unit);
+    auto& c = rec.columns.back();
+    c.reserve(r.t.size());
+    for (std::size_t i = 0; i < r.t.size(); ++i) c.push_back(value(i));
+  };
+  auto deg = [](const std::vector<double>& v) { return [&v](std::size_t i) { return rad2deg(v[i]); }; };
+  auto raw = [](const std::vector<double>& v) { return [&v](std::size_t i) { return v[i]; }; };
+  column("time_s", "s", raw(r.t));
+  column("roll_deg", "deg", [&](std::size_t i) { return rad2deg(motion[i].q[core::kRoll]); });
+  column("pitch_deg", "deg", [&](std::size_t i) { return rad2deg(motion[i].q[core::kPitch]); });
+  column("turnover_margin_deg", "deg", deg(r.turnover_margin_rad));
+  column("turnover_right_margin_deg", "deg", deg(r.turnover_right_margin_rad));
+  column("turnover_left_margin_deg", "deg", deg(r.turnover_left_margin_rad));
+  column("pitchback_margin_deg", "deg", deg(r.pitchback_margin_rad));
+  column("slide_margin", "1", raw(r.slide_margin));
+  column("slide_ratio", "1", raw(r.slide_ratio));
+  column("normal_load_factor", "1", raw(r.normal_load_factor));
+  column("body_x_n", "N", raw(r.body_x_n));
+  column("body_y_n", "N", raw(r.body_y_n));
+  column("body_z_n", "N", raw(r.body_z_n));
+  column("level_x_n", "N", raw(r.level_x_n));
+  column("level_y_n", "N", raw(r.level_y_n));
+  column("level_z_n", "N", raw(r.level_z_n));
+  column("wind_y_n", "N", raw(r.wind_y_n));
+  column("fmg_right_wind_n", "N", raw(r.fmg_right_wind_n));
+  column("fmg_right_inertia_n", "N", raw(r.fmg_right_inertia_n));
+  column("roll_wind_deg", "deg", deg(r.roll_wind_rad));
+  column("roll_inertia_deg", "deg", deg(r.roll_inertia_rad));
+  column("roll_total_deg", "deg", deg(r.roll_total_rad));
+  return rec;
+}
+
+void print_minimum(const char* what, const core::MarginMinimum& m, double scale) {
+  std::printf("  %-28s %12.4f %12.3f %10zu", what, m.value * scale, m.t, m.samples_at_or_below_zero);
+  if (m.samples_at_or_below_zero > 0) std::printf(" %12.3f\n", m.first_t_at_or_below_zero);
+  else std::printf(" %12s\n", "-");
+}
+
+}  // namespace
+
+int cmd_quasistatic(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp quasistatic: quasi-static dynamic-interface check of a case (the aircraft as a rigid\n"
+      "extension of the ship): turnover, pitchback and slide margins over the case's ship motion,\n"
+      "sampled at its output_rate_hz from t = 0 (no ramp: there is no transient to suppress).\n"
+      "Margins <= 0 mean turnover / pitchback / slide (README \"Quasi-static DI check\").\n\n"
+      "usage: dicamp quasistatic case.toml [--duration s] [--out margins.csv|.h5]\n"
+      "                          [--wind-speed-kn V --wind-dir-deg D --lateral-area-m2 A]\n\n"
+      "options");
+  opts.add_options()("help,h", "this help")
+      ("case", po::value<std::string>(), "case file (TOML)")
+      ("duration", po::value<double>(), "override [case] duration_s (s)")
+      ("out", po::value<std::string>(), "margins time series, .csv or .h5")
+      ("wind-speed-kn", po::value<double>(), "wind over the deck (kn, relative to the ship; default 0)")
+      ("wind-dir-deg", po::value<double>(), "direction the wind blows from, relative to the bow, "
+                                            "+ to starboard (deg; default 0)")
+      ("lateral-area-m2", po::value<double>(), "aircraft side area (m^2; required with wind)")
+      ("frontal-area-m2", po::value<double>(), "aircraft frontal area (m^2; default 0: lateral wind "
+                                               "only, as the paper)")
+      ("cp-height-m", po::value<double>(), "centre of pressure above the deck (m; default the CG height)")
+      ("drag-coefficient", po::value<double>(), "Cd of the areas (default 1.0; 0.1034 reproduces "
+                                                "the paper's eq 6)");
+  po::positional_options_description pos;
+  pos.add("case", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("case")) throw InputError("a case file is required (see `dicamp quasistatic --help`)");
+  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+
+  core::QuasiStaticAero aero;
+  const double wind_kn = flag_value(vm, "wind-speed-kn", 0.0, false, 200.0);
+  if (vm.count("wind-dir-deg")) {
+    const double d = vm["wind-dir-deg"].as<double>();
+    if (!(std::abs(d) <= 360.0)) throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
+  }
+  const double wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : 0.0;
+  aero.lateral_area_m2 = flag_value(vm, "lateral-area-m2", 0.0, true);
+  aero.frontal_area_m2 = flag_value(vm, "frontal-area-m2", 0.0, false);
+  if (vm.count("cp-height-m")) aero.cp_height_m = flag_value(vm, "cp-height-m", 0.0, false);
+  aero.drag_coefficient = flag_value(vm, "drag-coefficient", 1.0, false, 5.0);
+  if (wind_kn > 0 && !vm.count("lateral-area-m2"))
+    throw InputError("--wind-speed-kn " + core::number_text(wind_kn) +
+                     ": needs --lateral-area-m2 (the aircraft file carries no side area)");
+
+  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
+
+  const core::QuasiStaticParams params =
+      core::quasistatic_params(*spec.aircraft, aero, spec.sim.deck.friction.mu_static);
+  if (auto e = core::validate(params))
+    throw InputError(spec.aircraft_file + ": quasi-static parameters: " + *e);
+  core::QuasiStaticOperation op;
+  op.placement = spec.sim.placement;
+  op.deck_z_S = spec.sim.deck.z_S;
+  op.wind_speed_m_s = core::knots2ms(wind_kn);
+  op.wind_from_rad = core::deg2rad(wind_dir_deg);
+
+  const double rate = spec.sim.output_rate_hz;
+  const auto n = static_cast<std::size_t>(std::llround(duration * rate)) + 1;
+  std::vector<double> t(n);
+  std::vector<core::MotionSample> motion(n, spec.fixed_pose);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) / rate;
+  if (!spec.fixed_ship) {
+    const BuiltMotion built = build_motion(spec.motion, spec.ship);
+    core::MotionEvaluator eval(built.source);
+    for (std::size_t i = 0; i < n; ++i) motion[i] = eval(t[i]);
+  }
+  const core::QuasiStaticSeries r = core::quasistatic_series(params, op, t, motion);
+  const core::FootprintGeometry g = core::footprint_geometry(params);
+
+  std::printf("quasi-static check, case %s: %s at (%.2f, %.2f) m, yaw %.1f deg, mu %.2f, wind %.1f kn from %.1f deg\n",
+              spec.name.c_str(), spec.aircraft->name.c_str(), op.placement.x_S, op.placement.y_S,
+              rad2deg(op.placement.yaw_rad), params.mu, wind_kn, wind_dir_deg);
+  std::printf("footprint: CG height %.3f m, TOR %.2f deg, TOL %.2f deg, PBD %.3f m (pitchback angle %.2f deg), "
+              "track %.3f m, K %.4g N/m\n",
+              params.cg_height_m, rad2deg(g.tor_rad), rad2deg(g.tol_rad), g.pbd_m,
+              rad2deg(g.pitchback_angle_rad), g.track_m, params.gear_stiffness_n_m);
+  std::printf("%zu samples, %.1f s at %.4g Hz\n", n, duration, rate);
+  std::printf("  %-28s %12s %12s %10s %12s\n", "margin", "min", "at t (s)", "n <= 0", "first (s)");
+  const double to_deg = 180.0 / core::kPi;
+  print_minimum("turnover (deg)", r.summary.turnover, to_deg);
+  print_minimum("turnover right (deg)", r.summary.turnover_right, to_deg);
+  print_minimum("turnover left (deg)", r.summary.turnover_left, to_deg);
+  print_minimum("pitchback (deg)", r.summary.pitchback, to_deg);
+  print_minimum("slide (mu - ratio)", r.summary.slide, 1.0);
+
+  if (vm.count("out")) {
+    Record rec = margins_record(r, motion);
+    rec.attributes = {{"dicamp_version", DICAMP_VERSION},
+                      {"case", spec.path},
+                      {"aircraft", spec.aircraft->name},
+                      {"ship", spec.ship.name},
+                      {"method", "quasi-static DI check (001_eaf14c20826f4f4e.txt eqs 4-15)"},
+                      {"wind_speed_kn", core::number_text(wind_kn)},
+                      {"wind_dir_deg", core::number_text(wind_dir_deg)},
+                      {"drag_coefficient", core::number_text(params.drag_coefficient)},
+                      {"lateral_area_m2", core::number_text(params.lateral_area_m2)},
+                      {"cp_height_m", core::number_text(params.cp_height_m)},
+                      {"cg_height_m", core::number_text(params.cg_height_m)},
+                      {"tor_deg", core::number_text(rad2deg(g.tor_rad))},
+                      {"tol_deg", core::number_text(rad2deg(g.tol_rad))},
+                      {"pbd_m", core::number_text(g.pbd_m)},
+                      {"gear_stiffness_n_m", core::number_text(params.gear_stiffness_n_m)},
+                      {"mu", core::number_text(params.mu)}};
+    write_record(vm["out"].as<std::string>(), rec);
+  }
+  return kExitOk;
+}
+
+}  // namespace dicamp::campaign
