@@ -74,7 +74,10 @@ std::vector<HullEdge> hull_edges(const std::vector<ContactPoint>& c) {
 // the wind (at the centre of pressure). Positive tips the aircraft outwards over the line.
 double resultant_angle(const Vec2& n, const Vec3& body, const Vec3& wind, double h, double h_cp) {
   const double u_body = -n.dot(body.head<2>()), u_wind = -n.dot(wind.head<2>());
-  return std::atan2(u_body * h + u_wind * h_cp, body.z() * h);
+  const double beta = std::atan2(u_body * h + u_wind * h_cp, body.z() * h);
+  // A load that does not press the aircraft onto the deck lifts it whichever way it leans: fold
+  // the angle to the outward side so that every line reports a negative margin.
+  return body.z() > 0.0 ? beta : std::abs(beta);
 }
 
 void track_minimum(MarginMinimum& m, double value, double t, bool first) {

@@ -34,9 +34,10 @@
 //    outward horizontal components; the resultant angle is beta_i = atan2(u_b h + u_w h_cp, F_bz h)
 //    (the angle from the deck normal of the moment-equivalent load at the CG; without wind just
 //    the load's angle) and the margin is TO_i - beta_i. It is zero exactly when M_i = 0, i.e.
-//    when the line of action crosses the deck on edge i, negative when it crosses outside; with
-//    F_bz <= 0 (the load pulling the aircraft off the deck) some edge has beta_i >= 90 deg and
-//    the margin is negative, so margin <= 0 means turnover (or lift-off) in every case.
+//    when the line of action crosses the deck on edge i, negative when it crosses outside. With
+//    F_bz <= 0 (the load pulling the aircraft off the deck) beta_i is taken as |atan2(...)|, in
+//    [90, 180] deg, on every line, so each margin is negative: margin <= 0 means turnover (or
+//    lift-off) in every case.
 //    Turnover margin = min over the hull edges other than the pitchback hinge line; the right and
 //    left margins take the edges whose outward normal points to starboard / port. The margins
 //    are for the rigid footprint; the spring roll of eqs 8-12 is reported beside them, not in them

@@ -151,6 +151,12 @@ TEST(QuasiStaticTurnover, LiftOffIsNegativeMargin) {
   EXPECT_LT(s.slide_margin, 0.0);
   EXPECT_NEAR(s.slide_ratio, kMaxSlideRatio, 0.0);
   EXPECT_NEAR(s.normal_load_factor, -0.2, 1e-12);
+  // Leaning aft while lifting off: the side lines lean inwards, still every margin is negative.
+  m.qdd[kSurge] = 0.5 * kGravity;
+  const auto a = at(tricycle(), m);
+  EXPECT_LT(a.turnover_right_margin_rad, 0.0);
+  EXPECT_LT(a.turnover_left_margin_rad, 0.0);
+  EXPECT_LT(a.pitchback_margin_rad, 0.0);
 }
 
 TEST(QuasiStaticPitchback, MarginCrossesZeroAtTrimEqualToPitchbackAngle) {
