@@ -108,23 +108,33 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
   if (!vm.count("case")) throw InputError("a case file is required (see `dicamp quasistatic --help`)");
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
 
+  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
+
+  // Defaults from the case and the aircraft file: the apparent wind over the deck (true wind of
+  // the case's [wind] plus the ship's speed) on the aircraft's [aero] side and frontal areas;
+  // the flags override.
   core::QuasiStaticAero aero;
-  const double wind_kn = flag_value(vm, "wind-speed-kn", 0.0, false, 200.0);
+  const core::Vec3 air = [&] {
+    const double c = std::cos(spec.sim.wind.from_rad), s = std::sin(spec.sim.wind.from_rad);
+    return core::Vec3(-spec.sim.wind.speed_m_s * c - spec.sim.ship_speed_m_s, -spec.sim.wind.speed_m_s * s, 0.0);
+  }();
+  const double apparent_kn = core::ms2knots(std::hypot(air.x(), air.y()));
+  const double apparent_from_deg = core::rad2deg(std::atan2(-air.y(), -air.x()));
+  const double wind_kn = flag_value(vm, "wind-speed-kn", apparent_kn, false, 200.0);
   if (vm.count("wind-dir-deg")) {
     const double d = vm["wind-dir-deg"].as<double>();
     if (!(std::abs(d) <= 360.0)) throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
   }
-  const double wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : 0.0;
-  aero.lateral_area_m2 = flag_value(vm, "lateral-area-m2", 0.0, true);
-  aero.frontal_area_m2 = flag_value(vm, "frontal-area-m2", 0.0, false);
+  const double wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : apparent_from_deg;
+  const core::AeroParams& fuselage = spec.aircraft->aero;
+  aero.lateral_area_m2 = flag_value(vm, "lateral-area-m2", fuselage.side_area_m2, false);
+  aero.frontal_area_m2 = flag_value(vm, "frontal-area-m2", fuselage.frontal_area_m2, false);
   if (vm.count("cp-height-m")) aero.cp_height_m = flag_value(vm, "cp-height-m", 0.0, false);
-  aero.drag_coefficient = flag_value(vm, "drag-coefficient", 1.0, false, 5.0);
-  if (wind_kn > 0 && !vm.count("lateral-area-m2"))
+  aero.drag_coefficient = flag_value(vm, "drag-coefficient", fuselage.side_area_m2 > 0 ? fuselage.cd_side : 1.0, false, 5.0);
+  if (wind_kn > 0 && !(aero.lateral_area_m2 > 0))
     throw InputError("--wind-speed-kn " + core::number_text(wind_kn) +
-                     ": needs --lateral-area-m2 (the aircraft file carries no side area)");
-
-  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
-  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
+                     ": needs --lateral-area-m2 (the aircraft file carries no [aero] side area)");
 
   const core::QuasiStaticParams params =
       core::quasistatic_params(*spec.aircraft, aero, spec.sim.deck.friction.mu_static);

@@ -66,7 +66,8 @@ TEST(CliQuasistatic, StaticHeelPastTurnoverGivesNegativeMargins) {
 TEST(CliQuasistaticBadInput, WindWithoutAreaAndBadFlags) {
   const std::string d = scratch_dir("qs_bad");
   const std::string c = write_case(d, kSeaState3);
-  const auto r = run_dicamp("quasistatic " + c + " --wind-speed-kn 30 --out " + d + "/m.csv");
+  // The reference aircraft has an [aero] side area; zeroing it leaves the wind nothing to act on.
+  const auto r = run_dicamp("quasistatic " + c + " --wind-speed-kn 30 --lateral-area-m2 0 --out " + d + "/m.csv");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--wind-speed-kn 30: needs --lateral-area-m2"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/m.csv"));
@@ -75,6 +76,6 @@ TEST(CliQuasistaticBadInput, WindWithoutAreaAndBadFlags) {
   EXPECT_NE(n.err.find("--duration -1: must be > 0"), std::string::npos) << n.err;
   const auto a = run_dicamp("quasistatic " + c + " --wind-speed-kn 30 --lateral-area-m2 -4");
   EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.err.find("--lateral-area-m2 -4: must be > 0"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("--lateral-area-m2 -4: must be >= 0"), std::string::npos) << a.err;
   EXPECT_EQ(run_dicamp("quasistatic").exit_code, 2);
 }
