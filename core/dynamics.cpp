@@ -205,6 +205,7 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const ProbeForce pf = probe_force(model.probe, ctx.probe, d, v_tip_S - traverse);
     apply(K.R_ES * pf.force_S, r_tip);
     if (eval) {
+      eval->securing_force_E += K.R_ES * pf.force_S;
       eval->probe = pf;
       eval->probe_deflection_S = d;
     }
@@ -221,6 +222,7 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const double tension = lashing_tension(l, len, rate);
     apply(tension * dir, r_a);
     if (eval) {
+      eval->securing_force_E += tension * dir;
       eval->lashing_tension[k] = tension;
       eval->lashing_length[k] = len;
     }

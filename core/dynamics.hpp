@@ -93,6 +93,7 @@ struct Evaluation {
   std::array<StationState, kMaxStations> stations{};
   ProbeForce probe;
   Vec3 probe_deflection_S = Vec3::Zero();
+  Vec3 securing_force_E = Vec3::Zero();  // probe + lashings on the aircraft
   std::array<double, kMaxLashings> lashing_tension{};
   std::array<double, kMaxLashings> lashing_length{};
   Vec3 aero_force_A = Vec3::Zero(), rotor_force_A = Vec3::Zero();

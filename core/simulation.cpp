@@ -123,6 +123,9 @@ void Simulation::build_channels() {
     }
   }
   idx_.tires_fz_total = c.add("tires.fz_total", "N");
+  // Total force of the ship on the aircraft (tires and securing devices), ship axes: the
+  // dynamic counterpart of the quasi-static load at the CG.
+  for (const char* n : {"fx", "fy", "fz"}) c.add(std::string("reaction.") + n, "N");
   idx_.probe = c.size();
   if (model_->probe.fitted && options_.probe.engaged) {
     for (const char* n : {"fx", "fy", "fz", "radial", "vertical"}) c.add(std::string("probe.") + n, "N");
@@ -246,6 +249,13 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
     }
   }
   out[idx_.tires_fz_total] = fz_total;
+  {
+    Vec3 reaction = ev.securing_force_E;
+    for (std::size_t i = 0; i < model_->stations.size(); ++i)
+      for (int j = 0; j < model_->stations[i].wheels; ++j) reaction += ev.stations[i].wheels[j].force_E;
+    const Vec3 r_S = ev.ship.R_ES.transpose() * reaction;
+    for (int a = 0; a < 3; ++a) out[static_cast<std::size_t>(idx_.tires_fz_total + 1 + a)] = r_S[a];
+  }
   k = idx_.probe;
   if (model_->probe.fitted && options_.probe.engaged) {
     for (int a = 0; a < 3; ++a) out[k++] = ev.probe.force_S[a];
