@@ -24,6 +24,11 @@ constexpr std::array kSubcommands{
                &cmd_seaway},
     Subcommand{"simulate", "run one case file: aircraft on the moving deck, peaks, events, time series",
                &cmd_simulate},
+    Subcommand{"plan", "expand a campaign file: counts, weights, simulated hours, run-time estimate",
+               &cmd_plan},
+    Subcommand{"run", "run or resume a campaign into an output folder (TBB, MPI, SQLite, HDF5)",
+               &cmd_run},
+    Subcommand{"status", "report a campaign output folder", &cmd_status},
 };
 
 void print_usage(std::ostream& os) {

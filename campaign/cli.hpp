@@ -16,5 +16,8 @@ int run_cli(int argc, char** argv);
 // Subcommands (cli_*.cpp). Each receives the arguments after the subcommand name.
 int cmd_seaway(const std::vector<std::string>& args);
 int cmd_simulate(const std::vector<std::string>& args);
+int cmd_plan(const std::vector<std::string>& args);    // cli_campaign.cpp
+int cmd_run(const std::vector<std::string>& args);
+int cmd_status(const std::vector<std::string>& args);
 
 }  // namespace dicamp::campaign

@@ -1,0 +1,96 @@
+// Campaign planning: a campaign file (README "Campaigns") is a case-file template plus factor
+// axes whose levels set dotted keys of the template, the aircraft file or the ship file, each
+// level with a probability, optional `when` conditions on the phase and on earlier axes, and
+// operating phases with their time per cycle. plan_campaign() expands it into the distinct
+// resolved cases, each with a weight, an exposure, a stable id and a wave seed.
+//
+// Identity: a case's id is the FNV-1a 64 hash of its resolved parameters (case template after
+// overrides, the resolved aircraft and ship files' contents) and the campaign seed; its wave seed
+// is derived from the campaign seed and the id only, so results never depend on the order in
+// which cases are planned or run. Combinations that resolve to the same parameters are one case
+// whose weight is the sum of theirs.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dicamp::campaign {
+
+struct PlannedCase {
+  std::string id;              // 16 lower-case hex digits
+  std::uint64_t wave_seed = 0;
+  double weight = 0.0;         // sum over its combinations of (product of p) x phase time share
+  double exposure_s_per_cycle = 0.0;  // sum of (product of p) x phase time (s per on-deck cycle)
+  int combinations = 0;        // how many factor combinations resolved to this case
+  std::string phases;          // contributing phases, "launch_1+recovery_2"
+  std::vector<std::string> levels;  // per axis, the level of the first combination ("-": n/a)
+  double duration_s = 0.0, ramp_s = 0.0;
+  std::string case_text;       // resolved case file (TOML), relative paths against the campaign
+  int aircraft_text = -1;      // index into CampaignPlan::resolved_files; -1: the base file
+  int ship_text = -1;
+};
+
+struct PlannedPhase {
+  std::string name;
+  double time_s = 0.0;
+  double share = 0.0;       // time_s / sum of phase times
+  double p_sum = 0.0;       // sum over this phase's combinations of the product of p (1)
+  std::size_t combinations = 0;
+};
+
+struct PlannedAxis {
+  std::string name;
+  std::vector<std::string> levels;
+  std::vector<double> p;
+  std::string when;         // "" or a description of the condition
+  std::size_t active = 0;   // combinations in which the axis applies
+};
+
+struct Limit {
+  std::string channels;     // glob patterns
+  double min = -1e300, max = 1e300;
+};
+
+struct CampaignPlan {
+  std::string path;         // the campaign file
+  std::string name;
+  std::string config_text;  // the file's bytes
+  std::string config_hash;  // fnv1a64:... of config_text
+  std::uint64_t seed = 0;
+  double cycles_per_year = 480.0;
+  double design_life_cycles = 12000.0;
+  std::string fatigue_channels;     // turning points stored for these (globs)
+  double fatigue_gate = 0.0;
+  std::string timeseries_channels;  // time series stored for these ("" none)
+  std::vector<Limit> limits;
+  std::vector<PlannedPhase> phases;
+  std::vector<PlannedAxis> axes;
+  std::size_t combinations = 0;
+  std::vector<PlannedCase> cases;   // distinct cases, sorted by id
+  std::vector<std::string> resolved_files;  // resolved aircraft/ship TOML texts (overridden only)
+  std::string case_virtual_path;    // path given to the resolved case text (campaign's directory)
+  double simulated_s() const;
+};
+
+struct PlanOptions {
+  // Resolve a covering set of cases through the case reader (every phase and level at least
+  // once) so that bad values are reported against the campaign file's line and key.
+  bool validate = true;
+};
+
+// Throws InputError "campaign.toml:12: axis[0].levels[2].p = 0.3: ..." on bad input.
+CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options = {});
+
+// The resolved case text for running: `aircraft_path`/`ship_path` (if not empty) replace the
+// [case] aircraft/ship entries (used when the case overrides them: the caller writes
+// plan.resolved_files[i] there).
+std::string case_text_for_run(const PlannedCase& c, const std::string& aircraft_path,
+                              const std::string& ship_path);
+
+// Wave seed of a case: splitmix64 of the campaign seed and the id (<= 2^62, as case seeds are
+// non-negative TOML integers).
+std::uint64_t derive_wave_seed(std::uint64_t campaign_seed, std::uint64_t id);
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,456 @@
+#include "campaign/campaign_run.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "campaign/atomic_file.hpp"
+#include "campaign/campaign_plan.hpp"
+#include "campaign/campaign_store.hpp"
+#include "campaign/case_config.hpp"
+#include "campaign/h5_io.hpp"
+#include "campaign/toml_reader.hpp"
+#include "core/error.hpp"
+#include "postproc/rainflow.hpp"
+
+namespace fs = std::filesystem;
+
+namespace dicamp::campaign {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+class ResultSink : public core::ChannelSink {
+ public:
+  ResultSink(std::vector<int> fatigue, std::vector<int> series, double ramp_s, double gate,
+             const std::atomic<bool>* stop)
+      : fatigue_(std::move(fatigue)), series_(std::move(series)), ramp_s_(ramp_s), stop_(stop),
+        tp_(fatigue_.size()), series_values_(series_.size()) {
+    extractors_.reserve(fatigue_.size());
+    for (std::size_t k = 0; k < fatigue_.size(); ++k) extractors_.emplace_back(gate);
+  }
+  void on_sample(double t, std::span<const double> v) override {
+    if (stop_ && stop_->load(std::memory_order_relaxed)) throw CaseCancelled{};
+    ++samples_;
+    if (t >= ramp_s_) {
+      ++fatigue_samples_;
+      for (std::size_t k = 0; k < fatigue_.size(); ++k) {
+        auto& out = tp_[k];
+        extractors_[k].push(v[static_cast<std::size_t>(fatigue_[k])], [&out](double p) { out.push_back(p); });
+      }
+    }
+    if (!series_.empty()) {
+      times_.push_back(t);
+      for (std::size_t k = 0; k < series_.size(); ++k)
+        series_values_[k].push_back(v[static_cast<std::size_t>(series_[k])]);
+    }
+  }
+  void finish() {
+    for (std::size_t k = 0; k < fatigue_.size(); ++k) {
+      auto& out = tp_[k];
+      extractors_[k].finish([&out](double p) { out.push_back(p); });
+    }
+  }
+
+  std::vector<int> fatigue_, series_;
+  double ramp_s_;
+  const std::atomic<bool>* stop_;
+  std::vector<postproc::TurningPointExtractor> extractors_;
+  std::vector<std::vector<double>> tp_;
+  std::vector<double> times_;
+  std::vector<std::vector<double>> series_values_;
+  std::int64_t samples_ = 0, fatigue_samples_ = 0;
+};
+
+std::string host_name() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+
+void write_result(const std::string& temp, const CampaignPlan& plan, const PlannedCase& c,
+                  const CaseSpec& spec, core::Simulation& sim, const core::SimulationSummary& s,
+                  ResultSink& sink, double wall_s) {
+  H5Writer h5(temp);
+  const auto& reg = sim.channels();
+  h5.set_attr("/", "format", "dicamp case result 1");
+  h5.set_attr("/", "case_id", c.id);
+  h5.set_attr("/", "campaign", plan.name);
+  h5.set_attr("/", "wave_seed", static_cast<std::int64_t>(c.wave_seed));
+  h5.set_attr("/", "weight", c.weight);
+  h5.set_attr("/", "cycles_per_year", c.weight * plan.cycles_per_year);
+  h5.set_attr("/", "cycles_design_life", c.weight * plan.design_life_cycles);
+  h5.set_attr("/", "exposure_s_per_cycle", c.exposure_s_per_cycle);
+  h5.set_attr("/", "phases", c.phases);
+  h5.set_attr("/", "aircraft", spec.aircraft->name);
+  h5.set_attr("/", "ship", spec.ship.name);
+  std::string levels;
+  for (std::size_t a = 0; a < c.levels.size(); ++a) levels += (a ? "," : "") + plan.axes[a].name + "=" + c.levels[a];
+  h5.set_attr("/", "levels", levels);
+
+  // Inputs: the resolved case (and aircraft/ship files when a level changed them).
+  h5.write_strings("/inputs/case_toml", {c.case_text});
+  if (c.aircraft_text >= 0) h5.write_strings("/inputs/aircraft_toml", {plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]});
+  if (c.ship_text >= 0) h5.write_strings("/inputs/ship_toml", {plan.resolved_files[static_cast<std::size_t>(c.ship_text)]});
+
+  // Summary: one entry per channel, registry order.
+  const std::size_t n = static_cast<std::size_t>(reg.size());
+  std::vector<std::string> names(n), units(n);
+  std::vector<double> mn(n), mx(n), mean(n), sd(n), peak(n), tmin(n), tmax(n);
+  std::vector<std::int64_t> count(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& st = s.stats[i];
+    names[i] = reg[static_cast<int>(i)].name;
+    units[i] = reg[static_cast<int>(i)].unit;
+    mn[i] = st.min;
+    mx[i] = st.max;
+    mean[i] = st.mean();
+    sd[i] = st.stddev();
+    peak[i] = st.peak();
+    tmin[i] = st.t_min;
+    tmax[i] = st.t_max;
+    count[i] = st.count;
+  }
+  h5.write_strings("/summary/channel", names);
+  h5.write_strings("/summary/unit", units);
+  h5.write("/summary/min", mn);
+  h5.write("/summary/max", mx);
+  h5.write("/summary/mean", mean);
+  h5.write("/summary/std", sd);
+  h5.write("/summary/peak", peak);
+  h5.write("/summary/t_min", tmin);
+  h5.write("/summary/t_max", tmax);
+  h5.write("/summary/count", std::span<const std::int64_t>(count));
+  const auto& in = s.integration;
+  h5.write_strings("/summary/termination", {std::string(core::termination_name(in.termination))});
+  h5.write_strings("/summary/reason", {in.reason});
+  h5.write("/summary/t_end", std::vector<double>{in.t_end});
+  h5.write("/summary/steps", std::vector<std::int64_t>{in.steps_accepted, in.steps_rejected, in.rhs_evaluations});
+
+  std::vector<std::string> ev_name, ev_detail;
+  std::vector<double> ev_t;
+  for (const auto& e : s.events) {
+    ev_name.push_back(e.name);
+    ev_t.push_back(e.t);
+    ev_detail.push_back(e.detail);
+  }
+  h5.create_group("/events");
+  h5.set_attr("/events", "count", ev_t.size());
+  if (!ev_t.empty()) {
+    h5.write_strings("/events/name", ev_name);
+    h5.write("/events/t", ev_t);
+    h5.write_strings("/events/detail", ev_detail);
+  }
+
+  std::vector<std::string> lim_channel;
+  std::vector<double> lim_min, lim_max, val_min, val_max;
+  std::vector<std::int64_t> exceeded;
+  for (const auto& lim : plan.limits)
+    for (int i : reg.select(lim.channels)) {
+      const auto& st = s.stats[static_cast<std::size_t>(i)];
+      lim_channel.push_back(reg[i].name);
+      lim_min.push_back(lim.min);
+      lim_max.push_back(lim.max);
+      val_min.push_back(st.min);
+      val_max.push_back(st.max);
+      exceeded.push_back(st.count > 0 && (st.min < lim.min || st.max > lim.max) ? 1 : 0);
+    }
+  h5.create_group("/limits");
+  h5.set_attr("/limits", "count", lim_channel.size());
+  if (!lim_channel.empty()) {
+    h5.write_strings("/limits/channel", lim_channel);
+    h5.write("/limits/min", lim_min);
+    h5.write("/limits/max", lim_max);
+    h5.write("/limits/value_min", val_min);
+    h5.write("/limits/value_max", val_max);
+    h5.write("/limits/exceeded", std::span<const std::int64_t>(exceeded));
+  }
+
+  h5.create_group("/turning_points");
+  h5.set_attr("/turning_points", "gate", plan.fatigue_gate);
+  h5.set_attr("/turning_points", "samples", sink.fatigue_samples_);
+  h5.set_attr("/turning_points", "from_t_s", spec.sim.ramp_s);
+  WriteOptions compressed{.compress = true};
+  for (std::size_t k = 0; k < sink.fatigue_.size(); ++k) {
+    const std::string p = "/turning_points/" + reg[sink.fatigue_[k]].name;
+    h5.write(p, sink.tp_[k], {}, sink.tp_[k].size() > 4096 ? compressed : WriteOptions{});
+    h5.set_attr(p, "unit", reg[sink.fatigue_[k]].unit);
+  }
+  if (!sink.series_.empty()) {
+    h5.write("/timeseries/time_s", sink.times_, {}, compressed);
+    for (std::size_t k = 0; k < sink.series_.size(); ++k) {
+      const std::string p = "/timeseries/" + reg[sink.series_[k]].name;
+      h5.write(p, sink.series_values_[k], {}, compressed);
+      h5.set_attr(p, "unit", reg[sink.series_[k]].unit);
+    }
+  }
+  // Facts of this particular run (not part of the result: they differ between runs).
+  h5.create_group("/run");
+  h5.set_attr("/run", "wall_s", wall_s);
+  h5.set_attr("/run", "host", host_name());
+  h5.set_attr("/run", "pid", static_cast<std::int64_t>(getpid()));
+  h5.set_attr("/run", "dicamp_version", DICAMP_VERSION);
+  h5.set_attr("/run", "git_commit", DICAMP_GIT_COMMIT);
+  h5.set_attr("/run", "campaign_config_hash", plan.config_hash);
+  h5.close();
+}
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+
+extern "C" void on_stop_signal(int sig) {
+  g_stop.store(true);
+  g_signal.store(sig);
+  ::signal(sig, SIG_DFL);  // a second signal ends the process at once
+}
+
+struct SignalGuard {
+  struct sigaction old_int{}, old_term{};
+  SignalGuard() {
+    g_stop.store(false);
+    g_signal.store(0);
+    struct sigaction sa{};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~SignalGuard() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+};
+
+// Progress: a live line on a terminal, a log line a minute otherwise.
+class Progress {
+ public:
+  Progress(std::int64_t total, std::int64_t done_before)
+      : total_(total), base_(done_before), tty_(isatty(STDERR_FILENO) != 0), t0_(Clock::now()) {
+    thread_ = std::thread([this] { loop(); });
+  }
+  ~Progress() { stop(); }
+  void count(bool ok) { (ok ? done_ : failed_).fetch_add(1); }
+  void stop() {
+    {
+      std::lock_guard l(m_);
+      if (stopping_) return;
+      stopping_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+    if (tty_) std::fputc('\n', stderr);
+  }
+  std::int64_t done() const { return done_.load(); }
+  std::int64_t failed() const { return failed_.load(); }
+
+ private:
+  void print() {
+    const double el = seconds_since(t0_);
+    const std::int64_t d = done_ + failed_;
+    const double rate = el > 0 ? static_cast<double>(d) / el : 0.0;
+    const std::int64_t left = total_ - base_ - d;
+    char eta[32] = "?";
+    if (rate > 0) std::snprintf(eta, sizeof eta, "%.0f s", static_cast<double>(left) / rate);
+    std::fprintf(stderr, "%s%lld/%lld done, %lld failed, %.2f cases/s, ETA %s%s", tty_ ? "\r" : "",
+                 static_cast<long long>(base_ + done_), static_cast<long long>(total_),
+                 static_cast<long long>(failed_.load()), rate, eta, tty_ ? "   " : "\n");
+    std::fflush(stderr);
+  }
+  void loop() {
+    std::unique_lock l(m_);
+    const auto period = tty_ ? std::chrono::seconds(1) : std::chrono::seconds(60);
+    while (!cv_.wait_for(l, period, [this] { return stopping_; })) print();
+    if (tty_) print();
+  }
+  std::int64_t total_, base_;
+  bool tty_;
+  Clock::time_point t0_;
+  std::atomic<std::int64_t> done_{0}, failed_{0};
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stopping_ = false;
+  std::thread thread_;
+};
+
+// Removes temporaries a killed run left behind (result files not yet renamed, scratch).
+void remove_stale(const std::string& out) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(fs::path(out) / "cases", ec))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) fs::remove(e.path(), ec);
+  fs::remove_all(fs::path(out) / ".scratch", ec);
+}
+
+const PlannedCase* find_case(const CampaignPlan& plan, const std::string& id) {
+  auto it = std::lower_bound(plan.cases.begin(), plan.cases.end(), id,
+                             [](const PlannedCase& c, const std::string& v) { return c.id < v; });
+  return it != plan.cases.end() && it->id == id ? &*it : nullptr;
+}
+
+int resolve_jobs(int jobs) {
+  if (jobs > 0) return jobs;
+  const unsigned hc = std::thread::hardware_concurrency();
+  return hc ? static_cast<int>(hc) : 1;
+}
+
+// Runs `ids` with TBB; `on_done` is called (from worker threads) with each outcome.
+template <class OnStart, class OnDone, class OnCancel>
+void run_cases(const CampaignPlan& plan, const std::vector<std::string>& ids, int jobs,
+               const std::string& out, OnStart&& on_start, OnDone&& on_done, OnCancel&& on_cancel) {
+  tbb::task_arena arena(jobs);
+  const std::string scratch_root = (fs::path(out) / ".scratch").string();
+  arena.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<std::size_t>(0, ids.size(), 1),
+        [&](const tbb::blocked_range<std::size_t>& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i) {
+            if (g_stop.load()) return;
+            const PlannedCase* c = find_case(plan, ids[i]);
+            if (!c) continue;
+            const std::string scratch = scratch_root + "/" + std::to_string(getpid()) + "-" +
+                                        std::to_string(tbb::this_task_arena::current_thread_index());
+            on_start(*c);
+            try {
+              on_done(*c, run_planned_case(plan, *c, out, scratch, &g_stop));
+            } catch (const CaseCancelled&) {
+              on_cancel(*c);
+            }
+          }
+        },
+        tbb::simple_partitioner());
+  });
+}
+
+}  // namespace
+
+CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
+                             const std::string& out_dir, const std::string& scratch,
+                             const std::atomic<bool>* stop) {
+  const auto t0 = Clock::now();
+  CaseOutcome out;
+  try {
+    std::string air_path, ship_path;
+    if (c.aircraft_text >= 0 || c.ship_text >= 0) fs::create_directories(scratch);
+    auto put = [&](int idx, const char* name, std::string& path) {
+      if (idx < 0) return;
+      path = scratch + "/" + name;
+      std::ofstream f(path, std::ios::binary | std::ios::trunc);
+      f << plan.resolved_files[static_cast<std::size_t>(idx)];
+      if (!f) throw RunError(path + ": cannot write scratch file");
+    };
+    put(c.aircraft_text, "aircraft.toml", air_path);
+    put(c.ship_text, "ship.toml", ship_path);
+    CaseSpec spec;
+    PreparedCase pc;
+    try {
+      const TomlDocument doc = TomlDocument::parse_string(case_text_for_run(c, air_path, ship_path),
+                                                         plan.case_virtual_path);
+      const TomlTableReader root = doc.root();
+      spec = read_case(root);
+      root.finish();
+      pc = prepare_case(spec);
+    } catch (const InputError& e) {
+      out.termination = "input_error";
+      out.error = e.what();
+      out.wall_s = seconds_since(t0);
+      return out;
+    }
+    core::Simulation& sim = *pc.simulation;
+    const auto& reg = sim.channels();
+    ResultSink sink(plan.fatigue_channels.empty() ? std::vector<int>{} : reg.select(plan.fatigue_channels),
+                    plan.timeseries_channels.empty() ? std::vector<int>{} : reg.select(plan.timeseries_channels),
+                    spec.sim.ramp_s, plan.fatigue_gate, stop);
+    const core::SimulationSummary s = sim.run(&sink);
+    sink.finish();
+    out.termination = std::string(core::termination_name(s.integration.termination));
+    out.ok = s.integration.termination == core::Termination::completed;
+    if (!out.ok) out.error = s.integration.reason;
+    out.result_file = "cases/" + c.id + ".h5";
+    const std::string final_path = (fs::path(out_dir) / out.result_file).string();
+    AtomicFile file(final_path);
+    write_result(file.temp_path(), plan, c, spec, sim, s, sink, seconds_since(t0));
+    file.commit();
+    out.checksum = file_checksum(final_path);
+  } catch (const CaseCancelled&) {
+    throw;
+  } catch (const std::exception& e) {
+    out.ok = false;
+    out.termination = "error";
+    out.error = e.what();
+    out.result_file.clear();
+  }
+  out.wall_s = seconds_since(t0);
+  return out;
+}
+
+int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
+  const std::string& out = options.out_dir;
+  fs::create_directories(fs::path(out) / "cases");
+  CampaignStore store(out);
+  const SyncReport sync = store.sync(plan);
+  remove_stale(out);
+  const std::int64_t reset = store.recover(out, options.retry_failed);
+  std::vector<std::string> ids = store.pending_in_plan();
+  if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < ids.size()) ids.resize(static_cast<std::size_t>(options.limit));
+  const StoreCounts before = store.counts();
+  const int jobs = resolve_jobs(options.jobs);
+  std::printf("campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
+              "%lld no longer in the campaign%s\n",
+              plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
+              static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
+              sync.config_changed ? " (campaign file edited)" : "");
+  std::printf("store: %lld done, %lld failed, %lld to run now%s; %d threads\n",
+              static_cast<long long>(before.done), static_cast<long long>(before.failed),
+              static_cast<long long>(ids.size()),
+              reset ? (" (" + std::to_string(reset) + " reset from an interrupted run)").c_str() : "", jobs);
+  std::fflush(stdout);
+
+  SignalGuard signals;
+  const std::int64_t run = store.begin_run(1, jobs);
+  const auto t0 = Clock::now();
+  Progress progress(before.total, before.done + before.failed);
+  run_cases(
+      plan, ids, jobs, out, [&](const PlannedCase& c) { store.mark_running(c.id); },
+      [&](const PlannedCase& c, const CaseOutcome& o) {
+        store.mark_finished(c.id, o.ok, o.termination, o.error, o.wall_s, o.result_file, o.checksum);
+        progress.count(o.ok);
+        if (!o.ok) std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "",
+                                c.id.c_str(), o.termination.c_str(), o.error.c_str());
+      },
+      [&](const PlannedCase& c) { store.mark_pending(c.id); });
+  progress.stop();
+  std::error_code ec;
+  fs::remove_all(fs::path(out) / ".scratch", ec);
+  const StoreCounts after = store.counts();
+  const bool stopped = g_stop.load();
+  store.end_run(run, stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+  std::printf("ran %lld cases in %.1f s (%lld failed); store: %lld/%lld done, %lld failed, %lld pending\n",
+              static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
+              static_cast<long long>(progress.failed()), static_cast<long long>(after.done),
+              static_cast<long long>(after.total), static_cast<long long>(after.failed),
+              static_cast<long long>(after.pending));
+  if (stopped) {
+    std::printf("stopped by signal %d: run `dicamp run` on %s again to resume\n", g_signal.load(), out.c_str());
+    return 1;
+  }
+  return after.failed || after.pending ? 1 : 0;
+}
+
+bool mpi_launched() { return false; }
+int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) { return run_campaign(plan, options); }
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,49 @@
+// `dicamp run`: cases of a planned campaign run in parallel (TBB, one case per task, scratch per
+// thread), each result written as one HDF5 file <out>/cases/<id>.h5 (README "Campaign results")
+// through an AtomicFile, then recorded as done in the store. SIGINT/SIGTERM stop cleanly (the
+// running cases are abandoned and go back to pending); a later run on the same folder resumes.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <string>
+
+namespace dicamp::campaign {
+
+struct CampaignPlan;
+struct PlannedCase;
+
+struct CaseOutcome {
+  bool ok = false;
+  std::string termination;  // core termination name, "input_error" or "error"
+  std::string error;        // the reason when not ok
+  double wall_s = 0.0;
+  std::string result_file;  // relative to the output folder ("" when none was written)
+  std::string checksum;
+};
+
+// Thrown out of a case when the stop flag is raised (the case is abandoned, not failed).
+struct CaseCancelled {};
+
+// Runs one case and writes its result file. `scratch` is a directory private to the calling
+// thread. Throws CaseCancelled when *stop becomes true; never throws for a case failure.
+CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
+                             const std::string& out_dir, const std::string& scratch,
+                             const std::atomic<bool>* stop);
+
+struct RunOptions {
+  std::string out_dir;
+  int jobs = 0;  // 0: all cores
+  bool retry_failed = false;
+  int limit = -1;  // run at most this many cases (tests, calibration); -1 all
+};
+
+// Returns the CLI exit code: 0 all done, 1 some failed or stopped.
+int run_campaign(const CampaignPlan& plan, const RunOptions& options);
+
+// MPI: rank 0 owns the store and hands out cases on demand; other ranks run them with TBB.
+// Returns false when not built with MPI or not launched under mpirun (size 1).
+bool mpi_launched();
+int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options);
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,338 @@
+#include "campaign/campaign_store.hpp"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "campaign/atomic_file.hpp"
+#include "campaign/campaign_plan.hpp"
+#include "core/error.hpp"
+
+namespace fs = std::filesystem;
+
+namespace dicamp::campaign {
+
+struct CampaignStore::Db {
+  sqlite3* db = nullptr;
+  std::string path;
+  ~Db() {
+    if (db) sqlite3_close(db);
+  }
+};
+
+namespace {
+
+std::string now_iso() {
+  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char buf[32];
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what) {
+  throw RunError(path + ": " + what + " (SQLite: " + (db ? sqlite3_errmsg(db) : "out of memory") + ")");
+}
+
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) fail(db, path, std::string("prepare ") + sql);
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt& bind(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt& bind(int i, double v) {
+    sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
+  Stmt& bind(int i, std::int64_t v) {
+    sqlite3_bind_int64(s_, i, v);
+    return *this;
+  }
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    fail(db_, path_, "step");
+  }
+  void reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  std::string text(int c) const {
+    const auto* p = sqlite3_column_text(s_, c);
+    return p ? reinterpret_cast<const char*>(p) : "";
+  }
+  double real(int c) const { return sqlite3_column_double(s_, c); }
+  std::int64_t integer(int c) const { return sqlite3_column_int64(s_, c); }
+
+ private:
+  sqlite3* db_;
+  const std::string& path_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+void exec(sqlite3* db, const std::string& path, const char* sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string m = err ? err : "?";
+    sqlite3_free(err);
+    throw RunError(path + ": " + sql + ": " + m);
+  }
+}
+
+// BEGIN IMMEDIATE ... COMMIT, rolled back if the body throws.
+template <class F>
+void transaction(sqlite3* db, const std::string& path, F&& body) {
+  exec(db, path, "BEGIN IMMEDIATE");
+  try {
+    body();
+  } catch (...) {
+    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  exec(db, path, "COMMIT");
+}
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS campaign (
+  id INTEGER PRIMARY KEY CHECK (id = 1),
+  name TEXT NOT NULL, path TEXT NOT NULL, config TEXT NOT NULL, config_hash TEXT NOT NULL,
+  seed INTEGER NOT NULL, dicamp_version TEXT NOT NULL, updated TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS cases (
+  id TEXT PRIMARY KEY, weight REAL NOT NULL, phases TEXT NOT NULL, levels TEXT NOT NULL,
+  duration_s REAL NOT NULL,
+  status TEXT NOT NULL CHECK (status IN ('pending', 'running', 'done', 'failed')),
+  attempts INTEGER NOT NULL DEFAULT 0, error TEXT NOT NULL DEFAULT '',
+  termination TEXT NOT NULL DEFAULT '', wall_s REAL NOT NULL DEFAULT 0,
+  result_file TEXT NOT NULL DEFAULT '', checksum TEXT NOT NULL DEFAULT '',
+  in_plan INTEGER NOT NULL DEFAULT 1, updated TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS runs (
+  id INTEGER PRIMARY KEY AUTOINCREMENT, host TEXT NOT NULL, pid INTEGER NOT NULL,
+  ranks INTEGER NOT NULL, jobs INTEGER NOT NULL, started TEXT NOT NULL, ended TEXT,
+  outcome TEXT);
+)sql";
+
+}  // namespace
+
+bool CampaignStore::exists(const std::string& dir) { return fs::exists(fs::path(dir) / "campaign.sqlite"); }
+
+CampaignStore::CampaignStore(const std::string& dir) : db_(std::make_unique<Db>()) {
+  db_->path = (fs::path(dir) / "campaign.sqlite").string();
+  if (sqlite3_open_v2(db_->path.c_str(), &db_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+    fail(db_->db, db_->path, "cannot open");
+  sqlite3_busy_timeout(db_->db, 10000);
+  exec(db_->db, db_->path, "PRAGMA journal_mode = WAL");
+  // NORMAL in WAL mode: a commit survives the process being killed (only a power loss can lose
+  // the last commits, and then the result files are re-verified by checksum on resume).
+  exec(db_->db, db_->path, "PRAGMA synchronous = NORMAL");
+  exec(db_->db, db_->path, kSchema);
+}
+
+CampaignStore::~CampaignStore() = default;
+
+SyncReport CampaignStore::sync(const CampaignPlan& plan) {
+  std::lock_guard lock(mutex_);
+  SyncReport r;
+  sqlite3* db = db_->db;
+  const std::string& path = db_->path;
+  transaction(db, path, [&] {
+    {
+      Stmt q(db, path, "SELECT config_hash FROM campaign WHERE id = 1");
+      if (q.step()) r.config_changed = q.text(0) != plan.config_hash;
+    }
+    Stmt up(db, path,
+            "INSERT INTO campaign (id, name, path, config, config_hash, seed, dicamp_version, updated) "
+            "VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT(id) DO UPDATE SET name = ?1, path = ?2, "
+            "config = ?3, config_hash = ?4, seed = ?5, dicamp_version = ?6, updated = ?7");
+    up.bind(1, plan.name).bind(2, plan.path).bind(3, plan.config_text).bind(4, plan.config_hash)
+        .bind(5, static_cast<std::int64_t>(plan.seed)).bind(6, std::string(DICAMP_VERSION)).bind(7, now_iso());
+    up.step();
+    exec(db, path, "CREATE TEMP TABLE IF NOT EXISTS plan_ids (id TEXT PRIMARY KEY); DELETE FROM plan_ids");
+    Stmt ins_id(db, path, "INSERT INTO plan_ids (id) VALUES (?1)");
+    Stmt ins(db, path,
+             "INSERT INTO cases (id, weight, phases, levels, duration_s, status, updated) "
+             "VALUES (?1, ?2, ?3, ?4, ?5, 'pending', ?6) ON CONFLICT(id) DO UPDATE SET weight = ?2, "
+             "phases = ?3, levels = ?4, in_plan = 1");
+    const std::string now = now_iso();
+    std::int64_t before = 0;
+    {
+      Stmt c(db, path, "SELECT count(*) FROM cases");
+      c.step();
+      before = c.integer(0);
+    }
+    for (const auto& c : plan.cases) {
+      std::string levels;
+      for (std::size_t a = 0; a < c.levels.size(); ++a)
+        levels += (a ? "," : "") + plan.axes[a].name + "=" + c.levels[a];
+      ins.bind(1, c.id).bind(2, c.weight).bind(3, c.phases).bind(4, levels).bind(5, c.duration_s).bind(6, now);
+      ins.step();
+      ins.reset();
+      ins_id.bind(1, c.id);
+      ins_id.step();
+      ins_id.reset();
+    }
+    Stmt c(db, path, "SELECT count(*) FROM cases");
+    c.step();
+    r.added = c.integer(0) - before;
+    r.kept = static_cast<std::int64_t>(plan.cases.size()) - r.added;
+    exec(db, path, "UPDATE cases SET in_plan = 0 WHERE id NOT IN (SELECT id FROM plan_ids)");
+    Stmt ret(db, path, "SELECT count(*) FROM cases WHERE in_plan = 0");
+    ret.step();
+    r.retired = ret.integer(0);
+  });
+  return r;
+}
+
+std::int64_t CampaignStore::recover(const std::string& dir, bool retry_failed) {
+  std::lock_guard lock(mutex_);
+  sqlite3* db = db_->db;
+  const std::string& path = db_->path;
+  std::int64_t reset = 0;
+  transaction(db, path, [&] {
+    exec(db, path, "UPDATE cases SET status = 'pending' WHERE status = 'running'");
+    reset += sqlite3_changes(db);
+    if (retry_failed) {
+      exec(db, path, "UPDATE cases SET status = 'pending', attempts = 0 WHERE status = 'failed'");
+      reset += sqlite3_changes(db);
+    }
+    // A case counts as done only if its file is there and its checksum matches.
+    std::vector<std::string> bad;
+    {
+      Stmt q(db, path, "SELECT id, result_file, checksum FROM cases WHERE status IN ('done', 'failed') AND result_file != ''");
+      while (q.step()) {
+        const fs::path f = fs::path(dir) / q.text(1);
+        std::error_code ec;
+        if (!fs::exists(f, ec) || file_checksum(f.string()) != q.text(2)) bad.push_back(q.text(0));
+      }
+    }
+    Stmt up(db, path, "UPDATE cases SET status = 'pending' WHERE id = ?1");
+    for (const auto& id : bad) {
+      up.bind(1, id);
+      up.step();
+      up.reset();
+    }
+    reset += static_cast<std::int64_t>(bad.size());
+  });
+  return reset;
+}
+
+void CampaignStore::mark_running(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'running', attempts = attempts + 1, updated = ?2 WHERE id = ?1");
+    s.bind(1, id).bind(2, now_iso());
+    s.step();
+  });
+}
+
+void CampaignStore::mark_pending(const std::string& id) {
+  std::lock_guard lock(mutex_);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE id = ?1");
+    s.bind(1, id);
+    s.step();
+  });
+}
+
+void CampaignStore::mark_finished(const std::string& id, bool ok, const std::string& termination,
+                                  const std::string& error, double wall_s,
+                                  const std::string& result_file, const std::string& checksum) {
+  std::lock_guard lock(mutex_);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path,
+           "UPDATE cases SET status = ?2, termination = ?3, error = ?4, wall_s = ?5, result_file = ?6, "
+           "checksum = ?7, updated = ?8 WHERE id = ?1");
+    s.bind(1, id).bind(2, std::string(ok ? "done" : "failed")).bind(3, termination).bind(4, error)
+        .bind(5, wall_s).bind(6, result_file).bind(7, checksum).bind(8, now_iso());
+    s.step();
+  });
+}
+
+std::int64_t CampaignStore::begin_run(int ranks, int jobs) {
+  std::lock_guard lock(mutex_);
+  std::int64_t id = 0;
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path, "INSERT INTO runs (host, pid, ranks, jobs, started) VALUES (?1, ?2, ?3, ?4, ?5)");
+    s.bind(1, std::string(host)).bind(2, static_cast<std::int64_t>(getpid())).bind(3, static_cast<std::int64_t>(ranks))
+        .bind(4, static_cast<std::int64_t>(jobs)).bind(5, now_iso());
+    s.step();
+    id = sqlite3_last_insert_rowid(db_->db);
+  });
+  return id;
+}
+
+void CampaignStore::end_run(std::int64_t run, const std::string& outcome) {
+  std::lock_guard lock(mutex_);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path, "UPDATE runs SET ended = ?2, outcome = ?3 WHERE id = ?1");
+    s.bind(1, run).bind(2, now_iso()).bind(3, outcome);
+    s.step();
+  });
+}
+
+StoreCounts CampaignStore::counts() const {
+  std::lock_guard lock(mutex_);
+  StoreCounts c;
+  Stmt q(db_->db, db_->path, "SELECT status, in_plan, count(*) FROM cases GROUP BY status, in_plan");
+  while (q.step()) {
+    const std::int64_t n = q.integer(2);
+    if (q.integer(1) == 0) {
+      c.retired += n;
+      continue;
+    }
+    c.total += n;
+    const std::string s = q.text(0);
+    (s == "pending" ? c.pending : s == "running" ? c.running : s == "done" ? c.done : c.failed) += n;
+  }
+  return c;
+}
+
+std::vector<CaseRow> CampaignStore::cases() const {
+  std::lock_guard lock(mutex_);
+  std::vector<CaseRow> rows;
+  Stmt q(db_->db, db_->path,
+         "SELECT id, status, error, termination, result_file, checksum, phases, levels, weight, wall_s, "
+         "attempts, in_plan FROM cases ORDER BY id");
+  while (q.step()) {
+    CaseRow r;
+    r.id = q.text(0);
+    r.status = q.text(1);
+    r.error = q.text(2);
+    r.termination = q.text(3);
+    r.result_file = q.text(4);
+    r.checksum = q.text(5);
+    r.phases = q.text(6);
+    r.levels = q.text(7);
+    r.weight = q.real(8);
+    r.wall_s = q.real(9);
+    r.attempts = static_cast<int>(q.integer(10));
+    r.in_plan = q.integer(11) != 0;
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+std::vector<std::string> CampaignStore::pending_in_plan() const {
+  std::lock_guard lock(mutex_);
+  std::vector<std::string> ids;
+  Stmt q(db_->db, db_->path, "SELECT id FROM cases WHERE status = 'pending' AND in_plan = 1 ORDER BY id");
+  while (q.step()) ids.push_back(q.text(0));
+  return ids;
+}
+
+std::string CampaignStore::campaign_name() const {
+  std::lock_guard lock(mutex_);
+  Stmt q(db_->db, db_->path, "SELECT name FROM campaign WHERE id = 1");
+  return q.step() ? q.text(0) : std::string();
+}
+
+}  // namespace dicamp::campaign

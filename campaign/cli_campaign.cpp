@@ -1,0 +1,208 @@
+// `dicamp plan`, `dicamp run`, `dicamp status`: the campaign engine's command line.
+#include <unistd.h>
+
+#include <boost/program_options.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include "campaign/atomic_file.hpp"
+#include "campaign/campaign_plan.hpp"
+#include "campaign/campaign_run.hpp"
+#include "campaign/campaign_store.hpp"
+#include "campaign/case_config.hpp"
+#include "campaign/cli.hpp"
+#include "campaign/toml_reader.hpp"
+#include "core/error.hpp"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace dicamp::campaign {
+namespace {
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+std::string cases_csv(const CampaignPlan& plan) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "id,wave_seed,phases,combinations";
+  for (const auto& a : plan.axes) os << "," << csv_field(a.name);
+  os << ",weight,cycles_per_year,cycles_design_life,exposure_h_per_year,duration_s,ramp_s\n";
+  for (const auto& c : plan.cases) {
+    os << c.id << "," << c.wave_seed << "," << csv_field(c.phases) << "," << c.combinations;
+    for (const auto& l : c.levels) os << "," << csv_field(l);
+    os << "," << c.weight << "," << c.weight * plan.cycles_per_year << ","
+       << c.weight * plan.design_life_cycles << ","
+       << c.exposure_s_per_cycle * plan.cycles_per_year / 3600.0 << "," << c.duration_s << ","
+       << c.ramp_s << "\n";
+  }
+  return os.str();
+}
+
+// Real-time factor of the campaign's first case over a short stretch (at most 20 s simulated).
+double calibrate(const CampaignPlan& plan, double& simulated) {
+  const PlannedCase& c = plan.cases.front();
+  const std::string scratch = (fs::temp_directory_path() / ("dicamp-calibrate-" + std::to_string(getpid()))).string();
+  std::string air, ship;
+  if (c.aircraft_text >= 0 || c.ship_text >= 0) fs::create_directories(scratch);
+  if (c.aircraft_text >= 0) write_file_atomically(air = scratch + "/aircraft.toml", plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]);
+  if (c.ship_text >= 0) write_file_atomically(ship = scratch + "/ship.toml", plan.resolved_files[static_cast<std::size_t>(c.ship_text)]);
+  const TomlDocument doc = TomlDocument::parse_string(case_text_for_run(c, air, ship), plan.case_virtual_path);
+  CaseSpec spec = read_case(doc.root());
+  spec.sim.duration_s = std::min(spec.sim.duration_s, 20.0);
+  spec.sim.ramp_s = std::min(spec.sim.ramp_s, 5.0);
+  const auto t0 = std::chrono::steady_clock::now();
+  PreparedCase pc = prepare_case(spec);
+  const auto s = pc.simulation->run(nullptr);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::error_code ec;
+  fs::remove_all(scratch, ec);
+  simulated = spec.sim.duration_s + spec.sim.ramp_s;
+  (void)s;
+  return wall > 0 ? simulated / wall : 0.0;
+}
+
+std::string duration_text(double s) {
+  char buf[64];
+  if (s < 120) std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 7200) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  else if (s < 172800) std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  else std::snprintf(buf, sizeof buf, "%.1f days", s / 86400);
+  return buf;
+}
+
+}  // namespace
+
+int cmd_plan(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp plan: expand a campaign file into its weighted cases and report counts, weight sums,\n"
+      "simulated time and an estimated run time (from a short calibration run).\n\n"
+      "usage: dicamp plan campaign.toml [--list cases.csv] [--jobs N] [--no-calibrate]\n\noptions");
+  opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(), "campaign file (TOML)")
+      ("list", po::value<std::string>(), "write the case table as CSV")
+      ("jobs,j", po::value<int>()->default_value(0), "threads assumed for the estimate (0: all cores)")
+      ("no-calibrate", "skip the calibration run");
+  po::positional_options_description pos;
+  pos.add("campaign", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("campaign")) throw InputError("a campaign file is required (see `dicamp plan --help`)");
+  const CampaignPlan plan = plan_campaign(vm["campaign"].as<std::string>());
+  std::printf("campaign %s (%s, seed %llu)\n", plan.name.c_str(), plan.path.c_str(),
+              static_cast<unsigned long long>(plan.seed));
+  std::printf("%-22s %7s %12s  %s\n", "axis", "levels", "applies in", "condition");
+  for (const auto& a : plan.axes)
+    std::printf("%-22s %7zu %12zu  %s\n", a.name.c_str(), a.levels.size(), a.active,
+                a.when.empty() ? "always" : a.when.c_str());
+  std::printf("%-22s %7s %12s %14s %12s\n", "phase", "time_s", "combinations", "sum of p", "time share");
+  double wsum = 0.0;
+  for (const auto& p : plan.phases) {
+    std::printf("%-22s %7.1f %12zu %14.12f %12.6f\n", p.name.c_str(), p.time_s, p.combinations, p.p_sum, p.share);
+  }
+  for (const auto& c : plan.cases) wsum += c.weight;
+  std::printf("combinations %zu, distinct cases %zu, weight sum %.12f\n", plan.combinations,
+              plan.cases.size(), wsum);
+  const double sim_s = plan.simulated_s();
+  std::printf("simulated time %.2f h (ramp-in included); exposure: %.0f cycles/year, %.0f cycles "
+              "over the design life\n", sim_s / 3600.0, plan.cycles_per_year, plan.design_life_cycles);
+  if (!vm.count("no-calibrate") && !plan.cases.empty()) {
+    int jobs = vm["jobs"].as<int>();
+    if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    double cal_s = 0.0;
+    const double rtf = calibrate(plan, cal_s);
+    if (rtf > 0)
+      std::printf("calibration: %.0f s of case %s at %.1fx real time; estimated run time %s on %d threads\n",
+                  cal_s, plan.cases.front().id.c_str(), rtf, duration_text(sim_s / rtf / jobs).c_str(), jobs);
+  }
+  if (vm.count("list")) {
+    write_file_atomically(vm["list"].as<std::string>(), cases_csv(plan));
+    std::printf("wrote %s (%zu cases)\n", vm["list"].as<std::string>().c_str(), plan.cases.size());
+  }
+  return kExitOk;
+}
+
+int cmd_run(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp run: run (or resume) a campaign into an output folder: SQLite store\n"
+      "campaign.sqlite and one HDF5 result per case under cases/. Interrupting (Ctrl-C, SIGTERM)\n"
+      "leaves the folder resumable: run the same command again. Under mpirun, rank 0 owns the\n"
+      "store and hands out cases to the other ranks.\n\n"
+      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed]\n\noptions");
+  opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(), "campaign file (TOML)")
+      ("out,o", po::value<std::string>(), "output folder (created if needed)")
+      ("jobs,j", po::value<int>()->default_value(0), "threads per process (0: all cores)")
+      ("retry-failed", "run failed cases again")
+      ("limit", po::value<int>(), "run at most this many pending cases");
+  po::positional_options_description pos;
+  pos.add("campaign", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("campaign")) throw InputError("a campaign file is required (see `dicamp run --help`)");
+  if (!vm.count("out")) throw InputError("--out is required (the output folder)");
+  RunOptions o;
+  o.out_dir = vm["out"].as<std::string>();
+  o.jobs = vm["jobs"].as<int>();
+  if (o.jobs < 0) throw InputError("--jobs " + std::to_string(o.jobs) + ": must be >= 0");
+  o.retry_failed = vm.count("retry-failed") > 0;
+  if (vm.count("limit")) o.limit = vm["limit"].as<int>();
+  // Plan (and validate) before anything is written.
+  const CampaignPlan plan = plan_campaign(vm["campaign"].as<std::string>());
+  if (mpi_launched()) return run_campaign_mpi(plan, o);
+  return run_campaign(plan, o);
+}
+
+int cmd_status(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp status: report a campaign output folder (counts per status, failures).\n\n"
+      "usage: dicamp status dir [--cases]\n\noptions");
+  opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "output folder")
+      ("cases", "list every case");
+  po::positional_options_description pos;
+  pos.add("dir", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("dir")) throw InputError("an output folder is required (see `dicamp status --help`)");
+  const std::string dir = vm["dir"].as<std::string>();
+  if (!CampaignStore::exists(dir)) throw InputError(dir + ": no campaign store (campaign.sqlite) here");
+  CampaignStore store(dir);
+  const StoreCounts c = store.counts();
+  std::printf("campaign %s: %lld cases: %lld done, %lld failed, %lld running, %lld pending "
+              "(%lld older cases no longer in the campaign)\n",
+              store.campaign_name().c_str(), static_cast<long long>(c.total), static_cast<long long>(c.done),
+              static_cast<long long>(c.failed), static_cast<long long>(c.running),
+              static_cast<long long>(c.pending), static_cast<long long>(c.retired));
+  for (const auto& r : store.cases()) {
+    if (r.status == "failed" && r.in_plan)
+      std::printf("failed %s (%s, %d attempts): %s\n", r.id.c_str(), r.termination.c_str(), r.attempts, r.error.c_str());
+    else if (vm.count("cases"))
+      std::printf("%s %-8s %s %.6g %s\n", r.id.c_str(), r.status.c_str(), r.phases.c_str(), r.weight, r.levels.c_str());
+  }
+  return c.failed ? kExitRunFailure : kExitOk;
+}
+
+}  // namespace dicamp::campaign
