@@ -24,6 +24,11 @@
 #include "core/error.hpp"
 #include "postproc/rainflow.hpp"
 
+#ifdef DICAMP_HAVE_MPI
+#define OMPI_SKIP_MPICXX 1  // the C API only (the deprecated C++ bindings need libmpi_cxx)
+#include <mpi.h>
+#endif
+
 namespace fs = std::filesystem;
 
 namespace dicamp::campaign {
@@ -450,7 +455,176 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
   return after.failed || after.pending ? 1 : 0;
 }
 
+#ifdef DICAMP_HAVE_MPI
+
+// Launched by mpirun with more than one rank (OpenMPI sets OMPI_COMM_WORLD_SIZE; PMI-based
+// launchers such as srun set PMI_SIZE / PMIX_RANK).
+bool mpi_launched() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* s = std::getenv(v); s && std::atoi(s) > 1) return true;
+  return false;
+}
+
+namespace {
+
+constexpr int kTagRequest = 1, kTagReply = 2;
+
+void send_text(const std::string& s, int dest, int tag) {
+  MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD);
+}
+
+std::string recv_text(int source, int tag, int* from) {
+  MPI_Status st;
+  MPI_Probe(source, tag, MPI_COMM_WORLD, &st);
+  int n = 0;
+  MPI_Get_count(&st, MPI_CHAR, &n);
+  std::string s(static_cast<std::size_t>(n), '\0');
+  MPI_Recv(s.data(), n, MPI_CHAR, st.MPI_SOURCE, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  if (from) *from = st.MPI_SOURCE;
+  return s;
+}
+
+std::vector<std::string> split_tabs(const std::string& s) {
+  std::vector<std::string> f;
+  std::size_t a = 0;
+  while (true) {
+    const std::size_t b = s.find('\t', a);
+    f.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return f;
+}
+
+std::string no_tabs(std::string s) {
+  for (char& c : s)
+    if (c == '\t') c = ' ';
+  return s;
+}
+
+}  // namespace
+
+// Rank 0 owns the store and answers requests: a worker thread sends "R" (or "D\t<outcome>" /
+// "C\t<id>" for the case it just finished or abandoned, which is also its next request) and
+// gets back the id of its next case, or "" when there is none. A worker sends "B" when all its
+// threads are done. Results go straight from the workers to the shared output folder.
+int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
+  int rank = 0, size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  const std::string& out = options.out_dir;
+  const int jobs = resolve_jobs(options.jobs);
+  SignalGuard signals;
+  int code = 0;
+  if (rank == 0) {
+    fs::create_directories(fs::path(out) / "cases");
+    CampaignStore store(out);
+    const SyncReport sync = store.sync(plan);
+    remove_stale(out);
+    const std::int64_t reset = store.recover(out, options.retry_failed);
+    std::vector<std::string> ids = store.pending_in_plan();
+    if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < ids.size()) ids.resize(static_cast<std::size_t>(options.limit));
+    const StoreCounts before = store.counts();
+    std::printf("campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
+                "%lld no longer in the campaign%s\n",
+                plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
+                static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
+                sync.config_changed ? " (campaign file edited)" : "");
+    std::printf("store: %lld done, %lld failed, %lld to run now%s; mpi: %d ranks (rank 0 hands out "
+                "cases, %d workers x %d threads)\n",
+                static_cast<long long>(before.done), static_cast<long long>(before.failed),
+                static_cast<long long>(ids.size()),
+                reset ? (" (" + std::to_string(reset) + " reset from an interrupted run)").c_str() : "",
+                size, size - 1, jobs);
+    std::fflush(stdout);
+    const std::int64_t run = store.begin_run(size, jobs);
+    const auto t0 = Clock::now();
+    Progress progress(before.total, before.done + before.failed);
+    std::size_t next = 0;
+    int byes = 0;
+    while (byes < size - 1) {
+      int from = 0;
+      const std::string msg = recv_text(MPI_ANY_SOURCE, kTagRequest, &from);
+      if (msg == "B") {
+        ++byes;
+        continue;
+      }
+      const auto f = split_tabs(msg);
+      if (f[0] == "D" && f.size() >= 8) {
+        const bool ok = f[2] == "1";
+        store.mark_finished(f[1], ok, f[3], f[7], std::atof(f[4].c_str()), f[5], f[6]);
+        progress.count(ok);
+        if (!ok) std::fprintf(stderr, "case %s failed (%s): %s\n", f[1].c_str(), f[3].c_str(), f[7].c_str());
+      } else if (f[0] == "C" && f.size() >= 2) {
+        store.mark_pending(f[1]);
+      }
+      std::string reply;
+      if (!g_stop.load() && next < ids.size()) {
+        reply = ids[next++];
+        store.mark_running(reply);
+      }
+      send_text(reply, from, kTagReply);
+    }
+    progress.stop();
+    std::error_code ec;
+    fs::remove_all(fs::path(out) / ".scratch", ec);
+    const StoreCounts after = store.counts();
+    const bool stopped = g_stop.load();
+    store.end_run(run, stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+    std::printf("ran %lld cases in %.1f s (%lld failed) on %d ranks; store: %lld/%lld done, %lld failed, %lld pending\n",
+                static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
+                static_cast<long long>(progress.failed()), size, static_cast<long long>(after.done),
+                static_cast<long long>(after.total), static_cast<long long>(after.failed),
+                static_cast<long long>(after.pending));
+    if (stopped) std::printf("stopped by signal %d: submit the same job again to resume\n", g_signal.load());
+    code = stopped || after.failed || after.pending ? 1 : 0;
+  } else {
+    std::mutex comm;  // MPI_THREAD_SERIALIZED: one thread at a time talks to rank 0
+    auto ask = [&](const std::string& msg) {
+      std::lock_guard l(comm);
+      send_text(msg, 0, kTagRequest);
+      return recv_text(0, kTagReply, nullptr);
+    };
+    const std::string scratch_root = (fs::path(out) / ".scratch").string();
+    tbb::task_arena arena(jobs);
+    arena.execute([&] {
+      tbb::parallel_for(0, jobs, [&](int slot) {
+        const std::string scratch = scratch_root + "/" + std::to_string(getpid()) + "-" + std::to_string(slot);
+        std::string msg = "R";
+        while (true) {
+          const std::string id = ask(msg);
+          if (id.empty()) break;
+          const PlannedCase* c = find_case(plan, id);
+          if (!c) {
+            msg = "D\t" + id + "\t0\terror\t0\t\t\tthis rank's plan has no such case (campaign file differs between ranks?)";
+            continue;
+          }
+          try {
+            const CaseOutcome o = run_planned_case(plan, *c, out, scratch, &g_stop);
+            char wall[32];
+            std::snprintf(wall, sizeof wall, "%.17g", o.wall_s);
+            msg = "D\t" + id + "\t" + (o.ok ? "1" : "0") + "\t" + o.termination + "\t" + wall + "\t" +
+                  o.result_file + "\t" + o.checksum + "\t" + no_tabs(o.error);
+          } catch (const CaseCancelled&) {
+            msg = "C\t" + id;
+          }
+        }
+      }, tbb::simple_partitioner());
+    });
+    std::lock_guard l(comm);
+    send_text("B", 0, kTagRequest);
+  }
+  MPI_Finalize();
+  return code;
+}
+
+#else
+
 bool mpi_launched() { return false; }
 int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) { return run_campaign(plan, options); }
+
+#endif
 
 }  // namespace dicamp::campaign

@@ -192,6 +192,27 @@ TEST(CliCampaign, ADivergingCaseIsMarkedFailedAndTheOthersFinish) {
   EXPECT_EQ(ran_count(again.out), 1) << again.out;
 }
 
+TEST(CliCampaign, MpiRunEqualsTheSingleProcessRun) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+#ifndef DICAMP_HAVE_MPI
+  GTEST_SKIP() << "built without MPI";
+#endif
+  const std::string dir = scratch_dir("campaign_mpi");
+  const std::string campaign = dir + "/c.toml";
+  write_text(campaign, tiny_campaign("mpi", 5, 4));
+  const auto single = run_dicamp("run '" + campaign + "' --out '" + dir + "/single' --jobs 1");
+  ASSERT_EQ(single.exit_code, 0) << single.out << single.err;
+  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 3 '" + std::string(DICAMP_EXE) +
+                          "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1 > '" + dir +
+                          "/mpi.log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0 && slurp(dir + "/mpi.log").find("ORTE") != std::string::npos)
+    GTEST_SKIP() << "mpirun cannot start here: " << slurp(dir + "/mpi.log");
+  ASSERT_EQ(rc, 0) << slurp(dir + "/mpi.log");
+  EXPECT_NE(slurp(dir + "/mpi.log").find("3 ranks"), std::string::npos) << slurp(dir + "/mpi.log");
+  expect_same_results(dir + "/single", dir + "/mpi");
+}
+
 // Every file in tests/system/data/bad_campaigns/ starts with `# expect: <fragment>`: the run
 // must exit 2 with that fragment in its message and leave nothing behind.
 TEST(CliCampaign, BrokenCampaignFilesAreRejectedWithFileLineAndKey) {

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Example Slurm batch job: one campaign over several nodes with MPI.
+#   sbatch scripts/slurm_campaign.sbatch configs/probe_fatigue.toml /shared/out/probe_fatigue
+# Rank 0 owns the SQLite store and hands out cases; every other rank runs cases with TBB on its
+# node's cores and writes its results into the shared output folder. A killed job (time limit,
+# node failure) aborts all ranks: resubmit the same job and it resumes from the store.
+#SBATCH --job-name=dicamp-campaign
+#SBATCH --nodes=4
+#SBATCH --ntasks-per-node=1          # one rank per node; threads come from --cpus-per-task
+#SBATCH --cpus-per-task=32
+#SBATCH --time=24:00:00
+#SBATCH --signal=TERM@120            # SIGTERM two minutes before the limit: a clean stop
+#SBATCH --output=dicamp-%j.log
+set -euo pipefail
+campaign=${1:?usage: sbatch slurm_campaign.sbatch campaign.toml out_dir}
+out=${2:?usage: sbatch slurm_campaign.sbatch campaign.toml out_dir}
+exe=${DICAMP_EXE:-build/release/dicamp}
+# +1 rank for the coordinator (rank 0 sleeps in MPI_Recv most of the time).
+srun --overlap -n $((SLURM_NTASKS + 1)) --oversubscribe "$exe" run "$campaign" --out "$out" \
+  --jobs "${SLURM_CPUS_PER_TASK}"
+# Or with OpenMPI's launcher: mpirun -np $((SLURM_NTASKS + 1)) "$exe" run "$campaign" --out "$out"
