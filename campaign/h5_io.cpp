@@ -337,7 +337,13 @@ void H5Writer::write_strings(const std::string& path, const std::vector<std::str
   Id ds(H5Dcreate2(file_, p.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT),
         H5Dclose);
   if (!ds.ok()) fail(path_, p, "cannot create dataset");
-  if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0)
+  // The variable-length conversion runs through a type-conversion buffer that HDF5 callocs at
+  // its default size (1 MiB) on every write unless told otherwise: ~1 ms of memset per string
+  // dataset. Size it to the data instead.
+  Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
+  if (!dxpl.ok() || H5Pset_buffer(dxpl.get(), std::max<std::size_t>(4096, 32 * n), nullptr, nullptr) < 0)
+    fail(path_, p, "cannot create transfer property list");
+  if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, dxpl.get(), ptrs.data()) < 0)
     fail(path_, p, "cannot write dataset");
 }
 
