@@ -26,6 +26,11 @@ constexpr std::array kSubcommands{
                &cmd_simulate},
     Subcommand{"quasistatic", "quasi-static DI check of a case: turnover, pitchback, slide margins over the motion",
                &cmd_quasistatic},
+    Subcommand{"plan", "expand a campaign file: counts, weights, simulated hours, run-time estimate",
+               &cmd_plan},
+    Subcommand{"run", "run or resume a campaign into an output folder (TBB, MPI, SQLite, HDF5)",
+               &cmd_run},
+    Subcommand{"status", "report a campaign output folder", &cmd_status},
 };
 
 void print_usage(std::ostream& os) {
