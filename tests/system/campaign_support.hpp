@@ -23,11 +23,11 @@ inline std::string tiny_campaign(const std::string& name, int nh, int ns, double
                                  const std::string& extra = "") {
   std::string h, hp, s, sp;
   for (int i = 0; i < nh; ++i) {
-    h += (i ? ", " : "") + std::to_string(i * 10);
+    h.append(i ? ", " : "").append(std::to_string(i * 10));  // append: GCC 12 -Wrestrict false positive on operator+
     hp += (i ? ", " : "") + std::string("1.0");
   }
   for (int i = 0; i < ns; ++i) {
-    s += (i ? ", " : "") + std::to_string(i * 2);
+    s.append(i ? ", " : "").append(std::to_string(i * 2));
     sp += (i ? ", " : "") + std::string("1.0");
   }
   auto probs = [](int n) {
@@ -43,8 +43,11 @@ inline std::string tiny_campaign(const std::string& name, int nh, int ns, double
          "timeseries_channels = \"gear.nose.oleo.force\"\n"
          "[template.case]\naircraft = \"" + source_path("configs/aircraft/helo_10t.toml") +
          "\"\nship = \"" + source_path("configs/ships/frigate_3200t.toml") + "\"\nduration_s = " +
-         std::to_string(duration_s) + "\nramp_s = 0.5\noutput_rate_hz = 10.0\n"
+         std::to_string(duration_s) + "\nramp_s = 3.0\noutput_rate_hz = 10.0\n"
          "[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0\ncomponents = 10\n"
+         // Still air and a 3 s ramp-in: SS5 faded in over half a second throws the aircraft off
+         // its wheels (lateral deck accelerations of ~2 g), and these tests are about the engine.
+         "[template.wind]\nspeed_kn = 0.0\n"
          "[[axis]]\nname = \"heading\"\nkey = \"motion.heading_deg\"\nvalues = [" + h + "]\np = [" + probs(nh) +
          "]\n[[axis]]\nname = \"speed\"\nkey = \"motion.speed_kn\"\nvalues = [" + s + "]\np = [" + probs(ns) + "]\n" + extra;
 }

@@ -47,8 +47,9 @@ std::string short_quickstart(const std::string& dir) {
   std::string text = slurp(source_path("configs/quickstart.toml"));
   text = std::regex_replace(text, std::regex("duration_s = 30.0"), "duration_s = 4.0");
   text = std::regex_replace(text, std::regex("ramp_s = 10.0"), "ramp_s = 2.0");
-  text = std::regex_replace(text, std::regex("\"aircraft/"), "\"" + source_path("configs/aircraft/"));
-  text = std::regex_replace(text, std::regex("\"ships/"), "\"" + source_path("configs/ships/"));
+  // (append, not operator+ on a literal: GCC 12 reports a false -Wrestrict for the latter)
+  text = std::regex_replace(text, std::regex("\"aircraft/"), std::string("\"").append(source_path("configs/aircraft/")));
+  text = std::regex_replace(text, std::regex("\"ships/"), std::string("\"").append(source_path("configs/ships/")));
   const std::string path = dir + "/quickstart_short.toml";
   write_text(path, text);
   return path;
