@@ -308,6 +308,10 @@ CaseSpec read_case(const TomlTableReader& root) {
   if (const auto s = root.optional_table("solver")) read_solver(*s, o, *c.aircraft);
   if (const auto out = root.optional_table("output")) {
     c.channels = out->optional_string("channels", "*");
+    c.peak_window_s = out->optional_double("peak_window_s", 0.0, Rule::non_negative());
+    c.peak_channels = out->optional_string("peak_channels", "");
+    if (c.peak_window_s > 0 && c.peak_channels.empty())
+      out->fail("peak_channels", "missing: peak_window_s needs the channels whose peaks it frames");
     out->finish();
   }
   if (auto e = validate(o)) root.fail("case", *e);

@@ -32,6 +32,10 @@ struct CaseSpec {
   core::MotionSample fixed_pose;  // kind = "fixed": static heel and trim
   core::SimulationOptions sim;
   std::string channels = "*";     // time-series selection
+  // Keep only the window of this length around the peak of each of these channels (Dynaface
+  // practice: the 40 s around a peak event); 0 = whole record.
+  double peak_window_s = 0.0;
+  std::string peak_channels;
 };
 
 CaseSpec read_case(const TomlTableReader& root);

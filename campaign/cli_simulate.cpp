@@ -40,6 +40,10 @@ int cmd_simulate(const std::vector<std::string>& args) {
       ("channels", po::value<std::string>(), "channels to write and print, comma-separated globs "
                                              "(e.g. 'gear.*.oleo.force,tire.*.fz'); default [output] channels")
       ("out", po::value<std::string>(), "time series output, .csv or .h5")
+      ("peak-window", po::value<double>(), "keep only this many seconds around the peak of each "
+                                           "--peak-channel (e.g. 40); default [output] peak_window_s")
+      ("peak-channel", po::value<std::string>(), "channels whose peaks the windows frame (globs); "
+                                                 "default [output] peak_channels")
       ("list-channels", "print the available channels and exit");
   po::positional_options_description pos;
   pos.add("case", 1);
@@ -59,6 +63,11 @@ int cmd_simulate(const std::vector<std::string>& args) {
     spec.sim.duration_s = d;
   }
   if (vm.count("channels")) spec.channels = vm["channels"].as<std::string>();
+  if (vm.count("peak-window")) spec.peak_window_s = vm["peak-window"].as<double>();
+  if (vm.count("peak-channel")) spec.peak_channels = vm["peak-channel"].as<std::string>();
+  if (spec.peak_window_s < 0) throw InputError("--peak-window: must be >= 0");
+  if (spec.peak_window_s > 0 && spec.peak_channels.empty())
+    throw InputError("--peak-window " + std::to_string(spec.peak_window_s) + ": needs --peak-channel");
   PreparedCase pc = prepare_case(spec);
   core::Simulation& sim = *pc.simulation;
   const auto& reg = sim.channels();
@@ -94,7 +103,35 @@ int cmd_simulate(const std::vector<std::string>& args) {
   }
   if (s.events.empty()) std::printf("events: none\n");
   for (const auto& e : s.events) std::printf("event %-12s t = %9.3f s  %s\n", e.name.c_str(), e.t, e.detail.c_str());
-  if (vm.count("out")) write_record(vm["out"].as<std::string>(), rec);
+  if (vm.count("out")) {
+    const std::string out = vm["out"].as<std::string>();
+    if (spec.peak_window_s <= 0) {
+      write_record(out, rec);
+    } else {
+      // The window around the peak (largest magnitude after the ramp-in) of each peak channel;
+      // the record holds the selected series, so a peak channel must be among them.
+      const std::vector<int> peaks = reg.select(spec.peak_channels);
+      if (peaks.empty()) throw InputError("peak channels '" + spec.peak_channels + "': no channel matches");
+      Record windows;
+      windows.attributes = rec.attributes;
+      windows.add("window", "1");
+      for (std::size_t c = 0; c < rec.names.size(); ++c) windows.add(rec.names[c], rec.units[c]);
+      for (std::size_t w = 0; w < peaks.size(); ++w) {
+        const auto& st = s.stats[static_cast<std::size_t>(peaks[w])];
+        const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
+        windows.attributes.emplace_back("window_" + std::to_string(w),
+                                        reg[peaks[w]].name + " peak " + std::to_string(st.peak()) + " " +
+                                            reg[peaks[w]].unit + " at t = " + std::to_string(t_peak) + " s");
+        const auto& time = rec.columns[0];
+        for (std::size_t i = 0; i < time.size(); ++i) {
+          if (std::abs(time[i] - t_peak) > 0.5 * spec.peak_window_s) continue;
+          windows.columns[0].push_back(static_cast<double>(w));
+          for (std::size_t c = 0; c < rec.columns.size(); ++c) windows.columns[c + 1].push_back(rec.columns[c][i]);
+        }
+      }
+      write_record(out, windows);
+    }
+  }
   if (in.termination != core::Termination::completed) {
     std::fprintf(stderr, "dicamp simulate: case diverged: %s\n", in.reason.c_str());
     return kExitRunFailure;

@@ -43,8 +43,10 @@ void run_case(benchmark::State& state, const std::string& file) {
 }
 
 void BM_UnsecuredSS5(benchmark::State& state) { run_case(state, "ss5_unsecured.toml"); }
+void BM_ProbeSecuredSS5(benchmark::State& state) { run_case(state, "ss5_probe.toml"); }
 
 }  // namespace
 
 BENCHMARK(BM_UnsecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK(BM_ProbeSecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK_MAIN();

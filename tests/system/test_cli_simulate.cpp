@@ -146,3 +146,25 @@ TEST(CliSimulateBadInput, SecuringReferencesMustExist) {
   EXPECT_NE(r.err.find("securing.lashing[0].slack_m"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("contradicts"), std::string::npos) << r.err;
 }
+
+TEST(CliSimulate, PeakWindowKeepsTheFortySecondsAroundThePeak) {
+  const std::string d = scratch_dir("sim_window");
+  const std::string c = write_case(d, kAircraft);
+  std::string text = slurp(c);
+  text.replace(text.find("duration_s = 5.0"), 16, "duration_s = 60.0");
+  write_text(c, text);
+  const auto r = run_dicamp("simulate " + c + " --channels 'tire.*.fz' --peak-window 10 "
+                            "--peak-channel tire.main_left.fz --out " + d + "/w.csv");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = dicamp::campaign::read_numeric_csv(d + "/w.csv");
+  // 10 s at 20 Hz around the peak (201 samples unless the peak sits near the record's ends).
+  EXPECT_LE(t.rows.size(), 201u);
+  EXPECT_GE(t.rows.size(), 100u);
+  const int fz = t.column("tire.main_left.fz");
+  double peak = 0;
+  for (const auto& row : t.rows) peak = std::max(peak, row[static_cast<std::size_t>(fz)]);
+  const auto full = run_dicamp("simulate " + c + " --channels 'tire.main_left.fz'");
+  EXPECT_NE(full.out.find(std::to_string(static_cast<long>(peak)).substr(0, 4)), std::string::npos) << full.out;
+  const auto bad = run_dicamp("simulate " + c + " --peak-window 10");
+  EXPECT_EQ(bad.exit_code, 2);
+}
