@@ -371,3 +371,55 @@ TEST(Convergence, HalvingToleranceChangesPeakLoadsByLessThanHalfPercent) {
   const auto a = peaks(1e-6), b = peaks(5e-7);
   for (std::size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], b[i], 0.005 * std::abs(b[i])) << i;
 }
+
+TEST(TrailingArm, DropEnergyBalanceAndStaticsThroughTheArmKinematics) {
+  // A trailing-arm station: the oleo strokes stroke_per_rad_m per radian of arm rotation, the
+  // axle moves on an arc. At the peak the body is at rest, so the drop energy (kinetic plus the
+  // body's fall) equals the oleo's absorbed energy (the rigid tire stores ~0).
+  const AircraftModel ref = reference_aircraft();
+  AircraftModel m = drop_rig(5000.0, ref.stations[1].oleo);
+  StationParams& s = m.stations[0];
+  s.kind = StationKind::trailing_arm;
+  s.attach_A = Vec3(0.3, 0.0, 0.6);  // pivot forward of the CG line, arm trailing aft
+  s.arm_length_m = 0.6;
+  s.arm_angle_extended_rad = deg2rad(35.0);
+  s.stroke_per_rad_m = 0.55;         // 0.4 m of stroke over ~0.73 rad
+  // The arc moves the contact point ~0.1 m along the deck: rolling resistance would dissipate
+  // ~1% of the drop energy there, so it is switched off for the balance.
+  s.tire.rolling_resistance = 0.0;
+  auto model = std::make_shared<AircraftModel>(m);
+  ASSERT_FALSE(validate(*model)) << *validate(*model);
+  SimulationOptions o = drop_options(1.0);
+  o.dofs.translation = {false, false, true};
+  Simulation sim(model, o, nullptr);
+  Recorder rec(sim.channels(), {"gear.main.stroke", "gear.main.oleo.force", "aircraft.z_rel_m"});
+  State x = State::Zero();
+  x[state_index::kQuat] = 1.0;
+  const Vec3 axle = station_geometry(s, 0.0).axle_A;
+  x[state_index::kPosition + 2] = -(axle.z() + s.tire.radius_m);
+  const double v0 = 2.5;
+  x[state_index::kVelocity + 2] = v0;
+  const auto summary = sim.run_from(x, &rec);
+  ASSERT_TRUE(summary.completed()) << summary.integration.reason;
+  const auto& st = rec.data[0];
+  const auto& f = rec.data[1];
+  const auto& z = rec.data[2];
+  const std::size_t ip = static_cast<std::size_t>(std::max_element(st.begin(), st.end()) - st.begin());
+  double absorbed = 0;
+  for (std::size_t i = 1; i <= ip; ++i) absorbed += 0.5 * (f[i] + f[i - 1]) * (st[i] - st[i - 1]);
+  const double mb = model->sprung_mass();
+  const double drop = 0.5 * mb * v0 * v0 + mb * kGravity * (z[ip] - z[0]);
+  // 0.5%: as the cantilever test; the arc kinematics must not create or lose energy.
+  EXPECT_NEAR(absorbed, drop, 0.005 * drop);
+  EXPECT_GT(st[ip], 0.05);
+  // At rest afterwards: the oleo force times the lever balances the tire load about the pivot
+  // (generalized force balance), and the tire carries the weight.
+  SimulationOptions o2 = o;
+  o2.duration_s = 20;
+  o2.output_rate_hz = 10;
+  Simulation rest(model, o2, nullptr);
+  Recorder last(rest.channels(), {"tire.main.fz"});
+  const auto r = rest.run(&last);
+  ASSERT_TRUE(r.completed());
+  EXPECT_NEAR(last.data[0].back(), model->mass_kg * kGravity, 1e-6 * model->mass_kg * kGravity);
+}
