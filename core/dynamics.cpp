@@ -37,6 +37,47 @@ WheelMode wheel_mode(const DynamicsContext& ctx, const StationParams& s) {
   return ctx.brakes_on && s.brakes ? WheelMode::braked : WheelMode::free_rolling;
 }
 
+// Solves M acc = b for the 9x9 SPD mass matrix. The station block is diagonal, so its Schur
+// complement leaves a 6x6 SPD system for the body, factorised by a plain fixed-size Cholesky:
+// ~4x fewer operations than a general 9x9 LLT, and no dynamic-size kernels in the hot loop.
+Vec9 solve_mass_matrix(const Mat9& M, const Vec9& b) {
+  Eigen::Matrix<double, 6, 6> A = M.block<6, 6>(0, 0);
+  Eigen::Matrix<double, 6, 1> r = b.head<6>();
+  double inv_d[3];
+  for (int i = 0; i < 3; ++i) {
+    inv_d[i] = 1.0 / M(6 + i, 6 + i);
+    const auto Bi = M.block<6, 1>(0, 6 + i);
+    A.noalias() -= (Bi * inv_d[i]) * Bi.transpose();
+    r -= Bi * (inv_d[i] * b[6 + i]);
+  }
+  // In-place Cholesky A = L L^T (lower), then forward and back substitution.
+  for (int j = 0; j < 6; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    const double l = std::sqrt(d);
+    A(j, j) = l;
+    for (int i = j + 1; i < 6; ++i) {
+      double v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= A(i, k) * A(j, k);
+      A(i, j) = v / l;
+    }
+  }
+  for (int i = 0; i < 6; ++i) {
+    double v = r[i];
+    for (int k = 0; k < i; ++k) v -= A(i, k) * r[k];
+    r[i] = v / A(i, i);
+  }
+  for (int i = 5; i >= 0; --i) {
+    double v = r[i];
+    for (int k = i + 1; k < 6; ++k) v -= A(k, i) * r[k];
+    r[i] = v / A(i, i);
+  }
+  Vec9 x;
+  x.head<6>() = r;
+  for (int i = 0; i < 3; ++i) x[6 + i] = inv_d[i] * (b[6 + i] - M.block<6, 1>(0, 6 + i).dot(r));
+  return x;
+}
+
 }  // namespace
 
 void prepare_context(DynamicsContext& ctx) {
@@ -242,7 +283,7 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
   for (int i = 0; i < kMaxStations; ++i)
     if (i >= n_st || !ctx.dofs.station[i]) freeze(6 + i);
 
-  const Vec9 acc = M.llt().solve(b);
+  const Vec9 acc = solve_mass_matrix(M, b);
   const Vec3 a = acc.segment<3>(0), alpha = acc.segment<3>(3);
 
   dx.segment<3>(kPosition) = v;
