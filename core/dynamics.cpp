@@ -32,6 +32,15 @@ Vec3 wheel_offset_A(const StationParams& s, int j) {
   return Vec3(0.0, (j == 0 ? -0.5 : 0.5) * s.wheel_spacing_m, 0.0);
 }
 
+// Unit direction of the wheel plane over the deck: the aircraft's x axis projected onto the deck
+// plane, turned by a locked swivel's angle.
+Vec2 wheel_heading(const StationParams& s, const Vec3& x_S) {
+  const Vec2 h = x_S.head<2>().normalized();
+  if (s.swivel != Swivel::locked) return h;
+  const double c = std::cos(s.swivel_angle_rad), sn = std::sin(s.swivel_angle_rad);
+  return Vec2(c * h.x() - sn * h.y(), sn * h.x() + c * h.y());
+}
+
 WheelMode wheel_mode(const DynamicsContext& ctx, const StationParams& s) {
   if (s.swivel == Swivel::free_castor) return WheelMode::free_castor;
   return ctx.brakes_on && s.brakes ? WheelMode::braked : WheelMode::free_rolling;
@@ -138,12 +147,11 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + dJ * (qdi * qdi);
     const WheelMode mode = wheel_mode(ctx, st);
     const Vec3 x_S = K.R_ES.transpose() * R.col(0);  // aircraft x axis in ship axes
-    double heading = std::atan2(x_S.y(), x_S.x());
+    const Vec2 heading = wheel_heading(st, x_S);
     // Heading rate of the wheel plane over the deck, from the relative angular velocity.
     const Vec3 xd_S = (K.R_ES.transpose() * w - K.w_S).cross(x_S);
     const double heading_rate =
         (x_S.x() * xd_S.y() - x_S.y() * xd_S.x()) / (x_S.x() * x_S.x() + x_S.y() * x_S.y());
-    if (st.swivel == Swivel::locked) heading += st.swivel_angle_rad;
 
     Vec3 Fg = Vec3::Zero(), tau = Vec3::Zero();
     for (int j = 0; j < st.wheels; ++j) {
@@ -173,9 +181,8 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
         ws.deflection = defl;
         ws.deflection_rate = v_rel.z();
         ws.fz = fz;
-        const double ch = std::cos(heading), sh = std::sin(heading);
-        ws.fx_wheel = ch * th.force.x() + sh * th.force.y();
-        ws.fy_wheel = -sh * th.force.x() + ch * th.force.y();
+        ws.fx_wheel = heading.dot(th.force);
+        ws.fy_wheel = heading.x() * th.force.y() - heading.y() * th.force.x();
         ws.sliding = th.sliding;
         ws.friction_limit = th.limit;
         ws.force_E = F_E;
@@ -389,12 +396,10 @@ double mechanical_energy(const DynamicsContext& ctx, const State& x) {
       const Vec3 r_S = K.R_ES.transpose() * (p + r + off - K.p_E);
       e += tire_vertical_energy(st.tire, r_S.z() + st.tire.radius_m - ctx.deck.z_S);
       // Horizontal elastic energy 1/2 f^T K^-1 f (wheel axes).
-      const Vec3 x_S = K.R_ES.transpose() * R.col(0);
-      double heading = std::atan2(x_S.y(), x_S.x());
-      if (st.swivel == Swivel::locked) heading += st.swivel_angle_rad;
+      const Vec2 heading = wheel_heading(st, K.R_ES.transpose() * R.col(0));
       const Vec2 f = x.segment<2>(kTire + 2 * k);
-      const double fx = std::cos(heading) * f.x() + std::sin(heading) * f.y();
-      const double fy = -std::sin(heading) * f.x() + std::cos(heading) * f.y();
+      const double fx = heading.dot(f);
+      const double fy = heading.x() * f.y() - heading.y() * f.x();
       const WheelMode mode = wheel_mode(ctx, st);
       if (mode == WheelMode::braked) e += 0.5 * fx * fx / st.tire.longitudinal_stiffness_n_m;
       if (mode != WheelMode::free_castor) e += 0.5 * fy * fy / st.tire.lateral_stiffness_n_m;

@@ -133,11 +133,10 @@ std::optional<std::string> validate(const DeckFriction& f) {
 }
 
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
-                               double heading, double heading_rate, const Vec2& f, const Vec2& u,
-                               double fz) {
+                               const Vec2& heading, double heading_rate, const Vec2& f,
+                               const Vec2& u, double fz) {
   TireHorizontal out{Vec2::Zero(), 0.0, Vec2::Zero(), false, 0.0};
-  const double c = std::cos(heading), s = std::sin(heading);
-  const Vec2 ex(c, s), ey(-s, c);  // wheel longitudinal and lateral axes in deck axes
+  const Vec2 ex = heading, ey(-heading.y(), heading.x());  // wheel axes in deck axes
   const double kx = mode == WheelMode::braked ? p.longitudinal_stiffness_n_m : 0.0;
   const double ky = mode == WheelMode::free_castor ? 0.0 : p.lateral_stiffness_n_m;
   const double ux = ex.dot(u), uy = ey.dot(u);

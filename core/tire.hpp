@@ -80,14 +80,16 @@ struct TireHorizontal {
   double limit;    // mu Fz
 };
 
-// heading: wheel plane direction in the deck plane (rad from deck x), heading_rate its rate.
+// heading: unit vector of the wheel plane's direction in the deck plane (deck axes: cos, sin of
+// the heading angle; passed as a vector so the hot loop needs no trigonometry), heading_rate
+// the angle's rate.
 // u: contact-point velocity relative to the deck, deck axes. f: the elastic-force state.
 // With longitudinal and lateral stiffness unequal, a wheel that yaws over its fixed anchor
 // changes the stored energy: the state rate carries the rotation of the deformation into wheel
 // axes, and yaw_moment = f_x f_y (1/k_x - 1/k_y) is the couple that does that work, so the
 // element is exactly conservative while it sticks.
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
-                               double heading, double heading_rate, const Vec2& f, const Vec2& u,
-                               double fz);
+                               const Vec2& heading, double heading_rate, const Vec2& f,
+                               const Vec2& u, double fz);
 
 }  // namespace dicamp::core
