@@ -44,6 +44,24 @@ void print_usage(std::ostream& os) {
 
 }  // namespace
 
+std::optional<boost::program_options::variables_map> parse_subcommand(
+    const boost::program_options::options_description& opts, const std::vector<std::string>& args,
+    const char* positional, const char* what, const char* subcommand) {
+  namespace po = boost::program_options;
+  po::positional_options_description pos;
+  pos.add(positional, 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return std::nullopt;
+  }
+  if (!vm.count(positional))
+    throw InputError(std::string(what) + " is required (see `dicamp " + subcommand + " --help`)");
+  return vm;
+}
+
 int run_cli(int argc, char** argv) {
   if (argc < 2) {
     print_usage(std::cerr);

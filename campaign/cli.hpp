@@ -2,6 +2,8 @@
 // options with Boost.Program_options. Exit codes: 0 ok, 1 run-time failure, 2 bad input/usage.
 #pragma once
 
+#include <boost/program_options.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,13 @@ inline constexpr int kExitRunFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
 int run_cli(int argc, char** argv);
+
+// Parses a subcommand's options with one required positional argument (`positional` names both
+// the option and, in `what`, the error: "a case file is required (see `dicamp simulate --help`)").
+// Returns nullopt after printing the help for --help.
+std::optional<boost::program_options::variables_map> parse_subcommand(
+    const boost::program_options::options_description& opts, const std::vector<std::string>& args,
+    const char* positional, const char* what, const char* subcommand);
 
 // Subcommands (cli_*.cpp). Each receives the arguments after the subcommand name.
 int cmd_seaway(const std::vector<std::string>& args);

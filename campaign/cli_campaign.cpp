@@ -92,16 +92,9 @@ int cmd_plan(const std::vector<std::string>& args) {
       ("list", po::value<std::string>(), "write the case table as CSV")
       ("jobs,j", po::value<int>()->default_value(0), "threads assumed for the estimate (0: all cores)")
       ("no-calibrate", "skip the calibration run");
-  po::positional_options_description pos;
-  pos.add("campaign", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("campaign")) throw InputError("a campaign file is required (see `dicamp plan --help`)");
+  const auto parsed = parse_subcommand(opts, args, "campaign", "a campaign file", "plan");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   const CampaignPlan plan = plan_campaign(vm["campaign"].as<std::string>());
   std::printf("campaign %s (%s, seed %llu)\n", plan.name.c_str(), plan.path.c_str(),
               static_cast<unsigned long long>(plan.seed));
@@ -148,16 +141,9 @@ int cmd_run(const std::vector<std::string>& args) {
       ("jobs,j", po::value<int>()->default_value(0), "threads per process (0: all cores)")
       ("retry-failed", "run failed cases again")
       ("limit", po::value<int>(), "run at most this many pending cases");
-  po::positional_options_description pos;
-  pos.add("campaign", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("campaign")) throw InputError("a campaign file is required (see `dicamp run --help`)");
+  const auto parsed = parse_subcommand(opts, args, "campaign", "a campaign file", "run");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("out")) throw InputError("--out is required (the output folder)");
   RunOptions o;
   o.out_dir = vm["out"].as<std::string>();
@@ -177,16 +163,9 @@ int cmd_status(const std::vector<std::string>& args) {
       "usage: dicamp status dir [--cases]\n\noptions");
   opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "output folder")
       ("cases", "list every case");
-  po::positional_options_description pos;
-  pos.add("dir", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("dir")) throw InputError("an output folder is required (see `dicamp status --help`)");
+  const auto parsed = parse_subcommand(opts, args, "dir", "an output folder", "status");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   const std::string dir = vm["dir"].as<std::string>();
   if (!CampaignStore::exists(dir)) throw InputError(dir + ": no campaign store (campaign.sqlite) here");
   CampaignStore store(dir);

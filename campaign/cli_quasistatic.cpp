@@ -96,16 +96,9 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
       ("cp-height-m", po::value<double>(), "centre of pressure above the deck (m; default the CG height)")
       ("drag-coefficient", po::value<double>(), "Cd of the areas (default 1.0; 0.1034 reproduces "
                                                 "the paper's eq 6)");
-  po::positional_options_description pos;
-  pos.add("case", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("case")) throw InputError("a case file is required (see `dicamp quasistatic --help`)");
+  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "quasistatic");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
 
   CaseSpec spec = load_case_file(vm["case"].as<std::string>());

@@ -45,16 +45,9 @@ int cmd_simulate(const std::vector<std::string>& args) {
       ("peak-channel", po::value<std::string>(), "channels whose peaks the windows frame (globs); "
                                                  "default [output] peak_channels")
       ("list-channels", "print the available channels and exit");
-  po::positional_options_description pos;
-  pos.add("case", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("case")) throw InputError("a case file is required (see `dicamp simulate --help`)");
+  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "simulate");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
   CaseSpec spec = load_case_file(vm["case"].as<std::string>());
   if (vm.count("duration")) {
