@@ -19,6 +19,7 @@
 #include "campaign/ship_config.hpp"
 #include "core/quasistatic.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/sample_rows.hpp"
 
 using namespace dicamp::core;
 
@@ -26,15 +27,7 @@ namespace {
 
 const std::string kRoot = DICAMP_SOURCE_DIR;
 
-class Rows : public ChannelSink {
- public:
-  void on_sample(double t, std::span<const double> v) override {
-    times.push_back(t);
-    rows.emplace_back(v.begin(), v.end());
-  }
-  std::vector<double> times;
-  std::vector<std::vector<double>> rows;
-};
+using Rows = dicamp::test::SampleRows;
 
 struct DeckCase {
   std::shared_ptr<AircraftModel> model;

@@ -11,6 +11,7 @@
 #include "campaign/aircraft_config.hpp"
 #include "campaign/ship_config.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/sample_rows.hpp"
 
 using namespace dicamp::core;
 
@@ -33,15 +34,7 @@ SimulationOptions still_deck() {
   return o;
 }
 
-class Last : public ChannelSink {
- public:
-  void on_sample(double t, std::span<const double> v) override {
-    times.push_back(t);
-    rows.emplace_back(v.begin(), v.end());
-  }
-  std::vector<double> times;
-  std::vector<std::vector<double>> rows;
-};
+using Last = dicamp::test::SampleRows;
 
 }  // namespace
 
