@@ -174,3 +174,28 @@ TEST(Rotor, TireLoadsFollowTheDecayingThrustAfterTouchdown) {
   const double f_end = 0.8 * std::exp(-(rec.times.back() - t_touch) / 3.0);
   EXPECT_NEAR(rec.rows.back()[tf], f_end, 1e-3);
 }
+
+TEST(Probe, TraverseTrackCarriesTheAircraftAlongTheDeck) {
+  // RSD traversing at 0.1 m/s with brakes off: after the start-up the aircraft follows the anchor
+  // (x_rel grows at the traverse speed) while the probe's longitudinal load stays the rolling
+  // resistance it has to overcome (~ 0.015 W).
+  auto model = reference();
+  SimulationOptions o = still_deck();
+  o.duration_s = 20;
+  o.brakes_on = false;
+  o.probe.engaged = true;
+  o.probe.traverse_speed_m_s = 0.1;
+  o.integrator.rel_tol = 1e-7;
+  o.integrator.abs_tol = 1e-9;
+  Simulation sim(model, o, nullptr);
+  Last rec;
+  const auto s = sim.run(&rec);
+  ASSERT_TRUE(s.completed()) << s.integration.reason;
+  const std::size_t x = static_cast<std::size_t>(sim.channels().find("aircraft.x_rel_m"));
+  const std::size_t fx = static_cast<std::size_t>(sim.channels().find("probe.fx"));
+  const double t_end = rec.times.back();
+  // 1 cm: the probe's radial compliance (load / KR ~ 0.5 mm) and the start-up transient.
+  EXPECT_NEAR(rec.rows.back()[x], 0.1 * t_end, 0.01);
+  const double weight = model->mass_kg * kGravity;
+  EXPECT_NEAR(rec.rows.back()[fx], 0.015 * weight, 0.005 * weight);
+}
