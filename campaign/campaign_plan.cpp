@@ -191,6 +191,7 @@ class Planner {
   std::unordered_map<std::string, int> file_index_;
   std::vector<std::vector<bool>> level_validated_;
   std::vector<bool> phase_validated_;
+  bool derived_checked_ = false;
   std::string scratch_;
 };
 
@@ -260,6 +261,22 @@ void Planner::read_header(const TomlTableReader& root) {
     lim.max = l.optional_double("max", lim.max);
     if (lim.min > lim.max) l.fail("min", "must not exceed max");
     plan_.limits.push_back(lim);
+  }
+  for (const TomlTableReader& d : c.table_array("derived")) {
+    DerivedChannel dc;
+    dc.name = d.required_string("name");
+    if (dc.name.empty() || dc.name.find_first_of("/ ,*?") != std::string::npos)
+      d.fail("name", "must be a non-empty channel name without '/', ' ', ',', '*' or '?'");
+    for (const auto& other : plan_.derived)
+      if (other.name == dc.name) d.fail("name", "duplicate derived channel name");
+    dc.unit = d.optional_string("unit", "1");
+    dc.offset = d.optional_double("offset", 0.0);
+    dc.gate = d.optional_double("gate", 0.0, Rule::non_negative());
+    const TomlTableReader terms = d.required_table("terms");
+    for (const std::string& k : terms.keys()) dc.terms.emplace_back(k, terms.required_double(k));
+    if (dc.terms.empty()) d.fail("terms", "needs at least one \"channel\" = factor");
+    dc.where = d.file() + ":" + std::to_string(d.line_of("terms")) + ": " + d.dotted("terms");
+    plan_.derived.push_back(std::move(dc));
   }
   c.finish();
 }
@@ -674,8 +691,21 @@ void Planner::validate_case(const std::string& case_text, const std::string& air
   try {
     const TomlDocument doc = TomlDocument::parse_string(text, plan_.case_virtual_path);
     const TomlTableReader root = doc.root();
-    (void)read_case(root);
+    const CaseSpec spec = read_case(root);
     root.finish();
+    if (!plan_.derived.empty() && !derived_checked_) {
+      // The channel registry exists only once the model is built: check the terms once.
+      const PreparedCase pc = prepare_case(spec);
+      const auto& reg = pc.simulation->channels();
+      for (const auto& d : plan_.derived) {
+        if (reg.find(d.name) >= 0)
+          throw InputError(d.where + ": derived channel '" + d.name + "' has the name of a model channel");
+        for (const auto& [ch, f] : d.terms)
+          if (reg.find(ch) < 0)
+            throw InputError(d.where + ".\"" + ch + "\": unknown channel (`dicamp simulate CASE --list-channels` lists them)");
+      }
+      derived_checked_ = true;
+    }
   } catch (const InputError& e) {
     std::string m = map_error(e.what(), plan_.case_virtual_path, "", origins);
     if (!air_path.empty()) m = map_error(m, air_path, std::string(kAircraftPrefix), origins);

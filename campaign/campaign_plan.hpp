@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dicamp::campaign {
@@ -53,6 +54,20 @@ struct Limit {
   double min = -1e300, max = 1e300;
 };
 
+// A derived channel, formed sample by sample inside each case run as
+// value = offset + sum_k factor_k * channel_k and stored as /turning_points/<name> like a fatigue
+// channel: the hotspot stress sigma = a F_radial + b F_vertical + c of two loads cannot be
+// rebuilt from the two channels' separate turning points (cycles of a sum are not sums of
+// cycles), so it is counted from its own signal.
+struct DerivedChannel {
+  std::string name;
+  std::string unit;
+  std::vector<std::pair<std::string, double>> terms;  // (channel, factor), file order
+  double offset = 0.0;
+  double gate = 0.0;  // turning-point gate in the derived channel's unit
+  std::string where;  // "campaign.toml:12: campaign.derived[0]" for messages
+};
+
 struct CampaignPlan {
   std::string path;         // the campaign file
   std::string name;
@@ -65,6 +80,7 @@ struct CampaignPlan {
   double fatigue_gate = 0.0;
   std::string timeseries_channels;  // time series stored for these ("" none)
   std::vector<Limit> limits;
+  std::vector<DerivedChannel> derived;
   std::vector<PlannedPhase> phases;
   std::vector<PlannedAxis> axes;
   std::size_t combinations = 0;

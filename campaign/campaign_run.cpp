@@ -42,12 +42,20 @@ double seconds_since(Clock::time_point t0) {
 
 class ResultSink : public core::ChannelSink {
  public:
-  ResultSink(std::vector<int> fatigue, std::vector<int> series, double ramp_s, double gate,
-             const std::atomic<bool>* stop)
-      : fatigue_(std::move(fatigue)), series_(std::move(series)), ramp_s_(ramp_s), stop_(stop),
-        tp_(fatigue_.size()), series_values_(series_.size()) {
-    extractors_.reserve(fatigue_.size());
+  // A derived channel resolved against the registry: value = offset + sum factor * v[index].
+  struct Derived {
+    const DerivedChannel* def;
+    std::vector<std::pair<std::size_t, double>> terms;
+  };
+
+  ResultSink(std::vector<int> fatigue, std::vector<int> series, std::vector<Derived> derived,
+             double ramp_s, double gate, const std::atomic<bool>* stop)
+      : fatigue_(std::move(fatigue)), series_(std::move(series)), derived_(std::move(derived)),
+        ramp_s_(ramp_s), stop_(stop), tp_(fatigue_.size() + derived_.size()),
+        series_values_(series_.size()) {
+    extractors_.reserve(tp_.size());
     for (std::size_t k = 0; k < fatigue_.size(); ++k) extractors_.emplace_back(gate);
+    for (const auto& d : derived_) extractors_.emplace_back(d.def->gate);
   }
   void on_sample(double t, std::span<const double> v) override {
     if (stop_ && stop_->load(std::memory_order_relaxed)) throw CaseCancelled{};
@@ -58,6 +66,12 @@ class ResultSink : public core::ChannelSink {
         auto& out = tp_[k];
         extractors_[k].push(v[static_cast<std::size_t>(fatigue_[k])], [&out](double p) { out.push_back(p); });
       }
+      for (std::size_t j = 0; j < derived_.size(); ++j) {
+        double value = derived_[j].def->offset;
+        for (const auto& [i, f] : derived_[j].terms) value += f * v[i];
+        auto& out = tp_[fatigue_.size() + j];
+        extractors_[fatigue_.size() + j].push(value, [&out](double p) { out.push_back(p); });
+      }
     }
     if (!series_.empty()) {
       times_.push_back(t);
@@ -66,13 +80,14 @@ class ResultSink : public core::ChannelSink {
     }
   }
   void finish() {
-    for (std::size_t k = 0; k < fatigue_.size(); ++k) {
+    for (std::size_t k = 0; k < tp_.size(); ++k) {
       auto& out = tp_[k];
       extractors_[k].finish([&out](double p) { out.push_back(p); });
     }
   }
 
   std::vector<int> fatigue_, series_;
+  std::vector<Derived> derived_;
   double ramp_s_;
   const std::atomic<bool>* stop_;
   std::vector<postproc::TurningPointExtractor> extractors_;
@@ -81,6 +96,12 @@ class ResultSink : public core::ChannelSink {
   std::vector<std::vector<double>> series_values_;
   std::int64_t samples_ = 0, fatigue_samples_ = 0;
 };
+
+std::string format_factor(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
 
 std::string host_name() {
   char host[256] = {};
@@ -195,6 +216,17 @@ void write_result(const std::string& temp, const CampaignPlan& plan, const Plann
     const std::string p = "/turning_points/" + reg[sink.fatigue_[k]].name;
     h5.write(p, sink.tp_[k], {}, sink.tp_[k].size() > 4096 ? compressed : WriteOptions{});
     h5.set_attr(p, "unit", reg[sink.fatigue_[k]].unit);
+  }
+  for (std::size_t j = 0; j < sink.derived_.size(); ++j) {
+    const DerivedChannel& d = *sink.derived_[j].def;
+    const auto& tp = sink.tp_[sink.fatigue_.size() + j];
+    const std::string p = "/turning_points/" + d.name;
+    h5.write(p, tp, {}, tp.size() > 4096 ? compressed : WriteOptions{});
+    h5.set_attr(p, "unit", d.unit);
+    std::string formula;
+    for (const auto& [ch, f] : d.terms) formula += (formula.empty() ? "" : " + ") + format_factor(f) + " * " + ch;
+    h5.set_attr(p, "derived", formula + " + " + format_factor(d.offset));
+    h5.set_attr(p, "gate", d.gate);
   }
   if (!sink.series_.empty()) {
     h5.write("/timeseries/time_s", sink.times_, {}, compressed);
@@ -376,9 +408,19 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
     }
     core::Simulation& sim = *pc.simulation;
     const auto& reg = sim.channels();
+    std::vector<ResultSink::Derived> derived;
+    for (const DerivedChannel& d : plan.derived) {
+      ResultSink::Derived rd{&d, {}};
+      for (const auto& [ch, f] : d.terms) {
+        const int i = reg.find(ch);
+        if (i < 0) throw RunError(d.where + ".\"" + ch + "\": this case has no channel '" + ch + "'");
+        rd.terms.emplace_back(static_cast<std::size_t>(i), f);
+      }
+      derived.push_back(std::move(rd));
+    }
     ResultSink sink(plan.fatigue_channels.empty() ? std::vector<int>{} : reg.select(plan.fatigue_channels),
                     plan.timeseries_channels.empty() ? std::vector<int>{} : reg.select(plan.timeseries_channels),
-                    spec.sim.ramp_s, plan.fatigue_gate, stop);
+                    std::move(derived), spec.sim.ramp_s, plan.fatigue_gate, stop);
     const core::SimulationSummary s = sim.run(&sink);
     sink.finish();
     out.termination = std::string(core::termination_name(s.integration.termination));

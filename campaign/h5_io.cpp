@@ -497,6 +497,39 @@ std::vector<double> H5Reader::read_doubles(const std::string& path,
   return read_numeric<double>(path_, file_, path, dims);
 }
 
+std::size_t H5Reader::dataset_size(const std::string& path) const {
+  silence_hdf5();
+  const std::string p = normalize(path);
+  if (!object_exists(file_, p)) fail(path_, p, "no such dataset", false);
+  Id ds(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.ok()) fail(path_, p, "cannot open dataset");
+  Id space(H5Dget_space(ds.get()), H5Sclose);
+  if (!space.ok()) fail(path_, p, "cannot read dataspace");
+  return element_count(path_, p, space.get());
+}
+
+void H5Reader::read_doubles_slice(const std::string& path, std::size_t offset, std::size_t count,
+                                  std::vector<double>& out) const {
+  silence_hdf5();
+  const std::string p = normalize(path);
+  if (!object_exists(file_, p)) fail(path_, p, "no such dataset", false);
+  Id ds(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.ok()) fail(path_, p, "cannot open dataset");
+  Id space(H5Dget_space(ds.get()), H5Sclose);
+  if (!space.ok()) fail(path_, p, "cannot read dataspace");
+  if (H5Sget_simple_extent_ndims(space.get()) != 1) fail(path_, p, "is not a 1-D dataset", false);
+  const std::size_t n = element_count(path_, p, space.get());
+  if (offset > n || count > n - offset) fail(path_, p, "slice beyond the end of the dataset", false);
+  out.resize(count);
+  if (count == 0) return;
+  const hsize_t start = offset, len = count;
+  if (H5Sselect_hyperslab(space.get(), H5S_SELECT_SET, &start, nullptr, &len, nullptr) < 0)
+    fail(path_, p, "cannot select slice");
+  Id mem(H5Screate_simple(1, &len, nullptr), H5Sclose);
+  if (H5Dread(ds.get(), H5T_NATIVE_DOUBLE, mem.get(), space.get(), H5P_DEFAULT, out.data()) < 0)
+    fail(path_, p, "cannot read dataset");
+}
+
 std::vector<std::int64_t> H5Reader::read_int64s(const std::string& path,
                                                 std::vector<std::size_t>* dims) const {
   return read_numeric<std::int64_t>(path_, file_, path, dims);

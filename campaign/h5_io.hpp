@@ -15,6 +15,7 @@
 // Object paths are absolute or relative to the root ("a/b" == "/a/b"); "/" is the root group.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
@@ -113,6 +114,24 @@ class H5Reader {
                                    std::vector<std::size_t>* dims = nullptr) const;
   std::vector<std::int64_t> read_int64s(const std::string& path,
                                         std::vector<std::size_t>* dims = nullptr) const;
+  // A 1-D numeric dataset in blocks of at most `block` values: `on_block(std::span<const
+  // double>)` is called in order, so memory stays at one block whatever the dataset's length
+  // (streaming rainflow over stored turning points). Returns the number of values.
+  template <class OnBlock>
+  std::size_t read_doubles_blocked(const std::string& path, std::size_t block,
+                                   OnBlock&& on_block) const {
+    std::vector<double> buffer;
+    const std::size_t n = dataset_size(path);
+    for (std::size_t offset = 0; offset < n; offset += block) {
+      read_doubles_slice(path, offset, std::min(block, n - offset), buffer);
+      on_block(std::span<const double>(buffer));
+    }
+    return n;
+  }
+  // Number of elements of a dataset; values [offset, offset + count) of a 1-D dataset.
+  std::size_t dataset_size(const std::string& path) const;
+  void read_doubles_slice(const std::string& path, std::size_t offset, std::size_t count,
+                          std::vector<double>& out) const;
   // Variable- or fixed-length string dataset (any rank, flattened).
   std::vector<std::string> read_strings(const std::string& path) const;
 

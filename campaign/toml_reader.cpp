@@ -376,6 +376,17 @@ std::vector<std::string> TomlTableReader::string_array(std::string_view key) con
   return out;
 }
 
+std::vector<std::string> TomlTableReader::keys() const {
+  std::vector<std::pair<int, std::string>> found;
+  for (const auto& [k, node] : *state_->table)
+    found.emplace_back(static_cast<int>(node.source().begin.line), std::string(k.str()));
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<std::string> out;
+  for (auto& f : found) out.push_back(std::move(f.second));
+  return out;
+}
+
 std::optional<TomlTableReader> TomlTableReader::optional_table(std::string_view key) const {
   const toml::node* node = lookup(*state_, key);
   if (node == nullptr) return std::nullopt;

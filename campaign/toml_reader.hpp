@@ -122,6 +122,10 @@ class TomlTableReader {
     return has(key) ? required_enum(key, names) : fallback;
   }
 
+  // The keys present in this table, in file order (for tables whose keys are data, such as
+  // `terms = { "probe.radial" = 2.0e3 }`). Does not mark them as valid: read them.
+  std::vector<std::string> keys() const;
+
   bool has(std::string_view key) const;     // also marks the key as valid
   int line_of(std::string_view key) const;  // line of the value, or of the table if absent
 
