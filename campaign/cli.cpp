@@ -31,6 +31,11 @@ constexpr std::array kSubcommands{
     Subcommand{"run", "run or resume a campaign into an output folder (TBB, MPI, SQLite, HDF5)",
                &cmd_run},
     Subcommand{"status", "report a campaign output folder", &cmd_status},
+    Subcommand{"rainflow", "rainflow-count one signal of a CSV/HDF5 record: cycle table and matrix",
+               &cmd_rainflow},
+    Subcommand{"post", "post-process a campaign: weighted spectra, damage and life, polars, envelopes",
+               &cmd_post},
+    Subcommand{"report", "one self-contained HTML report of a post-processed campaign", &cmd_report},
 };
 
 void print_usage(std::ostream& os) {

@@ -20,5 +20,8 @@ int cmd_quasistatic(const std::vector<std::string>& args);
 int cmd_plan(const std::vector<std::string>& args);    // cli_campaign.cpp
 int cmd_run(const std::vector<std::string>& args);
 int cmd_status(const std::vector<std::string>& args);
+int cmd_rainflow(const std::vector<std::string>& args);  // cli_post.cpp
+int cmd_post(const std::vector<std::string>& args);
+int cmd_report(const std::vector<std::string>& args);
 
 }  // namespace dicamp::campaign

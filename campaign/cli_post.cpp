@@ -1,0 +1,196 @@
+// `dicamp rainflow`, `dicamp post`, `dicamp report`: counting any signal, post-processing a
+// finished campaign into tables, plots and post.h5, and the self-contained HTML report.
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <limits>
+
+#include "campaign/atomic_file.hpp"
+#include "campaign/cli.hpp"
+#include "campaign/csv_io.hpp"
+#include "campaign/h5_io.hpp"
+#include "campaign/post.hpp"
+#include "core/error.hpp"
+#include "postproc/cycle_matrix.hpp"
+#include "postproc/rainflow.hpp"
+
+namespace po = boost::program_options;
+namespace fs = std::filesystem;
+
+namespace dicamp::campaign {
+namespace {
+
+using namespace dicamp::postproc;
+
+// "lo:hi:n" -> BinSpec.
+std::optional<BinSpec> parse_bins(const po::variables_map& vm, const std::string& flag) {
+  if (!vm.count(flag)) return std::nullopt;
+  const std::string v = vm[flag].as<std::string>();
+  BinSpec b;
+  char tail = 0;
+  if (std::sscanf(v.c_str(), "%lf:%lf:%d%c", &b.lo, &b.hi, &b.n, &tail) != 3 || !(b.hi > b.lo) || b.n < 1 || b.n > 100000)
+    throw InputError("--" + flag + " " + v + ": expected lo:hi:n with hi > lo and 1 <= n <= 100000");
+  return b;
+}
+
+std::vector<double> read_signal(const std::string& path, const std::string& column) {
+  if (fs::path(path).extension() == ".h5") {
+    H5Reader r(path);
+    for (const std::string g : {"/record/", "/timeseries/"})
+      if (r.exists(g + column)) return r.read_doubles(g + column);
+    std::vector<std::string> have;
+    for (const std::string g : {"/record", "/timeseries"})
+      if (r.exists(g))
+        for (const auto& n : r.list(g)) have.push_back(n);
+    std::string list;
+    for (const auto& h : have) list += (list.empty() ? "" : ", ") + h;
+    throw InputError("--column " + column + ": no such record in " + path + " (it has: " + list + ")");
+  }
+  const CsvTable t = read_numeric_csv(path);
+  const int c = t.column(column);
+  if (c < 0) {
+    std::string list;
+    for (const auto& h : t.header) list += (list.empty() ? "" : ", ") + h;
+    throw InputError("--column " + column + ": no such column in " + path + " (columns: " + list + ")");
+  }
+  std::vector<double> v;
+  v.reserve(t.rows.size());
+  for (const auto& row : t.rows) v.push_back(row[static_cast<std::size_t>(c)]);
+  return v;
+}
+
+}  // namespace
+
+int cmd_rainflow(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp rainflow: rainflow-count one signal (ASTM E1049) and print or write its cycles and matrix.\n\n"
+      "usage: dicamp rainflow series.csv|series.h5 --column NAME [--gate X] [--residual half_cycles|repeat]\n"
+      "       [--range-bins lo:hi:n] [--mean-bins lo:hi:n] [--out cycles.csv] [--matrix matrix.csv]\n\noptions");
+  opts.add_options()("help,h", "this help")("file", po::value<std::string>(), "CSV (dicamp simulate/seaway --out) or HDF5 record")
+      ("column", po::value<std::string>(), "column (CSV header name, or /record|/timeseries dataset)")
+      ("gate", po::value<double>()->default_value(0.0), "hysteresis gate in signal units (reversals <= gate dropped)")
+      ("residual", po::value<std::string>()->default_value("half_cycles"), "half_cycles (ASTM 5.4.4) or repeat (5.4.5)")
+      ("range-bins", po::value<std::string>(), "range bins lo:hi:n (default 0:max range:20)")
+      ("mean-bins", po::value<std::string>(), "mean bins lo:hi:n (default min:max of the signal:20)")
+      ("out", po::value<std::string>(), "cycle table CSV (range, mean, count, from, to)")
+      ("matrix", po::value<std::string>(), "range/mean matrix CSV (range_lo, range_hi, mean_lo, mean_hi, cycles)");
+  po::positional_options_description pos;
+  pos.add("file", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("file")) throw InputError("a signal file is required (see `dicamp rainflow --help`)");
+  if (!vm.count("column")) throw InputError("--column is required (see `dicamp rainflow --help`)");
+  RainflowOptions o;
+  o.gate = vm["gate"].as<double>();
+  const std::string res = vm["residual"].as<std::string>();
+  if (res == "half_cycles") o.residual = ResidualMode::half_cycles;
+  else if (res == "repeat") o.residual = ResidualMode::repeat;
+  else throw InputError("--residual " + res + ": unknown value (valid values are half_cycles, repeat)");
+  if (auto e = validate(o)) throw InputError("--gate: " + *e);
+  const std::vector<double> x = read_signal(vm["file"].as<std::string>(), vm["column"].as<std::string>());
+  const std::vector<Cycle> cycles = rainflow(x, o);
+
+  double rmax = 0, lo = std::numeric_limits<double>::infinity(), hi = -lo, n = 0;
+  for (const Cycle& c : cycles) rmax = std::max(rmax, c.range), n += c.count;
+  for (double v : x) lo = std::min(lo, v), hi = std::max(hi, v);
+  BinSpec rb = parse_bins(vm, "range-bins").value_or(BinSpec{0.0, rmax > 0 ? rmax : 1.0, 20});
+  BinSpec mb = parse_bins(vm, "mean-bins").value_or(BinSpec{lo, hi > lo ? hi : lo + 1.0, 20});
+  CycleMatrix m = make_range_mean_matrix(rb, mb);
+  add_cycles(m, cycles);
+
+  std::printf("%s: %zu samples, %zu turning-point cycles entries, %.10g cycles (half cycles count 0.5), "
+              "max range %.10g, gate %g, residual %s\n",
+              vm["column"].as<std::string>().c_str(), x.size(), cycles.size(), n, rmax, o.gate, res.c_str());
+  if (m.clamped > 0) std::printf("warning: %.10g cycles fell outside the bins (clamped into the end bins)\n", m.clamped);
+  if (vm.count("out")) {
+    CsvWriter w(vm["out"].as<std::string>(), {"range", "mean", "count", "from", "to"});
+    for (const Cycle& c : cycles) w.row({c.range, c.mean, c.count, c.from, c.to});
+    w.commit();
+    std::printf("wrote %s\n", vm["out"].as<std::string>().c_str());
+  } else if (!vm.count("matrix")) {
+    std::printf("%14s %14s %6s %14s %14s\n", "range", "mean", "count", "from", "to");
+    for (const Cycle& c : cycles) std::printf("%14.7g %14.7g %6.1f %14.7g %14.7g\n", c.range, c.mean, c.count, c.from, c.to);
+  }
+  if (vm.count("matrix")) {
+    CsvWriter w(vm["matrix"].as<std::string>(), {"range_lo", "range_hi", "mean_lo", "mean_hi", "cycles"});
+    for (int i = 0; i < rb.n; ++i)
+      for (int j = 0; j < mb.n; ++j)
+        w.row({bin_lower(rb, i), bin_lower(rb, i + 1), bin_lower(mb, j), bin_lower(mb, j + 1), m.at(i, j)});
+    w.commit();
+    std::printf("wrote %s\n", vm["matrix"].as<std::string>().c_str());
+  }
+  return kExitOk;
+}
+
+int cmd_post(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp post: weighted rainflow spectra, hotspot damage and life, polar peaks and operating envelopes of a\n"
+      "finished campaign, as CSV tables and SVG plots in dir/post/ and dir/post.h5.\n\n"
+      "usage: dicamp post dir --config post.toml\n\noptions");
+  opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "campaign output folder")
+      ("config", po::value<std::string>(), "post-processing file (README \"Post-processing\")");
+  po::positional_options_description pos;
+  pos.add("dir", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("dir")) throw InputError("a campaign output folder is required (see `dicamp post --help`)");
+  if (!vm.count("config")) throw InputError("--config post.toml is required (see `dicamp post --help`)");
+  const PostConfig cfg = read_post_config(vm["config"].as<std::string>());
+  const PostResult r = run_post(vm["dir"].as<std::string>(), cfg);
+  const auto files = write_post_outputs(r, cfg);
+  std::printf("post %s: %zu cases read (%zu failed, %zu pending not included) in %.2f s; design life %.6g years\n",
+              r.dir.c_str(), r.cases.size(), r.failed.size(), r.pending, r.seconds, r.design_life_years);
+  for (const auto& h : r.hotspots)
+    std::printf("  hotspot %-24s damage %.6g over the design life, life %.6g years\n", h.name.c_str(), h.life.damage, h.life_years);
+  std::printf("wrote %zu files in %s/post/ and %s/post.h5\n", files.size() - 1, r.dir.c_str(), r.dir.c_str());
+  return kExitOk;
+}
+
+int cmd_report(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp report: one self-contained HTML page (inline SVG plots, damage and life per hotspot, worst and\n"
+      "failed cases, campaign facts) that opens offline in any browser.\n\n"
+      "usage: dicamp report dir -o report.html [--config post.toml]\n"
+      "(without --config, the post.toml that the last `dicamp post dir` used)\n\noptions");
+  opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "campaign output folder")
+      ("out,o", po::value<std::string>(), "HTML file to write")("config", po::value<std::string>(), "post-processing file");
+  po::positional_options_description pos;
+  pos.add("dir", 1);
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  if (!vm.count("dir")) throw InputError("a campaign output folder is required (see `dicamp report --help`)");
+  if (!vm.count("out")) throw InputError("-o report.html is required (see `dicamp report --help`)");
+  const std::string dir = vm["dir"].as<std::string>();
+  std::string config;
+  if (vm.count("config")) {
+    config = vm["config"].as<std::string>();
+  } else {
+    const std::string h5 = (fs::path(dir) / "post.h5").string();
+    if (!fs::exists(h5)) throw InputError(dir + ": no post.h5: run `dicamp post " + dir + " --config post.toml` first or give --config");
+    config = H5Reader(h5).attr_string("/", "post_config_path");
+  }
+  const PostConfig cfg = read_post_config(config);
+  const PostResult r = run_post(dir, cfg);
+  write_file_atomically(vm["out"].as<std::string>(), render_report(r, cfg));
+  std::printf("wrote %s (%zu cases, %zu hotspots)\n", vm["out"].as<std::string>().c_str(), r.cases.size(), r.hotspots.size());
+  return kExitOk;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,224 @@
+// post.toml: the strict loader of PostConfig (README "Post-processing").
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "campaign/csv_io.hpp"
+#include "campaign/post.hpp"
+#include "campaign/toml_reader.hpp"
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+using namespace dicamp::postproc;
+
+constexpr std::array kResidualNames{std::pair<std::string_view, ResidualMode>{"half_cycles", ResidualMode::half_cycles},
+                                    std::pair<std::string_view, ResidualMode>{"repeat", ResidualMode::repeat}};
+constexpr std::array kRuleNames{std::pair<std::string_view, MeanStressRule>{"none", MeanStressRule::none},
+                                std::pair<std::string_view, MeanStressRule>{"soderberg", MeanStressRule::soderberg},
+                                std::pair<std::string_view, MeanStressRule>{"goodman", MeanStressRule::goodman},
+                                std::pair<std::string_view, MeanStressRule>{"gerber", MeanStressRule::gerber}};
+constexpr std::array kCompressiveNames{std::pair<std::string_view, CompressiveMean>{"ignore", CompressiveMean::ignore},
+                                       std::pair<std::string_view, CompressiveMean>{"apply", CompressiveMean::apply}};
+constexpr std::array kTailNames{std::pair<std::string_view, SnTail>{"extrapolate", SnTail::extrapolate},
+                                std::pair<std::string_view, SnTail>{"endurance_limit", SnTail::endurance_limit},
+                                std::pair<std::string_view, SnTail>{"cutoff", SnTail::cutoff}};
+constexpr std::array kJoinNames{std::pair<std::string_view, LifeReductionJoin>{"fade", LifeReductionJoin::fade},
+                                std::pair<std::string_view, LifeReductionJoin>{"step", LifeReductionJoin::step}};
+constexpr std::array kStatisticNames{std::pair<std::string_view, PeakStatistic>{"peak", PeakStatistic::peak},
+                                     std::pair<std::string_view, PeakStatistic>{"max", PeakStatistic::max},
+                                     std::pair<std::string_view, PeakStatistic>{"min", PeakStatistic::min}};
+
+// A postproc validate() message "prefix.key[2] = v: rule" raised at the line of `key` in `t`.
+[[noreturn]] void fail_validation(const TomlTableReader& t, const std::string& message) {
+  std::string key;
+  const std::string prefix = t.prefix().empty() ? "" : t.prefix() + ".";
+  if (message.rfind(prefix, 0) == 0) {
+    const std::size_t b = prefix.size();
+    const std::size_t e = message.find_first_of(".[ :=", b);
+    key = message.substr(b, e == std::string::npos ? std::string::npos : e - b);
+  }
+  throw InputError(t.file() + ":" + std::to_string(key.empty() ? t.line() : t.line_of(key)) + ": " + message);
+}
+
+void check(const TomlTableReader& t, const std::optional<std::string>& error) {
+  if (error) fail_validation(t, *error);
+}
+
+std::string where(const TomlTableReader& t, std::string_view key) {
+  return t.file() + ":" + std::to_string(t.line_of(key)) + ": " + t.dotted(key);
+}
+
+BinSpec read_bins(const TomlTableReader& parent, std::string_view key) {
+  const TomlTableReader b = parent.required_table(key);
+  BinSpec s;
+  s.lo = b.required_double("lo");
+  s.hi = b.required_double("hi");
+  s.n = static_cast<int>(b.required_int64("n", Rule::range(1, 100000)));
+  if (!(s.hi > s.lo)) b.fail("hi", "must be > lo");
+  return s;
+}
+
+HeadingGrid read_headings(const TomlTableReader& t) {
+  HeadingGrid g;
+  g.step_deg = t.optional_double("heading_step_deg", 15.0, Rule::positive());
+  g.mirror = t.optional_bool("mirror", true);
+  if (auto e = validate(g, t.dotted("heading_step_deg"))) t.fail("heading_step_deg", "must divide 360");
+  return g;
+}
+
+PostSnCurve read_sn(const TomlTableReader& t) {
+  PostSnCurve c;
+  c.name = t.required_string("name");
+  const std::string form = t.required_string("form");
+  SnTailParams tail;
+  tail.kind = t.optional_enum("tail", SnTail::extrapolate, kTailNames);
+  tail.endurance_stress_pa = t.optional_double("endurance_stress_pa", 0.0);
+  tail.cutoff_cycles = t.optional_double("cutoff_cycles", 0.0);
+  if (form == "basquin") {
+    BasquinParams p;
+    p.stress_pa = t.required_double("stress_pa");
+    p.cycles = t.required_double("cycles");
+    p.slopes = t.double_array("slopes");
+    p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles") : std::vector<double>{};
+    p.tail = tail;
+    check(t, validate(p, t.prefix()));
+    c.curve = make_sn_curve(p);
+  } else if (form == "table") {
+    SnTableParams p;
+    p.tail = tail;
+    if (t.has("file")) {
+      const std::string file = t.path_relative_to_file("file");
+      const CsvTable csv = read_numeric_csv(file);
+      const int s = csv.column("stress_pa"), n = csv.column("cycles");
+      if (s < 0 || n < 0) t.fail("file", "the table needs columns stress_pa and cycles");
+      for (const auto& row : csv.rows) {
+        p.stress_pa.push_back(row[static_cast<std::size_t>(s)]);
+        p.cycles.push_back(row[static_cast<std::size_t>(n)]);
+      }
+      if (auto e = validate(p, t.prefix())) t.fail("file", file + ": " + *e);
+    } else {
+      p.stress_pa = t.double_array("stress_pa");
+      p.cycles = t.double_array("cycles");
+      check(t, validate(p, t.prefix()));
+    }
+    c.curve = make_sn_curve(p);
+  } else {
+    t.fail("form", "unknown value (valid values are basquin, table)");
+  }
+  if (const auto m = t.optional_table("modifiers")) {
+    SnModifiers& d = c.modifiers;
+    d.surface = m->optional_double("surface", 1.0);
+    d.size = m->optional_double("size", 1.0);
+    d.impact = m->optional_double("impact", 1.0);
+    d.reliability = m->optional_double("reliability", 1.0);
+    d.temperature = m->optional_double("temperature", 1.0);
+    d.corrosion = m->optional_double("corrosion", 1.0);
+    d.flaw = m->optional_double("flaw", 1.0);
+    d.life_reduction = m->optional_double("life_reduction", 1.0);
+    d.life_reduction_below_cycles = m->optional_double("life_reduction_below_cycles", 1e4);
+    d.join = m->optional_enum("join", LifeReductionJoin::fade, kJoinNames);
+    check(*m, validate(d, m->prefix()));
+  }
+  return c;
+}
+
+}  // namespace
+
+PostConfig read_post_config(const std::string& path) {
+  PostConfig cfg;
+  cfg.path = path;
+  cfg.text = read_input_file(path);
+  const TomlDocument doc = TomlDocument::parse_string(cfg.text, path);
+  const TomlTableReader root = doc.root();
+  if (const auto p = root.optional_table("post")) {
+    cfg.residual = p->optional_enum("residual", ResidualMode::half_cycles, kResidualNames);
+    if (p->has("cycles_per_year")) cfg.cycles_per_year = p->required_double("cycles_per_year", Rule::positive());
+    if (p->has("design_life_cycles"))
+      cfg.design_life_cycles = p->required_double("design_life_cycles", Rule::positive());
+    cfg.worst_cases = static_cast<int>(p->optional_int64("worst_cases", 10, Rule::range(0, 10000)));
+  }
+  for (const TomlTableReader& t : root.table_array("spectrum")) {
+    PostSpectrum s;
+    s.channel = t.required_string("channel");
+    s.where = where(t, "channel");
+    s.range = read_bins(t, "range_bins");
+    s.mean = read_bins(t, "mean_bins");
+    if (t.has("from_to_bins")) s.levels = read_bins(t, "from_to_bins");
+    cfg.spectra.push_back(std::move(s));
+  }
+  for (const TomlTableReader& t : root.table_array("sn_curve")) {
+    PostSnCurve c = read_sn(t);
+    for (const auto& o : cfg.sn_curves)
+      if (o.name == c.name) t.fail("name", "duplicate S-N curve name");
+    cfg.sn_curves.push_back(std::move(c));
+  }
+  for (const TomlTableReader& t : root.table_array("hotspot")) {
+    PostHotspot h;
+    h.name = t.required_string("name");
+    h.channel = t.required_string("channel");
+    h.where = where(t, "channel");
+    h.pa_per_unit = t.optional_double("pa_per_unit", 1.0);
+    h.offset_pa = t.optional_double("offset_pa", 0.0);
+    if (h.pa_per_unit == 0.0) t.fail("pa_per_unit", "must not be 0");
+    const std::string sn = t.required_string("sn_curve");
+    bool found = false;
+    for (std::size_t k = 0; k < cfg.sn_curves.size(); ++k)
+      if (cfg.sn_curves[k].name == sn) h.sn = k, found = true;
+    if (!found) {
+      std::string names;
+      for (const auto& c : cfg.sn_curves) names += (names.empty() ? "" : ", ") + c.name;
+      t.fail("sn_curve", "unknown S-N curve (defined: " + (names.empty() ? "none" : names) + ")");
+    }
+    const TomlTableReader m = t.required_table("mean_stress");
+    h.mean_stress.rule = m.required_enum("rule", kRuleNames);
+    h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0);
+    h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0);
+    h.mean_stress.compressive = m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
+    check(m, validate(h.mean_stress, m.prefix()));
+    if (const auto d = t.optional_table("del")) {
+      DamageEquivalentParams p;
+      p.slope = d->required_double("slope", Rule::positive());
+      p.reference_cycles = d->required_double("reference_cycles", Rule::positive());
+      h.del = p;
+    }
+    for (const auto& o : cfg.hotspots)
+      if (o.name == h.name) t.fail("name", "duplicate hotspot name");
+    cfg.hotspots.push_back(std::move(h));
+  }
+  for (const TomlTableReader& t : root.table_array("polar")) {
+    PostPolar p;
+    p.channel = t.required_string("channel");
+    p.where = where(t, "channel");
+    p.name = t.optional_string("name", p.channel);
+    p.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
+    p.headings = read_headings(t);
+    cfg.polars.push_back(std::move(p));
+  }
+  for (const TomlTableReader& t : root.table_array("envelope")) {
+    PostEnvelope e;
+    e.name = t.required_string("name");
+    if (t.has("event") == t.has("channel")) t.fail("event", "give exactly one of event or channel");
+    if (t.has("event")) {
+      e.event = t.required_string("event");
+      e.where = where(t, "event");
+    } else {
+      e.channel = t.required_string("channel");
+      e.where = where(t, "channel");
+      e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
+      e.allowable = t.required_double("allowable");
+    }
+    e.headings = read_headings(t);
+    e.speeds.min_kn = t.optional_double("speed_min_kn", 0.0);
+    e.speeds.step_kn = t.optional_double("speed_step_kn", 5.0, Rule::positive());
+    e.speeds.n = static_cast<int>(t.optional_int64("speed_count", 7, Rule::range(1, 1000)));
+    cfg.envelopes.push_back(std::move(e));
+  }
+  root.finish();
+  if (cfg.spectra.empty() && cfg.hotspots.empty() && cfg.polars.empty() && cfg.envelopes.empty())
+    throw InputError(path + ":1: nothing to do (give [[spectrum]], [[hotspot]], [[polar]] or [[envelope]])");
+  return cfg;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,89 @@
+// Synthetic campaign output folders for the post-processing tests: case files written directly
+// in the layout of campaign_run.cpp's write_result (README "HDF5 per case"), no simulation.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "campaign/h5_io.hpp"
+
+namespace dicamp::test {
+
+struct SyntheticCase {
+  std::string id;
+  double weight = 1.0;
+  std::string sea_state = "5";
+  double heading_deg = 0.0, speed_kn = 0.0;
+  double record_s = 100.0;                     // t_end - from_t_s
+  std::vector<double> turning_points;          // stored as /turning_points/load [N]
+  double peak_load = 0.0;                      // /summary peak and max of "load"
+  double slide = 0.0;                          // /summary peak of aircraft.slide_distance
+  std::vector<std::string> events;
+};
+
+// Campaign facts as write_result stores them: 480 embarked cycles a year, 12,000 over the
+// design life, 600 s of on-deck time per cycle.
+inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c) {
+  std::filesystem::create_directories(dir + "/cases");
+  campaign::H5Writer h5(dir + "/cases/" + c.id + ".h5");
+  h5.set_attr("/", "format", "dicamp case result 1");
+  h5.set_attr("/", "case_id", c.id);
+  h5.set_attr("/", "campaign", "synthetic");
+  h5.set_attr("/", "weight", c.weight);
+  h5.set_attr("/", "cycles_per_year", c.weight * 480.0);
+  h5.set_attr("/", "cycles_design_life", c.weight * 12000.0);
+  h5.set_attr("/", "exposure_s_per_cycle", c.weight * 600.0);
+  h5.set_attr("/", "phases", "all");
+  h5.set_attr("/", "levels", "sea_state=" + c.sea_state);
+  char toml[256];
+  std::snprintf(toml, sizeof toml, "[motion]\nkind = \"seaway\"\nsea_state = \"%s\"\nheading_deg = %.17g\nspeed_kn = %.17g\n",
+                c.sea_state.c_str(), c.heading_deg, c.speed_kn);
+  h5.write_strings("/inputs/case_toml", {toml});
+  h5.write_strings("/summary/channel", {"load", "aircraft.slide_distance"});
+  h5.write_strings("/summary/unit", {"N", "m"});
+  h5.write("/summary/min", std::vector<double>{-c.peak_load, 0.0});
+  h5.write("/summary/max", std::vector<double>{c.peak_load, c.slide});
+  h5.write("/summary/peak", std::vector<double>{c.peak_load, c.slide});
+  h5.write("/summary/t_end", std::vector<double>{10.0 + c.record_s});
+  h5.create_group("/events");
+  h5.set_attr("/events", "count", c.events.size());
+  if (!c.events.empty()) {
+    h5.write_strings("/events/name", c.events);
+    h5.write("/events/t", std::vector<double>(c.events.size(), 1.0));
+    h5.write_strings("/events/detail", std::vector<std::string>(c.events.size(), ""));
+  }
+  h5.create_group("/turning_points");
+  h5.set_attr("/turning_points", "from_t_s", 10.0);
+  h5.set_attr("/turning_points", "gate", 0.0);
+  h5.write("/turning_points/load", c.turning_points);
+  h5.set_attr("/turning_points/load", "unit", "N");
+  h5.close();
+}
+
+// A fixed load history with several nested cycles (N).
+inline std::vector<double> sample_load_history() {
+  std::vector<double> x;
+  for (int k = 0; k < 50; ++k) {
+    const double a = 1000.0 * (1 + k % 7);
+    x.insert(x.end(), {20e3 + a, 20e3 - 0.5 * a, 20e3 + 0.3 * a, 20e3 - a});
+  }
+  return x;
+}
+
+// post.toml for the synthetic folders: one single-channel hotspot on "load".
+inline std::string synthetic_post_toml(const std::string& extra_post = "") {
+  return "[post]\n" + extra_post +
+         "[[spectrum]]\nchannel = \"load\"\nrange_bins = { lo = 0.0, hi = 20.0e3, n = 20 }\n"
+         "mean_bins = { lo = 0.0, hi = 40.0e3, n = 20 }\nfrom_to_bins = { lo = 0.0, hi = 40.0e3, n = 20 }\n"
+         "[[sn_curve]]\nname = \"steel\"\nform = \"basquin\"\nstress_pa = 300.0e6\ncycles = 1.0e4\n"
+         "slopes = [5.0]\nmodifiers = { surface = 0.9, life_reduction = 2.0 }\n"
+         "[[hotspot]]\nname = \"lug\"\nchannel = \"load\"\npa_per_unit = 5.0e3\noffset_pa = 1.0e6\n"
+         "sn_curve = \"steel\"\nmean_stress = { rule = \"soderberg\", yield_pa = 800.0e6 }\n"
+         "del = { slope = 4.0, reference_cycles = 1.0e7 }\n"
+         "[[polar]]\nname = \"load\"\nchannel = \"load\"\nheading_step_deg = 30.0\n"
+         "[[envelope]]\nname = \"slide\"\nevent = \"first_slide\"\nheading_step_deg = 30.0\n"
+         "speed_min_kn = 0.0\nspeed_step_kn = 10.0\nspeed_count = 2\n";
+}
+
+}  // namespace dicamp::test
