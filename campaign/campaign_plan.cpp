@@ -253,6 +253,12 @@ void Planner::read_header(const TomlTableReader& root) {
   plan_.fatigue_channels = c.optional_string("fatigue_channels", "");
   plan_.fatigue_gate = c.optional_double("fatigue_gate", 0.0, Rule::non_negative());
   plan_.timeseries_channels = c.optional_string("timeseries_channels", "");
+  plan_.peak_window_s = c.optional_double("peak_window_s", 0.0, Rule::non_negative());
+  plan_.peak_channels = c.optional_string("peak_channels", "");
+  if (plan_.peak_window_s > 0 && plan_.peak_channels.empty())
+    c.fail("peak_channels", "missing: peak_window_s needs the channels whose peaks the windows frame");
+  if (plan_.peak_window_s > 0 && plan_.timeseries_channels.empty())
+    c.fail("peak_window_s", "needs timeseries_channels (the channels stored in the windows)");
   for (const TomlTableReader& l : c.table_array("limit")) {
     Limit lim;
     lim.channels = l.required_string("channels");

@@ -79,6 +79,10 @@ struct CampaignPlan {
   std::string fatigue_channels;     // turning points stored for these (globs)
   double fatigue_gate = 0.0;
   std::string timeseries_channels;  // time series stored for these ("" none)
+  // With peak_window_s > 0 only the windows of that length around the peaks of peak_channels
+  // are stored (Dynaface practice: the 40 s around each peak event).
+  double peak_window_s = 0.0;
+  std::string peak_channels;
   std::vector<Limit> limits;
   std::vector<DerivedChannel> derived;
   std::vector<PlannedPhase> phases;

@@ -229,10 +229,39 @@ void write_result(const std::string& temp, const CampaignPlan& plan, const Plann
     h5.set_attr(p, "gate", d.gate);
   }
   if (!sink.series_.empty()) {
-    h5.write("/timeseries/time_s", sink.times_, {}, compressed);
+    // Whole record, or only the windows around the peaks (largest magnitude after the ramp-in)
+    // of the peak channels; `window` says which peak a sample belongs to.
+    std::vector<std::size_t> keep;
+    std::vector<std::int64_t> window;
+    const std::vector<int> peaks = plan.peak_window_s > 0 ? reg.select(plan.peak_channels) : std::vector<int>{};
+    if (peaks.empty()) {
+      keep.resize(sink.times_.size());
+      for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i;
+    } else {
+      h5.create_group("/timeseries");
+      h5.set_attr("/timeseries", "peak_window_s", plan.peak_window_s);
+      for (std::size_t w = 0; w < peaks.size(); ++w) {
+        const auto& st = s.stats[static_cast<std::size_t>(peaks[w])];
+        const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
+        h5.set_attr("/timeseries", "window_" + std::to_string(w),
+                    reg[peaks[w]].name + " peak at t = " + format_factor(t_peak) + " s");
+        for (std::size_t i = 0; i < sink.times_.size(); ++i) {
+          if (std::abs(sink.times_[i] - t_peak) > 0.5 * plan.peak_window_s) continue;
+          keep.push_back(i);
+          window.push_back(static_cast<std::int64_t>(w));
+        }
+      }
+    }
+    auto pick = [&](const std::vector<double>& v) {
+      std::vector<double> out(keep.size());
+      for (std::size_t i = 0; i < keep.size(); ++i) out[i] = v[keep[i]];
+      return out;
+    };
+    h5.write("/timeseries/time_s", pick(sink.times_), {}, compressed);
+    if (!window.empty()) h5.write("/timeseries/window", std::span<const std::int64_t>(window));
     for (std::size_t k = 0; k < sink.series_.size(); ++k) {
       const std::string p = "/timeseries/" + reg[sink.series_[k]].name;
-      h5.write(p, sink.series_values_[k], {}, compressed);
+      h5.write(p, pick(sink.series_values_[k]), {}, compressed);
       h5.set_attr(p, "unit", reg[sink.series_[k]].unit);
     }
   }

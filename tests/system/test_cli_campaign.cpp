@@ -238,3 +238,33 @@ TEST(CliCampaign, BrokenCampaignFilesAreRejectedWithFileLineAndKey) {
   }
   EXPECT_GE(n, 20);
 }
+
+TEST(CliCampaign, PeakWindowsKeepOnlyTheSamplesAroundEachPeak) {
+  const std::string dir = scratch_dir("campaign_windows");
+  std::string text = tiny_campaign("windows", 2, 1, 3.0);
+  const std::string key = "timeseries_channels = \"gear.nose.oleo.force\"\n";
+  text.replace(text.find(key), key.size(), key + "peak_window_s = 1.0\npeak_channels = \"gear.nose.oleo.force\"\n");
+  write_text(dir + "/c.toml", text);
+  const auto r = run_dicamp("run '" + dir + "/c.toml' --out '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  for (const auto& f : result_files(dir + "/out")) {
+    dicamp::campaign::H5Reader h5(dir + "/out/cases/" + f);
+    const auto t = h5.read_doubles("/timeseries/time_s");
+    const auto v = h5.read_doubles("/timeseries/gear.nose.oleo.force");
+    // 1 s at 10 Hz around the peak: at most 11 samples, and the peak itself among them.
+    EXPECT_LE(t.size(), 11u);
+    EXPECT_GE(t.size(), 6u);
+    const auto names = h5.read_strings("/summary/channel");
+    const auto peak = h5.read_doubles("/summary/peak");
+    const auto it = std::find(names.begin(), names.end(), "gear.nose.oleo.force");
+    ASSERT_NE(it, names.end());
+    double best = 0;
+    for (double x : v) best = std::max(best, std::abs(x));
+    EXPECT_DOUBLE_EQ(best, peak[static_cast<std::size_t>(it - names.begin())]);
+    EXPECT_EQ(h5.read_int64s("/timeseries/window").size(), t.size());
+  }
+  write_text(dir + "/bad.toml", std::regex_replace(text, std::regex("peak_channels = .*\\n"), ""));
+  const auto b = run_dicamp("plan '" + dir + "/bad.toml' --no-calibrate");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.err.find("campaign.peak_channels"), std::string::npos) << b.err;
+}
