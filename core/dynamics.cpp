@@ -93,6 +93,10 @@ void prepare_context(DynamicsContext& ctx) {
   // The configured inertia is the whole aircraft's; the unsprung point masses carry their own
   // share at the axles (fully extended), so the sprung body gets the remainder.
   Mat3 I = ctx.model->inertia_A;
+  if (ctx.massless_stations) {
+    ctx.inertia_body_A = I;
+    return;
+  }
   for (const auto& s : ctx.model->stations) {
     const Vec3 r = station_geometry(s, 0.0).axle_A;
     I -= s.unsprung_mass_kg * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
@@ -130,7 +134,8 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
 
   Mat9 M = Mat9::Zero();
   Vec9 b = Vec9::Zero();
-  const double m_body = model.sprung_mass();
+  // Massless stations: their unsprung mass rides with the body.
+  const double m_body = ctx.massless_stations ? model.mass_kg : model.sprung_mass();
   M.block<3, 3>(0, 0) = m_body * Mat3::Identity();
   M.block<3, 3>(3, 3) = I_E;
   b.segment<3>(0) = m_body * gz;
@@ -140,11 +145,10 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
   const int n_st = static_cast<int>(model.stations.size());
   for (int i = 0; i < n_st; ++i) {
     const StationParams& st = model.stations[i];
-    const double qi = x[kStation + i], qdi = x[kStationRate + i];
+    const bool massless = ctx.massless_stations;
+    const double qi = x[kStation + i];
     const StationGeometry g = station_geometry(st, qi);
     const Vec3 r = R * g.axle_A, J = R * g.J_A, dJ = R * g.dJ_A;
-    const Vec3 v_axle = v + w.cross(r) + J * qdi;
-    const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + dJ * (qdi * qdi);
     const WheelMode mode = wheel_mode(ctx, st);
     const Vec3 x_S = K.R_ES.transpose() * R.col(0);  // aircraft x axis in ship axes
     const Vec2 heading = wheel_heading(st, x_S);
@@ -153,47 +157,113 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const double heading_rate =
         (x_S.x() * xd_S.y() - x_S.y() * xd_S.x()) / (x_S.x() * x_S.x() + x_S.y() * x_S.y());
 
+    // Ground force and its moment about the axle for a station rate qd; with `write`, the tire
+    // state rates and the outputs are stored (the massless solve evaluates it several times).
     Vec3 Fg = Vec3::Zero(), tau = Vec3::Zero();
-    for (int j = 0; j < st.wheels; ++j) {
-      const int k = i * kMaxWheelsPerStation + j;
-      const Vec3 off = R * wheel_offset_A(st, j);
-      const Vec3 p_w = p + r + off;
-      const Vec3 v_w = v_axle + w.cross(off);
-      const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
-      const Vec3 v_rel = K.R_ES.transpose() * (v_w - K.v_E) - K.w_S.cross(r_S);
-      const double defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
-      const Vec3 pc_S(r_S.x(), r_S.y(), ctx.deck.z_S);
-      const Vec3 pc_E = K.p_E + K.R_ES * pc_S;
-      // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
-      const Vec3 v_c_E = v_w + w.cross(pc_E - p_w);
-      const Vec3 u_S = K.R_ES.transpose() * (v_c_E - K.v_E) - K.w_S.cross(pc_S);
-      const double fz = tire_vertical_force(st.tire, defl, v_rel.z());
-      const Vec2 f = x.segment<2>(kTire + 2 * k);
-      const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, mode, heading,
-                                                heading_rate, f, u_S.head<2>(), fz);
-      dx.segment<2>(kTire + 2 * k) = th.f_rate;
-      const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
-      Fg += F_E;
-      tau += (pc_E - (p + r)).cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
-      if (eval) {
-        WheelState& ws = eval->stations[i].wheels[j];
-        ws.contact = fz > 0.0;
-        ws.deflection = defl;
-        ws.deflection_rate = v_rel.z();
-        ws.fz = fz;
-        ws.fx_wheel = heading.dot(th.force);
-        ws.fy_wheel = heading.x() * th.force.y() - heading.y() * th.force.x();
-        ws.sliding = th.sliding;
-        ws.friction_limit = th.limit;
-        ws.force_E = F_E;
-        ws.contact_S = pc_S;
+    auto ground = [&](double qd, bool write) {
+      Fg.setZero();
+      tau.setZero();
+      const Vec3 v_axle = v + w.cross(r) + J * qd;
+      for (int j = 0; j < st.wheels; ++j) {
+        const int k = i * kMaxWheelsPerStation + j;
+        const Vec3 off = R * wheel_offset_A(st, j);
+        const Vec3 p_w = p + r + off;
+        const Vec3 v_w = v_axle + w.cross(off);
+        const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
+        const Vec3 v_rel = K.R_ES.transpose() * (v_w - K.v_E) - K.w_S.cross(r_S);
+        const double defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
+        const Vec3 pc_S(r_S.x(), r_S.y(), ctx.deck.z_S);
+        const Vec3 pc_E = K.p_E + K.R_ES * pc_S;
+        // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
+        const Vec3 v_c_E = v_w + w.cross(pc_E - p_w);
+        const Vec3 u_S = K.R_ES.transpose() * (v_c_E - K.v_E) - K.w_S.cross(pc_S);
+        const double fz = tire_vertical_force(st.tire, defl, v_rel.z());
+        const Vec2 f = x.segment<2>(kTire + 2 * k);
+        const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, mode, heading,
+                                                  heading_rate, f, u_S.head<2>(), fz);
+        const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
+        Fg += F_E;
+        tau += (pc_E - (p + r)).cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
+        if (!write) continue;
+        dx.segment<2>(kTire + 2 * k) = th.f_rate;
+        if (eval) {
+          WheelState& ws = eval->stations[i].wheels[j];
+          ws.contact = fz > 0.0;
+          ws.deflection = defl;
+          ws.deflection_rate = v_rel.z();
+          ws.fz = fz;
+          ws.fx_wheel = heading.dot(th.force);
+          ws.fy_wheel = heading.x() * th.force.y() - heading.y() * th.force.x();
+          ws.sliding = th.sliding;
+          ws.friction_limit = th.limit;
+          ws.force_E = F_E;
+          ws.contact_S = pc_S;
+        }
       }
-    }
-    const double mu = st.unsprung_mass_kg;
-    const Vec3 G = Fg + mu * gz;
+    };
     const Vec3 Jn = J.normalized();
-    const double bearing_normal = (G - G.dot(Jn) * Jn).norm();
-    const OleoForces oleo = oleo_force(st.oleo, g.stroke, g.dstroke_dq * qdi, bearing_normal);
+    auto oleo_at = [&](double qd) {
+      const Vec3 bearing = Fg - Fg.dot(Jn) * Jn;
+      return oleo_force(st.oleo, g.stroke, g.dstroke_dq * qd, bearing.norm());
+    };
+
+    double qdi = x[kStationRate + i];
+    if (massless && ctx.dofs.station[static_cast<std::size_t>(i)]) {
+      // Dynaface's force-element station: no unsprung inertia, so the station rate makes the
+      // ground's generalized force equal the oleo's: J.Fg(qd) = F_oleo(s, s' qd) s'. The
+      // residual falls monotonically with qd (more compression rate: less tire, more oleo
+      // force), so a bracketed secant (Illinois) finds the unique root.
+      auto residual = [&](double qd) {
+        ground(qd, false);
+        return J.dot(Fg) - oleo_at(qd).total * g.dstroke_dq;
+      };
+      // Secant from the last root (the rate changes little between evaluations): typically
+      // converged in 2-3 residuals; a bracketed Illinois search is the fallback.
+      const double tol = 1e-9 * (std::abs(oleo_at(0.0).spring) + 1.0);
+      double q0 = ctx.station_rate_guess[static_cast<std::size_t>(i)], q1 = q0 + 1e-4;
+      double r0 = residual(q0), r1 = residual(q1);
+      double c = q1;
+      bool converged = std::abs(r0) <= tol;
+      if (converged) c = q0;
+      for (int it = 0; it < 8 && !converged; ++it) {
+        if (r1 == r0) break;
+        c = q1 - r1 * (q1 - q0) / (r1 - r0);
+        const double rc = residual(c);
+        q0 = q1; r0 = r1; q1 = c; r1 = rc;
+        converged = std::abs(rc) <= tol;
+      }
+      if (!converged) {
+        double a = q1 - 0.05, b = q1 + 0.05;
+        double ra = residual(a), rb = residual(b);
+        for (int grow = 0; grow < 40 && ra * rb > 0.0; ++grow) {
+          const double span = 2.0 * (b - a);
+          if (ra > 0.0) { a = b; ra = rb; b += span; rb = residual(b); }
+          else { b = a; rb = ra; a -= span; ra = residual(a); }
+        }
+        int side = 0;
+        for (int it = 0; it < 80; ++it) {
+          c = (a * rb - b * ra) / (rb - ra);
+          const double rc = residual(c);
+          if (std::abs(rc) <= tol || b - a < 1e-13) break;
+          if (rc * rb > 0.0) {
+            b = c; rb = rc;
+            if (side == -1) ra *= 0.5;
+            side = -1;
+          } else {
+            a = c; ra = rc;
+            if (side == 1) rb *= 0.5;
+            side = 1;
+          }
+        }
+      }
+      qdi = c;
+      ctx.station_rate_guess[static_cast<std::size_t>(i)] = qdi;
+    }
+    ground(qdi, true);
+    const double mu = massless ? 0.0 : st.unsprung_mass_kg;
+    const Vec3 G = Fg + mu * gz;
+    const OleoForces oleo = oleo_at(qdi);
+    const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + dJ * (qdi * qdi);
 
     const Mat3 rx = skew(r);
     M.block<3, 3>(0, 0) += mu * Mat3::Identity();
@@ -205,10 +275,11 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const Vec3 rJ = r.cross(J);
     M.block<3, 1>(3, 6 + i) = mu * rJ;
     M.block<1, 3>(6 + i, 3) = mu * rJ.transpose();
-    M(6 + i, 6 + i) = mu * J.squaredNorm();
+    M(6 + i, 6 + i) = massless ? 1.0 : mu * J.squaredNorm();
     b.segment<3>(0) += G - mu * c;
     b.segment<3>(3) += r.cross(G) + tau - mu * r.cross(c);
-    b[6 + i] = J.dot(G) - oleo.total * g.dstroke_dq - mu * J.dot(c);
+    b[6 + i] = massless ? 0.0 : J.dot(G) - oleo.total * g.dstroke_dq - mu * J.dot(c);
+    if (massless) dx[kStation + i] = ctx.dofs.station[static_cast<std::size_t>(i)] ? qdi : 0.0;
     if (eval) {
       StationState& ss = eval->stations[i];
       ss.q = qi;
@@ -305,6 +376,7 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
   dx[kQuat + 2] = 0.5 * (qw * pq + qz * pw - qx * pr) + drift * qy;
   dx[kQuat + 3] = 0.5 * (qw * pr + qx * pq - qy * pw) + drift * qz;
   for (int i = 0; i < n_st; ++i) {
+    if (ctx.massless_stations) continue;  // set by the force balance above; no rate state
     dx[kStation + i] = ctx.dofs.station[i] ? x[kStationRate + i] : 0.0;
     dx[kStationRate + i] = acc[6 + i];
   }

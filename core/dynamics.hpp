@@ -61,6 +61,11 @@ struct DynamicsContext {
   RotorSetup rotor;
   double touchdown_time = -1.0;         // first wheel contact (rotor thrust decay starts)
   Vec3 air_velocity_E = Vec3::Zero();   // true wind plus the ship's mean speed, earth axes
+  // Stations as massless force elements (Dynaface): the station rate follows from the force
+  // balance between tire and oleo instead of the unsprung mass's inertia, which removes the
+  // stiff unsprung modes. The last root is the next evaluation's starting guess.
+  bool massless_stations = false;
+  mutable std::array<double, kMaxStations> station_rate_guess{};
 };
 
 inline constexpr int kMaxLashings = 8;

@@ -71,6 +71,7 @@ Simulation::Simulation(std::shared_ptr<const AircraftModel> model, SimulationOpt
   ctx_.probe = options_.probe;
   ctx_.lashings = options_.lashings;
   ctx_.rotor = options_.rotor;
+  ctx_.massless_stations = options_.massless_stations;
   // Air velocity over the deck in the frame moving with the ship: true wind from `from_rad`
   // relative to the bow, plus the headwind of the ship's own speed.
   const double c = std::cos(options_.wind.from_rad), s = std::sin(options_.wind.from_rad);

@@ -11,8 +11,9 @@ using namespace dicamp;
 
 namespace {
 
-void run_case(benchmark::State& state, const std::string& file) {
+void run_case(benchmark::State& state, const std::string& file, bool massless = false) {
   campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/" + file);
+  spec.sim.massless_stations = massless;
   spec.sim.duration_s = 120.0;
   spec.sim.ramp_s = 10.0;
   campaign::PreparedCase pc = campaign::prepare_case(spec);
@@ -44,9 +45,11 @@ void run_case(benchmark::State& state, const std::string& file) {
 
 void BM_UnsecuredSS5(benchmark::State& state) { run_case(state, "ss5_unsecured.toml"); }
 void BM_ProbeSecuredSS5(benchmark::State& state) { run_case(state, "ss5_probe.toml"); }
+void BM_ProbeSecuredSS5Massless(benchmark::State& state) { run_case(state, "ss5_probe.toml", true); }
 
 }  // namespace
 
 BENCHMARK(BM_UnsecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK(BM_ProbeSecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK(BM_ProbeSecuredSS5Massless)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK_MAIN();

@@ -1,0 +1,87 @@
+// Stations as massless force elements (`[solver] station_model = "massless"`, Dynaface's
+// treatment): the station rate comes from the tire/oleo force balance instead of the unsprung
+// inertia. Checked: statics, convergence in the tolerance, and agreement with the unsprung-mass
+// model on the probe-secured SS5 case.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "campaign/case_config.hpp"
+#include "core/simulation.hpp"
+
+using namespace dicamp;
+
+namespace {
+
+campaign::CaseSpec probe_case(double duration) {
+  campaign::CaseSpec spec =
+      campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/ss5_probe.toml");
+  spec.sim.duration_s = duration;
+  spec.sim.ramp_s = 10.0;
+  return spec;
+}
+
+double peak(const core::Simulation& sim, const core::SimulationSummary& s, const char* ch) {
+  return s.stats[static_cast<std::size_t>(sim.channels().find(ch))].max;
+}
+
+}  // namespace
+
+TEST(MasslessStations, StaticTireLoadsCarryTheWeight) {
+  campaign::CaseSpec spec = probe_case(20.0);
+  spec.fixed_ship = true;  // still, level deck
+  spec.sim.massless_stations = true;
+  spec.sim.probe.engaged = false;
+  spec.sim.wind.speed_m_s = 0.0;
+  spec.sim.ship_speed_m_s = 0.0;
+  spec.sim.integrator.rel_tol = 1e-9;
+  spec.sim.integrator.abs_tol = 1e-11;
+  auto pc = campaign::prepare_case(spec);
+  const auto s = pc.simulation->run();
+  ASSERT_TRUE(s.completed()) << s.integration.reason;
+  const double w = spec.aircraft->mass_kg * core::kGravity;
+  core::State dx;
+  core::Evaluation ev;
+  core::evaluate_dynamics(pc.simulation->context(), 0.0, s.final_state, dx, &ev);
+  double total = 0;
+  for (std::size_t i = 0; i < spec.aircraft->stations.size(); ++i)
+    for (int j = 0; j < spec.aircraft->stations[i].wheels; ++j) total += ev.stations[i].wheels[j].fz;
+  EXPECT_NEAR(total, w, 1e-6 * w);  // as the unsprung-mass model: 1e-6 of the weight at rest
+}
+
+TEST(MasslessStations, ConvergedAndCloseToTheUnsprungMassModel) {
+  auto run = [](bool massless, double rtol) {
+    campaign::CaseSpec spec = probe_case(60.0);
+    spec.sim.massless_stations = massless;
+    spec.sim.integrator.rel_tol = rtol;
+    spec.sim.integrator.abs_tol = rtol * 1e-2;
+    auto pc = campaign::prepare_case(spec);
+    const auto s = pc.simulation->run();
+    EXPECT_TRUE(s.completed()) << s.integration.reason;
+    std::vector<double> p;
+    for (const char* c : {"probe.radial", "probe.vertical", "gear.main_left.oleo.force",
+                          "gear.main_right.oleo.force", "gear.nose.oleo.force"})
+      p.push_back(peak(*pc.simulation, s, c));
+    return std::make_pair(p, s.integration.steps_accepted);
+  };
+  const auto [a, steps_a] = run(true, 1e-6);
+  const auto [b, steps_b] = run(true, 5e-7);
+  const auto [m, steps_m] = run(false, 1e-6);
+  const char* names[] = {"probe.radial", "probe.vertical", "oleo main_left", "oleo main_right", "oleo nose"};
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    std::printf("%-16s peak massless %10.1f N, unsprung mass %10.1f N (%+.1f%%)\n", names[i], a[i], m[i],
+                100.0 * (a[i] / m[i] - 1.0));
+    // Halving the tolerance: < 0.5% (the convergence criterion).
+    EXPECT_NEAR(a[i], b[i], 0.005 * std::abs(b[i])) << i;
+    // Against the unsprung-mass model, 3% for the radial probe load and the oleo forces. The
+    // vertical probe load is left out: its peak rides on the gear's vertical modes, which the
+    // unsprung masses shape (measured: -15% without them), so the force-element treatment is not
+    // a drop-in replacement for vertical securing loads. The difference is physics (the
+    // unsprung masses, 1.9% of the aircraft, and their inertia), not numerics.
+    if (i != 1) {
+      EXPECT_NEAR(a[i], m[i], 0.03 * std::abs(m[i])) << names[i];
+    }
+  }
+  EXPECT_LT(steps_a * 5, steps_m) << "the force-element stations must remove the stiff unsprung modes";
+}
