@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/landing_period.hpp"
+#include "core/name_table.hpp"
 
 namespace po = boost::program_options;
 using namespace dicamp::core;
@@ -29,13 +30,9 @@ namespace {
 }
 
 template <class E, std::size_t K>
-E parse_enum(const std::string& flag, const std::string& value,
-             const std::array<std::pair<std::string_view, E>, K>& names) {
-  for (const auto& [n, e] : names)
-    if (n == value) return e;
-  std::string valid;
-  for (const auto& [n, e] : names) valid += (valid.empty() ? "" : ", ") + std::string(n);
-  bad_flag(flag, value, "unknown value (valid values are " + valid + ")");
+E parse_enum(const std::string& flag, const std::string& value, const NameTable<E, K>& names) {
+  if (const auto e = find_by_name(names, value)) return *e;
+  bad_flag(flag, value, "unknown value (valid values are " + joined_names(names) + ")");
 }
 
 std::vector<double> parse_list(const std::string& flag, const std::string& text, char sep) {
