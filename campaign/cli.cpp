@@ -3,6 +3,7 @@
 #include <array>
 #include <boost/program_options.hpp>
 #include <exception>
+#include <iomanip>
 #include <iostream>
 #include <string_view>
 
@@ -42,7 +43,8 @@ void print_usage(std::ostream& os) {
   os << "usage: dicamp <subcommand> [options]\n"
         "       dicamp --version | --help\n\n"
         "dicamp: helicopter/ship dynamic interface campaign engine.\n\nsubcommands:\n";
-  for (const auto& s : kSubcommands) os << "  " << s.name << "  " << s.summary << "\n";
+  for (const auto& s : kSubcommands)
+    os << "  " << std::left << std::setw(12) << std::string(s.name) << s.summary << "\n";
   os << "\n`dicamp <subcommand> --help` describes each one.\n"
         "Exit codes: 0 ok, 1 run-time failure, 2 bad input or usage.\n";
 }
