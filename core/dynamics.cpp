@@ -342,6 +342,7 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     apply(tension * dir, r_a);
     if (eval) {
       eval->securing_force_E += tension * dir;
+      eval->lashing_force_S[k] = K.R_ES.transpose() * (tension * dir);
       eval->lashing_tension[k] = tension;
       eval->lashing_length[k] = len;
     }

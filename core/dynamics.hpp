@@ -100,6 +100,7 @@ struct Evaluation {
   Vec3 probe_deflection_S = Vec3::Zero();
   Vec3 securing_force_E = Vec3::Zero();  // probe + lashings on the aircraft
   std::array<double, kMaxLashings> lashing_tension{};
+  std::array<Vec3, kMaxLashings> lashing_force_S{};  // on the aircraft, ship axes
   std::array<double, kMaxLashings> lashing_length{};
   Vec3 aero_force_A = Vec3::Zero(), rotor_force_A = Vec3::Zero();
   Vec3 air_velocity_A = Vec3::Zero();  // apparent wind at the centre of pressure

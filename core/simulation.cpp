@@ -134,8 +134,10 @@ void Simulation::build_channels() {
   }
   idx_.lashing = c.size();
   for (const auto& l : options_.lashings) {
-    c.add("lashing." + l.name + ".tension", "N");
-    c.add("lashing." + l.name + ".length", "m");
+    const std::string n = "lashing." + l.name;
+    c.add(n + ".tension", "N");
+    c.add(n + ".length", "m");
+    for (const char* a : {"fx", "fy", "fz", "radial", "vertical"}) c.add(n + "." + a, "N");
   }
   idx_.aero = c.size();
   for (const char* n : {"fx", "fy", "fz"}) c.add(std::string("aero.drag.") + n, "N");
@@ -268,6 +270,10 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   for (std::size_t l = 0; l < options_.lashings.size(); ++l) {
     out[k++] = ev.lashing_tension[l];
     out[k++] = ev.lashing_length[l];
+    const Vec3& f = ev.lashing_force_S[l];
+    for (int a = 0; a < 3; ++a) out[k++] = f[a];
+    out[k++] = std::hypot(f.x(), f.y());
+    out[k++] = f.z();  // z down: > 0 holds the aircraft down
   }
   k = idx_.aero;
   for (int a = 0; a < 3; ++a) out[k++] = ev.aero_force_A[a];

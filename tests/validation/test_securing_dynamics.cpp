@@ -102,6 +102,13 @@ TEST(Lashings, PretensionHeldAtRestAndSlackCarriesNothingUntilTakenUp) {
       const int c = sim.channels().find(std::string("lashing.") + n + ".tension");
       // Issue tolerance 0.1% of the pretension.
       EXPECT_NEAR(rec.rows.back()[static_cast<std::size_t>(c)], 2.0e4, 20.0) << n;
+      // The components are the tension along the lashing, split into radial and vertical.
+      const auto& row = rec.rows.back();
+      const auto at = [&](const char* a) {
+        return row[static_cast<std::size_t>(sim.channels().find(std::string("lashing.") + n + "." + a))];
+      };
+      EXPECT_NEAR(std::hypot(at("radial"), at("vertical")), at("tension"), 1e-6 * at("tension")) << n;
+      EXPECT_GT(at("vertical"), 0.0) << n;  // deck eyes below the airframe eyes: holds it down
     }
   }
   // Slack lashings, 3 cm each, while the deck rolls slowly to 12 deg: nothing until taken up.
