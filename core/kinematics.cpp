@@ -1,5 +1,6 @@
 #include "core/kinematics.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace dicamp::core {
@@ -8,6 +9,11 @@ Mat3 rotation_from_euler(double roll, double pitch, double yaw) {
   return (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(pitch, Vec3::UnitY()) *
           Eigen::AngleAxisd(roll, Vec3::UnitX()))
       .toRotationMatrix();
+}
+
+Vec3 euler_from_rotation(const Mat3& R) {
+  return Vec3(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
+              std::atan2(R(1, 0), R(0, 0)));
 }
 
 ShipKinematics ship_kinematics(const MotionSample& m) {

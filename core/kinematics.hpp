@@ -20,6 +20,8 @@ struct ShipKinematics {
 };
 
 Mat3 rotation_from_euler(double roll, double pitch, double yaw);
+// The inverse: (roll, pitch, yaw) of R = Rz(yaw) Ry(pitch) Rx(roll), pitch in [-90, 90] deg.
+Vec3 euler_from_rotation(const Mat3& R);
 ShipKinematics ship_kinematics(const MotionSample& m);
 
 struct PointKinematics {

@@ -1,5 +1,7 @@
 #include "core/simulation.hpp"
 
+#include "core/validation.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -21,23 +23,11 @@ State tolerance_scale() {
   return s;
 }
 
-Vec3 euler_zyx(const Mat3& R) {
-  // R = Rz(yaw) Ry(pitch) Rx(roll)
-  return Vec3(std::atan2(R(2, 1), R(2, 2)), std::asin(std::clamp(-R(2, 0), -1.0, 1.0)),
-              std::atan2(R(1, 0), R(0, 0)));
-}
-
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   const Vec3 ab = b - a;
   const double len2 = ab.squaredNorm();
   const double u = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
   return (p - (a + u * ab)).norm();
-}
-
-std::string fmt(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
 }
 
 }  // namespace
@@ -211,7 +201,7 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   const Vec3 rel = r_S - initial_S_;
   k = idx_.aircraft;
   for (int a = 0; a < 3; ++a) out[k++] = rel[a];
-  const Vec3 e = euler_zyx(ev.ship.R_ES.transpose() * ev.R_EA);
+  const Vec3 e = euler_from_rotation(ev.ship.R_ES.transpose() * ev.R_EA);
   for (int a = 0; a < 3; ++a) out[k++] = rad2deg(a == 2 ? e[a] - options_.placement.yaw_rad : e[a]);
   // Slide = movement of the footprint (centroid of the tire contact points) over the deck, as
   // Dynaface judges sliding from the change in tire contact position: leaning on the gear moves
@@ -339,7 +329,7 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
     if (sink) sink->on_sample(t, values);
     // Blow-up: a case that capsizes or falls through the deck ends, marked failed.
     const double roll = std::abs(values[static_cast<std::size_t>(roll_rel)]);
-    if (stop_reason.empty() && roll > 60.0) stop_reason = "blow-up: relative roll " + fmt(roll) + " deg > 60 deg";
+    if (stop_reason.empty() && roll > 60.0) stop_reason = "blow-up: relative roll " + number_text(roll) + " deg > 60 deg";
     for (std::size_t w = 0; w < n_wheels; ++w) {
       const std::size_t base = static_cast<std::size_t>(idx_.wheel) + kWheelChannels * w;
       const bool contact = values[base] > 0.0;
@@ -366,11 +356,11 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
     for (int c = 0; c < nc; ++c) summary.stats[static_cast<std::size_t>(c)].add(t, values[static_cast<std::size_t>(c)]);
     if (!slide_reported && values[static_cast<std::size_t>(idx_.slide)] > options_.slide_threshold_m) {
       slide_reported = true;
-      summary.events.push_back({"first_slide", t, "footprint moved " + fmt(values[static_cast<std::size_t>(idx_.slide)]) + " m over the deck"});
+      summary.events.push_back({"first_slide", t, "footprint moved " + number_text(values[static_cast<std::size_t>(idx_.slide)]) + " m over the deck"});
     }
     if (!turnover_reported && roll > lim.turnover_roll_deg) {
       turnover_reported = true;
-      summary.events.push_back({"turnover", t, "relative roll " + fmt(roll) + " deg"});
+      summary.events.push_back({"turnover", t, "relative roll " + number_text(roll) + " deg"});
     }
     if (!pitchback_reported && nose_station_ >= 0) {
       bool nose_up = true, others_down = false;
@@ -389,8 +379,8 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
       const double v = std::abs(values[static_cast<std::size_t>(checks[k].channel)]);
       if (!exceeded[k] && v > checks[k].allowable) {
         exceeded[k] = true;
-        const std::string what = channels_[checks[k].channel].name + " = " + fmt(v) + " " +
-                                 channels_[checks[k].channel].unit + " > allowable " + fmt(checks[k].allowable);
+        const std::string what = channels_[checks[k].channel].name + " = " + number_text(v) + " " +
+                                 channels_[checks[k].channel].unit + " > allowable " + number_text(checks[k].allowable);
         summary.events.push_back({"limit_exceeded", t, what});
         if (options_.stop_on_limit && stop_reason.empty()) stop_reason = "limit exceeded: " + what;
       }
@@ -408,7 +398,7 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   summary.integration = solver.integrate(rhs, after_step, output, t0, t1, x, 1.0 / options_.output_rate_hz);
   if (summary.integration.termination == Termination::stopped_by_model) {
     summary.stop_reason = stop_reason;
-    summary.integration.reason = stop_reason + " at t = " + fmt(summary.integration.t_end) + " s";
+    summary.integration.reason = stop_reason + " at t = " + number_text(summary.integration.t_end) + " s";
   }
   summary.final_state = x;
   summary.simulated_s = summary.integration.t_end - t0;

@@ -93,3 +93,14 @@ TEST(MotionTable, MeasuredRecordSplineInterpolatesSamples) {
   EXPECT_NEAR(s.qd[0], 0.7 * std::cos(0.7 * 20.05), 1e-4);
   EXPECT_NEAR(s.qdd[0], -0.49 * std::sin(0.7 * 20.05), 1e-3);
 }
+
+TEST(Kinematics, EulerAnglesRoundTripThroughTheRotation) {
+  for (double r : {-0.7, 0.0, 0.3})
+    for (double p : {-1.2, 0.1, 0.9})
+      for (double y : {-2.5, 0.4, 3.0}) {
+        const Vec3 e = euler_from_rotation(rotation_from_euler(r, p, y));
+        EXPECT_NEAR(e.x(), r, 1e-12);
+        EXPECT_NEAR(e.y(), p, 1e-12);
+        EXPECT_NEAR(e.z(), y, 1e-12);
+      }
+}
