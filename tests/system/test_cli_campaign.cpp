@@ -203,7 +203,9 @@ TEST(CliCampaign, MpiRunEqualsTheSingleProcessRun) {
   write_text(campaign, tiny_campaign("mpi", 5, 4));
   const auto single = run_dicamp("run '" + campaign + "' --out '" + dir + "/single' --jobs 1");
   ASSERT_EQ(single.exit_code, 0) << single.out << single.err;
-  const std::string cmd = "mpirun --allow-run-as-root --oversubscribe -np 3 '" + std::string(DICAMP_EXE) +
+  // OpenMPI's own components leak at exit (dlopen'ed, "unknown module" to LeakSanitizer):
+  // under the sanitizer preset, leak checking is switched off for the ranks alone (-x exports it).
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -np 3 '" + std::string(DICAMP_EXE) +
                           "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1 > '" + dir +
                           "/mpi.log' 2>&1";
   const int rc = std::system(cmd.c_str());
