@@ -76,16 +76,9 @@ int cmd_rainflow(const std::vector<std::string>& args) {
       ("mean-bins", po::value<std::string>(), "mean bins lo:hi:n (default min:max of the signal:20)")
       ("out", po::value<std::string>(), "cycle table CSV (range, mean, count, from, to)")
       ("matrix", po::value<std::string>(), "range/mean matrix CSV (range_lo, range_hi, mean_lo, mean_hi, cycles)");
-  po::positional_options_description pos;
-  pos.add("file", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("file")) throw InputError("a signal file is required (see `dicamp rainflow --help`)");
+  const auto parsed = parse_subcommand(opts, args, "file", "a signal file", "rainflow");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("column")) throw InputError("--column is required (see `dicamp rainflow --help`)");
   RainflowOptions o;
   o.gate = vm["gate"].as<double>();
@@ -136,16 +129,9 @@ int cmd_post(const std::vector<std::string>& args) {
       "usage: dicamp post dir --config post.toml\n\noptions");
   opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "campaign output folder")
       ("config", po::value<std::string>(), "post-processing file (README \"Post-processing\")");
-  po::positional_options_description pos;
-  pos.add("dir", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("dir")) throw InputError("a campaign output folder is required (see `dicamp post --help`)");
+  const auto parsed = parse_subcommand(opts, args, "dir", "a campaign output folder", "post");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("config")) throw InputError("--config post.toml is required (see `dicamp post --help`)");
   const PostConfig cfg = read_post_config(vm["config"].as<std::string>());
   const PostResult r = run_post(vm["dir"].as<std::string>(), cfg);
@@ -166,16 +152,9 @@ int cmd_report(const std::vector<std::string>& args) {
       "(without --config, the post.toml that the last `dicamp post dir` used)\n\noptions");
   opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "campaign output folder")
       ("out,o", po::value<std::string>(), "HTML file to write")("config", po::value<std::string>(), "post-processing file");
-  po::positional_options_description pos;
-  pos.add("dir", 1);
-  po::variables_map vm;
-  po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
-  po::notify(vm);
-  if (vm.count("help")) {
-    std::cout << opts << "\n";
-    return kExitOk;
-  }
-  if (!vm.count("dir")) throw InputError("a campaign output folder is required (see `dicamp report --help`)");
+  const auto parsed = parse_subcommand(opts, args, "dir", "a campaign output folder", "report");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
   if (!vm.count("out")) throw InputError("-o report.html is required (see `dicamp report --help`)");
   const std::string dir = vm["dir"].as<std::string>();
   std::string config;
