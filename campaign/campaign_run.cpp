@@ -473,26 +473,48 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
   return out;
 }
 
-int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
-  const std::string& out = options.out_dir;
-  fs::create_directories(fs::path(out) / "cases");
-  CampaignStore store(out);
+namespace {
+
+// What a run starts from, the same for one process and for MPI rank 0: the store synced with
+// the plan (and the sync reported), stale temporaries removed, interrupted cases reset, and the
+// pending cases in plan order.
+struct PendingWork {
+  std::vector<std::string> ids;
+  StoreCounts before;
+  std::string reset_note;  // " (n reset from an interrupted run)" or ""
+};
+
+PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan, const RunOptions& options) {
   const SyncReport sync = store.sync(plan);
-  remove_stale(out);
-  const std::int64_t reset = store.recover(out, options.retry_failed);
-  std::vector<std::string> ids = store.pending_in_plan();
-  if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < ids.size()) ids.resize(static_cast<std::size_t>(options.limit));
-  const StoreCounts before = store.counts();
-  const int jobs = resolve_jobs(options.jobs);
+  remove_stale(options.out_dir);
+  const std::int64_t reset = store.recover(options.out_dir, options.retry_failed);
+  PendingWork w;
+  w.ids = store.pending_in_plan();
+  if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < w.ids.size())
+    w.ids.resize(static_cast<std::size_t>(options.limit));
+  w.before = store.counts();
+  if (reset) w.reset_note = " (" + std::to_string(reset) + " reset from an interrupted run)";
   std::printf("campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
               "%lld no longer in the campaign%s\n",
               plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
               static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
               sync.config_changed ? " (campaign file edited)" : "");
+  return w;
+}
+
+}  // namespace
+
+int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
+  const std::string& out = options.out_dir;
+  fs::create_directories(fs::path(out) / "cases");
+  CampaignStore store(out);
+  const PendingWork work = prepare_pending(store, plan, options);
+  const std::vector<std::string>& ids = work.ids;
+  const StoreCounts& before = work.before;
+  const int jobs = resolve_jobs(options.jobs);
   std::printf("store: %lld done, %lld failed, %lld to run now%s; %d threads\n",
               static_cast<long long>(before.done), static_cast<long long>(before.failed),
-              static_cast<long long>(ids.size()),
-              reset ? (" (" + std::to_string(reset) + " reset from an interrupted run)").c_str() : "", jobs);
+              static_cast<long long>(ids.size()), work.reset_note.c_str(), jobs);
   std::fflush(stdout);
 
   SignalGuard signals;
@@ -592,23 +614,13 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
   if (rank == 0) {
     fs::create_directories(fs::path(out) / "cases");
     CampaignStore store(out);
-    const SyncReport sync = store.sync(plan);
-    remove_stale(out);
-    const std::int64_t reset = store.recover(out, options.retry_failed);
-    std::vector<std::string> ids = store.pending_in_plan();
-    if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < ids.size()) ids.resize(static_cast<std::size_t>(options.limit));
-    const StoreCounts before = store.counts();
-    std::printf("campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
-                "%lld no longer in the campaign%s\n",
-                plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
-                static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
-                sync.config_changed ? " (campaign file edited)" : "");
+    const PendingWork work = prepare_pending(store, plan, options);
+    const std::vector<std::string>& ids = work.ids;
+    const StoreCounts& before = work.before;
     std::printf("store: %lld done, %lld failed, %lld to run now%s; mpi: %d ranks (rank 0 hands out "
                 "cases, %d workers x %d threads)\n",
                 static_cast<long long>(before.done), static_cast<long long>(before.failed),
-                static_cast<long long>(ids.size()),
-                reset ? (" (" + std::to_string(reset) + " reset from an interrupted run)").c_str() : "",
-                size, size - 1, jobs);
+                static_cast<long long>(ids.size()), work.reset_note.c_str(), size, size - 1, jobs);
     std::fflush(stdout);
     const std::int64_t run = store.begin_run(size, jobs);
     const auto t0 = Clock::now();
