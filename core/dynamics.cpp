@@ -134,11 +134,13 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
 
   Mat9 M = Mat9::Zero();
   Vec9 b = Vec9::Zero();
-  // Massless stations: their unsprung mass rides with the body.
+  // Massless stations: the unsprung inertia rides with the body, while the unsprung weight
+  // still acts at the axle through the station (below), so the oleos carry what they carry in
+  // the unsprung-mass model and both models share one static equilibrium.
   const double m_body = ctx.massless_stations ? model.mass_kg : model.sprung_mass();
   M.block<3, 3>(0, 0) = m_body * Mat3::Identity();
   M.block<3, 3>(3, 3) = I_E;
-  b.segment<3>(0) = m_body * gz;
+  b.segment<3>(0) = model.sprung_mass() * gz;
   b.segment<3>(3) = -w.cross(I_E * w);
 
   dx.setZero();
@@ -210,12 +212,14 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     double qdi = x[kStationRate + i];
     if (massless && ctx.dofs.station[static_cast<std::size_t>(i)]) {
       // Dynaface's force-element station: no unsprung inertia, so the station rate makes the
-      // ground's generalized force equal the oleo's: J.Fg(qd) = F_oleo(s, s' qd) s'. The
+      // ground's generalized force (with the unsprung weight) equal the oleo's:
+      // J.(Fg(qd) + m_u g) = F_oleo(s, s' qd) s'. The
       // residual falls monotonically with qd (more compression rate: less tire, more oleo
       // force), so a bracketed secant (Illinois) finds the unique root.
+      const double weight_q = st.unsprung_mass_kg * J.dot(gz);
       auto residual = [&](double qd) {
         ground(qd, false);
-        return J.dot(Fg) - oleo_at(qd).total * g.dstroke_dq;
+        return J.dot(Fg) + weight_q - oleo_at(qd).total * g.dstroke_dq;
       };
       // Secant from the last root (the rate changes little between evaluations): typically
       // converged in 2-3 residuals; a bracketed Illinois search is the fallback.
@@ -260,8 +264,8 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
       ctx.station_rate_guess[static_cast<std::size_t>(i)] = qdi;
     }
     ground(qdi, true);
-    const double mu = massless ? 0.0 : st.unsprung_mass_kg;
-    const Vec3 G = Fg + mu * gz;
+    const double mu = massless ? 0.0 : st.unsprung_mass_kg;  // inertia at the axle
+    const Vec3 G = Fg + st.unsprung_mass_kg * gz;
     const OleoForces oleo = oleo_at(qdi);
     const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + dJ * (qdi * qdi);
 

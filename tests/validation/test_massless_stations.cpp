@@ -50,6 +50,32 @@ TEST(MasslessStations, StaticTireLoadsCarryTheWeight) {
   EXPECT_NEAR(total, w, 1e-6 * w);  // as the unsprung-mass model: 1e-6 of the weight at rest
 }
 
+// The starting pose must be an equilibrium of the model being run. The force-element stations
+// once put the unsprung weight on the body (so the oleos carried it too) while the statics put
+// it below the oleos: the aircraft then crept down through the oleo friction after the settle
+// and the probe lost 1.4 kN of its 5 kN preload, which showed as a 15% lower vertical probe peak
+// than the unsprung-mass model.
+TEST(MasslessStations, StaticEquilibriumIsAtRest) {
+  for (bool massless : {false, true}) {
+    campaign::CaseSpec spec = probe_case(20.0);
+    spec.fixed_ship = true;
+    spec.sim.massless_stations = massless;
+    spec.sim.wind.speed_m_s = 0.0;
+    spec.sim.ship_speed_m_s = 0.0;
+    auto pc = campaign::prepare_case(spec);
+    core::DynamicsContext ctx = pc.simulation->context();
+    const core::State x = core::static_equilibrium(ctx, pc.simulation->options().placement);
+    ctx.probe.anchor_S = core::probe_tip_S(ctx, 0.0, x);  // claw closed at the resting pose: pulls the preload
+    core::State dx;
+    core::evaluate_dynamics(ctx, 0.0, x, dx);
+    // 1e-4 g is 10 N of the 98 kN weight: micrometres of tire deflection (measured 3.6e-5 g
+    // for the unsprung-mass model, the statics' residual). The misplaced unsprung weight gave
+    // 1.1e-3 g. Vertical only: the tire force states start at zero, so the few newtons of oleo
+    // force that the resting pitch tilts into the deck plane are not yet balanced.
+    EXPECT_LT(std::abs(dx[core::state_index::kVelocity + 2]), 1e-4 * core::kGravity) << "massless " << massless;
+  }
+}
+
 TEST(MasslessStations, ConvergedAndCloseToTheUnsprungMassModel) {
   auto run = [](bool massless, double rtol) {
     campaign::CaseSpec spec = probe_case(60.0);
@@ -74,14 +100,11 @@ TEST(MasslessStations, ConvergedAndCloseToTheUnsprungMassModel) {
                 100.0 * (a[i] / m[i] - 1.0));
     // Halving the tolerance: < 0.5% (the convergence criterion).
     EXPECT_NEAR(a[i], b[i], 0.005 * std::abs(b[i])) << i;
-    // Against the unsprung-mass model, 3% for the radial probe load and the oleo forces. The
-    // vertical probe load is left out: its peak rides on the gear's vertical modes, which the
-    // unsprung masses shape (measured: -15% without them), so the force-element treatment is not
-    // a drop-in replacement for vertical securing loads. The difference is physics (the
-    // unsprung masses, 1.9% of the aircraft, and their inertia), not numerics.
-    if (i != 1) {
-      EXPECT_NEAR(a[i], m[i], 0.03 * std::abs(m[i])) << names[i];
-    }
+    // Against the unsprung-mass model: 1.5%. The unsprung masses are 1.9% of the aircraft and
+    // their modes (~10 Hz and up) lie far above the ship's excitation, so Dynaface's
+    // observation that mass coupling is very weak (000, "Suspension Systems") should hold to a
+    // few per cent; measured after the statics fix: within 0.6% on every load.
+    EXPECT_NEAR(a[i], m[i], 0.015 * std::abs(m[i])) << names[i];
   }
   EXPECT_LT(steps_a * 5, steps_m) << "the force-element stations must remove the stiff unsprung modes";
 }
