@@ -2,7 +2,9 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
+#include <array>
 #include <cmath>
+#include <limits>
 
 namespace dicamp::core {
 namespace {
@@ -159,39 +161,57 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     const double heading_rate =
         (x_S.x() * xd_S.y() - x_S.y() * xd_S.x()) / (x_S.x() * x_S.x() + x_S.y() * x_S.y());
 
-    // Ground force and its moment about the axle for a station rate qd; with `write`, the tire
-    // state rates and the outputs are stored (the massless solve evaluates it several times).
+    // Wheel kinematics that do not depend on the station rate qd (the massless solve varies only
+    // qd): contact geometry, and the hub and patch velocities at qd = 0. Both velocities are
+    // affine in qd with slope J in ship axes.
+    struct WheelFrame {
+      Vec3 pc_S, pc_E, arm_E, v_rel0, u0;
+      double defl;
+    };
+    std::array<WheelFrame, kMaxWheelsPerStation> wf;
+    const Vec3 J_S = K.R_ES.transpose() * J;
+    const Vec3 v_axle0 = v + w.cross(r);
+    for (int j = 0; j < st.wheels; ++j) {
+      WheelFrame& f = wf[static_cast<std::size_t>(j)];
+      const Vec3 off = R * wheel_offset_A(st, j);
+      const Vec3 p_w = p + r + off;
+      const Vec3 v_w0 = v_axle0 + w.cross(off);
+      const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
+      f.v_rel0 = K.R_ES.transpose() * (v_w0 - K.v_E) - K.w_S.cross(r_S);
+      f.defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
+      f.pc_S = Vec3(r_S.x(), r_S.y(), ctx.deck.z_S);
+      f.pc_E = K.p_E + K.R_ES * f.pc_S;
+      f.arm_E = f.pc_E - (p + r);
+      // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
+      const Vec3 v_c_E0 = v_w0 + w.cross(f.pc_E - p_w);
+      f.u0 = K.R_ES.transpose() * (v_c_E0 - K.v_E) - K.w_S.cross(f.pc_S);
+    }
+
+    // Ground force and its moment about the axle for a station rate qd; the tire state rates
+    // and outputs are stored each time, so the last evaluation's are the ones kept.
     Vec3 Fg = Vec3::Zero(), tau = Vec3::Zero();
-    auto ground = [&](double qd, bool write) {
+    double ground_qd = std::numeric_limits<double>::quiet_NaN();  // qd of the last evaluation
+    auto ground = [&](double qd) {
+      ground_qd = qd;
       Fg.setZero();
       tau.setZero();
-      const Vec3 v_axle = v + w.cross(r) + J * qd;
       for (int j = 0; j < st.wheels; ++j) {
+        const WheelFrame& f = wf[static_cast<std::size_t>(j)];
         const int k = i * kMaxWheelsPerStation + j;
-        const Vec3 off = R * wheel_offset_A(st, j);
-        const Vec3 p_w = p + r + off;
-        const Vec3 v_w = v_axle + w.cross(off);
-        const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
-        const Vec3 v_rel = K.R_ES.transpose() * (v_w - K.v_E) - K.w_S.cross(r_S);
-        const double defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
-        const Vec3 pc_S(r_S.x(), r_S.y(), ctx.deck.z_S);
-        const Vec3 pc_E = K.p_E + K.R_ES * pc_S;
-        // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
-        const Vec3 v_c_E = v_w + w.cross(pc_E - p_w);
-        const Vec3 u_S = K.R_ES.transpose() * (v_c_E - K.v_E) - K.w_S.cross(pc_S);
-        const double fz = tire_vertical_force(st.tire, defl, v_rel.z());
-        const Vec2 f = x.segment<2>(kTire + 2 * k);
-        const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, mode, heading,
-                                                  heading_rate, f, u_S.head<2>(), fz);
+        const Vec3 v_rel = f.v_rel0 + qd * J_S;
+        const Vec2 u = f.u0.head<2>() + qd * J_S.head<2>();
+        const double fz = tire_vertical_force(st.tire, f.defl, v_rel.z());
+        const Vec2 fs = x.segment<2>(kTire + 2 * k);
+        const TireHorizontal th =
+            tire_horizontal(st.tire, ctx.deck.friction, mode, heading, heading_rate, fs, u, fz);
         const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
         Fg += F_E;
-        tau += (pc_E - (p + r)).cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
-        if (!write) continue;
+        tau += f.arm_E.cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
         dx.segment<2>(kTire + 2 * k) = th.f_rate;
         if (eval) {
           WheelState& ws = eval->stations[i].wheels[j];
           ws.contact = fz > 0.0;
-          ws.deflection = defl;
+          ws.deflection = f.defl;
           ws.deflection_rate = v_rel.z();
           ws.fz = fz;
           ws.fx_wheel = heading.dot(th.force);
@@ -199,71 +219,87 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
           ws.sliding = th.sliding;
           ws.friction_limit = th.limit;
           ws.force_E = F_E;
-          ws.contact_S = pc_S;
+          ws.contact_S = f.pc_S;
         }
       }
     };
     const Vec3 Jn = J.normalized();
+    // The gas spring depends on the stroke only: once per station, not per residual.
+    const OleoForces spring_only = oleo_force(st.oleo, g.stroke, 0.0, 0.0);
     auto oleo_at = [&](double qd) {
       const Vec3 bearing = Fg - Fg.dot(Jn) * Jn;
-      return oleo_force(st.oleo, g.stroke, g.dstroke_dq * qd, bearing.norm());
+      const double vel = g.dstroke_dq * qd;
+      OleoForces o = spring_only;
+      o.damping = oleo_damping_force(st.oleo, vel, o.spring);
+      o.friction = oleo_friction_force(st.oleo, vel, bearing.norm());
+      o.total = o.spring + o.damping + o.friction;
+      return o;
     };
 
     double qdi = x[kStationRate + i];
     if (massless && ctx.dofs.station[static_cast<std::size_t>(i)]) {
       // Dynaface's force-element station: no unsprung inertia, so the station rate makes the
       // ground's generalized force (with the unsprung weight) equal the oleo's:
-      // J.(Fg(qd) + m_u g) = F_oleo(s, s' qd) s'. The
-      // residual falls monotonically with qd (more compression rate: less tire, more oleo
-      // force), so a bracketed secant (Illinois) finds the unique root.
+      // J.(Fg(qd) + m_u g) = F_oleo(s, s' qd) s'. The residual falls monotonically with qd (more
+      // compression rate: less tire, more oleo force), so a bracketed secant (Illinois) finds
+      // the unique root.
       const double weight_q = st.unsprung_mass_kg * J.dot(gz);
       auto residual = [&](double qd) {
-        ground(qd, false);
+        ground(qd);
         return J.dot(Fg) + weight_q - oleo_at(qd).total * g.dstroke_dq;
       };
-      // Secant from the last root (the rate changes little between evaluations): typically
-      // converged in 2-3 residuals; a bracketed Illinois search is the fallback.
-      const double tol = 1e-9 * (std::abs(oleo_at(0.0).spring) + 1.0);
-      double q0 = ctx.station_rate_guess[static_cast<std::size_t>(i)], q1 = q0 + 1e-4;
-      double r0 = residual(q0), r1 = residual(q1);
-      double c = q1;
+      // Newton from the last root with the last slope (rate and slope change little between
+      // evaluations), then secant: typically converged in 2 residuals. A bracketed Illinois
+      // search is the fallback.
+      const std::size_t si = static_cast<std::size_t>(i);
+      const double tol = 1e-9 * (std::abs(spring_only.spring) + 1.0);
+      double q0 = ctx.station_rate_guess[si];
+      double r0 = residual(q0);
+      double c = q0;
       bool converged = std::abs(r0) <= tol;
-      if (converged) c = q0;
-      for (int it = 0; it < 8 && !converged; ++it) {
-        if (r1 == r0) break;
-        c = q1 - r1 * (q1 - q0) / (r1 - r0);
-        const double rc = residual(c);
-        q0 = q1; r0 = r1; q1 = c; r1 = rc;
-        converged = std::abs(rc) <= tol;
-      }
       if (!converged) {
-        double a = q1 - 0.05, b = q1 + 0.05;
-        double ra = residual(a), rb = residual(b);
-        for (int grow = 0; grow < 40 && ra * rb > 0.0; ++grow) {
-          const double span = 2.0 * (b - a);
-          if (ra > 0.0) { a = b; ra = rb; b += span; rb = residual(b); }
-          else { b = a; rb = ra; a -= span; ra = residual(a); }
-        }
-        int side = 0;
-        for (int it = 0; it < 80; ++it) {
-          c = (a * rb - b * ra) / (rb - ra);
+        const double slope = ctx.station_rate_slope[si];
+        double q1 = slope < 0.0 ? q0 - r0 / slope : q0 + 1e-4;
+        double r1 = residual(q1);
+        c = q1;
+        converged = std::abs(r1) <= tol;
+        for (int it = 0; it < 8 && !converged; ++it) {
+          if (r1 == r0) break;
+          c = q1 - r1 * (q1 - q0) / (r1 - r0);
           const double rc = residual(c);
-          if (std::abs(rc) <= tol || b - a < 1e-13) break;
-          if (rc * rb > 0.0) {
-            b = c; rb = rc;
-            if (side == -1) ra *= 0.5;
-            side = -1;
-          } else {
-            a = c; ra = rc;
-            if (side == 1) rb *= 0.5;
-            side = 1;
+          q0 = q1; r0 = r1; q1 = c; r1 = rc;
+          converged = std::abs(rc) <= tol;
+        }
+        if (q1 != q0 && (r1 - r0) / (q1 - q0) < 0.0) ctx.station_rate_slope[si] = (r1 - r0) / (q1 - q0);
+        if (!converged) {
+          double a = q1 - 0.05, b = q1 + 0.05;
+          double ra = residual(a), rb = residual(b);
+          for (int grow = 0; grow < 40 && ra * rb > 0.0; ++grow) {
+            const double span = 2.0 * (b - a);
+            if (ra > 0.0) { a = b; ra = rb; b += span; rb = residual(b); }
+            else { b = a; rb = ra; a -= span; ra = residual(a); }
+          }
+          int side = 0;
+          for (int it = 0; it < 80; ++it) {
+            c = (a * rb - b * ra) / (rb - ra);
+            const double rc = residual(c);
+            if (std::abs(rc) <= tol || b - a < 1e-13) break;
+            if (rc * rb > 0.0) {
+              b = c; rb = rc;
+              if (side == -1) ra *= 0.5;
+              side = -1;
+            } else {
+              a = c; ra = rc;
+              if (side == 1) rb *= 0.5;
+              side = 1;
+            }
           }
         }
       }
       qdi = c;
-      ctx.station_rate_guess[static_cast<std::size_t>(i)] = qdi;
+      ctx.station_rate_guess[si] = qdi;
     }
-    ground(qdi, true);
+    if (!(ground_qd == qdi)) ground(qdi);
     const double mu = massless ? 0.0 : st.unsprung_mass_kg;  // inertia at the axle
     const Vec3 G = Fg + st.unsprung_mass_kg * gz;
     const OleoForces oleo = oleo_at(qdi);

@@ -66,6 +66,7 @@ struct DynamicsContext {
   // stiff unsprung modes. The last root is the next evaluation's starting guess.
   bool massless_stations = false;
   mutable std::array<double, kMaxStations> station_rate_guess{};
+  mutable std::array<double, kMaxStations> station_rate_slope{};  // d residual / d rate (< 0)
 };
 
 inline constexpr int kMaxLashings = 8;
