@@ -89,7 +89,7 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
   in.h_max = s.optional_double("h_max_s", 0.05, Rule::positive());
   in.rk4_step = s.optional_double("rk4_step_s", 1e-3, Rule::positive());
   in.max_steps = s.optional_int64("max_steps", -1);
-  const std::string stations = s.optional_string("station_model", "unsprung_mass");
+  const std::string stations = s.optional_string("station_model", "massless");
   if (stations != "unsprung_mass" && stations != "massless")
     s.fail("station_model", "\"" + stations + "\": unknown value (valid values are unsprung_mass, massless)");
   o.massless_stations = stations == "massless";

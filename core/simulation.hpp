@@ -49,7 +49,7 @@ struct SimulationOptions {
   double sink_speed_m_s = 0.0;
   std::vector<ClearancePair> clearances;
   bool stop_on_limit = false;       // end the case at the first limit exceedance
-  bool massless_stations = false;   // stations as force elements (see DynamicsContext)
+  bool massless_stations = true;    // stations as force elements (see DynamicsContext)
 };
 
 std::optional<std::string> validate(const SimulationOptions& o);

@@ -128,6 +128,7 @@ std::optional<std::string> validate(const DeckFriction& f) {
     os << "mu_dynamic = " << f.mu_dynamic << ": must be in (0, mu_static]";
   else if (!(f.stribeck_velocity_m_s > 0)) os << "stribeck_velocity_m_s: must be > 0";
   else if (!(f.relaxation_s > 0)) os << "relaxation_s: must be > 0";
+  else if (!(f.release_s > 0)) os << "release_s: must be > 0";
   else return std::nullopt;
   return os.str();
 }
@@ -147,13 +148,13 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, Wh
   const double dx = kx > 0 ? fx / kx : 0.0, dy = ky > 0 ? fy / ky : 0.0;  // -d in wheel axes
   rate += heading_rate * (kx - ky) * (dy * ex + dx * ey);
   // A direction without stiffness holds no force (free rolling: longitudinal).
-  if (kx == 0.0) rate -= fx / deck.relaxation_s * ex;
-  if (ky == 0.0) rate -= fy / deck.relaxation_s * ey;
+  if (kx == 0.0) rate -= fx / deck.release_s * ex;
+  if (ky == 0.0) rate -= fy / deck.release_s * ey;
 
   if (!(fz > 0.0)) {
     // Airborne: no contact force at all, and the residual deformation is released so that a
     // touchdown starts from none.
-    out.f_rate = -f / deck.relaxation_s;
+    out.f_rate = -f / deck.release_s;
     return out;
   }
   const double mu = deck.mu_dynamic + (deck.mu_static - deck.mu_dynamic) *

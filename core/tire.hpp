@@ -64,6 +64,12 @@ struct DeckFriction {
   double mu_dynamic = 0.7;
   double stribeck_velocity_m_s = 0.02;  // mu falls from static to dynamic over this slip speed
   double relaxation_s = 0.005;          // time constant pulling f back onto a shrinking circle
+  // Time constant releasing the deformation in a direction without stiffness (brakes released,
+  // free castor) and of a wheel in the air. Slower than the circle's: the force it releases is
+  // not applied (airborne) or is small, and as an eigenvalue -1/release_s of the tire states it
+  // bounds the explicit step (DOPRI5: h < 3.3 release_s), so 5 ms halved the steps of every
+  // brakes-off case. A tire's own relaxation length over a traverse's rolling speed is longer still.
+  double release_s = 0.05;
 };
 // Typical non-skid flight-deck coefficients (assumed; see README): dry 0.80/0.70,
 // wet 0.60/0.50, oily 0.35/0.30 (static/dynamic).

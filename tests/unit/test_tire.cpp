@@ -75,7 +75,7 @@ TEST(TireHorizontal, SticksElasticallySlidesOnTheFrictionCircleAndIsZeroInTheAir
   // Airborne: no force at all, deformation released.
   t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(300, 200), Vec2(1, 1), 0.0);
   EXPECT_EQ(t.force.norm(), 0.0);
-  EXPECT_NEAR(t.f_rate.x(), -300 / deck.relaxation_s, 1e-9);
+  EXPECT_NEAR(t.f_rate.x(), -300 / deck.release_s, 1e-9);
 }
 
 TEST(TireHorizontal, BrakesOffRollsFreelyAndFreeCastorHoldsNothing) {

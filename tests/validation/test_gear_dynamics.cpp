@@ -73,6 +73,9 @@ AircraftModel drop_rig(double mass, const OleoParams& oleo) {
 
 SimulationOptions drop_options(double duration) {
   SimulationOptions o;
+  // The analytic drop solutions have the unsprung mass in them, and undamped stations have no
+  // force-element rate (the massless balance needs damping to fix the stroke rate).
+  o.massless_stations = false;
   o.duration_s = duration;
   o.output_rate_hz = 20000;
   o.ramp_s = 0;
@@ -210,6 +213,7 @@ TEST(EnergyConservation, UndampedModelOnFixedDeckDriftsLessThan1e5) {
   m.aero = {};  // fuselage drag in still air damps the motion too
   auto model = std::make_shared<AircraftModel>(m);
   SimulationOptions o;
+  o.massless_stations = false;  // undamped: only the unsprung-mass model defines the stroke rate
   o.duration_s = 1.0;
   o.ramp_s = 0;
   o.output_rate_hz = 10;

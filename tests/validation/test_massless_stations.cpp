@@ -108,3 +108,28 @@ TEST(MasslessStations, ConvergedAndCloseToTheUnsprungMassModel) {
   }
   EXPECT_LT(steps_a * 5, steps_m) << "the force-element stations must remove the stiff unsprung modes";
 }
+
+// A released direction (brakes off) relaxes its force state with release_s; as an eigenvalue of
+// the tire states that bounds the explicit step, so at 5 ms the brakes-off phases took twice the
+// steps of the braked ones. At 50 ms the force it releases is still negligible: peaks within
+// 0.2% of the 5 ms release.
+TEST(MasslessStations, BrakesOffStepsAreNotBoundByTheTireRelease) {
+  auto run = [](bool brakes, double release_s) {
+    campaign::CaseSpec spec = probe_case(100.0);
+    spec.sim.integrator.rel_tol = 1e-4;  // the reference campaign's tolerances
+    spec.sim.integrator.abs_tol = 1e-6;
+    spec.sim.brakes_on = brakes;
+    spec.sim.deck.friction.release_s = release_s;
+    auto pc = campaign::prepare_case(spec);
+    const auto s = pc.simulation->run();
+    EXPECT_TRUE(s.completed()) << s.integration.reason;
+    return std::make_pair(s.integration.steps_accepted, peak(*pc.simulation, s, "gear.main_left.oleo.force"));
+  };
+  const auto [on_steps, on_peak] = run(true, 0.05);
+  const auto [off_steps, off_peak] = run(false, 0.05);
+  const auto [off_fast_steps, off_fast_peak] = run(false, 0.005);
+  std::printf("steps: brakes on %lld, off %lld (release 5 ms: %lld)\n", static_cast<long long>(on_steps),
+              static_cast<long long>(off_steps), static_cast<long long>(off_fast_steps));
+  EXPECT_LT(off_steps, 1.3 * on_steps);
+  EXPECT_NEAR(off_peak, off_fast_peak, 0.002 * off_fast_peak);
+}

@@ -1,0 +1,90 @@
+// The reference fatigue campaign's solver settings (configs/probe_fatigue.toml [template.solver])
+// are converged: on a fixed random sample of its cases, the peak loads of the fatigue channels
+// stay within 0.5% of a run at half the tolerances (the convergence criterion of the overnight
+// issue). The sample spans the campaign's sea states, headings, speeds, phases and weights.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "campaign/campaign_plan.hpp"
+#include "campaign/case_config.hpp"
+#include "campaign/toml_reader.hpp"
+#include "core/simulation.hpp"
+
+namespace fs = std::filesystem;
+using namespace dicamp;
+
+namespace {
+
+// A fixed sample independent of the standard library's shuffle (splitmix64, Fisher-Yates).
+std::vector<std::size_t> sample_indices(std::size_t n, std::size_t k, std::uint64_t seed) {
+  std::vector<std::size_t> idx(n);
+  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
+  auto next = [&seed]() {
+    std::uint64_t z = (seed += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  };
+  for (std::size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + next() % (n - i)]);
+  idx.resize(k);
+  return idx;
+}
+
+campaign::CaseSpec spec_of(const campaign::CampaignPlan& plan, const campaign::PlannedCase& c,
+                           const std::string& scratch) {
+  std::string air, ship;
+  auto put = [&](int i, const char* name, std::string& path) {
+    if (i < 0) return;
+    path = scratch + "/" + name;
+    std::ofstream(path) << plan.resolved_files[static_cast<std::size_t>(i)];
+  };
+  put(c.aircraft_text, "aircraft.toml", air);
+  put(c.ship_text, "ship.toml", ship);
+  const auto doc = campaign::TomlDocument::parse_string(campaign::case_text_for_run(c, air, ship),
+                                                        plan.case_virtual_path);
+  return campaign::read_case(doc.root());
+}
+
+}  // namespace
+
+TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPercent) {
+  const auto plan = campaign::plan_campaign(std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml",
+                                            {.validate = false});
+  const std::string scratch = std::string(DICAMP_TEST_TMP) + "/campaign_accuracy";
+  fs::create_directories(scratch);
+  const char* channels[] = {"probe.radial", "probe.vertical", "gear.nose.oleo.force",
+                            "gear.main_left.oleo.force", "gear.main_right.oleo.force"};
+  double worst = 0.0;
+  for (std::size_t k : sample_indices(plan.cases.size(), 8, 2026)) {
+    const auto& c = plan.cases[k];
+    std::vector<std::vector<double>> peaks;
+    for (double scale : {1.0, 0.5}) {
+      campaign::CaseSpec spec = spec_of(plan, c, scratch);
+      // 300 s holds a few hundred wave encounters: enough for peaks well inside the distribution's
+      // tail, short enough for the default tier.
+      spec.sim.duration_s = 300.0;
+      spec.sim.integrator.rel_tol *= scale;
+      spec.sim.integrator.abs_tol *= scale;
+      auto pc = campaign::prepare_case(spec);
+      const auto s = pc.simulation->run();
+      ASSERT_TRUE(s.completed()) << c.id << ": " << s.integration.reason;
+      std::vector<double> p;
+      for (const char* ch : channels) {
+        const auto& st = s.stats[static_cast<std::size_t>(pc.simulation->channels().find(ch))];
+        p.push_back(std::max(std::abs(st.max), std::abs(st.min)));
+      }
+      peaks.push_back(p);
+    }
+    for (std::size_t i = 0; i < std::size(channels); ++i) {
+      const double rel = std::abs(peaks[0][i] / peaks[1][i] - 1.0);
+      worst = std::max(worst, rel);
+      EXPECT_LT(rel, 0.005) << c.id << " (" << c.phases << ") " << channels[i] << ": " << peaks[0][i]
+                            << " N vs " << peaks[1][i] << " N at half the tolerances";
+    }
+  }
+  std::printf("largest peak-load change at half the tolerances: %.3f%%\n", 100.0 * worst);
+}
