@@ -15,6 +15,7 @@ option(DICAMP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(DICAMP_NAN_INIT "Debug aid: initialise Eigen matrices with NaN" OFF)
 option(DICAMP_BUILD_TESTS "Build the test suite" ON)
 option(DICAMP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+set(DICAMP_TEST_TIERS "unit;validation;system" CACHE STRING "Test tiers to build (tests/<tier>)")
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(DICAMP_SANITIZE)
@@ -99,7 +100,7 @@ if(DICAMP_BUILD_TESTS)
     gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
       PROPERTIES LABELS ${tier} TEST_PREFIX "${tier}.")
   endfunction()
-  foreach(tier unit validation system)
+  foreach(tier ${DICAMP_TEST_TIERS})
     file(GLOB tier_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${tier}/test_*.cpp)
     foreach(f ${tier_files})
       dicamp_add_test(${tier} ${f})

@@ -1,6 +1,8 @@
 // Solver core cost: real-time factor (simulated seconds per CPU second, one core) of the
 // reference helicopter on the frigate's deck in sea state 5, steps per simulated second, RHS
-// evaluations per step, and heap allocations per step (must be 0).
+// evaluations per step, heap allocations per step (must be 0), and the cost of one right-hand
+// side evaluation. `Campaign` runs at the reference fatigue campaign's solver settings
+// (force-element stations, rel_tol 1e-4, abs_tol 1e-6).
 #include <benchmark/benchmark.h>
 
 #include "campaign/case_config.hpp"
@@ -11,9 +13,12 @@ using namespace dicamp;
 
 namespace {
 
-void run_case(benchmark::State& state, const std::string& file, bool massless = false) {
+void run_case(benchmark::State& state, const std::string& file, bool massless, double rtol = 1e-6,
+              double atol = 1e-8) {
   campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/" + file);
   spec.sim.massless_stations = massless;
+  spec.sim.integrator.rel_tol = rtol;
+  spec.sim.integrator.abs_tol = atol;
   spec.sim.duration_s = 120.0;
   spec.sim.ramp_s = 10.0;
   campaign::PreparedCase pc = campaign::prepare_case(spec);
@@ -41,15 +46,39 @@ void run_case(benchmark::State& state, const std::string& file, bool massless = 
   state.counters["steps_per_sim_s"] = steps / simulated;
   state.counters["rhs_per_step"] = rhs / steps;
   state.counters["allocs_per_step"] = allocs_per_step;
+  state.counters["rhs_evaluations"] = benchmark::Counter(rhs, benchmark::Counter::kIsRate);  // per s
 }
 
-void BM_UnsecuredSS5(benchmark::State& state) { run_case(state, "ss5_unsecured.toml"); }
-void BM_ProbeSecuredSS5(benchmark::State& state) { run_case(state, "ss5_probe.toml"); }
+// One right-hand side evaluation at a state of the running probe case (mid-run, ship moving).
+void rhs_cost(benchmark::State& state, bool massless) {
+  campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/ss5_probe.toml");
+  spec.sim.massless_stations = massless;
+  spec.sim.duration_s = 30.0;
+  campaign::PreparedCase pc = campaign::prepare_case(spec);
+  const auto s = pc.simulation->run();
+  const core::DynamicsContext& ctx = pc.simulation->context();
+  core::State dx;
+  double t = s.simulated_s;
+  for (auto _ : state) {
+    core::evaluate_dynamics(ctx, t, s.final_state, dx);
+    benchmark::DoNotOptimize(dx);
+    t += 1e-4;  // moves the ship a little, as the stages of a step do
+  }
+}
+void BM_RhsMassless(benchmark::State& state) { rhs_cost(state, true); }
+void BM_RhsUnsprungMass(benchmark::State& state) { rhs_cost(state, false); }
+
+void BM_UnsecuredSS5(benchmark::State& state) { run_case(state, "ss5_unsecured.toml", false); }
+void BM_ProbeSecuredSS5(benchmark::State& state) { run_case(state, "ss5_probe.toml", false); }
 void BM_ProbeSecuredSS5Massless(benchmark::State& state) { run_case(state, "ss5_probe.toml", true); }
+void BM_ProbeSecuredSS5Campaign(benchmark::State& state) { run_case(state, "ss5_probe.toml", true, 1e-4, 1e-6); }
 
 }  // namespace
 
 BENCHMARK(BM_UnsecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK(BM_ProbeSecuredSS5)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK(BM_ProbeSecuredSS5Massless)->Unit(benchmark::kSecond)->Iterations(2);
+BENCHMARK(BM_ProbeSecuredSS5Campaign)->Unit(benchmark::kSecond)->Iterations(3);
+BENCHMARK(BM_RhsMassless);
+BENCHMARK(BM_RhsUnsprungMass);
 BENCHMARK_MAIN();
