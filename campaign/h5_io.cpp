@@ -1,7 +1,9 @@
 #include "campaign/h5_io.hpp"
 
 #include <hdf5.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -196,22 +198,38 @@ std::vector<std::string> read_string_values(const std::string& file, const std::
 
 // ---- H5Writer --------------------------------------------------------------------------------
 
+// The file is built in memory by HDF5's core driver (no backing store) and written to disk by
+// close() in one write() loop. Disk errors (ENOSPC, EFBIG, EIO) thus come back as one errno,
+// reported as "<file>: cannot write HDF5 file: No space left on device", and HDF5 never holds
+// a file whose close failed half-way (HDF5 1.10 then crashes in its atexit clean-up).
 H5Writer::H5Writer(const std::string& path) : path_(path) {
   silence_hdf5();
-  Id fapl(file_access_plist(), H5Pclose);
-  if (!fapl.ok()) fail(path_, "", "cannot create file access property list");
+  do {
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+  } while (fd_ < 0 && errno == EINTR);
+  if (fd_ < 0) fail(path_, "", std::string("cannot create HDF5 file: ") + std::strerror(errno), false);
+  Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  constexpr std::size_t kIncrement = 256 * 1024;  // memory grows in these steps
+  if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), kIncrement, false) < 0) {
+    ::close(std::exchange(fd_, -1));
+    fail(path_, "", "cannot create file access property list");
+  }
   file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
-  if (file_ < 0) fail(path_, "", "cannot create HDF5 file");
+  if (file_ < 0) {
+    ::close(std::exchange(fd_, -1));
+    fail(path_, "", "cannot create HDF5 file");
+  }
 }
 
 H5Writer::H5Writer(H5Writer&& other) noexcept
-    : path_(std::move(other.path_)), file_(std::exchange(other.file_, -1)) {}
+    : path_(std::move(other.path_)), file_(std::exchange(other.file_, -1)),
+      fd_(std::exchange(other.fd_, -1)) {}
 
 H5Writer::~H5Writer() {
-  if (file_ >= 0) {
-    silence_hdf5();
-    H5Fclose(file_);
-    H5Eclear2(H5E_DEFAULT);
+  try {
+    close();
+  } catch (const std::exception&) {
+    // Never throws: a writer destroyed unclosed (an exception on the way) keeps what it can.
   }
 }
 
@@ -224,7 +242,39 @@ void H5Writer::close() {
   if (file_ < 0) return;
   silence_hdf5();
   const hid_t f = std::exchange(file_, -1);
-  if (H5Fclose(f) < 0) fail(path_, "", "cannot close HDF5 file");
+  std::vector<char> image;
+  const bool flushed = H5Fflush(f, H5F_SCOPE_LOCAL) >= 0;
+  const ssize_t size = flushed ? H5Fget_file_image(f, nullptr, 0) : -1;
+  if (size > 0) {
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(f, image.data(), image.size()) != size) image.clear();
+  }
+  if (image.empty()) {
+    const std::string msg = take_hdf5_message();
+    H5Fclose(f);
+    ::close(std::exchange(fd_, -1));
+    throw RunError(path_ + ": cannot close HDF5 file" + (msg.empty() ? "" : " (HDF5: " + msg + ")"));
+  }
+  if (H5Fclose(f) < 0) {  // in memory: nothing left to flush, but report what HDF5 says
+    ::close(std::exchange(fd_, -1));
+    fail(path_, "", "cannot close HDF5 file");
+  }
+  const int fd = std::exchange(fd_, -1);
+  const char* p = image.data();
+  std::size_t left = image.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      const int err = errno;
+      ::close(fd);
+      throw RunError(path_ + ": cannot write HDF5 file: " + std::strerror(err));
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0 && errno != EINTR)
+    throw RunError(path_ + ": cannot write HDF5 file: " + std::strerror(errno));
 }
 
 void H5Writer::create_group(const std::string& path) {

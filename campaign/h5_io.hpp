@@ -2,6 +2,8 @@
 // this file: handles are opaque 64-bit integers (hid_t is int64_t in HDF5 >= 1.10).
 //
 // Every failure throws RunError "<file>: <object path>: <what> (HDF5: <innermost message>)";
+// a writer builds its file in memory and writes it to disk in close() (or the destructor), so
+// disk errors come from close(): "<file>: cannot write HDF5 file: No space left on device".
 // HDF5's own automatic printing of its error stack to stderr is switched off (per thread, as
 // thread-safe HDF5 keeps one error stack per thread).
 //
@@ -39,7 +41,7 @@ struct WriteOptions {
 class H5Writer {
  public:
   explicit H5Writer(const std::string& path);  // creates or truncates the file
-  ~H5Writer();                                 // closes the file; never throws
+  ~H5Writer();  // closes (writes) the file unless close() was called; never throws
   H5Writer(const H5Writer&) = delete;
   H5Writer& operator=(const H5Writer&) = delete;
   H5Writer(H5Writer&& other) noexcept;
@@ -81,8 +83,9 @@ class H5Writer {
     set_attr(object_path, name, static_cast<std::int64_t>(value));
   }
 
-  // Closes the file, flushing it; throws RunError on failure. Later calls are no-ops;
-  // any other operation after close() throws.
+  // Writes the file to disk and closes it; throws RunError on failure (the file on disk is then
+  // incomplete: write to an AtomicFile's temporary). Later calls are no-ops; any other
+  // operation after close() throws.
   void close();
 
  private:
@@ -94,6 +97,7 @@ class H5Writer {
 
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
+  int fd_ = -1;             // the file on disk, written by close()
 };
 
 class H5Reader {
