@@ -255,3 +255,21 @@ TEST(H5Io, ConcurrentWritersOnSeparateFiles) {
     EXPECT_EQ(r.list("/g").size(), 20u);
   }
 }
+
+// /dev/full fails every write with ENOSPC: the error comes from close() with the OS reason and
+// the file name, and the process still exits cleanly (HDF5 1.10 used to crash at exit after a
+// close that failed half-way: the test binary then died after printing its results).
+TEST(H5Io, DiskFullIsReportedByCloseWithTheOsReason) {
+  if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  H5Writer w("/dev/full");
+  w.write("/x", std::vector<double>(10000, 1.0));
+  w.set_attr("/", "a", 1.0);
+  const std::string msg = run_error([&] { w.close(); });
+  EXPECT_TRUE(contains(msg, "/dev/full: cannot write HDF5 file: No space left on device")) << msg;
+  EXPECT_THROW(w.write("/y", std::vector<double>{1.0}), RunError);  // closed, even after a failure
+  // A writer destroyed without close() (an exception on the way) swallows the same error.
+  EXPECT_NO_THROW({
+    H5Writer d("/dev/full");
+    d.write("/x", std::vector<double>(10, 1.0));
+  });
+}
