@@ -3,7 +3,9 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 
 #include "campaign/atomic_file.hpp"
@@ -33,8 +35,30 @@ std::string now_iso() {
   return buf;
 }
 
-[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what) {
-  throw RunError(path + ": " + what + " (SQLite: " + (db ? sqlite3_errmsg(db) : "out of memory") + ")");
+// SQLite's message, with the OS reason of a failed file operation ("disk I/O error, File too
+// large"; "database or disk is full, No space left on device"). sqlite3_system_errno() reads
+// errno only after SQLite's clean-up calls, so `os_errno` (errno right after the failing call,
+// cleared before it) is the fallback.
+std::string sqlite_reason(sqlite3* db, int os_errno) {
+  if (!db) return "out of memory";
+  std::string m = sqlite3_errmsg(db);
+  switch (sqlite3_errcode(db) & 0xff) {
+    case SQLITE_IOERR:
+    case SQLITE_FULL:
+    case SQLITE_CANTOPEN:
+    case SQLITE_READONLY: {
+      const int err = sqlite3_system_errno(db) ? sqlite3_system_errno(db) : os_errno;
+      if (err) m += std::string(", ") + std::strerror(err);
+      break;
+    }
+    default:
+      break;
+  }
+  return m;
+}
+
+[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what, int os_errno = 0) {
+  throw RunError(path + ": " + what + " (SQLite: " + sqlite_reason(db, os_errno) + ")");
 }
 
 class Stmt {
@@ -56,10 +80,11 @@ class Stmt {
     return *this;
   }
   bool step() {
+    errno = 0;
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    fail(db_, path_, "step");
+    fail(db_, path_, "step", errno);
   }
   void reset() {
     sqlite3_reset(s_);
@@ -78,26 +103,24 @@ class Stmt {
   sqlite3_stmt* s_ = nullptr;
 };
 
-void exec(sqlite3* db, const std::string& path, const char* sql) {
-  char* err = nullptr;
-  if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string m = err ? err : "?";
-    sqlite3_free(err);
-    throw RunError(path + ": " + sql + ": " + m);
-  }
+// `what` names the operation in the error message (default: the SQL itself).
+void exec(sqlite3* db, const std::string& path, const char* sql, const char* what = nullptr) {
+  errno = 0;
+  if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK) fail(db, path, what ? what : sql, errno);
 }
 
-// BEGIN IMMEDIATE ... COMMIT, rolled back if the body throws.
+// BEGIN IMMEDIATE ... COMMIT, rolled back if the body or the COMMIT fails (after a failed
+// COMMIT, e.g. SQLITE_FULL, the transaction may still be open: every later BEGIN would fail).
 template <class F>
 void transaction(sqlite3* db, const std::string& path, F&& body) {
   exec(db, path, "BEGIN IMMEDIATE");
   try {
     body();
+    exec(db, path, "COMMIT");
   } catch (...) {
-    sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
+    if (!sqlite3_get_autocommit(db)) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
-  exec(db, path, "COMMIT");
 }
 
 constexpr const char* kSchema = R"sql(
@@ -128,11 +151,21 @@ CampaignStore::CampaignStore(const std::string& dir) : db_(std::make_unique<Db>(
   if (sqlite3_open_v2(db_->path.c_str(), &db_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
     fail(db_->db, db_->path, "cannot open");
   sqlite3_busy_timeout(db_->db, 10000);
-  exec(db_->db, db_->path, "PRAGMA journal_mode = WAL");
+  try {
+    exec(db_->db, db_->path, "PRAGMA journal_mode = WAL");
+  } catch (const RunError&) {
+    // SQLite opens a file it may not write read-only and then fails on the WAL files with
+    // "unable to open database file": say what is wrong instead.
+    if (sqlite3_db_readonly(db_->db, "main") != 1) throw;
+    std::string why = "the database file is read-only";
+    if (::access(dir.c_str(), W_OK) != 0) why = std::strerror(errno);
+    else if (::access(db_->path.c_str(), W_OK) != 0) why = std::strerror(errno);
+    throw RunError(db_->path + ": cannot open the store for writing: " + why);
+  }
   // NORMAL in WAL mode: a commit survives the process being killed (only a power loss can lose
   // the last commits, and then the result files are re-verified by checksum on resume).
   exec(db_->db, db_->path, "PRAGMA synchronous = NORMAL");
-  exec(db_->db, db_->path, kSchema);
+  exec(db_->db, db_->path, kSchema, "cannot create the tables");
 }
 
 CampaignStore::~CampaignStore() = default;
