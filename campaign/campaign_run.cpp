@@ -1,18 +1,23 @@
 #include "campaign/campaign_run.hpp"
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "campaign/atomic_file.hpp"
@@ -373,10 +378,10 @@ int resolve_jobs(int jobs) {
   return hc ? static_cast<int>(hc) : 1;
 }
 
-// Runs `ids` with TBB; `on_done` is called (from worker threads) with each outcome.
-template <class OnStart, class OnDone, class OnCancel>
+// Runs `ids` with TBB: `run_one(case, scratch)` from worker threads, until g_stop.
+template <class RunOne>
 void run_cases(const CampaignPlan& plan, const std::vector<std::string>& ids, int jobs,
-               const std::string& out, OnStart&& on_start, OnDone&& on_done, OnCancel&& on_cancel) {
+               const std::string& out, RunOne&& run_one) {
   tbb::task_arena arena(jobs);
   const std::string scratch_root = (fs::path(out) / ".scratch").string();
   arena.execute([&] {
@@ -387,18 +392,92 @@ void run_cases(const CampaignPlan& plan, const std::vector<std::string>& ids, in
             if (g_stop.load()) return;
             const PlannedCase* c = find_case(plan, ids[i]);
             if (!c) continue;
-            const std::string scratch = scratch_root + "/" + std::to_string(getpid()) + "-" +
-                                        std::to_string(tbb::this_task_arena::current_thread_index());
-            on_start(*c);
-            try {
-              on_done(*c, run_planned_case(plan, *c, out, scratch, &g_stop));
-            } catch (const CaseCancelled&) {
-              on_cancel(*c);
-            }
+            run_one(*c, scratch_root + "/" + std::to_string(getpid()) + "-" +
+                            std::to_string(tbb::this_task_arena::current_thread_index()));
           }
         },
         tbb::simple_partitioner());
   });
+}
+
+// The first campaign-fatal error of a run (output or store cannot be written): raising it
+// stops the run like a signal (running cases are abandoned), and the run reports it and exits 1.
+class FatalStop {
+ public:
+  void raise(const std::string& what) {
+    {
+      std::lock_guard l(m_);
+      if (what_.empty()) what_ = what;
+    }
+    g_stop.store(true);
+  }
+  std::string what() const {
+    std::lock_guard l(m_);
+    return what_;
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::string what_;
+};
+
+std::string result_path(const std::string& out, const std::string& id) {
+  return (fs::path(out) / "cases" / (id + ".h5")).string();
+}
+
+// Before a case's row says running, any older result file of it goes (a corrupted one that was
+// re-queued, a failed one under --retry-failed): so a result file found next to a running row
+// was renamed into place by that very attempt, and adopt_interrupted may trust it.
+void start_case(CampaignStore& store, const std::string& out, const std::string& id) {
+  const std::string f = result_path(out, id);
+  std::error_code ec;
+  fs::remove(f, ec);
+  if (ec) throw OutputError(f + ": cannot remove the previous result: " + ec.message());
+  store.mark_running(id);
+}
+
+std::int64_t iso_seconds(const std::string& iso) {
+  std::tm tm{};
+  if (!strptime(iso.c_str(), "%Y-%m-%dT%H:%M:%SZ", &tm)) return -1;
+  return static_cast<std::int64_t>(timegm(&tm));
+}
+
+// The outcome recorded in a finished result file, if `f` is one written after `since` (ISO).
+std::optional<CaseOutcome> outcome_of_result(const std::string& out, const std::string& id,
+                                             const std::string& since) {
+  const std::string f = result_path(out, id);
+  struct stat st {};
+  if (::stat(f.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) return std::nullopt;
+  const std::int64_t t0 = iso_seconds(since);
+  if (t0 < 0 || static_cast<std::int64_t>(st.st_mtim.tv_sec) < t0) return std::nullopt;  // older than the attempt
+  try {
+    const H5Reader h5(f);
+    CaseOutcome o;
+    o.termination = h5.read_strings("/summary/termination").at(0);
+    o.ok = o.termination == core::termination_name(core::Termination::completed);
+    if (!o.ok) o.error = h5.read_strings("/summary/reason").at(0);
+    o.wall_s = h5.attr_double("/run", "wall_s");
+    o.result_file = "cases/" + id + ".h5";
+    o.checksum = file_checksum(f);
+    return o;
+  } catch (const std::exception&) {
+    return std::nullopt;  // not a complete result after all: the case runs again
+  }
+}
+
+// Rows still running belong to an attempt that was killed (or whose end the store could not
+// record). A result file that attempt renamed into place is complete (AtomicFile): its outcome
+// is recorded now instead of computing the case again. Returns the number adopted; the
+// others go back to pending in CampaignStore::recover.
+std::int64_t adopt_interrupted(CampaignStore& store, const std::string& out) {
+  std::int64_t adopted = 0;
+  for (const CaseRow& r : store.cases("running")) {
+    const auto o = outcome_of_result(out, r.id, r.updated);
+    if (!o) continue;
+    store.mark_finished(r.id, o->ok, o->termination, o->error, o->wall_s, o->result_file, o->checksum);
+    ++adopted;
+  }
+  return adopted;
 }
 
 }  // namespace
@@ -410,13 +489,19 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
   CaseOutcome out;
   try {
     std::string air_path, ship_path;
-    if (c.aircraft_text >= 0 || c.ship_text >= 0) fs::create_directories(scratch);
+    if (c.aircraft_text >= 0 || c.ship_text >= 0) {
+      std::error_code ec;
+      fs::create_directories(scratch, ec);
+      if (ec) throw OutputError(scratch + ": cannot create the scratch folder: " + ec.message());
+    }
     auto put = [&](int idx, const char* name, std::string& path) {
       if (idx < 0) return;
       path = scratch + "/" + name;
+      errno = 0;
       std::ofstream f(path, std::ios::binary | std::ios::trunc);
       f << plan.resolved_files[static_cast<std::size_t>(idx)];
-      if (!f) throw RunError(path + ": cannot write scratch file");
+      f.close();
+      if (!f) throw OutputError(path + ": cannot write scratch file" + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
     };
     put(c.aircraft_text, "aircraft.toml", air_path);
     put(c.ship_text, "ship.toml", ship_path);
@@ -457,11 +542,17 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
     if (!out.ok) out.error = s.integration.reason;
     out.result_file = "cases/" + c.id + ".h5";
     const std::string final_path = (fs::path(out_dir) / out.result_file).string();
-    AtomicFile file(final_path);
-    write_result(file.temp_path(), plan, c, spec, sim, s, sink, seconds_since(t0));
-    file.commit();
-    out.checksum = file_checksum(final_path);
+    try {
+      AtomicFile file(final_path);
+      write_result(file.temp_path(), plan, c, spec, sim, s, sink, seconds_since(t0));
+      file.commit();
+      out.checksum = file_checksum(final_path);
+    } catch (const std::exception& e) {
+      throw OutputError(e.what());  // the disk's fault, not the case's
+    }
   } catch (const CaseCancelled&) {
+    throw;
+  } catch (const OutputError&) {
     throw;
   } catch (const std::exception& e) {
     out.ok = false;
@@ -486,27 +577,56 @@ struct PendingWork {
 
 PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan, const RunOptions& options) {
   const SyncReport sync = store.sync(plan);
-  remove_stale(options.out_dir);
-  const std::int64_t reset = store.recover(options.out_dir, options.retry_failed);
-  PendingWork w;
-  w.ids = store.pending_in_plan();
-  if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < w.ids.size())
-    w.ids.resize(static_cast<std::size_t>(options.limit));
-  w.before = store.counts();
-  if (reset) w.reset_note = " (" + std::to_string(reset) + " reset from an interrupted run)";
   std::printf("campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
               "%lld no longer in the campaign%s\n",
               plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
               static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
               sync.config_changed ? " (campaign file edited)" : "");
+  remove_stale(options.out_dir);
+  const std::int64_t adopted = adopt_interrupted(store, options.out_dir);
+  const RecoverReport rec = store.recover(options.out_dir, options.retry_failed);
+  constexpr std::size_t kListed = 20;
+  for (std::size_t i = 0; i < rec.requeued.size() && i < kListed; ++i)
+    std::printf("re-queued %s: %s\n", rec.requeued[i].first.c_str(), rec.requeued[i].second.c_str());
+  if (rec.requeued.size() > kListed)
+    std::printf("re-queued %zu more (dicamp status lists them)\n", rec.requeued.size() - kListed);
+  PendingWork w;
+  w.ids = store.pending_in_plan();
+  if (options.limit >= 0 && static_cast<std::size_t>(options.limit) < w.ids.size())
+    w.ids.resize(static_cast<std::size_t>(options.limit));
+  w.before = store.counts();
+  std::vector<std::string> notes;
+  if (adopted) notes.push_back(std::to_string(adopted) + " finished result" + (adopted == 1 ? "" : "s") + " of an interrupted run adopted");
+  if (rec.reset_running) notes.push_back(std::to_string(rec.reset_running) + " reset from an interrupted run");
+  if (!rec.requeued.empty()) notes.push_back(std::to_string(rec.requeued.size()) + " re-queued (result file missing or damaged)");
+  if (rec.retried_failed) notes.push_back(std::to_string(rec.retried_failed) + " failed to retry");
+  for (std::size_t i = 0; i < notes.size(); ++i) w.reset_note += (i ? "; " : " (") + notes[i];
+  if (!notes.empty()) w.reset_note += ")";
   return w;
+}
+
+void create_output_folder(const std::string& out) {
+  const std::string cases = (fs::path(out) / "cases").string();
+  std::error_code ec;
+  fs::create_directories(cases, ec);
+  if (ec) throw OutputError(cases + ": cannot create the output folder: " + ec.message());
+}
+
+// The end of a run stopped by an output or store write error: what, and how to go on.
+int report_fatal(const std::string& what, const std::string& out) {
+  std::fprintf(stderr,
+               "dicamp run: stopped: %s\n"
+               "dicamp run: no case was marked failed for it; free space or fix the folder, then run "
+               "`dicamp run` on %s again to resume\n",
+               what.c_str(), out.c_str());
+  return 1;
 }
 
 }  // namespace
 
 int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
   const std::string& out = options.out_dir;
-  fs::create_directories(fs::path(out) / "cases");
+  create_output_folder(out);
   CampaignStore store(out);
   const PendingWork work = prepare_pending(store, plan, options);
   const std::vector<std::string>& ids = work.ids;
@@ -521,26 +641,59 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
   const std::int64_t run = store.begin_run(1, jobs);
   const auto t0 = Clock::now();
   Progress progress(before.total, before.done + before.failed);
-  run_cases(
-      plan, ids, jobs, out, [&](const PlannedCase& c) { store.mark_running(c.id); },
-      [&](const PlannedCase& c, const CaseOutcome& o) {
+  FatalStop fatal;
+  run_cases(plan, ids, jobs, out, [&](const PlannedCase& c, const std::string& scratch) {
+    try {
+      start_case(store, out, c.id);
+    } catch (const std::exception& e) {
+      fatal.raise(e.what());
+      return;
+    }
+    try {
+      const CaseOutcome o = run_planned_case(plan, c, out, scratch, &g_stop);
+      try {
         store.mark_finished(c.id, o.ok, o.termination, o.error, o.wall_s, o.result_file, o.checksum);
-        progress.count(o.ok);
-        if (!o.ok) std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "",
-                                c.id.c_str(), o.termination.c_str(), o.error.c_str());
-      },
-      [&](const PlannedCase& c) { store.mark_pending(c.id); });
+      } catch (const std::exception& e) {
+        fatal.raise(e.what());  // the row stays running: the next run adopts the result file
+        return;
+      }
+      progress.count(o.ok);
+      if (!o.ok)
+        std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "", c.id.c_str(),
+                     o.termination.c_str(), o.error.c_str());
+    } catch (const CaseCancelled&) {
+      try {
+        store.mark_pending(c.id);
+      } catch (const std::exception& e) {
+        fatal.raise(e.what());  // left running: the next run resets it
+      }
+    } catch (const OutputError& e) {
+      fatal.raise(e.what());
+      try {
+        store.mark_pending(c.id);
+      } catch (const std::exception&) {
+        // the store fails too: the next run resets the row
+      }
+    }
+  });
   progress.stop();
   std::error_code ec;
   fs::remove_all(fs::path(out) / ".scratch", ec);
-  const StoreCounts after = store.counts();
+  StoreCounts after;
   const bool stopped = g_stop.load();
-  store.end_run(run, stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+  try {
+    after = store.counts();
+    store.end_run(run, !fatal.what().empty() ? "output error" : stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+  } catch (const std::exception& e) {
+    fatal.raise(e.what());
+  }
   std::printf("ran %lld cases in %.1f s (%lld failed); store: %lld/%lld done, %lld failed, %lld pending\n",
               static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
               static_cast<long long>(progress.failed()), static_cast<long long>(after.done),
               static_cast<long long>(after.total), static_cast<long long>(after.failed),
               static_cast<long long>(after.pending));
+  std::fflush(stdout);
+  if (const std::string what = fatal.what(); !what.empty()) return report_fatal(what, out);
   if (stopped) {
     std::printf("stopped by signal %d: run `dicamp run` on %s again to resume\n", g_signal.load(), out.c_str());
     return 1;
@@ -612,7 +765,7 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
   SignalGuard signals;
   int code = 0;
   if (rank == 0) {
-    fs::create_directories(fs::path(out) / "cases");
+    create_output_folder(out);
     CampaignStore store(out);
     const PendingWork work = prepare_pending(store, plan, options);
     const std::vector<std::string>& ids = work.ids;
@@ -625,6 +778,7 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
     const std::int64_t run = store.begin_run(size, jobs);
     const auto t0 = Clock::now();
     Progress progress(before.total, before.done + before.failed);
+    FatalStop fatal;  // an output error on a worker ("F") or a store error here: hand out no more
     std::size_t next = 0;
     int byes = 0;
     while (byes < size - 1) {
@@ -635,34 +789,54 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
         continue;
       }
       const auto f = split_tabs(msg);
-      if (f[0] == "D" && f.size() >= 8) {
-        const bool ok = f[2] == "1";
-        store.mark_finished(f[1], ok, f[3], f[7], std::atof(f[4].c_str()), f[5], f[6]);
-        progress.count(ok);
-        if (!ok) std::fprintf(stderr, "case %s failed (%s): %s\n", f[1].c_str(), f[3].c_str(), f[7].c_str());
-      } else if (f[0] == "C" && f.size() >= 2) {
-        store.mark_pending(f[1]);
+      try {
+        if (f[0] == "D" && f.size() >= 8) {
+          const bool ok = f[2] == "1";
+          store.mark_finished(f[1], ok, f[3], f[7], std::atof(f[4].c_str()), f[5], f[6]);
+          progress.count(ok);
+          if (!ok) std::fprintf(stderr, "case %s failed (%s): %s\n", f[1].c_str(), f[3].c_str(), f[7].c_str());
+        } else if (f[0] == "C" && f.size() >= 2) {
+          store.mark_pending(f[1]);
+        } else if (f[0] == "F" && f.size() >= 3) {
+          fatal.raise(f[2]);
+          store.mark_pending(f[1]);
+        }
+      } catch (const std::exception& e) {
+        fatal.raise(e.what());
       }
       std::string reply;
       if (!g_stop.load() && next < ids.size()) {
-        reply = ids[next++];
-        store.mark_running(reply);
+        try {
+          start_case(store, out, ids[next]);
+          reply = ids[next++];
+        } catch (const std::exception& e) {
+          fatal.raise(e.what());
+        }
       }
       send_text(reply, from, kTagReply);
     }
     progress.stop();
     std::error_code ec;
     fs::remove_all(fs::path(out) / ".scratch", ec);
-    const StoreCounts after = store.counts();
+    StoreCounts after;
     const bool stopped = g_stop.load();
-    store.end_run(run, stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+    try {
+      after = store.counts();
+      store.end_run(run, !fatal.what().empty() ? "output error" : stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+    } catch (const std::exception& e) {
+      fatal.raise(e.what());
+    }
     std::printf("ran %lld cases in %.1f s (%lld failed) on %d ranks; store: %lld/%lld done, %lld failed, %lld pending\n",
                 static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
                 static_cast<long long>(progress.failed()), size, static_cast<long long>(after.done),
                 static_cast<long long>(after.total), static_cast<long long>(after.failed),
                 static_cast<long long>(after.pending));
-    if (stopped) std::printf("stopped by signal %d: submit the same job again to resume\n", g_signal.load());
-    code = stopped || after.failed || after.pending ? 1 : 0;
+    std::fflush(stdout);
+    if (const std::string what = fatal.what(); !what.empty())
+      code = report_fatal(what, out);
+    else if (stopped)
+      std::printf("stopped by signal %d: submit the same job again to resume\n", g_signal.load());
+    if (code == 0) code = stopped || after.failed || after.pending ? 1 : 0;
   } else {
     std::mutex comm;  // MPI_THREAD_SERIALIZED: one thread at a time talks to rank 0
     auto ask = [&](const std::string& msg) {
@@ -692,6 +866,8 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
                   o.result_file + "\t" + o.checksum + "\t" + no_tabs(o.error);
           } catch (const CaseCancelled&) {
             msg = "C\t" + id;
+          } catch (const OutputError& e) {
+            msg = "F\t" + id + "\t" + no_tabs(e.what());  // rank 0 stops handing out cases
           }
         }
       }, tbb::simple_partitioner());

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "core/error.hpp"
+
 namespace dicamp::campaign {
 
 struct CampaignPlan;
@@ -25,8 +27,17 @@ struct CaseOutcome {
 // Thrown out of a case when the stop flag is raised (the case is abandoned, not failed).
 struct CaseCancelled {};
 
+// The campaign's output cannot be written: a result file or scratch file cannot be created or
+// written (full disk, file too large, read-only or vanished folder). Not the case's fault, so
+// the run stops at once (the case goes back to pending) instead of failing case after case.
+class OutputError : public RunError {
+ public:
+  using RunError::RunError;
+};
+
 // Runs one case and writes its result file. `scratch` is a directory private to the calling
-// thread. Throws CaseCancelled when *stop becomes true; never throws for a case failure.
+// thread. Throws CaseCancelled when *stop becomes true and OutputError when the result cannot
+// be written; never throws for a case failure (input error, divergence: see CaseOutcome).
 CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
                              const std::string& out_dir, const std::string& scratch,
                              const std::atomic<bool>* stop);
@@ -38,7 +49,8 @@ struct RunOptions {
   int limit = -1;  // run at most this many cases (tests, calibration); -1 all
 };
 
-// Returns the CLI exit code: 0 all done, 1 some failed or stopped.
+// Returns the CLI exit code: 0 all done, 1 some failed or stopped (a signal, or an output or
+// store write error: then the message is on stderr and the folder resumable).
 int run_campaign(const CampaignPlan& plan, const RunOptions& options);
 
 // MPI: rank 0 owns the store and hands out cases on demand; other ranks run them with TBB.

@@ -18,7 +18,7 @@ namespace dicamp::campaign {
 
 struct CampaignStore::Db {
   sqlite3* db = nullptr;
-  std::string path;
+  std::string path, dir;
   ~Db() {
     if (db) sqlite3_close(db);
   }
@@ -135,7 +135,8 @@ CREATE TABLE IF NOT EXISTS cases (
   attempts INTEGER NOT NULL DEFAULT 0, error TEXT NOT NULL DEFAULT '',
   termination TEXT NOT NULL DEFAULT '', wall_s REAL NOT NULL DEFAULT 0,
   result_file TEXT NOT NULL DEFAULT '', checksum TEXT NOT NULL DEFAULT '',
-  in_plan INTEGER NOT NULL DEFAULT 1, updated TEXT NOT NULL);
+  in_plan INTEGER NOT NULL DEFAULT 1, updated TEXT NOT NULL,
+  result_bytes INTEGER NOT NULL DEFAULT -1);
 CREATE TABLE IF NOT EXISTS runs (
   id INTEGER PRIMARY KEY AUTOINCREMENT, host TEXT NOT NULL, pid INTEGER NOT NULL,
   ranks INTEGER NOT NULL, jobs INTEGER NOT NULL, started TEXT NOT NULL, ended TEXT,
@@ -166,6 +167,16 @@ CampaignStore::CampaignStore(const std::string& dir) : db_(std::make_unique<Db>(
   // the last commits, and then the result files are re-verified by checksum on resume).
   exec(db_->db, db_->path, "PRAGMA synchronous = NORMAL");
   exec(db_->db, db_->path, kSchema, "cannot create the tables");
+  // Stores written before result_bytes existed: add it (-1: size unknown).
+  bool has_bytes = false;
+  {
+    Stmt q(db_->db, db_->path, "SELECT name FROM pragma_table_info('cases')");
+    while (q.step()) has_bytes = has_bytes || q.text(0) == "result_bytes";
+  }
+  if (!has_bytes)
+    exec(db_->db, db_->path, "ALTER TABLE cases ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT -1",
+         "cannot add the result_bytes column");
+  db_->dir = dir;
 }
 
 CampaignStore::~CampaignStore() = default;
@@ -223,37 +234,61 @@ SyncReport CampaignStore::sync(const CampaignPlan& plan) {
   return r;
 }
 
-std::int64_t CampaignStore::recover(const std::string& dir, bool retry_failed) {
+RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed) {
   std::lock_guard lock(mutex_);
   sqlite3* db = db_->db;
   const std::string& path = db_->path;
-  std::int64_t reset = 0;
+  RecoverReport report;
   transaction(db, path, [&] {
-    exec(db, path, "UPDATE cases SET status = 'pending' WHERE status = 'running'");
-    reset += sqlite3_changes(db);
+    // Attempts that never reached an outcome do not count (see interrupted cases in the run).
+    exec(db, path, "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE status = 'running'");
+    report.reset_running = sqlite3_changes(db);
     if (retry_failed) {
       exec(db, path, "UPDATE cases SET status = 'pending', attempts = 0 WHERE status = 'failed'");
-      reset += sqlite3_changes(db);
+      report.retried_failed = sqlite3_changes(db);
     }
     // A case counts as done only if its file is there and its checksum matches.
-    std::vector<std::string> bad;
     {
-      Stmt q(db, path, "SELECT id, result_file, checksum FROM cases WHERE status IN ('done', 'failed') AND result_file != ''");
+      Stmt q(db, path,
+             "SELECT id, result_file, checksum, result_bytes FROM cases "
+             "WHERE status IN ('done', 'failed') AND result_file != '' ORDER BY id");
       while (q.step()) {
-        const fs::path f = fs::path(dir) / q.text(1);
+        const std::string rel = q.text(1), recorded = q.text(2);
+        const std::int64_t bytes = q.integer(3);
+        const fs::path f = fs::path(dir) / rel;
         std::error_code ec;
-        if (!fs::exists(f, ec) || file_checksum(f.string()) != q.text(2)) bad.push_back(q.text(0));
+        const bool there = fs::is_regular_file(f, ec);
+        std::string why;
+        if (!there) {
+          why = "result file " + rel + " is missing";
+        } else {
+          const auto size = static_cast<std::int64_t>(fs::file_size(f, ec));
+          std::string now;
+          try {
+            now = file_checksum(f.string());
+          } catch (const std::exception& e) {
+            why = "result file " + rel + " cannot be read: " + e.what();
+          }
+          if (why.empty() && now != recorded) {
+            if (bytes >= 0 && size < bytes)
+              why = "result file " + rel + " is truncated (" + std::to_string(size) + " of " + std::to_string(bytes) + " bytes)";
+            else if (bytes >= 0 && size > bytes)
+              why = "result file " + rel + " fails its checksum (" + std::to_string(size) + " bytes, " + std::to_string(bytes) + " recorded)";
+            else
+              why = "result file " + rel + " fails its checksum (corrupted: " + now + ", " + recorded + " recorded)";
+          }
+        }
+        if (!why.empty()) report.requeued.emplace_back(q.text(0), why);
       }
     }
-    Stmt up(db, path, "UPDATE cases SET status = 'pending' WHERE id = ?1");
-    for (const auto& id : bad) {
-      up.bind(1, id);
+    Stmt up(db, path, "UPDATE cases SET status = 'pending', error = ?2 WHERE id = ?1");
+    for (const auto& [id, why] : report.requeued) {
+      up.bind(1, id).bind(2, "re-queued: " + why);
       up.step();
       up.reset();
     }
-    reset += static_cast<std::int64_t>(bad.size());
   });
-  return reset;
+  return report;
 }
 
 void CampaignStore::mark_running(const std::string& id) {
@@ -281,9 +316,15 @@ void CampaignStore::mark_finished(const std::string& id, bool ok, const std::str
   transaction(db_->db, db_->path, [&] {
     Stmt s(db_->db, db_->path,
            "UPDATE cases SET status = ?2, termination = ?3, error = ?4, wall_s = ?5, result_file = ?6, "
-           "checksum = ?7, updated = ?8 WHERE id = ?1");
+           "checksum = ?7, updated = ?8, result_bytes = ?9 WHERE id = ?1");
+    std::int64_t bytes = -1;
+    if (!result_file.empty()) {
+      std::error_code ec;
+      const auto size = fs::file_size(fs::path(db_->dir) / result_file, ec);
+      if (!ec) bytes = static_cast<std::int64_t>(size);
+    }
     s.bind(1, id).bind(2, std::string(ok ? "done" : "failed")).bind(3, termination).bind(4, error)
-        .bind(5, wall_s).bind(6, result_file).bind(7, checksum).bind(8, now_iso());
+        .bind(5, wall_s).bind(6, result_file).bind(7, checksum).bind(8, now_iso()).bind(9, bytes);
     s.step();
   });
 }
@@ -329,12 +370,13 @@ StoreCounts CampaignStore::counts() const {
   return c;
 }
 
-std::vector<CaseRow> CampaignStore::cases() const {
+std::vector<CaseRow> CampaignStore::cases(const std::string& status) const {
   std::lock_guard lock(mutex_);
   std::vector<CaseRow> rows;
   Stmt q(db_->db, db_->path,
          "SELECT id, status, error, termination, result_file, checksum, phases, levels, weight, wall_s, "
-         "attempts, in_plan FROM cases ORDER BY id");
+         "attempts, in_plan, updated, result_bytes FROM cases WHERE ?1 = '' OR status = ?1 ORDER BY id");
+  q.bind(1, status);
   while (q.step()) {
     CaseRow r;
     r.id = q.text(0);
@@ -349,6 +391,8 @@ std::vector<CaseRow> CampaignStore::cases() const {
     r.wall_s = q.real(9);
     r.attempts = static_cast<int>(q.integer(10));
     r.in_plan = q.integer(11) != 0;
+    r.updated = q.text(12);
+    r.result_bytes = q.integer(13);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -3,21 +3,25 @@
 //
 //   campaign (one row)  name, path, config (the campaign file's text), config_hash, seed
 //   cases               id (hash of the resolved parameters), weight, phases, levels, duration_s,
-//                       status pending|running|done|failed, attempts, error, termination,
-//                       wall_s, result_file (relative to <out>), checksum, in_plan
+//                       status pending|running|done|failed, attempts (runs that reached an
+//                       outcome), error (the failure, or why a case was re-queued), termination,
+//                       wall_s, result_file (relative to <out>), checksum, result_bytes, in_plan,
+//                       updated
 //   runs                host, pid, ranks, jobs, started, ended, outcome
 //
 // Durability: a case's result file is renamed into place (AtomicFile) before its row says done,
 // so a done row always has its file; a killed run may leave a finished file whose row is still
-// running, which recover() turns back into pending (the case is re-run and the file replaced by
-// an identical one). Under MPI only rank 0 opens the store. Methods are thread-safe (one
-// connection behind a mutex).
+// running: the next run adopts it (campaign_run.cpp) instead of computing it again. Under MPI
+// only rank 0 opens the store. Methods are thread-safe (one connection behind a mutex). Every
+// failure throws RunError naming the database and SQLite's reason with the OS one
+// ("campaign.sqlite: COMMIT (SQLite: database or disk is full, No space left on device)").
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dicamp::campaign {
@@ -26,9 +30,18 @@ struct CampaignPlan;
 
 struct CaseRow {
   std::string id, status, error, termination, result_file, checksum, phases, levels;
+  std::string updated;  // ISO 8601 UTC, seconds: when the row last changed (mark_running: the start)
   double weight = 0.0, wall_s = 0.0;
   int attempts = 0;
+  std::int64_t result_bytes = -1;  // size of the result file when recorded (-1 unknown)
   bool in_plan = true;
+};
+
+struct RecoverReport {
+  std::int64_t reset_running = 0;   // running rows reset to pending (attempt not counted)
+  std::int64_t retried_failed = 0;  // failed rows reset by --retry-failed
+  // done/failed rows whose result file is missing, truncated or corrupted: (id, why)
+  std::vector<std::pair<std::string, std::string>> requeued;
 };
 
 struct StoreCounts {
@@ -55,12 +68,13 @@ class CampaignStore {
   // Records the campaign and inserts the plan's cases (new ids pending), marking ids that the
   // plan no longer contains as not in the plan.
   SyncReport sync(const CampaignPlan& plan);
-  // After a crash or kill: running rows -> pending; done rows whose file is missing or whose
-  // checksum differs -> pending; with retry_failed, failed -> pending. Returns rows reset.
-  std::int64_t recover(const std::string& dir, bool retry_failed);
+  // After a crash or kill: running rows -> pending (their attempt not counted; the run adopts
+  // the finished ones first); done or failed rows whose file is missing, truncated or fails its
+  // checksum -> pending, with the reason in `error`; with retry_failed, failed -> pending.
+  RecoverReport recover(const std::string& dir, bool retry_failed);
 
-  void mark_running(const std::string& id);
-  void mark_pending(const std::string& id);
+  void mark_running(const std::string& id);               // attempts + 1
+  void mark_pending(const std::string& id);               // abandoned: attempts - 1
   void mark_finished(const std::string& id, bool ok, const std::string& termination,
                      const std::string& error, double wall_s, const std::string& result_file,
                      const std::string& checksum);
@@ -69,7 +83,8 @@ class CampaignStore {
   void end_run(std::int64_t run, const std::string& outcome);
 
   StoreCounts counts() const;
-  std::vector<CaseRow> cases() const;  // in id order
+  // In id order; only those with this status unless it is empty.
+  std::vector<CaseRow> cases(const std::string& status = "") const;
   std::vector<std::string> pending_in_plan() const;  // ids to run, id order
   std::string campaign_name() const;
 

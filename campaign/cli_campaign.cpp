@@ -178,6 +178,8 @@ int cmd_status(const std::vector<std::string>& args) {
   for (const auto& r : store.cases()) {
     if (r.status == "failed" && r.in_plan)
       std::printf("failed %s (%s, %d attempts): %s\n", r.id.c_str(), r.termination.c_str(), r.attempts, r.error.c_str());
+    else if (r.status == "pending" && r.in_plan && r.error.rfind("re-queued: ", 0) == 0)
+      std::printf("pending %s: %s\n", r.id.c_str(), r.error.c_str());  // its result file was damaged
     else if (vm.count("cases"))
       std::printf("%s %-8s %s %.6g %s\n", r.id.c_str(), r.status.c_str(), r.phases.c_str(), r.weight, r.levels.c_str());
   }
