@@ -83,7 +83,8 @@ if(DICAMP_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # One executable per test file: tests/<tier>/test_<name>.cpp -> <tier>_<name>, labelled <tier>.
+  # One executable per test file: tests/<tier>/test_<name>.cpp -> <tier>_<name>, labelled <tier>
+  # (and long for test_<name>_long.cpp).
   function(dicamp_add_test tier file)
     get_filename_component(stem ${file} NAME_WE)
     string(REGEX REPLACE "^test_" "" name ${stem})
@@ -96,8 +97,16 @@ if(DICAMP_BUILD_TESTS)
     if(tier STREQUAL "system")
       add_dependencies(${target} dicamp)
     endif()
-    gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
-      PROPERTIES LABELS ${tier} TEST_PREFIX "${tier}.")
+    if(stem MATCHES "_long$")
+      # Long tier (scripts/test runs it only with --long): one CTest test per file, labelled
+      # <tier> and long (a list label does not survive gtest_discover_tests' PROPERTIES).
+      add_test(NAME ${tier}.${name} COMMAND ${target})
+      set_tests_properties(${tier}.${name} PROPERTIES LABELS "${tier};long"
+                           SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    else()
+      gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST
+        PROPERTIES LABELS ${tier} TEST_PREFIX "${tier}.")
+    endif()
   endfunction()
   foreach(tier unit validation system)
     file(GLOB tier_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/${tier}/test_*.cpp)
