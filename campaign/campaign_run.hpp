@@ -1,7 +1,9 @@
 // `dicamp run`: cases of a planned campaign run in parallel (TBB, one case per task, scratch per
 // thread), each result written as one HDF5 file <out>/cases/<id>.h5 (README "Campaign results")
 // through an AtomicFile, then recorded as done in the store. SIGINT/SIGTERM stop cleanly (the
-// running cases are abandoned and go back to pending); a later run on the same folder resumes.
+// running cases are abandoned and go back to pending), and so does an output or store write
+// error (OutputError, a failing store); a later run on the same folder resumes, adopting the
+// results an interrupted run had already renamed into place.
 #pragma once
 
 #include <atomic>
