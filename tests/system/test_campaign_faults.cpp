@@ -21,7 +21,6 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
-#include <regex>
 #include <set>
 
 #include "campaign/campaign_store.hpp"
@@ -34,13 +33,24 @@ using dicamp::campaign::CampaignStore;
 
 namespace {
 
+// (No std::regex in this file: GCC 12 reports false -Wmaybe-uninitialized in <regex> under the
+// sanitizer preset.)
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
 int ran_count(const std::string& out) {
-  std::smatch m;
-  if (std::regex_search(out, m, std::regex("ran (\\d+) cases"))) return std::stoi(m[1]);
-  return -1;
+  const auto at = out.find("\nran ");
+  return at == std::string::npos ? -1 : std::atoi(out.c_str() + at + 5);
 }
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+// The first line of `text` that starts with `prefix` ("" if none).
+std::string line_starting(const std::string& text, const std::string& prefix) {
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    if (text.compare(at, prefix.size(), prefix) == 0) return text.substr(at, end - at);
+    at = end + 1;
+  }
+  return {};
+}
 
 // Runs `dicamp args...` with RLIMIT_FSIZE = limit_bytes and SIGXFSZ ignored, so that a write
 // past the limit fails with EFBIG ("File too large") instead of killing the process.
@@ -122,7 +132,8 @@ std::vector<std::string> temporaries(const std::string& dir) {
 // every channel's time series, which makes each result file ~200 kB instead of ~36 kB.
 std::string write_campaign(const std::string& dir, bool all_series = false) {
   std::string text = tiny_campaign("faults", 4, 3);
-  if (all_series) text = std::regex_replace(text, std::regex("timeseries_channels = \"[^\"]*\""), "timeseries_channels = \"*\"");
+  const std::string series = "timeseries_channels = \"gear.nose.oleo.force\"";
+  if (all_series) text.replace(text.find(series), series.size(), "timeseries_channels = \"*\"");
   const std::string path = dir + (all_series ? "/big.toml" : "/c.toml");
   write_text(path, text);
   return path;
@@ -243,7 +254,8 @@ TEST(CampaignFaults, ResultFileWriteFailureStopsTheRunAndTheResumeFinishes) {
   const auto r = run_dicamp_fsize_limited({"run", campaign, "--out", out, "--jobs", "2"}, 128 * 1024, dir + "/limited");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "File too large")) << r.err;
-  EXPECT_TRUE(std::regex_search(r.err, std::regex(out + "/cases/[0-9a-f]{16}\\.h5"))) << r.err;
+  const auto named = r.err.find(out + "/cases/");  // out/cases/<16 hex digits>.h5.tmp-...
+  EXPECT_TRUE(named != std::string::npos && r.err.compare(named + out.size() + 23, 3, ".h5") == 0) << r.err;
   EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
   EXPECT_TRUE(temporaries(out).empty());
   const StoreFacts f = store_facts(out);
@@ -373,12 +385,12 @@ TEST(CampaignFaults, CorruptedAndTruncatedResultFilesAreFoundAndReRun) {
   const std::string id_c = corrupted.substr(0, 16), id_t = truncated.substr(0, 16);
   // --limit 0: find them and re-queue them, run nothing; the log and `status` say which and why.
   const auto scan = run_dicamp("run '" + campaign + "' --out '" + out + "' --limit 0");
-  EXPECT_TRUE(std::regex_search(scan.out, std::regex("re-queued " + id_c + ": .*checksum"))) << scan.out;
-  EXPECT_TRUE(std::regex_search(scan.out, std::regex("re-queued " + id_t + ": .*truncated"))) << scan.out;
+  EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_c + ": "), "fails its checksum")) << scan.out;
+  EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_t + ": "), "is truncated")) << scan.out;
   const auto st = run_dicamp("status '" + out + "'");
   EXPECT_NE(st.out.find("10 done, 0 failed, 0 running, 2 pending"), std::string::npos) << st.out;
-  EXPECT_TRUE(std::regex_search(st.out, std::regex("pending " + id_c + ": .*checksum"))) << st.out;
-  EXPECT_TRUE(std::regex_search(st.out, std::regex("pending " + id_t + ": .*truncated"))) << st.out;
+  EXPECT_TRUE(contains(line_starting(st.out, "pending " + id_c + ": "), "fails its checksum")) << st.out;
+  EXPECT_TRUE(contains(line_starting(st.out, "pending " + id_t + ": "), "is truncated")) << st.out;
   const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   EXPECT_EQ(ran_count(resumed.out), 2) << resumed.out;
