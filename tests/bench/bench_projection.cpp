@@ -7,7 +7,8 @@
 // Counters: projected_h (the whole campaign's wall time on `jobs` cores, from the sample's mean
 // case time), projected_h_ci95 (its 95% half-width from the sample's spread), rtf_per_core
 // (simulated seconds per case-second), bytes_per_case, projected_GB (all result files),
-// sample_wall_s (the sample's own wall time).
+// sample_wall_s (the sample's own wall time), projected_post_s (configs/post_probe_fatigue.toml
+// over the sample's results, scaled linearly to all cases: post reads every case once).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -21,6 +22,7 @@
 #include "campaign/campaign_plan.hpp"
 #include "campaign/campaign_run.hpp"
 #include "campaign/campaign_store.hpp"
+#include "campaign/post.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;
@@ -100,6 +102,11 @@ void BM_ReferenceCampaignProjection(benchmark::State& state) {
   state.counters["core_utilisation"] = sum / (jobs * wall);
   state.counters["bytes_per_case"] = static_cast<double>(bytes) / static_cast<double>(n);
   state.counters["projected_GB"] = static_cast<double>(bytes) / static_cast<double>(n) * cases / 1e9;
+  const PostConfig post = read_post_config(std::string(DICAMP_SOURCE_DIR) + "/configs/post_probe_fatigue.toml");
+  const auto p0 = std::chrono::steady_clock::now();
+  benchmark::DoNotOptimize(run_post(dir, post));
+  const double post_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
+  state.counters["projected_post_s"] = post_s * cases / static_cast<double>(n);
   fs::remove_all(dir);
 }
 BENCHMARK(BM_ReferenceCampaignProjection)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
