@@ -207,7 +207,8 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg) {
 
     // Fatigue: one streaming rainflow pass per stored channel, shared by its consumers.
     c.damage_life.assign(cfg.hotspots.size(), 0.0);
-    for (const auto& [channel, use] : consumers) {
+    for (const auto& [channel, consumer] : consumers) {
+      const auto& use = consumer;  // clang < 16 cannot capture a structured binding in a lambda
       const std::string path = "/turning_points/" + channel;
       if (!r.exists(path)) throw RunError(f.file + ": " + path + ": missing (the first case has it)");
       for (std::size_t k : use.first) {
