@@ -128,3 +128,9 @@ if(DICAMP_BUILD_BENCH)
     target_compile_definitions(${stem} PRIVATE DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   endforeach()
 endif()
+
+# libFuzzer targets (tests/fuzz, preset `fuzz`, clang only; README "Fuzzing").
+option(DICAMP_FUZZ "Build the libFuzzer targets in tests/fuzz (clang)" OFF)
+if(DICAMP_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

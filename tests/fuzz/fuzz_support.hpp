@@ -19,9 +19,11 @@
 // exception, a crash or a sanitizer report is a bug.
 #pragma once
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <array>
+#include <cerrno>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -92,6 +94,14 @@ class Workspace {
     fs::path base = tmp && *tmp ? fs::path(tmp) : fs::path("/dev/shm");
     std::error_code ec;
     if (!fs::is_directory(base, ec)) base = "/tmp";
+    // Workspaces of processes that died (a crash found, a killed run) are removed here.
+    for (const auto& e : fs::directory_iterator(base, ec)) {
+      const std::string name = e.path().filename().string();
+      if (name.rfind("dicamp-fuzz-", 0) != 0) continue;
+      const long pid = std::strtol(name.c_str() + 12, nullptr, 10);
+      if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH)
+        fs::remove_all(e.path(), ec);
+    }
     root_ = base / ("dicamp-fuzz-" + std::to_string(::getpid()));
     fs::remove_all(root_, ec);
     const fs::path src(source_dir);
@@ -175,7 +185,7 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
       // fuzz targets; the regression test lets it print).
       const CsvTable table = read_numeric_csv(path);
       if (table.header.empty()) break;
-      (void)cmd_rainflow({path, "--column", table.header.back(), "--matrix",
+      (void)cmd_rainflow({path, "--column=" + table.header.back(), "--matrix",
                           ws.out_dir() + "/matrix.csv"});
       break;
     }

@@ -1,0 +1,6 @@
+// libFuzzer target: case files through load_case_file() and prepare_case()
+// (campaign/case_config.cpp), as `dicamp simulate` reads them.
+// Build and run: scripts/fuzz (README "Fuzzing").
+#include "tests/fuzz/fuzz_entry.hpp"
+
+DICAMP_FUZZ_TARGET(case_file)
