@@ -213,6 +213,9 @@ Override Planner::make_override(std::string target, std::string display, int lin
     if (rest.starts_with("case.seed") || rest == "case.aircraft" || rest == "case.ship")
       fail_at(path_, o.origin, "cannot be set by a level (the campaign derives case seeds, and "
                                "aircraft/ship parameters are set through aircraft_file./ship_file.)");
+    // The planner edits [case] itself (name, seed, files): its keys can be set, not the table.
+    if (rest == "case")
+      fail_at(path_, o.origin, "cannot replace the [case] table (set its keys: case.duration_s, ...)");
   }
   o.parts = parse_path(path_, o.origin, rest);
   o.target = std::move(target);
