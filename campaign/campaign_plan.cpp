@@ -26,6 +26,9 @@ constexpr std::string_view kAircraftPrefix = "aircraft_file.";
 constexpr std::string_view kShipPrefix = "ship_file.";
 constexpr std::string_view kAircraftPlaceholder = "@dicamp:resolved-aircraft@";
 constexpr std::string_view kShipPlaceholder = "@dicamp:resolved-ship@";
+// Factor combinations of one campaign (phases x levels): 100x the reference study's 10,738. A
+// few dozen two-level axes multiply to billions, which planning would not finish.
+constexpr std::size_t kMaxCombinations = 1'000'000;
 
 std::string hex16(std::uint64_t v) {
   char buf[17];
@@ -141,6 +144,7 @@ struct Condition {
 
 struct Axis {
   std::string name;
+  int line = 0;
   std::vector<Level> levels;
   std::vector<Condition> when;
   std::string when_text;
@@ -168,6 +172,7 @@ class Planner {
   Override make_override(std::string target, std::string display, int line, const toml::node* v,
                          bool scale);
   void expand(std::size_t axis, std::vector<int>& chosen, double p, std::size_t phase);
+  bool count(std::size_t axis, std::vector<int>& chosen, std::size_t phase, std::size_t& n) const;
   void resolve(const std::vector<int>& chosen, double p, std::size_t phase);
   void apply(toml::table& root, const Override& o);
   void validate_case(const std::string& case_text, const std::string& air_text,
@@ -367,6 +372,7 @@ void Planner::read_axes(const TomlTableReader& root) {
     const TomlTableReader& t = arr[i];
     const toml::table& rt = *raw->get(i)->as_table();
     Axis ax;
+    ax.line = t.line();
     ax.name = t.required_string("name");
     if (ax.name == "phase") t.fail("name", "\"phase\" is reserved (conditions on the phase use when.phase)");
     for (const auto& other : axes_)
@@ -539,6 +545,29 @@ void Planner::apply(toml::table& root, const Override& o) {
 bool holds(const Condition& c, const std::vector<int>& chosen, std::size_t phase) {
   const int v = c.axis < 0 ? static_cast<int>(phase) : chosen[static_cast<std::size_t>(c.axis)];
   return std::find(c.levels.begin(), c.levels.end(), v) != c.levels.end();
+}
+
+// Counts the combinations that expand() would resolve; false as soon as there are more than
+// kMaxCombinations (the count itself is cheap: no case is resolved).
+bool Planner::count(std::size_t axis, std::vector<int>& chosen, std::size_t phase,
+                    std::size_t& n) const {
+  if (axis == axes_.size()) return ++n <= kMaxCombinations;
+  const Axis& ax = axes_[axis];
+  const bool active = std::all_of(ax.when.begin(), ax.when.end(),
+                                  [&](const Condition& c) { return holds(c, chosen, phase); });
+  bool ok = true;
+  if (!active) {
+    chosen[axis] = -1;
+    ok = count(axis + 1, chosen, phase, n);
+  } else {
+    for (std::size_t l = 0; ok && l < ax.levels.size(); ++l) {
+      if (ax.levels[l].p == 0.0) continue;
+      chosen[axis] = static_cast<int>(l);
+      ok = count(axis + 1, chosen, phase, n);
+    }
+  }
+  chosen[axis] = -1;
+  return ok;
 }
 
 void Planner::expand(std::size_t axis, std::vector<int>& chosen, double p, std::size_t phase) {
@@ -764,6 +793,12 @@ CampaignPlan Planner::run() {
     }
   } cleanup{&scratch_};
   std::vector<int> chosen(axes_.size(), -1);
+  std::size_t n = 0;
+  for (std::size_t ph = 0; ph < phases_.size(); ++ph)
+    if (!count(0, chosen, ph, n))
+      throw InputError(path_ + ":" + std::to_string(axes_.empty() ? 1 : axes_.back().line) + ": axis[" +
+                       std::to_string(axes_.size() - 1) + "]: the phases and axes multiply to more than " +
+                       std::to_string(kMaxCombinations) + " combinations (split the campaign)");
   for (std::size_t ph = 0; ph < phases_.size(); ++ph) expand(0, chosen, 1.0, ph);
   for (auto& c : plan_.cases) {
     c.weight /= total_time;  // (product of p) x time share

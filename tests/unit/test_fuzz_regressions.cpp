@@ -12,12 +12,17 @@
 #include <algorithm>
 #include <fstream>
 #include <iterator>
+#include <ostream>
 #include <typeinfo>
 
 #include "tests/fuzz/fuzz_support.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::fuzz;
+
+namespace dicamp::fuzz {
+void PrintTo(const TargetInfo& t, std::ostream* os) { *os << t.name; }  // gtest's messages
+}  // namespace dicamp::fuzz
 
 namespace {
 
