@@ -152,6 +152,21 @@ MeasuredMotion read_motion_csv(const std::string& path) {
     for (int d = 0; d < 6; ++d) m.dofs[d].push_back(row[cols[d].index] * cols[d].to_si);
     if (wave.index >= 0) m.wave.push_back(row[wave.index]);
   }
+  // The evaluator (core/ship_motion.hpp) numbers its nodes t / h with h the median time step,
+  // as 64-bit integers whose times must stay exact in a double: times more than 2^52 steps from
+  // t = 0 would overflow the index (they come from a wrong time unit or a corrupt row).
+  std::vector<double> steps(m.t.size() - 1);
+  for (std::size_t i = 0; i + 1 < m.t.size(); ++i) steps[i] = m.t[i + 1] - m.t[i];
+  std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
+  const double h = steps[steps.size() / 2];
+  constexpr double kMaxSteps = 4503599627370496.0;  // 2^52
+  for (const std::size_t r : {std::size_t{0}, m.t.size() - 1}) {
+    if (std::abs(m.t[r]) / h <= kMaxSteps) continue;
+    std::ostringstream os;
+    os << "more than 2^52 median time steps (" << h
+       << " s) from t = 0: the motion evaluator cannot index it (times in seconds?)";
+    fail_row(t, r, time.name, m.t[r], os.str());
+  }
   return m;
 }
 
