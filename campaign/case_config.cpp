@@ -1,10 +1,12 @@
 #include "campaign/case_config.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "campaign/aircraft_config.hpp"
 #include "campaign/toml_reader.hpp"
 #include "core/error.hpp"
+#include "core/validation.hpp"
 
 namespace dicamp::campaign {
 namespace {
@@ -17,6 +19,14 @@ constexpr std::array<std::pair<std::string_view, OnOff>, 2> kOnOffNames{{{"on", 
 constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindNames{{
     {"seaway", MotionKind::seaway}, {"measured", MotionKind::measured},
     {"sinusoidal", MotionKind::sinusoidal}}};
+
+// Wave frequencies above this are no ship-motion sea (periods below 0.2 s). The bound keeps the
+// motion evaluator's automatic node interval (0.25 / highest encounter frequency, core/
+// ship_motion.hpp) above ~1e-4 s even at 60 kn, so that its 64-bit node index t / h of any run
+// stays exact; unbounded, a tiny period or a huge omega_max_rad_s overflowed it.
+constexpr double kMaxWaveOmega = 30.0;
+// The smallest node interval a case may set (0 = automatic), for the same reason.
+constexpr double kMinNodeInterval = 1e-5;
 
 void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) {
   sw.spectrum.kind = m.optional_enum("spectrum", SpectrumKind::bretschneider, kSpectrumNames);
@@ -45,9 +55,19 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) 
   sw.spreading_s = m.optional_double("spreading_s", 0.0, Rule::non_negative());
   sw.components = static_cast<int>(m.optional_int64("components", 200, Rule::range(1, 100000)));
   sw.binning = m.optional_enum("binning", FrequencyBinning::equal_energy, kBinningNames);
-  sw.omega_min = m.optional_double("omega_min_rad_s", 0.0, Rule::non_negative());
-  sw.omega_max = m.optional_double("omega_max_rad_s", 0.0, Rule::non_negative());
+  sw.omega_min = m.optional_double("omega_min_rad_s", 0.0, Rule::range(0.0, kMaxWaveOmega));
+  sw.omega_max = m.optional_double("omega_max_rad_s", 0.0, Rule::range(0.0, kMaxWaveOmega));
   if (auto e = validate(sw)) m.fail("heading_deg", *e);
+  if (!(sw.omega_max > 0)) {  // the spectrum's own upper frequency, as discretize_seaway() takes it
+    const double hi = WaveSpectrum(sw.spectrum).energy_quantile(0.999);
+    if (!(hi <= kMaxWaveOmega)) {
+      const char* key = m.has("t1_s") ? "t1_s" : m.has("tz_s") ? "tz_s" : m.has("tp_s") ? "tp_s" : "wind_speed_kn";
+      char text[32];
+      std::snprintf(text, sizeof text, "%.3g", hi);
+      m.fail(key, std::string("the spectrum's 99.9 % energy frequency is ") + text + " rad/s, above " +
+                      number_text(kMaxWaveOmega) + " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
+    }
+  }
 }
 
 void read_motion(const TomlTableReader& m, CaseSpec& c) {
@@ -61,6 +81,8 @@ void read_motion(const TomlTableReader& m, CaseSpec& c) {
   }
   c.motion.kind = m.required_enum("kind", kMotionKindNames);
   c.motion.node_interval_s = m.optional_double("node_interval_s", 0.0, Rule::range(0.0, 1.0));
+  if (c.motion.node_interval_s > 0 && c.motion.node_interval_s < kMinNodeInterval)
+    m.fail("node_interval_s", "must be 0 (automatic) or in [1e-05, 1]");
   switch (c.motion.kind) {
     case MotionKind::seaway: read_seaway(m, c.motion.seaway, c.ship); break;
     case MotionKind::measured: c.motion.measured_file = m.path_relative_to_file("file"); break;

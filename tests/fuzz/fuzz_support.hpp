@@ -22,6 +22,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstddef>
@@ -156,7 +157,13 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
       break;
     case Target::case_file: {
       const CaseSpec spec = load_case_file(path);
-      (void)prepare_case(spec);  // what `dicamp simulate` does next: motion source, Simulation
+      // What `dicamp simulate` does next: the motion source and the Simulation, whose first
+      // second of ship motion is then evaluated.
+      const PreparedCase prepared = prepare_case(spec);
+      if (prepared.motion.source) {
+        core::MotionEvaluator ev(prepared.motion.source);
+        (void)ev(std::min(1.0, spec.sim.ramp_s + spec.sim.duration_s));
+      }
       break;
     }
     case Target::ship: {
