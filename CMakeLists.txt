@@ -20,6 +20,11 @@ set(DICAMP_TEST_TIERS "unit;validation;system" CACHE STRING "Test tiers to build
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(DICAMP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # The instrumentation makes GCC 12 report false -Wmaybe-uninitialized inside <regex> and
+  # std::function (documented for -fsanitize); the Release build keeps the warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-maybe-uninitialized)
+  endif()
   add_link_options(-fsanitize=address,undefined)
 endif()
 

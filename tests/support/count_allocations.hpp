@@ -46,6 +46,10 @@ void* operator new(std::size_t size, std::align_val_t al) {
 void* operator new[](std::size_t size, std::align_val_t al) {
   return dicamp::test::counted_alloc(size, static_cast<std::size_t>(al));
 }
+// These replacements pair counted_alloc (malloc / aligned_alloc) with free themselves; GCC's
+// -Wmismatched-new-delete sees "operator new ... free" once they are inlined (-O1 builds).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
@@ -54,6 +58,7 @@ void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 // The nothrow forms too (std::stable_sort's temporary buffer uses them): without them the
 // library's own nothrow new would pair with the free() above, a mismatch AddressSanitizer flags.
 void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
