@@ -622,7 +622,9 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   c.insert_or_assign("aircraft", air ? bytes_checksum(air_text) : base_aircraft_hash_);
   c.insert_or_assign("ship", ship ? bytes_checksum(ship_text) : base_ship_hash_);
   c.erase("name");
-  const std::uint64_t id = fnv1a64("seed=" + std::to_string(plan_.seed) + "\n", fnv1a64(serialize(cas)));
+  const std::uint64_t id = fnv1a64("seed=" + std::to_string(plan_.seed) + "\nmodel_revision=" +
+                                       std::to_string(core::kModelRevision) + "\n",
+                                   fnv1a64(serialize(cas)));
   const std::string id_hex = hex16(id);
   const std::uint64_t wave_seed = derive_wave_seed(plan_.seed, id);
   const Phase& ph = phases_[phase];

@@ -277,6 +277,7 @@ void write_result(const std::string& temp, const CampaignPlan& plan, const Plann
   h5.set_attr("/run", "pid", static_cast<std::int64_t>(getpid()));
   h5.set_attr("/run", "dicamp_version", DICAMP_VERSION);
   h5.set_attr("/run", "git_commit", DICAMP_GIT_COMMIT);
+  h5.set_attr("/run", "model_revision", static_cast<std::int64_t>(core::kModelRevision));
   h5.set_attr("/run", "campaign_config_hash", plan.config_hash);
   h5.close();
 }

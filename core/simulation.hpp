@@ -28,6 +28,12 @@ struct ClearancePair {
   Vec3 object_a_S = Vec3::Zero(), object_b_S = Vec3::Zero();
 };
 
+// Revision of the solver's results: bumped whenever a change makes the same case file give
+// different results (physics, numerics, defaults). Campaign case ids include it, so results of
+// an older revision are never mixed into a resumed campaign: its cases are planned anew.
+//   2: force-element stations by default, unsprung weight at the axle, tire release 50 ms.
+inline constexpr int kModelRevision = 2;
+
 struct SimulationOptions {
   IntegratorOptions integrator;
   double duration_s = 600.0;      // after the ramp-in
