@@ -23,6 +23,7 @@
 #include "campaign/campaign_run.hpp"
 #include "campaign/campaign_store.hpp"
 #include "campaign/post.hpp"
+#include "tests/support/sample_cases.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;
@@ -34,29 +35,13 @@ int env_int(const char* name, int fallback) {
   return v && *v ? std::atoi(v) : fallback;
 }
 
-// A fixed sample independent of the standard library's shuffle (splitmix64, Fisher-Yates).
-std::vector<std::size_t> sample_indices(std::size_t n, std::size_t k, std::uint64_t seed) {
-  std::vector<std::size_t> idx(n);
-  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-  auto next = [&seed]() {
-    std::uint64_t z = (seed += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  };
-  k = std::min(k, n);
-  for (std::size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + next() % (n - i)]);
-  idx.resize(k);
-  return idx;
-}
-
 void BM_ReferenceCampaignProjection(benchmark::State& state) {
   const int n_sample = env_int("DICAMP_PROJECTION_CASES", 20);
   const int jobs = env_int("DICAMP_PROJECTION_JOBS", 2);
   const CampaignPlan full = plan_campaign(std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml");
   CampaignPlan sample = full;
   sample.cases.clear();
-  for (std::size_t i : sample_indices(full.cases.size(), static_cast<std::size_t>(n_sample), 20261213))
+  for (std::size_t i : dicamp::test::sample_indices(full.cases.size(), static_cast<std::size_t>(n_sample), 20261213))
     sample.cases.push_back(full.cases[i]);
   // A plan's cases are sorted by id (the engine looks them up by binary search).
   std::sort(sample.cases.begin(), sample.cases.end(),

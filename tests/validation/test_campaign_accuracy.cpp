@@ -13,26 +13,12 @@
 #include "campaign/case_config.hpp"
 #include "campaign/toml_reader.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/sample_cases.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp;
 
 namespace {
-
-// A fixed sample independent of the standard library's shuffle (splitmix64, Fisher-Yates).
-std::vector<std::size_t> sample_indices(std::size_t n, std::size_t k, std::uint64_t seed) {
-  std::vector<std::size_t> idx(n);
-  for (std::size_t i = 0; i < n; ++i) idx[i] = i;
-  auto next = [&seed]() {
-    std::uint64_t z = (seed += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  };
-  for (std::size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + next() % (n - i)]);
-  idx.resize(k);
-  return idx;
-}
 
 campaign::CaseSpec spec_of(const campaign::CampaignPlan& plan, const campaign::PlannedCase& c,
                            const std::string& scratch) {
@@ -59,7 +45,7 @@ TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPe
   const char* channels[] = {"probe.radial", "probe.vertical", "gear.nose.oleo.force",
                             "gear.main_left.oleo.force", "gear.main_right.oleo.force"};
   double worst = 0.0;
-  for (std::size_t k : sample_indices(plan.cases.size(), 8, 2026)) {
+  for (std::size_t k : dicamp::test::sample_indices(plan.cases.size(), 8, 2026)) {
     const auto& c = plan.cases[k];
     std::vector<std::vector<double>> peaks;
     for (double scale : {1.0, 0.5}) {
