@@ -614,6 +614,29 @@ void create_output_folder(const std::string& out) {
 }
 
 // The end of a run stopped by an output or store write error: what, and how to go on.
+// End of a run, single-process or MPI rank 0: scratch removed, the run record closed with its
+// outcome (a store error there becomes the run's fatal error) and the one-line summary printed.
+StoreCounts close_run(CampaignStore& store, std::int64_t run, const std::string& out, FatalStop& fatal,
+                      const Progress& progress, Clock::time_point t0, const std::string& where) {
+  std::error_code ec;
+  fs::remove_all(fs::path(out) / ".scratch", ec);
+  StoreCounts after;
+  const bool stopped = g_stop.load();
+  try {
+    after = store.counts();
+    store.end_run(run, !fatal.what().empty() ? "output error" : stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+  } catch (const std::exception& e) {
+    fatal.raise(e.what());
+  }
+  std::printf("ran %lld cases in %.1f s (%lld failed)%s; store: %lld/%lld done, %lld failed, %lld pending\n",
+              static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
+              static_cast<long long>(progress.failed()), where.c_str(), static_cast<long long>(after.done),
+              static_cast<long long>(after.total), static_cast<long long>(after.failed),
+              static_cast<long long>(after.pending));
+  std::fflush(stdout);
+  return after;
+}
+
 int report_fatal(const std::string& what, const std::string& out) {
   std::fprintf(stderr,
                "dicamp run: stopped: %s\n"
@@ -678,22 +701,8 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
     }
   });
   progress.stop();
-  std::error_code ec;
-  fs::remove_all(fs::path(out) / ".scratch", ec);
-  StoreCounts after;
   const bool stopped = g_stop.load();
-  try {
-    after = store.counts();
-    store.end_run(run, !fatal.what().empty() ? "output error" : stopped ? "stopped" : after.failed ? "failed cases" : "ok");
-  } catch (const std::exception& e) {
-    fatal.raise(e.what());
-  }
-  std::printf("ran %lld cases in %.1f s (%lld failed); store: %lld/%lld done, %lld failed, %lld pending\n",
-              static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
-              static_cast<long long>(progress.failed()), static_cast<long long>(after.done),
-              static_cast<long long>(after.total), static_cast<long long>(after.failed),
-              static_cast<long long>(after.pending));
-  std::fflush(stdout);
+  const StoreCounts after = close_run(store, run, out, fatal, progress, t0, "");
   if (const std::string what = fatal.what(); !what.empty()) return report_fatal(what, out);
   if (stopped) {
     std::printf("stopped by signal %d: run `dicamp run` on %s again to resume\n", g_signal.load(), out.c_str());
@@ -817,22 +826,8 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
       send_text(reply, from, kTagReply);
     }
     progress.stop();
-    std::error_code ec;
-    fs::remove_all(fs::path(out) / ".scratch", ec);
-    StoreCounts after;
     const bool stopped = g_stop.load();
-    try {
-      after = store.counts();
-      store.end_run(run, !fatal.what().empty() ? "output error" : stopped ? "stopped" : after.failed ? "failed cases" : "ok");
-    } catch (const std::exception& e) {
-      fatal.raise(e.what());
-    }
-    std::printf("ran %lld cases in %.1f s (%lld failed) on %d ranks; store: %lld/%lld done, %lld failed, %lld pending\n",
-                static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
-                static_cast<long long>(progress.failed()), size, static_cast<long long>(after.done),
-                static_cast<long long>(after.total), static_cast<long long>(after.failed),
-                static_cast<long long>(after.pending));
-    std::fflush(stdout);
+    const StoreCounts after = close_run(store, run, out, fatal, progress, t0, " on " + std::to_string(size) + " ranks");
     if (const std::string what = fatal.what(); !what.empty())
       code = report_fatal(what, out);
     else if (stopped)
