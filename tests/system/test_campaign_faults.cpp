@@ -120,6 +120,17 @@ StoreFacts store_facts(const std::string& dir) {
   return f;
 }
 
+// The resume after a fault: it exits 0, every one of the 12 cases ends done after exactly one
+// attempt (none computed twice), and the results equal the uninterrupted run's.
+void expect_resume_completes_once(const std::string& campaign, const std::string& out, const std::string& ref) {
+  const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
+  expect_same_results(ref, out);
+  const StoreFacts f = store_facts(out);
+  EXPECT_EQ(f.done, 12);
+  for (const auto& [id, n] : f.attempts) EXPECT_EQ(n, 1) << id;
+}
+
 std::vector<std::string> temporaries(const std::string& dir) {
   std::vector<std::string> t;
   std::error_code ec;
@@ -286,14 +297,9 @@ TEST(CampaignFaults, StoreWriteFailureStopsTheRunAndTheResumeRedoesNothing) {
   EXPECT_EQ(f.failed, 0);
   EXPECT_GT(f.done, 0) << "the limit should leave room for a few cases";
   EXPECT_LT(f.done, 12);
-  const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
-  expect_same_results(ref, out);
-  // Every case ran to an outcome exactly once: a result renamed into place before the store
-  // could record it is adopted on resume, not computed again.
-  const StoreFacts g = store_facts(out);
-  EXPECT_EQ(g.done, 12);
-  for (const auto& [id, n] : g.attempts) EXPECT_EQ(n, 1) << id;
+  // A result renamed into place before the store could record it is adopted on resume, not
+  // computed again.
+  expect_resume_completes_once(campaign, out, ref);
 }
 
 // A real full disk: the output folder is a 320 kB tmpfs, full after a few cases (here a result
@@ -316,15 +322,10 @@ TEST(CampaignFaults, FullDiskStopsTheRunAndAResumeAfterFreeingSpaceFinishes) {
   EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
   EXPECT_TRUE(temporaries(out).empty());
   ASSERT_EQ(::mount("tmpfs", out.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0) << std::strerror(errno);
-  StoreFacts f = store_facts(out);
+  const StoreFacts f = store_facts(out);
   EXPECT_EQ(f.failed, 0);
   EXPECT_LT(f.done, 12) << "the disk should have filled up before the end";
-  const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
-  expect_same_results(ref, out);
-  f = store_facts(out);
-  EXPECT_EQ(f.done, 12);
-  for (const auto& [id, n] : f.attempts) EXPECT_EQ(n, 1) << id;
+  expect_resume_completes_once(campaign, out, ref);
 }
 
 // The store alone on a full disk (a 128 kB tmpfs holds the output folder, a roomy one its
@@ -350,15 +351,10 @@ TEST(CampaignFaults, FullDiskUnderTheStoreStopsTheRunAndTheResumeFinishes) {
   EXPECT_TRUE(contains(r.err, "database or disk is full, No space left on device")) << r.err;
   EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
   ASSERT_EQ(::mount("tmpfs", out.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0) << std::strerror(errno);
-  StoreFacts f = store_facts(out);
+  const StoreFacts f = store_facts(out);
   EXPECT_EQ(f.failed, 0);
   EXPECT_LT(f.done, 12) << "the store's disk should have filled up before the end";
-  const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
-  ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
-  expect_same_results(ref, out);
-  f = store_facts(out);
-  EXPECT_EQ(f.done, 12);
-  for (const auto& [id, n] : f.attempts) EXPECT_EQ(n, 1) << id;
+  expect_resume_completes_once(campaign, out, ref);
 }
 
 // Bytes flipped in the middle of one result file and another cut to half its length: the
