@@ -479,15 +479,21 @@ H5Reader::~H5Reader() {
 
 namespace {
 
+// Opens dataset `p` (normalised), or fails naming the file and dataset.
+Id open_dataset(const std::string& file_path, hid_t file, const std::string& p) {
+  if (!object_exists(file, p)) fail(file_path, p, "no such dataset", false);
+  Id ds(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!ds.ok()) fail(file_path, p, "cannot open dataset");
+  return ds;
+}
+
 template <class T>
 std::vector<T> read_numeric(const std::string& file_path, hid_t file, const std::string& path,
                             std::vector<std::size_t>* dims) {
   silence_hdf5();
   constexpr bool kWantDouble = std::is_same_v<T, double>;
   const std::string p = normalize(path);
-  if (!object_exists(file, p)) fail(file_path, p, "no such dataset", false);
-  Id ds(H5Dopen2(file, p.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.ok()) fail(file_path, p, "cannot open dataset");
+  Id ds = open_dataset(file_path, file, p);
   Id type(H5Dget_type(ds.get()), H5Tclose);
   if (!type.ok()) fail(file_path, p, "cannot read datatype");
   const H5T_class_t cls = H5Tget_class(type.get());
@@ -550,9 +556,7 @@ std::vector<double> H5Reader::read_doubles(const std::string& path,
 std::size_t H5Reader::dataset_size(const std::string& path) const {
   silence_hdf5();
   const std::string p = normalize(path);
-  if (!object_exists(file_, p)) fail(path_, p, "no such dataset", false);
-  Id ds(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.ok()) fail(path_, p, "cannot open dataset");
+  Id ds = open_dataset(path_, file_, p);
   Id space(H5Dget_space(ds.get()), H5Sclose);
   if (!space.ok()) fail(path_, p, "cannot read dataspace");
   return element_count(path_, p, space.get());
@@ -562,9 +566,7 @@ void H5Reader::read_doubles_slice(const std::string& path, std::size_t offset, s
                                   std::vector<double>& out) const {
   silence_hdf5();
   const std::string p = normalize(path);
-  if (!object_exists(file_, p)) fail(path_, p, "no such dataset", false);
-  Id ds(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.ok()) fail(path_, p, "cannot open dataset");
+  Id ds = open_dataset(path_, file_, p);
   Id space(H5Dget_space(ds.get()), H5Sclose);
   if (!space.ok()) fail(path_, p, "cannot read dataspace");
   if (H5Sget_simple_extent_ndims(space.get()) != 1) fail(path_, p, "is not a 1-D dataset", false);
@@ -588,9 +590,7 @@ std::vector<std::int64_t> H5Reader::read_int64s(const std::string& path,
 std::vector<std::string> H5Reader::read_strings(const std::string& path) const {
   silence_hdf5();
   const std::string p = normalize(path);
-  if (!object_exists(file_, p)) fail(path_, p, "no such dataset", false);
-  Id ds(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), H5Dclose);
-  if (!ds.ok()) fail(path_, p, "cannot open dataset");
+  Id ds = open_dataset(path_, file_, p);
   Id type(H5Dget_type(ds.get()), H5Tclose);
   if (!type.ok()) fail(path_, p, "cannot read datatype");
   if (H5Tget_class(type.get()) != H5T_STRING) fail(path_, p, "is not a string dataset", false);
