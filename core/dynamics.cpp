@@ -225,15 +225,10 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
     };
     const Vec3 Jn = J.normalized();
     // The gas spring depends on the stroke only: once per station, not per residual.
-    const OleoForces spring_only = oleo_force(st.oleo, g.stroke, 0.0, 0.0);
+    const OleoForces spring_only = oleo_spring_part(st.oleo, g.stroke);
     auto oleo_at = [&](double qd) {
       const Vec3 bearing = Fg - Fg.dot(Jn) * Jn;
-      const double vel = g.dstroke_dq * qd;
-      OleoForces o = spring_only;
-      o.damping = oleo_damping_force(st.oleo, vel, o.spring);
-      o.friction = oleo_friction_force(st.oleo, vel, bearing.norm());
-      o.total = o.spring + o.damping + o.friction;
-      return o;
+      return oleo_with_rate(st.oleo, spring_only, g.dstroke_dq * qd, bearing.norm());
     };
 
     double qdi = x[kStationRate + i];

@@ -127,16 +127,27 @@ double oleo_friction_force(const OleoParams& params, double velocity_m_s,
                        velocity_m_s);
 }
 
-OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity_m_s,
-                      double bearing_normal_force_n) {
+OleoForces oleo_spring_part(const OleoParams& params, double stroke_m) {
   const SpringValue s = spring(params, stroke_m);
   OleoForces f;
   f.spring = s.force;
   f.stiffness = s.stiffness;
-  f.damping = oleo_damping_force(params, velocity_m_s, s.force);
+  f.total = f.spring;
+  return f;
+}
+
+OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_part, double velocity_m_s,
+                          double bearing_normal_force_n) {
+  OleoForces f = spring_part;
+  f.damping = oleo_damping_force(params, velocity_m_s, f.spring);
   f.friction = oleo_friction_force(params, velocity_m_s, bearing_normal_force_n);
   f.total = f.spring + f.damping + f.friction;
   return f;
+}
+
+OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity_m_s,
+                      double bearing_normal_force_n) {
+  return oleo_with_rate(params, oleo_spring_part(params, stroke_m), velocity_m_s, bearing_normal_force_n);
 }
 
 double oleo_static_stroke(const OleoParams& params, double load_n) {

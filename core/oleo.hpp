@@ -127,6 +127,12 @@ std::optional<std::string> validate(const OleoParams& params);
 // bearing_normal_force_n: the bearings' side-load reaction (its magnitude is used).
 OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity_m_s,
                       double bearing_normal_force_n);
+// oleo_force in two parts, for callers that vary only the rate at one stroke (the force-element
+// station's balance): the spring part (spring, stiffness; total = spring), then the same forces
+// with the rate-dependent damping and friction added to it.
+OleoForces oleo_spring_part(const OleoParams& params, double stroke_m);
+OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_part, double velocity_m_s,
+                          double bearing_normal_force_n);
 
 double oleo_spring_force(const OleoParams& params, double stroke_m);
 double oleo_spring_stiffness(const OleoParams& params, double stroke_m);
