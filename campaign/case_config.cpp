@@ -20,11 +20,11 @@ constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindName
     {"seaway", MotionKind::seaway}, {"measured", MotionKind::measured},
     {"sinusoidal", MotionKind::sinusoidal}}};
 
-// Wave frequencies above this are no ship-motion sea (periods below 0.2 s). The bound keeps the
-// motion evaluator's automatic node interval (0.25 / highest encounter frequency, core/
-// ship_motion.hpp) above ~1e-4 s even at 60 kn, so that its 64-bit node index t / h of any run
-// stays exact; unbounded, a tiny period or a huge omega_max_rad_s overflowed it.
-constexpr double kMaxWaveOmega = 30.0;
+// core::kMaxWaveOmega (no ship-motion sea has periods below 0.2 s) keeps the motion evaluator's
+// automatic node interval (0.25 / highest encounter frequency, core/ship_motion.hpp) above
+// ~1e-4 s even at 60 kn, so that its 64-bit node index t / h of any run stays exact; unbounded, a
+// tiny period or a huge omega_max_rad_s overflowed it. The reader checks it per key first, to
+// name the key; validate(SeawayParams) holds it for every caller.
 // The smallest node interval a case may set (0 = automatic), for the same reason.
 constexpr double kMinNodeInterval = 1e-5;
 
@@ -57,7 +57,6 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) 
   sw.binning = m.optional_enum("binning", FrequencyBinning::equal_energy, kBinningNames);
   sw.omega_min = m.optional_double("omega_min_rad_s", 0.0, Rule::range(0.0, kMaxWaveOmega));
   sw.omega_max = m.optional_double("omega_max_rad_s", 0.0, Rule::range(0.0, kMaxWaveOmega));
-  if (auto e = validate(sw)) m.fail("heading_deg", *e);
   if (!(sw.omega_max > 0)) {  // the spectrum's own upper frequency, as discretize_seaway() takes it
     const double hi = WaveSpectrum(sw.spectrum).energy_quantile(0.999);
     if (!(hi <= kMaxWaveOmega)) {
@@ -68,6 +67,7 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) 
                       number_text(kMaxWaveOmega) + " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
     }
   }
+  if (auto e = validate(sw)) m.fail("heading_deg", *e);
 }
 
 void read_motion(const TomlTableReader& m, CaseSpec& c) {

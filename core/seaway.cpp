@@ -63,6 +63,12 @@ std::optional<std::string> validate(const SeawayParams& p) {
   else if (p.omega_min < 0.0 || p.omega_max < 0.0 ||
            (p.omega_max > 0.0 && p.omega_min >= p.omega_max))
     os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be 0 <= min < max";
+  else if (p.omega_min > kMaxWaveOmega || p.omega_max > kMaxWaveOmega)
+    os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be <= " << kMaxWaveOmega << " rad/s";
+  else if (const double hi = p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999);
+           !(hi <= kMaxWaveOmega))
+    os << "the spectrum's 99.9 % energy frequency is " << hi << " rad/s, above " << kMaxWaveOmega
+       << " rad/s: not a ship-motion sea (or set omega_max)";
   else return std::nullopt;
   return os.str();
 }

@@ -44,6 +44,12 @@ struct SeawayParams {
   std::uint64_t seed = 1;
 };
 
+// Highest wave frequency a ship-motion sea may have (rad/s: periods under 0.2 s). Beyond it the
+// motion evaluator's node index would overflow over a case's duration, and no ship responds.
+inline constexpr double kMaxWaveOmega = 30.0;
+
+// Also bounds the frequency range: omega_min/max <= kMaxWaveOmega, and with omega_max = 0 the
+// spectrum's own 99.9 % energy frequency.
 std::optional<std::string> validate(const SeawayParams& p);
 
 struct WaveComponent {
