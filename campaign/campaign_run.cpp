@@ -554,7 +554,7 @@ std::optional<CaseOutcome> outcome_of_result(const std::string& out, const std::
   const std::int64_t t0 = iso_seconds(since);
   if (t0 < 0 || static_cast<std::int64_t>(st.st_mtim.tv_sec) < t0) return std::nullopt;  // older than the attempt
   try {
-    const H5Reader h5(f);
+    const H5Reader h5(f, H5Open::sealed);
     CaseOutcome o;
     o.termination = h5.read_strings("/summary/termination").at(0);
     o.ok = o.termination == core::termination_name(core::Termination::completed);
@@ -617,19 +617,21 @@ std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store, c
     const std::string f = result_path(out, r.id);
     struct stat st {};
     if (!c || ::stat(f.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) continue;
-    std::string why;
+    std::string why = h5_seal_problem(f);  // before libhdf5 parses a byte of it
     CaseOutcome o;
-    try {
-      const H5Reader h5(f);
-      why = result_file_problem(h5, plan, *c);
-      if (why.empty()) {
-        o.termination = h5.read_strings("/summary/termination").at(0);
-        o.ok = o.termination == core::termination_name(core::Termination::completed);
-        if (!o.ok) o.error = h5.read_strings("/summary/reason").at(0);
-        o.wall_s = h5.attr_double("/run", "wall_s");
+    if (why.empty()) {
+      try {
+        const H5Reader h5(f);
+        why = result_file_problem(h5, plan, *c);
+        if (why.empty()) {
+          o.termination = h5.read_strings("/summary/termination").at(0);
+          o.ok = o.termination == core::termination_name(core::Termination::completed);
+          if (!o.ok) o.error = h5.read_strings("/summary/reason").at(0);
+          o.wall_s = h5.attr_double("/run", "wall_s");
+        }
+      } catch (const std::exception& e) {
+        why = std::string("unreadable (") + e.what() + ")";
       }
-    } catch (const std::exception& e) {
-      why = std::string("unreadable (") + e.what() + ")";
     }
     if (!why.empty()) {
       ++rejected;

@@ -211,7 +211,7 @@ int cmd_report(const std::vector<std::string>& args) {
     std::string h5 = (fs::path(dir) / "post" / "post.h5").string();
     if (!fs::exists(h5)) h5 = (fs::path(dir) / "post.h5").string();  // folders of dicamp 0.1 before the set
     if (!fs::exists(h5)) throw InputError(dir + ": no post/post.h5: run `dicamp post " + dir + " --config post.toml` first or give --config");
-    config = H5Reader(h5).attr_string("/", "post_config_path");
+    config = H5Reader(h5, H5Open::sealed).attr_string("/", "post_config_path");
   }
   const PostConfig cfg = read_post_config(config);
   const PostResult r = run_post(dir, cfg, post_options(vm));

@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <type_traits>
 #include <utility>
 
+#include "campaign/atomic_file.hpp"
 #include "campaign/h5_id.hpp"
 #include "core/error.hpp"
 
@@ -178,7 +180,45 @@ std::vector<std::string> read_string_values(const std::string& file, const std::
   return out;
 }
 
+constexpr std::size_t kSealBytes = 512;  // the smallest user block HDF5 allows
+constexpr const char* kSealFormat = "dicamp-seal 1 fnv1a64:%016llx bytes:%llu\n";
+
+// The user block that seals `image`. HDF5 reserves the block (H5Pset_userblock) but leaves it
+// out of the file image it returns, so the block is written before the image.
+std::vector<char> seal_of(const std::vector<char>& image) {
+  std::vector<char> block(kSealBytes, '\0');
+  const std::uint64_t h = fnv1a64(std::string_view(image.data(), image.size()));
+  std::snprintf(block.data(), kSealBytes, kSealFormat, static_cast<unsigned long long>(h),
+                static_cast<unsigned long long>(image.size()));
+  return block;
+}
+
 }  // namespace
+
+std::string h5_seal_problem(const std::string& path) {
+  std::string bytes;
+  try {
+    bytes = read_input_file(path);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  if (bytes.size() < kSealBytes) return std::to_string(bytes.size()) + " bytes, shorter than its seal";
+  unsigned long long h = 0, n = 0;
+  const std::string head(bytes.data(), ::strnlen(bytes.data(), kSealBytes));
+  char again[kSealBytes] = {};
+  // Parsed, then printed again and compared: scanf alone accepts other whitespace and signs.
+  if (std::sscanf(head.c_str(), "dicamp-seal 1 fnv1a64:%16llx bytes:%llu", &h, &n) != 2 ||
+      std::snprintf(again, sizeof again, kSealFormat, h, n) <= 0 || head != again)
+    return "no dicamp seal in its first 512 bytes (not written by dicamp, written before seals, or damaged there)";
+  const std::size_t body = bytes.size() - kSealBytes;
+  if (n != body)
+    return std::to_string(body) + " bytes after the seal, which records " + std::to_string(n) + " (truncated or extended)";
+  if (fnv1a64(std::string_view(bytes.data() + kSealBytes, body)) != h)
+    return "its bytes fail the seal's checksum (damaged)";
+  for (std::size_t i = head.size(); i < kSealBytes; ++i)
+    if (bytes[i] != '\0') return "bytes after the seal line in its user block (damaged)";
+  return {};
+}
 
 // ---- H5Writer --------------------------------------------------------------------------------
 
@@ -198,7 +238,12 @@ H5Writer::H5Writer(const std::string& path) : path_(path) {
     ::close(std::exchange(fd_, -1));
     fail(path_, "", "cannot create file access property list");
   }
-  file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+  Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+  if (!fcpl.ok() || H5Pset_userblock(fcpl.get(), kSealBytes) < 0) {
+    ::close(std::exchange(fd_, -1));
+    fail(path_, "", "cannot create file creation property list");
+  }
+  file_ = H5Fcreate(path_.c_str(), H5F_ACC_TRUNC, fcpl.get(), fapl.get());
   if (file_ < 0) {
     ::close(std::exchange(fd_, -1));
     fail(path_, "", "cannot create HDF5 file");
@@ -244,18 +289,22 @@ void H5Writer::close() {
     fail(path_, "", "cannot close HDF5 file");
   }
   const int fd = std::exchange(fd_, -1);
-  const char* p = image.data();
-  std::size_t left = image.size();
-  while (left > 0) {
-    const ssize_t n = ::write(fd, p, left);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      const int err = errno;
-      ::close(fd);
-      throw RunError(path_ + ": cannot write HDF5 file: " + std::strerror(err));
+  const std::vector<char> seal = seal_of(image);
+  const std::vector<char>* const parts[] = {&seal, &image};
+  for (const std::vector<char>* part : parts) {
+    const char* p = part->data();
+    std::size_t left = part->size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        const int err = errno;
+        ::close(fd);
+        throw RunError(path_ + ": cannot write HDF5 file: " + std::strerror(err));
+      }
+      p += n;
+      left -= static_cast<std::size_t>(n);
     }
-    p += n;
-    left -= static_cast<std::size_t>(n);
   }
   if (::close(fd) != 0 && errno != EINTR)
     throw RunError(path_ + ": cannot write HDF5 file: " + std::strerror(errno));
@@ -436,8 +485,11 @@ void H5Writer::throw_attr_out_of_range(const std::string& object_path,
 
 // ---- H5Reader --------------------------------------------------------------------------------
 
-H5Reader::H5Reader(const std::string& path) : path_(path) {
+H5Reader::H5Reader(const std::string& path, H5Open open) : path_(path) {
   silence_hdf5();
+  if (open == H5Open::sealed)
+    if (const std::string why = h5_seal_problem(path_); !why.empty())
+      throw RunError(path_ + ": damaged or unsealed: " + why);
   struct stat st {};
   if (::stat(path_.c_str(), &st) != 0)
     fail(path_, "", std::string("cannot open HDF5 file: ") + std::strerror(errno), false);

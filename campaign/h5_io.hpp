@@ -15,6 +15,15 @@
 //   AtomicFile out(path); H5Writer h5(out.temp_path()); ...; h5.close(); out.commit();
 //
 // Object paths are absolute or relative to the root ("a/b" == "/a/b"); "/" is the root group.
+//
+// Seal: every file an H5Writer writes starts with a 512-byte HDF5 user block (HDF5, h5py and
+// h5dump skip it) holding one line, "dicamp-seal 1 fnv1a64:<16 hex> bytes:<n>\n", the FNV-1a 64
+// of the n bytes after the block. A reader that has no other record of a file (a folder
+// without its store, a store being rebuilt) opens it with H5Open::sealed: the whole file is
+// checked before libhdf5 parses any of it, because libhdf5 1.10 is not safe on damaged input
+// (a fuzzed global heap reaches an overlapping memcpy in H5HG_read). The check costs one read
+// of the file (FNV-1a runs at ~1 GB/s); the file is then opened from disk, which is safe while
+// the campaign folder's lock keeps writers out (folder_lock.hpp).
 #pragma once
 
 #include <algorithm>
@@ -100,9 +109,20 @@ class H5Writer {
   int fd_ = -1;             // the file on disk, written by close()
 };
 
+// Why the file at `path` is not an intact sealed file ("" when it is): missing, shorter than
+// its seal says, no seal (not written by dicamp's H5Writer, or before seals), or damaged.
+// Never parses the file with HDF5.
+std::string h5_seal_problem(const std::string& path);
+
+enum class H5Open {
+  trusted,  // the caller has verified the file (a store checksum) or it is the user's own input
+  sealed,   // check the seal first: RunError "<file>: damaged or unsealed: <why>" before HDF5 reads it
+};
+
 class H5Reader {
  public:
-  explicit H5Reader(const std::string& path);  // read-only; RunError if missing or not HDF5
+  // Read-only; RunError if missing, not HDF5, or (H5Open::sealed) its seal does not hold.
+  explicit H5Reader(const std::string& path, H5Open open = H5Open::trusted);
   ~H5Reader();
   H5Reader(const H5Reader&) = delete;
   H5Reader& operator=(const H5Reader&) = delete;

@@ -104,17 +104,27 @@ std::vector<CaseFile> cases_from_store(const std::string& dir, const PostOptions
   return out;
 }
 
-// Without a store: every cases/*.h5, with the weights and exposure written into it.
+// Without a store: every cases/*.h5, with the weights and exposure written into it. No store
+// records their checksums, so each must carry an intact seal (h5_io.hpp) before HDF5 reads it;
+// one that does not is excluded like a damaged result, its weight unknown (NaN).
 std::vector<CaseFile> cases_from_files(const std::string& dir, PostResult& res) {
-  std::vector<CaseFile> out;
+  std::vector<CaseFile> listed, out;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(fs::path(dir) / "cases", ec)) {
     const std::string name = e.path().filename().string();
     if (e.path().extension() != ".h5" || name.find(".tmp-") != std::string::npos) continue;
-    out.push_back({e.path().stem().string(), e.path().string(), -1.0, -1.0});
+    listed.push_back({e.path().stem().string(), e.path().string(), -1.0, -1.0});
   }
-  std::sort(out.begin(), out.end(), [](const CaseFile& a, const CaseFile& b) { return a.id < b.id; });
-  res.cases_total = out.size();
+  std::sort(listed.begin(), listed.end(), [](const CaseFile& a, const CaseFile& b) { return a.id < b.id; });
+  res.cases_total = listed.size();
+  const auto v0 = std::chrono::steady_clock::now();
+  for (CaseFile& f : listed) {
+    if (const std::string why = h5_seal_problem(f.file); !why.empty())
+      res.excluded.push_back({f.id, f.file, why, std::numeric_limits<double>::quiet_NaN()});
+    else
+      out.push_back(std::move(f));
+  }
+  res.verify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - v0).count();
   return out;
 }
 
@@ -437,12 +447,20 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
   return res;
 }
 
+double weight_read_share(const PostResult& r) {
+  if (r.weight_total > 0) return r.weight_read / r.weight_total;
+  return r.excluded.empty() ? 1.0 : std::numeric_limits<double>::quiet_NaN();
+}
+
 std::string excluded_summary(const PostResult& r) {
   if (r.excluded.empty()) return "";
   double w = 0.0;
   for (const auto& e : r.excluded) w += e.weight;
-  char share[64];
-  std::snprintf(share, sizeof share, "%.6g %%", r.weight_total > 0 ? 100.0 * w / r.weight_total : 0.0);
+  char share[96];
+  if (std::isnan(w))  // a folder without a store: the weights are in the files that cannot be read
+    std::snprintf(share, sizeof share, "unknown: no store to plan the weights from");
+  else
+    std::snprintf(share, sizeof share, "%.6g %%", r.weight_total > 0 ? 100.0 * w / r.weight_total : 0.0);
   std::string s = "post: " + std::to_string(r.excluded.size()) + " of " + std::to_string(r.cases_total) +
                   " results damaged or missing (weight share " + share + "), not used:";
   for (const auto& e : r.excluded) s += "\n  " + e.id + " (" + e.file + "): " + e.reason;

@@ -161,13 +161,17 @@ struct PostResult {
 // Reads every finished case of the folder: with a store, the campaign's cases (planned from
 // the campaign file as it now stands: weights, exposure, design life) whose rows are done, each
 // result checked against the store (size, then checksum) before it is read; without a store,
-// cases/*.h5 with the weights they carry. Opens nothing for writing. InputError for an unknown
+// cases/*.h5 with the weights they carry, each checked against its seal (h5_io.hpp) first. Opens nothing for writing. InputError for an unknown
 // channel (checked against the first case), an empty campaign, a missing campaign file.
 PostResult run_post(const std::string& dir, const PostConfig& config, const PostOptions& options = {});
 
 // The damaged-result summary line ("" when none): "post: 2 of 48 results damaged or missing
 // (weight share 4.1667 %), not used: <id> (<file>: <reason>); ...".
 std::string excluded_summary(const PostResult& result);
+
+// The weight share of the cases read (1 without a store and nothing excluded); NaN where it
+// cannot be known: a folder without a store whose excluded files held their own weights.
+double weight_read_share(const PostResult& result);
 
 // Writes the output set <parent>/post/ (CSV, SVG, post.h5, MANIFEST) as a whole: built in a
 // temporary folder beside it and swapped in with one rename, so a killed post leaves the

@@ -284,7 +284,8 @@ std::string manifest(const PostResult& r, const PostConfig& cfg, const std::vect
        "\ncases_failed = " + std::to_string(r.failed.size()) + "\ncases_pending = " + std::to_string(r.pending) +
        "\ncases_excluded = " + std::to_string(r.excluded.size()) +
        "\nresults_not_in_campaign = " + std::to_string(r.not_in_campaign) + "\n";
-  m += "weight_read_share = " + num(r.weight_total > 0 ? r.weight_read / r.weight_total : 1.0) + "\n";
+  const double share = weight_read_share(r);
+  m += "weight_read_share = " + (std::isnan(share) ? std::string("\"unknown\"") : num(share)) + "\n";
   for (const auto& e : r.excluded) m += "excluded = \"" + e.id + ": " + e.reason + "\"\n";
   m += "[files]\n";
   for (const auto& f : files) m += "\"" + fs::path(f).filename().string() + "\" = \"" + file_checksum(f) + "\"\n";
@@ -337,7 +338,7 @@ std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfi
     h5.set_attr("/", "cases_excluded", r.excluded.size());
     h5.set_attr("/", "campaign_file", r.campaign_path);
     h5.set_attr("/", "campaign_hash", r.campaign_hash);
-    h5.set_attr("/", "weight_read_share", r.weight_total > 0 ? r.weight_read / r.weight_total : 1.0);
+    h5.set_attr("/", "weight_read_share", weight_read_share(r));  // NaN: unknown (no store)
     h5.write_strings("/post_toml", {cfg.text});
     for (const auto& s : r.spectra) {
       const std::string g = "/spectra/" + s.channel;
@@ -448,7 +449,7 @@ std::string render_report(const PostResult& r, const PostConfig& cfg) {
                 {"pending cases", std::to_string(r.pending)},
                 {"damaged or missing results (not used)", std::to_string(r.excluded.size())},
                 {"results no longer in the campaign (ignored)", std::to_string(r.not_in_campaign)},
-                {"weight share of the cases read", r.weight_total > 0 ? num(r.weight_read / r.weight_total) : "-"},
+                {"weight share of the cases read", std::isnan(weight_read_share(r)) ? "unknown (no store)" : num(weight_read_share(r))},
                 {"weights and exposure from", r.weights_from_plan ? "the campaign file " + r.campaign_path + " as it is now"
                                                                   : "the result files (no store)"},
                 {"embarked cycles per year", num(r.cycles_per_year)},

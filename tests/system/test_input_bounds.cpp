@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -310,7 +312,9 @@ TEST(InputBounds, LostStoreIsRebuiltFromTheResultFiles) {
   EXPECT_EQ(third.exit_code, 0) << third.err;
   EXPECT_EQ(ran_count(third.out), 2) << third.out;
   EXPECT_TRUE(contains(third.out, "cases/" + files[1] + " not adopted: written for another case id")) << third.out;
-  EXPECT_TRUE(contains(third.out, "cases/" + files[0] + " not adopted: unreadable")) << third.out;
+  EXPECT_TRUE(contains(third.out, "cases/" + files[0] + " not adopted: ")) << third.out;
+  EXPECT_TRUE(contains(third.out, "bytes after the seal, which records")) << third.out;
+  EXPECT_TRUE(contains(third.out, "(truncated or extended); the case runs again")) << third.out;
   EXPECT_EQ(dicamp::campaign::file_checksum(dir + "/out/cases/" + files[2]), sums[files[2]]);
   for (const auto& f : files) EXPECT_TRUE(fs::exists(dir + "/out/cases/" + f));
 }
@@ -327,6 +331,31 @@ TEST(InputBounds, DamagedResultValuesAreNotAdopted) {
   ASSERT_NE(at, std::string::npos);
   ASSERT_EQ(bytes.find("completed", at + 1), std::string::npos);
   bytes[at + 8] = 'x';
+  std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes;
+  remove_store(dir + "/out");
+  const CliResult r = run_dicamp("run c.toml --out out -j 1", dir);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(ran_count(r.out), 1) << r.out;
+  EXPECT_TRUE(contains(r.out, "not adopted: its bytes fail the seal's checksum (damaged)")) << r.out;
+}
+
+// Beneath the seal, the content digest: a damaged value whose file was sealed again (written
+// here by an independent FNV-1a of the seal's documented form) is still not adopted.
+TEST(InputBounds, ResealedDamagedResultIsNotAdopted) {
+  const std::string dir = scratch_dir("bounds_reseal");
+  write_text(dir + "/c.toml", tiny_campaign("reseal", 1, 1, 1.0));
+  ASSERT_EQ(run_dicamp("run c.toml --out out -j 1", dir).exit_code, 0);
+  const std::string f = dir + "/out/cases/" + result_files(dir + "/out").at(0);
+  std::string bytes = slurp(f);
+  const auto at = bytes.find("completed");
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 8] = 'x';
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 512; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
+  char seal[512] = {};
+  std::snprintf(seal, sizeof seal, "dicamp-seal 1 fnv1a64:%016llx bytes:%llu\n", static_cast<unsigned long long>(h),
+                static_cast<unsigned long long>(bytes.size() - 512));
+  bytes.replace(0, 512, seal, 512);
   std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes;
   remove_store(dir + "/out");
   const CliResult r = run_dicamp("run c.toml --out out -j 1", dir);

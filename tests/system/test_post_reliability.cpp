@@ -110,7 +110,7 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 }  // namespace
 
 // One byte flipped in a dataset (the stored case text), in an attribute (the case id's value),
-// in the superblock; the file truncated; the file deleted: post and report name the case and
+// in the superblock, in the seal (h5_io.hpp); the file truncated; the file deleted: post and report name the case and
 // the reason and exit 1, writing nothing; with --allow-missing they use the rest and state the
 // excluded share. The untouched folder's tables are never silently replaced by other ones.
 TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
@@ -127,7 +127,8 @@ TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
   const Fault faults[] = {
       {"dataset byte", [](const std::string& f) { flip_byte(f, offset_of(f, "[case]") + 2); }},
       {"attribute byte", [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
-      {"superblock byte", [](const std::string& f) { flip_byte(f, 9); }},
+      {"superblock byte", [](const std::string& f) { flip_byte(f, offset_of(f, "\x89HDF") + 9); }},
+      {"seal byte", [](const std::string& f) { flip_byte(f, offset_of(f, "fnv1a64:") + 8); }},
       {"truncated", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) / 2); }},
       {"deleted", [](const std::string& f) { fs::remove(f); }},
   };
@@ -159,6 +160,54 @@ TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
     const auto ar = run_dicamp("report '" + out + "' -o '" + out + "/r.html' --config '" + post_toml + "' --allow-missing");
     EXPECT_EQ(ar.exit_code, 0) << ar.err;
     EXPECT_NE(slurp(out + "/r.html").find("Damaged or missing results"), std::string::npos);
+  }
+}
+
+// A folder without its store (cases/ copied on its own): no store checksum to check against, so
+// each file's seal is checked before libhdf5 reads any of it (libhdf5 1.10 is not safe on
+// damaged files: see the result_h5 fuzz regression). The same faults are named and exit 1;
+// with --allow-missing the excluded weight share is stated as unknown (the weights are in the
+// files that cannot be read).
+TEST(PostReliability, DamagedResultsWithoutAStoreAreNamedNeverRead) {
+  const std::string root = scratch_dir("post_damaged_storeless");
+  const std::string cfg = copy_configs(root);
+  const std::string post_toml = cfg + "/post_quickstart.toml";
+  copy_of_quickstart_run(root + "/run");
+  fs::create_directories(root + "/ref");
+  fs::copy(root + "/run/cases", root + "/ref/cases", fs::copy_options::recursive);
+  ASSERT_EQ(run_dicamp("post '" + root + "/ref' --config '" + post_toml + "'").exit_code, 0);
+  const auto ref_tables = tables(root + "/ref/post");
+  struct Fault {
+    const char* name;
+    void (*apply)(const std::string& file);
+  };
+  const Fault faults[] = {
+      {"dataset byte", [](const std::string& f) { flip_byte(f, offset_of(f, "[case]") + 2); }},
+      {"attribute byte", [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
+      {"superblock byte", [](const std::string& f) { flip_byte(f, offset_of(f, "\x89HDF") + 9); }},
+      {"seal byte", [](const std::string& f) { flip_byte(f, offset_of(f, "fnv1a64:") + 8); }},
+      {"truncated", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) / 2); }},
+      {"last byte dropped", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) - 1); }},
+  };
+  int n = 0;
+  for (const Fault& fault : faults) {
+    SCOPED_TRACE(fault.name);
+    const std::string out = root + "/f" + std::to_string(n++);
+    fs::copy(root + "/ref", out, fs::copy_options::recursive);
+    const std::string victim = first_result(out);
+    const std::string id = fs::path(victim).stem().string();
+    fault.apply(victim);
+    const auto before = snapshot(out + "/post");
+    const auto p = run_dicamp("post '" + out + "' --config '" + post_toml + "'");
+    EXPECT_EQ(p.exit_code, 1) << p.out << p.err;
+    EXPECT_NE(p.err.find(id), std::string::npos) << p.err;
+    EXPECT_NE(p.err.find("damaged or missing"), std::string::npos) << p.err;
+    EXPECT_EQ(snapshot(out + "/post"), before) << "post must not write when a result is damaged";
+    const auto a = run_dicamp("post '" + out + "' --config '" + post_toml + "' --allow-missing");
+    EXPECT_EQ(a.exit_code, 0) << a.out << a.err;
+    EXPECT_NE(a.err.find("weight share unknown"), std::string::npos) << a.err;
+    EXPECT_NE(slurp(out + "/post/MANIFEST").find("weight_read_share = \"unknown\""), std::string::npos);
+    EXPECT_NE(tables(out + "/post"), ref_tables) << "one case fewer must change the tables (and say so)";
   }
 }
 

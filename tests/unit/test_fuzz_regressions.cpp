@@ -1,8 +1,9 @@
 // Every input the fuzz targets (tests/fuzz, README "Fuzzing") crashed on, and every seed, run
-// through the same loader in the normal build: each must load or be rejected with an InputError.
+// through the same loader in the normal build: each must load or be rejected with an InputError
+// (a result file: or a RunError naming it, as post reports a damaged result with exit 1).
 //
 //   tests/fuzz/regressions/<target>/<name>          a minimised crashing input
-//   tests/fuzz/regressions/<target>/<name>.expect   optional: a substring the InputError must
+//   tests/fuzz/regressions/<target>/<name>.expect   optional: a substring the error must
 //                                                   contain (file:line: key), for bugs whose
 //                                                   unfixed form does not crash without a
 //                                                   sanitizer (garbage loaded, UB)
@@ -76,6 +77,13 @@ std::string check(Target t, const Workspace& ws, const fs::path& input, const st
     if (must_load) return std::string("a valid input, rejected: ") + e.what();
     if (expect.empty() || std::string(e.what()).find(expect) != std::string::npos) return {};
     return std::string("InputError without '") + expect + "': " + e.what();
+  } catch (const dicamp::RunError& e) {
+    // A damaged result file is a run-time failure (exit 1), not bad input: it must name the file.
+    const std::string what = e.what(), name = fs::path(info(t).file_name).stem().string();
+    if (must_load) return std::string("a valid input, failed: ") + what;
+    if (what.find(name) == std::string::npos) return "RunError not naming " + name + ": " + what;
+    if (expect.empty() || what.find(expect) != std::string::npos) return {};
+    return std::string("RunError without '") + expect + "': " + what;
   } catch (const std::exception& e) {
     return std::string("uncaught ") + typeid(e).name() + ": " + e.what();
   } catch (...) {

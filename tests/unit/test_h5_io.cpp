@@ -3,6 +3,9 @@
 #include "tests/support/input_error.hpp"
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -267,4 +270,62 @@ TEST(H5Io, DiskFullIsReportedByCloseWithTheOsReason) {
     H5Writer d("/dev/full");
     d.write("/x", std::vector<double>(10, 1.0));
   });
+}
+
+// The seal (h5_io.hpp): its line is the documented form, checked here with an FNV-1a 64 of the
+// bytes after the user block computed independently of atomic_file.cpp; the file still opens
+// in HDF5 (the user block is reserved, not a prefix HDF5 does not know of); any one byte
+// flipped, anywhere, and any truncation are found without HDF5 parsing the file.
+TEST(H5Io, EveryFileIsSealedAndAnyDamageIsFoundBeforeHdf5ReadsIt) {
+  const std::string path = scratch("sealed.h5");
+  {
+    H5Writer h5(path);
+    const std::vector<double> v{1.0, 2.0, 3.0};
+    h5.write("/g/x", v);
+    h5.set_attr("/", "case_id", "0123456789abcdef");
+    h5.close();
+  }
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 512u);
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (std::size_t i = 512; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
+  char line[128];
+  std::snprintf(line, sizeof line, "dicamp-seal 1 fnv1a64:%016llx bytes:%zu\n", static_cast<unsigned long long>(h),
+                bytes.size() - 512);
+  EXPECT_EQ(std::string(bytes.data(), std::strlen(line)), line);
+  EXPECT_EQ(bytes.compare(512, 4, "\x89HDF"), 0) << "the superblock follows the 512-byte user block";
+  EXPECT_EQ(h5_seal_problem(path), "");
+  EXPECT_EQ(H5Reader(path, H5Open::sealed).read_doubles("/g/x").size(), 3u);
+
+  const std::string damaged = scratch("sealed_damaged.h5");
+  auto write_bytes = [&](const std::string& b) {
+    std::ofstream(damaged, std::ios::binary | std::ios::trunc) << b;
+  };
+  // Every byte of the seal line and a stride through the rest (each flip alone).
+  std::size_t flips = 0;
+  for (std::size_t i = 0; i < bytes.size(); i += (i < std::strlen(line) ? 1 : 97)) {
+    std::string b = bytes;
+    b[i] = static_cast<char>(b[i] ^ 0x01);
+    write_bytes(b);
+    EXPECT_NE(h5_seal_problem(damaged), "") << "byte " << i;
+    ++flips;
+  }
+  EXPECT_GT(flips, 100u);
+  std::string b = bytes;
+  b[std::strlen(line) + 5] = 'x';  // inside the user block, after the line
+  write_bytes(b);
+  EXPECT_TRUE(contains(h5_seal_problem(damaged), "after the seal line")) << h5_seal_problem(damaged);
+  write_bytes(bytes.substr(0, bytes.size() - 1));
+  EXPECT_TRUE(contains(h5_seal_problem(damaged), "truncated or extended"));
+  write_bytes(bytes.substr(0, 100));
+  EXPECT_TRUE(contains(h5_seal_problem(damaged), "shorter than its seal"));
+  write_bytes(bytes.substr(512));  // a plain HDF5 file: readable as trusted, refused as sealed
+  EXPECT_TRUE(contains(h5_seal_problem(damaged), "no dicamp seal"));
+  EXPECT_EQ(H5Reader(damaged).read_doubles("/g/x").size(), 3u);
+  const std::string e = run_error([&] { H5Reader r(damaged, H5Open::sealed); });
+  EXPECT_TRUE(contains(e, damaged + ": damaged or unsealed: no dicamp seal")) << e;
 }
