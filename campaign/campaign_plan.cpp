@@ -1,5 +1,7 @@
 #include "campaign/campaign_plan.hpp"
 
+#include "campaign/physical_ranges.hpp"
+
 // toml++ is configured by its CMake target for every source of dicamp_campaign (see
 // toml_reader.cpp for the checks); the planner needs raw nodes to copy override values.
 #include <toml++/toml.h>
@@ -180,6 +182,9 @@ class Planner {
   std::string map_error(const std::string& msg, const std::string& vpath, const std::string& prefix,
                         const std::map<std::string, Origin>& origins) const;
   Origin template_origin(const std::string& key) const;
+  bool template_sets(const Override& o) const;
+  void validate_template_values(const std::vector<const Override*>& applied, const std::string& air_text,
+                                const std::string& ship_text);
 
   std::string path_;
   PlanOptions options_;
@@ -197,6 +202,7 @@ class Planner {
   std::vector<std::vector<bool>> level_validated_;
   std::vector<bool> phase_validated_;
   bool derived_checked_ = false;
+  bool template_checked_ = false;
   std::string scratch_;
 };
 
@@ -256,12 +262,12 @@ void Planner::read_header(const TomlTableReader& root) {
   const TomlTableReader c = root.required_table("campaign");
   plan_.name = c.required_name("name");  // cases are "<name>/<id>": no '/', at most 64 characters
   plan_.seed = static_cast<std::uint64_t>(c.optional_int64("seed", 1, Rule::non_negative()));
-  plan_.cycles_per_year = c.optional_double("cycles_per_year", 480.0, Rule::positive());
-  plan_.design_life_cycles = c.optional_double("design_life_cycles", 12000.0, Rule::positive());
+  plan_.cycles_per_year = c.optional_double("cycles_per_year", 480.0, ranges::cycles_per_year());
+  plan_.design_life_cycles = c.optional_double("design_life_cycles", 12000.0, ranges::design_life_cycles());
   plan_.fatigue_channels = c.optional_string("fatigue_channels", "");
-  plan_.fatigue_gate = c.optional_double("fatigue_gate", 0.0, Rule::non_negative());
+  plan_.fatigue_gate = c.optional_double("fatigue_gate", 0.0, ranges::channel_magnitude());
   plan_.timeseries_channels = c.optional_string("timeseries_channels", "");
-  plan_.peak_window_s = c.optional_double("peak_window_s", 0.0, Rule::non_negative());
+  plan_.peak_window_s = c.optional_double("peak_window_s", 0.0, ranges::duration_or_zero_s());
   plan_.peak_channels = c.optional_string("peak_channels", "");
   if (plan_.peak_window_s > 0 && plan_.peak_channels.empty())
     c.fail("peak_channels", "missing: peak_window_s needs the channels whose peaks the windows frame");
@@ -271,8 +277,8 @@ void Planner::read_header(const TomlTableReader& root) {
     Limit lim;
     lim.channels = l.required_string("channels");
     if (!l.has("min") && !l.has("max")) l.fail("max", "missing required key (a limit needs min or max)");
-    lim.min = l.optional_double("min", lim.min);
-    lim.max = l.optional_double("max", lim.max);
+    lim.min = l.optional_double("min", lim.min, ranges::channel_value());
+    lim.max = l.optional_double("max", lim.max, ranges::channel_value());
     if (lim.min > lim.max) l.fail("min", "must not exceed max");
     plan_.limits.push_back(lim);
   }
@@ -284,10 +290,10 @@ void Planner::read_header(const TomlTableReader& root) {
     for (const auto& other : plan_.derived)
       if (other.name == dc.name) d.fail("name", "duplicate derived channel name");
     dc.unit = d.optional_string("unit", "1");
-    dc.offset = d.optional_double("offset", 0.0);
-    dc.gate = d.optional_double("gate", 0.0, Rule::non_negative());
+    dc.offset = d.optional_double("offset", 0.0, ranges::channel_value());
+    dc.gate = d.optional_double("gate", 0.0, ranges::channel_magnitude());
     const TomlTableReader terms = d.required_table("terms");
-    for (const std::string& k : terms.keys()) dc.terms.emplace_back(k, terms.required_double(k));
+    for (const std::string& k : terms.keys()) dc.terms.emplace_back(k, terms.required_double(k, ranges::channel_value()));
     if (dc.terms.empty()) d.fail("terms", "needs at least one \"channel\" = factor");
     dc.where = d.file() + ":" + std::to_string(d.line_of("terms")) + ": " + d.dotted("terms");
     plan_.derived.push_back(std::move(dc));
@@ -356,7 +362,7 @@ void Planner::read_phases(const TomlTableReader& root) {
     ph.name = t.required_string("name");
     for (const auto& other : phases_)
       if (other.name == ph.name) t.fail("name", "duplicate phase name");
-    ph.time_s = t.required_double("time_s", Rule::positive());
+    ph.time_s = t.required_double("time_s", ranges::phase_time_s());
     (void)t.has("set");
     (void)t.has("scale");
     ph.overrides = read_overrides(raw->get(i)->as_table(), t.prefix(), t.line());
@@ -596,8 +602,10 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   toml::table cas = *template_;
   std::optional<toml::table> air, ship;
   std::map<std::string, Origin> origins;
+  std::vector<const Override*> applied;
   auto apply_all = [&](const std::vector<Override>& list) {
     for (const Override& o : list) {
+      applied.push_back(&o);
       if (auto it = origins.find(o.target); it != origins.end())
         fail_at(path_, o.origin, "contradicts " + it->second.display + " (line " +
                                      std::to_string(it->second.line) + "): both set " + o.target +
@@ -675,8 +683,58 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
     for (std::size_t a = 0; a < axes_.size(); ++a)
       if (chosen[a] >= 0) level_validated_[a][static_cast<std::size_t>(chosen[a])] = true;
   }
+  if (options_.validate && !template_checked_) {
+    validate_template_values(applied, air_text, ship_text);
+    template_checked_ = true;
+  }
   by_id_.emplace(id_hex, plan_.cases.size());
   plan_.cases.push_back(std::move(pc));
+}
+
+// True if the template itself gives the value that case-file override `o` replaces.
+bool Planner::template_sets(const Override& o) const {
+  if (o.file != 0) return false;
+  const toml::node* n = template_;
+  for (const PathPart& p : o.parts) {
+    const toml::table* t = n ? n->as_table() : nullptr;
+    n = t ? t->get(p.key) : nullptr;
+    if (n && p.index >= 0) {
+      const toml::array* a = n->as_array();
+      n = a && static_cast<std::size_t>(p.index) < a->size() ? a->get(static_cast<std::size_t>(p.index)) : nullptr;
+    }
+    if (!n) return false;
+  }
+  return true;
+}
+
+// A template value that every phase or level replaces reaches no case, so the covering set
+// never reads it; it is still a number in the file, and a wrong one (NaN, 1e308) is bad input.
+// The first case is read again with the template's own values where it has them (the
+// overrides only where it has none): an error names the template's line.
+void Planner::validate_template_values(const std::vector<const Override*>& applied,
+                                       const std::string& air_text, const std::string& ship_text) {
+  toml::table cas = *template_;
+  bool shadowed = false;
+  std::map<std::string, Origin> origins;
+  for (const Override* o : applied) {
+    if (template_sets(*o)) {
+      shadowed = true;
+      continue;
+    }
+    if (o->file == 0) {
+      apply(cas, *o);
+      origins[o->target] = o->origin;
+    } else {
+      origins[o->target] = o->origin;
+    }
+  }
+  if (!shadowed) return;  // the first case read the template's values already
+  toml::table& c = *cas["case"].as_table();
+  c.insert_or_assign("name", plan_.name + "/template");
+  c.insert_or_assign("seed", static_cast<std::int64_t>(1));
+  if (!air_text.empty()) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
+  if (!ship_text.empty()) c.insert_or_assign("ship", std::string(kShipPlaceholder));
+  validate_case(serialize(cas), air_text, ship_text, origins);
 }
 
 // Rewrites "<vpath>:<line>: <key> = v: rule" from the case reader into the campaign file's

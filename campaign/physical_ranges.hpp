@@ -118,6 +118,35 @@ inline Rule slide_threshold_m() { return positive_up_to(100.0); }
 inline Rule slack_m() { return Rule::range(0.0, 100.0); }
 inline Rule peak_window_s() { return Rule::range(0.0, 1e6); }
 
+// ---- campaign -----------------------------------------------------------------------------
+// Embarked on-deck cycles a year: up to 1e6 (one every 30 s, day and night; a busy ship has
+// thousands). Over the design life: up to 1e9 (1e6 a year for a thousand years).
+inline Rule cycles_per_year() { return positive_up_to(1e6); }
+inline Rule design_life_cycles() { return positive_up_to(1e9); }
+// Time of an operating phase per on-deck cycle: up to 1e7 s (115 days on deck per cycle).
+inline Rule phase_time_s() { return positive_up_to(1e7); }
+// A channel value in its SI unit (limits, derived-channel factors and offsets): no channel of
+// the model reaches 1e15 (forces are below 1e9 N, stresses below 1e12 Pa, lengths below 1e3 m).
+// A wider value is a typo, or a limit meant to be off, which is written by leaving it out.
+inline Rule channel_value() { return Rule::range(-1e15, 1e15); }
+inline Rule channel_magnitude() { return Rule::range(0.0, 1e15); }
+inline Rule duration_or_zero_s() { return Rule::range(0.0, 1e6); }
+
+// ---- post (S-N curves, hotspots, envelopes) -------------------------------------------------
+// Stresses up to 1e12 Pa (1000 GPa: above the strength of any engineering material).
+inline Rule stress_pa() { return positive_up_to(1e12); }
+inline Rule stress_or_zero_pa() { return Rule::range(0.0, 1e12); }
+inline Rule stress_offset_pa() { return Rule::range(-1e12, 1e12); }
+// Cycle counts on an S-N curve: 1 to 1e15 (beyond any gigacycle test).
+inline Rule sn_cycles() { return Rule::range(1.0, 1e15); }
+inline Rule sn_cycles_or_zero() { return Rule::range(0.0, 1e15); }
+// S-N slopes (Basquin exponents): up to 100 (steel 3-20; above 100 the curve is flat).
+inline Rule sn_slope() { return positive_up_to(100.0); }
+// Stress per channel unit (Pa per N, per Pa, per m): up to 1e12 either sign.
+inline Rule stress_factor() { return Rule::range(-1e12, 1e12); }
+// Fatigue modifiers (surface, size, ... factors) and the life reduction: up to 1000.
+inline Rule fatigue_factor() { return positive_up_to(1e3); }
+
 // ---- solver --------------------------------------------------------------------------------
 inline Rule h_initial_s() { return positive_up_to(1.0); }
 inline Rule h_min_s() { return Rule::range(1e-15, 1.0); }

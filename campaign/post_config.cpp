@@ -9,6 +9,7 @@
 
 #include "campaign/csv_io.hpp"
 #include "campaign/post.hpp"
+#include "campaign/physical_ranges.hpp"
 #include "campaign/toml_reader.hpp"
 #include "core/error.hpp"
 
@@ -66,8 +67,8 @@ constexpr std::size_t kMaxNameLength = 64;
 BinSpec read_bins(const TomlTableReader& parent, std::string_view key) {
   const TomlTableReader b = parent.required_table(key);
   BinSpec s;
-  s.lo = b.required_double("lo");
-  s.hi = b.required_double("hi");
+  s.lo = b.required_double("lo", ranges::channel_value());
+  s.hi = b.required_double("hi", ranges::channel_value());
   s.n = static_cast<int>(b.required_int64("n", Rule::range(1, kMaxBins)));
   if (!(s.hi > s.lo)) b.fail("hi", "must be > lo");
   return s;
@@ -133,14 +134,14 @@ PostSnCurve read_sn(const TomlTableReader& t) {
   const std::string form = t.required_string("form");
   SnTailParams tail;
   tail.kind = t.optional_enum("tail", SnTail::extrapolate, kTailNames);
-  tail.endurance_stress_pa = t.optional_double("endurance_stress_pa", 0.0);
-  tail.cutoff_cycles = t.optional_double("cutoff_cycles", 0.0);
+  tail.endurance_stress_pa = t.optional_double("endurance_stress_pa", 0.0, ranges::stress_or_zero_pa());
+  tail.cutoff_cycles = t.optional_double("cutoff_cycles", 0.0, ranges::sn_cycles_or_zero());
   if (form == "basquin") {
     BasquinParams p;
-    p.stress_pa = t.required_double("stress_pa");
-    p.cycles = t.required_double("cycles");
-    p.slopes = t.double_array("slopes");
-    p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles") : std::vector<double>{};
+    p.stress_pa = t.required_double("stress_pa", ranges::stress_pa());
+    p.cycles = t.required_double("cycles", ranges::sn_cycles());
+    p.slopes = t.double_array("slopes", 0, ranges::sn_slope());
+    p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles", 0, ranges::sn_cycles()) : std::vector<double>{};
     p.tail = tail;
     check(t, validate(p, t.prefix()));
     c.curve = make_sn_curve(p);
@@ -158,8 +159,8 @@ PostSnCurve read_sn(const TomlTableReader& t) {
       }
       if (auto e = validate(p, t.prefix())) t.fail("file", file + ": " + *e);
     } else {
-      p.stress_pa = t.double_array("stress_pa");
-      p.cycles = t.double_array("cycles");
+      p.stress_pa = t.double_array("stress_pa", 0, ranges::stress_pa());
+      p.cycles = t.double_array("cycles", 0, ranges::sn_cycles());
       check(t, validate(p, t.prefix()));
     }
     c.curve = make_sn_curve(p);
@@ -168,15 +169,15 @@ PostSnCurve read_sn(const TomlTableReader& t) {
   }
   if (const auto m = t.optional_table("modifiers")) {
     SnModifiers& d = c.modifiers;
-    d.surface = m->optional_double("surface", 1.0);
-    d.size = m->optional_double("size", 1.0);
-    d.impact = m->optional_double("impact", 1.0);
-    d.reliability = m->optional_double("reliability", 1.0);
-    d.temperature = m->optional_double("temperature", 1.0);
-    d.corrosion = m->optional_double("corrosion", 1.0);
-    d.flaw = m->optional_double("flaw", 1.0);
-    d.life_reduction = m->optional_double("life_reduction", 1.0);
-    d.life_reduction_below_cycles = m->optional_double("life_reduction_below_cycles", 1e4);
+    d.surface = m->optional_double("surface", 1.0, ranges::fatigue_factor());
+    d.size = m->optional_double("size", 1.0, ranges::fatigue_factor());
+    d.impact = m->optional_double("impact", 1.0, ranges::fatigue_factor());
+    d.reliability = m->optional_double("reliability", 1.0, ranges::fatigue_factor());
+    d.temperature = m->optional_double("temperature", 1.0, ranges::fatigue_factor());
+    d.corrosion = m->optional_double("corrosion", 1.0, ranges::fatigue_factor());
+    d.flaw = m->optional_double("flaw", 1.0, ranges::fatigue_factor());
+    d.life_reduction = m->optional_double("life_reduction", 1.0, ranges::fatigue_factor());
+    d.life_reduction_below_cycles = m->optional_double("life_reduction_below_cycles", 1e4, ranges::sn_cycles());
     d.join = m->optional_enum("join", LifeReductionJoin::fade, kJoinNames);
     check(*m, validate(d, m->prefix()));
   }
@@ -193,9 +194,9 @@ PostConfig read_post_config(const std::string& path) {
   const TomlTableReader root = doc.root();
   if (const auto p = root.optional_table("post")) {
     cfg.residual = p->optional_enum("residual", ResidualMode::half_cycles, kResidualNames);
-    if (p->has("cycles_per_year")) cfg.cycles_per_year = p->required_double("cycles_per_year", Rule::positive());
+    if (p->has("cycles_per_year")) cfg.cycles_per_year = p->required_double("cycles_per_year", ranges::cycles_per_year());
     if (p->has("design_life_cycles"))
-      cfg.design_life_cycles = p->required_double("design_life_cycles", Rule::positive());
+      cfg.design_life_cycles = p->required_double("design_life_cycles", ranges::design_life_cycles());
     cfg.worst_cases = static_cast<int>(p->optional_int64("worst_cases", 10, Rule::range(0, 10000)));
   }
   for (const TomlTableReader& t : root.table_array("spectrum")) {
@@ -226,8 +227,8 @@ PostConfig read_post_config(const std::string& path) {
     check_unique(t, "name", cfg.hotspots, h.name, "hotspot");
     h.channel = t.required_string("channel");
     h.where = where(t, "channel");
-    h.pa_per_unit = t.optional_double("pa_per_unit", 1.0);
-    h.offset_pa = t.optional_double("offset_pa", 0.0);
+    h.pa_per_unit = t.optional_double("pa_per_unit", 1.0, ranges::stress_factor());
+    h.offset_pa = t.optional_double("offset_pa", 0.0, ranges::stress_offset_pa());
     if (h.pa_per_unit == 0.0) t.fail("pa_per_unit", "must not be 0");
     const std::string sn = t.required_string("sn_curve");
     bool found = false;
@@ -240,14 +241,14 @@ PostConfig read_post_config(const std::string& path) {
     }
     const TomlTableReader m = t.required_table("mean_stress");
     h.mean_stress.rule = m.required_enum("rule", kRuleNames);
-    h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0);
-    h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0);
+    h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0, ranges::stress_or_zero_pa());
+    h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0, ranges::stress_or_zero_pa());
     h.mean_stress.compressive = m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
     check(m, validate(h.mean_stress, m.prefix()));
     if (const auto d = t.optional_table("del")) {
       DamageEquivalentParams p;
-      p.slope = d->required_double("slope", Rule::positive());
-      p.reference_cycles = d->required_double("reference_cycles", Rule::positive());
+      p.slope = d->required_double("slope", ranges::sn_slope());
+      p.reference_cycles = d->required_double("reference_cycles", ranges::sn_cycles());
       h.del = p;
     }
     cfg.hotspots.push_back(std::move(h));
@@ -276,7 +277,7 @@ PostConfig read_post_config(const std::string& path) {
       e.channel = t.required_string("channel");
       e.where = where(t, "channel");
       e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
-      e.allowable = t.required_double("allowable");
+      e.allowable = t.required_double("allowable", ranges::channel_value());
     }
     e.headings = read_headings(t);
     e.speeds.min_kn = t.optional_double("speed_min_kn", 0.0, Rule::range(-100.0, 100.0));

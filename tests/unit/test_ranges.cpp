@@ -14,7 +14,9 @@
 #include <vector>
 
 #include "campaign/aircraft_config.hpp"
+#include "campaign/campaign_plan.hpp"
 #include "campaign/case_config.hpp"
+#include "campaign/post.hpp"
 #include "campaign/physical_ranges.hpp"
 #include "campaign/ship_config.hpp"
 #include "campaign/toml_reader.hpp"
@@ -93,7 +95,6 @@ void check_every_number(const std::string& source, const std::string& name,
                         const std::function<void(const std::string&)>& load,
                         const std::function<void(std::vector<std::string>&)>& prepare = {}) {
   const std::string dir = std::string(DICAMP_TEST_TMP) + "/ranges_" + name;
-  fs::remove_all(dir);
   fs::create_directories(dir);
   std::vector<std::string> base = lines_of(source);
   if (prepare) prepare(base);
@@ -169,6 +170,32 @@ TEST(PhysicalRanges, EveryNumberOfTheCaseFilesIsBounded) {
     };
     check_every_number(f, "case", [](const std::string& p) { (void)load_case_file(p); }, absolute);
   }
+}
+
+// A folder where a copy of a file of configs/ finds what it refers to (aircraft/, ships/,
+// cases/ and the RAO tables, by symbolic links).
+void link_configs(const std::string& dir) {
+  fs::create_directories(dir);
+  for (const char* sub : {"aircraft", "ships", "cases", "rao"}) {
+    const fs::path from = fs::path(kRoot) / "configs" / sub;
+    if (fs::exists(from) && !fs::exists(fs::path(dir) / sub)) fs::create_directory_symlink(from, fs::path(dir) / sub);
+  }
+}
+
+// Campaign files: [campaign] exposure and seed, limits, derived channels, phase times, axis
+// values and probabilities, and the case template (through the case reader).
+TEST(PhysicalRanges, EveryNumberOfTheCampaignFilesIsBounded) {
+  for (const char* name : {"quickstart.toml", "probe_fatigue.toml"}) {
+    const std::string f = kRoot + "/configs/" + name;
+    link_configs(std::string(DICAMP_TEST_TMP) + "/ranges_campaign");
+    check_every_number(f, "campaign", [](const std::string& p) { (void)plan_campaign(p); });
+  }
+}
+
+// Post files: S-N curves, hotspot factors, worst-case count, bins.
+TEST(PhysicalRanges, EveryNumberOfThePostFilesIsBounded) {
+  for (const char* name : {"post_quickstart.toml", "post_probe_fatigue.toml"})
+    check_every_number(kRoot + "/configs/" + name, "post", [](const std::string& p) { (void)read_post_config(p); });
 }
 
 // The ranges themselves: the bound values of the issue, and the message form.
