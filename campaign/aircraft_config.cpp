@@ -1,6 +1,7 @@
 #include "campaign/aircraft_config.hpp"
 
 #include "campaign/physical_ranges.hpp"
+#include "campaign/atomic_file.hpp"
 #include "campaign/toml_reader.hpp"
 #include "core/error.hpp"
 
@@ -211,7 +212,12 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
 }
 
 std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path) {
-  const TomlDocument doc = TomlDocument::parse_file(path);
+  return load_aircraft_config_text(read_input_file(path), path);
+}
+
+std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(const std::string& text,
+                                                                     const std::string& path) {
+  const TomlDocument doc = TomlDocument::parse_string(text, path);
   const TomlTableReader root = doc.root();
   auto m = std::make_shared<core::AircraftModel>(read_aircraft(root));
   root.finish();

@@ -203,7 +203,6 @@ class Planner {
   std::vector<bool> phase_validated_;
   bool derived_checked_ = false;
   bool template_checked_ = false;
-  std::string scratch_;
 };
 
 Override Planner::make_override(std::string target, std::string display, int line,
@@ -335,6 +334,9 @@ void Planner::read_template(const TomlTableReader& root) {
   };
   load("aircraft", base_aircraft_, aircraft_file_, base_aircraft_hash_);
   load("ship", base_ship_, ship_file_, base_ship_hash_);
+  const std::string by = " (resolved by " + fs::path(path_).filename().string() + ")";
+  plan_.aircraft_virtual_path = aircraft_file_ + by;
+  plan_.ship_virtual_path = ship_file_ + by;
 }
 
 Origin Planner::template_origin(const std::string& key) const {
@@ -766,30 +768,13 @@ std::string Planner::map_error(const std::string& msg, const std::string& vpath,
 void Planner::validate_case(const std::string& case_text, const std::string& air_text,
                             const std::string& ship_text,
                             const std::map<std::string, Origin>& origins) {
-  std::string air_path, ship_path;
-  if (!air_text.empty() || !ship_text.empty()) {
-    if (scratch_.empty()) {
-      scratch_ = (fs::temp_directory_path() / ("dicamp-plan-" + std::to_string(::getpid()) + "-" +
-                                               hex16(fnv1a64(path_))))
-                     .string();
-      fs::create_directories(scratch_);
-    }
-    if (!air_text.empty()) {
-      air_path = scratch_ + "/aircraft.toml";
-      write_file_atomically(air_path, air_text);
-    }
-    if (!ship_text.empty()) {
-      ship_path = scratch_ + "/ship.toml";
-      write_file_atomically(ship_path, ship_text);
-    }
-  }
-  PlannedCase tmp;
-  tmp.case_text = case_text;
-  const std::string text = case_text_for_run(tmp, air_path, ship_path);
+  ResolvedFiles resolved;
+  if (!air_text.empty()) resolved.aircraft = &air_text, resolved.aircraft_path = plan_.aircraft_virtual_path;
+  if (!ship_text.empty()) resolved.ship = &ship_text, resolved.ship_path = plan_.ship_virtual_path;
   try {
-    const TomlDocument doc = TomlDocument::parse_string(text, plan_.case_virtual_path);
+    const TomlDocument doc = TomlDocument::parse_string(case_text, plan_.case_virtual_path);
     const TomlTableReader root = doc.root();
-    const CaseSpec spec = read_case(root);
+    const CaseSpec spec = read_case(root, resolved);
     root.finish();
     if (!plan_.derived.empty() && !derived_checked_) {
       // The channel registry exists only once the model is built: check the terms once.
@@ -806,8 +791,8 @@ void Planner::validate_case(const std::string& case_text, const std::string& air
     }
   } catch (const InputError& e) {
     std::string m = map_error(e.what(), plan_.case_virtual_path, "", origins);
-    if (!air_path.empty()) m = map_error(m, air_path, std::string(kAircraftPrefix), origins);
-    if (!ship_path.empty()) m = map_error(m, ship_path, std::string(kShipPrefix), origins);
+    if (resolved.aircraft) m = map_error(m, resolved.aircraft_path, std::string(kAircraftPrefix), origins);
+    if (resolved.ship) m = map_error(m, resolved.ship_path, std::string(kShipPrefix), origins);
     throw InputError(m);
   }
 }
@@ -845,13 +830,6 @@ CampaignPlan Planner::run() {
     level_validated_.emplace_back(ax.levels.size(), false);
   }
   phase_validated_.assign(phases_.size(), false);
-  struct ScratchCleanup {
-    std::string* dir;
-    ~ScratchCleanup() {
-      std::error_code ec;
-      if (!dir->empty()) fs::remove_all(*dir, ec);
-    }
-  } cleanup{&scratch_};
   std::vector<int> chosen(axes_.size(), -1);
   std::size_t n = 0;
   for (std::size_t ph = 0; ph < phases_.size(); ++ph)
@@ -884,18 +862,25 @@ CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options) 
   }
 }
 
-std::string case_text_for_run(const PlannedCase& c, const std::string& aircraft_path,
-                              const std::string& ship_path) {
-  std::string text = c.case_text;
-  auto replace = [&](std::string_view placeholder, const std::string& path) {
-    if (path.empty()) return;
-    const std::string from = toml_string_literal(placeholder);
-    if (const auto pos = text.find(from); pos != std::string::npos)
-      text.replace(pos, from.size(), toml_string_literal(path));
-  };
-  replace(kAircraftPlaceholder, aircraft_path);
-  replace(kShipPlaceholder, ship_path);
-  return text;
+ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c) {
+  ResolvedFiles r;
+  if (c.aircraft_text >= 0) {
+    r.aircraft = &plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)];
+    r.aircraft_path = plan.aircraft_virtual_path;
+  }
+  if (c.ship_text >= 0) {
+    r.ship = &plan.resolved_files[static_cast<std::size_t>(c.ship_text)];
+    r.ship_path = plan.ship_virtual_path;
+  }
+  return r;
+}
+
+CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c) {
+  const TomlDocument doc = TomlDocument::parse_string(c.case_text, plan.case_virtual_path);
+  const TomlTableReader root = doc.root();
+  CaseSpec spec = read_case(root, resolved_files_of(plan, c));
+  root.finish();
+  return spec;
 }
 
 std::uint64_t derive_wave_seed(std::uint64_t campaign_seed, std::uint64_t id) {

@@ -11,6 +11,8 @@
 // whose weight is the sum of theirs.
 #pragma once
 
+#include "campaign/case_config.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -91,6 +93,9 @@ struct CampaignPlan {
   std::vector<PlannedCase> cases;   // distinct cases, sorted by id
   std::vector<std::string> resolved_files;  // resolved aircraft/ship TOML texts (overridden only)
   std::string case_virtual_path;    // path given to the resolved case text (campaign's directory)
+  // The names the resolved texts go by in errors: "<template's file> (resolved by <campaign>)",
+  // so that their relative paths (a ship's rao_file) start from the template file's folder.
+  std::string aircraft_virtual_path, ship_virtual_path;
   double simulated_s() const;
 };
 
@@ -103,11 +108,14 @@ struct PlanOptions {
 // Throws InputError "campaign.toml:12: axis[0].levels[2].p = 0.3: ..." on bad input.
 CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options = {});
 
-// The resolved case text for running: `aircraft_path`/`ship_path` (if not empty) replace the
-// [case] aircraft/ship entries (used when the case overrides them: the caller writes
-// plan.resolved_files[i] there).
-std::string case_text_for_run(const PlannedCase& c, const std::string& aircraft_path,
-                              const std::string& ship_path);
+// The in-memory aircraft/ship files of `c` for read_case (none where it uses the template's
+// files as they are). The case reaches the solver without a file written: no scratch folder
+// that ranks with equal PIDs could share.
+ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c);
+
+// The case of `c` read from memory (read_case on its text and resolved files), with every
+// key checked (finish()). InputError names the case's file and line.
+CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c);
 
 // Wave seed of a case: splitmix64 of the campaign seed and the id (<= 2^62, as case seeds are
 // non-negative TOML integers).

@@ -440,28 +440,6 @@ class Progress {
   std::thread thread_;
 };
 
-// This process's scratch folder for the resolved aircraft/ship files of overridden cases:
-// node-local ($TMPDIR, else the system temp folder) and unique per host, PID and start (a
-// random nonce), so that ranks with equal PIDs (other nodes, containers, PID namespaces) never
-// share one, and nothing temporary sits in the shared output folder. Removed at the end of the
-// run (close_run, or the worker's end under MPI).
-const std::string& process_scratch_root() {
-  static const std::string root = [] {
-    const char* t = std::getenv("TMPDIR");
-    std::error_code ec;
-    fs::path base = t && *t ? fs::path(t) : fs::temp_directory_path(ec);
-    if (ec || base.empty()) base = "/tmp";
-    char host[256] = {};
-    if (::gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "host");
-    std::random_device rd;
-    const std::uint64_t nonce = (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
-    char tail[40];
-    std::snprintf(tail, sizeof tail, "-%d-%016llx", static_cast<int>(::getpid()), static_cast<unsigned long long>(nonce));
-    return (base / ("dicamp-scratch-" + std::string(host) + tail)).string();
-  }();
-  return root;
-}
-
 // Removes temporaries a killed run left behind (result files not yet renamed, and the scratch
 // folder that runs before this one kept in the output folder).
 void remove_stale(const std::string& out) {
@@ -483,11 +461,10 @@ int resolve_jobs(int jobs) {
   return hc ? static_cast<int>(hc) : 1;
 }
 
-// Runs `ids` with TBB: `run_one(case, scratch)` from worker threads, until g_stop.
+// Runs `ids` with TBB: `run_one(case)` from worker threads, until g_stop.
 template <class RunOne>
 void run_cases(const CampaignPlan& plan, const std::vector<std::string>& ids, int jobs, RunOne&& run_one) {
   tbb::task_arena arena(jobs);
-  const std::string& scratch_root = process_scratch_root();
   arena.execute([&] {
     tbb::parallel_for(
         tbb::blocked_range<std::size_t>(0, ids.size(), 1),
@@ -496,7 +473,7 @@ void run_cases(const CampaignPlan& plan, const std::vector<std::string>& ids, in
             if (g_stop.load()) return;
             const PlannedCase* c = find_case(plan, ids[i]);
             if (!c) continue;
-            run_one(*c, scratch_root + "/" + std::to_string(tbb::this_task_arena::current_thread_index()));
+            run_one(*c);
           }
         },
         tbb::simple_partitioner());
@@ -649,36 +626,14 @@ std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store, c
 }  // namespace
 
 CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
-                             const std::string& out_dir, const std::string& scratch,
-                             const std::atomic<bool>* stop) {
+                             const std::string& out_dir, const std::atomic<bool>* stop) {
   const auto t0 = Clock::now();
   CaseOutcome out;
   try {
-    std::string air_path, ship_path;
-    if (c.aircraft_text >= 0 || c.ship_text >= 0) {
-      std::error_code ec;
-      fs::create_directories(scratch, ec);
-      if (ec) throw OutputError(scratch + ": cannot create the scratch folder: " + ec.message());
-    }
-    auto put = [&](int idx, const char* name, std::string& path) {
-      if (idx < 0) return;
-      path = scratch + "/" + name;
-      errno = 0;
-      std::ofstream f(path, std::ios::binary | std::ios::trunc);
-      f << plan.resolved_files[static_cast<std::size_t>(idx)];
-      f.close();
-      if (!f) throw OutputError(path + ": cannot write scratch file" + (errno ? std::string(": ") + std::strerror(errno) : std::string()));
-    };
-    put(c.aircraft_text, "aircraft.toml", air_path);
-    put(c.ship_text, "ship.toml", ship_path);
     CaseSpec spec;
     PreparedCase pc;
     try {
-      const TomlDocument doc = TomlDocument::parse_string(case_text_for_run(c, air_path, ship_path),
-                                                         plan.case_virtual_path);
-      const TomlTableReader root = doc.root();
-      spec = read_case(root);
-      root.finish();
+      spec = read_planned_case(plan, c);  // from memory: no file between the plan and the solver
       pc = prepare_case(spec);
     } catch (const InputError& e) {
       out.termination = "input_error";
@@ -807,12 +762,10 @@ void create_output_folder(const std::string& out) {
 }
 
 // The end of a run stopped by an output or store write error: what, and how to go on.
-// End of a run, single-process or MPI rank 0: scratch removed, the run record closed with its
+// End of a run, single-process or MPI rank 0: the run record closed with its
 // outcome (a store error there becomes the run's fatal error) and the one-line summary printed.
 StoreCounts close_run(CampaignStore& store, std::int64_t run, FatalStop& fatal,
                       const Progress& progress, Clock::time_point t0, const std::string& where) {
-  std::error_code ec;
-  fs::remove_all(process_scratch_root(), ec);
   StoreCounts after;
   const bool stopped = g_stop.load();
   try {
@@ -860,7 +813,7 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
   const auto t0 = Clock::now();
   Progress progress(before.total, before.done + before.failed);
   FatalStop fatal;
-  run_cases(plan, ids, jobs, [&](const PlannedCase& c, const std::string& scratch) {
+  run_cases(plan, ids, jobs, [&](const PlannedCase& c) {
     try {
       start_case(store, out, c.id);
     } catch (const std::exception& e) {
@@ -868,7 +821,7 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
       return;
     }
     try {
-      const CaseOutcome o = run_planned_case(plan, c, out, scratch, &g_stop);
+      const CaseOutcome o = run_planned_case(plan, c, out, &g_stop);
       try {
         store.mark_finished(c.id, o.ok, o.termination, o.error, o.wall_s, o.result_file, o.checksum);
       } catch (const std::exception& e) {
@@ -1077,11 +1030,9 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
       send_text(msg, 0, kTagRequest);
       return recv_text(0, kTagReply, nullptr);
     };
-    const std::string& scratch_root = process_scratch_root();
     tbb::task_arena arena(jobs);
     arena.execute([&] {
-      tbb::parallel_for(0, jobs, [&](int slot) {
-        const std::string scratch = scratch_root + "/" + std::to_string(slot);
+      tbb::parallel_for(0, jobs, [&](int) {
         std::string msg = "R";
         while (true) {
           const std::string id = ask(msg);
@@ -1092,7 +1043,7 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
             continue;
           }
           try {
-            const CaseOutcome o = run_planned_case(plan, *c, out, scratch, &g_stop);
+            const CaseOutcome o = run_planned_case(plan, *c, out, &g_stop);
             char wall[32];
             std::snprintf(wall, sizeof wall, "%.17g", o.wall_s);
             msg = "D\t" + id + "\t" + (o.ok ? "1" : "0") + "\t" + o.termination + "\t" + wall + "\t" +
@@ -1105,8 +1056,6 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
         }
       }, tbb::simple_partitioner());
     });
-    std::error_code ec;
-    fs::remove_all(scratch_root, ec);
     std::lock_guard l(comm);
     send_text("B", 0, kTagRequest);
   }

@@ -1,5 +1,5 @@
-// `dicamp run`: cases of a planned campaign run in parallel (TBB, one case per task, scratch per
-// thread), each result written as one HDF5 file <out>/cases/<id>.h5 (README "Campaign results")
+// `dicamp run`: cases of a planned campaign run in parallel (TBB, one case per task; a case is
+// read from the plan in memory, no scratch file), each result written as one HDF5 file <out>/cases/<id>.h5 (README "Campaign results")
 // through an AtomicFile, then recorded as done in the store. SIGINT/SIGTERM stop cleanly (the
 // running cases are abandoned and go back to pending), and so does an output or store write
 // error (OutputError, a failing store); a later run on the same folder resumes, adopting the
@@ -29,7 +29,7 @@ struct CaseOutcome {
 // Thrown out of a case when the stop flag is raised (the case is abandoned, not failed).
 struct CaseCancelled {};
 
-// The campaign's output cannot be written: a result file or scratch file cannot be created or
+// The campaign's output cannot be written: a result file cannot be created or
 // written (full disk, file too large, read-only or vanished folder). Not the case's fault, so
 // the run stops at once (the case goes back to pending) instead of failing case after case.
 class OutputError : public RunError {
@@ -37,12 +37,10 @@ class OutputError : public RunError {
   using RunError::RunError;
 };
 
-// Runs one case and writes its result file. `scratch` is a directory private to the calling
-// thread. Throws CaseCancelled when *stop becomes true and OutputError when the result cannot
+// Runs one case (read from the plan in memory) and writes its result file. Throws CaseCancelled when *stop becomes true and OutputError when the result cannot
 // be written; never throws for a case failure (input error, divergence: see CaseOutcome).
 CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
-                             const std::string& out_dir, const std::string& scratch,
-                             const std::atomic<bool>* stop);
+                             const std::string& out_dir, const std::atomic<bool>* stop);
 
 struct RunOptions {
   std::string out_dir;

@@ -253,17 +253,29 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
 
 }  // namespace
 
-CaseSpec read_case(const TomlTableReader& root) {
+CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
   CaseSpec c;
   c.path = root.file();
   const TomlTableReader cs = root.required_table("case");
   // A campaign names its cases "<campaign>/<id>": '/' is allowed here, and the length holds
   // a campaign name, the '/' and the 16-digit id.
   c.name = cs.optional_name("name", "case", kMaxNameLength + 17, true);
-  c.aircraft_file = cs.existing_file("aircraft");
-  c.ship_file = cs.existing_file("ship");
-  c.aircraft = load_aircraft_config(c.aircraft_file);
-  c.ship = load_ship_config(c.ship_file);
+  if (resolved.aircraft) {
+    (void)cs.required_string("aircraft");
+    c.aircraft_file = resolved.aircraft_path;
+    c.aircraft = load_aircraft_config_text(*resolved.aircraft, resolved.aircraft_path);
+  } else {
+    c.aircraft_file = cs.existing_file("aircraft");
+    c.aircraft = load_aircraft_config(c.aircraft_file);
+  }
+  if (resolved.ship) {
+    (void)cs.required_string("ship");
+    c.ship_file = resolved.ship_path;
+    c.ship = load_ship_config_text(*resolved.ship, resolved.ship_path);
+  } else {
+    c.ship_file = cs.existing_file("ship");
+    c.ship = load_ship_config(c.ship_file);
+  }
   auto& o = c.sim;
   o.integrator.max_steps = kDefaultMaxSteps;  // [solver] max_steps may change it
   o.duration_s = cs.required_double("duration_s", rg::duration_s());

@@ -38,7 +38,18 @@ struct CaseSpec {
   std::string peak_channels;
 };
 
-CaseSpec read_case(const TomlTableReader& root);
+// A campaign case's aircraft and ship files as resolved by its levels, in memory: when given,
+// they stand for the files the [case] aircraft/ship keys name (the keys are read, their values
+// not opened). `*_path` names the text in errors and is where its relative paths start from
+// (beside the file it was resolved from).
+struct ResolvedFiles {
+  const std::string* aircraft = nullptr;
+  std::string aircraft_path;
+  const std::string* ship = nullptr;
+  std::string ship_path;
+};
+
+CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved = {});
 CaseSpec load_case_file(const std::string& path);
 
 // The motion source and the configured Simulation for a case.

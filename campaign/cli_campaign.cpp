@@ -52,21 +52,13 @@ std::string cases_csv(const CampaignPlan& plan) {
 // Real-time factor of the campaign's first case over a short stretch (at most 20 s simulated).
 double calibrate(const CampaignPlan& plan, double& simulated) {
   const PlannedCase& c = plan.cases.front();
-  const std::string scratch = (fs::temp_directory_path() / ("dicamp-calibrate-" + std::to_string(getpid()))).string();
-  std::string air, ship;
-  if (c.aircraft_text >= 0 || c.ship_text >= 0) fs::create_directories(scratch);
-  if (c.aircraft_text >= 0) write_file_atomically(air = scratch + "/aircraft.toml", plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]);
-  if (c.ship_text >= 0) write_file_atomically(ship = scratch + "/ship.toml", plan.resolved_files[static_cast<std::size_t>(c.ship_text)]);
-  const TomlDocument doc = TomlDocument::parse_string(case_text_for_run(c, air, ship), plan.case_virtual_path);
-  CaseSpec spec = read_case(doc.root());
+  CaseSpec spec = read_planned_case(plan, c);
   spec.sim.duration_s = std::min(spec.sim.duration_s, 20.0);
   spec.sim.ramp_s = std::min(spec.sim.ramp_s, 5.0);
   const auto t0 = std::chrono::steady_clock::now();
   PreparedCase pc = prepare_case(spec);
   const auto s = pc.simulation->run(nullptr);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::error_code ec;
-  fs::remove_all(scratch, ec);
   simulated = spec.sim.duration_s + spec.sim.ramp_s;
   (void)s;
   return wall > 0 ? simulated / wall : 0.0;

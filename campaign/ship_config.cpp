@@ -6,6 +6,7 @@
 #include "campaign/motion_io.hpp"
 #include "campaign/rao_formats.hpp"
 #include "campaign/physical_ranges.hpp"
+#include "campaign/atomic_file.hpp"
 #include "campaign/toml_reader.hpp"
 #include "core/error.hpp"
 
@@ -13,8 +14,10 @@ namespace dicamp::campaign {
 
 namespace rg = ranges;
 
-ShipConfig load_ship_config(const std::string& path) {
-  const TomlDocument doc = TomlDocument::parse_file(path);
+ShipConfig load_ship_config(const std::string& path) { return load_ship_config_text(read_input_file(path), path); }
+
+ShipConfig load_ship_config_text(const std::string& text, const std::string& path) {
+  const TomlDocument doc = TomlDocument::parse_string(text, path);
   TomlTableReader root = doc.root();
   ShipConfig s;
   s.path = path;

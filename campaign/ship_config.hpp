@@ -37,6 +37,9 @@ struct ShipConfig {
 };
 
 ShipConfig load_ship_config(const std::string& path);
+// The same from text already in memory (a campaign's resolved file); `path` names it in errors
+// and is the folder its relative paths (rao_file) are taken from.
+ShipConfig load_ship_config_text(const std::string& text, const std::string& path);
 
 // The ship's RAO lookup: the table when given, else the parametric hull model.
 core::RaoFunction rao_function(const ShipConfig& ship);

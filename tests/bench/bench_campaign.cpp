@@ -105,8 +105,7 @@ void BM_OverheadCaseFileAndSetup(benchmark::State& state) {
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     {
-      const TomlDocument doc = TomlDocument::parse_string(case_text_for_run(c, "", ""), plan.case_virtual_path);
-      CaseSpec spec = read_case(doc.root());
+      CaseSpec spec = read_planned_case(plan, c);
       PreparedCase pc = prepare_case(spec);
       auto t1 = std::chrono::steady_clock::now();
       setup += std::chrono::duration<double>(t1 - t0).count();
@@ -114,7 +113,7 @@ void BM_OverheadCaseFileAndSetup(benchmark::State& state) {
       sim_only += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     t0 = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(run_planned_case(plan, c, dir, dir + "/scratch", nullptr));
+    benchmark::DoNotOptimize(run_planned_case(plan, c, dir, nullptr));
     full += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   // overhead: what run_planned_case adds to reading, preparing (motion synthesis) and

@@ -18,30 +18,9 @@
 namespace fs = std::filesystem;
 using namespace dicamp;
 
-namespace {
-
-campaign::CaseSpec spec_of(const campaign::CampaignPlan& plan, const campaign::PlannedCase& c,
-                           const std::string& scratch) {
-  std::string air, ship;
-  auto put = [&](int i, const char* name, std::string& path) {
-    if (i < 0) return;
-    path = scratch + "/" + name;
-    std::ofstream(path) << plan.resolved_files[static_cast<std::size_t>(i)];
-  };
-  put(c.aircraft_text, "aircraft.toml", air);
-  put(c.ship_text, "ship.toml", ship);
-  const auto doc = campaign::TomlDocument::parse_string(campaign::case_text_for_run(c, air, ship),
-                                                        plan.case_virtual_path);
-  return campaign::read_case(doc.root());
-}
-
-}  // namespace
-
 TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPercent) {
   const auto plan = campaign::plan_campaign(std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml",
                                             {.validate = false});
-  const std::string scratch = std::string(DICAMP_TEST_TMP) + "/campaign_accuracy";
-  fs::create_directories(scratch);
   const char* channels[] = {"probe.radial", "probe.vertical", "gear.nose.oleo.force",
                             "gear.main_left.oleo.force", "gear.main_right.oleo.force"};
   double worst = 0.0;
@@ -49,7 +28,7 @@ TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPe
     const auto& c = plan.cases[k];
     std::vector<std::vector<double>> peaks;
     for (double scale : {1.0, 0.5}) {
-      campaign::CaseSpec spec = spec_of(plan, c, scratch);
+      campaign::CaseSpec spec = campaign::read_planned_case(plan, c);
       // 300 s holds a few hundred wave encounters: enough for peaks well inside the distribution's
       // tail, short enough for the default tier.
       spec.sim.duration_s = 300.0;
