@@ -48,11 +48,6 @@ int fsync_path(const std::string& path, bool directory) {
 
 std::atomic<std::uint64_t> g_temp_counter{0};
 
-std::string format_checksum(std::uint64_t h) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
 
 }  // namespace
 
@@ -160,6 +155,12 @@ std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t state) {
     state *= kPrime;
   }
   return state;
+}
+
+std::string format_checksum(std::uint64_t h) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 std::string bytes_checksum(std::string_view bytes) { return format_checksum(fnv1a64(bytes)); }

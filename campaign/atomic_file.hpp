@@ -68,6 +68,9 @@ std::string file_checksum(const std::string& path);
 // The same checksum of an in-memory buffer: bytes_checksum(contents of p) == file_checksum(p).
 std::string bytes_checksum(std::string_view bytes);
 
+// "fnv1a64:<16 hex>" of a raw FNV-1a 64 value (the form file_checksum returns).
+std::string format_checksum(std::uint64_t h);
+
 // Raw FNV-1a 64; pass the previous result as `state` to continue over a further buffer.
 std::uint64_t fnv1a64(std::string_view bytes, std::uint64_t state = 0xcbf29ce484222325ULL);
 

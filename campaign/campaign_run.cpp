@@ -688,7 +688,7 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
     try {
       h5->close();
       file->commit();
-      out.checksum = file_checksum(final_path);
+      out.checksum = h5->written_checksum();  // of the bytes written, from memory: no read back
     } catch (const std::exception& e) {
       throw OutputError(e.what());  // the disk's fault, not the case's
     }
@@ -726,7 +726,8 @@ PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan, cons
               sync.config_changed ? " (campaign file edited)" : "");
   remove_stale(options.out_dir);
   const std::int64_t adopted = adopt_interrupted(store, options.out_dir);
-  const RecoverReport rec = store.recover(options.out_dir, options.retry_failed);
+  const RecoverReport rec = store.recover(options.out_dir, options.retry_failed,
+                                          options.verify ? ResumeCheck::checksum : ResumeCheck::stat);
   constexpr std::size_t kListed = 20;
   for (std::size_t i = 0; i < rec.requeued.size() && i < kListed; ++i)
     std::printf("re-queued %s: %s\n", rec.requeued[i].first.c_str(), rec.requeued[i].second.c_str());

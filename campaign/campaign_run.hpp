@@ -46,6 +46,7 @@ struct RunOptions {
   std::string out_dir;
   int jobs = 0;  // 0: all cores
   bool retry_failed = false;
+  bool verify = false;  // resume: checksum every recorded result (ResumeCheck::checksum)
   int limit = -1;  // run at most this many cases (tests, calibration); -1 all
   // The command line, for the folder lock's holder description (campaign/folder_lock.hpp): a
   // second run on the folder is refused with exit 2 naming this one.

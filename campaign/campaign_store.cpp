@@ -1,6 +1,7 @@
 #include "campaign/campaign_store.hpp"
 
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -25,6 +26,10 @@ struct CampaignStore::Db {
 };
 
 namespace {
+
+std::int64_t mtime_ns(const struct stat& st) {
+  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+}
 
 std::string now_iso() {
   const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -136,7 +141,7 @@ CREATE TABLE IF NOT EXISTS cases (
   termination TEXT NOT NULL DEFAULT '', wall_s REAL NOT NULL DEFAULT 0,
   result_file TEXT NOT NULL DEFAULT '', checksum TEXT NOT NULL DEFAULT '',
   in_plan INTEGER NOT NULL DEFAULT 1, updated TEXT NOT NULL,
-  result_bytes INTEGER NOT NULL DEFAULT -1);
+  result_bytes INTEGER NOT NULL DEFAULT -1, result_mtime_ns INTEGER NOT NULL DEFAULT -1);
 CREATE TABLE IF NOT EXISTS runs (
   id INTEGER PRIMARY KEY AUTOINCREMENT, host TEXT NOT NULL, pid INTEGER NOT NULL,
   ranks INTEGER NOT NULL, jobs INTEGER NOT NULL, started TEXT NOT NULL, ended TEXT,
@@ -211,15 +216,21 @@ CampaignStore::CampaignStore(const std::string& dir, StoreAccess access) : db_(s
   // the last commits, and then the result files are re-verified by checksum on resume).
   exec(db_->db, db_->path, "PRAGMA synchronous = NORMAL");
   exec(db_->db, db_->path, kSchema, "cannot create the tables");
-  // Stores written before result_bytes existed: add it (-1: size unknown).
-  bool has_bytes = false;
+  // Stores written before result_bytes or result_mtime_ns existed: add them (-1: unknown).
+  bool has_bytes = false, has_mtime = false;
   {
     Stmt q(db_->db, db_->path, "SELECT name FROM pragma_table_info('cases')");
-    while (q.step()) has_bytes = has_bytes || q.text(0) == "result_bytes";
+    while (q.step()) {
+      has_bytes = has_bytes || q.text(0) == "result_bytes";
+      has_mtime = has_mtime || q.text(0) == "result_mtime_ns";
+    }
   }
   if (!has_bytes)
     exec(db_->db, db_->path, "ALTER TABLE cases ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT -1",
          "cannot add the result_bytes column");
+  if (!has_mtime)
+    exec(db_->db, db_->path, "ALTER TABLE cases ADD COLUMN result_mtime_ns INTEGER NOT NULL DEFAULT -1",
+         "cannot add the result_mtime_ns column");
   db_->dir = dir;
 }
 
@@ -278,7 +289,7 @@ SyncReport CampaignStore::sync(const CampaignPlan& plan) {
   return r;
 }
 
-RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed) {
+RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed, ResumeCheck check) {
   std::lock_guard lock(mutex_);
   sqlite3* db = db_->db;
   const std::string& path = db_->path;
@@ -291,36 +302,37 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed) 
       exec(db, path, "UPDATE cases SET status = 'pending', attempts = 0 WHERE status = 'failed'");
       report.retried_failed = sqlite3_changes(db);
     }
-    // A case counts as done only if its file is there and its checksum matches.
+    // A case counts as done only if its file is there as recorded: size and modification time
+    // (a stat), or with ResumeCheck::checksum its whole checksum (one read of every file).
     {
       Stmt q(db, path,
-             "SELECT id, result_file, checksum, result_bytes FROM cases "
+             "SELECT id, result_file, checksum, result_bytes, result_mtime_ns FROM cases "
              "WHERE status IN ('done', 'failed') AND result_file != '' ORDER BY id");
       while (q.step()) {
         const std::string rel = q.text(1), recorded = q.text(2);
-        const std::int64_t bytes = q.integer(3);
+        const std::int64_t bytes = q.integer(3), mtime = q.integer(4);
         const fs::path f = fs::path(dir) / rel;
-        std::error_code ec;
-        const bool there = fs::is_regular_file(f, ec);
+        struct stat st {};
         std::string why;
-        if (!there) {
+        if (::stat(f.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
           why = "result file " + rel + " is missing";
-        } else {
-          const auto size = static_cast<std::int64_t>(fs::file_size(f, ec));
+        } else if (bytes >= 0 && st.st_size < bytes) {
+          why = "result file " + rel + " is truncated (" + std::to_string(st.st_size) + " of " + std::to_string(bytes) + " bytes)";
+        } else if (bytes >= 0 && st.st_size > bytes) {
+          why = "result file " + rel + " has changed (" + std::to_string(st.st_size) + " bytes, " + std::to_string(bytes) + " recorded)";
+        } else if (check == ResumeCheck::checksum || bytes < 0 || mtime < 0 || mtime_ns(st) != mtime) {
+          // Without a recorded size and time, or touched since (same size, new time): read it.
           std::string now;
           try {
             now = file_checksum(f.string());
           } catch (const std::exception& e) {
             why = "result file " + rel + " cannot be read: " + e.what();
           }
-          if (why.empty() && now != recorded) {
-            if (bytes >= 0 && size < bytes)
-              why = "result file " + rel + " is truncated (" + std::to_string(size) + " of " + std::to_string(bytes) + " bytes)";
-            else if (bytes >= 0 && size > bytes)
-              why = "result file " + rel + " fails its checksum (" + std::to_string(size) + " bytes, " + std::to_string(bytes) + " recorded)";
-            else
-              why = "result file " + rel + " fails its checksum (corrupted: " + now + ", " + recorded + " recorded)";
-          }
+          if (why.empty() && now != recorded)
+            why = "result file " + rel + " fails its checksum (corrupted: " + now + ", " + recorded + " recorded)";
+          else if (why.empty() && mtime_ns(st) != mtime)
+            report.touched.push_back(q.text(0));  // intact: record its new time
+          report.checksummed++;
         }
         if (!why.empty()) report.requeued.emplace_back(q.text(0), why);
       }
@@ -330,6 +342,16 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed) 
       up.bind(1, id).bind(2, "re-queued: " + why);
       up.step();
       up.reset();
+    }
+    Stmt touch(db, path, "UPDATE cases SET result_mtime_ns = ?2 WHERE id = ?1");
+    for (const std::string& id : report.touched) {
+      struct stat st {};
+      Stmt f(db, path, "SELECT result_file FROM cases WHERE id = ?1");
+      f.bind(1, id);
+      if (!f.step() || ::stat((fs::path(dir) / f.text(0)).c_str(), &st) != 0) continue;
+      touch.bind(1, id).bind(2, mtime_ns(st));
+      touch.step();
+      touch.reset();
     }
   });
   return report;
@@ -356,20 +378,57 @@ void CampaignStore::mark_pending(const std::string& id) {
 void CampaignStore::mark_finished(const std::string& id, bool ok, const std::string& termination,
                                   const std::string& error, double wall_s,
                                   const std::string& result_file, const std::string& checksum) {
+  finish_many({FinishedCase{id, ok, termination, error, wall_s, result_file, checksum}});
+}
+
+// One transaction for the lot: rank 0 records what its ranks finished since the last tick.
+void CampaignStore::finish_many(const std::vector<FinishedCase>& done) {
+  if (done.empty()) return;
   std::lock_guard lock(mutex_);
   transaction(db_->db, db_->path, [&] {
     Stmt s(db_->db, db_->path,
            "UPDATE cases SET status = ?2, termination = ?3, error = ?4, wall_s = ?5, result_file = ?6, "
-           "checksum = ?7, updated = ?8, result_bytes = ?9 WHERE id = ?1");
-    std::int64_t bytes = -1;
-    if (!result_file.empty()) {
-      std::error_code ec;
-      const auto size = fs::file_size(fs::path(db_->dir) / result_file, ec);
-      if (!ec) bytes = static_cast<std::int64_t>(size);
+           "checksum = ?7, updated = ?8, result_bytes = ?9, result_mtime_ns = ?10 WHERE id = ?1");
+    const std::string now = now_iso();
+    for (const FinishedCase& c : done) {
+      std::int64_t bytes = -1, mtime = -1;
+      struct stat st {};
+      if (!c.result_file.empty() && ::stat((fs::path(db_->dir) / c.result_file).c_str(), &st) == 0) {
+        bytes = static_cast<std::int64_t>(st.st_size);
+        mtime = mtime_ns(st);
+      }
+      s.bind(1, c.id).bind(2, std::string(c.ok ? "done" : "failed")).bind(3, c.termination).bind(4, c.error)
+          .bind(5, c.wall_s).bind(6, c.result_file).bind(7, c.checksum).bind(8, now).bind(9, bytes).bind(10, mtime);
+      s.step();
+      s.reset();
     }
-    s.bind(1, id).bind(2, std::string(ok ? "done" : "failed")).bind(3, termination).bind(4, error)
-        .bind(5, wall_s).bind(6, result_file).bind(7, checksum).bind(8, now_iso()).bind(9, bytes);
-    s.step();
+  });
+}
+
+void CampaignStore::mark_running_many(const std::vector<std::string>& ids) {
+  if (ids.empty()) return;
+  std::lock_guard lock(mutex_);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'running', attempts = attempts + 1, updated = ?2 WHERE id = ?1");
+    const std::string now = now_iso();
+    for (const std::string& id : ids) {
+      s.bind(1, id).bind(2, now);
+      s.step();
+      s.reset();
+    }
+  });
+}
+
+void CampaignStore::mark_pending_many(const std::vector<std::string>& ids) {
+  if (ids.empty()) return;
+  std::lock_guard lock(mutex_);
+  transaction(db_->db, db_->path, [&] {
+    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE id = ?1");
+    for (const std::string& id : ids) {
+      s.bind(1, id);
+      s.step();
+      s.reset();
+    }
   });
 }
 

@@ -5,7 +5,8 @@
 //   cases               id (hash of the resolved parameters), weight, phases, levels, duration_s,
 //                       status pending|running|done|failed, attempts (runs that reached an
 //                       outcome), error (the failure, or why a case was re-queued), termination,
-//                       wall_s, result_file (relative to <out>), checksum, result_bytes, in_plan,
+//                       wall_s, result_file (relative to <out>), checksum, result_bytes,
+//                       result_mtime_ns (size and modification time when recorded), in_plan,
 //                       updated
 //   runs                host, pid, ranks, jobs, started, ended, outcome
 //
@@ -42,6 +43,23 @@ struct RecoverReport {
   std::int64_t retried_failed = 0;  // failed rows reset by --retry-failed
   // done/failed rows whose result file is missing, truncated or corrupted: (id, why)
   std::vector<std::pair<std::string, std::string>> requeued;
+  std::int64_t checksummed = 0;      // files read whole (ResumeCheck::checksum, or touched ones)
+  std::vector<std::string> touched;  // intact files with a new modification time (recorded now)
+};
+
+// How a resume checks the recorded results: `stat` compares size and modification time with
+// the recorded ones (a file whose time changed is read whole); `checksum` reads every file.
+// Post always checks every file it reads by checksum (post.cpp), so a same-size, same-time
+// damage is still named before it reaches a table.
+enum class ResumeCheck { stat, checksum };
+
+// A case's end as recorded by finish_many.
+struct FinishedCase {
+  std::string id;
+  bool ok = false;
+  std::string termination, error;
+  double wall_s = 0.0;
+  std::string result_file, checksum;
 };
 
 struct StoreCounts {
@@ -76,15 +94,19 @@ class CampaignStore {
   // plan no longer contains as not in the plan.
   SyncReport sync(const CampaignPlan& plan);
   // After a crash or kill: running rows -> pending (their attempt not counted; the run adopts
-  // the finished ones first); done or failed rows whose file is missing, truncated or fails its
-  // checksum -> pending, with the reason in `error`; with retry_failed, failed -> pending.
-  RecoverReport recover(const std::string& dir, bool retry_failed);
+  // the finished ones first); done or failed rows whose file is missing, truncated or changed
+  // (ResumeCheck) -> pending, with the reason in `error`; with retry_failed, failed -> pending.
+  RecoverReport recover(const std::string& dir, bool retry_failed, ResumeCheck check = ResumeCheck::stat);
 
   void mark_running(const std::string& id);               // attempts + 1
   void mark_pending(const std::string& id);               // abandoned: attempts - 1
   void mark_finished(const std::string& id, bool ok, const std::string& termination,
                      const std::string& error, double wall_s, const std::string& result_file,
                      const std::string& checksum);
+  // The same for many cases in one transaction each (rank 0's grouped commits).
+  void mark_running_many(const std::vector<std::string>& ids);
+  void mark_pending_many(const std::vector<std::string>& ids);
+  void finish_many(const std::vector<FinishedCase>& done);
 
   std::int64_t begin_run(int ranks, int jobs);
   void end_run(std::int64_t run, const std::string& outcome);

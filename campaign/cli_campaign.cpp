@@ -125,13 +125,15 @@ int cmd_run(const std::vector<std::string>& args) {
   po::options_description opts(
       "dicamp run: run (or resume) a campaign into an output folder: SQLite store\n"
       "campaign.sqlite and one HDF5 result per case under cases/. Interrupting (Ctrl-C, SIGTERM)\n"
-      "leaves the folder resumable: run the same command again. Under mpirun, rank 0 owns the\n"
-      "store and hands out cases to the other ranks.\n\n"
-      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed]\n\noptions");
+      "leaves the folder resumable: run the same command again. Under mpirun or srun --mpi=pmix,\n"
+      "rank 0 owns the store and hands out cases in chunks; every rank runs cases.\n\n"
+      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed] [--verify]\n\noptions");
   opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(), "campaign file (TOML)")
       ("out,o", po::value<std::string>(), "output folder (created if needed)")
       ("jobs,j", po::value<int>()->default_value(0), "threads per process (0: all cores)")
       ("retry-failed", "run failed cases again")
+      ("verify", "on resume, read every recorded result whole and check its checksum (default: its size "
+                 "and modification time; post checks every result it reads by checksum)")
       ("limit", po::value<int>(), "run at most this many pending cases");
   const auto parsed = parse_subcommand(opts, args, "campaign", "a campaign file", "run");
   if (!parsed) return kExitOk;
@@ -142,6 +144,7 @@ int cmd_run(const std::vector<std::string>& args) {
   o.jobs = vm["jobs"].as<int>();
   if (o.jobs < 0) throw InputError("--jobs " + std::to_string(o.jobs) + ": must be >= 0");
   o.retry_failed = vm.count("retry-failed") > 0;
+  o.verify = vm.count("verify") > 0;
   if (vm.count("limit")) o.limit = vm["limit"].as<int>();
   o.command = "dicamp run";
   for (const auto& a : args) o.command += " " + a;

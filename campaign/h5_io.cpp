@@ -252,7 +252,7 @@ H5Writer::H5Writer(const std::string& path) : path_(path) {
 
 H5Writer::H5Writer(H5Writer&& other) noexcept
     : path_(std::move(other.path_)), file_(std::exchange(other.file_, -1)),
-      fd_(std::exchange(other.fd_, -1)) {}
+      fd_(std::exchange(other.fd_, -1)), written_checksum_(std::move(other.written_checksum_)) {}
 
 H5Writer::~H5Writer() {
   try {
@@ -308,6 +308,8 @@ void H5Writer::close() {
   }
   if (::close(fd) != 0 && errno != EINTR)
     throw RunError(path_ + ": cannot write HDF5 file: " + std::strerror(errno));
+  written_checksum_ = format_checksum(fnv1a64(std::string_view(image.data(), image.size()),
+                                              fnv1a64(std::string_view(seal.data(), seal.size()))));
 }
 
 void H5Writer::create_group(const std::string& path) {

@@ -96,6 +96,9 @@ class H5Writer {
   // incomplete: write to an AtomicFile's temporary). Later calls are no-ops; any other
   // operation after close() throws.
   void close();
+  // After close(): file_checksum() of the bytes close() wrote, computed from memory (no read
+  // back). "" before.
+  const std::string& written_checksum() const { return written_checksum_; }
 
  private:
   [[noreturn]] void throw_attr_out_of_range(const std::string& object_path,
@@ -107,6 +110,7 @@ class H5Writer {
   std::string path_;
   std::int64_t file_ = -1;  // hid_t
   int fd_ = -1;             // the file on disk, written by close()
+  std::string written_checksum_;
 };
 
 // Why the file at `path` is not an intact sealed file ("" when it is): missing, shorter than

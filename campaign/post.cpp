@@ -178,7 +178,7 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
   const std::vector<CaseFile> files = list_cases(dir, opt, res);
   // A damaged result is never used silently: without --allow-missing nothing is computed.
   if (!res.excluded.empty() && !opt.allow_missing)
-    throw RunError(excluded_summary(res) + "\n(rerun `dicamp run` to recompute them, or give --allow-missing)");
+    throw RunError(excluded_summary(res) + "\n(rerun `dicamp run --verify` to recompute them, or give --allow-missing)");
   if (files.empty() && !res.excluded.empty()) throw RunError(excluded_summary(res) + "\n(no result left to use)");
   if (files.empty())
     throw InputError(dir + ": empty campaign: no finished case results (" + std::to_string(res.cases_total) +

@@ -283,7 +283,10 @@ TEST(H5Io, EveryFileIsSealedAndAnyDamageIsFoundBeforeHdf5ReadsIt) {
     const std::vector<double> v{1.0, 2.0, 3.0};
     h5.write("/g/x", v);
     h5.set_attr("/", "case_id", "0123456789abcdef");
+    EXPECT_EQ(h5.written_checksum(), "");
     h5.close();
+    // The checksum the run records comes from memory; it must be the file's as read back.
+    EXPECT_EQ(h5.written_checksum(), file_checksum(path));
   }
   std::string bytes;
   {
