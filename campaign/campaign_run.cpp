@@ -13,6 +13,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <deque>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -461,25 +462,6 @@ int resolve_jobs(int jobs) {
   return hc ? static_cast<int>(hc) : 1;
 }
 
-// Runs `ids` with TBB: `run_one(case)` from worker threads, until g_stop.
-template <class RunOne>
-void run_cases(const CampaignPlan& plan, const std::vector<std::string>& ids, int jobs, RunOne&& run_one) {
-  tbb::task_arena arena(jobs);
-  arena.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, ids.size(), 1),
-        [&](const tbb::blocked_range<std::size_t>& r) {
-          for (std::size_t i = r.begin(); i != r.end(); ++i) {
-            if (g_stop.load()) return;
-            const PlannedCase* c = find_case(plan, ids[i]);
-            if (!c) continue;
-            run_one(*c);
-          }
-        },
-        tbb::simple_partitioner());
-  });
-}
-
 // The first campaign-fatal error of a run (output or store cannot be written): raising it
 // stops the run like a signal (running cases are abandoned), and the run reports it and exits 1.
 class FatalStop {
@@ -503,17 +485,6 @@ class FatalStop {
 
 std::string result_path(const std::string& out, const std::string& id) {
   return (fs::path(out) / "cases" / (id + ".h5")).string();
-}
-
-// Before a case's row says running, any older result file of it goes (a corrupted one that was
-// re-queued, a failed one under --retry-failed): so a result file found next to a running row
-// was renamed into place by that very attempt, and adopt_interrupted may trust it.
-void start_case(CampaignStore& store, const std::string& out, const std::string& id) {
-  const std::string f = result_path(out, id);
-  std::error_code ec;
-  fs::remove(f, ec);
-  if (ec) throw OutputError(f + ": cannot remove the previous result: " + ec.message());
-  store.mark_running(id);
 }
 
 std::int64_t iso_seconds(const std::string& iso) {
@@ -629,6 +600,18 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
                              const std::string& out_dir, const std::atomic<bool>* stop) {
   const auto t0 = Clock::now();
   CaseOutcome out;
+  // The dispatch benchmark (tests/bench/bench_dispatch.cpp) measures rank 0 alone: with
+  // DICAMP_NULL_CASES=1 nothing is computed and every case is recorded *failed* ("not
+  // computed"), so such a folder can never pass for results (a done row always has its file).
+  static const bool null_cases = [] {
+    const char* v = std::getenv("DICAMP_NULL_CASES");
+    return v != nullptr && std::string_view(v) == "1";
+  }();
+  if (null_cases) {
+    out.termination = "not_computed";
+    out.error = "DICAMP_NULL_CASES=1 (dispatch benchmark): not computed";
+    return out;
+  }
   try {
     CaseSpec spec;
     PreparedCase pc;
@@ -707,6 +690,293 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
 }
 
 namespace {
+
+// ---- the case threads of one process -------------------------------------------------------
+
+// What a case thread reports to its process's main thread.
+struct Report {
+  enum Kind { finished, cancelled, output_error, unstarted } kind = finished;
+  std::string id;
+  CaseOutcome o;     // finished
+  std::string what;  // output_error
+};
+
+// The ids waiting for this process's case threads, and their reports. Only the main thread
+// talks to the store (rank 0) and to MPI (every rank), so the case threads need no lock on
+// either, MPI_THREAD_FUNNELED is enough, and rank 0 runs cases like any other rank.
+class CaseQueue {
+ public:
+  void add(const std::vector<std::string>& ids) {
+    {
+      std::lock_guard l(m_);
+      ids_.insert(ids_.end(), ids.begin(), ids.end());
+    }
+    cv_.notify_all();
+  }
+  void close() {
+    {
+      std::lock_guard l(m_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+  }
+  // A stop: closes, and returns the ids no thread has started (their rows go back to pending).
+  std::vector<std::string> close_and_take_waiting() {
+    std::vector<std::string> out;
+    {
+      std::lock_guard l(m_);
+      closed_ = true;
+      out.assign(ids_.begin(), ids_.end());
+      ids_.clear();
+    }
+    cv_.notify_all();
+    return out;
+  }
+  // The next id, or none once closed and empty, or stopping. The wait wakes every 50 ms: a
+  // signal handler sets g_stop but cannot notify.
+  std::optional<std::string> take() {
+    std::unique_lock l(m_);
+    while (ids_.empty() && !closed_ && !g_stop.load()) cv_.wait_for(l, std::chrono::milliseconds(50));
+    if (ids_.empty() || g_stop.load()) return std::nullopt;
+    std::string id = std::move(ids_.front());
+    ids_.pop_front();
+    ++busy_;
+    return id;
+  }
+  void post(Report r) {
+    std::lock_guard l(m_);
+    --busy_;
+    reports_.push_back(std::move(r));
+  }
+  std::vector<Report> drain() {
+    std::lock_guard l(m_);
+    return std::exchange(reports_, {});
+  }
+  std::size_t waiting() const {
+    std::lock_guard l(m_);
+    return ids_.size();
+  }
+  std::size_t busy() const {
+    std::lock_guard l(m_);
+    return static_cast<std::size_t>(busy_);
+  }
+  // How many ids to ask for: none while at least `jobs` wait, else up to 2 x jobs in hand, so
+  // that ids come in chunks of at least `jobs` and a thread never waits on a round trip.
+  std::size_t wanted(int jobs) const {
+    std::lock_guard l(m_);
+    const std::size_t j = static_cast<std::size_t>(jobs), have = ids_.size() + static_cast<std::size_t>(busy_);
+    return closed_ || ids_.size() >= j || have >= 2 * j ? 0 : 2 * j - have;
+  }
+
+ private:
+  mutable std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<std::string> ids_;
+  std::vector<Report> reports_;
+  int busy_ = 0;
+  bool closed_ = false;
+};
+
+void run_queued_cases(const CampaignPlan& plan, const std::string& out, CaseQueue& q) {
+  while (const std::optional<std::string> id = q.take()) {
+    Report r;
+    r.id = *id;
+    const PlannedCase* c = find_case(plan, *id);
+    try {
+      if (c) {
+        r.o = run_planned_case(plan, *c, out, &g_stop);
+      } else {
+        r.o.termination = "error";
+        r.o.error = "this rank's plan has no such case (campaign file differs between ranks?)";
+      }
+    } catch (const CaseCancelled&) {
+      r.kind = Report::cancelled;
+    } catch (const OutputError& e) {
+      r.kind = Report::output_error;
+      r.what = e.what();
+    }
+    q.post(std::move(r));
+  }
+}
+
+// `jobs` TBB threads taking cases from `q` until it is closed and empty (or a stop), started on
+// a thread of their own so that the main thread stays free for the store and MPI.
+class CaseThreads {
+ public:
+  CaseThreads(const CampaignPlan& plan, const std::string& out, CaseQueue& q, int jobs)
+      : thread_([this, &plan, &out, &q, jobs] {
+          tbb::task_arena arena(jobs);
+          arena.execute([&] {
+            tbb::parallel_for(0, jobs, [&](int) { run_queued_cases(plan, out, q); }, tbb::simple_partitioner());
+          });
+          done_.store(true);
+        }) {}
+  ~CaseThreads() { thread_.join(); }
+  bool done() const { return done_.load(); }
+
+ private:
+  std::atomic<bool> done_{false};
+  std::thread thread_;
+};
+
+// Sleeps after a round with nothing to do: 0.1 ms, doubling to 5 ms, back to 0.1 ms after
+// work. OpenMPI's blocking receive busy-polls a core; this poll costs ~nothing when idle.
+class Backoff {
+ public:
+  void idle() {
+    std::this_thread::sleep_for(std::chrono::microseconds(us_));
+    us_ = std::min(us_ * 2, 5000);
+  }
+  void worked() { us_ = 100; }
+
+ private:
+  int us_ = 100;
+};
+
+// ---- rank 0: the store, and the ids handed out ------------------------------------------------
+
+// Hands out the pending ids in plan order and records what comes back, with grouped store
+// commits: the rows of one hand-out are marked running in one transaction, and the finished
+// cases go in one transaction per tick (at most 50 ms or 256 reports), not one per case.
+class Dispatcher {
+ public:
+  Dispatcher(CampaignStore& store, const std::string& out, const std::vector<std::string>& ids,
+             FatalStop& fatal, Progress& progress)
+      : store_(store), out_(out), ids_(ids), fatal_(fatal), progress_(progress) {}
+
+  bool exhausted() const { return next_ >= ids_.size(); }
+
+  // Up to n ids: each one's older result file removed first (a result file found beside a
+  // running row was then renamed into place by this very attempt, so adopt_interrupted may
+  // trust it), then their rows marked running in one transaction.
+  std::vector<std::string> hand_out(std::size_t n) {
+    std::vector<std::string> out;
+    if (g_stop.load()) return out;
+    if (next_ == 0 && n > 0) first_out_ = Clock::now();
+    while (out.size() < n && next_ < ids_.size()) {
+      const std::string& id = ids_[next_];
+      const std::string f = result_path(out_, id);
+      std::error_code ec;
+      fs::remove(f, ec);
+      if (ec) {
+        fatal_.raise(f + ": cannot remove the previous result: " + ec.message());
+        break;
+      }
+      out.push_back(id);
+      ++next_;
+    }
+    try {
+      store_.mark_running_many(out);
+    } catch (const std::exception& e) {
+      fatal_.raise(e.what());
+      out.clear();  // the rows stay pending: nothing was handed out
+    }
+    return out;
+  }
+
+  void record(std::vector<Report>&& reports) {
+    if (!reports.empty()) last_in_ = Clock::now();
+    for (Report& r : reports) {
+      if (r.kind == Report::finished) {
+        if (finished_.empty() && back_.empty()) first_ = Clock::now();
+        progress_.count(r.o.ok);
+        if (!r.o.ok)
+          std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "", r.id.c_str(),
+                       r.o.termination.c_str(), r.o.error.c_str());
+        finished_.push_back({r.id, r.o.ok, r.o.termination, r.o.error, r.o.wall_s, r.o.result_file, r.o.checksum});
+        continue;
+      }
+      if (r.kind == Report::output_error) fatal_.raise(r.what);
+      if (finished_.empty() && back_.empty()) first_ = Clock::now();
+      back_.push_back(r.id);  // abandoned, unstarted or unwritable: pending again
+    }
+  }
+
+  // A failed commit stops the run; its rows stay running, and the next run adopts the result
+  // files (adopt_interrupted) or resets them.
+  void commit(bool force) {
+    const std::size_t n = finished_.size() + back_.size();
+    if (n == 0 || (!force && n < 256 && Clock::now() - first_ < std::chrono::milliseconds(50))) return;
+    try {
+      store_.finish_many(finished_);
+      store_.mark_pending_many(back_);
+    } catch (const std::exception& e) {
+      fatal_.raise(e.what());
+    }
+    finished_.clear();
+    back_.clear();
+  }
+
+  // Cases per second from the first hand-out to the last report: what rank 0 sustained.
+  std::string rate_text() const {
+    const double s = std::chrono::duration<double>(last_in_ - first_out_).count();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%zu cases handed out, the last reported %.2f s after the first went out (%.0f cases/s)",
+                  next_, s, s > 0 ? static_cast<double>(next_) / s : 0.0);
+    return buf;
+  }
+
+ private:
+  CampaignStore& store_;
+  const std::string& out_;
+  const std::vector<std::string>& ids_;
+  FatalStop& fatal_;
+  Progress& progress_;
+  std::size_t next_ = 0;
+  std::vector<FinishedCase> finished_;
+  std::vector<std::string> back_;
+  Clock::time_point first_{}, first_out_{}, last_in_{};
+};
+
+// Other ranks, as rank 0 sees them (MPI below; none in a single process).
+class Remotes {
+ public:
+  virtual ~Remotes() = default;
+  // Answers every request that has arrived; true if there was any.
+  virtual bool serve(Dispatcher& d) = 0;
+  virtual bool all_done() const = 0;
+};
+
+// Rank 0's (or the single process's) main loop: its own case threads fed from the dispatcher
+// like any other rank's, the other ranks served, commits grouped; until every id is handed
+// out and every rank and thread has reported.
+void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, int jobs, Remotes* remotes) {
+  CaseQueue local;
+  CaseThreads threads(plan, out, local, jobs);
+  Backoff backoff;
+  bool closed = false;
+  while (true) {
+    const bool threads_done = threads.done();
+    bool worked = remotes && remotes->serve(d);
+    if (std::vector<Report> r = local.drain(); !r.empty()) {
+      d.record(std::move(r));
+      worked = true;
+    }
+    if (g_stop.load() && !closed) {
+      std::vector<Report> back;
+      for (std::string& id : local.close_and_take_waiting()) back.push_back({Report::unstarted, std::move(id), {}, {}});
+      d.record(std::move(back));
+      closed = true;
+    } else if (!closed) {
+      if (const std::size_t n = local.wanted(jobs); n > 0) {
+        const std::vector<std::string> ids = d.hand_out(n);
+        local.add(ids);
+        worked = worked || !ids.empty();
+      }
+      if (d.exhausted()) {
+        local.close();
+        closed = true;
+      }
+    }
+    d.commit(false);
+    if (threads_done && (!remotes || remotes->all_done())) break;
+    if (worked)
+      backoff.worked();
+    else
+      backoff.idle();
+  }
+  d.commit(true);
+}
 
 // What a run starts from, the same for one process and for MPI rank 0: the store synced with
 // the plan (and the sync reported), stale temporaries removed, interrupted cases reset, and the
@@ -814,40 +1084,8 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
   const auto t0 = Clock::now();
   Progress progress(before.total, before.done + before.failed);
   FatalStop fatal;
-  run_cases(plan, ids, jobs, [&](const PlannedCase& c) {
-    try {
-      start_case(store, out, c.id);
-    } catch (const std::exception& e) {
-      fatal.raise(e.what());
-      return;
-    }
-    try {
-      const CaseOutcome o = run_planned_case(plan, c, out, &g_stop);
-      try {
-        store.mark_finished(c.id, o.ok, o.termination, o.error, o.wall_s, o.result_file, o.checksum);
-      } catch (const std::exception& e) {
-        fatal.raise(e.what());  // the row stays running: the next run adopts the result file
-        return;
-      }
-      progress.count(o.ok);
-      if (!o.ok)
-        std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "", c.id.c_str(),
-                     o.termination.c_str(), o.error.c_str());
-    } catch (const CaseCancelled&) {
-      try {
-        store.mark_pending(c.id);
-      } catch (const std::exception& e) {
-        fatal.raise(e.what());  // left running: the next run resets it
-      }
-    } catch (const OutputError& e) {
-      fatal.raise(e.what());
-      try {
-        store.mark_pending(c.id);
-      } catch (const std::exception&) {
-        // the store fails too: the next run resets the row
-      }
-    }
-  });
+  Dispatcher d(store, out, ids, fatal, progress);
+  dispatch(d, plan, out, jobs, nullptr);
   progress.stop();
   const bool stopped = g_stop.load();
   const StoreCounts after = close_run(store, run, fatal, progress, t0, "");
@@ -933,25 +1171,177 @@ std::string no_tabs(std::string s) {
   return s;
 }
 
+// Reports as lines of text (tabs separate the fields; an error text has its tabs replaced):
+//   D <id> <ok> <termination> <wall_s> <result_file> <checksum> <error>   finished
+//   C <id>  abandoned (a signal)      U <id>  handed out, never started
+//   F <id> <what>  its result could not be written (rank 0 stops handing out)
+std::string report_line(const Report& r) {
+  switch (r.kind) {
+    case Report::finished: {
+      char wall[32];
+      std::snprintf(wall, sizeof wall, "%.17g", r.o.wall_s);
+      return "D\t" + r.id + "\t" + (r.o.ok ? "1" : "0") + "\t" + no_tabs(r.o.termination) + "\t" + wall + "\t" +
+             r.o.result_file + "\t" + r.o.checksum + "\t" + no_tabs(r.o.error);
+    }
+    case Report::cancelled: return "C\t" + r.id;
+    case Report::unstarted: return "U\t" + r.id;
+    case Report::output_error: return "F\t" + r.id + "\t" + no_tabs(r.what);
+  }
+  return {};
+}
+
+Report parse_report(const std::string& line) {
+  const auto f = split_tabs(line);
+  Report r;
+  r.id = f.size() > 1 ? f[1] : "";
+  if (f[0] == "D" && f.size() >= 8) {
+    r.o.ok = f[2] == "1";
+    r.o.termination = f[3];
+    r.o.wall_s = std::atof(f[4].c_str());
+    r.o.result_file = f[5];
+    r.o.checksum = f[6];
+    r.o.error = f[7];
+  } else if (f[0] == "C") {
+    r.kind = Report::cancelled;
+  } else if (f[0] == "F" && f.size() >= 3) {
+    r.kind = Report::output_error;
+    r.what = f[2];
+  } else {
+    r.kind = Report::unstarted;
+  }
+  return r;
+}
+
+std::vector<std::string> split_lines(const std::string& s) {
+  std::vector<std::string> out;
+  std::size_t a = 0;
+  while (a < s.size()) {
+    const std::size_t b = s.find('\n', a);
+    out.push_back(s.substr(a, b == std::string::npos ? std::string::npos : b - a));
+    if (b == std::string::npos) break;
+    a = b + 1;
+  }
+  return out;
+}
+
+// The other ranks, from rank 0: each sends "W <n>" (wants up to n ids) or "B" (done) as its
+// first line, then its reports; each W gets one reply, "M" (more to come), "E" (no more ids)
+// or "S" (stop: no more, and return the waiting ones), followed by the ids. A rank has at most
+// one request in flight, so a reply is never missed and rank 0 never waits on a rank.
+class MpiRemotes final : public Remotes {
+ public:
+  explicit MpiRemotes(int size) : alive_(size - 1) {}
+  bool serve(Dispatcher& d) override {
+    bool any = false;
+    int flag = 0;
+    MPI_Status st;
+    while (MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS && flag) {
+      int from = 0;
+      const std::vector<std::string> lines = split_lines(recv_text(st.MPI_SOURCE, kTagRequest, &from));
+      any = true;
+      std::vector<Report> reports;
+      for (std::size_t i = 1; i < lines.size(); ++i)
+        if (!lines[i].empty()) reports.push_back(parse_report(lines[i]));
+      d.record(std::move(reports));
+      if (lines.empty() || lines[0] == "B") {
+        --alive_;
+        continue;
+      }
+      const std::size_t n = static_cast<std::size_t>(std::max(0L, std::atol(lines[0].c_str() + 1)));
+      const std::vector<std::string> ids = n ? d.hand_out(n) : std::vector<std::string>{};
+      std::string reply = g_stop.load() ? "S" : d.exhausted() ? "E" : "M";
+      for (const auto& id : ids) reply += "\n" + id;
+      send_text(reply, from, kTagReply);
+    }
+    return any;
+  }
+  bool all_done() const override { return alive_ == 0; }
+
+ private:
+  int alive_;
+};
+
+// A rank other than 0: its case threads fed with the ids rank 0 hands out, its reports sent
+// back in batches (with its next request, or at least every 50 ms).
+void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int jobs) {
+  CaseQueue q;
+  CaseThreads threads(plan, out, q, jobs);
+  Backoff backoff;
+  std::vector<Report> outbox;
+  bool ended = false, in_flight = false;
+  auto last_send = Clock::now();
+  auto unstarted = [&](std::vector<std::string> ids) {
+    for (std::string& id : ids) outbox.push_back({Report::unstarted, std::move(id), {}, {}});
+  };
+  while (true) {
+    const bool threads_done = threads.done();
+    bool worked = false;
+    for (Report& r : q.drain()) outbox.push_back(std::move(r)), worked = true;
+    if (g_stop.load() && !ended) {  // this rank's own signal
+      unstarted(q.close_and_take_waiting());
+      ended = true;
+    }
+    int flag = 0;
+    if (in_flight && MPI_Iprobe(0, kTagReply, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE) == MPI_SUCCESS && flag) {
+      std::vector<std::string> lines = split_lines(recv_text(0, kTagReply, nullptr));
+      in_flight = false;
+      worked = true;
+      const std::string head = lines.empty() ? "S" : lines[0];
+      std::vector<std::string> ids(lines.size() > 1 ? lines.begin() + 1 : lines.end(), lines.end());
+      if (head == "S" || ended) {
+        unstarted(std::move(ids));
+        unstarted(q.close_and_take_waiting());
+        ended = true;
+      } else {
+        q.add(ids);
+        if (head == "E") {
+          q.close();
+          ended = true;
+        }
+      }
+    }
+    if (!in_flight) {
+      std::string body;
+      if (threads_done && ended) {
+        for (const Report& r : outbox) body += "\n" + report_line(r);
+        send_text("B" + body, 0, kTagRequest);
+        break;
+      }
+      const std::size_t want = ended ? 0 : q.wanted(jobs);
+      const bool flush = !outbox.empty() &&
+                         (outbox.size() >= 32 || ended || Clock::now() - last_send >= std::chrono::milliseconds(50));
+      if (want > 0 || flush) {
+        for (const Report& r : outbox) body += "\n" + report_line(r);
+        outbox.clear();
+        send_text("W" + std::to_string(want) + body, 0, kTagRequest);
+        in_flight = true;
+        last_send = Clock::now();
+        worked = true;
+      }
+    }
+    if (worked)
+      backoff.worked();
+    else
+      backoff.idle();
+  }
+}
+
 }  // namespace
 
-// Rank 0 owns the store and answers requests: a worker thread sends "R" (or "D\t<outcome>" /
-// "C\t<id>" for the case it just finished or abandoned, which is also its next request) and
-// gets back the id of its next case, or "" when there is none. A worker sends "B" when all its
-// threads are done. Results go straight from the workers to the shared output folder.
+// Every rank runs cases; rank 0 also owns the store and hands out ids in chunks (MpiRemotes).
+// Results go straight from each rank to the shared output folder.
 int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
   const LaunchInfo launch = launch_info();
   int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_SERIALIZED, &provided);
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
-  // Rank 0 serialises its MPI calls with the case threads' completions; less than SERIALIZED
-  // would make that undefined.
-  if (provided < MPI_THREAD_SERIALIZED) {
+  // Only the main thread calls MPI (the case threads post to a queue): FUNNELED is enough.
+  if (provided < MPI_THREAD_FUNNELED) {
     MPI_Finalize();
     throw RunError("MPI provides thread level " + std::to_string(provided) +
-                   ", dicamp needs MPI_THREAD_SERIALIZED: use an MPI built with thread support");
+                   ", dicamp needs MPI_THREAD_FUNNELED: use an MPI built with thread support");
   }
   // The launcher and MPI must agree on the task count, or each task would be a campaign alone.
   if (size != launch.tasks) {
@@ -966,57 +1356,30 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
   int code = 0;
   if (rank == 0) {
     create_output_folder(out);
-    const FolderLock lock(out, options.command);  // rank 0 alone: the workers never touch the store
+    const FolderLock lock(out, options.command);  // rank 0 alone: the others never touch the store
     CampaignStore store(out);
     const PendingWork work = prepare_pending(store, plan, options);
     const std::vector<std::string>& ids = work.ids;
     const StoreCounts& before = work.before;
-    std::printf("store: %lld done, %lld failed, %lld to run now%s; mpi: %d ranks (rank 0 hands out "
-                "cases, %d workers x %d threads)\n",
+    std::printf("store: %lld done, %lld failed, %lld to run now%s; mpi: %d ranks x %d threads (rank 0 "
+                "hands out cases and runs them too)\n",
                 static_cast<long long>(before.done), static_cast<long long>(before.failed),
-                static_cast<long long>(ids.size()), work.reset_note.c_str(), size, size - 1, jobs);
+                static_cast<long long>(ids.size()), work.reset_note.c_str(), size, jobs);
     std::fflush(stdout);
     const std::int64_t run = store.begin_run(size, jobs);
     const auto t0 = Clock::now();
     Progress progress(before.total, before.done + before.failed);
-    FatalStop fatal;  // an output error on a worker ("F") or a store error here: hand out no more
-    std::size_t next = 0;
-    int byes = 0;
-    while (byes < size - 1) {
-      int from = 0;
-      const std::string msg = recv_text(MPI_ANY_SOURCE, kTagRequest, &from);
-      if (msg == "B") {
-        ++byes;
-        continue;
-      }
-      const auto f = split_tabs(msg);
-      try {
-        if (f[0] == "D" && f.size() >= 8) {
-          const bool ok = f[2] == "1";
-          store.mark_finished(f[1], ok, f[3], f[7], std::atof(f[4].c_str()), f[5], f[6]);
-          progress.count(ok);
-          if (!ok) std::fprintf(stderr, "case %s failed (%s): %s\n", f[1].c_str(), f[3].c_str(), f[7].c_str());
-        } else if (f[0] == "C" && f.size() >= 2) {
-          store.mark_pending(f[1]);
-        } else if (f[0] == "F" && f.size() >= 3) {
-          fatal.raise(f[2]);
-          store.mark_pending(f[1]);
-        }
-      } catch (const std::exception& e) {
-        fatal.raise(e.what());
-      }
-      std::string reply;
-      if (!g_stop.load() && next < ids.size()) {
-        try {
-          start_case(store, out, ids[next]);
-          reply = ids[next++];
-        } catch (const std::exception& e) {
-          fatal.raise(e.what());
-        }
-      }
-      send_text(reply, from, kTagReply);
-    }
+    FatalStop fatal;
+    Dispatcher d(store, out, ids, fatal, progress);
+    MpiRemotes remotes(size);
+    timespec cpu0{}, cpu1{};
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
+    dispatch(d, plan, out, jobs, &remotes);
+    ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
     progress.stop();
+    // Rank 0's own load: its main thread (store, MPI), apart from the case threads it also runs.
+    std::printf("rank 0: %s; its dispatching thread used %.2f s of CPU\n", d.rate_text().c_str(),
+                static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
     const bool stopped = g_stop.load();
     const StoreCounts after = close_run(store, run, fatal, progress, t0, " on " + std::to_string(size) + " ranks");
     if (const std::string what = fatal.what(); !what.empty())
@@ -1025,40 +1388,7 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
       std::printf("stopped by signal %d: submit the same job again to resume\n", g_signal.load());
     if (code == 0) code = stopped || after.failed || after.pending ? 1 : 0;
   } else {
-    std::mutex comm;  // MPI_THREAD_SERIALIZED: one thread at a time talks to rank 0
-    auto ask = [&](const std::string& msg) {
-      std::lock_guard l(comm);
-      send_text(msg, 0, kTagRequest);
-      return recv_text(0, kTagReply, nullptr);
-    };
-    tbb::task_arena arena(jobs);
-    arena.execute([&] {
-      tbb::parallel_for(0, jobs, [&](int) {
-        std::string msg = "R";
-        while (true) {
-          const std::string id = ask(msg);
-          if (id.empty()) break;
-          const PlannedCase* c = find_case(plan, id);
-          if (!c) {
-            msg = "D\t" + id + "\t0\terror\t0\t\t\tthis rank's plan has no such case (campaign file differs between ranks?)";
-            continue;
-          }
-          try {
-            const CaseOutcome o = run_planned_case(plan, *c, out, &g_stop);
-            char wall[32];
-            std::snprintf(wall, sizeof wall, "%.17g", o.wall_s);
-            msg = "D\t" + id + "\t" + (o.ok ? "1" : "0") + "\t" + o.termination + "\t" + wall + "\t" +
-                  o.result_file + "\t" + o.checksum + "\t" + no_tabs(o.error);
-          } catch (const CaseCancelled&) {
-            msg = "C\t" + id;
-          } catch (const OutputError& e) {
-            msg = "F\t" + id + "\t" + no_tabs(e.what());  // rank 0 stops handing out cases
-          }
-        }
-      }, tbb::simple_partitioner());
-    });
-    std::lock_guard l(comm);
-    send_text("B", 0, kTagRequest);
+    serve_cases_for_rank0(plan, out, jobs);
   }
   MPI_Finalize();
   return code;
