@@ -13,6 +13,7 @@
 #include <set>
 #include <thread>
 
+#include "campaign/h5_io.hpp"
 #include "campaign_support.hpp"
 #include "cli_runner.hpp"
 
@@ -214,6 +215,30 @@ TEST(CliCampaign, MpiRunEqualsTheSingleProcessRun) {
   ASSERT_EQ(rc, 0) << slurp(dir + "/mpi.log");
   EXPECT_NE(slurp(dir + "/mpi.log").find("3 ranks"), std::string::npos) << slurp(dir + "/mpi.log");
   expect_same_results(dir + "/single", dir + "/mpi");
+}
+
+// Rank 0 runs cases too (it used to only hand them out): with two ranks of one thread, result
+// files come from two processes, and the rank 0 line states its dispatch rate.
+TEST(CliCampaign, MpiRankZeroRunsCasesToo) {
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+#ifndef DICAMP_HAVE_MPI
+  GTEST_SKIP() << "built without MPI";
+#endif
+  const std::string dir = scratch_dir("campaign_mpi_rank0");
+  const std::string campaign = dir + "/c.toml";
+  write_text(campaign, tiny_campaign("mpi0", 4, 2, 20.0));
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe --bind-to none "
+                          "-x ASAN_OPTIONS -np 2 '" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" +
+                          dir + "/mpi' --jobs 1 > '" + dir + "/mpi.log' 2>&1";
+  const int rc = std::system(cmd.c_str());
+  const std::string log = slurp(dir + "/mpi.log");
+  if (rc != 0 && log.find("ORTE") != std::string::npos) GTEST_SKIP() << "mpirun cannot start here: " << log;
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("rank 0: 8 cases handed out"), std::string::npos) << log;
+  std::set<std::int64_t> pids;
+  for (const auto& f : result_files(dir + "/mpi"))
+    pids.insert(dicamp::campaign::H5Reader(dir + "/mpi/cases/" + f).attr_int("/run", "pid"));
+  EXPECT_EQ(pids.size(), 2u) << "result files written by " << pids.size() << " process(es)\n" << log;
 }
 
 // Every file in tests/system/data/bad_campaigns/ starts with `# expect: <fragment>`: the run
