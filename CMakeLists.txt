@@ -130,7 +130,7 @@ if(DICAMP_BUILD_BENCH)
     get_filename_component(stem ${f} NAME_WE)
     add_executable(${stem} ${f})
     target_link_libraries(${stem} PRIVATE dicamp_campaign benchmark::benchmark)
-    target_compile_definitions(${stem} PRIVATE DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    target_compile_definitions(${stem} PRIVATE DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DICAMP_EXE="$<TARGET_FILE:dicamp>")
   endforeach()
 endif()
 
