@@ -862,6 +862,29 @@ CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options) 
   }
 }
 
+Shard parse_shard(const std::string& spec) {
+  Shard s;
+  const auto slash = spec.find('/');
+  auto number = [&](std::string_view t, std::uint64_t& v) {
+    const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    return ec == std::errc() && p == t.data() + t.size() && !t.empty();
+  };
+  const std::string_view sv(spec);
+  if (slash == std::string::npos || !number(sv.substr(0, slash), s.index) || !number(sv.substr(slash + 1), s.count) ||
+      s.count < 1 || s.count > 100000 || s.index >= s.count)
+    throw InputError("--shard " + spec + ": expected I/N with 0 <= I < N <= 100000 (e.g. $SLURM_ARRAY_TASK_ID/8)");
+  return s;
+}
+
+CampaignPlan shard_of(const CampaignPlan& plan, const Shard& shard) {
+  CampaignPlan p = plan;
+  p.cases.clear();
+  for (const PlannedCase& c : plan.cases)
+    if (fnv1a64(c.id) % shard.count == shard.index) p.cases.push_back(c);
+  p.shard = shard.text();
+  return p;
+}
+
 ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c) {
   ResolvedFiles r;
   if (c.aircraft_text >= 0) {

@@ -96,8 +96,20 @@ struct CampaignPlan {
   // The names the resolved texts go by in errors: "<template's file> (resolved by <campaign>)",
   // so that their relative paths (a ship's rao_file) start from the template file's folder.
   std::string aircraft_virtual_path, ship_virtual_path;
+  // Set by shard_of: this plan holds shard `shard` ("I/N") of the campaign's cases only.
+  std::string shard;
   double simulated_s() const;
 };
+
+// `--shard I/N` (0 <= I < N <= 100000): the cases whose id's FNV-1a 64 is I modulo N, a
+// partition that depends on the ids alone, so it is the same on every resume and every machine,
+// and the N shards together are the campaign. InputError for a malformed spec.
+struct Shard {
+  std::uint64_t index = 0, count = 1;
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+Shard parse_shard(const std::string& spec);
+CampaignPlan shard_of(const CampaignPlan& plan, const Shard& shard);
 
 struct PlanOptions {
   // Resolve a covering set of cases through the case reader (every phase and level at least

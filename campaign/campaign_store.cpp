@@ -132,7 +132,8 @@ constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS campaign (
   id INTEGER PRIMARY KEY CHECK (id = 1),
   name TEXT NOT NULL, path TEXT NOT NULL, config TEXT NOT NULL, config_hash TEXT NOT NULL,
-  seed INTEGER NOT NULL, dicamp_version TEXT NOT NULL, updated TEXT NOT NULL);
+  seed INTEGER NOT NULL, dicamp_version TEXT NOT NULL, updated TEXT NOT NULL,
+  shard TEXT NOT NULL DEFAULT '');
 CREATE TABLE IF NOT EXISTS cases (
   id TEXT PRIMARY KEY, weight REAL NOT NULL, phases TEXT NOT NULL, levels TEXT NOT NULL,
   duration_s REAL NOT NULL,
@@ -231,6 +232,14 @@ CampaignStore::CampaignStore(const std::string& dir, StoreAccess access) : db_(s
   if (!has_mtime)
     exec(db_->db, db_->path, "ALTER TABLE cases ADD COLUMN result_mtime_ns INTEGER NOT NULL DEFAULT -1",
          "cannot add the result_mtime_ns column");
+  bool has_shard = false;
+  {
+    Stmt q(db_->db, db_->path, "SELECT name FROM pragma_table_info('campaign')");
+    while (q.step()) has_shard = has_shard || q.text(0) == "shard";
+  }
+  if (!has_shard)
+    exec(db_->db, db_->path, "ALTER TABLE campaign ADD COLUMN shard TEXT NOT NULL DEFAULT ''",
+         "cannot add the shard column");
   db_->dir = dir;
 }
 
@@ -243,15 +252,24 @@ SyncReport CampaignStore::sync(const CampaignPlan& plan) {
   const std::string& path = db_->path;
   transaction(db, path, [&] {
     {
-      Stmt q(db, path, "SELECT config_hash FROM campaign WHERE id = 1");
-      if (q.step()) r.config_changed = q.text(0) != plan.config_hash;
+      Stmt q(db, path, "SELECT config_hash, shard FROM campaign WHERE id = 1");
+      if (q.step()) {
+        r.config_changed = q.text(0) != plan.config_hash;
+        // One folder, one shard: another shard's cases would be retired from this store.
+        if (q.text(1) != plan.shard) {
+          auto name = [](const std::string& s) { return s.empty() ? std::string("the whole campaign") : "shard " + s; };
+          throw InputError(db_->dir + ": this folder holds " + name(q.text(1)) + ", not " + name(plan.shard) +
+                           ": give each shard its own folder (post reads them together: dicamp post A B ...)");
+        }
+      }
     }
     Stmt up(db, path,
-            "INSERT INTO campaign (id, name, path, config, config_hash, seed, dicamp_version, updated) "
-            "VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7) ON CONFLICT(id) DO UPDATE SET name = ?1, path = ?2, "
-            "config = ?3, config_hash = ?4, seed = ?5, dicamp_version = ?6, updated = ?7");
+            "INSERT INTO campaign (id, name, path, config, config_hash, seed, dicamp_version, updated, shard) "
+            "VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) ON CONFLICT(id) DO UPDATE SET name = ?1, path = ?2, "
+            "config = ?3, config_hash = ?4, seed = ?5, dicamp_version = ?6, updated = ?7, shard = ?8");
     up.bind(1, plan.name).bind(2, plan.path).bind(3, plan.config_text).bind(4, plan.config_hash)
-        .bind(5, static_cast<std::int64_t>(plan.seed)).bind(6, std::string(DICAMP_VERSION)).bind(7, now_iso());
+        .bind(5, static_cast<std::int64_t>(plan.seed)).bind(6, std::string(DICAMP_VERSION)).bind(7, now_iso())
+        .bind(8, plan.shard);
     up.step();
     exec(db, path, "CREATE TEMP TABLE IF NOT EXISTS plan_ids (id TEXT PRIMARY KEY); DELETE FROM plan_ids");
     Stmt ins_id(db, path, "INSERT INTO plan_ids (id) VALUES (?1)");
@@ -513,6 +531,18 @@ std::string CampaignStore::campaign_name() const {
   std::lock_guard lock(mutex_);
   Stmt q(db_->db, db_->path, "SELECT name FROM campaign WHERE id = 1");
   return q.step() ? q.text(0) : std::string();
+}
+
+std::string CampaignStore::shard() const {
+  std::lock_guard lock(mutex_);
+  Stmt q(db_->db, db_->path, "SELECT shard FROM campaign WHERE id = 1");
+  return q.step() ? q.text(0) : std::string();
+}
+
+std::uint64_t CampaignStore::campaign_seed() const {
+  std::lock_guard lock(mutex_);
+  Stmt q(db_->db, db_->path, "SELECT seed FROM campaign WHERE id = 1");
+  return q.step() ? static_cast<std::uint64_t>(q.integer(0)) : 0;
 }
 
 std::string CampaignStore::campaign_path() const {

@@ -1,7 +1,8 @@
 // The campaign store: one SQLite database `<out>/campaign.sqlite` (WAL journal,
 // synchronous = NORMAL, every write transaction BEGIN IMMEDIATE) with three tables:
 //
-//   campaign (one row)  name, path, config (the campaign file's text), config_hash, seed
+//   campaign (one row)  name, path, config (the campaign file's text), config_hash, seed,
+//                       dicamp_version, updated, shard ("I/N" for `dicamp run --shard`, else "")
 //   cases               id (hash of the resolved parameters), weight, phases, levels, duration_s,
 //                       status pending|running|done|failed, attempts (runs that reached an
 //                       outcome), error (the failure, or why a case was re-queued), termination,
@@ -117,6 +118,8 @@ class CampaignStore {
   std::vector<std::string> pending_in_plan() const;  // ids to run, id order
   std::string campaign_name() const;
   std::string campaign_path() const;  // the campaign file of the last sync ("" if none)
+  std::string shard() const;          // "I/N" for a `dicamp run --shard` folder, else ""
+  std::uint64_t campaign_seed() const;
 
  private:
   void open_read_only(const std::string& dir);

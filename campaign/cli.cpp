@@ -66,10 +66,11 @@ void reject_empty_values(const boost::program_options::options_description& opts
 
 std::optional<boost::program_options::variables_map> parse_subcommand(
     const boost::program_options::options_description& opts, const std::vector<std::string>& args,
-    const char* positional, const char* what, const char* subcommand) {
+    const char* positional, const char* what, const char* subcommand, const char* more_positional) {
   namespace po = boost::program_options;
   po::positional_options_description pos;
   pos.add(positional, 1);
+  if (more_positional) pos.add(more_positional, -1);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(opts).positional(pos).run(), vm);
   po::notify(vm);

@@ -17,10 +17,11 @@ int run_cli(int argc, char** argv);
 
 // Parses a subcommand's options with one required positional argument (`positional` names both
 // the option and, in `what`, the error: "a case file is required (see `dicamp simulate --help`)").
-// Returns nullopt after printing the help for --help.
+// Returns nullopt after printing the help for --help. `more_positional` (an option taking a
+// vector of strings) receives any further positional arguments.
 std::optional<boost::program_options::variables_map> parse_subcommand(
     const boost::program_options::options_description& opts, const std::vector<std::string>& args,
-    const char* positional, const char* what, const char* subcommand);
+    const char* positional, const char* what, const char* subcommand, const char* more_positional = nullptr);
 
 // An empty string given to any option (`--out ""`, `--list ""`, a positional "") is a usage
 // error: InputError "--out: must not be empty". parse_subcommand() calls it.

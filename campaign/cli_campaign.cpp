@@ -127,14 +127,17 @@ int cmd_run(const std::vector<std::string>& args) {
       "campaign.sqlite and one HDF5 result per case under cases/. Interrupting (Ctrl-C, SIGTERM)\n"
       "leaves the folder resumable: run the same command again. Under mpirun or srun --mpi=pmix,\n"
       "rank 0 owns the store and hands out cases in chunks; every rank runs cases.\n\n"
-      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed] [--verify]\n\noptions");
+      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed] [--verify] [--shard I/N]\n\noptions");
   opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(), "campaign file (TOML)")
       ("out,o", po::value<std::string>(), "output folder (created if needed)")
       ("jobs,j", po::value<int>()->default_value(0), "threads per process (0: all cores)")
       ("retry-failed", "run failed cases again")
       ("verify", "on resume, read every recorded result whole and check its checksum (default: its size "
                  "and modification time; post checks every result it reads by checksum)")
-      ("limit", po::value<int>(), "run at most this many pending cases");
+      ("limit", po::value<int>(), "run at most this many pending cases")
+      ("shard", po::value<std::string>(), "I/N: run only shard I (0-based) of N, a stable partition of the case ids, "
+                                          "into a folder of its own (job arrays without MPI; post reads the N folders "
+                                          "together)");
   const auto parsed = parse_subcommand(opts, args, "campaign", "a campaign file", "run");
   if (!parsed) return kExitOk;
   const po::variables_map& vm = *parsed;
@@ -149,7 +152,8 @@ int cmd_run(const std::vector<std::string>& args) {
   o.command = "dicamp run";
   for (const auto& a : args) o.command += " " + a;
   // Plan (and validate) before anything is written.
-  const CampaignPlan plan = plan_campaign(vm["campaign"].as<std::string>());
+  CampaignPlan plan = plan_campaign(vm["campaign"].as<std::string>());
+  if (vm.count("shard")) plan = shard_of(plan, parse_shard(vm["shard"].as<std::string>()));
   check_launch(launch_info());
   if (mpi_launched()) return run_campaign_mpi(plan, o);
   return run_campaign(plan, o);
@@ -168,9 +172,10 @@ int cmd_status(const std::vector<std::string>& args) {
   if (!CampaignStore::exists(dir)) throw InputError(dir + ": no campaign store (campaign.sqlite) here");
   CampaignStore store(dir, StoreAccess::read_only);
   const StoreCounts c = store.counts();
-  std::printf("campaign %s: %lld cases: %lld done, %lld failed, %lld running, %lld pending "
+  const std::string shard = store.shard().empty() ? "" : " (shard " + store.shard() + ")";
+  std::printf("campaign %s%s: %lld cases: %lld done, %lld failed, %lld running, %lld pending "
               "(%lld older cases no longer in the campaign)\n",
-              store.campaign_name().c_str(), static_cast<long long>(c.total), static_cast<long long>(c.done),
+              store.campaign_name().c_str(), shard.c_str(), static_cast<long long>(c.total), static_cast<long long>(c.done),
               static_cast<long long>(c.failed), static_cast<long long>(c.running),
               static_cast<long long>(c.pending), static_cast<long long>(c.retired));
   for (const auto& r : store.cases()) {

@@ -137,13 +137,20 @@ void add_post_options(po::options_description& opts) {
       ("campaign", po::value<std::string>(), "campaign file whose weights, exposure and design life apply "
                                              "(default: the one the store records, as it is now)")
       ("allow-missing", po::bool_switch(), "use the verified results only when some are damaged or missing, and state the "
-                        "excluded weight share (default: name them and exit 1)");
+                        "excluded weight share (default: name them and exit 1)")
+      ("more", po::value<std::vector<std::string>>(), "further output folders of the same campaign (the folders of "
+                                                      "`dicamp run --shard I/N`), given after the first: dir dir2 ...");
 }
 
 PostOptions post_options(const po::variables_map& vm) {
   PostOptions o;
   if (vm.count("campaign")) o.campaign_path = post_path_arg(vm, "campaign");
   o.allow_missing = vm["allow-missing"].as<bool>();
+  if (vm.count("more"))
+    for (const std::string& d : vm["more"].as<std::vector<std::string>>()) {
+      if (d.empty()) throw InputError("a campaign output folder is required: the name given is empty");
+      o.more_dirs.push_back(d);
+    }
   return o;
 }
 
@@ -159,12 +166,14 @@ int cmd_post(const std::vector<std::string>& args) {
       "finished campaign, as CSV tables, SVG plots, post.h5 and a MANIFEST in dir/post/ (replaced as a whole).\n"
       "Every result is checked against the store (size, checksum) first; weights come from the campaign file\n"
       "as it now stands. Writes nothing inside dir with --out.\n\n"
-      "usage: dicamp post dir --config post.toml [--out parent] [--campaign c.toml] [--allow-missing]\n\noptions");
+      "usage: dicamp post dir [dir2 ...] --config post.toml [--out parent] [--campaign c.toml] [--allow-missing]\n"
+      "(several folders: the shards of one campaign, `dicamp run --shard I/N`, read together; the set goes to the\n"
+      "first, or --out)\n\noptions");
   opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "campaign output folder")
       ("config", po::value<std::string>(), "post-processing file (README \"Post-processing\")")
       ("out", po::value<std::string>(), "folder to put the post/ set in (default: the campaign folder)");
   add_post_options(opts);
-  const auto parsed = parse_subcommand(opts, args, "dir", "a campaign output folder", "post");
+  const auto parsed = parse_subcommand(opts, args, "dir", "a campaign output folder", "post", "more");
   if (!parsed) return kExitOk;
   const po::variables_map& vm = *parsed;
   if (!vm.count("config")) throw InputError("--config post.toml is required (see `dicamp post --help`)");
@@ -198,7 +207,7 @@ int cmd_report(const std::vector<std::string>& args) {
   opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "campaign output folder")
       ("out,o", po::value<std::string>(), "HTML file to write")("config", po::value<std::string>(), "post-processing file");
   add_post_options(opts);
-  const auto parsed = parse_subcommand(opts, args, "dir", "a campaign output folder", "report");
+  const auto parsed = parse_subcommand(opts, args, "dir", "a campaign output folder", "report", "more");
   if (!parsed) return kExitOk;
   const po::variables_map& vm = *parsed;
   if (!vm.count("out")) throw InputError("-o report.html is required (see `dicamp report --help`)");

@@ -63,7 +63,11 @@ CampaignPlan current_plan(const std::string& dir, const CampaignStore& store, co
   return plan_campaign(path);
 }
 
-std::vector<CaseFile> cases_from_store(const std::string& dir, const PostOptions& opt, PostResult& res) {
+// The campaign's done rows from one folder, or from the folders of its shards together
+// (`dicamp run --shard I/N` into one folder each): each must hold the same campaign (name and
+// seed, so the same case ids), no case may be in two of them, and each shard at most once.
+std::vector<CaseFile> cases_from_store(const std::vector<std::string>& dirs, const PostOptions& opt, PostResult& res) {
+  const std::string& dir = dirs.front();
   const CampaignStore store(dir, StoreAccess::read_only);
   res.campaign = store.campaign_name();
   const CampaignPlan plan = current_plan(dir, store, opt);
@@ -72,8 +76,38 @@ std::vector<CaseFile> cases_from_store(const std::string& dir, const PostOptions
   res.weights_from_plan = true;
   res.cycles_per_year = plan.cycles_per_year;
   res.design_life_cycles = plan.design_life_cycles;
-  std::map<std::string, CaseRow> rows;
-  for (CaseRow& r : store.cases()) rows.emplace(r.id, std::move(r));
+  struct Row {
+    CaseRow row;
+    std::string dir;
+  };
+  std::map<std::string, Row> rows;
+  std::map<std::string, std::string> shards;  // shard -> folder
+  for (const std::string& d : dirs) {
+    if (!CampaignStore::exists(d)) throw InputError(d + ": no campaign.sqlite: not a campaign output folder");
+    const CampaignStore s(d, StoreAccess::read_only);
+    if (s.campaign_name() != res.campaign || s.campaign_seed() != store.campaign_seed())
+      throw InputError(d + ": holds campaign '" + s.campaign_name() + "' (seed " + std::to_string(s.campaign_seed()) +
+                       "), " + dir + " holds '" + res.campaign + "' (seed " + std::to_string(store.campaign_seed()) +
+                       "): post reads the folders of one campaign only");
+    if (dirs.size() > 1) {
+      const std::string sh = s.shard().empty() ? "the whole campaign" : "shard " + s.shard();
+      if (auto [it, fresh] = shards.emplace(sh, d); !fresh)
+        throw InputError(d + " and " + it->second + " both hold " + sh + ": give each folder once");
+    }
+    for (CaseRow& r : s.cases()) {
+      const auto it = rows.find(r.id);
+      if (it == rows.end()) {
+        const std::string id = r.id;
+        rows.emplace(id, Row{std::move(r), d});
+        continue;
+      }
+      // The same case in two folders: the shards overlap (a whole run beside one of its
+      // shards, or two partitions), and which result counts would be a guess.
+      if (it->second.row.status != "pending" || r.status != "pending")
+        throw InputError("case " + r.id + " is in both " + it->second.dir + " and " + d +
+                         ": the folders' shards overlap (each case must come from one folder)");
+    }
+  }
   const auto v0 = std::chrono::steady_clock::now();
   std::vector<CaseFile> out;
   std::set<std::string> planned;
@@ -82,16 +116,16 @@ std::vector<CaseFile> cases_from_store(const std::string& dir, const PostOptions
     ++res.cases_total;
     res.weight_total += pc.weight;
     const auto it = rows.find(pc.id);
-    if (it == rows.end() || (it->second.status != "done" && it->second.status != "failed")) {
+    if (it == rows.end() || (it->second.row.status != "done" && it->second.row.status != "failed")) {
       ++res.pending;
       continue;
     }
-    const CaseRow& r = it->second;
+    const CaseRow& r = it->second.row;
     if (r.status == "failed") {
       res.failed.push_back({r.id, r.termination, r.error});
       continue;
     }
-    const std::string file = (fs::path(dir) / r.result_file).string();
+    const std::string file = (fs::path(it->second.dir) / r.result_file).string();
     if (const std::string why = verify_result(file, r); !why.empty()) {
       res.excluded.push_back({r.id, file, why, pc.weight});
       continue;
@@ -99,7 +133,7 @@ std::vector<CaseFile> cases_from_store(const std::string& dir, const PostOptions
     out.push_back({r.id, file, pc.weight, pc.exposure_s_per_cycle});
   }
   for (const auto& [id, r] : rows)
-    if (r.status == "done" && !planned.count(id)) ++res.not_in_campaign;
+    if (r.row.status == "done" && !planned.count(id)) ++res.not_in_campaign;
   res.verify_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - v0).count();
   return out;
 }
@@ -129,7 +163,11 @@ std::vector<CaseFile> cases_from_files(const std::string& dir, PostResult& res) 
 }
 
 std::vector<CaseFile> list_cases(const std::string& dir, const PostOptions& opt, PostResult& res) {
-  return CampaignStore::exists(dir) ? cases_from_store(dir, opt, res) : cases_from_files(dir, res);
+  std::vector<std::string> dirs{dir};
+  dirs.insert(dirs.end(), opt.more_dirs.begin(), opt.more_dirs.end());
+  if (dirs.size() > 1 && !CampaignStore::exists(dir))
+    throw InputError(dir + ": no campaign.sqlite: several folders are read together through their stores");
+  return CampaignStore::exists(dir) ? cases_from_store(dirs, opt, res) : cases_from_files(dir, res);
 }
 
 std::string joined(const std::vector<std::string>& v) {

@@ -135,6 +135,9 @@ struct PostOptions {
   std::string campaign_path;
   // Use the verified results only and state the excluded weight share, instead of failing.
   bool allow_missing = false;
+  // Further output folders of the same campaign read together with the first (the folders of
+  // `dicamp run --shard I/N`): one plan, each case from the one folder that has it.
+  std::vector<std::string> more_dirs;
 };
 
 struct PostResult {
