@@ -1,5 +1,6 @@
 #include "campaign/csv_io.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <system_error>
@@ -116,6 +117,7 @@ CsvTable read_numeric_csv(const std::string& path) {
         throw InputError(where(path, line_no) +
                          "expected a header naming the columns, found numbers");
       table.header.assign(fields.begin(), fields.end());
+      table.header_line = line_no;
       have_header = true;
       continue;
     }
@@ -137,7 +139,10 @@ CsvTable read_numeric_csv(const std::string& path) {
     table.rows.push_back(values);
     table.row_line.push_back(line_no);
   }
-  if (!have_header) throw InputError(path + ": empty file (no header)");
+  // Every error names a line: the first of an empty file, else the last one read.
+  if (!have_header)
+    throw InputError(where(path, std::max(line_no, 1)) +
+                     (line_no == 0 ? "empty file (no header)" : "no header (only comments and blank lines)"));
   return table;
 }
 

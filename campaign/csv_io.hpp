@@ -22,11 +22,13 @@ struct CsvTable {
   std::vector<std::string> header;
   std::vector<std::vector<double>> rows;
   std::vector<int> row_line;  // 1-based file line of each row, for callers' own messages
+  int header_line = 0;        // 1-based file line of the header
 
   int column(std::string_view name) const;  // index in header, -1 if absent
 };
 
-// Throws InputError: "no such file: p", "p: empty file (no header)",
+// Throws InputError: "no such file: p", "p:1: empty file (no header)", "p:4: no header (only
+// comments and blank lines)",
 // "p:9: 5 fields, header has 14", "p:17: column 'heave_m' = 'abc': not a number",
 // "p:17: column 'heave_m' = 'nan': not a finite number", "p:3: duplicate column 'x'", ...
 CsvTable read_numeric_csv(const std::string& path);

@@ -7,6 +7,7 @@
 #include <tuple>
 
 #include "campaign/csv_io.hpp"
+#include "campaign/physical_ranges.hpp"
 #include "core/error.hpp"
 #include "core/types.hpp"
 
@@ -21,9 +22,10 @@ namespace {
   throw InputError(os.str());
 }
 
+// Errors of the table as a whole name its header line.
 [[noreturn]] void fail_header(const CsvTable& t, std::string_view what) {
   std::ostringstream os;
-  os << t.path << ":" << "header: " << what;
+  os << t.path << ":" << t.header_line << ": " << what;
   throw InputError(os.str());
 }
 
@@ -50,6 +52,19 @@ UnitColumn find_with_unit(const CsvTable& t, const std::string& stem,
 
 constexpr double kDeg = dicamp::core::kPi / 180.0;
 
+// `rule` (in the unit whose factor to SI is `unit_si`) for a column whose factor is `to_si`.
+Rule in_column_unit(const Rule& rule, double unit_si, double to_si) {
+  Rule r = rule;
+  if (r.min) r.min = *r.min * unit_si / to_si;
+  if (r.max) r.max = *r.max * unit_si / to_si;
+  return r;
+}
+
+void check_range(const CsvTable& t, std::size_t r, const UnitColumn& c, const Rule& rule) {
+  const double v = t.rows[r][static_cast<std::size_t>(c.index)];
+  if (!rule.allows(v)) fail_row(t, r, c.name, v, rule.describe());
+}
+
 }  // namespace
 
 core::RaoTable read_rao_csv(const std::string& path) {
@@ -75,12 +90,15 @@ core::RaoTable read_rao_csv(const std::string& path) {
     const double omega = row[w.index];
     const double heading = row[h.index] * h.to_si;
     const double speed = s.index >= 0 ? row[s.index] * s.to_si : 0.0;
-    if (!(omega > 0)) fail_row(t, r, w.name, omega, "must be > 0");
+    check_range(t, r, w, ranges::rao_omega_rad_s());
     if (heading < 0 || heading > core::kPi + 1e-12)
       fail_row(t, r, h.name, row[h.index], "must be in [0, 180] (port side follows by symmetry)");
-    if (speed < 0) fail_row(t, r, s.name, row[s.index], "must be >= 0");
-    for (int d = 0; d < 6; ++d)
-      if (row[amp[d].index] < 0) fail_row(t, r, amp[d].name, row[amp[d].index], "must be >= 0");
+    if (s.index >= 0) check_range(t, r, s, in_column_unit(ranges::rao_speed_kn(), core::kKnot, s.to_si));
+    for (int d = 0; d < 6; ++d) {
+      check_range(t, r, amp[d], d < 3 ? ranges::rao_translation_m_per_m()
+                                      : in_column_unit(ranges::rao_rotation_deg_per_m(), kDeg, amp[d].to_si));
+      check_range(t, r, ph[d], in_column_unit(ranges::rao_phase_deg(), kDeg, ph[d].to_si));
+    }
     auto& g = groups[{speed, heading}];
     if (!g.empty() && !(omega > t.rows[g.back()][w.index]))
       fail_row(t, r, w.name, omega,

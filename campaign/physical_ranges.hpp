@@ -88,6 +88,22 @@ inline Rule hull_beam_m() { return positive_up_to(100.0); }
 inline Rule hull_draught_m() { return positive_up_to(50.0); }
 inline Rule gm_m() { return positive_up_to(50.0); }
 
+// ---- RAO tables (CSV columns, in the column's own unit; rad columns scale the deg bounds) ----
+// Wave frequency: up to 100 rad/s. Full-scale tables end near 3 rad/s, model-scale ones (the
+// Wigley hull of tests/data, 1:~50) at 7 rad/s; 1e308 rad/s was accepted before.
+inline Rule rao_omega_rad_s() { return positive_up_to(100.0); }
+// Forward speed: up to 60 kn (hull.rao_speed_kn's bound; the fastest naval ships make 40 kn).
+inline Rule rao_speed_kn() { return Rule::range(0.0, 60.0); }
+// Translation per metre of wave amplitude (a ratio, the same at any scale): 1 in long waves, a
+// few at resonance; 100 is far above. 1e308 m/m diverged the case at t = 0 (exit 1).
+inline Rule rao_translation_m_per_m() { return Rule::range(0.0, 100.0); }
+// Rotation per metre of wave amplitude: it grows with the wave slope, so model-scale tables
+// reach hundreds of deg/m (the Wigley hull: 216 deg/m); 1e4 deg/m holds a 1:100 model.
+inline Rule rao_rotation_deg_per_m() { return Rule::range(0.0, 1e4); }
+// Phase: within ten turns either way (tables give +-180 or 0-360 deg, unwrapped ones a few
+// turns); beyond, it is a wrong unit or column, and the phase of 1e308 deg means nothing.
+inline Rule rao_phase_deg() { return Rule::range(-3600.0, 3600.0); }
+
 // ---- case ----------------------------------------------------------------------------------
 // Simulated duration: up to 1e6 s (11.6 days; a case is minutes). 1e308 ran for ever.
 inline Rule duration_s() { return positive_up_to(1e6); }

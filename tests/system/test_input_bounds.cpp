@@ -227,6 +227,34 @@ TEST(InputBounds, QuasistaticGearLayoutErrorNamesTheAircraftFile) {
   EXPECT_TRUE(contains(r.err, "two main-gear stations")) << r.err;
 }
 
+// ---- found by the mutation study (tests/system/test_mutations_long.cpp) ----------------------
+
+// RAO table errors name a line: the header's for a missing column or no rows (before:
+// "rao.csv:header: ..."), line 1 of an empty file (before: "rao.csv: empty file"); a value out of
+// its range (campaign/physical_ranges.hpp) is exit 2 at its row (before: 1e308 m/m ran, and
+// diverged at t = 0 in a seaway).
+TEST(InputBounds, RaoTableErrorsNameTheirLine) {
+  const std::string dir = scratch_dir("bounds_rao");
+  const std::string table = slurp(source_path("tests/fuzz/seeds/rao_csv/frigate_3200t.csv"));
+  write_text(dir + "/ship.toml", replaced(slurp(kFrigate), "roll_damping_ratio = 0.08\n",
+                                         "roll_damping_ratio = 0.08\nrao_file = \"rao.csv\"\n"));
+  const std::string helo = source_path("configs/aircraft/helo_10t.toml");
+  write_text(dir + "/case.toml", replaced(short_case(helo), kFrigate, dir + "/ship.toml"));
+  const std::string header = table.substr(0, table.find('\n', table.find("omega_rad_s")) + 1);
+  for (const auto& [text, error] : std::vector<std::pair<std::string, std::string>>{
+           {replaced(table, "heave_amp_m_per_m", "heave_amp"), "rao.csv:2: missing column heave_amp_m_per_m"},
+           {header, "rao.csv:2: no data rows"},
+           {"", "rao.csv:1: empty file (no header)"},
+           {"# nothing\n\n", "rao.csv:2: no header (only comments and blank lines)"},
+           {replaced(table, "0.6,0,0,0.7353", "0.6,0,0,1e308"), "rao.csv:5: column 'surge_amp_m_per_m' = 1e+308: must be in [0, 100]"},
+           {replaced(table, "0.6,0,0,0.7353,6.0", "0.6,0,0,0.7353,1e308"), "rao.csv:5: column 'surge_phase_deg' = 1e+308: must be in [-3600, 3600]"}}) {
+    write_text(dir + "/rao.csv", text);
+    const CliResult r = run_dicamp("simulate case.toml", dir);
+    EXPECT_EQ(r.exit_code, 2) << error << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, dir + "/" + error)) << r.err;
+  }
+}
+
 // ---- time budget ---------------------------------------------------------------------------
 
 TEST(InputBounds, CaseOverItsTimeBudgetIsFailedWithTheReasonAndTheCampaignFinishes) {

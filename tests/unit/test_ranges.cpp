@@ -16,6 +16,7 @@
 #include "campaign/aircraft_config.hpp"
 #include "campaign/campaign_plan.hpp"
 #include "campaign/case_config.hpp"
+#include "campaign/motion_io.hpp"
 #include "campaign/post.hpp"
 #include "campaign/physical_ranges.hpp"
 #include "campaign/ship_config.hpp"
@@ -196,6 +197,55 @@ TEST(PhysicalRanges, EveryNumberOfTheCampaignFilesIsBounded) {
 TEST(PhysicalRanges, EveryNumberOfThePostFilesIsBounded) {
   for (const char* name : {"post_quickstart.toml", "post_probe_fatigue.toml"})
     check_every_number(kRoot + "/configs/" + name, "post", [](const std::string& p) { (void)read_post_config(p); });
+}
+
+// RAO tables (CSV): every field of every row of the seed table, -1e308 and 1e308 (NaN and inf
+// are the CSV reader's): each an InputError at its line and column. The mutation study found
+// 1e308 amplitudes diverging the case at t = 0 (exit 1) and 1e308 phases, frequencies and
+// speeds accepted.
+TEST(PhysicalRanges, EveryNumberOfTheRaoTableIsBounded) {
+  const std::string source = kRoot + "/tests/fuzz/seeds/rao_csv/frigate_3200t.csv";
+  const std::string dir = std::string(DICAMP_TEST_TMP) + "/ranges_rao";
+  fs::create_directories(dir);
+  const std::string path = dir + "/rao.csv";
+  const std::vector<std::string> base = lines_of(source);
+  write_lines(path, base);
+  ASSERT_NO_THROW((void)read_rao_csv(path));
+  std::size_t header = 0;
+  while (base[header].empty() || base[header][0] == '#') ++header;
+  std::vector<std::string> columns;
+  for (std::stringstream h(base[header]); h.good();) columns.emplace_back(), std::getline(h, columns.back(), ',');
+  int checked = 0;
+  for (std::size_t i = header + 1; i < base.size(); ++i) {
+    for (std::size_t c = 0; c < columns.size(); ++c) {
+      for (const char* v : {"-1e308", "1e308"}) {
+        std::vector<std::string> lines = base;
+        std::vector<std::string> fields;
+        for (std::stringstream r(lines[i]); r.good();) fields.emplace_back(), std::getline(r, fields.back(), ',');
+        fields.at(c) = v;
+        lines[i].clear();
+        for (std::size_t k = 0; k < fields.size(); ++k) lines[i] += (k ? "," : "") + fields[k];
+        write_lines(path, lines);
+        const std::string what = "line " + std::to_string(i + 1) + " " + columns[c] + " = " + v;
+        std::string message;
+        try {
+          (void)read_rao_csv(path);
+        } catch (const dicamp::InputError& e) {
+          message = e.what();
+        }
+        EXPECT_FALSE(message.empty()) << what << ": accepted";
+        if (message.empty()) continue;
+        const std::string at = path + ":" + std::to_string(i + 1) + ": column '" + columns[c] + "' = ";
+        EXPECT_EQ(message.rfind(at, 0), 0u) << what << ": " << message;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, static_cast<int>((base.size() - header - 1) * columns.size() * 2));
+  namespace rg = dicamp::campaign::ranges;
+  EXPECT_TRUE(rg::rao_rotation_deg_per_m().allows(216.0));  // the model-scale Wigley hull's pitch
+  EXPECT_FALSE(rg::rao_translation_m_per_m().allows(1e308));
+  EXPECT_FALSE(rg::rao_phase_deg().allows(1e308));
 }
 
 // The ranges themselves: the bound values of the issue, and the message form.
