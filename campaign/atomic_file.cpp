@@ -96,7 +96,7 @@ void AtomicFile::write(std::string_view bytes) {
   }
 }
 
-void AtomicFile::commit() {
+void AtomicFile::commit(DirectorySync sync) {
   if (committed_) throw RunError(final_path_ + ": committed twice");
   if (fd_ >= 0) {
     const int fd = std::exchange(fd_, -1);
@@ -107,6 +107,7 @@ void AtomicFile::commit() {
   if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0)
     throw_run("cannot rename " + temp_path_ + " to " + final_path_, errno);
   committed_ = true;
+  if (sync == DirectorySync::skip) return;
   // The rename is done; a failed directory fsync means durability is unknown, so report it.
   const std::string dir = directory_of(final_path_);
   if (const int err = fsync_path(dir, true)) throw_run("cannot fsync directory " + dir, err);

@@ -41,7 +41,12 @@ class AtomicFile {
   // fsync the temporary (reopened by path, so it also covers bytes written by other code),
   // rename it onto final_path(), fsync the directory. Throws RunError; after a failure the
   // temporary is still removed by the destructor. Calling it twice throws.
-  void commit();
+  // DirectorySync::skip leaves the rename's durability to the caller: a campaign result,
+  // whose store row is checked against the file on every resume (a rename lost to a power
+  // failure is a missing file there, and the case runs again), so one fsync per case of the
+  // shared folder is saved (README "Durability").
+  enum class DirectorySync { sync, skip };
+  void commit(DirectorySync sync = DirectorySync::sync);
 
  private:
   void close_fd() noexcept;

@@ -670,7 +670,7 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
     }
     try {
       h5->close();
-      file->commit();
+      file->commit(AtomicFile::DirectorySync::skip);  // the store's resume check covers the rename
       out.checksum = h5->written_checksum();  // of the bytes written, from memory: no read back
     } catch (const std::exception& e) {
       throw OutputError(e.what());  // the disk's fault, not the case's
