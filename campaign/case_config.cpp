@@ -215,7 +215,7 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
     const std::string state = t.required_string("probe");
     if (state != "engaged" && state != "free") t.fail("probe", "\"" + state + "\": unknown value (valid values are engaged, free)");
     o.probe.engaged = state == "engaged";
-    if (o.probe.engaged && !c.aircraft->probe.fitted) t.fail("probe", "\"engaged\": the aircraft has no [probe]");
+    if (o.probe.engaged && !c.aircraft->probe.fitted) t.fail("probe", "the aircraft file " + c.aircraft_file + " has no [probe]");
   }
   o.probe.preload_n = t.optional_double("probe_preload_n", 0.0, rg::force_or_zero_n());
   o.probe.traverse_speed_m_s = t.optional_double("traverse_speed_m_s", 0.0, Rule::range(-2.0, 2.0));
@@ -224,13 +224,13 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
     lp.name = l.required_name("name");
     const std::string ap = l.required_string("aircraft_point");
     if (!find_aircraft_point(*c.aircraft, ap, lp.aircraft_A))
-      l.fail("aircraft_point", "\"" + ap + "\": no such [[point]] in the aircraft file (or gear:<station>, probe)");
+      l.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file + " (or gear:<station>, probe)");
     if (l.has("deck_point")) {
       const std::string dp = l.required_string("deck_point");
       bool found = false;
       for (const auto& [n, p] : c.ship.points)
         if (n == dp) { lp.deck_S = p; found = true; }
-      if (!found) l.fail("deck_point", "\"" + dp + "\": no such [[deck.point]] in the ship file");
+      if (!found) l.fail("deck_point", "no such [[deck.point]] in the ship file " + c.ship_file);
     } else {
       const auto v = l.double_array("deck_m", 3, rg::ship_coordinate_m());
       lp.deck_S = Vec3(v[0], v[1], v[2]);
@@ -300,7 +300,7 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     read_operation_aircraft(*op, aircraft);
     o.rotor.mode = op->optional_enum("rotor", RotorMode::stopped, kRotorModeNames);
     if (o.rotor.mode != RotorMode::stopped && !aircraft.rotor.fitted)
-      op->fail("rotor", "the aircraft has no [rotor]");
+      op->fail("rotor", "the aircraft file " + c.aircraft_file + " has no [rotor]");
     o.rotor.thrust_fraction = op->optional_double("thrust_fraction", 0.0, Rule::range(0.0, 1.5));
     o.rotor.decay_time_s = op->optional_double("thrust_decay_s", 2.0, rg::time_constant_s());
     o.initial_height_m = op->optional_double("initial_height_m", 0.0, rg::height_m());
@@ -311,7 +311,7 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
       bool found = false;
       for (const auto& [n, xy] : c.ship.positions)
         if (n == name) { o.placement.x_S = xy.x(); o.placement.y_S = xy.y(); found = true; }
-      if (!found) op->fail("position", "\"" + name + "\": no such position in the ship's [deck.positions]");
+      if (!found) op->fail("position", "no such position in [deck.positions] of the ship file " + c.ship_file);
     }
     o.brakes_on = op->optional_enum("brakes", OnOff::on, kOnOffNames) == OnOff::on;
     o.deck.friction = deck_friction(op->optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames));
@@ -344,12 +344,13 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     ClearancePair cp;
     cp.name = cl.required_name("name");
     const std::string ap = cl.required_string("aircraft_point");
-    if (!find_aircraft_point(*c.aircraft, ap, cp.aircraft_A)) cl.fail("aircraft_point", "\"" + ap + "\": no such [[point]] in the aircraft file");
+    if (!find_aircraft_point(*c.aircraft, ap, cp.aircraft_A))
+      cl.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file + " (or gear:<station>, probe)");
     const std::string obj = cl.required_string("ship_object");
     bool found = false;
     for (const auto& ob : c.ship.objects)
       if (ob.name == obj) { cp.object_a_S = ob.a; cp.object_b_S = ob.b; found = true; }
-    if (!found) cl.fail("ship_object", "\"" + obj + "\": no such [[deck.object]] in the ship file");
+    if (!found) cl.fail("ship_object", "no such [[deck.object]] in the ship file " + c.ship_file);
     cl.finish();
     c.sim.clearances.push_back(cp);
   }
@@ -358,6 +359,12 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     c.channels = out->optional_string("channels", "*");
     c.peak_window_s = out->optional_double("peak_window_s", 0.0, rg::peak_window_s());
     c.peak_channels = out->optional_string("peak_channels", "");
+    // Which channels exist is known once the model is built: the CLI names these lines then.
+    auto where = [&](const char* key) {
+      return out->has(key) ? out->file() + ":" + std::to_string(out->line_of(key)) + ": " + out->dotted(key) : std::string();
+    };
+    c.channels_where = where("channels");
+    c.peak_channels_where = where("peak_channels");
     if (c.peak_window_s > 0 && c.peak_channels.empty())
       out->fail("peak_channels", "missing: peak_window_s needs the channels whose peaks it frames");
     out->finish();

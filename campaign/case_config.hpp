@@ -36,6 +36,9 @@ struct CaseSpec {
   // practice: the 40 s around a peak event); 0 = whole record.
   double peak_window_s = 0.0;
   std::string peak_channels;
+  // "file:line: output.channels" (and peak_channels) where the case file sets them, "" if not:
+  // a pattern that matches no channel of the model is said at that line.
+  std::string channels_where, peak_channels_where;
 };
 
 // A campaign case's aircraft and ship files as resolved by its levels, in memory: when given,

@@ -26,6 +26,16 @@ class SeriesSink : public core::ChannelSink {
   std::vector<int> idx_;
 };
 
+// A channel pattern that selects nothing: said at the flag that gave it, else at the case
+// file's line (`case.toml:37: output.channels = "x*": no channel matches`).
+[[noreturn]] void no_channel_matches(const std::string& flag, bool from_flag, const std::string& where,
+                                     const std::string& pattern) {
+  const std::string shown = pattern.size() <= 60 ? pattern : pattern.substr(0, 60) + "...";
+  const std::string rule = ": no channel matches (see --list-channels)";
+  if (from_flag || where.empty()) throw InputError(flag + " '" + shown + "'" + rule);
+  throw InputError(where + " = \"" + shown + "\"" + rule);
+}
+
 }  // namespace
 
 int cmd_simulate(const std::vector<std::string>& args) {
@@ -69,7 +79,10 @@ int cmd_simulate(const std::vector<std::string>& args) {
     return kExitOk;
   }
   const std::vector<int> selected = reg.select(spec.channels);
-  if (selected.empty()) throw InputError("channels '" + spec.channels + "': no channel matches (see --list-channels)");
+  if (selected.empty()) no_channel_matches("--channels", vm.count("channels") > 0, spec.channels_where, spec.channels);
+  // Checked before the run, which may be long (the windows are cut after it).
+  if (vm.count("out") && spec.peak_window_s > 0 && reg.select(spec.peak_channels).empty())
+    no_channel_matches("--peak-channel", vm.count("peak-channel") > 0, spec.peak_channels_where, spec.peak_channels);
 
   Record rec;
   rec.add("time_s", "s");
@@ -103,8 +116,7 @@ int cmd_simulate(const std::vector<std::string>& args) {
     } else {
       // The window around the peak (largest magnitude after the ramp-in) of each peak channel;
       // the record holds the selected series, so a peak channel must be among them.
-      const std::vector<int> peaks = reg.select(spec.peak_channels);
-      if (peaks.empty()) throw InputError("peak channels '" + spec.peak_channels + "': no channel matches");
+      const std::vector<int> peaks = reg.select(spec.peak_channels);  // not empty: checked above
       Record windows;
       windows.attributes = rec.attributes;
       windows.add("window", "1");

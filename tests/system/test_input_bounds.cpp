@@ -229,6 +229,70 @@ TEST(InputBounds, QuasistaticGearLayoutErrorNamesTheAircraftFile) {
 
 // ---- found by the mutation study (tests/system/test_mutations_long.cpp) ----------------------
 
+// `text` without the table that starts at the line `header` (up to the next table).
+std::string without_table(const std::string& text, const std::string& header) {
+  const auto at = text.find("\n" + header + "\n");
+  EXPECT_NE(at, std::string::npos) << header;
+  if (at == std::string::npos) return text;
+  const auto end = text.find("\n[", at + 1);
+  return text.substr(0, at + 1) + (end == std::string::npos ? "" : text.substr(end + 1));
+}
+
+// A case that names a part the aircraft or ship file lacks (a table cut off, a misspelt name):
+// the error names the case line and the other file. Before, only the case line: a truncated
+// aircraft file read as a mistake in the case.
+TEST(InputBounds, CaseReferenceToAMissingPartNamesTheOtherFile) {
+  const std::string dir = scratch_dir("bounds_parts");
+  write_text(dir + "/noprobe.toml", without_table(kHelo, "[probe]"));
+  write_text(dir + "/ship.toml", without_table(slurp(kFrigate), "[deck.positions]"));
+  struct Ref {
+    std::string aircraft, ship, extra, key, file;
+  };
+  const std::string helo = source_path("configs/aircraft/helo_10t.toml");
+  for (const Ref& r : std::vector<Ref>{
+           {dir + "/noprobe.toml", kFrigate, "[securing]\nprobe = \"engaged\"\n", "securing.probe = \"engaged\"", dir + "/noprobe.toml"},
+           {helo, dir + "/ship.toml", "[operation]\nposition = \"dla\"\n", "operation.position = \"dla\"", dir + "/ship.toml"},
+           {helo, kFrigate, "[[clearance]]\nname = \"c\"\naircraft_point = \"tail_bumper\"\nship_object = \"nope\"\n",
+            "clearance[0].ship_object = \"nope\"", kFrigate},
+           {helo, kFrigate, "[[clearance]]\nname = \"c\"\naircraft_point = \"nope\"\nship_object = \"deck_edge_aft\"\n",
+            "clearance[0].aircraft_point = \"nope\"", helo},
+           {helo, kFrigate, "[securing]\n[[securing.lashing]]\nname = \"l\"\naircraft_point = \"tail_bumper\"\n"
+            "deck_point = \"nope\"\nstiffness_n_m = 1e6\n", "securing.lashing[0].deck_point = \"nope\"", kFrigate}}) {
+    const std::string text = replaced(short_case(r.aircraft, r.extra), kFrigate, r.ship);
+    write_text(dir + "/case.toml", text);
+    const std::string value = r.key.substr(r.key.find('"'));
+    const int line = line_of(text, value);
+    for (const char* cmd : {"simulate", "quasistatic"}) {
+      const CliResult res = run_dicamp(std::string(cmd) + " case.toml", dir);
+      EXPECT_EQ(res.exit_code, 2) << r.key << ": " << res.err;
+      EXPECT_TRUE(contains(res.err, "error: case.toml:" + std::to_string(line) + ": " + r.key + ": ")) << res.err;
+      EXPECT_TRUE(contains(res.err, r.file)) << r.key << ": " << res.err;
+    }
+  }
+}
+
+// [output] channels / peak_channels that match no channel of the model: said at their line of
+// the case file (before: "channels '...': no channel matches", no file), before the run.
+TEST(InputBounds, OutputChannelsMatchingNothingNameTheCaseLine) {
+  const std::string dir = scratch_dir("bounds_channels");
+  const std::string helo = source_path("configs/aircraft/helo_10t.toml");
+  for (const auto& [extra, key] : std::vector<std::pair<std::string, std::string>>{
+           {"[output]\nchannels = \"nope.*\"\n", "output.channels = \"nope.*\""},
+           {"[output]\nchannels = \"gear.*\"\npeak_window_s = 1.0\npeak_channels = \"nope\"\n", "output.peak_channels = \"nope\""}}) {
+    const std::string text = short_case(helo, extra);
+    write_text(dir + "/case.toml", text);
+    const CliResult r = run_dicamp("simulate case.toml --out out.csv", dir);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    const int line = line_of(text, key.substr(key.find('"')));
+    EXPECT_TRUE(contains(r.err, "error: case.toml:" + std::to_string(line) + ": " + key + ": no channel matches")) << r.err;
+    EXPECT_FALSE(fs::exists(dir + "/out.csv"));
+  }
+  // The flag's pattern is the flag's error.
+  const CliResult r = run_dicamp("simulate case.toml --channels 'x*'", dir);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.err, "--channels 'x*': no channel matches")) << r.err;
+}
+
 // RAO table errors name a line: the header's for a missing column or no rows (before:
 // "rao.csv:header: ..."), line 1 of an empty file (before: "rao.csv: empty file"); a value out of
 // its range (campaign/physical_ranges.hpp) is exit 2 at its row (before: 1e308 m/m ran, and
