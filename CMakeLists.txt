@@ -121,6 +121,12 @@ if(DICAMP_BUILD_TESTS)
     endforeach()
   endforeach()
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
+  # The cluster tier: a one-machine Slurm running the scripts/ examples (tests/cluster,
+  # ~25 s). Release builds only; skipped (exit 77) where Slurm is missing or cannot start.
+  if(CMAKE_BUILD_TYPE STREQUAL "Release")
+    add_test(NAME cluster.slurm COMMAND ${CMAKE_SOURCE_DIR}/tests/cluster/test_cluster.sh $<TARGET_FILE:dicamp>)
+    set_tests_properties(cluster.slurm PROPERTIES LABELS cluster SKIP_RETURN_CODE 77 TIMEOUT 900)
+  endif()
 endif()
 
 if(DICAMP_BUILD_BENCH)
