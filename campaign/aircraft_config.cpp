@@ -1,5 +1,11 @@
 #include "campaign/aircraft_config.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <vector>
+
 #include "campaign/physical_ranges.hpp"
 #include "campaign/atomic_file.hpp"
 #include "campaign/toml_reader.hpp"
@@ -105,6 +111,71 @@ core::TireParams read_tire(const TomlTableReader& t) {
 
 }  // namespace
 
+std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m) {
+  struct Wheel {
+    double x, y;
+    std::size_t station;
+  };
+  std::vector<Wheel> w;
+  double height = 0.0;  // of the CG above the lowest contact point (z down)
+  for (std::size_t i = 0; i < m.stations.size(); ++i) {
+    const core::StationParams& s = m.stations[i];
+    const Vec3 axle = core::station_geometry(s, 0.0).axle_A;
+    height = std::max(height, axle.z() + s.tire.radius_m);
+    for (int k = 0; k < s.wheels; ++k)
+      w.push_back({axle.x(), axle.y() + (s.wheels == 1 ? 0.0 : (k - 0.5 * (s.wheels - 1)) * s.wheel_spacing_m), i});
+  }
+  auto name = [&](std::size_t i) { return "'" + m.stations[i].name + "'"; };
+  // Convex hull, counter-clockwise seen from above (monotone chain; collinear points dropped).
+  std::sort(w.begin(), w.end(), [](const Wheel& a, const Wheel& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  auto cross = [](const Wheel& o, const Wheel& a, const Wheel& b) {
+    return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+  };
+  std::vector<Wheel> hull(2 * w.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], w[i]) <= 0) --k;
+    hull[k++] = w[i];
+  }
+  for (std::size_t i = w.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], w[i]) <= 0) --k;
+    hull[k++] = w[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  if (hull.size() < 3) {
+    std::size_t last = 0;
+    for (const Wheel& x : w) last = std::max(last, x.station);
+    return FootprintProblem{last, "the wheels lie on one line (or one point) seen from above: the aircraft cannot "
+                                  "stand on a level deck (it needs three wheels not in a line around the CG)"};
+  }
+  // Distance of the CG inside each edge (negative: outside).
+  double worst = std::numeric_limits<double>::infinity();
+  std::size_t a = 0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Wheel& p = hull[i];
+    const Wheel& q = hull[(i + 1) % hull.size()];
+    const double d = cross(p, q, Wheel{0.0, 0.0, 0}) / std::hypot(q.x - p.x, q.y - p.y);
+    if (d < worst) {
+      worst = d;
+      a = i;
+    }
+  }
+  const double min_angle = ranges::kMinStaticTurnoverAngle_deg;
+  const double angle = core::rad2deg(std::atan2(worst, height));
+  if (worst > 0 && angle >= min_angle) return std::nullopt;
+  const std::size_t s1 = hull[a].station, s2 = hull[(a + 1) % hull.size()].station;
+  std::ostringstream os;
+  os << "the CG is ";
+  if (worst > 0)
+    os << std::abs(worst) << " m inside";
+  else
+    os << (worst < 0 ? "outside" : "on the edge of") << " the footprint of the wheels, " << std::abs(worst) << " m beyond";
+  os << " the line through the wheels of stations " << name(std::min(s1, s2)) << " and " << name(std::max(s1, s2))
+     << " (seen from above), " << height << " m above them: a static turnover angle of " << angle << " deg (at least "
+     << min_angle << " deg: the aircraft could not stand on a ship's deck)";
+  return FootprintProblem{std::max(s1, s2), os.str()};
+}
+
 core::AircraftModel read_aircraft(const TomlTableReader& root) {
   core::AircraftModel m;
   {
@@ -160,6 +231,7 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
     s.finish();
     m.stations.push_back(st);
   }
+  if (auto p = footprint_problem(m)) stations[p->station].fail("attach_m", p->message);
   if (const auto pr = root.optional_table("probe")) {
     m.probe.fitted = true;
     m.probe.tip_A = vec3(*pr, "tip_m");

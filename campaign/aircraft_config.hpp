@@ -2,7 +2,9 @@
 // naming file, line and key.
 #pragma once
 
+#include <cstddef>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "core/aircraft.hpp"
@@ -12,6 +14,17 @@ namespace dicamp::campaign {
 class TomlTableReader;
 
 core::AircraftModel read_aircraft(const TomlTableReader& root);
+
+// Why the aircraft cannot stand on a ship's deck, or nullopt: its CG (the origin) must lie
+// inside the footprint of its wheels (the convex hull, seen from above, of the axles at full
+// extension, twin wheels at their spacing) with a static turnover angle of at least
+// ranges::kMinStaticTurnoverAngle_deg. `station` is the index of the station the message is
+// about (the later one of the edge nearest the CG).
+struct FootprintProblem {
+  std::size_t station = 0;
+  std::string message;
+};
+std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m);
 std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path);
 // The same from text already in memory (a campaign's resolved file); `path` names it in errors.
 std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(const std::string& text,

@@ -207,6 +207,9 @@ void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
     s.swivel_angle_rad = sw == SwivelSetting::aligned ? 0.0 : angle;
   }
   if (auto e = validate(a)) op.fail("mass_kg", *e);
+  // A CG moved out of the gear's footprint: the aircraft could not stand.
+  if (op.has("cg_offset_m"))
+    if (auto p = footprint_problem(a)) op.fail("cg_offset_m", p->message);
 }
 
 void read_securing(const TomlTableReader& t, CaseSpec& c) {

@@ -9,6 +9,7 @@
 #include "campaign/cli.hpp"
 #include "campaign/motion_setup.hpp"
 #include "campaign/record_output.hpp"
+#include "campaign/toml_reader.hpp"
 #include "core/error.hpp"
 #include "core/quasistatic.hpp"
 #include "core/validation.hpp"
@@ -17,6 +18,38 @@ namespace po = boost::program_options;
 
 namespace dicamp::campaign {
 namespace {
+
+// The quasi-static check's gear-layout error (two stations named main*, one each side of the
+// CG) at the aircraft file's line: the name of a station off the centreline that is not named
+// main* (too few mains) or of the third main, else the attach_m of the main nearer the
+// centreline (both on one side).
+std::string gear_layout_error(const CaseSpec& spec, const std::string& what) {
+  const std::string of = " (aircraft file of " + spec.path + ")";
+  try {
+    const TomlDocument doc = TomlDocument::parse_file(spec.aircraft_file);
+    const auto tables = doc.root().table_array("station");
+    const auto& st = spec.aircraft->stations;
+    if (tables.size() != st.size() || st.empty()) return spec.aircraft_file + ": " + what + of;
+    std::vector<std::size_t> mains;
+    for (std::size_t i = 0; i < st.size(); ++i)
+      if (st[i].name.rfind("main", 0) == 0) mains.push_back(i);
+    std::size_t at = 0;
+    std::string key = "name";
+    if (mains.size() > 2) {
+      at = mains[2];
+    } else if (mains.size() < 2) {
+      for (std::size_t i = st.size(); i-- > 0;)
+        if (st[i].name.rfind("main", 0) != 0 && std::abs(core::station_geometry(st[i], 0.0).axle_A.y()) > 1e-9) at = i;
+    } else {
+      const auto y = [&](std::size_t i) { return std::abs(core::station_geometry(st[i], 0.0).axle_A.y()); };
+      at = y(mains[0]) <= y(mains[1]) ? mains[0] : mains[1];
+      key = "attach_m";
+    }
+    tables[at].fail(key, what);
+  } catch (const InputError& e) {
+    return e.what() + of;
+  }
+}
 
 using core::rad2deg;
 
@@ -151,7 +184,7 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
     try {
       return core::quasistatic_params(*spec.aircraft, aero, spec.sim.deck.friction.mu_static);
     } catch (const InputError& e) {
-      throw InputError(spec.aircraft_file + ": " + e.what() + " (aircraft file of " + spec.path + ")");
+      throw InputError(gear_layout_error(spec, e.what()));
     }
   }();
   if (!vm.count("cp-height-m") && has_aero)

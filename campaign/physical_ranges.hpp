@@ -47,6 +47,14 @@ inline Rule smoothing_m() { return positive_up_to(1.0); }
 // Tire radius: 5 cm (a model wheel) to 5 m (larger than any aircraft wheel).
 inline Rule tire_radius_m() { return Rule::range(0.05, 5.0); }
 
+// Static stability: seen from above (aircraft level, gear at full extension) the CG must lie
+// inside the footprint of the wheels by at least tan(5 deg) times its height above their
+// contact points: a static turnover angle of 5 deg or more. Ship-borne aircraft have 20-35 deg;
+// below 5 deg an aircraft tips over when the deck heels that far (a frigate in sea state 3).
+// (A main gear's y set to 0 left the CG 4 cm inside, 1.3 deg: the case turned over in its
+// ramp-in and ended "diverged", exit 1.)
+inline constexpr double kMinStaticTurnoverAngle_deg = 5.0;
+
 // ---- gas spring ----------------------------------------------------------------------------
 // Piston area up to 1 m^2 (a 1.1 m diameter piston), gas volume up to 10 m^3.
 inline Rule piston_area_m2() { return positive_up_to(1.0); }

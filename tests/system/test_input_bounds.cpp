@@ -223,7 +223,10 @@ TEST(InputBounds, QuasistaticGearLayoutErrorNamesTheAircraftFile) {
   write_text(dir + "/case.toml", short_case(dir + "/aircraft.toml"));
   const CliResult r = run_dicamp("quasistatic case.toml", dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, dir + "/aircraft.toml: ")) << r.err;
+  // At the line of the station that is off the centreline and not named main* (the mutation
+  // study: a line was missing).
+  EXPECT_TRUE(contains(r.err, dir + "/aircraft.toml:" + std::to_string(line_of(air, "name = \"port\"")) +
+                                  ": station[1].name = \"port\": ")) << r.err;
   EXPECT_TRUE(contains(r.err, "two main-gear stations")) << r.err;
 }
 
@@ -293,6 +296,41 @@ TEST(InputBounds, OutputChannelsMatchingNothingNameTheCaseLine) {
   EXPECT_TRUE(contains(r.err, "--channels 'x*': no channel matches")) << r.err;
 }
 
+// An aircraft whose CG is not inside its wheels' footprint with a static turnover angle of 5 deg
+// (campaign/physical_ranges.hpp) could not stand on a deck: exit 2 at the station's attach_m
+// (or the case's cg_offset_m). Before: a main gear's y of 0 (CG 4 cm inside, 1.2 deg) loaded,
+// turned over in the ramp-in of a sea-state-5 case ("diverged", exit 1), and quasistatic named no
+// line; a main gear across the centreline loaded too.
+TEST(InputBounds, AircraftThatCannotStandIsBadInput) {
+  const std::string dir = scratch_dir("bounds_footprint");
+  const std::string helo = source_path("configs/aircraft/helo_10t.toml");
+  for (const std::string attach : {"attach_m = [-1.1, 0.0, 0.80]", "attach_m = [-1.1, 1.55, 0.80]"}) {
+    const std::string air = replaced(kHelo, "attach_m = [-1.1, -1.55, 0.80]", attach);
+    write_text(dir + "/aircraft.toml", air);
+    write_text(dir + "/case.toml", short_case(dir + "/aircraft.toml"));
+    write_text(dir + "/c.toml", campaign_on(dir + "/aircraft.toml"));
+    const std::string where = dir + "/aircraft.toml:" + std::to_string(line_of(air, attach)) + ": station[1].attach_m = ";
+    for (const char* cmd : {"simulate case.toml", "quasistatic case.toml", "plan c.toml --no-calibrate"}) {
+      const CliResult r = run_dicamp(cmd, dir);
+      EXPECT_EQ(r.exit_code, 2) << attach << ", " << cmd << ": " << r.err;
+      EXPECT_TRUE(contains(r.err, where)) << attach << ", " << cmd << ": " << r.err;
+      EXPECT_TRUE(contains(r.err, "static turnover angle")) << r.err;
+    }
+  }
+  // The CG moved by the case onto the right main gear's line.
+  const std::string text = short_case(helo, "[operation]\ncg_offset_m = [0.0, 1.5, 0.0]\n");
+  write_text(dir + "/case.toml", text);
+  const CliResult r = run_dicamp("simulate case.toml", dir);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "case.toml:" + std::to_string(line_of(text, "cg_offset_m")) + ": operation.cg_offset_m = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "static turnover angle")) << r.err;
+  // The reference aircraft stand.
+  for (const char* a : {"configs/aircraft/helo_10t.toml", "configs/aircraft/uav_vtol_500kg.toml"}) {
+    write_text(dir + "/case.toml", short_case(source_path(a)));
+    EXPECT_EQ(run_dicamp("simulate case.toml", dir).exit_code, 0) << a;
+  }
+}
+
 // RAO table errors name a line: the header's for a missing column or no rows (before:
 // "rao.csv:header: ..."), line 1 of an empty file (before: "rao.csv: empty file"); a value out of
 // its range (campaign/physical_ranges.hpp) is exit 2 at its row (before: 1e308 m/m ran, and
@@ -357,7 +395,7 @@ TEST(InputBounds, ResultBuildErrorFailsTheCaseNotTheRun) {
   CampaignStore store(dir + "/out", StoreAccess::read_only);
   EXPECT_EQ(store.counts().failed, 2);
   EXPECT_EQ(store.counts().pending, 0);
-  EXPECT_TRUE(fs::is_empty(dir + "/out/cases"));
+  EXPECT_TRUE(result_files(dir + "/out").empty());  // no result file (an empty cases/ab/ may remain)
   // A second run has nothing left to do: the campaign is finished.
   const CliResult again = run_dicamp("run c.toml --out out -j 1", dir);
   EXPECT_TRUE(contains(again.out, "0 to run now")) << again.out;
