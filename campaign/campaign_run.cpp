@@ -445,8 +445,9 @@ class Progress {
 // folder that runs before this one kept in the output folder).
 void remove_stale(const std::string& out) {
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(out) / "cases", ec))
-    if (e.path().filename().string().find(".tmp-") != std::string::npos) fs::remove(e.path(), ec);
+  for (auto it = fs::recursive_directory_iterator(fs::path(out) / "cases", ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec))
+    if (it->path().filename().string().find(".tmp-") != std::string::npos) fs::remove(it->path(), ec);
   fs::remove_all(fs::path(out) / ".scratch", ec);
 }
 
@@ -483,8 +484,12 @@ class FatalStop {
   std::string what_;
 };
 
+// cases/<first two hex digits>/<id>.h5: 256 folders, so that 100,000 results are ~400 per
+// folder, not 100,000 in one (directory operations on parallel file systems slow with size).
+std::string result_rel(const std::string& id) { return "cases/" + id.substr(0, 2) + "/" + id + ".h5"; }
+
 std::string result_path(const std::string& out, const std::string& id) {
-  return (fs::path(out) / "cases" / (id + ".h5")).string();
+  return (fs::path(out) / result_rel(id)).string();
 }
 
 std::int64_t iso_seconds(const std::string& iso) {
@@ -508,7 +513,7 @@ std::optional<CaseOutcome> outcome_of_result(const std::string& out, const std::
     o.ok = o.termination == core::termination_name(core::Termination::completed);
     if (!o.ok) o.error = h5.read_strings("/summary/reason").at(0);
     o.wall_s = h5.attr_double("/run", "wall_s");
-    o.result_file = "cases/" + id + ".h5";
+    o.result_file = result_rel(id);
     o.checksum = file_checksum(f);
     return o;
   } catch (const std::exception&) {
@@ -583,10 +588,10 @@ std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store, c
     }
     if (!why.empty()) {
       ++rejected;
-      std::printf("result file cases/%s.h5 not adopted: %s; the case runs again\n", r.id.c_str(), why.c_str());
+      std::printf("result file %s not adopted: %s; the case runs again\n", result_rel(r.id).c_str(), why.c_str());
       continue;
     }
-    o.result_file = "cases/" + r.id + ".h5";
+    o.result_file = result_rel(r.id);
     o.checksum = file_checksum(f);
     store.mark_finished(r.id, o.ok, o.termination, o.error, o.wall_s, o.result_file, o.checksum);
     ++adopted;
@@ -644,7 +649,7 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
     out.termination = std::string(core::termination_name(s.integration.termination));
     out.ok = s.integration.termination == core::Termination::completed;
     if (!out.ok) out.error = s.integration.reason;
-    out.result_file = "cases/" + c.id + ".h5";
+    out.result_file = result_rel(c.id);
     const std::string final_path = (fs::path(out_dir) / out.result_file).string();
     // Only the steps that reach the operating system (creating the temporary, writing the
     // image, fsync and rename, reading it back for the checksum) are the disk's fault and stop
@@ -653,6 +658,9 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
     std::optional<AtomicFile> file;
     std::optional<H5Writer> h5;
     try {
+      std::error_code ec;
+      fs::create_directories(fs::path(final_path).parent_path(), ec);
+      if (ec) throw OutputError(fs::path(final_path).parent_path().string() + ": cannot create the folder: " + ec.message());
       file.emplace(final_path);
       h5.emplace(file->temp_path());
     } catch (const std::exception& e) {

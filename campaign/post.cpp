@@ -144,10 +144,13 @@ std::vector<CaseFile> cases_from_store(const std::vector<std::string>& dirs, con
 std::vector<CaseFile> cases_from_files(const std::string& dir, PostResult& res) {
   std::vector<CaseFile> listed, out;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(fs::path(dir) / "cases", ec)) {
-    const std::string name = e.path().filename().string();
-    if (e.path().extension() != ".h5" || name.find(".tmp-") != std::string::npos) continue;
-    listed.push_back({e.path().stem().string(), e.path().string(), -1.0, -1.0});
+  // cases/ab/<id>.h5, and cases/<id>.h5 of folders written before the subfolders.
+  for (auto it = fs::recursive_directory_iterator(fs::path(dir) / "cases", ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const fs::path& p = it->path();
+    const std::string name = p.filename().string();
+    if (!it->is_regular_file() || p.extension() != ".h5" || name.find(".tmp-") != std::string::npos) continue;
+    listed.push_back({p.stem().string(), p.string(), -1.0, -1.0});
   }
   std::sort(listed.begin(), listed.end(), [](const CaseFile& a, const CaseFile& b) { return a.id < b.id; });
   res.cases_total = listed.size();

@@ -81,7 +81,7 @@ echo "== scancel mid-run, resubmit: resumes to the same results"
 job=$(sbatch --parsable --nodes=1 --ntasks=2 --ntasks-per-node=2 --cpus-per-task=1 --time=10 \
   --output=cancel-%j.log "$src/scripts/slurm_campaign.sbatch" configs/quickstart.toml out_cancel)
 for _ in $(seq 1 300); do
-  n=$(ls out_cancel/cases 2>/dev/null | grep -c '\.h5$' || true)
+  n=$(find out_cancel/cases -name '*.h5' 2>/dev/null | grep -vc '\.tmp-' || true)
   [ "$n" -ge 8 ] && break
   sleep 0.1
 done

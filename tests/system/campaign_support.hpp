@@ -79,9 +79,11 @@ inline Datasets read_datasets(const std::string& file) {
   return out;
 }
 
+// The result files of a campaign folder, relative to its cases/ ("ab/<id>.h5").
 inline std::vector<std::string> result_files(const std::string& dir) {
   std::vector<std::string> names;
-  for (const auto& e : std::filesystem::directory_iterator(dir + "/cases")) names.push_back(e.path().filename().string());
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir + "/cases"))
+    if (e.is_regular_file()) names.push_back(std::filesystem::relative(e.path(), dir + "/cases").string());
   std::sort(names.begin(), names.end());
   return names;
 }

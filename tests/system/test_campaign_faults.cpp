@@ -134,7 +134,7 @@ void expect_resume_completes_once(const std::string& campaign, const std::string
 std::vector<std::string> temporaries(const std::string& dir) {
   std::vector<std::string> t;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir + "/cases", ec))
+  for (const auto& e : fs::recursive_directory_iterator(dir + "/cases", ec))
     if (contains(e.path().filename().string(), ".tmp-")) t.push_back(e.path().string());
   return t;
 }
@@ -267,8 +267,8 @@ TEST(CampaignFaults, ResultFileWriteFailureStopsTheRunAndTheResumeFinishes) {
   const auto r = run_dicamp_fsize_limited({"run", campaign, "--out", out, "--jobs", "2"}, 128 * 1024, dir + "/limited");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "File too large")) << r.err;
-  const auto named = r.err.find(out + "/cases/");  // out/cases/<16 hex digits>.h5.tmp-...
-  EXPECT_TRUE(named != std::string::npos && r.err.compare(named + out.size() + 23, 3, ".h5") == 0) << r.err;
+  const auto named = r.err.find(out + "/cases/");  // out/cases/<2 hex>/<16 hex digits>.h5.tmp-...
+  EXPECT_TRUE(named != std::string::npos && r.err.compare(named + out.size() + 26, 3, ".h5") == 0) << r.err;
   EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
   EXPECT_TRUE(temporaries(out).empty());
   const StoreFacts f = store_facts(out);
@@ -380,7 +380,7 @@ TEST(CampaignFaults, CorruptedAndTruncatedResultFilesAreFoundAndReRun) {
     ASSERT_EQ(fs::file_size(p), bytes.size());
     fs::resize_file(out + "/cases/" + truncated, fs::file_size(out + "/cases/" + truncated) / 2);
   }
-  const std::string id_c = corrupted.substr(0, 16), id_t = truncated.substr(0, 16);
+  const std::string id_c = fs::path(corrupted).stem().string(), id_t = fs::path(truncated).stem().string();
   // --limit 0: find them and re-queue them, run nothing; the log and `status` say which and why.
   const auto scan = run_dicamp("run '" + campaign + "' --out '" + out + "' --limit 0");
   EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_c + ": "), "fails its checksum")) << scan.out;

@@ -90,7 +90,7 @@ pid_t spawn_run(const std::string& campaign, const std::string& out, const std::
 int finished_files(const std::string& out) {
   int n = 0;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(out + "/cases", ec))
+  for (const auto& e : fs::recursive_directory_iterator(out + "/cases", ec))
     n += e.path().extension() == ".h5" && e.path().filename().string().find(".tmp-") == std::string::npos;
   return n;
 }
@@ -100,7 +100,7 @@ int finished_files(const std::string& out) {
 std::string writing(const std::string& out, pid_t pid = 0) {
   const std::string mark = pid ? ".tmp-" + std::to_string(pid) + "-" : ".tmp-";
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(out + "/cases", ec)) {
+  for (const auto& e : fs::recursive_directory_iterator(out + "/cases", ec)) {
     const std::string n = e.path().filename().string();
     if (n.find(mark) != std::string::npos) return n.substr(0, n.find('.'));
   }
@@ -116,7 +116,7 @@ struct FileFacts {
 std::map<std::string, FileFacts> committed_files(const std::string& out) {
   std::map<std::string, FileFacts> m;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(out + "/cases", ec)) {
+  for (const auto& e : fs::recursive_directory_iterator(out + "/cases", ec)) {
     const std::string n = e.path().filename().string();
     if (n.find(".tmp-") != std::string::npos || e.path().extension() != ".h5") continue;
     struct stat st {};

@@ -104,7 +104,7 @@ TEST(CliCampaign, KilledThreeTimesAndResumedEqualsAnUninterruptedRun) {
   auto finished = [&] {
     int n = 0;
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(out + "/cases", ec))
+    for (const auto& e : fs::recursive_directory_iterator(out + "/cases", ec))
       if (e.path().extension() == ".h5") ++n;
     return n;
   };
@@ -143,7 +143,7 @@ TEST(CliCampaign, SigtermStopsCleanlyAndTheRunResumes) {
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
     std::error_code ec;
     int n = 0;
-    for (const auto& e : fs::directory_iterator(dir + "/out/cases", ec)) n += e.path().extension() == ".h5";
+    for (const auto& e : fs::recursive_directory_iterator(dir + "/out/cases", ec)) n += e.path().extension() == ".h5";
     if (n >= 3) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }

@@ -78,7 +78,7 @@ std::map<std::string, std::string> tables(const std::string& post_dir) {
 }
 
 std::string first_result(const std::string& out) {
-  for (const auto& e : fs::directory_iterator(out + "/cases"))
+  for (const auto& e : fs::recursive_directory_iterator(out + "/cases"))
     if (e.path().extension() == ".h5") return e.path().string();
   return {};
 }
