@@ -812,17 +812,24 @@ void run_queued_cases(const CampaignPlan& plan, const std::string& out, CaseQueu
 class CaseThreads {
  public:
   CaseThreads(const CampaignPlan& plan, const std::string& out, CaseQueue& q, int jobs)
-      : thread_([this, &plan, &out, &q, jobs] {
+      : q_(q), thread_([this, &plan, &out, &q, jobs] {
           tbb::task_arena arena(jobs);
           arena.execute([&] {
             tbb::parallel_for(0, jobs, [&](int) { run_queued_cases(plan, out, q); }, tbb::simple_partitioner());
           });
           done_.store(true);
         }) {}
-  ~CaseThreads() { thread_.join(); }
+  // Normally the queue is closed and empty by now; on the way out of an exception the ids
+  // still waiting are dropped (their rows stay running: the next run resets them), so that the
+  // threads end instead of waiting for ids that will not come.
+  ~CaseThreads() {
+    (void)q_.close_and_take_waiting();
+    thread_.join();
+  }
   bool done() const { return done_.load(); }
 
  private:
+  CaseQueue& q_;
   std::atomic<bool> done_{false};
   std::thread thread_;
 };
