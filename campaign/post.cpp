@@ -152,7 +152,14 @@ std::vector<CaseFile> cases_from_files(const std::string& dir, PostResult& res) 
     if (!it->is_regular_file() || p.extension() != ".h5" || name.find(".tmp-") != std::string::npos) continue;
     listed.push_back({p.stem().string(), p.string(), -1.0, -1.0});
   }
-  std::sort(listed.begin(), listed.end(), [](const CaseFile& a, const CaseFile& b) { return a.id < b.id; });
+  std::sort(listed.begin(), listed.end(),
+            [](const CaseFile& a, const CaseFile& b) { return a.id != b.id ? a.id < b.id : a.file < b.file; });
+  // One case in two files (a flat cases/<id>.h5 of an older dicamp beside cases/<ab>/<id>.h5):
+  // counting both would double its weight, and which one is right is a guess.
+  for (std::size_t i = 1; i < listed.size(); ++i)
+    if (listed[i].id == listed[i - 1].id)
+      throw InputError(dir + ": case " + listed[i].id + " has two result files, " + listed[i - 1].file + " and " +
+                       listed[i].file + ": remove the one that does not belong");
   res.cases_total = listed.size();
   const auto v0 = std::chrono::steady_clock::now();
   for (CaseFile& f : listed) {

@@ -211,6 +211,24 @@ TEST(PostReliability, DamagedResultsWithoutAStoreAreNamedNeverRead) {
   }
 }
 
+// Without a store, one case in two files (an older dicamp's flat cases/<id>.h5 beside
+// cases/<ab>/<id>.h5) would count twice: refused, naming both files, nothing written.
+TEST(PostReliability, OneCaseInTwoFilesWithoutAStoreIsRefused) {
+  const std::string root = scratch_dir("post_two_files");
+  const std::string cfg = copy_configs(root);
+  copy_of_quickstart_run(root + "/run");
+  fs::create_directories(root + "/f");
+  fs::copy(root + "/run/cases", root + "/f/cases", fs::copy_options::recursive);
+  const std::string victim = first_result(root + "/f");
+  const std::string flat = root + "/f/cases/" + fs::path(victim).filename().string();
+  fs::copy_file(victim, flat);
+  const auto p = run_dicamp("post '" + root + "/f' --config '" + cfg + "/post_quickstart.toml'");
+  EXPECT_EQ(p.exit_code, 2) << p.out << p.err;
+  EXPECT_NE(p.err.find("has two result files"), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find(flat), std::string::npos) << p.err;
+  EXPECT_FALSE(fs::exists(root + "/f/post"));
+}
+
 // Weights, exposure and design life follow the campaign file as it now stands: after editing an
 // axis probability, the design life, the cycles per year and a phase time, `dicamp run` runs
 // nothing and post equals, bit for bit, a fresh run of the edited campaign.
