@@ -959,7 +959,7 @@ void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, i
   CaseQueue local;
   CaseThreads threads(plan, out, local, jobs);
   Backoff backoff;
-  bool closed = false;
+  bool closed = false, stopped = false;
   while (true) {
     const bool threads_done = threads.done();
     bool worked = remotes && remotes->serve(d);
@@ -967,11 +967,11 @@ void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, i
       d.record(std::move(r));
       worked = true;
     }
-    if (g_stop.load() && !closed) {
+    if (g_stop.load() && !stopped) {  // also after the last hand-out: ids may still wait
       std::vector<Report> back;
       for (std::string& id : local.close_and_take_waiting()) back.push_back({Report::unstarted, std::move(id), {}, {}});
       d.record(std::move(back));
-      closed = true;
+      closed = stopped = true;
     } else if (!closed) {
       if (const std::size_t n = local.wanted(jobs); n > 0) {
         const std::vector<std::string> ids = d.hand_out(n);
@@ -1283,7 +1283,7 @@ void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int
   CaseThreads threads(plan, out, q, jobs);
   Backoff backoff;
   std::vector<Report> outbox;
-  bool ended = false, in_flight = false;
+  bool ended = false, in_flight = false, stopped = false;
   auto last_send = Clock::now();
   auto unstarted = [&](std::vector<std::string> ids) {
     for (std::string& id : ids) outbox.push_back({Report::unstarted, std::move(id), {}, {}});
@@ -1292,9 +1292,9 @@ void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int
     const bool threads_done = threads.done();
     bool worked = false;
     for (Report& r : q.drain()) outbox.push_back(std::move(r)), worked = true;
-    if (g_stop.load() && !ended) {  // this rank's own signal
+    if (g_stop.load() && !stopped) {  // this rank's own signal, also after rank 0's "E"
       unstarted(q.close_and_take_waiting());
-      ended = true;
+      ended = stopped = true;
     }
     int flag = 0;
     if (in_flight && MPI_Iprobe(0, kTagReply, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE) == MPI_SUCCESS && flag) {
