@@ -349,7 +349,7 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed, 
           if (why.empty() && now != recorded)
             why = "result file " + rel + " fails its checksum (corrupted: " + now + ", " + recorded + " recorded)";
           else if (why.empty() && mtime_ns(st) != mtime)
-            report.touched.push_back(q.text(0));  // intact: record its new time
+            report.touched.emplace_back(q.text(0), mtime_ns(st));  // intact: record its new time
           report.checksummed++;
         }
         if (!why.empty()) report.requeued.emplace_back(q.text(0), why);
@@ -362,35 +362,13 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed, 
       up.reset();
     }
     Stmt touch(db, path, "UPDATE cases SET result_mtime_ns = ?2 WHERE id = ?1");
-    for (const std::string& id : report.touched) {
-      struct stat st {};
-      Stmt f(db, path, "SELECT result_file FROM cases WHERE id = ?1");
-      f.bind(1, id);
-      if (!f.step() || ::stat((fs::path(dir) / f.text(0)).c_str(), &st) != 0) continue;
-      touch.bind(1, id).bind(2, mtime_ns(st));
+    for (const auto& [id, mtime] : report.touched) {
+      touch.bind(1, id).bind(2, mtime);
       touch.step();
       touch.reset();
     }
   });
   return report;
-}
-
-void CampaignStore::mark_running(const std::string& id) {
-  std::lock_guard lock(mutex_);
-  transaction(db_->db, db_->path, [&] {
-    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'running', attempts = attempts + 1, updated = ?2 WHERE id = ?1");
-    s.bind(1, id).bind(2, now_iso());
-    s.step();
-  });
-}
-
-void CampaignStore::mark_pending(const std::string& id) {
-  std::lock_guard lock(mutex_);
-  transaction(db_->db, db_->path, [&] {
-    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE id = ?1");
-    s.bind(1, id);
-    s.step();
-  });
 }
 
 void CampaignStore::mark_finished(const std::string& id, bool ok, const std::string& termination,

@@ -45,7 +45,8 @@ struct RecoverReport {
   // done/failed rows whose result file is missing, truncated or corrupted: (id, why)
   std::vector<std::pair<std::string, std::string>> requeued;
   std::int64_t checksummed = 0;      // files read whole (ResumeCheck::checksum, or touched ones)
-  std::vector<std::string> touched;  // intact files with a new modification time (recorded now)
+  // Intact files with a new modification time: (id, that time), recorded now.
+  std::vector<std::pair<std::string, std::int64_t>> touched;
 };
 
 // How a resume checks the recorded results: `stat` compares size and modification time with
@@ -99,14 +100,12 @@ class CampaignStore {
   // (ResumeCheck) -> pending, with the reason in `error`; with retry_failed, failed -> pending.
   RecoverReport recover(const std::string& dir, bool retry_failed, ResumeCheck check = ResumeCheck::stat);
 
-  void mark_running(const std::string& id);               // attempts + 1
-  void mark_pending(const std::string& id);               // abandoned: attempts - 1
   void mark_finished(const std::string& id, bool ok, const std::string& termination,
                      const std::string& error, double wall_s, const std::string& result_file,
                      const std::string& checksum);
-  // The same for many cases in one transaction each (rank 0's grouped commits).
-  void mark_running_many(const std::vector<std::string>& ids);
-  void mark_pending_many(const std::vector<std::string>& ids);
+  // One transaction for all of them (rank 0's grouped commits; mark_finished is one of these).
+  void mark_running_many(const std::vector<std::string>& ids);  // attempts + 1
+  void mark_pending_many(const std::vector<std::string>& ids);  // abandoned: attempts - 1
   void finish_many(const std::vector<FinishedCase>& done);
 
   std::int64_t begin_run(int ranks, int jobs);

@@ -87,7 +87,7 @@ void BM_OverheadStorePerCase(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const std::string& id = plan.cases[i++ % plan.cases.size()].id;
-    store.mark_running(id);
+    store.mark_running_many({id});
     store.mark_finished(id, true, "completed", "", 1.0, "cases/" + id + ".h5", "fnv1a64:0123456789abcdef");
   }
   fs::remove_all(dir);
