@@ -166,10 +166,10 @@ std::string format_checksum(std::uint64_t h) {
 
 std::string bytes_checksum(std::string_view bytes) { return format_checksum(fnv1a64(bytes)); }
 
-std::string file_checksum(const std::string& path) {
+void read_file_blocks(const std::string& path, const std::string& what,
+                      const std::function<void(std::string_view)>& on_block) {
   const int fd = open_retry(path.c_str(), O_RDONLY);
-  if (fd < 0) throw_run("cannot open " + path + " for checksum", errno);
-  std::uint64_t h = fnv1a64({});
+  if (fd < 0) throw_run("cannot open " + path + " " + what, errno);
   static constexpr std::size_t kBuf = 1 << 20;
   std::string buf(kBuf, '\0');
   for (;;) {
@@ -178,12 +178,17 @@ std::string file_checksum(const std::string& path) {
       if (errno == EINTR) continue;
       const int err = errno;
       ::close(fd);
-      throw_run("cannot read " + path + " for checksum", err);
+      throw_run("cannot read " + path + " " + what, err);
     }
     if (n == 0) break;
-    h = fnv1a64(std::string_view(buf.data(), static_cast<std::size_t>(n)), h);
+    on_block(std::string_view(buf.data(), static_cast<std::size_t>(n)));
   }
   ::close(fd);
+}
+
+std::string file_checksum(const std::string& path) {
+  std::uint64_t h = fnv1a64({});
+  read_file_blocks(path, "for checksum", [&](std::string_view block) { h = fnv1a64(block, h); });
   return format_checksum(h);
 }
 

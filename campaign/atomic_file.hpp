@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -69,6 +70,11 @@ std::string read_input_file(const std::string& path);
 // "fnv1a64:<16 lower-case hex digits>" so the algorithm is self-describing in stored records.
 // Not cryptographic: it detects accidents, not tampering. Throws RunError if unreadable.
 std::string file_checksum(const std::string& path);
+
+// The bytes of `path` in order, in blocks of at most 1 MB (memory stays at one block whatever
+// the file's size). RunError "cannot read <path> <what>: <reason>".
+void read_file_blocks(const std::string& path, const std::string& what,
+                      const std::function<void(std::string_view)>& on_block);
 
 // The same checksum of an in-memory buffer: bytes_checksum(contents of p) == file_checksum(p).
 std::string bytes_checksum(std::string_view bytes);

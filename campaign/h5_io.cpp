@@ -196,27 +196,35 @@ std::vector<char> seal_of(const std::vector<char>& image) {
 }  // namespace
 
 std::string h5_seal_problem(const std::string& path) {
-  std::string bytes;
+  // One read of the file in blocks: the user block kept, the rest only hashed.
+  std::string block;
+  std::uint64_t body = 0, hash = fnv1a64({});
   try {
-    bytes = read_input_file(path);
+    read_file_blocks(path, "for its seal", [&](std::string_view b) {
+      if (block.size() < kSealBytes) {
+        const std::size_t take = std::min(b.size(), kSealBytes - block.size());
+        block.append(b.substr(0, take));
+        b.remove_prefix(take);
+      }
+      hash = fnv1a64(b, hash);
+      body += b.size();
+    });
   } catch (const std::exception& e) {
     return e.what();
   }
-  if (bytes.size() < kSealBytes) return std::to_string(bytes.size()) + " bytes, shorter than its seal";
+  if (block.size() < kSealBytes) return std::to_string(block.size()) + " bytes, shorter than its seal";
   unsigned long long h = 0, n = 0;
-  const std::string head(bytes.data(), ::strnlen(bytes.data(), kSealBytes));
+  const std::string head(block.data(), ::strnlen(block.data(), kSealBytes));
   char again[kSealBytes] = {};
   // Parsed, then printed again and compared: scanf alone accepts other whitespace and signs.
   if (std::sscanf(head.c_str(), "dicamp-seal 1 fnv1a64:%16llx bytes:%llu", &h, &n) != 2 ||
       std::snprintf(again, sizeof again, kSealFormat, h, n) <= 0 || head != again)
     return "no dicamp seal in its first 512 bytes (not written by dicamp, written before seals, or damaged there)";
-  const std::size_t body = bytes.size() - kSealBytes;
   if (n != body)
     return std::to_string(body) + " bytes after the seal, which records " + std::to_string(n) + " (truncated or extended)";
-  if (fnv1a64(std::string_view(bytes.data() + kSealBytes, body)) != h)
-    return "its bytes fail the seal's checksum (damaged)";
+  if (hash != h) return "its bytes fail the seal's checksum (damaged)";
   for (std::size_t i = head.size(); i < kSealBytes; ++i)
-    if (bytes[i] != '\0') return "bytes after the seal line in its user block (damaged)";
+    if (block[i] != '\0') return "bytes after the seal line in its user block (damaged)";
   return {};
 }
 
