@@ -17,6 +17,7 @@
 #include <map>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "campaign/campaign_store.hpp"
 #include "tests/system/cli_runner.hpp"
@@ -107,6 +108,42 @@ std::string replaced(std::string text, const std::string& from, const std::strin
   return text;
 }
 
+// A fault injected into one result file.
+struct Fault {
+  const char* name;
+  void (*apply)(const std::string& file);
+};
+
+// The damage post must name with or without a store: one byte flipped in a dataset (the stored
+// case text), in an attribute (the case id's value), in the superblock, in the seal
+// (h5_io.hpp); the file cut to half its length.
+std::vector<Fault> damaged_bytes() {
+  return {
+      {"dataset byte", [](const std::string& f) { flip_byte(f, offset_of(f, "[case]") + 2); }},
+      {"attribute byte", [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
+      {"superblock byte", [](const std::string& f) { flip_byte(f, offset_of(f, "\x89HDF") + 9); }},
+      {"seal byte", [](const std::string& f) { flip_byte(f, offset_of(f, "fnv1a64:") + 8); }},
+      {"truncated", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) / 2); }},
+  };
+}
+
+// `fault` applied to one result of a copy `out` of `ref`; post on it names that case, exits 1
+// and leaves its post/ as it was. Returns the case id.
+std::string expect_post_names_the_damage(const std::string& ref, const std::string& out, const Fault& fault,
+                                         const std::string& post_toml) {
+  fs::copy(ref, out, fs::copy_options::recursive);
+  const std::string victim = first_result(out);
+  const std::string id = fs::path(victim).stem().string();
+  fault.apply(victim);
+  const auto before = snapshot(out + "/post");
+  const auto p = run_dicamp("post '" + out + "' --config '" + post_toml + "'");
+  EXPECT_EQ(p.exit_code, 1) << p.out << p.err;
+  EXPECT_NE(p.err.find(id), std::string::npos) << p.err;
+  EXPECT_NE(p.err.find("damaged or missing"), std::string::npos) << p.err;
+  EXPECT_EQ(snapshot(out + "/post"), before) << "post must not write when a result is damaged";
+  return id;
+}
+
 }  // namespace
 
 // One byte flipped in a dataset (the stored case text), in an attribute (the case id's value),
@@ -120,32 +157,13 @@ TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
   copy_of_quickstart_run(root + "/ref");
   ASSERT_EQ(run_dicamp("post '" + root + "/ref' --config '" + post_toml + "'").exit_code, 0);
   const auto ref_tables = tables(root + "/ref/post");
-  struct Fault {
-    const char* name;
-    void (*apply)(const std::string& file);
-  };
-  const Fault faults[] = {
-      {"dataset byte", [](const std::string& f) { flip_byte(f, offset_of(f, "[case]") + 2); }},
-      {"attribute byte", [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
-      {"superblock byte", [](const std::string& f) { flip_byte(f, offset_of(f, "\x89HDF") + 9); }},
-      {"seal byte", [](const std::string& f) { flip_byte(f, offset_of(f, "fnv1a64:") + 8); }},
-      {"truncated", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) / 2); }},
-      {"deleted", [](const std::string& f) { fs::remove(f); }},
-  };
+  std::vector<Fault> faults = damaged_bytes();
+  faults.push_back({"deleted", [](const std::string& f) { fs::remove(f); }});
   int n = 0;
   for (const Fault& fault : faults) {
     SCOPED_TRACE(fault.name);
     const std::string out = root + "/f" + std::to_string(n++);
-    fs::copy(root + "/ref", out, fs::copy_options::recursive);
-    const std::string victim = first_result(out);
-    const std::string id = fs::path(victim).stem().string();
-    fault.apply(victim);
-    const auto before = snapshot(out + "/post");
-    const auto p = run_dicamp("post '" + out + "' --config '" + post_toml + "'");
-    EXPECT_EQ(p.exit_code, 1) << p.out << p.err;
-    EXPECT_NE(p.err.find(id), std::string::npos) << p.err;
-    EXPECT_NE(p.err.find("damaged or missing"), std::string::npos) << p.err;
-    EXPECT_EQ(snapshot(out + "/post"), before) << "post must not write when a result is damaged";
+    const std::string id = expect_post_names_the_damage(root + "/ref", out, fault, post_toml);
     const auto rep = run_dicamp("report '" + out + "' -o '" + out + "/r.html' --config '" + post_toml + "'");
     EXPECT_EQ(rep.exit_code, 1) << rep.out << rep.err;
     EXPECT_NE(rep.err.find(id), std::string::npos) << rep.err;
@@ -177,32 +195,13 @@ TEST(PostReliability, DamagedResultsWithoutAStoreAreNamedNeverRead) {
   fs::copy(root + "/run/cases", root + "/ref/cases", fs::copy_options::recursive);
   ASSERT_EQ(run_dicamp("post '" + root + "/ref' --config '" + post_toml + "'").exit_code, 0);
   const auto ref_tables = tables(root + "/ref/post");
-  struct Fault {
-    const char* name;
-    void (*apply)(const std::string& file);
-  };
-  const Fault faults[] = {
-      {"dataset byte", [](const std::string& f) { flip_byte(f, offset_of(f, "[case]") + 2); }},
-      {"attribute byte", [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
-      {"superblock byte", [](const std::string& f) { flip_byte(f, offset_of(f, "\x89HDF") + 9); }},
-      {"seal byte", [](const std::string& f) { flip_byte(f, offset_of(f, "fnv1a64:") + 8); }},
-      {"truncated", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) / 2); }},
-      {"last byte dropped", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) - 1); }},
-  };
+  std::vector<Fault> faults = damaged_bytes();
+  faults.push_back({"last byte dropped", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) - 1); }});
   int n = 0;
   for (const Fault& fault : faults) {
     SCOPED_TRACE(fault.name);
     const std::string out = root + "/f" + std::to_string(n++);
-    fs::copy(root + "/ref", out, fs::copy_options::recursive);
-    const std::string victim = first_result(out);
-    const std::string id = fs::path(victim).stem().string();
-    fault.apply(victim);
-    const auto before = snapshot(out + "/post");
-    const auto p = run_dicamp("post '" + out + "' --config '" + post_toml + "'");
-    EXPECT_EQ(p.exit_code, 1) << p.out << p.err;
-    EXPECT_NE(p.err.find(id), std::string::npos) << p.err;
-    EXPECT_NE(p.err.find("damaged or missing"), std::string::npos) << p.err;
-    EXPECT_EQ(snapshot(out + "/post"), before) << "post must not write when a result is damaged";
+    expect_post_names_the_damage(root + "/ref", out, fault, post_toml);
     const auto a = run_dicamp("post '" + out + "' --config '" + post_toml + "' --allow-missing");
     EXPECT_EQ(a.exit_code, 0) << a.out << a.err;
     EXPECT_NE(a.err.find("weight share unknown"), std::string::npos) << a.err;
