@@ -449,46 +449,44 @@ TEST(InputBounds, LostStoreIsRebuiltFromTheResultFiles) {
   for (const auto& f : files) EXPECT_TRUE(fs::exists(dir + "/out/cases/" + f));
 }
 
-// A changed byte in a dataset (the stored termination): the content digest catches it.
-TEST(InputBounds, DamagedResultValuesAreNotAdopted) {
-  const std::string dir = scratch_dir("bounds_flip");
-  write_text(dir + "/c.toml", tiny_campaign("flip", 1, 1, 1.0));
-  ASSERT_EQ(run_dicamp("run c.toml --out out -j 1", dir).exit_code, 0);
+// A finished one-case campaign whose /summary/termination (stored verbatim) has one character
+// changed in place, and whose store is then lost; with `reseal`, the file is sealed again by an
+// independent FNV-1a of the seal's documented form. Returns the next run.
+CliResult rerun_after_changing_the_termination(const std::string& name, bool reseal) {
+  const std::string dir = scratch_dir("bounds_" + name);
+  write_text(dir + "/c.toml", tiny_campaign(name, 1, 1, 1.0));
+  EXPECT_EQ(run_dicamp("run c.toml --out out -j 1", dir).exit_code, 0);
   const std::string f = dir + "/out/cases/" + result_files(dir + "/out").at(0);
-  // /summary/termination is stored verbatim: change one character of it in place.
   std::string bytes = slurp(f);
   const auto at = bytes.find("completed");
-  ASSERT_NE(at, std::string::npos);
-  ASSERT_EQ(bytes.find("completed", at + 1), std::string::npos);
+  EXPECT_NE(at, std::string::npos);
+  if (at == std::string::npos) return CliResult{-1, "", "no 'completed' in the result file"};
+  EXPECT_EQ(bytes.find("completed", at + 1), std::string::npos);
   bytes[at + 8] = 'x';
+  if (reseal) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::size_t i = 512; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
+    char seal[512] = {};
+    std::snprintf(seal, sizeof seal, "dicamp-seal 1 fnv1a64:%016llx bytes:%llu\n", static_cast<unsigned long long>(h),
+                  static_cast<unsigned long long>(bytes.size() - 512));
+    bytes.replace(0, 512, seal, 512);
+  }
   std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes;
   remove_store(dir + "/out");
-  const CliResult r = run_dicamp("run c.toml --out out -j 1", dir);
+  return run_dicamp("run c.toml --out out -j 1", dir);
+}
+
+// A changed byte in a dataset: the seal catches it before HDF5 reads the file.
+TEST(InputBounds, DamagedResultValuesAreNotAdopted) {
+  const CliResult r = rerun_after_changing_the_termination("flip", false);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ran_count(r.out), 1) << r.out;
   EXPECT_TRUE(contains(r.out, "not adopted: its bytes fail the seal's checksum (damaged)")) << r.out;
 }
 
-// Beneath the seal, the content digest: a damaged value whose file was sealed again (written
-// here by an independent FNV-1a of the seal's documented form) is still not adopted.
+// Beneath the seal, the content digest: the same damage under a valid seal is still not adopted.
 TEST(InputBounds, ResealedDamagedResultIsNotAdopted) {
-  const std::string dir = scratch_dir("bounds_reseal");
-  write_text(dir + "/c.toml", tiny_campaign("reseal", 1, 1, 1.0));
-  ASSERT_EQ(run_dicamp("run c.toml --out out -j 1", dir).exit_code, 0);
-  const std::string f = dir + "/out/cases/" + result_files(dir + "/out").at(0);
-  std::string bytes = slurp(f);
-  const auto at = bytes.find("completed");
-  ASSERT_NE(at, std::string::npos);
-  bytes[at + 8] = 'x';
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 512; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
-  char seal[512] = {};
-  std::snprintf(seal, sizeof seal, "dicamp-seal 1 fnv1a64:%016llx bytes:%llu\n", static_cast<unsigned long long>(h),
-                static_cast<unsigned long long>(bytes.size() - 512));
-  bytes.replace(0, 512, seal, 512);
-  std::ofstream(f, std::ios::binary | std::ios::trunc) << bytes;
-  remove_store(dir + "/out");
-  const CliResult r = run_dicamp("run c.toml --out out -j 1", dir);
+  const CliResult r = rerun_after_changing_the_termination("reseal", true);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ran_count(r.out), 1) << r.out;
   EXPECT_TRUE(contains(r.out, "not adopted: its content fails its digest")) << r.out;
