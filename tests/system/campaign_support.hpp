@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -77,6 +78,23 @@ inline Datasets read_datasets(const std::string& file) {
     }
   }
   return out;
+}
+
+// `mpirun [options] -np N <ranks>` with its output in `log`; its exit status (std::system's).
+// OpenMPI's own components leak at exit (dlopen'ed, "unknown module" to LeakSanitizer): under
+// the sanitizer preset, leak checking is switched off for the ranks alone (-x exports it).
+inline int run_mpirun(int np, const std::string& options, const std::string& ranks, const std::string& log) {
+  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe " + options +
+                          " -x ASAN_OPTIONS -np " + std::to_string(np) + " " + ranks + " > '" + log + "' 2>&1";
+  return std::system(cmd.c_str());
+}
+
+// Why an MPI test cannot run here ("" when it can): no mpirun, or it failed to start (ORTE).
+inline std::string mpirun_unavailable() {
+  return std::system("command -v mpirun >/dev/null 2>&1") != 0 ? "mpirun not installed" : "";
+}
+inline std::string mpirun_unavailable(int rc, const std::string& log) {
+  return rc != 0 && log.find("ORTE") != std::string::npos ? "mpirun cannot start here: " + log : "";
 }
 
 // The result files of a campaign folder, relative to its cases/ ("ab/<id>.h5").

@@ -73,7 +73,7 @@ TEST(CaseInMemory, NoScratchFileAnywhere) {
 // PID-named scratch files. Every case runs once and the results equal a single-process run
 // bit for bit.
 TEST(CaseInMemory, RanksWithEqualPidsGiveTheSingleProcessResults) {
-  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+  if (const std::string why = mpirun_unavailable(); !why.empty()) GTEST_SKIP() << why;
 #ifndef DICAMP_HAVE_MPI
   GTEST_SKIP() << "built without MPI";
 #endif
@@ -83,13 +83,12 @@ TEST(CaseInMemory, RanksWithEqualPidsGiveTheSingleProcessResults) {
   const std::string c = campaign_on_ship_with_rao_table(dir);
   const auto single = run_dicamp("run '" + c + "' --out '" + dir + "/single' --jobs 1");
   ASSERT_EQ(single.exit_code, 0) << single.out << single.err;
-  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe --bind-to none "
-                          "--mca btl tcp,self -x ASAN_OPTIONS -np 3 unshare --pid --fork sh -c "
-                          "'echo rank_pid=$$; exec \"" + std::string(DICAMP_EXE) + "\" run \"" + c + "\" --out \"" +
-                          dir + "/mpi\" --jobs 1' > '" + dir + "/mpi.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = run_mpirun(3, "--bind-to none --mca btl tcp,self",
+                            "unshare --pid --fork sh -c 'echo rank_pid=$$; exec \"" + std::string(DICAMP_EXE) + "\" run \"" +
+                                c + "\" --out \"" + dir + "/mpi\" --jobs 1'",
+                            dir + "/mpi.log");
   const std::string log = slurp(dir + "/mpi.log");
-  if (rc != 0 && log.find("ORTE") != std::string::npos) GTEST_SKIP() << "mpirun cannot start here: " << log;
+  if (const std::string why = mpirun_unavailable(rc, log); !why.empty()) GTEST_SKIP() << why;
   ASSERT_EQ(rc, 0) << log;
   // Three ranks, all PID 1 in their namespaces.
   std::size_t ones = 0;

@@ -195,7 +195,7 @@ TEST(CliCampaign, ADivergingCaseIsMarkedFailedAndTheOthersFinish) {
 }
 
 TEST(CliCampaign, MpiRunEqualsTheSingleProcessRun) {
-  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+  if (const std::string why = mpirun_unavailable(); !why.empty()) GTEST_SKIP() << why;
 #ifndef DICAMP_HAVE_MPI
   GTEST_SKIP() << "built without MPI";
 #endif
@@ -204,35 +204,30 @@ TEST(CliCampaign, MpiRunEqualsTheSingleProcessRun) {
   write_text(campaign, tiny_campaign("mpi", 5, 4));
   const auto single = run_dicamp("run '" + campaign + "' --out '" + dir + "/single' --jobs 1");
   ASSERT_EQ(single.exit_code, 0) << single.out << single.err;
-  // OpenMPI's own components leak at exit (dlopen'ed, "unknown module" to LeakSanitizer):
-  // under the sanitizer preset, leak checking is switched off for the ranks alone (-x exports it).
-  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe -x ASAN_OPTIONS -np 3 '" + std::string(DICAMP_EXE) +
-                          "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1 > '" + dir +
-                          "/mpi.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0 && slurp(dir + "/mpi.log").find("ORTE") != std::string::npos)
-    GTEST_SKIP() << "mpirun cannot start here: " << slurp(dir + "/mpi.log");
-  ASSERT_EQ(rc, 0) << slurp(dir + "/mpi.log");
-  EXPECT_NE(slurp(dir + "/mpi.log").find("3 ranks"), std::string::npos) << slurp(dir + "/mpi.log");
+  const int rc = run_mpirun(3, "", "'" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1",
+                            dir + "/mpi.log");
+  const std::string log = slurp(dir + "/mpi.log");
+  if (const std::string why = mpirun_unavailable(rc, log); !why.empty()) GTEST_SKIP() << why;
+  ASSERT_EQ(rc, 0) << log;
+  EXPECT_NE(log.find("3 ranks"), std::string::npos) << log;
   expect_same_results(dir + "/single", dir + "/mpi");
 }
 
 // Rank 0 runs cases too (it used to only hand them out): with two ranks of one thread, result
 // files come from two processes, and the rank 0 line states its dispatch rate.
 TEST(CliCampaign, MpiRankZeroRunsCasesToo) {
-  if (std::system("command -v mpirun >/dev/null 2>&1") != 0) GTEST_SKIP() << "mpirun not installed";
+  if (const std::string why = mpirun_unavailable(); !why.empty()) GTEST_SKIP() << why;
 #ifndef DICAMP_HAVE_MPI
   GTEST_SKIP() << "built without MPI";
 #endif
   const std::string dir = scratch_dir("campaign_mpi_rank0");
   const std::string campaign = dir + "/c.toml";
   write_text(campaign, tiny_campaign("mpi0", 4, 2, 20.0));
-  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe --bind-to none "
-                          "-x ASAN_OPTIONS -np 2 '" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" +
-                          dir + "/mpi' --jobs 1 > '" + dir + "/mpi.log' 2>&1";
-  const int rc = std::system(cmd.c_str());
+  const int rc = run_mpirun(2, "--bind-to none",
+                            "'" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1",
+                            dir + "/mpi.log");
   const std::string log = slurp(dir + "/mpi.log");
-  if (rc != 0 && log.find("ORTE") != std::string::npos) GTEST_SKIP() << "mpirun cannot start here: " << log;
+  if (const std::string why = mpirun_unavailable(rc, log); !why.empty()) GTEST_SKIP() << why;
   ASSERT_EQ(rc, 0) << log;
   EXPECT_NE(log.find("rank 0: 8 cases handed out"), std::string::npos) << log;
   std::set<std::int64_t> pids;
