@@ -5,7 +5,7 @@
 // The CLI is sampled in tests/system/test_input_bounds.cpp.
 #include <gtest/gtest.h>
 
-#include <chrono>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -115,7 +115,9 @@ void check_every_number(const std::string& source, const std::string& name,
       write_lines(path, lines);
       const std::string where = source + ":" + std::to_string(s.line + 1) + ": " + s.key + " = " +
                                 original + " -> " + m.text + " (" + m.what + ")";
-      const auto t0 = std::chrono::steady_clock::now();
+      // CPU time of this process, not wall time: ctest -j2 on a shared 2-core machine (and the
+      // sanitizer tier) stretches wall time by whatever else runs; the second is the loader's.
+      const std::clock_t t0 = std::clock();
       std::string message;
       bool threw = false;
       try {
@@ -124,7 +126,7 @@ void check_every_number(const std::string& source, const std::string& name,
         threw = true;
         message = e.what();
       }
-      const double s_taken = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double s_taken = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
       EXPECT_TRUE(threw) << where << ": accepted";
       if (!threw) continue;
       const std::string prefix = path + ":" + std::to_string(s.line + 1) + ": ";
