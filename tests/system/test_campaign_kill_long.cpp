@@ -133,6 +133,9 @@ struct Row {
 
 std::map<std::string, Row> store_rows(const std::string& out) {
   std::map<std::string, Row> m;
+  // A kill before the run created its store (an "early" kill under the sanitizers, whose start-up
+  // is slower) leaves no rows, not an error.
+  if (!dicamp::campaign::CampaignStore::exists(out)) return m;
   dicamp::campaign::CampaignStore store(out);
   for (const auto& r : store.cases()) m[r.id] = {r.status, r.checksum, r.attempts};
   return m;
