@@ -62,17 +62,18 @@ add_library(dicamp_postproc STATIC ${DICAMP_POSTPROC_SOURCES})
 add_library(dicamp::postproc ALIAS dicamp_postproc)
 target_include_directories(dicamp_postproc PUBLIC ${CMAKE_SOURCE_DIR})
 
-# ---- dicamp_campaign: all I/O (configs, SQLite, HDF5, CSV, report) and the CLI ---------------
-file(GLOB DICAMP_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/*.cpp)
-list(FILTER DICAMP_CAMPAIGN_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+# ---- dicamp_campaign: all I/O (configs, SQLite, HDF5, CSV, report) -------------------------
+# campaign/{config,io,plan,run,post}: the subfolders are the architecture (README "Layout").
+file(GLOB_RECURSE DICAMP_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/*.cpp)
+list(FILTER DICAMP_CAMPAIGN_SOURCES EXCLUDE REGEX ".*/campaign/cli/.*")
 add_library(dicamp_campaign STATIC ${DICAMP_CAMPAIGN_SOURCES})
 add_library(dicamp::campaign ALIAS dicamp_campaign)
 target_include_directories(dicamp_campaign PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(dicamp_campaign PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(dicamp_campaign
   PUBLIC dicamp_core dicamp_postproc
-  PRIVATE TBB::tbb SQLite::SQLite3 ${HDF5_C_LIBRARIES} Boost::program_options
-          tomlplusplus::tomlplusplus Threads::Threads)
+  PRIVATE TBB::tbb SQLite::SQLite3 ${HDF5_C_LIBRARIES} tomlplusplus::tomlplusplus
+          Threads::Threads)
 target_compile_definitions(dicamp_campaign PRIVATE
   DICAMP_VERSION="${PROJECT_VERSION}" DICAMP_GIT_COMMIT="${DICAMP_GIT_COMMIT}"
   DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -81,8 +82,19 @@ if(DICAMP_WITH_MPI AND MPI_C_FOUND)
   target_compile_definitions(dicamp_campaign PUBLIC DICAMP_HAVE_MPI=1)
 endif()
 
-add_executable(dicamp ${CMAKE_SOURCE_DIR}/campaign/main.cpp)
-target_link_libraries(dicamp PRIVATE dicamp_campaign)
+# ---- dicamp_cli: the thin command line (Boost.Program_options) over dicamp_campaign ---------
+# Its own target so that tests and benchmarks link only the library they test.
+file(GLOB DICAMP_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/cli/*.cpp)
+list(FILTER DICAMP_CLI_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+add_library(dicamp_cli STATIC ${DICAMP_CLI_SOURCES})
+target_link_libraries(dicamp_cli PUBLIC dicamp_campaign PRIVATE Boost::program_options)
+target_include_directories(dicamp_cli PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(dicamp_cli PRIVATE
+  DICAMP_VERSION="${PROJECT_VERSION}" DICAMP_GIT_COMMIT="${DICAMP_GIT_COMMIT}"
+  DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
+add_executable(dicamp ${CMAKE_SOURCE_DIR}/campaign/cli/main.cpp)
+target_link_libraries(dicamp PRIVATE dicamp_cli)
 
 # ---- tests ----------------------------------------------------------------------------------
 if(DICAMP_BUILD_TESTS)
@@ -97,6 +109,12 @@ if(DICAMP_BUILD_TESTS)
     set(target ${tier}_${name})
     add_executable(${target} ${file})
     target_link_libraries(${target} PRIVATE dicamp_campaign GTest::gtest GTest::gtest_main)
+    # Only the tests that call the command line's functions link it (the fuzz replay does).
+    file(READ ${file} test_source)
+    string(REGEX MATCH "campaign/cli/|fuzz_support\\.hpp" uses_cli "${test_source}")
+    if(uses_cli)
+      target_link_libraries(${target} PRIVATE dicamp_cli)
+    endif()
     target_compile_definitions(${target} PRIVATE
       DICAMP_EXE="$<TARGET_FILE:dicamp>" DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       DICAMP_TEST_TMP="${CMAKE_BINARY_DIR}/test_tmp")

@@ -10,11 +10,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/campaign_plan.hpp"
-#include "campaign/campaign_run.hpp"
-#include "campaign/campaign_store.hpp"
-#include "campaign/case_config.hpp"
-#include "campaign/toml_reader.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/run/campaign_run.hpp"
+#include "campaign/io/campaign_store.hpp"
+#include "campaign/config/case_config.hpp"
+#include "campaign/config/toml_reader.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;

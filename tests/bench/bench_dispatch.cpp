@@ -24,9 +24,9 @@
 #include <regex>
 #include <string>
 
-#include "campaign/atomic_file.hpp"
-#include "campaign/campaign_plan.hpp"
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/atomic_file.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/io/campaign_store.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/h5_io.hpp"
-#include "campaign/post.hpp"
+#include "campaign/io/h5_io.hpp"
+#include "campaign/post/post.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp;

@@ -19,10 +19,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "campaign/campaign_plan.hpp"
-#include "campaign/campaign_run.hpp"
-#include "campaign/campaign_store.hpp"
-#include "campaign/post.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/run/campaign_run.hpp"
+#include "campaign/io/campaign_store.hpp"
+#include "campaign/post/post.hpp"
 #include "tests/support/sample_cases.hpp"
 
 namespace fs = std::filesystem;

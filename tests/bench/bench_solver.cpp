@@ -5,7 +5,7 @@
 // (force-element stations, rel_tol 1e-4, abs_tol 1e-6).
 #include <benchmark/benchmark.h>
 
-#include "campaign/case_config.hpp"
+#include "campaign/config/case_config.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/count_allocations.hpp"
 

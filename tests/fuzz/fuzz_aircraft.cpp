@@ -1,4 +1,4 @@
-// libFuzzer target: aircraft files through load_aircraft_config() (campaign/aircraft_config.cpp).
+// libFuzzer target: aircraft files through load_aircraft_config() (campaign/config/aircraft_config.cpp).
 // Build and run: scripts/fuzz (README "Fuzzing").
 #include "tests/fuzz/fuzz_entry.hpp"
 

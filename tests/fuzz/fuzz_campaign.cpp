@@ -1,4 +1,4 @@
-// libFuzzer target: campaign files through plan_campaign() (campaign/campaign_plan.cpp), which
+// libFuzzer target: campaign files through plan_campaign() (campaign/plan/campaign_plan.cpp), which
 // also reads the template's aircraft and ship files and validates a covering set of cases.
 // Build and run: scripts/fuzz (README "Fuzzing").
 #include "tests/fuzz/fuzz_entry.hpp"

@@ -1,5 +1,5 @@
 // libFuzzer target: case files through load_case_file() and prepare_case()
-// (campaign/case_config.cpp), as `dicamp simulate` reads them.
+// (campaign/config/case_config.cpp), as `dicamp simulate` reads them.
 // Build and run: scripts/fuzz (README "Fuzzing").
 #include "tests/fuzz/fuzz_entry.hpp"
 

@@ -1,5 +1,5 @@
 // libFuzzer target: rainflow input CSVs through `dicamp rainflow FILE --column <last column>
-// --matrix M` (campaign/cli_post.cpp on read_numeric_csv(), campaign/csv_io.cpp).
+// --matrix M` (campaign/cli/cli_post.cpp on read_numeric_csv(), campaign/io/csv_io.cpp).
 // Build and run: scripts/fuzz (README "Fuzzing").
 #include "tests/fuzz/fuzz_entry.hpp"
 

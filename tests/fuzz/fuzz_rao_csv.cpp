@@ -1,4 +1,4 @@
-// libFuzzer target: RAO table CSVs through read_rao_csv() (campaign/motion_io.cpp) and
+// libFuzzer target: RAO table CSVs through read_rao_csv() (campaign/io/motion_io.cpp) and
 // interpolation in the table read.
 // Build and run: scripts/fuzz (README "Fuzzing").
 #include "tests/fuzz/fuzz_entry.hpp"

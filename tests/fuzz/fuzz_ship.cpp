@@ -1,4 +1,4 @@
-// libFuzzer target: ship files through load_ship_config() (campaign/ship_config.cpp) and the
+// libFuzzer target: ship files through load_ship_config() (campaign/config/ship_config.cpp) and the
 // RAO lookup built from them.
 // Build and run: scripts/fuzz (README "Fuzzing").
 #include "tests/fuzz/fuzz_entry.hpp"

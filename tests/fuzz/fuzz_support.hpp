@@ -35,14 +35,14 @@
 #include <system_error>
 #include <vector>
 
-#include "campaign/aircraft_config.hpp"
-#include "campaign/campaign_plan.hpp"
-#include "campaign/case_config.hpp"
-#include "campaign/cli.hpp"
-#include "campaign/csv_io.hpp"
-#include "campaign/motion_io.hpp"
-#include "campaign/post.hpp"
-#include "campaign/ship_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/config/case_config.hpp"
+#include "campaign/cli/cli.hpp"
+#include "campaign/io/csv_io.hpp"
+#include "campaign/io/motion_io.hpp"
+#include "campaign/post/post.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "core/error.hpp"
 #include "core/rao.hpp"
 #include "core/ship_motion.hpp"

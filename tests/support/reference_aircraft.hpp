@@ -5,7 +5,7 @@
 #include <memory>
 #include <string>
 
-#include "campaign/aircraft_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
 #include "core/aircraft.hpp"
 
 namespace dicamp::test {

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/h5_io.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "tests/system/cli_runner.hpp"
 
 namespace dicamp::test {

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/h5_io.hpp"
+#include "campaign/io/h5_io.hpp"
 
 namespace dicamp::test {
 

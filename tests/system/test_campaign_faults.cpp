@@ -23,7 +23,7 @@
 #include <filesystem>
 #include <set>
 
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "campaign_support.hpp"
 #include "cli_runner.hpp"
 
@@ -240,7 +240,7 @@ TEST(CampaignFaults, ReadOnlyOutputStopsTheRunAndLeavesTheStoreResumable) {
     if (const std::string why = read_only(out, guard); !why.empty()) GTEST_SKIP() << why;
     const auto r = run_dicamp("run '" + campaign + "' --out '" + out + "'");
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
-    // The first thing a run writes is the folder's lock (campaign/folder_lock.hpp), then the
+    // The first thing a run writes is the folder's lock (campaign/io/folder_lock.hpp), then the
     // store: either is named with the OS reason.
     EXPECT_TRUE(contains(r.err, out + "/.dicamp-lock") || contains(r.err, out + "/campaign.sqlite")) << r.err;
     EXPECT_TRUE(contains(r.err, "read-only") || contains(r.err, "Read-only")) << r.err;

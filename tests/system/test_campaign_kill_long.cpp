@@ -29,7 +29,7 @@
 #include <regex>
 #include <thread>
 
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "campaign_support.hpp"
 #include "cli_runner.hpp"
 

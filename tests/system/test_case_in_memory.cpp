@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <string>
 
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
 

@@ -13,7 +13,7 @@
 #include <set>
 #include <thread>
 
-#include "campaign/h5_io.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "campaign_support.hpp"
 #include "cli_runner.hpp"
 

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "campaign/csv_io.hpp"
-#include "campaign/h5_io.hpp"
+#include "campaign/io/csv_io.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "postproc/fatigue.hpp"
 #include "postproc/rainflow.hpp"
 #include "tests/system/campaign_support.hpp"

@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "campaign/csv_io.hpp"
+#include "campaign/io/csv_io.hpp"
 #include "cli_runner.hpp"
 
 using dicamp::test::run_dicamp;

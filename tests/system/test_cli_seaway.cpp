@@ -6,8 +6,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "campaign/csv_io.hpp"
-#include "campaign/h5_io.hpp"
+#include "campaign/io/csv_io.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "cli_runner.hpp"
 
 using dicamp::test::run_dicamp;

@@ -3,7 +3,7 @@
 
 #include <filesystem>
 
-#include "campaign/csv_io.hpp"
+#include "campaign/io/csv_io.hpp"
 #include "cli_runner.hpp"
 
 using dicamp::test::run_dicamp;

@@ -15,8 +15,8 @@
 #include <regex>
 #include <string>
 
-#include "campaign/atomic_file.hpp"
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/atomic_file.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "campaign_support.hpp"
 #include "cli_runner.hpp"
 
@@ -297,7 +297,7 @@ TEST(InputBounds, OutputChannelsMatchingNothingNameTheCaseLine) {
 }
 
 // An aircraft whose CG is not inside its wheels' footprint with a static turnover angle of 5 deg
-// (campaign/physical_ranges.hpp) could not stand on a deck: exit 2 at the station's attach_m
+// (campaign/config/physical_ranges.hpp) could not stand on a deck: exit 2 at the station's attach_m
 // (or the case's cg_offset_m). Before: a main gear's y of 0 (CG 4 cm inside, 1.2 deg) loaded,
 // turned over in the ramp-in of a sea-state-5 case ("diverged", exit 1), and quasistatic named no
 // line; a main gear across the centreline loaded too.
@@ -333,7 +333,7 @@ TEST(InputBounds, AircraftThatCannotStandIsBadInput) {
 
 // RAO table errors name a line: the header's for a missing column or no rows (before:
 // "rao.csv:header: ..."), line 1 of an empty file (before: "rao.csv: empty file"); a value out of
-// its range (campaign/physical_ranges.hpp) is exit 2 at its row (before: 1e308 m/m ran, and
+// its range (campaign/config/physical_ranges.hpp) is exit 2 at its row (before: 1e308 m/m ran, and
 // diverged at t = 0 in a seaway).
 TEST(InputBounds, RaoTableErrorsNameTheirLine) {
   const std::string dir = scratch_dir("bounds_rao");

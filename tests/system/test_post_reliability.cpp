@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "tests/system/cli_runner.hpp"
 
 namespace fs = std::filesystem;

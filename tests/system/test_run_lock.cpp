@@ -11,8 +11,8 @@
 #include <string>
 #include <thread>
 
-#include "campaign/campaign_store.hpp"
-#include "campaign/folder_lock.hpp"
+#include "campaign/io/campaign_store.hpp"
+#include "campaign/io/folder_lock.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
 

@@ -9,7 +9,7 @@
 #include <set>
 #include <string>
 
-#include "campaign/campaign_store.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
 

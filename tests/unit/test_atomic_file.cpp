@@ -6,7 +6,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "campaign/atomic_file.hpp"
+#include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;

@@ -7,7 +7,7 @@
 #include <limits>
 #include <sstream>
 
-#include "campaign/csv_io.hpp"
+#include "campaign/io/csv_io.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;

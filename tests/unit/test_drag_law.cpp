@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "campaign/aircraft_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
 #include "core/dynamics.hpp"
 #include "core/quasistatic.hpp"
 

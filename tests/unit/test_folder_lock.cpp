@@ -1,4 +1,4 @@
-// The output folder's lock (campaign/folder_lock.hpp): a second holder is refused naming the
+// The output folder's lock (campaign/io/folder_lock.hpp): a second holder is refused naming the
 // first; the lock of a process that died is taken over; released locks can be taken again.
 #include <gtest/gtest.h>
 
@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "campaign/folder_lock.hpp"
+#include "campaign/io/folder_lock.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;

@@ -11,8 +11,8 @@
 #include <limits>
 #include <thread>
 
-#include "campaign/atomic_file.hpp"
-#include "campaign/h5_io.hpp"
+#include "campaign/io/atomic_file.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;

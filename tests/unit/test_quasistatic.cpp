@@ -25,7 +25,7 @@
 #include <span>
 #include <vector>
 
-#include "campaign/aircraft_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
 #include "core/error.hpp"
 #include "core/quasistatic.hpp"
 

@@ -1,6 +1,6 @@
 // Every numeric key of the reference aircraft, ship and case files (configs/*/): each number in
 // turn replaced by a value below and above every physical range (-1e308, 1e308), NaN and +-inf,
-// and the file loaded in-process (campaign/physical_ranges.hpp, issue 18). Each must be an
+// and the file loaded in-process (campaign/config/physical_ranges.hpp, issue 18). Each must be an
 // InputError "<file>:<line>: <dotted key>..." naming the mutated line and key, within a second.
 // The CLI is sampled in tests/system/test_input_bounds.cpp.
 #include <gtest/gtest.h>
@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "campaign/aircraft_config.hpp"
-#include "campaign/campaign_plan.hpp"
-#include "campaign/case_config.hpp"
-#include "campaign/motion_io.hpp"
-#include "campaign/post.hpp"
-#include "campaign/physical_ranges.hpp"
-#include "campaign/ship_config.hpp"
-#include "campaign/toml_reader.hpp"
+#include "campaign/config/aircraft_config.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/config/case_config.hpp"
+#include "campaign/io/motion_io.hpp"
+#include "campaign/post/post.hpp"
+#include "campaign/config/physical_ranges.hpp"
+#include "campaign/config/ship_config.hpp"
+#include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;

@@ -1,4 +1,4 @@
-// RAO files as users have them (campaign/rao_formats.hpp): WAMIT .4 and Capytaine netCDF-4
+// RAO files as users have them (campaign/config/rao_formats.hpp): WAMIT .4 and Capytaine netCDF-4
 // read to the same RAOs as the equivalent dicamp CSV. The three fixtures in
 // tests/data/rao_formats/ come from one hand example (make_fixtures.py there documents it and
 // converts it by hand, independently of the reader). Tolerance 1e-9 relative: the fixtures
@@ -13,9 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "campaign/motion_io.hpp"
-#include "campaign/rao_formats.hpp"
-#include "campaign/ship_config.hpp"
+#include "campaign/io/motion_io.hpp"
+#include "campaign/config/rao_formats.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "core/error.hpp"
 #include "tests/support/input_error.hpp"
 #include "core/rao.hpp"

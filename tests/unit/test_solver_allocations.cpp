@@ -1,7 +1,7 @@
 // The solver's step loop allocates nothing: allocations of a case do not grow with its length.
 #include <gtest/gtest.h>
 
-#include "campaign/case_config.hpp"
+#include "campaign/config/case_config.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/count_allocations.hpp"
 

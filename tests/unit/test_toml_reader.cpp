@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/toml_reader.hpp"
+#include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 #include "tests/support/input_error.hpp"
 

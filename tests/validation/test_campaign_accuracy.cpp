@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/campaign_plan.hpp"
-#include "campaign/case_config.hpp"
-#include "campaign/toml_reader.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/config/case_config.hpp"
+#include "campaign/config/toml_reader.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/sample_cases.hpp"
 

@@ -12,9 +12,9 @@
 #include <cstdio>
 #include <numeric>
 
-#include "campaign/aircraft_config.hpp"
-#include "campaign/motion_setup.hpp"
-#include "campaign/ship_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
+#include "campaign/config/motion_setup.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "core/simulation.hpp"
 
 using namespace dicamp::core;

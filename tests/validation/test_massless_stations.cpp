@@ -7,7 +7,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "campaign/case_config.hpp"
+#include "campaign/config/case_config.hpp"
 #include "core/simulation.hpp"
 
 using namespace dicamp;

@@ -14,9 +14,9 @@
 #include <cmath>
 #include <cstdio>
 
-#include "campaign/aircraft_config.hpp"
-#include "campaign/motion_setup.hpp"
-#include "campaign/ship_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
+#include "campaign/config/motion_setup.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "core/quasistatic.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/sample_rows.hpp"

@@ -9,8 +9,8 @@
 #include <cmath>
 
 #include "tests/support/reference_aircraft.hpp"
-#include "campaign/aircraft_config.hpp"
-#include "campaign/ship_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/sample_rows.hpp"
 

@@ -13,7 +13,7 @@
 #include <cmath>
 
 #include "tests/support/reference_aircraft.hpp"
-#include "campaign/aircraft_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/sample_rows.hpp"
 

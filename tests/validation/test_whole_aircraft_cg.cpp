@@ -11,7 +11,7 @@
 #include <cmath>
 
 #include "tests/support/reference_aircraft.hpp"
-#include "campaign/aircraft_config.hpp"
+#include "campaign/config/aircraft_config.hpp"
 #include "core/quasistatic.hpp"
 #include "core/simulation.hpp"
 

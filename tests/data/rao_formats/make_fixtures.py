@@ -15,7 +15,7 @@ Hand example (dicamp convention, core/rao.hpp): periods 5, 8, 12 s; headings 0, 
 All values are distinct and no phase is a multiple of 90 deg, so a sign, conjugation, DOF or
 axis mix-up changes some value.
 
-Conversion written here by hand (independently of campaign/rao_formats.cpp), solver axes
+Conversion written here by hand (independently of campaign/config/rao_formats.cpp), solver axes
 x forward, y port, z up, beta = direction the waves travel to:
     beta = 180 - heading (deg);  value_solver = sign_d * H_dicamp, sign = (+, -, -, +, -, -)
     WAMIT: rotations per A/ULEN with ULEN = 100 m (value * 100), phase convention e^{+iwt}

@@ -1,0 +1,266 @@
+// `dicamp quasistatic`: the quasi-static DI check (core/quasistatic.hpp) of a case file's
+// aircraft, placement, deck friction and ship motion; minimum margins and their time series.
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "campaign/config/case_config.hpp"
+#include "campaign/cli/cli.hpp"
+#include "campaign/config/motion_setup.hpp"
+#include "campaign/io/record_output.hpp"
+#include "campaign/config/toml_reader.hpp"
+#include "core/error.hpp"
+#include "core/quasistatic.hpp"
+#include "core/validation.hpp"
+
+namespace po = boost::program_options;
+
+namespace dicamp::campaign {
+namespace {
+
+// The quasi-static check's gear-layout error (two stations named main*, one each side of the
+// CG) at the aircraft file's line: the name of a station off the centreline that is not named
+// main* (too few mains) or of the third main, else the attach_m of the main nearer the
+// centreline (both on one side).
+std::string gear_layout_error(const CaseSpec& spec, const std::string& what) {
+  const std::string of = " (aircraft file of " + spec.path + ")";
+  try {
+    const TomlDocument doc = TomlDocument::parse_file(spec.aircraft_file);
+    const auto tables = doc.root().table_array("station");
+    const auto& st = spec.aircraft->stations;
+    if (tables.size() != st.size() || st.empty()) return spec.aircraft_file + ": " + what + of;
+    std::vector<std::size_t> mains;
+    for (std::size_t i = 0; i < st.size(); ++i)
+      if (st[i].name.rfind("main", 0) == 0) mains.push_back(i);
+    std::size_t at = 0;
+    std::string key = "name";
+    if (mains.size() > 2) {
+      at = mains[2];
+    } else if (mains.size() < 2) {
+      for (std::size_t i = st.size(); i-- > 0;)
+        if (st[i].name.rfind("main", 0) != 0 && std::abs(core::station_geometry(st[i], 0.0).axle_A.y()) > 1e-9) at = i;
+    } else {
+      const auto y = [&](std::size_t i) { return std::abs(core::station_geometry(st[i], 0.0).axle_A.y()); };
+      at = y(mains[0]) <= y(mains[1]) ? mains[0] : mains[1];
+      key = "attach_m";
+    }
+    tables[at].fail(key, what);
+  } catch (const InputError& e) {
+    return e.what() + of;
+  }
+}
+
+using core::rad2deg;
+
+double flag_value(const po::variables_map& vm, const std::string& flag, double fallback, bool positive,
+                  double max = 1e300) {
+  if (!vm.count(flag)) return fallback;
+  const double v = vm[flag].as<double>();
+  const bool ok = std::isfinite(v) && (positive ? v > 0 : v >= 0) && v <= max;
+  if (!ok)
+    throw InputError("--" + flag + " " + core::number_text(v) + ": must be " + (positive ? "> 0" : ">= 0") +
+                     (max < 1e300 ? " and <= " + core::number_text(max) : ""));
+  return v;
+}
+
+Record margins_record(const core::QuasiStaticSeries& r, const std::vector<core::MotionSample>& motion) {
+  Record rec;
+  auto column = [&](const std::string& name, const std::string& unit, auto&& value) {
+    rec.add(name, unit);
+    auto& c = rec.columns.back();
+    c.reserve(r.t.size());
+    for (std::size_t i = 0; i < r.t.size(); ++i) c.push_back(value(i));
+  };
+  auto deg = [](const std::vector<double>& v) { return [&v](std::size_t i) { return rad2deg(v[i]); }; };
+  auto raw = [](const std::vector<double>& v) { return [&v](std::size_t i) { return v[i]; }; };
+  column("time_s", "s", raw(r.t));
+  column("roll_deg", "deg", [&](std::size_t i) { return rad2deg(motion[i].q[core::kRoll]); });
+  column("pitch_deg", "deg", [&](std::size_t i) { return rad2deg(motion[i].q[core::kPitch]); });
+  column("turnover_margin_deg", "deg", deg(r.turnover_margin_rad));
+  column("turnover_right_margin_deg", "deg", deg(r.turnover_right_margin_rad));
+  column("turnover_left_margin_deg", "deg", deg(r.turnover_left_margin_rad));
+  column("pitchback_margin_deg", "deg", deg(r.pitchback_margin_rad));
+  column("slide_margin", "1", raw(r.slide_margin));
+  column("slide_ratio", "1", raw(r.slide_ratio));
+  column("normal_load_factor", "1", raw(r.normal_load_factor));
+  column("body_x_n", "N", raw(r.body_x_n));
+  column("body_y_n", "N", raw(r.body_y_n));
+  column("body_z_n", "N", raw(r.body_z_n));
+  column("level_x_n", "N", raw(r.level_x_n));
+  column("level_y_n", "N", raw(r.level_y_n));
+  column("level_z_n", "N", raw(r.level_z_n));
+  column("wind_y_n", "N", raw(r.wind_y_n));
+  column("fmg_right_wind_n", "N", raw(r.fmg_right_wind_n));
+  column("fmg_right_inertia_n", "N", raw(r.fmg_right_inertia_n));
+  column("roll_wind_deg", "deg", deg(r.roll_wind_rad));
+  column("roll_inertia_deg", "deg", deg(r.roll_inertia_rad));
+  column("roll_total_deg", "deg", deg(r.roll_total_rad));
+  return rec;
+}
+
+void print_minimum(const char* what, const core::MarginMinimum& m, double scale) {
+  std::printf("  %-28s %12.4f %12.3f %10zu", what, m.value * scale, m.t, m.samples_at_or_below_zero);
+  if (m.samples_at_or_below_zero > 0) std::printf(" %12.3f\n", m.first_t_at_or_below_zero);
+  else std::printf(" %12s\n", "-");
+}
+
+}  // namespace
+
+int cmd_quasistatic(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp quasistatic: quasi-static dynamic-interface check of a case (the aircraft as a rigid\n"
+      "extension of the ship): turnover, pitchback and slide margins over the case's ship motion,\n"
+      "sampled at its output_rate_hz from t = 0 (no ramp: there is no transient to suppress).\n"
+      "Margins <= 0 mean turnover / pitchback / slide (README \"Quasi-static DI check\").\n\n"
+      "usage: dicamp quasistatic case.toml [--duration s] [--out margins.csv|.h5]\n"
+      "                          [--wind-speed-kn V --wind-dir-deg D --lateral-area-m2 A]\n\n"
+      "options");
+  opts.add_options()("help,h", "this help")
+      ("case", po::value<std::string>(), "case file (TOML)")
+      ("duration", po::value<double>(), "override [case] duration_s (s)")
+      ("out", po::value<std::string>(), "margins time series, .csv or .h5")
+      ("wind-speed-kn", po::value<double>(), "wind over the deck (kn, relative to the ship; default "
+                                             "the case's apparent wind: its [wind] true wind, the "
+                                             "sea state's by default, plus the ship's speed)")
+      ("wind-dir-deg", po::value<double>(), "direction the wind blows from, relative to the bow, "
+                                            "+ to starboard (deg; default that of the case's "
+                                            "apparent wind)")
+      ("lateral-area-m2", po::value<double>(), "aircraft side area (m^2; default the aircraft "
+                                               "file's [aero] side_area_m2, else 0; required > 0 "
+                                               "with wind)")
+      ("frontal-area-m2", po::value<double>(), "aircraft frontal area (m^2; default the aircraft "
+                                               "file's [aero] frontal_area_m2, else 0: lateral "
+                                               "wind only, as the paper)")
+      ("cp-height-m", po::value<double>(), "centre of pressure above the deck (m; default the CG "
+                                           "height less the z of the aircraft file's [aero] "
+                                           "center_of_pressure_m, else the CG height)")
+      ("drag-coefficient", po::value<double>(), "Cd of both areas (default the aircraft file's "
+                                                "[aero] cd_side for the side area and cd_frontal "
+                                                "for the frontal area, else 1.0; 0.1034 "
+                                                "reproduces the paper's eq 6). Drag law: "
+                                                "0.5 rho Cd_i A_i V_i|V_i| per axis, the dynamic "
+                                                "model's");
+  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "quasistatic");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
+  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+
+  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
+
+  // Defaults from the case and the aircraft file: the apparent wind over the deck (true wind of
+  // the case's [wind] plus the ship's speed) on the aircraft's [aero] side and frontal areas;
+  // the flags override.
+  core::QuasiStaticAero aero;
+  const core::Vec3 air = [&] {
+    const double c = std::cos(spec.sim.wind.from_rad), s = std::sin(spec.sim.wind.from_rad);
+    return core::Vec3(-spec.sim.wind.speed_m_s * c - spec.sim.ship_speed_m_s, -spec.sim.wind.speed_m_s * s, 0.0);
+  }();
+  const double apparent_kn = core::ms2knots(std::hypot(air.x(), air.y()));
+  const double apparent_from_deg = core::rad2deg(std::atan2(-air.y(), -air.x()));
+  const double wind_kn = flag_value(vm, "wind-speed-kn", apparent_kn, false, 200.0);
+  if (vm.count("wind-dir-deg")) {
+    const double d = vm["wind-dir-deg"].as<double>();
+    if (!(std::abs(d) <= 360.0)) throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
+  }
+  const double wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : apparent_from_deg;
+  const core::AeroParams& fuselage = spec.aircraft->aero;
+  aero.lateral_area_m2 = flag_value(vm, "lateral-area-m2", fuselage.side_area_m2, false);
+  aero.frontal_area_m2 = flag_value(vm, "frontal-area-m2", fuselage.frontal_area_m2, false);
+  if (vm.count("cp-height-m")) aero.cp_height_m = flag_value(vm, "cp-height-m", 0.0, false);
+  // The dynamic model's coefficients per area unless one is given for both.
+  const bool has_aero = fuselage.side_area_m2 > 0 || fuselage.frontal_area_m2 > 0;
+  aero.drag_coefficient = flag_value(vm, "drag-coefficient", has_aero ? fuselage.cd_side : 1.0, false, 5.0);
+  aero.frontal_drag_coefficient = vm.count("drag-coefficient") || !has_aero
+                                      ? aero.drag_coefficient
+                                      : fuselage.cd_frontal;
+  if (wind_kn > 0 && !(aero.lateral_area_m2 > 0))
+    throw InputError("--wind-speed-kn " + core::number_text(wind_kn) +
+                     ": needs --lateral-area-m2 (the aircraft file carries no [aero] side area)");
+
+  // The gear layout comes from the aircraft file: its errors name that file too.
+  core::QuasiStaticParams params = [&] {
+    try {
+      return core::quasistatic_params(*spec.aircraft, aero, spec.sim.deck.friction.mu_static);
+    } catch (const InputError& e) {
+      throw InputError(gear_layout_error(spec, e.what()));
+    }
+  }();
+  if (!vm.count("cp-height-m") && has_aero)
+    params.cp_height_m = params.cg_height_m - fuselage.center_of_pressure_A.z();  // z down
+  if (auto e = core::validate(params))
+    throw InputError(spec.aircraft_file + ": quasi-static parameters: " + *e);
+  core::QuasiStaticOperation op;
+  op.placement = spec.sim.placement;
+  op.deck_z_S = spec.sim.deck.z_S;
+  op.wind_speed_m_s = core::knots2ms(wind_kn);
+  op.wind_from_rad = core::deg2rad(wind_dir_deg);
+
+  const double rate = spec.sim.output_rate_hz;
+  // The series is held in memory: at most kMaxSamples samples (a 1e6 s case at 10 Hz).
+  constexpr double kMaxSamples = 1e7;
+  if (!(duration * rate <= kMaxSamples))
+    throw InputError(std::string(vm.count("duration") ? "--duration" : spec.path + ": case.duration_s") +
+                     " = " + core::number_text(duration) + " s at output_rate_hz = " + core::number_text(rate) +
+                     ": more than " + core::number_text(kMaxSamples) +
+                     " quasi-static samples (shorten it or lower the rate)");
+  const auto n = static_cast<std::size_t>(std::llround(duration * rate)) + 1;
+  std::vector<double> t(n);
+  std::vector<core::MotionSample> motion(n, spec.fixed_pose);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) / rate;
+  if (!spec.fixed_ship) {
+    const BuiltMotion built = build_motion(spec.motion, spec.ship);
+    core::MotionEvaluator eval(built.source);
+    for (std::size_t i = 0; i < n; ++i) motion[i] = eval(t[i]);
+  }
+  const core::QuasiStaticSeries r = core::quasistatic_series(params, op, t, motion);
+  const core::FootprintGeometry g = core::footprint_geometry(params);
+
+  std::printf("quasi-static check, case %s: %s at (%.2f, %.2f) m, yaw %.1f deg, mu %.2f, wind %.1f kn from %.1f deg\n",
+              spec.name.c_str(), spec.aircraft->name.c_str(), op.placement.x_S, op.placement.y_S,
+              rad2deg(op.placement.yaw_rad), params.mu, wind_kn, wind_dir_deg);
+  std::printf("footprint: CG height %.3f m, TOR %.2f deg, TOL %.2f deg, PBD %.3f m (pitchback angle %.2f deg), "
+              "track %.3f m, K %.4g N/m\n",
+              params.cg_height_m, rad2deg(g.tor_rad), rad2deg(g.tol_rad), g.pbd_m,
+              rad2deg(g.pitchback_angle_rad), g.track_m, params.gear_stiffness_n_m);
+  std::printf("wind areas: side %.3g m^2 (Cd %.4g), frontal %.3g m^2 (Cd %.4g), centre of pressure %.3f m "
+              "above the deck\n",
+              params.lateral_area_m2, params.drag_coefficient, params.frontal_area_m2,
+              params.frontal_drag_coefficient.value_or(params.drag_coefficient), params.cp_height_m);
+  std::printf("%zu samples, %.1f s at %.4g Hz\n", n, duration, rate);
+  std::printf("  %-28s %12s %12s %10s %12s\n", "margin", "min", "at t (s)", "n <= 0", "first (s)");
+  const double to_deg = 180.0 / core::kPi;
+  print_minimum("turnover (deg)", r.summary.turnover, to_deg);
+  print_minimum("turnover right (deg)", r.summary.turnover_right, to_deg);
+  print_minimum("turnover left (deg)", r.summary.turnover_left, to_deg);
+  print_minimum("pitchback (deg)", r.summary.pitchback, to_deg);
+  print_minimum("slide (mu - ratio)", r.summary.slide, 1.0);
+
+  if (vm.count("out")) {
+    Record rec = margins_record(r, motion);
+    rec.attributes = {{"dicamp_version", DICAMP_VERSION},
+                      {"case", spec.path},
+                      {"aircraft", spec.aircraft->name},
+                      {"ship", spec.ship.name},
+                      {"method", "quasi-static DI check (001_eaf14c20826f4f4e.txt eqs 4-15)"},
+                      {"wind_speed_kn", core::number_text(wind_kn)},
+                      {"wind_dir_deg", core::number_text(wind_dir_deg)},
+                      {"drag_coefficient", core::number_text(params.drag_coefficient)},
+                      {"frontal_drag_coefficient",
+                       core::number_text(params.frontal_drag_coefficient.value_or(params.drag_coefficient))},
+                      {"lateral_area_m2", core::number_text(params.lateral_area_m2)},
+                      {"frontal_area_m2", core::number_text(params.frontal_area_m2)},
+                      {"cp_height_m", core::number_text(params.cp_height_m)},
+                      {"cg_height_m", core::number_text(params.cg_height_m)},
+                      {"tor_deg", core::number_text(rad2deg(g.tor_rad))},
+                      {"tol_deg", core::number_text(rad2deg(g.tol_rad))},
+                      {"pbd_m", core::number_text(g.pbd_m)},
+                      {"gear_stiffness_n_m", core::number_text(params.gear_stiffness_n_m)},
+                      {"mu", core::number_text(params.mu)}};
+    write_record(vm["out"].as<std::string>(), rec);
+  }
+  return kExitOk;
+}
+
+}  // namespace dicamp::campaign

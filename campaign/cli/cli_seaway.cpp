@@ -1,0 +1,318 @@
+// `dicamp seaway`: the standalone driver of the seaway module (OpenFAST style): synthesize (or
+// read, or build from sinusoids) a 6-DOF ship-motion record and write it, with statistics.
+#include <algorithm>
+#include <boost/program_options.hpp>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <numeric>
+#include <sstream>
+
+#include "campaign/cli/cli.hpp"
+#include "campaign/io/motion_io.hpp"
+#include "campaign/config/rao_formats.hpp"
+#include "campaign/config/motion_setup.hpp"
+#include "campaign/io/record_output.hpp"
+#include "campaign/config/ship_config.hpp"
+#include "core/error.hpp"
+#include "core/kinematics.hpp"
+#include "core/landing_period.hpp"
+#include "core/name_table.hpp"
+
+namespace po = boost::program_options;
+using namespace dicamp::core;
+
+namespace dicamp::campaign {
+namespace {
+
+[[noreturn]] void bad_flag(const std::string& flag, const std::string& value, const std::string& rule) {
+  throw InputError("--" + flag + " " + value + ": " + rule);
+}
+
+template <class E, std::size_t K>
+E parse_enum(const std::string& flag, const std::string& value, const NameTable<E, K>& names) {
+  if (const auto e = find_by_name(names, value)) return *e;
+  bad_flag(flag, value, "unknown value (valid values are " + joined_names(names) + ")");
+}
+
+std::vector<double> parse_list(const std::string& flag, const std::string& text, char sep) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, sep)) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v)) bad_flag(flag, text, "'" + item + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
+
+std::string default_ship_file() {
+  const std::string rel = "configs/ships/frigate_3200t.toml";
+  if (std::filesystem::exists(rel)) return rel;
+  return std::string(DICAMP_SOURCE_DIR) + "/" + rel;
+}
+
+void require_positive(const po::variables_map& vm, const std::string& flag) {
+  if (vm.count(flag) && !(vm[flag].as<double>() > 0))
+    bad_flag(flag, std::to_string(vm[flag].as<double>()), "must be > 0");
+}
+
+Sinusoid parse_sinusoid(const std::string& text, int& dof) {
+  const auto colon = text.find(':');
+  const std::string name = text.substr(0, colon);
+  dof = -1;
+  for (int d = 0; d < 6; ++d)
+    if (name == kDofNames[d]) dof = d;
+  if (dof < 0 || colon == std::string::npos)
+    bad_flag("sinusoid", text, "expected DOF:AMPLITUDE:PERIOD_S:PHASE_DEG with DOF one of surge, "
+                               "sway, heave, roll, pitch, yaw (amplitude in m or deg)");
+  const auto v = parse_list("sinusoid", text.substr(colon + 1), ':');
+  if (v.size() != 3 || !(v[1] > 0)) bad_flag("sinusoid", text, "needs AMPLITUDE:PERIOD_S>0:PHASE_DEG");
+  return {dof >= 3 ? deg2rad(v[0]) : v[0], v[1], deg2rad(v[2])};
+}
+
+double stddev(const std::vector<double>& x) {
+  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+  double s = 0;
+  for (double v : x) s += (v - mean) * (v - mean);
+  return std::sqrt(s / static_cast<double>(x.size()));
+}
+
+double zero_upcrossing_period(const std::vector<double>& x, double dt) {
+  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
+  int n = 0;
+  for (std::size_t i = 1; i < x.size(); ++i) n += (x[i - 1] < mean && x[i] >= mean);
+  return n > 0 ? dt * static_cast<double>(x.size() - 1) / n : 0.0;
+}
+
+}  // namespace
+
+int cmd_seaway(const std::vector<std::string>& args) {
+  po::options_description opts(
+      "dicamp seaway: synthesize a 6-DOF ship-motion record (wave elevation at the reference\n"
+      "point, surge/sway/heave, roll/pitch/yaw and optionally a deck point) and write it.\n\n"
+      "usage: dicamp seaway --sea-state 5 --heading-deg 120 --speed-kn 15 --duration 600\n"
+      "                     --rate 20 --seed 1 --out motion.csv|motion.h5 [--point x,y,z] [--stats]\n\n"
+      "options");
+  opts.add_options()
+      ("help,h", "this help")
+      ("sea-state", po::value<std::string>(), "sea state from the table (built-in: Table 1 of the "
+                                              "probe study, 0-1, 2, 3, 4, 5)")
+      ("sea-state-table", po::value<std::string>(), "TOML file with [[sea_state]] name, hs_m, tp_s, wind_speed_kn")
+      ("hs-m", po::value<double>(), "significant wave height (m); overrides the sea state")
+      ("tp-s", po::value<double>(), "peak (modal) period (s)")
+      ("tz-s", po::value<double>(), "zero-crossing period (s), converted to Tp for the spectrum shape")
+      ("t1-s", po::value<double>(), "mean period T1 (s), converted to Tp")
+      ("spectrum", po::value<std::string>()->default_value("bretschneider"),
+       "bretschneider (= ittc), jonswap, pierson_moskowitz")
+      ("gamma", po::value<double>()->default_value(3.3), "JONSWAP peak enhancement")
+      ("sigma-a", po::value<double>()->default_value(0.07), "JONSWAP width below the peak")
+      ("sigma-b", po::value<double>()->default_value(0.09), "JONSWAP width above the peak")
+      ("wind-speed-kn", po::value<double>(), "pierson_moskowitz: wind speed at 19.5 m (kn); "
+                                             "default the sea state's wind")
+      ("spreading-s", po::value<double>()->default_value(0.0), "cos-2s spreading exponent (0 = long-crested)")
+      ("heading-deg", po::value<double>()->default_value(0.0), "wave heading, 0 = head seas, 90 = starboard beam")
+      ("speed-kn", po::value<double>()->default_value(0.0), "ship speed (kn)")
+      ("components", po::value<int>()->default_value(200), "number of harmonic components N (48 as in the UAV study)")
+      ("binning", po::value<std::string>()->default_value("equal_energy"), "equal_energy or equal_width")
+      ("omega-min", po::value<double>()->default_value(0.0), "lowest wave frequency (rad/s), 0 = automatic")
+      ("omega-max", po::value<double>()->default_value(0.0), "highest wave frequency (rad/s), 0 = automatic")
+      ("seed", po::value<std::uint64_t>()->default_value(1), "random-phase seed")
+      ("ship", po::value<std::string>(), "ship file (default configs/ships/frigate_3200t.toml)")
+      ("rao", po::value<std::string>(), "RAO file (.csv, WAMIT .4, Capytaine .nc), overrides the ship's")
+      ("rao-length-m", po::value<double>(), "WAMIT ULEN of a .4 --rao file (m)")
+      ("measured", po::value<std::string>(), "use a measured motion CSV instead of synthesis")
+      ("sinusoid", po::value<std::vector<std::string>>(), "DOF:AMPLITUDE:PERIOD_S:PHASE_DEG "
+                                                          "(repeatable) instead of synthesis")
+      ("duration", po::value<double>()->default_value(600.0), "record length (s)")
+      ("rate", po::value<double>()->default_value(20.0), "output sample rate (Hz)")
+      ("point", po::value<std::string>(), "deck point x,y,z (m, ship axes from the reference point): "
+                                          "adds its position, velocity and acceleration")
+      ("out", po::value<std::string>(), "output file, .csv or .h5")
+      ("stats", "print spectral and sampled statistics side by side")
+      ("lpd-roll-deg", po::value<double>()->default_value(2.5), "energy index roll limit (deg)")
+      ("lpd-pitch-deg", po::value<double>()->default_value(1.5), "energy index pitch limit (deg)")
+      ("lpd-heave-rate", po::value<double>()->default_value(1.0), "energy index deck vertical velocity limit (m/s)")
+      ("lpd-threshold", po::value<double>()->default_value(1.0), "quiescent when the index is at or below this")
+      ("lpd-min-window-s", po::value<double>()->default_value(30.0), "minimum quiescent window (s)");
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).run(), vm);
+  po::notify(vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  reject_empty_values(opts, vm);
+  if (!vm.count("out") && !vm.count("stats"))
+    throw InputError("--out or --stats is required (see `dicamp seaway --help`)");
+  for (const char* f : {"hs-m", "tp-s", "tz-s", "t1-s", "duration", "rate", "wind-speed-kn", "gamma"})
+    require_positive(vm, f);
+  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+
+  ShipConfig ship = load_ship_config(vm.count("ship") ? vm["ship"].as<std::string>() : default_ship_file());
+  if (vm.count("rao")) {
+    ship.rao_file = vm["rao"].as<std::string>();
+    RaoFileOptions opt;
+    if (vm.count("rao-length-m")) opt.wamit_ulen_m = vm["rao-length-m"].as<double>();
+    ship.rao = std::make_shared<RaoTable>(read_rao_file(ship.rao_file, opt));
+  }
+
+  MotionSpec spec;
+  SeawayParams& sw = spec.seaway;
+  double wind_m_s = 0.0;
+  if (vm.count("measured")) {
+    spec.kind = MotionKind::measured;
+    spec.measured_file = vm["measured"].as<std::string>();
+  } else if (vm.count("sinusoid")) {
+    spec.kind = MotionKind::sinusoidal;
+    for (const auto& s : vm["sinusoid"].as<std::vector<std::string>>()) {
+      int dof;
+      const Sinusoid sin = parse_sinusoid(s, dof);
+      spec.sinusoids[dof] = sin;
+    }
+  } else {
+    std::vector<SeaState> table(builtin_sea_states().begin(), builtin_sea_states().end());
+    if (vm.count("sea-state-table")) table = load_sea_state_table(vm["sea-state-table"].as<std::string>());
+    sw.spectrum.kind = parse_enum("spectrum", vm["spectrum"].as<std::string>(), kSpectrumNames);
+    if (vm.count("sea-state")) {
+      const std::string name = vm["sea-state"].as<std::string>();
+      const SeaState* ss = find_sea_state(table, name);
+      if (!ss) bad_flag("sea-state", name, "unknown sea state (valid values are " + sea_state_names(table) + ")");
+      sw.spectrum.hs_m = ss->hs_m;
+      sw.spectrum.tp_s = ss->tp_s;
+      wind_m_s = ss->wind_speed_m_s;
+    } else if (!vm.count("hs-m") && sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
+      throw InputError("--sea-state or --hs-m with --tp-s/--tz-s/--t1-s is required");
+    }
+    sw.spectrum.gamma = vm["gamma"].as<double>();
+    sw.spectrum.sigma_a = vm["sigma-a"].as<double>();
+    sw.spectrum.sigma_b = vm["sigma-b"].as<double>();
+    if (vm.count("hs-m")) sw.spectrum.hs_m = vm["hs-m"].as<double>();
+    if (vm.count("tp-s")) sw.spectrum.tp_s = vm["tp-s"].as<double>();
+    if (vm.count("tz-s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, vm["tz-s"].as<double>());
+    if (vm.count("t1-s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, vm["t1-s"].as<double>());
+    if (vm.count("hs-m") && !vm.count("sea-state") && !vm.count("tp-s") && !vm.count("tz-s") && !vm.count("t1-s"))
+      throw InputError("--hs-m needs a period: --tp-s, --tz-s or --t1-s");
+    if (sw.spectrum.kind == SpectrumKind::pierson_moskowitz) {
+      if (vm.count("wind-speed-kn")) wind_m_s = knots2ms(vm["wind-speed-kn"].as<double>());
+      if (!(wind_m_s > 0)) throw InputError("--spectrum pierson_moskowitz needs --wind-speed-kn or --sea-state");
+      sw.spectrum = pierson_moskowitz_from_wind(wind_m_s);
+    }
+    sw.heading_rad = deg2rad(vm["heading-deg"].as<double>());
+    sw.speed_m_s = knots2ms(vm["speed-kn"].as<double>());
+    if (vm["speed-kn"].as<double>() < 0) bad_flag("speed-kn", std::to_string(vm["speed-kn"].as<double>()), "must be >= 0");
+    sw.spreading_s = vm["spreading-s"].as<double>();
+    sw.components = vm["components"].as<int>();
+    sw.binning = parse_enum("binning", vm["binning"].as<std::string>(), kBinningNames);
+    sw.omega_min = vm["omega-min"].as<double>();
+    sw.omega_max = vm["omega-max"].as<double>();
+    sw.seed = vm["seed"].as<std::uint64_t>();
+    if (auto e = validate(sw)) throw InputError("seaway: " + *e);
+  }
+
+  EnergyIndexParams lpd;
+  lpd.roll_limit_rad = deg2rad(vm["lpd-roll-deg"].as<double>());
+  lpd.pitch_limit_rad = deg2rad(vm["lpd-pitch-deg"].as<double>());
+  lpd.heave_rate_limit_m_s = vm["lpd-heave-rate"].as<double>();
+  lpd.threshold = vm["lpd-threshold"].as<double>();
+  lpd.min_window_s = vm["lpd-min-window-s"].as<double>();
+  if (auto e = validate(lpd)) throw InputError("--lpd-*: " + *e);
+
+  std::optional<Vec3> point;
+  if (vm.count("point")) {
+    const auto v = parse_list("point", vm["point"].as<std::string>(), ',');
+    if (v.size() != 3) bad_flag("point", vm["point"].as<std::string>(), "expected x,y,z in metres");
+    point = Vec3(v[0], v[1], v[2]);
+  }
+
+  const BuiltMotion motion = build_motion(spec, ship);
+  MotionEvaluator eval(motion.source);
+  const double duration = vm["duration"].as<double>();
+  const double dt = 1.0 / vm["rate"].as<double>();
+  const double t0 = spec.kind == MotionKind::measured ? motion.source->t_begin() : 0.0;
+  if (spec.kind == MotionKind::measured && t0 + duration > motion.source->t_end() + 1e-9)
+    bad_flag("duration", std::to_string(duration), "longer than the measured record (" +
+             std::to_string(motion.source->t_end() - t0) + " s)");
+  const auto n = static_cast<std::size_t>(std::floor(duration / dt + 1e-9)) + 1;
+
+  Record rec;
+  rec.attributes = {{"dicamp_version", DICAMP_VERSION}, {"ship", ship.name},
+                    {"motion", spec.kind == MotionKind::seaway ? "seaway" :
+                               spec.kind == MotionKind::measured ? "measured" : "sinusoidal"}};
+  if (spec.kind == MotionKind::seaway) {
+    std::ostringstream os;
+    os << "hs_m=" << sw.spectrum.hs_m << " tp_s=" << sw.spectrum.tp_s << " heading_deg="
+       << rad2deg(sw.heading_rad) << " speed_kn=" << ms2knots(sw.speed_m_s) << " components="
+       << sw.components << " seed=" << sw.seed;
+    rec.attributes.emplace_back("seaway", os.str());
+  }
+  rec.add("time_s", "s");
+  rec.add("wave_m", "m");
+  for (int d = 0; d < 6; ++d) rec.add(std::string(kDofNames[d]) + (d < 3 ? "_m" : "_deg"), d < 3 ? "m" : "deg");
+  const Vec3 lpd_point = point.value_or(ship.landing_spot_S);
+  if (point) {
+    for (const char* a : {"x", "y", "z"}) rec.add(std::string("point_") + a + "_m", "m");
+    rec.add("point_vz_m_s", "m/s");
+    for (const char* a : {"x", "y", "z"}) rec.add(std::string("point_a") + a + "_m_s2", "m/s^2");
+  }
+  std::vector<double> roll_rate, pitch_rate, vz, az;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = t0 + static_cast<double>(i) * dt;
+    const MotionSample s = eval(t);
+    std::size_t c = 0;
+    rec.columns[c++].push_back(t);
+    rec.columns[c++].push_back(s.wave);
+    for (int d = 0; d < 6; ++d) rec.columns[c++].push_back(d < 3 ? s.q[d] : rad2deg(s.q[d]));
+    const ShipKinematics k = ship_kinematics(s);
+    const PointKinematics lp = point_kinematics(k, lpd_point);
+    if (point) {
+      for (int a = 0; a < 3; ++a) rec.columns[c++].push_back(lp.p_E[a]);
+      rec.columns[c++].push_back(lp.v_E.z());
+      for (int a = 0; a < 3; ++a) rec.columns[c++].push_back(lp.a_S[a]);
+    }
+    roll_rate.push_back(s.qd[kRoll]);
+    pitch_rate.push_back(s.qd[kPitch]);
+    vz.push_back(lp.v_E.z());
+    az.push_back(lp.a_E.z());
+  }
+  std::vector<double> roll_rad(n), pitch_rad(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    roll_rad[i] = deg2rad(rec.columns[5][i]);
+    pitch_rad[i] = deg2rad(rec.columns[6][i]);
+  }
+  const auto ei = energy_index(lpd, roll_rad, roll_rate, pitch_rad, pitch_rate, vz, az);
+  if (point) {
+    rec.add("energy_index", "1");
+    rec.columns.back() = ei;
+  }
+  if (vm.count("out")) write_record(vm["out"].as<std::string>(), rec);
+
+  if (vm.count("stats")) {
+    const auto windows = quiescent_windows(lpd, rec.columns[0], ei);
+    const bool spectral = !motion.harmonics.empty();
+    const ChannelMoments m = spectral ? spectral_moments(motion.harmonics) : ChannelMoments{};
+    auto line = [&](const char* what, double spec_v, double sampled) {
+      if (spectral) std::printf("  %-34s %12.4f %12.4f\n", what, spec_v, sampled);
+      else std::printf("  %-34s %12s %12.4f\n", what, "-", sampled);
+    };
+    std::printf("seaway statistics (%zu samples, %.1f s):\n  %-34s %12s %12s\n", n, duration,
+                "quantity", "spectral", "sampled");
+    line("Hs at reference point (m)", 4 * std::sqrt(m.m0[0]), 4 * stddev(rec.columns[1]));
+    line("Tz encountered (s)", m.m2[0] > 0 ? kTwoPi * std::sqrt(m.m0[0] / m.m2[0]) : 0.0,
+         zero_upcrossing_period(rec.columns[1], dt));
+    line("heave significant amplitude (m)", 2 * std::sqrt(m.m0[1 + kHeave]), 2 * stddev(rec.columns[4]));
+    line("roll significant amplitude (deg)", rad2deg(2 * std::sqrt(m.m0[1 + kRoll])), 2 * stddev(rec.columns[5]));
+    line("pitch significant amplitude (deg)", rad2deg(2 * std::sqrt(m.m0[1 + kPitch])), 2 * stddev(rec.columns[6]));
+    double quiet = 0;
+    for (const auto& w : windows) quiet += w.t_end - w.t_start;
+    std::printf("  quiescent windows (EI <= %.2f for >= %.0f s at %.1f,%.1f,%.1f): %zu, %.0f s in all\n",
+                lpd.threshold, lpd.min_window_s, lpd_point.x(), lpd_point.y(), lpd_point.z(),
+                windows.size(), quiet);
+  }
+  return kExitOk;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,65 @@
+// One simulation case: the case file (configs/cases/*.toml) that `dicamp simulate` runs and that
+// the campaign planner generates, resolved into the core structs.
+//
+//   [case]      name, aircraft, ship (paths relative to the case file), duration_s, ramp_s,
+//               output_rate_hz, seed
+//   [operation] brakes = "on"|"off", surface = "dry"|"wet"|"oily", yaw_deg, position_m = [x, y]
+//   [motion]    kind = "seaway"|"measured"|"sinusoidal"|"fixed" and its keys (README)
+//   [solver]    integrator, rel_tol, abs_tol, h_initial_s, h_min_s, h_max_s, rk4_step_s, freeze
+//   [output]    channels = "gear.*,tire.*" (time series to keep)
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "campaign/config/motion_setup.hpp"
+#include "campaign/config/ship_config.hpp"
+#include "core/aircraft.hpp"
+#include "core/simulation.hpp"
+
+namespace dicamp::campaign {
+
+class TomlTableReader;
+
+struct CaseSpec {
+  std::string path;  // the case file (or a description of where the case came from)
+  std::string name;
+  std::string aircraft_file, ship_file;
+  std::shared_ptr<const core::AircraftModel> aircraft;
+  ShipConfig ship;
+  MotionSpec motion;
+  bool fixed_ship = false;
+  core::MotionSample fixed_pose;  // kind = "fixed": static heel and trim
+  core::SimulationOptions sim;
+  std::string channels = "*";     // time-series selection
+  // Keep only the window of this length around the peak of each of these channels (Dynaface
+  // practice: the 40 s around a peak event); 0 = whole record.
+  double peak_window_s = 0.0;
+  std::string peak_channels;
+  // "file:line: output.channels" (and peak_channels) where the case file sets them, "" if not:
+  // a pattern that matches no channel of the model is said at that line.
+  std::string channels_where, peak_channels_where;
+};
+
+// A campaign case's aircraft and ship files as resolved by its levels, in memory: when given,
+// they stand for the files the [case] aircraft/ship keys name (the keys are read, their values
+// not opened). `*_path` names the text in errors and is where its relative paths start from
+// (beside the file it was resolved from).
+struct ResolvedFiles {
+  const std::string* aircraft = nullptr;
+  std::string aircraft_path;
+  const std::string* ship = nullptr;
+  std::string ship_path;
+};
+
+CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved = {});
+CaseSpec load_case_file(const std::string& path);
+
+// The motion source and the configured Simulation for a case.
+struct PreparedCase {
+  BuiltMotion motion;
+  std::unique_ptr<core::Simulation> simulation;
+};
+PreparedCase prepare_case(const CaseSpec& spec);
+
+}  // namespace dicamp::campaign

@@ -1,3 +1,0 @@
-#include "campaign/cli.hpp"
-
-int main(int argc, char** argv) { return dicamp::campaign::run_cli(argc, argv); }

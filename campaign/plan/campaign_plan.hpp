@@ -1,0 +1,136 @@
+// Campaign planning: a campaign file (README "Campaigns") is a case-file template plus factor
+// axes whose levels set dotted keys of the template, the aircraft file or the ship file, each
+// level with a probability, optional `when` conditions on the phase and on earlier axes, and
+// operating phases with their time per cycle. plan_campaign() expands it into the distinct
+// resolved cases, each with a weight, an exposure, a stable id and a wave seed.
+//
+// Identity: a case's id is the FNV-1a 64 hash of its resolved parameters (case template after
+// overrides, the resolved aircraft and ship files' contents) and the campaign seed; its wave seed
+// is derived from the campaign seed and the id only, so results never depend on the order in
+// which cases are planned or run. Combinations that resolve to the same parameters are one case
+// whose weight is the sum of theirs.
+#pragma once
+
+#include "campaign/config/case_config.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dicamp::campaign {
+
+struct PlannedCase {
+  std::string id;              // 16 lower-case hex digits
+  std::uint64_t wave_seed = 0;
+  double weight = 0.0;         // sum over its combinations of (product of p) x phase time share
+  double exposure_s_per_cycle = 0.0;  // sum of (product of p) x phase time (s per on-deck cycle)
+  int combinations = 0;        // how many factor combinations resolved to this case
+  std::string phases;          // contributing phases, "launch_1+recovery_2"
+  std::vector<std::string> levels;  // per axis, the level of the first combination ("-": n/a)
+  double duration_s = 0.0, ramp_s = 0.0;
+  std::string case_text;       // resolved case file (TOML), relative paths against the campaign
+  int aircraft_text = -1;      // index into CampaignPlan::resolved_files; -1: the base file
+  int ship_text = -1;
+};
+
+struct PlannedPhase {
+  std::string name;
+  double time_s = 0.0;
+  double share = 0.0;       // time_s / sum of phase times
+  double p_sum = 0.0;       // sum over this phase's combinations of the product of p (1)
+  std::size_t combinations = 0;
+};
+
+struct PlannedAxis {
+  std::string name;
+  std::vector<std::string> levels;
+  std::vector<double> p;
+  std::string when;         // "" or a description of the condition
+  std::size_t active = 0;   // combinations in which the axis applies
+};
+
+struct Limit {
+  std::string channels;     // glob patterns
+  double min = -1e300, max = 1e300;
+};
+
+// A derived channel, formed sample by sample inside each case run as
+// value = offset + sum_k factor_k * channel_k and stored as /turning_points/<name> like a fatigue
+// channel: the hotspot stress sigma = a F_radial + b F_vertical + c of two loads cannot be
+// rebuilt from the two channels' separate turning points (cycles of a sum are not sums of
+// cycles), so it is counted from its own signal.
+struct DerivedChannel {
+  std::string name;
+  std::string unit;
+  std::vector<std::pair<std::string, double>> terms;  // (channel, factor), file order
+  double offset = 0.0;
+  double gate = 0.0;  // turning-point gate in the derived channel's unit
+  std::string where;  // "campaign.toml:12: campaign.derived[0]" for messages
+};
+
+struct CampaignPlan {
+  std::string path;         // the campaign file
+  std::string name;
+  std::string config_text;  // the file's bytes
+  std::string config_hash;  // fnv1a64:... of config_text
+  std::uint64_t seed = 0;
+  double cycles_per_year = 480.0;
+  double design_life_cycles = 12000.0;
+  std::string fatigue_channels;     // turning points stored for these (globs)
+  double fatigue_gate = 0.0;
+  std::string timeseries_channels;  // time series stored for these ("" none)
+  // With peak_window_s > 0 only the windows of that length around the peaks of peak_channels
+  // are stored (Dynaface practice: the 40 s around each peak event).
+  double peak_window_s = 0.0;
+  std::string peak_channels;
+  std::vector<Limit> limits;
+  std::vector<DerivedChannel> derived;
+  std::vector<PlannedPhase> phases;
+  std::vector<PlannedAxis> axes;
+  std::size_t combinations = 0;
+  std::vector<PlannedCase> cases;   // distinct cases, sorted by id
+  std::vector<std::string> resolved_files;  // resolved aircraft/ship TOML texts (overridden only)
+  std::string case_virtual_path;    // path given to the resolved case text (campaign's directory)
+  // The names the resolved texts go by in errors: "<template's file> (resolved by <campaign>)",
+  // so that their relative paths (a ship's rao_file) start from the template file's folder.
+  std::string aircraft_virtual_path, ship_virtual_path;
+  // Set by shard_of: this plan holds shard `shard` ("I/N") of the campaign's cases only.
+  std::string shard;
+  double simulated_s() const;
+};
+
+// `--shard I/N` (0 <= I < N <= 100000): the cases whose id's FNV-1a 64 is I modulo N, a
+// partition that depends on the ids alone, so it is the same on every resume and every machine,
+// and the N shards together are the campaign. InputError for a malformed spec.
+struct Shard {
+  std::uint64_t index = 0, count = 1;
+  std::string text() const { return std::to_string(index) + "/" + std::to_string(count); }
+};
+Shard parse_shard(const std::string& spec);
+CampaignPlan shard_of(const CampaignPlan& plan, const Shard& shard);
+
+struct PlanOptions {
+  // Resolve a covering set of cases through the case reader (every phase and level at least
+  // once) so that bad values are reported against the campaign file's line and key.
+  bool validate = true;
+};
+
+// Throws InputError "campaign.toml:12: axis[0].levels[2].p = 0.3: ..." on bad input.
+CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options = {});
+
+// The in-memory aircraft/ship files of `c` for read_case (none where it uses the template's
+// files as they are). The case reaches the solver without a file written: no scratch folder
+// that ranks with equal PIDs could share.
+ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c);
+
+// The case of `c` read from memory (read_case on its text and resolved files), with every
+// key checked (finish()). InputError names the case's file and line.
+CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c);
+
+// Wave seed of a case: splitmix64 of the campaign seed and the id (<= 2^62, as case seeds are
+// non-negative TOML integers).
+std::uint64_t derive_wave_seed(std::uint64_t campaign_seed, std::uint64_t id);
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,487 @@
+// write_post_outputs (CSV, SVG, post.h5) and render_report (one self-contained HTML page).
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numeric>
+
+#include "campaign/io/atomic_file.hpp"
+#include "campaign/io/h5_io.hpp"
+#include "campaign/post/post.hpp"
+#include "campaign/post/svg_plot.hpp"
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace dicamp::campaign {
+namespace {
+
+using namespace dicamp::postproc;
+
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string o = "\"";
+  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return o + "\"";
+}
+
+// A CSV table of text and numbers (RFC 4180 quoting), written atomically.
+struct Table {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::string csv() const {
+    std::string s;
+    for (std::size_t i = 0; i < header.size(); ++i) s.append(i ? "," : "").append(csv_field(header[i]));
+    s += "\n";
+    for (const auto& r : rows) {
+      for (std::size_t i = 0; i < r.size(); ++i) s.append(i ? "," : "").append(csv_field(r[i]));
+      s += "\n";
+    }
+    return s;
+  }
+  std::string html(std::size_t max_rows = 1000) const {
+    std::string s = "<table><tr>";
+    for (const auto& h : header) s += "<th>" + svg::escape(h) + "</th>";
+    s += "</tr>\n";
+    for (std::size_t k = 0; k < rows.size() && k < max_rows; ++k) {
+      s += "<tr>";
+      for (const auto& c : rows[k]) s += "<td>" + svg::escape(c) + "</td>";
+      s += "</tr>\n";
+    }
+    return s + "</table>\n";
+  }
+};
+
+std::string safe(const std::string& name) {
+  std::string o;
+  for (char c : name) o += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
+  return o;
+}
+
+Table hotspot_table(const PostResult& r) {
+  Table t{{"hotspot", "channel", "damage_design_life", "damage_per_year", "life_years", "life_embarked_cycles",
+           "cycles_design_life", "cycles_below_endurance", "static_failure_cycles", "del_range"}, {}};
+  for (const auto& h : r.hotspots)
+    t.rows.push_back({h.name, h.channel, num(h.life.damage), num(h.year.damage), num(h.life_years), num(h.life_cycles),
+                      num(h.life.cycles), num(h.life.cycles_below_endurance), num(h.life.static_failure_cycles), num(h.del)});
+  return t;
+}
+
+Table cases_table(const PostResult& r) {
+  Table t{{"case_id", "weight", "sea_state", "heading_deg", "speed_kn", "repeats_per_year", "levels", "events"}, {}};
+  for (const auto& h : r.hotspots) t.header.push_back("damage_life." + h.name);
+  for (const auto& c : r.cases) {
+    std::string ev;
+    for (const auto& e : c.events) ev += (ev.empty() ? "" : " ") + e;
+    std::vector<std::string> row{c.id, num(c.weight), c.sea_state, num(c.heading_deg), num(c.speed_kn),
+                                 num(c.repeats_per_year), c.levels, ev};
+    for (double d : c.damage_life) row.push_back(num(d));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+Table worst_table(const PostResult& r, int n) {
+  Table t{{"hotspot", "rank", "case_id", "share_of_damage_pct", "damage_design_life", "sea_state", "heading_deg",
+           "speed_kn", "levels"}, {}};
+  for (std::size_t h = 0; h < r.hotspots.size(); ++h) {
+    std::vector<std::size_t> idx(r.cases.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    std::stable_sort(idx.begin(), idx.end(),
+                     [&](std::size_t a, std::size_t b) { return r.cases[a].damage_life[h] > r.cases[b].damage_life[h]; });
+    const double total = r.hotspots[h].life.damage;
+    for (int k = 0; k < n && k < static_cast<int>(idx.size()); ++k) {
+      const auto& c = r.cases[idx[static_cast<std::size_t>(k)]];
+      t.rows.push_back({r.hotspots[h].name, std::to_string(k + 1), c.id,
+                        num(total > 0 ? 100 * c.damage_life[h] / total : 0.0), num(c.damage_life[h]), c.sea_state,
+                        num(c.heading_deg), num(c.speed_kn), c.levels});
+    }
+  }
+  return t;
+}
+
+Table matrix_table(const CycleMatrix& year, const CycleMatrix& life) {
+  const bool rm = year.kind == MatrixKind::range_mean;
+  Table t{{rm ? "range_lo" : "from_lo", rm ? "range_hi" : "from_hi", rm ? "mean_lo" : "to_lo", rm ? "mean_hi" : "to_hi",
+           "cycles_per_year", "cycles_design_life"}, {}};
+  for (int i = 0; i < year.rows.n; ++i)
+    for (int j = 0; j < year.cols.n; ++j)
+      t.rows.push_back({num(bin_lower(year.rows, i)), num(bin_lower(year.rows, i + 1)), num(bin_lower(year.cols, j)),
+                        num(bin_lower(year.cols, j + 1)), num(year.at(i, j)), num(life.at(i, j))});
+  return t;
+}
+
+Table polar_table(const PolarResult& p) {
+  Table t{{"heading_deg"}, {}};
+  for (const auto& g : p.groups) t.header.push_back(g);
+  for (int h = 0; h < p.grid.n_headings; ++h) {
+    std::vector<std::string> row{num(grid_heading_deg(p.grid.headings, h))};
+    for (int g = 0; g < p.grid.n_sea_states; ++g) row.push_back(num(p.grid.at(g, h)));
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+const char* verdict_name(Verdict v) {
+  return v == Verdict::allowed ? "allowed" : v == Verdict::forbidden ? "forbidden" : "unknown";
+}
+
+Table envelope_table(const EnvelopeResult& e) {
+  Table t{{"sea_state", "heading_deg", "speed_kn", "verdict"}, {}};
+  for (std::size_t g = 0; g < e.groups.size(); ++g) {
+    const auto& env = e.per_group[g];
+    for (int h = 0; h < env.n_headings; ++h)
+      for (int v = 0; v < env.speeds.n; ++v)
+        t.rows.push_back({e.groups[g], num(grid_heading_deg(env.headings, h)),
+                          num(env.speeds.min_kn + v * env.speeds.step_kn), verdict_name(env.at(h, v))});
+  }
+  return t;
+}
+
+struct Figure {
+  std::string file, caption, svg;
+};
+
+std::vector<Figure> figures(const PostResult& r) {
+  std::vector<Figure> f;
+  for (const auto& s : r.spectra) {
+    const std::string u = s.unit.empty() ? "" : " (" + s.unit + ")";
+    f.push_back({"matrix_" + safe(s.channel) + ".svg", "Rainflow range/mean matrix of " + s.channel + " over the design life",
+                 svg::heat_map(s.range_mean_life, {"Range/mean matrix, design life: " + s.channel, "mean" + u, "range" + u})});
+    svg::Series ex{"design life", {}, {}};
+    for (const auto& p : s.exceedance_life)
+      if (p.cycles > 0) ex.x.push_back(p.cycles), ex.y.push_back(p.level);
+    svg::Series ey{"per year", {}, {}};
+    for (const auto& p : exceedance(s.range_mean_year))
+      if (p.cycles > 0) ey.x.push_back(p.cycles), ey.y.push_back(p.level);
+    f.push_back({"exceedance_" + safe(s.channel) + ".svg", "Range exceedance spectrum of " + s.channel,
+                 svg::line_chart({ex, ey}, {"Exceedance spectrum: " + s.channel, "cycles exceeding (weighted)", "range" + u, true, false})});
+  }
+  if (!r.hotspots.empty()) {
+    std::vector<std::string> labels;
+    std::vector<double> d;
+    for (const auto& h : r.hotspots) labels.push_back(h.name), d.push_back(h.life.damage);
+    f.push_back({"damage.svg", "Miner damage per hotspot over the design life (red: D >= 1)",
+                 svg::bar_chart(labels, d, {"Design-life damage per hotspot", "Miner damage D", "", true, false})});
+  }
+  for (const auto& p : r.polars) {
+    std::vector<svg::Series> ser;
+    for (int g = 0; g < p.grid.n_sea_states; ++g) {
+      svg::Series sr{"SS " + p.groups[static_cast<std::size_t>(g)], {}, {}};
+      for (int h = 0; h < p.grid.n_headings; ++h)
+        sr.x.push_back(grid_heading_deg(p.grid.headings, h)), sr.y.push_back(p.grid.at(g, h));
+      ser.push_back(std::move(sr));
+    }
+    f.push_back({"polar_" + safe(p.name) + ".svg", "Peak " + p.channel + " vs heading per sea state",
+                 svg::polar_chart(ser, "Peak " + p.channel + " vs heading", p.unit)});
+  }
+  for (const auto& e : r.envelopes)
+    for (std::size_t g = 0; g < e.groups.size(); ++g)
+      f.push_back({"shol_" + safe(e.name) + "_" + safe(e.groups[g]) + ".svg",
+                   "Operating envelope '" + e.name + "' (" + e.what + "), sea state " + e.groups[g],
+                   svg::shol_chart(e.per_group[g], e.name + ": " + e.what + ", SS " + e.groups[g])});
+  return f;
+}
+
+}  // namespace
+
+namespace {
+
+// Test hook for the kill-at-every-step test (tests/system/test_post_reliability.cpp):
+// DICAMP_POST_KILL_AT=N kills the process with SIGKILL at the N-th step of writing the set.
+void fault_point() {
+  static int step = 0;
+  static const char* at = std::getenv("DICAMP_POST_KILL_AT");
+  if (at && *at && ++step == std::atoi(at)) std::raise(SIGKILL);
+}
+
+void fsync_path(const fs::path& p, int flags) {
+  const int fd = ::open(p.c_str(), flags);
+  if (fd < 0) throw RunError(p.string() + ": cannot open to sync: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int err = errno;
+  ::close(fd);
+  if (rc != 0) throw RunError(p.string() + ": fsync: " + std::strerror(err));
+}
+
+// Removes what earlier killed posts left beside the set (their temporaries and old sets).
+void remove_leftovers(const fs::path& parent) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind(".post-new-", 0) == 0 || n.rfind(".post-old-", 0) == 0) fs::remove_all(e.path(), ec);
+  }
+}
+
+// Where the file system has no RENAME_EXCHANGE (some network file systems): the old set moves
+// aside first, then the new one in; a kill between the two leaves no post/ but the complete
+// old set as .post-old-<pid> (the README says so), never a mixture.
+void swap_in_two_steps(const fs::path& temp, const fs::path& final) {
+  const fs::path old = final.parent_path() / (".post-old-" + std::to_string(::getpid()));
+  if (::rename(final.c_str(), old.c_str()) != 0)
+    throw RunError(final.string() + ": cannot move the old output set aside: " + std::strerror(errno));
+  fault_point();
+  if (::rename(temp.c_str(), final.c_str()) != 0)
+    throw RunError(final.string() + ": cannot move the new output set into place: " + std::strerror(errno));
+  std::error_code ec;
+  fs::remove_all(old, ec);
+}
+
+// Puts the finished temporary set in place of <parent>/post in one step: renameat2's
+// RENAME_EXCHANGE swaps the two folders atomically (the old set then sits under the temporary
+// name and is removed); without an old set a plain rename. Either way a reader, or a kill,
+// sees the old complete set or the new one.
+void swap_in(const fs::path& temp, const fs::path& final) {
+  std::error_code ec;
+  if (fs::exists(final, ec)) {
+    // Test hook: DICAMP_POST_NO_EXCHANGE=1 takes the two-step path as on such file systems.
+    static const bool no_exchange = std::getenv("DICAMP_POST_NO_EXCHANGE") != nullptr;
+    if (no_exchange) {
+      swap_in_two_steps(temp, final);
+    } else if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, final.c_str(), RENAME_EXCHANGE) == 0) {
+      fault_point();
+      fs::remove_all(temp, ec);
+    } else if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) {
+      swap_in_two_steps(temp, final);
+    } else {
+      throw RunError(final.string() + ": cannot swap in the new output set " + temp.string() + ": " +
+                     std::strerror(errno));
+    }
+  } else {
+    if (::rename(temp.c_str(), final.c_str()) != 0)
+      throw RunError(final.string() + ": cannot move the new output set into place: " + std::strerror(errno));
+  }
+  fsync_path(final.parent_path(), O_RDONLY | O_DIRECTORY);
+}
+
+std::string manifest(const PostResult& r, const PostConfig& cfg, const std::vector<std::string>& files) {
+  std::string m = "format = \"dicamp post set 1\"\n";
+  auto kv = [&](const std::string& k, const std::string& v) { m += k + " = \"" + v + "\"\n"; };
+  kv("dicamp_version", DICAMP_VERSION);
+  kv("model_revision", std::to_string(core::kModelRevision));
+  kv("campaign", r.campaign);
+  kv("campaign_file", r.campaign_path);
+  kv("campaign_hash", r.campaign_hash);
+  kv("weights", r.weights_from_plan ? "the campaign file as planned by this post" : "the result files (no store)");
+  kv("post_config", cfg.path);
+  kv("post_config_hash", bytes_checksum(cfg.text));
+  m += "cases_in_campaign = " + std::to_string(r.cases_total) + "\ncases_read = " + std::to_string(r.cases.size()) +
+       "\ncases_failed = " + std::to_string(r.failed.size()) + "\ncases_pending = " + std::to_string(r.pending) +
+       "\ncases_excluded = " + std::to_string(r.excluded.size()) +
+       "\nresults_not_in_campaign = " + std::to_string(r.not_in_campaign) + "\n";
+  const double share = weight_read_share(r);
+  m += "weight_read_share = " + (std::isnan(share) ? std::string("\"unknown\"") : num(share)) + "\n";
+  for (const auto& e : r.excluded) m += "excluded = \"" + e.id + ": " + e.reason + "\"\n";
+  m += "[files]\n";
+  for (const auto& f : files) m += "\"" + fs::path(f).filename().string() + "\" = \"" + file_checksum(f) + "\"\n";
+  return m;
+}
+
+}  // namespace
+
+std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfig& cfg, const std::string& parent_dir) {
+  const fs::path parent = parent_dir.empty() ? fs::path(r.dir) : fs::path(parent_dir);
+  fs::create_directories(parent);
+  remove_leftovers(parent);
+  const fs::path final_dir = parent / "post";
+  const fs::path dir = parent / (".post-new-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<std::string> written;
+  auto put = [&](const std::string& name, const std::string& text) {
+    const std::string p = (dir / name).string();
+    write_file_atomically(p, text);
+    written.push_back(p);
+    fault_point();
+  };
+  if (!r.hotspots.empty()) put("damage.csv", hotspot_table(r).csv());
+  if (!r.hotspots.empty()) put("worst_cases.csv", worst_table(r, cfg.worst_cases).csv());
+  put("cases.csv", cases_table(r).csv());
+  for (const auto& s : r.spectra) {
+    put("matrix_" + safe(s.channel) + "_range_mean.csv", matrix_table(s.range_mean_year, s.range_mean_life).csv());
+    if (s.from_to_year) put("matrix_" + safe(s.channel) + "_from_to.csv", matrix_table(*s.from_to_year, *s.from_to_life).csv());
+    Table ex{{"range", "cycles_exceeding_design_life"}, {}};
+    for (const auto& p : s.exceedance_life) ex.rows.push_back({num(p.level), num(p.cycles)});
+    put("exceedance_" + safe(s.channel) + ".csv", ex.csv());
+  }
+  for (const auto& p : r.polars) put("polar_" + safe(p.name) + ".csv", polar_table(p).csv());
+  for (const auto& e : r.envelopes) put("envelope_" + safe(e.name) + ".csv", envelope_table(e).csv());
+  for (const auto& f : figures(r)) put(f.file, f.svg);
+
+  // post.h5 for users' own tools, inside the set.
+  const std::string h5path = (dir / "post.h5").string();
+  AtomicFile out(h5path);
+  {
+    H5Writer h5(out.temp_path());
+    h5.set_attr("/", "format", "dicamp post 1");
+    h5.set_attr("/", "campaign", r.campaign);
+    h5.set_attr("/", "post_config_path", fs::absolute(cfg.path).string());
+    h5.set_attr("/", "cycles_per_year", r.cycles_per_year);
+    h5.set_attr("/", "design_life_cycles", r.design_life_cycles);
+    h5.set_attr("/", "design_life_years", r.design_life_years);
+    h5.set_attr("/", "cases_read", r.cases.size());
+    h5.set_attr("/", "cases_failed", r.failed.size());
+    h5.set_attr("/", "cases_excluded", r.excluded.size());
+    h5.set_attr("/", "campaign_file", r.campaign_path);
+    h5.set_attr("/", "campaign_hash", r.campaign_hash);
+    h5.set_attr("/", "weight_read_share", weight_read_share(r));  // NaN: unknown (no store)
+    h5.write_strings("/post_toml", {cfg.text});
+    for (const auto& s : r.spectra) {
+      const std::string g = "/spectra/" + s.channel;
+      auto matrix = [&](const std::string& name, const CycleMatrix& m) {
+        h5.write(g + "/" + name, m.counts, {static_cast<std::size_t>(m.rows.n), static_cast<std::size_t>(m.cols.n)});
+        h5.set_attr(g + "/" + name, "rows_lo", m.rows.lo);
+        h5.set_attr(g + "/" + name, "rows_hi", m.rows.hi);
+        h5.set_attr(g + "/" + name, "cols_lo", m.cols.lo);
+        h5.set_attr(g + "/" + name, "cols_hi", m.cols.hi);
+        h5.set_attr(g + "/" + name, "clamped", m.clamped);
+      };
+      matrix("range_mean_year", s.range_mean_year);
+      matrix("range_mean_design_life", s.range_mean_life);
+      if (s.from_to_year) {
+        matrix("from_to_year", *s.from_to_year);
+        matrix("from_to_design_life", *s.from_to_life);
+      }
+      std::vector<double> lv, cy;
+      for (const auto& p : s.exceedance_life) lv.push_back(p.level), cy.push_back(p.cycles);
+      h5.write(g + "/exceedance_range", lv);
+      h5.write(g + "/exceedance_cycles_design_life", cy);
+      h5.set_attr(g, "unit", s.unit);
+    }
+    if (!r.hotspots.empty()) {
+      std::vector<std::string> names, channels;
+      std::vector<double> dl, dy, ly, lc, del;
+      for (const auto& h : r.hotspots) {
+        names.push_back(h.name), channels.push_back(h.channel), dl.push_back(h.life.damage), dy.push_back(h.year.damage);
+        ly.push_back(h.life_years), lc.push_back(h.life_cycles), del.push_back(h.del);
+      }
+      h5.write_strings("/hotspots/name", names);
+      h5.write_strings("/hotspots/channel", channels);
+      h5.write("/hotspots/damage_design_life", dl);
+      h5.write("/hotspots/damage_per_year", dy);
+      h5.write("/hotspots/life_years", ly);
+      h5.write("/hotspots/life_embarked_cycles", lc);
+      h5.write("/hotspots/del_range", del);
+    }
+    std::vector<std::string> ids, ss;
+    std::vector<double> w, hd, sp, rep, dmg;
+    for (const auto& c : r.cases) {
+      ids.push_back(c.id), ss.push_back(c.sea_state), w.push_back(c.weight), hd.push_back(c.heading_deg);
+      sp.push_back(c.speed_kn), rep.push_back(c.repeats_per_year);
+      dmg.insert(dmg.end(), c.damage_life.begin(), c.damage_life.end());
+    }
+    h5.write_strings("/cases/id", ids);
+    h5.write_strings("/cases/sea_state", ss);
+    h5.write("/cases/weight", w);
+    h5.write("/cases/heading_deg", hd);
+    h5.write("/cases/speed_kn", sp);
+    h5.write("/cases/repeats_per_year", rep);
+    if (!r.hotspots.empty()) h5.write("/cases/damage_design_life", dmg, {r.cases.size(), r.hotspots.size()});
+    for (const auto& p : r.polars) {
+      const std::string g = "/polars/" + p.name;
+      std::vector<double> hdg;
+      for (int h = 0; h < p.grid.n_headings; ++h) hdg.push_back(grid_heading_deg(p.grid.headings, h));
+      h5.write(g + "/heading_deg", hdg);
+      h5.write_strings(g + "/sea_state", p.groups);
+      h5.write(g + "/peak", p.grid.peak, {static_cast<std::size_t>(p.grid.n_sea_states), static_cast<std::size_t>(p.grid.n_headings)});
+      h5.set_attr(g, "channel", p.channel);
+      h5.set_attr(g, "unit", p.unit);
+    }
+    for (const auto& e : r.envelopes) {
+      const std::string g = "/envelopes/" + e.name;
+      if (e.per_group.empty()) continue;
+      const auto& env0 = e.per_group.front();
+      std::vector<double> hdg, spd;
+      for (int h = 0; h < env0.n_headings; ++h) hdg.push_back(grid_heading_deg(env0.headings, h));
+      for (int v = 0; v < env0.speeds.n; ++v) spd.push_back(env0.speeds.min_kn + v * env0.speeds.step_kn);
+      std::vector<std::int64_t> verdict;
+      for (const auto& env : e.per_group)
+        for (Verdict v : env.cells) verdict.push_back(static_cast<std::int64_t>(v));
+      h5.write(g + "/heading_deg", hdg);
+      h5.write(g + "/speed_kn", spd);
+      h5.write_strings(g + "/sea_state", e.groups);
+      h5.write(g + "/verdict", std::span<const std::int64_t>(verdict),
+               {e.groups.size(), static_cast<std::size_t>(env0.n_headings), static_cast<std::size_t>(env0.speeds.n)});
+      h5.set_attr(g + "/verdict", "meaning", "0 unknown (no case), 1 allowed, 2 forbidden");
+      h5.set_attr(g, "limit", e.what);
+    }
+    h5.close();
+  }
+  out.commit();
+  written.push_back(h5path);
+  fault_point();
+  write_file_atomically((dir / "MANIFEST").string(), manifest(r, cfg, written));
+  written.push_back((dir / "MANIFEST").string());
+  fault_point();
+  swap_in(dir, final_dir);
+  for (auto& f : written) f = (final_dir / fs::path(f).filename()).string();
+  return written;
+}
+
+std::string render_report(const PostResult& r, const PostConfig& cfg) {
+  std::string h =
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dicamp report: " + svg::escape(r.campaign) +
+      "</title>\n<style>body{font-family:sans-serif;max-width:1150px;margin:20px auto;color:#222}"
+      "table{border-collapse:collapse;margin:8px 0 18px}td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:right}"
+      "th{background:#eee}td:first-child{text-align:left}figure{display:inline-block;margin:8px;vertical-align:top}"
+      "figcaption{font-size:13px;color:#555;max-width:640px}.bad{color:#b00}</style></head><body>\n";
+  h += "<h1>dicamp campaign report: " + svg::escape(r.campaign) + "</h1>\n";
+  Table facts{{"fact", "value"}, {}};
+  facts.rows = {{"campaign folder", r.dir},
+                {"post config", cfg.path},
+                {"cases in campaign", std::to_string(r.cases_total)},
+                {"cases read (done)", std::to_string(r.cases.size())},
+                {"failed cases", std::to_string(r.failed.size())},
+                {"pending cases", std::to_string(r.pending)},
+                {"damaged or missing results (not used)", std::to_string(r.excluded.size())},
+                {"results no longer in the campaign (ignored)", std::to_string(r.not_in_campaign)},
+                {"weight share of the cases read", std::isnan(weight_read_share(r)) ? "unknown (no store)" : num(weight_read_share(r))},
+                {"weights and exposure from", r.weights_from_plan ? "the campaign file " + r.campaign_path + " as it is now"
+                                                                  : "the result files (no store)"},
+                {"embarked cycles per year", num(r.cycles_per_year)},
+                {"design life (embarked cycles)", num(r.design_life_cycles)},
+                {"design life (years)", num(r.design_life_years)},
+                {"post-processing time (s)", num(r.seconds)}};
+  h += "<h2>Campaign</h2>\n" + facts.html();
+  if (!r.failed.empty() || r.pending || !r.excluded.empty())
+    h += "<p class=\"bad\">Results are incomplete: " + std::to_string(r.failed.size()) + " failed, " +
+         std::to_string(r.pending) + " pending and " + std::to_string(r.excluded.size()) +
+         " damaged or missing cases are not in the totals below (the cases read carry " +
+         (r.weight_total > 0 ? num(100.0 * r.weight_read / r.weight_total) : std::string("-")) +
+         " % of the campaign's weight).</p>\n";
+  if (!r.excluded.empty()) {
+    Table xt{{"case_id", "file", "why not used"}, {}};
+    for (const auto& e : r.excluded) xt.rows.push_back({e.id, e.file, e.reason});
+    h += "<h2>Damaged or missing results</h2>\n" + xt.html(200);
+  }
+  if (!r.hotspots.empty()) {
+    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
+    h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" + worst_table(r, cfg.worst_cases).html();
+  }
+  h += "<h2>Plots</h2>\n";
+  for (const auto& f : figures(r))
+    h += "<figure>" + f.svg + "<figcaption>" + svg::escape(f.caption) + "</figcaption></figure>\n";
+  if (!r.failed.empty()) {
+    Table ft{{"case_id", "termination", "error"}, {}};
+    for (const auto& f : r.failed) ft.rows.push_back({f.id, f.termination, f.error});
+    h += "<h2>Failed cases</h2>\n" + ft.html(200);
+  }
+  h += "<h2>post.toml</h2>\n<pre>" + svg::escape(cfg.text) + "</pre>\n</body></html>\n";
+  return h;
+}
+
+}  // namespace dicamp::campaign
