@@ -185,89 +185,63 @@ std::optional<std::string> stage_count(std::string_view field, int count) {
          std::to_string(kMaxOleoStages) + "]";
 }
 
+// A damping curve's own rules: stage count, each stage's described rules, increasing
+// breakpoints from 0, the relief valve's rules. `name` prefixes the field in messages.
 std::optional<std::string> validate_damping(std::string_view name, const OleoDampingCurve& c) {
   const std::string prefix(name);
   if (auto e = stage_count(prefix + ".stage_count", c.stage_count)) return e;
   for (int k = 0; k < c.stage_count; ++k) {
-    const OleoDampingStage& st = c.stages[k];
-    const std::string field = prefix + ".stages[" + std::to_string(k) + "]";
-    if (k == 0) {
-      if (auto e = check_finite(field + ".v_start_m_s", st.v_start_m_s, st.v_start_m_s == 0.0,
-                                "must be 0 (the first stage starts at rest)")) {
-        return e;
-      }
-    } else {
-      const double previous = c.stages[k - 1].v_start_m_s;
-      if (auto e = check_finite(field + ".v_start_m_s", st.v_start_m_s, st.v_start_m_s > previous,
-                                "must be > stages[" + std::to_string(k - 1) + "].v_start_m_s = " +
-                                    number_text(previous) + " (breakpoints must increase)")) {
-        return e;
-      }
-    }
-    if (auto e = check_non_negative(field + ".coefficient", st.coefficient)) return e;
-    if (auto e = check_finite(field + ".exponent", st.exponent,
-                              st.exponent > 0.0 && st.exponent <= 4.0, "must be in (0, 4]")) {
-      return e;
-    }
+    const std::string field = prefix + ".stages[" + std::to_string(k) + "].";
+    if (auto e = check_rules(c.stages[k])) return field + *e;
+    if (auto f = breakpoint_problem(c, k)) return field + f->message();
   }
-  if (c.relief.enabled) {
-    if (auto e = check_non_negative(prefix + ".relief.crack_force_n", c.relief.crack_force_n))
-      return e;
-    if (auto e = check_non_negative(prefix + ".relief.open_damping_n_s_m",
-                                    c.relief.open_damping_n_s_m)) {
-      return e;
-    }
-  }
+  if (c.relief.enabled)
+    if (auto e = check_rules(c.relief)) return prefix + ".relief." + *e;
   return std::nullopt;
 }
 
 }  // namespace
 
-std::optional<std::string> validate(const OleoParams& p) {
-  if (auto e = check_positive("stroke_max_m", p.stroke_max_m)) return e;
+std::optional<FieldProblem> breakpoint_problem(const OleoDampingCurve& c, int k) {
+  const double v = c.stages[k].v_start_m_s;
+  if (k == 0) {
+    if (v != 0.0) return FieldProblem{"v_start_m_s", v, "must be 0 (the first stage starts at rest)"};
+    return std::nullopt;
+  }
+  const double previous = c.stages[k - 1].v_start_m_s;
+  if (!(v > previous))
+    return FieldProblem{"v_start_m_s", v, "must be > the previous stage's v_start_m_s = " +
+                                              number_text(previous) + " (breakpoints must increase)"};
+  return std::nullopt;
+}
+
+std::optional<FieldProblem> relation_problem(const OleoParams& p) {
   if (p.spring_model == OleoSpringModel::gas) {
-    if (auto e = check_positive("piston_area_m2", p.piston_area_m2)) return e;
-    if (auto e = check_non_negative("atmospheric_pressure_pa", p.atmospheric_pressure_pa)) return e;
-    if (auto e = check_finite("precharge_pressure_pa", p.precharge_pressure_pa,
-                              p.precharge_pressure_pa > p.atmospheric_pressure_pa,
-                              "must be > atmospheric_pressure_pa = " +
-                                  number_text(p.atmospheric_pressure_pa) + " (it is absolute)")) {
-      return e;
-    }
+    if (!(p.precharge_pressure_pa > p.atmospheric_pressure_pa))
+      return FieldProblem{"precharge_pressure_pa", p.precharge_pressure_pa,
+                          "must be > atmospheric_pressure_pa = " +
+                              number_text(p.atmospheric_pressure_pa) + " (it is absolute)"};
     const double swept = p.piston_area_m2 * p.stroke_max_m;
-    if (auto e = check_finite("gas_volume_m3", p.gas_volume_m3, p.gas_volume_m3 > swept,
-                              "must be > piston_area_m2 * stroke_max_m = " + number_text(swept) +
-                                  " (the gas would reach zero volume before full stroke)")) {
-      return e;
-    }
-    if (auto e = check_finite("polytropic_exponent", p.polytropic_exponent,
-                              p.polytropic_exponent >= 1.0 && p.polytropic_exponent <= 1.4,
-                              "must be in [1, 1.4] (isothermal to adiabatic)")) {
-      return e;
-    }
-  } else {
-    if (auto e = check_positive("linear_stiffness_n_m", p.linear_stiffness_n_m)) return e;
+    if (!(p.gas_volume_m3 > swept))
+      return FieldProblem{"gas_volume_m3", p.gas_volume_m3,
+                          "must be > piston_area_m2 * stroke_max_m = " + number_text(swept) +
+                              " (the gas would reach zero volume before full stroke)"};
   }
-  if (auto e = check_positive("extension_stiffness_n_m", p.extension_stiffness_n_m)) return e;
-  if (auto e = check_finite(
-          "transition_m", p.transition_m,
-          p.transition_m > 0.0 && p.transition_m < 0.5 * p.stroke_max_m,
-          "must be > 0 and < stroke_max_m / 2 = " + number_text(0.5 * p.stroke_max_m))) {
-    return e;
-  }
-  if (auto e = check_non_negative("bottoming_stiffness_n_m", p.bottoming_stiffness_n_m)) return e;
+  if (!(p.transition_m < 0.5 * p.stroke_max_m))
+    return FieldProblem{"transition_m", p.transition_m,
+                        "must be < stroke_max_m / 2 = " + number_text(0.5 * p.stroke_max_m)};
+  return std::nullopt;
+}
+
+std::optional<std::string> validate(const OleoParams& p) {
+  if (auto e = check_rules(p)) return e;
+  if (auto f = relation_problem(p)) return f->message();
   if (auto e = stage_count("stiffness_stage_count", p.stiffness_stage_count)) return e;
-  for (int i = 0; i < p.stiffness_stage_count; ++i) {
-    const std::string field = "stiffness_stages[" + std::to_string(i) + "]";
-    if (auto e = check_non_negative(field + ".start_m", p.stiffness_stages[i].start_m)) return e;
-    if (auto e = check_positive(field + ".stiffness_n_m", p.stiffness_stages[i].stiffness_n_m))
-      return e;
-  }
+  for (int i = 0; i < p.stiffness_stage_count; ++i)
+    if (auto e = check_rules(p.stiffness_stages[i]))
+      return "stiffness_stages[" + std::to_string(i) + "]." + *e;
   if (auto e = validate_damping("compression_damping", p.compression_damping)) return e;
   if (auto e = validate_damping("extension_damping", p.extension_damping)) return e;
-  if (auto e = check_non_negative("seal_friction_n", p.seal_friction_n)) return e;
-  if (auto e = check_non_negative("bearing_friction_coeff", p.bearing_friction_coeff)) return e;
-  if (auto e = check_positive("friction_decay_s_m", p.friction_decay_s_m)) return e;
   return std::nullopt;
 }
 

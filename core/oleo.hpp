@@ -20,6 +20,9 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
+
 namespace dicamp::core {
 
 enum class OleoSpringModel {
@@ -112,6 +115,67 @@ struct OleoParams {
 };
 static_assert(std::is_trivially_copyable_v<OleoParams>);
 
+// ---- descriptions (core/param.hpp): the one place each key, default, rule and doc is written
+
+template <class V>
+void describe(V& v, OleoStiffnessStage& p) {
+  v.number({"start_m", "stroke at which the stage engages", ranges::stage_start_m(), kRequired}, p.start_m);
+  v.number({"stiffness_n_m", "stiffness added beyond start_m", ranges::stiffness_n_m(), kRequired},
+           p.stiffness_n_m);
+}
+
+template <class V>
+void describe(V& v, OleoDampingStage& p) {
+  v.number({"v_start_m_s", "stroke speed where the stage begins (the first at 0)",
+            ranges::stroke_speed_m_s(), kRequired}, p.v_start_m_s);
+  v.number({"coefficient", "N / (m/s)^exponent", ranges::damping_n_s_m(), kRequired}, p.coefficient);
+  v.number({"exponent", "1 a linear damper, 2 an orifice", Rule::range(0.5, 3.0)}, p.exponent);
+}
+
+template <class V>
+void describe(V& v, OleoReliefValve& p) {
+  v.number({"crack_force_n", "transmitted force at which the valve opens", ranges::force_n(), kRequired},
+           p.crack_force_n);
+  v.number({"open_damping_n_s_m", "damping of the open valve", ranges::damping_n_s_m(), kRequired},
+           p.open_damping_n_s_m);
+}
+
+// The strut's scalar keys; the stage arrays and relief valves are tables of their own
+// (stiffness_stage, compression_damping, extension_damping, compression_relief,
+// extension_relief), described above.
+template <class V>
+void describe(V& v, OleoParams& p) {
+  v.choice({"spring", "gas (polytropic law) or linear"}, p.spring_model, kOleoSpringModelNames);
+  v.number({"stroke_max_m", "full stroke from full extension", ranges::gear_length_m(), kRequired},
+           p.stroke_max_m);
+  v.when(p.spring_model == OleoSpringModel::gas, "spring = \"gas\"", [&] {
+    v.number({"piston_area_m2", "gas piston area A", ranges::piston_area_m2(), kRequired}, p.piston_area_m2);
+    v.number({"precharge_pressure_pa", "absolute gas pressure at full extension",
+              ranges::pressure_pa(), kRequired}, p.precharge_pressure_pa);
+    v.number({"gas_volume_m3", "gas volume at full extension (> A stroke_max_m)",
+              ranges::gas_volume_m3(), kRequired}, p.gas_volume_m3);
+    v.number({"polytropic_exponent", "1 isothermal ... 1.4 adiabatic (nitrogen)",
+              Rule::range(1.0, 1.4)}, p.polytropic_exponent);
+    v.number({"atmospheric_pressure_pa", "outside pressure on the piston (0: p0 is gauge)",
+              ranges::atmospheric_pressure_pa()}, p.atmospheric_pressure_pa);
+  });
+  v.when(p.spring_model == OleoSpringModel::linear, "spring = \"linear\"", [&] {
+    v.number({"linear_stiffness_n_m", "spring stiffness k of F = k s", ranges::stiffness_n_m(), kRequired},
+             p.linear_stiffness_n_m);
+  });
+  v.number({"extension_stiffness_n_m", "stiffness of the extension stop (s < 0)",
+            ranges::stiffness_n_m(), kRequired}, p.extension_stiffness_n_m);
+  v.number({"transition_m", "width of the cubic joining the stop to the spring (< stroke_max_m / 2)",
+            ranges::smoothing_m()}, p.transition_m);
+  v.number({"bottoming_stiffness_n_m", "stiffness added beyond full stroke (0: no stop)",
+            ranges::stiffness_or_zero_n_m(), kRequired}, p.bottoming_stiffness_n_m);
+  v.number({"seal_friction_n", "seal friction force F_seal", ranges::force_or_zero_n()}, p.seal_friction_n);
+  v.number({"bearing_friction_coeff", "bearing friction coefficient on the normal force",
+            Rule::range(0.0, 1.0)}, p.bearing_friction_coeff);
+  v.number({"friction_decay_s_m", "alpha: 63 % of the friction force at |v| = 1/alpha",
+            ranges::friction_decay_s_m()}, p.friction_decay_s_m);
+}
+
 struct OleoForces {
   double spring = 0.0;     // N
   double damping = 0.0;    // N
@@ -120,9 +184,15 @@ struct OleoForces {
   double stiffness = 0.0;  // N/m, d(spring)/ds
 };
 
-// Names the first field that breaks its rule: "stroke_max_m = -0.1: must be > 0". The force
-// functions assume validate() returned nullopt.
+// Names the first field that breaks its rule: "stroke_max_m = -0.1: must be in (0, 10]": the
+// described rules first, then those between fields. The force functions assume validate()
+// returned nullopt.
 std::optional<std::string> validate(const OleoParams& params);
+// The rules between fields of the strut's own table (precharge above atmosphere, gas volume
+// above the swept volume, transition below half the stroke), named at the key to change.
+std::optional<FieldProblem> relation_problem(const OleoParams& params);
+// Stage k's breakpoint: 0 for the first stage, above the previous stage's for the others.
+std::optional<FieldProblem> breakpoint_problem(const OleoDampingCurve& curve, int k);
 
 // bearing_normal_force_n: the bearings' side-load reaction (its magnitude is used).
 OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity_m_s,

@@ -52,6 +52,23 @@ inline constexpr double kMaxWaveOmega = 30.0;
 // spectrum's own 99.9 % energy frequency.
 std::optional<std::string> validate(const SeawayParams& p);
 
+// Described keys (core/param.hpp) besides the spectrum's (describe(v, p.spectrum), read first
+// by the readers). The seed is the case's (derived from the campaign seed), not a [motion] key.
+template <class V>
+void describe(V& v, SeawayParams& p) {
+  v.number({"heading_deg", "mean wave heading: 0 head seas, 90 from starboard, 180 following",
+            Rule::range(-360.0, 360.0), kRequired, KeyUnit::deg}, p.heading_rad);
+  v.number({"speed_kn", "ship speed", Rule::range(0.0, 60.0), false, KeyUnit::kn}, p.speed_m_s);
+  v.number({"spreading_s", "cos-2s spreading exponent (0 = long-crested)", ranges::spreading_s()},
+           p.spreading_s);
+  v.integer({"components", "number of harmonic components N", Rule::range(1, 100000)}, p.components);
+  v.choice({"binning", "frequency bins of equal energy or equal width"}, p.binning, kBinningNames);
+  v.number({"omega_min_rad_s", "lowest wave frequency (0 = the spectrum's 0.05 % energy point)",
+            Rule::range(0.0, kMaxWaveOmega)}, p.omega_min);
+  v.number({"omega_max_rad_s", "highest wave frequency (0 = the spectrum's 99.9 % energy point)",
+            Rule::range(0.0, kMaxWaveOmega)}, p.omega_max);
+}
+
 struct WaveComponent {
   double omega;        // wave frequency, rad/s
   double omega_e;      // signed encounter frequency, rad/s

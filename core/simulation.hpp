@@ -15,6 +15,9 @@
 #include "core/channels.hpp"
 #include "core/dynamics.hpp"
 #include "core/integrator.hpp"
+#include "core/name_table.hpp"
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
 
 namespace dicamp::core {
 
@@ -41,14 +44,14 @@ inline constexpr int kModelRevision = 3;
 
 // Time budget of a case (README "Time budget"): a case ends with Termination::wall_time after
 // this much wall-clock time (settling included), and with Termination::max_steps after this
-// many attempted steps (the case reader's default for [solver] max_steps; IntegratorOptions
-// itself stays unlimited). 1e8 steps is ~10^4 times a 600 s case at the default tolerances;
-// one hour is ~100 times its wall time.
+// many attempted steps (a simulation's default for [solver] max_steps; IntegratorOptions used
+// on its own stays unlimited). 1e8 steps is ~10^4 times a 600 s case at the default
+// tolerances; one hour is ~100 times its wall time.
 inline constexpr double kDefaultMaxWallS = 3600.0;
 inline constexpr std::int64_t kDefaultMaxSteps = 100'000'000;
 
 struct SimulationOptions {
-  IntegratorOptions integrator;
+  IntegratorOptions integrator{.max_steps = kDefaultMaxSteps};
   double duration_s = 600.0;      // after the ramp-in
   double output_rate_hz = 20.0;   // channel sampling rate
   double ramp_s = 20.0;           // ship motion fades in smoothly; statistics start after it
@@ -73,6 +76,29 @@ struct SimulationOptions {
 };
 
 std::optional<std::string> validate(const SimulationOptions& o);
+
+inline constexpr NameTable<bool, 2> kStationModelNames{{{"unsprung_mass", false}, {"massless", true}}};
+
+// The [solver] table's described keys (core/param.hpp); its `freeze` list is read by hand.
+template <class V>
+void describe_solver(V& v, SimulationOptions& o) {
+  IntegratorOptions& in = o.integrator;
+  v.choice({"integrator", "time integrator"}, in.method, kIntegratorNames);
+  v.number({"rel_tol", "relative error tolerance per step", Rule::range(1e-14, 1e-1)}, in.rel_tol);
+  v.number({"abs_tol", "absolute error tolerance per step", Rule::range(1e-16, 1e-1)}, in.abs_tol);
+  v.number({"h_initial_s", "first step, clamped into [h_min_s, h_max_s]", ranges::h_initial_s()},
+           in.h_initial);
+  v.number({"h_min_s", "a step that must go below it ends the case (step_underflow)",
+            ranges::h_min_s()}, in.h_min);
+  v.number({"h_max_s", "largest step", ranges::h_max_s()}, in.h_max);
+  v.number({"rk4_step_s", "rk4: the largest uniform step <= this", ranges::rk4_step_s()}, in.rk4_step);
+  v.integer({"max_steps", "time budget in attempted steps (-1 = unlimited, 0 not allowed)",
+             ranges::max_steps()}, in.max_steps);
+  v.number({"max_wall_s", "time budget in wall-clock seconds, settling included",
+            ranges::max_wall_s()}, o.max_wall_s);
+  v.choice({"station_model", "stations as force elements (massless) or with their own mass"},
+           o.massless_stations, kStationModelNames);
+}
 
 struct Event {
   std::string name;    // first_slide, tire_slide, lift_off, turnover, pitchback, touchdown,

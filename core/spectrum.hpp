@@ -8,6 +8,9 @@
 #include <string_view>
 #include <utility>
 
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
+
 namespace dicamp::core {
 
 enum class SpectrumKind { bretschneider, jonswap, pierson_moskowitz };
@@ -34,6 +37,22 @@ struct SpectrumParams {
 };
 
 std::optional<std::string> validate(const SpectrumParams& p);
+
+// Described keys (core/param.hpp) of a [motion] table with kind = "seaway" (and of
+// `dicamp seaway`'s flags): hs_m and tp_s are required unless sea_state names them (or tz_s /
+// t1_s gives the period, or the spectrum is pierson_moskowitz), which the readers check.
+template <class V>
+void describe(V& v, SpectrumParams& p) {
+  v.choice({"spectrum", "spectrum shape"}, p.kind, kSpectrumNames);
+  v.number({"hs_m", "significant wave height (required unless sea_state gives it)",
+            ranges::wave_height_m()}, p.hs_m);
+  v.number({"gamma", "JONSWAP peak enhancement (1 = Bretschneider)", Rule::range(1.0, 20.0)},
+           p.gamma);
+  v.number({"sigma_a", "JONSWAP width below the peak", ranges::spectral_width()}, p.sigma_a);
+  v.number({"sigma_b", "JONSWAP width above the peak", ranges::spectral_width()}, p.sigma_b);
+  v.number({"tp_s", "peak (modal) period (required unless sea_state, tz_s or t1_s gives it)",
+            ranges::wave_period_s()}, p.tp_s);
+}
 
 // Fully developed Pierson-Moskowitz sea for a wind speed at 19.5 m:
 // Hs = 0.2092 U^2/g, omega_p = 0.8772 g/U (from alpha = 0.0081, beta = 0.74).

@@ -22,6 +22,9 @@
 
 #include <Eigen/Core>
 
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
+
 namespace dicamp::core {
 
 using Vec2 = Eigen::Vector2d;
@@ -40,13 +43,46 @@ struct TireParams {
                                    // jump at touchdown
   double longitudinal_stiffness_n_m = 4.0e5;
   double lateral_stiffness_n_m = 3.0e5;
-  double longitudinal_damping_n_s_m = 800.0;
-  double lateral_damping_n_s_m = 600.0;
+  double longitudinal_damping_n_s_m = 0.0;
+  double lateral_damping_n_s_m = 0.0;
   double rolling_resistance = 0.02;   // Fx / Fz when rolling free
   double max_deflection_m = 0.15;     // for limit checks and validation
 };
 
 std::optional<std::string> validate(const TireParams& p);
+
+// ---- descriptions (core/param.hpp): the stages are a table array of their own
+// ([[...tire.stiffness_stage]], 1 to 4, the first at 0).
+template <class V>
+void describe(V& v, TireStage& p) {
+  v.number({"start_m", "deflection where the stage begins", ranges::stage_start_m(), kRequired},
+           p.start_m);
+  v.number({"k1_n_m", "linear term of F(d) = F(start) + k1 d + k2 d^2 + k3 d^3",
+            ranges::stiffness_n_m(), kRequired}, p.k1);
+  v.number({"k2_n_m2", "quadratic term", ranges::stiffness_n_m2()}, p.k2);
+  v.number({"k3_n_m3", "cubic term", ranges::stiffness_n_m3()}, p.k3);
+}
+
+template <class V>
+void describe(V& v, TireParams& p) {
+  v.number({"radius_m", "unloaded rolling radius", ranges::tire_radius_m(), kRequired}, p.radius_m);
+  v.number({"vertical_damping_n_s_m", "vertical damping, faded in over damping_ramp_m",
+            ranges::damping_n_s_m()}, p.vertical_damping_n_s_m);
+  v.number({"damping_ramp_m", "deflection over which the damping fades in (no jump at touchdown)",
+            ranges::smoothing_m()}, p.damping_ramp_m);
+  v.number({"longitudinal_stiffness_n_m", "horizontal stiffness along the wheel",
+            ranges::stiffness_n_m(), kRequired}, p.longitudinal_stiffness_n_m);
+  v.number({"lateral_stiffness_n_m", "horizontal stiffness across the wheel",
+            ranges::stiffness_n_m(), kRequired}, p.lateral_stiffness_n_m);
+  v.number({"longitudinal_damping_n_s_m", "horizontal damping along the wheel",
+            ranges::damping_n_s_m()}, p.longitudinal_damping_n_s_m);
+  v.number({"lateral_damping_n_s_m", "horizontal damping across the wheel",
+            ranges::damping_n_s_m()}, p.lateral_damping_n_s_m);
+  v.number({"rolling_resistance", "Fx / Fz when rolling free", Rule::range(0.0, 0.5)},
+           p.rolling_resistance);
+  v.number({"max_deflection_m", "deflection limit (< radius_m), for limit checks",
+            ranges::gear_length_m(), kRequired}, p.max_deflection_m);
+}
 
 // Vertical force (>= 0, N) for a deflection (m, > 0 in contact) and its rate (m/s).
 double tire_vertical_force(const TireParams& p, double deflection, double deflection_rate);

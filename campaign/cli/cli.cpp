@@ -1,5 +1,7 @@
 #include "campaign/cli/cli.hpp"
 
+#include "campaign/config/param_reference.hpp"
+
 #include <array>
 #include <boost/program_options.hpp>
 #include <exception>
@@ -10,6 +12,23 @@
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
+
+int cmd_config_reference(const std::vector<std::string>& args) {
+  namespace po = boost::program_options;
+  po::options_description opts(
+      "dicamp config-reference: the configuration reference generated from the parameter\n"
+      "descriptions (docs/config-reference.md is this output).\n\noptions");
+  opts.add_options()("help,h", "this help");
+  po::variables_map vm;
+  po::store(po::command_line_parser(args).options(opts).run(), vm);
+  if (vm.count("help")) {
+    std::cout << opts << "\n";
+    return kExitOk;
+  }
+  std::cout << config_reference_markdown();
+  return kExitOk;
+}
+
 namespace {
 
 struct Subcommand {
@@ -37,6 +56,8 @@ constexpr std::array kSubcommands{
     Subcommand{"post", "post-process a campaign: weighted spectra, damage and life, polars, envelopes",
                &cmd_post},
     Subcommand{"report", "one self-contained HTML report of a post-processed campaign", &cmd_report},
+    Subcommand{"config-reference", "print the configuration reference (every described key, unit, "
+                                   "default, rule) as Markdown", &cmd_config_reference},
 };
 
 void print_usage(std::ostream& os) {

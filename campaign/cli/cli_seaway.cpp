@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "campaign/cli/cli.hpp"
+#include "campaign/cli/param_flags.hpp"
 #include "campaign/io/motion_io.hpp"
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/config/motion_setup.hpp"
@@ -102,24 +103,10 @@ int cmd_seaway(const std::vector<std::string>& args) {
       ("sea-state", po::value<std::string>(), "sea state from the table (built-in: Table 1 of the "
                                               "probe study, 0-1, 2, 3, 4, 5)")
       ("sea-state-table", po::value<std::string>(), "TOML file with [[sea_state]] name, hs_m, tp_s, wind_speed_kn")
-      ("hs-m", po::value<double>(), "significant wave height (m); overrides the sea state")
-      ("tp-s", po::value<double>(), "peak (modal) period (s)")
       ("tz-s", po::value<double>(), "zero-crossing period (s), converted to Tp for the spectrum shape")
       ("t1-s", po::value<double>(), "mean period T1 (s), converted to Tp")
-      ("spectrum", po::value<std::string>()->default_value("bretschneider"),
-       "bretschneider (= ittc), jonswap, pierson_moskowitz")
-      ("gamma", po::value<double>()->default_value(3.3), "JONSWAP peak enhancement")
-      ("sigma-a", po::value<double>()->default_value(0.07), "JONSWAP width below the peak")
-      ("sigma-b", po::value<double>()->default_value(0.09), "JONSWAP width above the peak")
       ("wind-speed-kn", po::value<double>(), "pierson_moskowitz: wind speed at 19.5 m (kn); "
                                              "default the sea state's wind")
-      ("spreading-s", po::value<double>()->default_value(0.0), "cos-2s spreading exponent (0 = long-crested)")
-      ("heading-deg", po::value<double>()->default_value(0.0), "wave heading, 0 = head seas, 90 = starboard beam")
-      ("speed-kn", po::value<double>()->default_value(0.0), "ship speed (kn)")
-      ("components", po::value<int>()->default_value(200), "number of harmonic components N (48 as in the UAV study)")
-      ("binning", po::value<std::string>()->default_value("equal_energy"), "equal_energy or equal_width")
-      ("omega-min", po::value<double>()->default_value(0.0), "lowest wave frequency (rad/s), 0 = automatic")
-      ("omega-max", po::value<double>()->default_value(0.0), "highest wave frequency (rad/s), 0 = automatic")
       ("seed", po::value<std::uint64_t>()->default_value(1), "random-phase seed")
       ("ship", po::value<std::string>(), "ship file (default configs/ships/frigate_3200t.toml)")
       ("rao", po::value<std::string>(), "RAO file (.csv, WAMIT .4, Capytaine .nc), overrides the ship's")
@@ -138,6 +125,15 @@ int cmd_seaway(const std::vector<std::string>& args) {
       ("lpd-heave-rate", po::value<double>()->default_value(1.0), "energy index deck vertical velocity limit (m/s)")
       ("lpd-threshold", po::value<double>()->default_value(1.0), "quiescent when the index is at or below this")
       ("lpd-min-window-s", po::value<double>()->default_value(30.0), "minimum quiescent window (s)");
+  // The seaway's own parameters: the flags of their descriptions (core/spectrum.hpp,
+  // core/seaway.hpp), with the same rules and defaults as a case file's [motion] keys.
+  MotionSpec spec;
+  SeawayParams& sw = spec.seaway;
+  po::options_description seaway_opts("seaway parameters (as the [motion] keys of a case file)");
+  FlagOptions flag_options(seaway_opts);
+  describe(flag_options, sw.spectrum);
+  describe(flag_options, sw);
+  opts.add(seaway_opts);
   po::variables_map vm;
   po::store(po::command_line_parser(args).options(opts).run(), vm);
   po::notify(vm);
@@ -148,7 +144,7 @@ int cmd_seaway(const std::vector<std::string>& args) {
   reject_empty_values(opts, vm);
   if (!vm.count("out") && !vm.count("stats"))
     throw InputError("--out or --stats is required (see `dicamp seaway --help`)");
-  for (const char* f : {"hs-m", "tp-s", "tz-s", "t1-s", "duration", "rate", "wind-speed-kn", "gamma"})
+  for (const char* f : {"tz-s", "t1-s", "duration", "rate", "wind-speed-kn"})
     require_positive(vm, f);
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
 
@@ -160,9 +156,8 @@ int cmd_seaway(const std::vector<std::string>& args) {
     ship.rao = std::make_shared<RaoTable>(read_rao_file(ship.rao_file, opt));
   }
 
-  MotionSpec spec;
-  SeawayParams& sw = spec.seaway;
   double wind_m_s = 0.0;
+  const FlagValues flags(vm);
   if (vm.count("measured")) {
     spec.kind = MotionKind::measured;
     spec.measured_file = vm["measured"].as<std::string>();
@@ -176,7 +171,6 @@ int cmd_seaway(const std::vector<std::string>& args) {
   } else {
     std::vector<SeaState> table(builtin_sea_states().begin(), builtin_sea_states().end());
     if (vm.count("sea-state-table")) table = load_sea_state_table(vm["sea-state-table"].as<std::string>());
-    sw.spectrum.kind = parse_enum("spectrum", vm["spectrum"].as<std::string>(), kSpectrumNames);
     if (vm.count("sea-state")) {
       const std::string name = vm["sea-state"].as<std::string>();
       const SeaState* ss = find_sea_state(table, name);
@@ -184,14 +178,10 @@ int cmd_seaway(const std::vector<std::string>& args) {
       sw.spectrum.hs_m = ss->hs_m;
       sw.spectrum.tp_s = ss->tp_s;
       wind_m_s = ss->wind_speed_m_s;
-    } else if (!vm.count("hs-m") && sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
-      throw InputError("--sea-state or --hs-m with --tp-s/--tz-s/--t1-s is required");
     }
-    sw.spectrum.gamma = vm["gamma"].as<double>();
-    sw.spectrum.sigma_a = vm["sigma-a"].as<double>();
-    sw.spectrum.sigma_b = vm["sigma-b"].as<double>();
-    if (vm.count("hs-m")) sw.spectrum.hs_m = vm["hs-m"].as<double>();
-    if (vm.count("tp-s")) sw.spectrum.tp_s = vm["tp-s"].as<double>();
+    describe(flags, sw.spectrum);  // the sea state's Hs and Tp unless --hs-m / --tp-s
+    if (!vm.count("sea-state") && !vm.count("hs-m") && sw.spectrum.kind != SpectrumKind::pierson_moskowitz)
+      throw InputError("--sea-state or --hs-m with --tp-s/--tz-s/--t1-s is required");
     if (vm.count("tz-s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, vm["tz-s"].as<double>());
     if (vm.count("t1-s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, vm["t1-s"].as<double>());
     if (vm.count("hs-m") && !vm.count("sea-state") && !vm.count("tp-s") && !vm.count("tz-s") && !vm.count("t1-s"))
@@ -201,14 +191,7 @@ int cmd_seaway(const std::vector<std::string>& args) {
       if (!(wind_m_s > 0)) throw InputError("--spectrum pierson_moskowitz needs --wind-speed-kn or --sea-state");
       sw.spectrum = pierson_moskowitz_from_wind(wind_m_s);
     }
-    sw.heading_rad = deg2rad(vm["heading-deg"].as<double>());
-    sw.speed_m_s = knots2ms(vm["speed-kn"].as<double>());
-    if (vm["speed-kn"].as<double>() < 0) bad_flag("speed-kn", std::to_string(vm["speed-kn"].as<double>()), "must be >= 0");
-    sw.spreading_s = vm["spreading-s"].as<double>();
-    sw.components = vm["components"].as<int>();
-    sw.binning = parse_enum("binning", vm["binning"].as<std::string>(), kBinningNames);
-    sw.omega_min = vm["omega-min"].as<double>();
-    sw.omega_max = vm["omega-max"].as<double>();
+    describe(flags, sw);
     sw.seed = vm["seed"].as<std::uint64_t>();
     if (auto e = validate(sw)) throw InputError("seaway: " + *e);
   }

@@ -8,6 +8,7 @@
 
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/config/param_toml.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 
@@ -29,10 +30,9 @@ core::OleoDampingCurve read_damping(const TomlTableReader& t, std::string_view k
   if (stages.size() > static_cast<std::size_t>(core::kMaxOleoStages))
     t.fail(key, "at most " + std::to_string(core::kMaxOleoStages) + " damping stages");
   for (const auto& s : stages) {
-    auto& st = c.stages[static_cast<std::size_t>(c.stage_count++)];
-    st.v_start_m_s = s.required_double("v_start_m_s", rg::stroke_speed_m_s());
-    st.coefficient = s.required_double("coefficient", rg::damping_n_s_m());
-    st.exponent = s.optional_double("exponent", 1.0, Rule::range(0.5, 3.0));
+    const int k = c.stage_count++;
+    read_described(s, c.stages[static_cast<std::size_t>(k)]);
+    if (auto f = core::breakpoint_problem(c, k)) s.fail(f->key, f->rule);
     s.finish();
   }
   return c;
@@ -40,26 +40,10 @@ core::OleoDampingCurve read_damping(const TomlTableReader& t, std::string_view k
 
 core::OleoParams read_oleo(const TomlTableReader& t) {
   core::OleoParams o;
-  o.spring_model = t.optional_enum("spring", core::OleoSpringModel::gas, core::kOleoSpringModelNames);
-  o.stroke_max_m = t.required_double("stroke_max_m", rg::gear_length_m());
-  if (o.spring_model == core::OleoSpringModel::gas) {
-    o.piston_area_m2 = t.required_double("piston_area_m2", rg::piston_area_m2());
-    o.precharge_pressure_pa = t.required_double("precharge_pressure_pa", rg::pressure_pa());
-    o.gas_volume_m3 = t.required_double("gas_volume_m3", rg::gas_volume_m3());
-    o.polytropic_exponent = t.optional_double("polytropic_exponent", 1.3, Rule::range(1.0, 1.67));
-    o.atmospheric_pressure_pa = t.optional_double("atmospheric_pressure_pa", 101325.0, rg::atmospheric_pressure_pa());
-  } else {
-    o.linear_stiffness_n_m = t.required_double("linear_stiffness_n_m", rg::stiffness_n_m());
-  }
-  o.extension_stiffness_n_m = t.required_double("extension_stiffness_n_m", rg::stiffness_n_m());
-  o.transition_m = t.optional_double("transition_m", 1e-3, rg::smoothing_m());
-  o.bottoming_stiffness_n_m = t.required_double("bottoming_stiffness_n_m", rg::stiffness_n_m());
-  const auto stages = t.table_array("stiffness_stage");
-  for (const auto& s : stages) {
+  read_described(t, o);
+  for (const auto& s : t.table_array("stiffness_stage")) {
     if (o.stiffness_stage_count == core::kMaxOleoStages) t.fail("stiffness_stage", "at most 4 stages");
-    auto& st = o.stiffness_stages[static_cast<std::size_t>(o.stiffness_stage_count++)];
-    st.start_m = s.required_double("start_m", rg::stage_start_m());
-    st.stiffness_n_m = s.required_double("stiffness_n_m", rg::stiffness_n_m());
+    read_described(s, o.stiffness_stages[static_cast<std::size_t>(o.stiffness_stage_count++)]);
     s.finish();
   }
   o.compression_damping = read_damping(t, "compression_damping");
@@ -68,42 +52,27 @@ core::OleoParams read_oleo(const TomlTableReader& t) {
                             std::pair{"extension_relief", &o.extension_damping}}) {
     if (auto r = t.optional_table(key)) {
       curve->relief.enabled = true;
-      curve->relief.crack_force_n = r->required_double("crack_force_n", rg::force_n());
-      curve->relief.open_damping_n_s_m = r->required_double("open_damping_n_s_m", rg::damping_n_s_m());
+      read_described(*r, curve->relief);
       r->finish();
     }
   }
-  o.seal_friction_n = t.optional_double("seal_friction_n", 0.0, rg::force_or_zero_n());
-  o.bearing_friction_coeff = t.optional_double("bearing_friction_coeff", 0.0, Rule::range(0.0, 1.0));
-  o.friction_decay_s_m = t.optional_double("friction_decay_s_m", 100.0, rg::friction_decay_s_m());
-  if (auto e = core::validate(o)) t.fail("stroke_max_m", *e);
+  if (auto f = core::relation_problem(o)) t.fail(f->key, f->rule);
+  if (auto e = core::validate(o)) t.fail("stroke_max_m", *e);  // unreachable: every rule is above
   t.finish();
   return o;
 }
 
 core::TireParams read_tire(const TomlTableReader& t) {
   core::TireParams p;
-  p.radius_m = t.required_double("radius_m", rg::tire_radius_m());
+  read_described(t, p);
   const auto stages = t.table_array("stiffness_stage");
   if (stages.empty()) t.fail("stiffness_stage", "at least one [[...tire.stiffness_stage]] is required");
   if (stages.size() > 4) t.fail("stiffness_stage", "at most 4 stages");
   p.stage_count = 0;
   for (const auto& s : stages) {
-    auto& st = p.stages[static_cast<std::size_t>(p.stage_count++)];
-    st.start_m = s.required_double("start_m", rg::stage_start_m());
-    st.k1 = s.required_double("k1_n_m", rg::stiffness_n_m());
-    st.k2 = s.optional_double("k2_n_m2", 0.0, rg::stiffness_n_m2());
-    st.k3 = s.optional_double("k3_n_m3", 0.0, rg::stiffness_n_m3());
+    read_described(s, p.stages[static_cast<std::size_t>(p.stage_count++)]);
     s.finish();
   }
-  p.vertical_damping_n_s_m = t.optional_double("vertical_damping_n_s_m", 3000.0, rg::damping_n_s_m());
-  p.damping_ramp_m = t.optional_double("damping_ramp_m", 0.002, rg::smoothing_m());
-  p.longitudinal_stiffness_n_m = t.required_double("longitudinal_stiffness_n_m", rg::stiffness_n_m());
-  p.lateral_stiffness_n_m = t.required_double("lateral_stiffness_n_m", rg::stiffness_n_m());
-  p.longitudinal_damping_n_s_m = t.optional_double("longitudinal_damping_n_s_m", 0.0, rg::damping_n_s_m());
-  p.lateral_damping_n_s_m = t.optional_double("lateral_damping_n_s_m", 0.0, rg::damping_n_s_m());
-  p.rolling_resistance = t.optional_double("rolling_resistance", 0.02, Rule::range(0.0, 0.5));
-  p.max_deflection_m = t.required_double("max_deflection_m", rg::gear_length_m());
   if (auto e = core::validate(p)) t.fail("radius_m", *e);
   t.finish();
   return p;

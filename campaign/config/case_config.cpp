@@ -5,6 +5,7 @@
 
 #include "campaign/config/aircraft_config.hpp"
 #include "campaign/config/physical_ranges.hpp"
+#include "campaign/config/param_toml.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 #include "core/validation.hpp"
@@ -31,34 +32,25 @@ constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindName
 constexpr double kMinNodeInterval = 1e-5;
 
 void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) {
-  sw.spectrum.kind = m.optional_enum("spectrum", SpectrumKind::bretschneider, kSpectrumNames);
   const auto table = builtin_sea_states();
-  if (m.has("sea_state")) {
+  const bool named = m.has("sea_state");
+  if (named) {  // the table's Hs and Tp, which hs_m / tp_s below may still override
     const std::string name = m.required_string("sea_state");
     const SeaState* ss = find_sea_state(table, name);
     if (!ss) m.fail("sea_state", "\"" + name + "\": unknown sea state (valid values are " + sea_state_names(table) + ")");
     sw.spectrum.hs_m = ss->hs_m;
     sw.spectrum.tp_s = ss->tp_s;
-  } else if (sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
-    sw.spectrum.hs_m = m.required_double("hs_m", rg::wave_height_m());
+  }
+  read_described(m, sw.spectrum);
+  if (!named && sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
+    (void)m.required_double("hs_m", rg::wave_height_m());  // "missing required key" when absent
     if (!m.has("tp_s") && !m.has("tz_s") && !m.has("t1_s")) m.fail("tp_s", "missing required key (or tz_s / t1_s)");
   }
-  sw.spectrum.hs_m = m.optional_double("hs_m", sw.spectrum.hs_m, rg::wave_height_m());
-  sw.spectrum.gamma = m.optional_double("gamma", 3.3, Rule::range(1.0, 20.0));
-  sw.spectrum.sigma_a = m.optional_double("sigma_a", 0.07, rg::spectral_width());
-  sw.spectrum.sigma_b = m.optional_double("sigma_b", 0.09, rg::spectral_width());
-  sw.spectrum.tp_s = m.optional_double("tp_s", sw.spectrum.tp_s, rg::wave_period_s());
   if (m.has("tz_s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, m.required_double("tz_s", rg::wave_period_s()));
   if (m.has("t1_s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, m.required_double("t1_s", rg::wave_period_s()));
   if (sw.spectrum.kind == SpectrumKind::pierson_moskowitz)
     sw.spectrum = pierson_moskowitz_from_wind(knots2ms(m.required_double("wind_speed_kn", rg::wind_speed_kn())));
-  sw.heading_rad = deg2rad(m.required_double("heading_deg", Rule::range(-360, 360)));
-  sw.speed_m_s = knots2ms(m.optional_double("speed_kn", 0.0, Rule::range(0, 60)));
-  sw.spreading_s = m.optional_double("spreading_s", 0.0, rg::spreading_s());
-  sw.components = static_cast<int>(m.optional_int64("components", 200, Rule::range(1, 100000)));
-  sw.binning = m.optional_enum("binning", FrequencyBinning::equal_energy, kBinningNames);
-  sw.omega_min = m.optional_double("omega_min_rad_s", 0.0, Rule::range(0.0, kMaxWaveOmega));
-  sw.omega_max = m.optional_double("omega_max_rad_s", 0.0, Rule::range(0.0, kMaxWaveOmega));
+  read_described(m, sw);
   if (!(sw.omega_max > 0)) {  // the spectrum's own upper frequency, as discretize_seaway() takes it
     const double hi = WaveSpectrum(sw.spectrum).energy_quantile(0.999);
     if (!(hi <= kMaxWaveOmega)) {
@@ -105,23 +97,10 @@ void read_motion(const TomlTableReader& m, CaseSpec& c) {
 }
 
 void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftModel& model) {
-  auto& in = o.integrator;
-  in.method = s.optional_enum("integrator", Integrator::dopri54, kIntegratorNames);
-  in.rel_tol = s.optional_double("rel_tol", 1e-6, Rule::range(1e-14, 1e-1));
-  in.abs_tol = s.optional_double("abs_tol", 1e-8, Rule::range(1e-16, 1e-1));
-  in.h_initial = s.optional_double("h_initial_s", 1e-3, rg::h_initial_s());
-  in.h_min = s.optional_double("h_min_s", 1e-10, rg::h_min_s());
-  in.h_max = s.optional_double("h_max_s", 0.05, rg::h_max_s());
-  in.rk4_step = s.optional_double("rk4_step_s", 1e-3, rg::rk4_step_s());
-  // The time budget of the case (README "Time budget"): it ends with a typed reason
-  // (max_steps, wall_time) instead of running for ever.
-  in.max_steps = s.optional_int64("max_steps", kDefaultMaxSteps, rg::max_steps());
-  if (in.max_steps == 0) s.fail("max_steps", "must be -1 (unlimited) or in [1, 1e+12]");
-  o.max_wall_s = s.optional_double("max_wall_s", kDefaultMaxWallS, rg::max_wall_s());
-  const std::string stations = s.optional_string("station_model", "massless");
-  if (stations != "unsprung_mass" && stations != "massless")
-    s.fail("station_model", "\"" + stations + "\": unknown value (valid values are unsprung_mass, massless)");
-  o.massless_stations = stations == "massless";
+  TomlParams params(s);
+  describe_solver(params, o);
+  // -1 is unlimited; 0 steps would end every case before it starts.
+  if (o.integrator.max_steps == 0) s.fail("max_steps", "must be -1 (unlimited) or in [1, 1e+12]");
   // DOF subsets: freeze = ["aircraft_x", "aircraft_y", "aircraft_z", "aircraft_roll",
   // "aircraft_pitch", "aircraft_yaw", "aircraft_translation", "aircraft_rotation",
   // "stations", "station:<name>"]
@@ -147,7 +126,7 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
       s.fail("freeze", "\"" + f + "\": unknown DOF (valid: aircraft_x/y/z/roll/pitch/yaw, "
                        "aircraft_translation, aircraft_rotation, stations, station:<name>)");
   }
-  if (auto e = validate(in)) s.fail("rel_tol", *e);
+  if (auto e = validate(o.integrator)) s.fail("rel_tol", *e);
   s.finish();
 }
 
@@ -281,11 +260,8 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
   }
   auto& o = c.sim;
   o.integrator.max_steps = kDefaultMaxSteps;  // [solver] max_steps may change it
-  o.duration_s = cs.required_double("duration_s", rg::duration_s());
-  o.ramp_s = cs.optional_double("ramp_s", 20.0, rg::ramp_s());
-  o.output_rate_hz = cs.optional_double("output_rate_hz", 20.0, Rule{.min = 0.1, .max = 10000.0});
-  const auto seed = cs.optional_int64("seed", 1, Rule::non_negative());
-  c.motion.seaway.seed = static_cast<std::uint64_t>(seed);
+  TomlParams case_params(cs);
+  describe_case_table(case_params, c);
   cs.finish();
 
   o.deck.z_S = c.ship.landing_spot_S.z();
@@ -304,11 +280,8 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     o.rotor.mode = op->optional_enum("rotor", RotorMode::stopped, kRotorModeNames);
     if (o.rotor.mode != RotorMode::stopped && !aircraft.rotor.fitted)
       op->fail("rotor", "the aircraft file " + c.aircraft_file + " has no [rotor]");
-    o.rotor.thrust_fraction = op->optional_double("thrust_fraction", 0.0, Rule::range(0.0, 1.5));
-    o.rotor.decay_time_s = op->optional_double("thrust_decay_s", 2.0, rg::time_constant_s());
-    o.initial_height_m = op->optional_double("initial_height_m", 0.0, rg::height_m());
-    o.sink_speed_m_s = op->optional_double("sink_speed_m_s", 0.0, Rule::range(-10.0, 10.0));
-    o.stop_on_limit = op->optional_bool("stop_on_limit", false);
+    TomlParams operation_params(*op);
+    describe_operation(operation_params, o);
     if (op->has("position")) {
       const std::string name = op->required_string("position");
       bool found = false;
@@ -321,13 +294,11 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     o.deck.friction.mu_static = op->optional_double("mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
     o.deck.friction.mu_dynamic = op->optional_double("mu_dynamic", std::min(o.deck.friction.mu_dynamic, o.deck.friction.mu_static), Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
     if (o.deck.friction.mu_dynamic > o.deck.friction.mu_static) op->fail("mu_dynamic", "must not exceed mu_static");
-    o.placement.yaw_rad = deg2rad(op->optional_double("yaw_deg", 0.0, Rule::range(-180, 180)));
     if (op->has("position_m")) {
       const auto p = op->double_array("position_m", 2, rg::ship_coordinate_m());
       o.placement.x_S = p[0];
       o.placement.y_S = p[1];
     }
-    o.slide_threshold_m = op->optional_double("slide_threshold_m", 0.05, rg::slide_threshold_m());
     op->finish();
   }
   c.aircraft = std::make_shared<AircraftModel>(std::move(aircraft));

@@ -242,23 +242,6 @@ std::shared_ptr<TomlTableState> child_state(const TomlTableState& parent, const 
 
 }  // namespace
 
-// ---- Rule ------------------------------------------------------------------------------------
-
-bool Rule::allows(double v) const {
-  if (min && (min_exclusive ? !(v > *min) : !(v >= *min))) return false;
-  if (max && (max_exclusive ? !(v < *max) : !(v <= *max))) return false;
-  return true;
-}
-
-std::string Rule::describe() const {
-  if (min && max)
-    return std::string("must be in ") + (min_exclusive ? "(" : "[") + format_number(*min) + ", " +
-           format_number(*max) + (max_exclusive ? ")" : "]");
-  if (min) return std::string("must be ") + (min_exclusive ? "> " : ">= ") + format_number(*min);
-  if (max) return std::string("must be ") + (max_exclusive ? "< " : "<= ") + format_number(*max);
-  return {};
-}
-
 std::string name_problem(std::string_view s, std::size_t max_length, bool allow_slash) {
   if (s.empty()) return "must not be empty";
   if (s.size() > max_length)

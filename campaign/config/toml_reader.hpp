@@ -28,27 +28,12 @@
 #include <utility>
 #include <vector>
 
+#include "core/param.hpp"
+
 namespace dicamp::campaign {
 
-// A numeric bound. Empty = any finite value. Designated initialisers work:
-// Rule{.min = 0, .max = 360, .max_exclusive = true} -> "must be in [0, 360)".
-struct Rule {
-  std::optional<double> min{}, max{};
-  bool min_exclusive = false, max_exclusive = false;
-
-  static Rule positive() { return {.min = 0.0, .min_exclusive = true}; }  // "must be > 0"
-  static Rule non_negative() { return {.min = 0.0}; }                     // "must be >= 0"
-  // "must be in [lo, hi]"
-  static Rule range(double lo, double hi) { return {.min = lo, .max = hi}; }
-
-  // (lo, hi]: "must be in (lo, hi]".
-  static Rule range_above(double lo, double hi) {
-    return {.min = lo, .max = hi, .min_exclusive = true};
-  }
-
-  bool allows(double v) const;
-  std::string describe() const;  // "must be > 0", "must be in [0, 1]", "" when unbounded
-};
+// A numeric bound (core/param.hpp, where the parameter descriptions that carry it live).
+using Rule = core::Rule;
 
 // Strings that become names (channel and HDF5 object names, case and file names): at most
 // this many bytes.

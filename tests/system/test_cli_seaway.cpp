@@ -126,7 +126,7 @@ TEST(CliSeawayBadInput, NegativeHs) {
   const auto r = run_dicamp("seaway --hs-m -1 --tp-s 8 --stats");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--hs-m"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("must be > 0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--hs-m -1: must be in (0, 30]"), std::string::npos) << r.err;
 }
 
 // Wave frequencies far beyond any ship-motion sea overflowed the motion evaluator's node index
@@ -135,9 +135,10 @@ TEST(CliSeawayBadInput, WaveFrequenciesBeyondAShipMotionSea) {
   const auto tiny_period = run_dicamp("seaway --hs-m 1 --tp-s 1e-20 --stats");
   EXPECT_EQ(tiny_period.exit_code, 2) << tiny_period.out;
   EXPECT_NE(tiny_period.err.find("99.9 % energy frequency"), std::string::npos) << tiny_period.err;
-  const auto huge_omega = run_dicamp("seaway --sea-state 5 --omega-max 1e12 --stats");
+  const auto huge_omega = run_dicamp("seaway --sea-state 5 --omega-max-rad-s 1e12 --stats");
   EXPECT_EQ(huge_omega.exit_code, 2) << huge_omega.out;
-  EXPECT_NE(huge_omega.err.find("must be <= 30 rad/s"), std::string::npos) << huge_omega.err;
+  EXPECT_NE(huge_omega.err.find("--omega-max-rad-s 1e+12: must be in [0, 30]"), std::string::npos)
+      << huge_omega.err;
 }
 
 TEST(CliSeawayBadInput, RaoFrequenciesNotIncreasing) {

@@ -277,19 +277,21 @@ TEST(OleoStaticStroke, InvertsTheSpringCurveInEveryRegion) {
   EXPECT_TRUE(std::isnan(oleo_static_stroke(p, std::numeric_limits<double>::infinity())));
 }
 
+// The single-field rules are the descriptions' (core/oleo.hpp describe(), the same a file is
+// read with); the rules between fields name the field to change.
 TEST(OleoValidate, AcceptsTheSampleAndNamesFieldValueAndRule) {
   EXPECT_EQ(validate(sample_oleo()), std::nullopt);
-  EXPECT_EQ(validate(OleoParams{}), "stroke_max_m = 0: must be > 0");
+  EXPECT_EQ(validate(OleoParams{}), "stroke_max_m = 0: must be in (0, 10]");
 
   OleoParams p = sample_oleo();
   p.stroke_max_m = -0.1;
-  EXPECT_EQ(validate(p), "stroke_max_m = -0.1: must be > 0");
+  EXPECT_EQ(validate(p), "stroke_max_m = -0.1: must be in (0, 10]");
 
   p = sample_oleo();
   p.piston_area_m2 = 0.0;
-  EXPECT_EQ(validate(p), "piston_area_m2 = 0: must be > 0");
+  EXPECT_EQ(validate(p), "piston_area_m2 = 0: must be in (0, 1]");
   p.piston_area_m2 = -5e-3;
-  EXPECT_EQ(validate(p), "piston_area_m2 = -0.005: must be > 0");
+  EXPECT_EQ(validate(p), "piston_area_m2 = -0.005: must be in (0, 1]");
 
   p = sample_oleo();
   p.gas_volume_m3 = 1.25e-3;  // exactly the swept volume
@@ -300,14 +302,14 @@ TEST(OleoValidate, AcceptsTheSampleAndNamesFieldValueAndRule) {
   p = sample_oleo();
   p.compression_damping.stages[1].v_start_m_s = 0.0;
   EXPECT_EQ(validate(p),
-            "compression_damping.stages[1].v_start_m_s = 0: must be > stages[0].v_start_m_s = 0 "
-            "(breakpoints must increase)");
+            "compression_damping.stages[1].v_start_m_s = 0: must be > the previous stage's "
+            "v_start_m_s = 0 (breakpoints must increase)");
   p = sample_oleo();
   p.extension_damping.stage_count = 3;
   p.extension_damping.stages[2] = {0.05, 1e3, 1.0};
   EXPECT_EQ(validate(p),
-            "extension_damping.stages[2].v_start_m_s = 0.05: must be > stages[1].v_start_m_s = "
-            "0.1 (breakpoints must increase)");
+            "extension_damping.stages[2].v_start_m_s = 0.05: must be > the previous stage's "
+            "v_start_m_s = 0.1 (breakpoints must increase)");
 
   p = sample_oleo();
   p.precharge_pressure_pa = 5e4;  // a gauge value typed into an absolute field
@@ -321,7 +323,7 @@ TEST(OleoValidate, AcceptsTheSampleAndNamesFieldValueAndRule) {
 
   p = sample_oleo();
   p.transition_m = 0.2;
-  EXPECT_EQ(validate(p), "transition_m = 0.2: must be > 0 and < stroke_max_m / 2 = 0.125");
+  EXPECT_EQ(validate(p), "transition_m = 0.2: must be < stroke_max_m / 2 = 0.125");
 
   p = sample_oleo();
   p.stiffness_stage_count = 5;
@@ -329,13 +331,13 @@ TEST(OleoValidate, AcceptsTheSampleAndNamesFieldValueAndRule) {
 
   p = sample_oleo();
   p.compression_damping.relief = {true, -1.0, 0.0};
-  EXPECT_EQ(validate(p), "compression_damping.relief.crack_force_n = -1: must be >= 0");
+  EXPECT_EQ(validate(p), "compression_damping.relief.crack_force_n = -1: must be in (0, 1e+08]");
 
   // The linear model needs no gas data, only its stiffness.
   p = sample_oleo();
   p.spring_model = OleoSpringModel::linear;
   p.piston_area_m2 = 0.0;
-  EXPECT_EQ(validate(p), "linear_stiffness_n_m = 0: must be > 0");
+  EXPECT_EQ(validate(p), "linear_stiffness_n_m = 0: must be in (0, 1e+10]");
   p.linear_stiffness_n_m = 4e5;
   EXPECT_EQ(validate(p), std::nullopt);
 }

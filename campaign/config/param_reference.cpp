@@ -1,0 +1,166 @@
+#include "campaign/config/param_reference.hpp"
+
+#include <array>
+#include <string_view>
+#include <utility>
+
+#include "campaign/config/case_config.hpp"
+#include "core/name_table.hpp"
+#include "core/oleo.hpp"
+#include "core/seaway.hpp"
+#include "core/simulation.hpp"
+#include "core/spectrum.hpp"
+#include "core/tire.hpp"
+#include "core/validation.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+// The visitor that turns a description into rows; defaults come from a default-constructed
+// struct (the initialisers are the defaults), conditions are entered whatever their value.
+class RowCollector {
+ public:
+  RowCollector(std::vector<ParamRow>& rows, ParamRow table) : rows_(rows), table_(std::move(table)) {}
+
+  void number(const core::Param& p, double& x) {
+    add(p, ParamKind::number, core::number_text(core::from_si(p.unit, x)), "");
+  }
+  template <class Int>
+  void integer(const core::Param& p, Int& x) {
+    add(p, ParamKind::integer, std::to_string(x), "");
+  }
+  void flag(const core::Param& p, bool& x) { add(p, ParamKind::flag, x ? "true" : "false", ""); }
+  template <class E, std::size_t K>
+  void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) {
+    std::string quoted(1, '"');  // (built stepwise: GCC 12 warns falsely on "\"" + s + "\"")
+    quoted.append(core::name_of(names, x)).push_back('"');
+    add(p, ParamKind::choice, std::move(quoted), core::joined_names(names));
+  }
+  template <class F>
+  void when(bool, std::string_view condition, F&& more) {
+    const std::string outer = condition_;
+    condition_ = std::string(condition);
+    more();
+    condition_ = outer;
+  }
+
+ private:
+  void add(const core::Param& p, ParamKind kind, std::string default_text, std::string choices) {
+    ParamRow r = table_;
+    r.key = std::string(p.key);
+    r.kind = kind;
+    r.unit = unit_of_key(r.key);
+    r.required = p.required;
+    r.default_text = p.required ? "" : std::move(default_text);
+    r.rule = p.rule;
+    r.choices = std::move(choices);
+    r.condition = condition_;
+    r.doc = std::string(p.doc);
+    r.override_key = table_.override_key + r.key;
+    rows_.push_back(std::move(r));
+  }
+
+  std::vector<ParamRow>& rows_;
+  ParamRow table_;  // file, table, where, override prefix, cli command
+  std::string condition_;
+};
+
+template <class S, class Describe>
+void collect(std::vector<ParamRow>& rows, ParamRow table, Describe describe_fn) {
+  S s{};
+  RowCollector c(rows, std::move(table));
+  describe_fn(c, s);
+}
+
+ParamRow table(std::string file, std::string name, std::string where, std::string override_prefix,
+               std::string cli = "") {
+  ParamRow r;
+  r.file = std::move(file);
+  r.table = std::move(name);
+  r.where = std::move(where);
+  r.override_key = std::move(override_prefix);
+  r.cli_command = std::move(cli);
+  return r;
+}
+
+}  // namespace
+
+std::vector<ParamRow> described_parameters() {
+  std::vector<ParamRow> rows;
+  const auto any = [](auto& v, auto& s) { describe(v, s); };
+  // The aircraft file: every [[station]]'s strut and tire (station[0] in the generated tests).
+  collect<core::OleoParams>(rows, table("aircraft", "[station.oleo]", "", "aircraft_file.station[0].oleo."), any);
+  collect<core::OleoStiffnessStage>(
+      rows, table("aircraft", "[[station.oleo.stiffness_stage]]", "0 to 4", "aircraft_file.station[0].oleo.stiffness_stage[0]."), any);
+  collect<core::OleoDampingStage>(
+      rows, table("aircraft", "[[station.oleo.compression_damping]]", "0 to 4; also extension_damping",
+                  "aircraft_file.station[0].oleo.compression_damping[0]."), any);
+  collect<core::OleoReliefValve>(
+      rows, table("aircraft", "[station.oleo.compression_relief]", "optional; also extension_relief",
+                  "aircraft_file.station[0].oleo.compression_relief."), any);
+  collect<core::TireParams>(rows, table("aircraft", "[station.tire]", "", "aircraft_file.station[0].tire."), any);
+  collect<core::TireStage>(
+      rows, table("aircraft", "[[station.tire.stiffness_stage]]", "1 to 4, the first at 0",
+                  "aircraft_file.station[0].tire.stiffness_stage[0]."), any);
+  // The case file (and a campaign's [template.*] tables).
+  collect<core::SpectrumParams>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<core::SeawayParams>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<CaseSpec>(rows, table("case", "[case]", "", "case."),
+                    [](auto& v, auto& s) { describe_case_table(v, s); });
+  collect<core::SimulationOptions>(rows, table("case", "[operation]", "", "operation."),
+                                   [](auto& v, auto& s) { describe_operation(v, s); });
+  collect<core::SimulationOptions>(rows, table("case", "[solver]", "", "solver."),
+                                   [](auto& v, auto& s) { core::describe_solver(v, s); });
+  return rows;
+}
+
+std::string unit_of_key(const std::string& key) {
+  // Keys whose last word is a name, not a unit (the cos-2s exponent is "s").
+  if (key == "spreading_s") return "";
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 21> suffixes{{
+      {"_n_s_m", "N s/m"}, {"_n_m2", "N/m^2"}, {"_n_m3", "N/m^3"}, {"_n_m", "N/m"},
+      {"_kg_m2", "kg m^2"}, {"_rad_s", "rad/s"}, {"_m_s", "m/s"}, {"_s_m", "s/m"},
+      {"_m2", "m^2"}, {"_m3", "m^3"}, {"_pa", "Pa"}, {"_kg", "kg"}, {"_deg", "deg"},
+      {"_kn", "kn"}, {"_hz", "Hz"}, {"_rad", "rad"}, {"_n", "N"}, {"_m", "m"}, {"_s", "s"},
+      {"_t", "t"}, {"_j", "J"}}};
+  for (const auto& [suffix, unit] : suffixes)
+    if (key.size() > suffix.size() && key.ends_with(suffix)) return std::string(unit);
+  return "";
+}
+
+std::string flag_of_key(const std::string& key) {
+  std::string f;
+  f.reserve(key.size() + 2);
+  f.append("--");
+  for (const char c : key) f.push_back(c == '_' ? '-' : c);
+  return f;
+}
+
+std::string config_reference_markdown() {
+  std::string md =
+      "# Configuration reference\n\n"
+      "Generated from the parameter descriptions in core (core/param.hpp) by "
+      "`dicamp config-reference`; a test keeps this file current (regenerate with "
+      "`build/release/dicamp config-reference > docs/config-reference.md`).\n\n"
+      "Units are those of the key as written (SI inside). A rule is checked where the key is "
+      "read: in a file (exit 2, `file:line: key = value: rule`), a campaign override (at the "
+      "override's line) and a CLI flag.\n";
+  std::string current;
+  for (const ParamRow& r : described_parameters()) {
+    const std::string heading = r.file + " file, `" + r.table + "`" + (r.where.empty() ? "" : " (" + r.where + ")");
+    if (heading != current) {
+      current = heading;
+      md += "\n## " + heading + "\n\n| key | unit | default | rule | description |\n| --- | --- | --- | --- | --- |\n";
+    }
+    std::string rule = r.kind == ParamKind::choice ? "one of " + r.choices : r.rule.describe();
+    std::string doc;
+    for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
+    if (!r.condition.empty()) doc += " (when " + r.condition + ")";
+    if (!r.cli_command.empty()) doc += "; `dicamp " + r.cli_command + " " + flag_of_key(r.key) + "`";
+    md += "| `" + r.key + "` | " + (r.unit.empty() ? "-" : r.unit) + " | " +
+          (r.required ? "required" : r.default_text) + " | " + rule + " | " + doc + " |\n";
+  }
+  return md;
+}
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,48 @@
+// Every described parameter (core/param.hpp) of the aircraft, ship and case files as rows: the
+// generated configuration reference (docs/config-reference.md, `dicamp config-reference`) and
+// the tests that walk every parameter and generate bad values for each rule
+// (tests/unit/test_param_descriptions.cpp, tests/system/test_described_bounds.cpp) read them.
+// A table described in core joins by one line in param_reference.cpp's table list.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "core/param.hpp"
+
+namespace dicamp::campaign {
+
+enum class ParamKind { number, integer, choice, flag };
+
+struct ParamRow {
+  std::string file;       // "aircraft", "case", "ship"
+  std::string table;      // as written in the file: "[station.oleo]", "[motion]"
+  std::string where;      // "" or the condition under which the table applies (kind = "seaway")
+  std::string key;
+  ParamKind kind = ParamKind::number;
+  std::string unit;       // of the key as written: "m", "N/m", "deg", "" when dimensionless
+  bool required = false;
+  std::string default_text;  // "" when required
+  core::Rule rule;        // on the value as written
+  std::string choices;    // "gas, linear" for a choice
+  std::string condition;  // "" or the key's own condition ("spring = \"gas\"")
+  std::string doc;
+  // Where a generated test puts a value: the dotted key of a campaign override
+  // ("aircraft_file.station[0].oleo.stroke_max_m", "motion.heading_deg"), and the
+  // `dicamp <command>` taking it as --<flag> ("" when none does).
+  std::string override_key;
+  std::string cli_command;
+};
+
+std::vector<ParamRow> described_parameters();
+
+// The unit a key's suffix names ("_n_s_m" -> "N s/m"), "" when it names none.
+std::string unit_of_key(const std::string& key);
+
+// docs/config-reference.md, generated: one table per described file table.
+std::string config_reference_markdown();
+
+// "--heading-deg" for "heading_deg": a described parameter's CLI flag.
+std::string flag_of_key(const std::string& key);
+
+}  // namespace dicamp::campaign

@@ -1,0 +1,218 @@
+// Every described parameter with a range (core/param.hpp, listed by described_parameters()):
+// a value outside it, put where a user puts it, is refused with exit 2 naming the file, line
+// and key (or the flag). The cases are generated from the descriptions, not written by hand, so
+// a parameter described tomorrow is tested tomorrow:
+//   - in a case file / aircraft file, at the line where the value is written;
+//   - as a campaign override (an axis setting the key), at the campaign line of the value;
+//   - as a `dicamp seaway` flag, for the parameters that are flags.
+// The out-of-range value is Rule::outside_value() (past a bound by the bound's own size, so no
+// rounding brings it back in).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "campaign/config/param_reference.hpp"
+#include "core/validation.hpp"
+#include "cli_runner.hpp"
+
+namespace dicamp::test {
+namespace {
+
+using campaign::ParamKind;
+using campaign::ParamRow;
+
+const std::string kSource = DICAMP_SOURCE_DIR;
+const std::string kAircraft = kSource + "/configs/aircraft/helo_10t.toml";
+const std::string kShip = kSource + "/configs/ships/frigate_3200t.toml";
+const std::string kCase = kSource + "/configs/cases/ss5_probe.toml";
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  return out;
+}
+
+bool is_header(const std::string& l) { return !l.empty() && l[0] == '['; }
+
+// A value as a TOML literal: integers for integer keys, shortest round-trip otherwise.
+std::string literal(const ParamRow& r, double v) {
+  if (r.kind == ParamKind::integer) return std::to_string(static_cast<std::int64_t>(v));
+  return core::number_text(v);
+}
+
+// A value the rule allows (for the required siblings of a table the test has to create).
+double inside_value(const core::Rule& rule) {
+  if (rule.min && rule.max) return 0.5 * (*rule.min + *rule.max);
+  if (rule.min) return *rule.min + 1.0;
+  if (rule.max) return *rule.max - 1.0;
+  return 1.0;
+}
+
+struct Placed {
+  std::string text;
+  int line = 0;  // 1-based line of the key
+};
+
+// Writes `key = value` into the first table headed `header`: over the key's line when the
+// table has it, else just below the header. A table the file lacks is created (with its
+// required siblings at allowed values) at the end of the block of `parent` (or of the file).
+Placed place(const std::string& text, const ParamRow& r, const std::string& value,
+             const std::vector<ParamRow>& all, const std::string& parent) {
+  auto lines = lines_of(text);
+  std::size_t h = 0;
+  while (h < lines.size() && lines[h] != r.table) ++h;
+  if (h < lines.size()) {
+    for (std::size_t i = h + 1; i < lines.size() && !is_header(lines[i]); ++i) {
+      if (lines[i].rfind(r.key + " =", 0) == 0 || lines[i].rfind(r.key + "=", 0) == 0) {
+        lines[i] = r.key + " = " + value;
+        return {joined(lines), static_cast<int>(i) + 1};
+      }
+    }
+    lines.insert(lines.begin() + static_cast<long>(h) + 1, r.key + " = " + value);
+    return {joined(lines), static_cast<int>(h) + 2};
+  }
+  std::size_t at = lines.size();
+  if (!parent.empty()) {
+    std::size_t p = 0;
+    while (p < lines.size() && lines[p] != parent) ++p;
+    for (at = p + 1; at < lines.size() && !is_header(lines[at]); ++at) {
+    }
+  }
+  std::vector<std::string> block{r.table};
+  for (const ParamRow& s : all)
+    if (s.file == r.file && s.table == r.table && s.required && s.key != r.key)
+      block.push_back(s.key + " = " + literal(s, inside_value(s.rule)));
+  block.push_back(r.key + " = " + value);
+  lines.insert(lines.begin() + static_cast<long>(at), block.begin(), block.end());
+  return {joined(lines), static_cast<int>(at + block.size())};
+}
+
+// The case file with absolute paths, so that it can live in a scratch folder.
+std::string case_text(const std::string& aircraft) {
+  std::string t = slurp(kCase);
+  const auto swap = [&t](const std::string& from, const std::string& to) {
+    t.replace(t.find(from), from.size(), to);
+  };
+  swap("\"../aircraft/helo_10t.toml\"", "\"" + aircraft + "\"");
+  swap("\"../ships/frigate_3200t.toml\"", "\"" + kShip + "\"");
+  return t;
+}
+
+// The parent table a missing table is created under (sub-tables of station 0's strut).
+std::string parent_of(const ParamRow& r) {
+  if (r.table.rfind("[[station.oleo.", 0) == 0 || r.table.rfind("[station.oleo.", 0) == 0) return "[station.oleo]";
+  if (r.table.rfind("[[station.tire.", 0) == 0) return "[station.tire]";
+  return "";
+}
+
+// The rows a generated test can reach: a range to break, and no condition the reference files
+// do not meet (the reference strut is a gas spring; the linear spring's key is checked by
+// tests/unit/test_param_descriptions.cpp through validate()).
+std::vector<ParamRow> bounded_rows() {
+  std::vector<ParamRow> out;
+  for (const ParamRow& r : campaign::described_parameters()) {
+    if (r.kind != ParamKind::number && r.kind != ParamKind::integer) continue;
+    if (!r.rule.outside_value()) continue;
+    if (r.condition == "spring = \"linear\"") continue;
+    out.push_back(r);
+  }
+  return out;
+}
+
+std::string expected_rule(const ParamRow& r) { return r.rule.describe(); }
+
+TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
+  const auto all = campaign::described_parameters();
+  const auto rows = bounded_rows();
+  ASSERT_GT(rows.size(), 40u);
+  const std::string d = scratch_dir("described_bounds_file");
+  int checked = 0;
+  for (const ParamRow& r : rows) {
+    const double bad = *r.rule.outside_value();
+    const std::string value = literal(r, bad);
+    std::string aircraft = kAircraft;
+    std::string file;
+    Placed p;
+    if (r.file == "aircraft") {
+      aircraft = d + "/aircraft.toml";
+      p = place(slurp(kAircraft), r, value, all, parent_of(r));
+      write_text(aircraft, p.text);
+      write_text(d + "/case.toml", case_text(aircraft));
+      file = aircraft;
+    } else {
+      p = place(case_text(aircraft), r, value, all, "");
+      write_text(d + "/case.toml", p.text);
+      file = d + "/case.toml";
+    }
+    const auto res = run_dicamp("simulate '" + d + "/case.toml' --duration 1");
+    const std::string where = r.table + " " + r.key + " = " + value;
+    EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
+        << where << " (line " << p.line << ")\n" << res.err;
+    EXPECT_NE(res.err.find(r.key + " = "), std::string::npos) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(expected_rule(r)), std::string::npos) << where << "\n" << res.err;
+    ++checked;
+  }
+  EXPECT_EQ(checked, static_cast<int>(rows.size()));
+}
+
+TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
+  const std::string d = scratch_dir("described_bounds_campaign");
+  const std::string aircraft_text = slurp(kAircraft);
+  int checked = 0;
+  for (const ParamRow& r : bounded_rows()) {
+    // An override sets a key of a table the file has (the planner does not create tables of
+    // the aircraft file); the file test above covers the others.
+    if (r.file == "aircraft" && aircraft_text.find("\n" + r.table + "\n") == std::string::npos) continue;
+    // A campaign derives case seeds: a level setting one is refused before its value is read.
+    if (r.override_key == "case.seed") continue;
+    const std::string value = literal(r, *r.rule.outside_value());
+    const std::string campaign =
+        "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
+        "[template.case]\naircraft = \"" + kAircraft + "\"\nship = \"" + kShip + "\"\n"
+        "duration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n"
+        "heading_deg = 0.0\n\n[[axis]]\nname = \"bad\"\nkey = \"" + r.override_key + "\"\n"
+        "values = [" + value + "]\np = [1.0]\n";
+    write_text(d + "/c.toml", campaign);
+    const int values_line = 20;
+    ASSERT_EQ(lines_of(campaign)[values_line - 1].rfind("values = ", 0), 0u);
+    const auto res = run_dicamp("plan '" + d + "/c.toml'");
+    const std::string where = r.override_key + " = " + value;
+    EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(d + "/c.toml:" + std::to_string(values_line) + ": axis[0].values[0] = "),
+              std::string::npos) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(expected_rule(r)), std::string::npos) << where << "\n" << res.err;
+    ++checked;
+  }
+  EXPECT_GT(checked, 30);
+}
+
+TEST(DescribedBounds, EveryRangeIsRefusedAsACommandLineFlag) {
+  int checked = 0;
+  for (const ParamRow& r : bounded_rows()) {
+    if (r.cli_command.empty()) continue;
+    const std::string value = literal(r, *r.rule.outside_value());
+    const std::string flag = campaign::flag_of_key(r.key);
+    ASSERT_EQ(r.cli_command, "seaway");
+    const auto res = run_dicamp("seaway --sea-state 5 " + flag + " " + value + " --stats");
+    EXPECT_EQ(res.exit_code, 2) << flag << " " << value << "\n" << res.err;
+    EXPECT_NE(res.err.find(flag + " " + value + ": " + expected_rule(r)), std::string::npos)
+        << flag << " " << value << "\n" << res.err;
+    ++checked;
+  }
+  EXPECT_GE(checked, 10);
+}
+
+}  // namespace
+}  // namespace dicamp::test

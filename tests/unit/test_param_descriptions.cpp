@@ -1,0 +1,135 @@
+// The parameter descriptions (core/param.hpp) walked whole: every described parameter says its
+// unit (by its key's suffix, or it is dimensionless by name), whether it is required or its
+// default, its rule and what it is; the committed configuration reference is the one the
+// descriptions generate; and validate() of the core structs applies the same rules the files
+// do (the polytropic exponent was [1, 1.67] in the reader and [1, 1.4] in validate()).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "campaign/config/param_reference.hpp"
+#include "core/oleo.hpp"
+#include "core/seaway.hpp"
+#include "core/simulation.hpp"
+#include "core/tire.hpp"
+#include "tests/support/sample_oleo.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+// Keys that are dimensionless by name (a ratio, an exponent, a count, a shape factor) or a
+// choice; every other key must carry its unit as suffix.
+const std::set<std::string> kDimensionless{
+    "spring", "polytropic_exponent", "bearing_friction_coeff", "exponent", "rolling_resistance",
+    "spectrum", "gamma", "sigma_a", "sigma_b", "spreading_s", "components", "binning",
+    "integrator", "rel_tol", "max_steps", "station_model"};
+// Keys whose unit depends on another key, stated in their doc line instead.
+const std::set<std::string> kUnitInDoc{
+    "coefficient",  // N / (m/s)^exponent
+    "abs_tol",      // of each state in its own unit (m, rad, m/s, ...)
+};
+
+TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
+  const auto rows = described_parameters();
+  ASSERT_GT(rows.size(), 50u);
+  std::set<std::string> seen;
+  for (const ParamRow& r : rows) {
+    const std::string where = r.file + " " + r.table + " " + r.key;
+    EXPECT_FALSE(r.key.empty()) << where;
+    EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
+    const bool unit_named = !unit_of_key(r.key).empty();
+    EXPECT_TRUE(unit_named || kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
+        << where << ": no unit suffix and not dimensionless by name";
+    EXPECT_FALSE(unit_named && kDimensionless.count(r.key)) << where << ": listed dimensionless";
+    EXPECT_TRUE(r.required || !r.default_text.empty()) << where << ": neither required nor a default";
+    if (r.kind == ParamKind::number || r.kind == ParamKind::integer)
+      EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
+    if (r.kind == ParamKind::choice) EXPECT_FALSE(r.choices.empty()) << where;
+    EXPECT_GT(r.doc.size(), 8u) << where << ": no doc line";
+    EXPECT_EQ(r.doc.find('\n'), std::string::npos) << where << ": doc is one line";
+    EXPECT_FALSE(r.override_key.empty()) << where;
+  }
+}
+
+// A default must satisfy its own rule (a default outside it could never be written in a file).
+TEST(ParamDescriptions, EveryDefaultSatisfiesItsRule) {
+  for (const ParamRow& r : described_parameters()) {
+    if (r.required || (r.kind != ParamKind::number && r.kind != ParamKind::integer)) continue;
+    const double v = std::stod(r.default_text);
+    EXPECT_TRUE(r.rule.allows(v)) << r.table << " " << r.key << " = " << r.default_text << ": "
+                                  << r.rule.describe();
+  }
+}
+
+TEST(ParamDescriptions, UnitsComeFromTheKeySuffix) {
+  EXPECT_EQ(unit_of_key("stroke_max_m"), "m");
+  EXPECT_EQ(unit_of_key("vertical_damping_n_s_m"), "N s/m");
+  EXPECT_EQ(unit_of_key("k2_n_m2"), "N/m^2");
+  EXPECT_EQ(unit_of_key("v_start_m_s"), "m/s");
+  EXPECT_EQ(unit_of_key("friction_decay_s_m"), "s/m");
+  EXPECT_EQ(unit_of_key("omega_max_rad_s"), "rad/s");
+  EXPECT_EQ(unit_of_key("heading_deg"), "deg");
+  EXPECT_EQ(unit_of_key("speed_kn"), "kn");
+  EXPECT_EQ(unit_of_key("spreading_s"), "");  // the cos-2s exponent, not seconds
+  EXPECT_EQ(unit_of_key("gamma"), "");
+  EXPECT_EQ(flag_of_key("omega_max_rad_s"), "--omega-max-rad-s");
+}
+
+TEST(ParamDescriptions, TheCommittedReferenceIsTheGeneratedOne) {
+  const std::string path = std::string(DICAMP_SOURCE_DIR) + "/docs/config-reference.md";
+  std::ifstream f(path);
+  ASSERT_TRUE(f) << path;
+  std::stringstream ss;
+  ss << f.rdbuf();
+  EXPECT_EQ(ss.str(), config_reference_markdown())
+      << path << " is stale: regenerate it with `build/release/dicamp config-reference > "
+      << "docs/config-reference.md`";
+}
+
+// validate() reads the same descriptions: every described number of the strut set outside its
+// rule is refused, naming that key, without a file.
+TEST(ParamDescriptions, ValidateAppliesTheDescribedRules) {
+  const core::OleoParams good = test::sample_oleo();
+  ASSERT_EQ(core::validate(good), std::nullopt);
+  int checked = 0;
+  for (const ParamRow& r : described_parameters()) {
+    if (r.table != "[station.oleo]" || r.kind != ParamKind::number || r.condition == "spring = \"linear\"")
+      continue;
+    core::OleoParams p = good;
+    // Set the field the row names through the description itself (a visitor that writes).
+    struct Setter {
+      const std::string& key;
+      double value;
+      void number(const core::Param& q, double& x) const {
+        if (q.key == key) x = value;
+      }
+      void integer(const core::Param&, int&) const {}
+      void flag(const core::Param&, bool&) const {}
+      template <class E, class N>
+      void choice(const core::Param&, E&, const N&) const {}
+      template <class F>
+      void when(bool, std::string_view, F&& more) const {
+        more();
+      }
+    } set{r.key, *r.rule.outside_value()};
+    describe(set, p);
+    const auto e = core::validate(p);
+    ASSERT_TRUE(e.has_value()) << r.key;
+    EXPECT_EQ(e->rfind(r.key + " = ", 0), 0u) << *e;
+    ++checked;
+  }
+  EXPECT_GE(checked, 12);
+  core::OleoParams hot = good;
+  hot.polytropic_exponent = 1.5;  // accepted by the reader before, refused by validate()
+  EXPECT_EQ(core::validate(hot), "polytropic_exponent = 1.5: must be in [1, 1.4]");
+  core::OleoParams linear = good;
+  linear.spring_model = core::OleoSpringModel::linear;
+  linear.linear_stiffness_n_m = 0.0;
+  EXPECT_EQ(core::validate(linear), "linear_stiffness_n_m = 0: must be in (0, 1e+10]");
+}
+
+}  // namespace
+}  // namespace dicamp::campaign
