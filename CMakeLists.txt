@@ -139,6 +139,10 @@ if(DICAMP_BUILD_TESTS)
     endforeach()
   endforeach()
   file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test_tmp)
+  # The layout rule (no file over 500 lines, no function over 80, without a written reason):
+  # scripts/check_sizes lists each breach as file:line.
+  add_test(NAME unit.layout_sizes COMMAND ${CMAKE_SOURCE_DIR}/scripts/check_sizes ${CMAKE_SOURCE_DIR})
+  set_tests_properties(unit.layout_sizes PROPERTIES LABELS unit)
   # The cluster tier: a one-machine Slurm running the scripts/ examples (tests/cluster,
   # ~25 s). Release builds only; skipped (exit 77) where Slurm is missing or cannot start.
   if(CMAKE_BUILD_TYPE STREQUAL "Release")
