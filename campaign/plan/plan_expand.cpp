@@ -1,0 +1,238 @@
+// Expanding a campaign's phases and axes into its combinations, and each combination into a
+// resolved case: same parameters, same id, one case whose weight sums theirs.
+#include "campaign/plan/planner.hpp"
+
+#include <algorithm>
+#include <filesystem>
+
+#include "campaign/io/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/simulation.hpp"
+
+namespace fs = std::filesystem;
+
+namespace dicamp::campaign::plan_detail {
+
+bool holds(const Condition& c, const std::vector<int>& chosen, std::size_t phase) {
+  const int v = c.axis < 0 ? static_cast<int>(phase) : chosen[static_cast<std::size_t>(c.axis)];
+  return std::find(c.levels.begin(), c.levels.end(), v) != c.levels.end();
+}
+
+// Counts the combinations that expand() would resolve; false as soon as there are more than
+// kMaxCombinations (the count itself is cheap: no case is resolved).
+bool Planner::count(std::size_t axis, std::vector<int>& chosen, std::size_t phase,
+                    std::size_t& n) const {
+  if (axis == axes_.size()) return ++n <= kMaxCombinations;
+  const Axis& ax = axes_[axis];
+  const bool active = std::all_of(ax.when.begin(), ax.when.end(),
+                                  [&](const Condition& c) { return holds(c, chosen, phase); });
+  bool ok = true;
+  if (!active) {
+    chosen[axis] = -1;
+    ok = count(axis + 1, chosen, phase, n);
+  } else {
+    for (std::size_t l = 0; ok && l < ax.levels.size(); ++l) {
+      if (ax.levels[l].p == 0.0) continue;
+      chosen[axis] = static_cast<int>(l);
+      ok = count(axis + 1, chosen, phase, n);
+    }
+  }
+  chosen[axis] = -1;
+  return ok;
+}
+
+void Planner::expand(std::size_t axis, std::vector<int>& chosen, double p, std::size_t phase) {
+  if (axis == axes_.size()) {
+    resolve(chosen, p, phase);
+    return;
+  }
+  const Axis& ax = axes_[axis];
+  const bool active = std::all_of(ax.when.begin(), ax.when.end(),
+                                  [&](const Condition& c) { return holds(c, chosen, phase); });
+  if (!active) {
+    chosen[axis] = -1;
+    expand(axis + 1, chosen, p, phase);
+    return;
+  }
+  for (std::size_t l = 0; l < ax.levels.size(); ++l) {
+    if (ax.levels[l].p == 0.0) continue;  // never occurs: no case
+    chosen[axis] = static_cast<int>(l);
+    plan_.axes[axis].active++;
+    expand(axis + 1, chosen, p * ax.levels[l].p, phase);
+  }
+  chosen[axis] = -1;
+}
+
+Combination Planner::combine(const std::vector<int>& chosen, std::size_t phase) const {
+  Combination k{*template_, {}, {}, {}, {}};
+  auto apply_all = [&](const std::vector<Override>& list) {
+    for (const Override& o : list) {
+      k.applied.push_back(&o);
+      if (auto it = k.origins.find(o.target); it != k.origins.end())
+        fail_at(path_, o.origin, "contradicts " + it->second.display + " (line " +
+                                     std::to_string(it->second.line) + "): both set " + o.target +
+                                     " in one case; make their conditions exclusive");
+      k.origins[o.target] = o.origin;
+      if (o.file == 1 && !k.air) k.air = base_aircraft_;
+      if (o.file == 2 && !k.ship) k.ship = base_ship_;
+      apply_override(path_, o.file == 0 ? k.cas : o.file == 1 ? *k.air : *k.ship, o);
+    }
+  };
+  apply_all(phases_[phase].overrides);
+  for (std::size_t a = 0; a < axes_.size(); ++a)
+    if (chosen[a] >= 0) apply_all(axes_[a].levels[static_cast<std::size_t>(chosen[a])].overrides);
+  return k;
+}
+
+// The case's id: its [case] with the aircraft and ship files replaced by their checksums and
+// without its name, hashed with the campaign seed and the model revision. Leaves k.cas so.
+std::uint64_t Planner::case_id(Combination& k, const std::string& air_text,
+                               const std::string& ship_text) const {
+  toml::table& c = *k.cas["case"].as_table();
+  c.insert_or_assign("aircraft", k.air ? bytes_checksum(air_text) : base_aircraft_hash_);
+  c.insert_or_assign("ship", k.ship ? bytes_checksum(ship_text) : base_ship_hash_);
+  c.erase("name");
+  return fnv1a64("seed=" + std::to_string(plan_.seed) + "\nmodel_revision=" +
+                     std::to_string(core::kModelRevision) + "\n",
+                 fnv1a64(serialize(k.cas)));
+}
+
+// Adds a combination to the case of the same id if there is one already.
+bool Planner::merge_into_known(const std::string& id_hex, double weight, const std::string& phase_name) {
+  auto it = by_id_.find(id_hex);
+  if (it == by_id_.end()) return false;
+  PlannedCase& pc = plan_.cases[it->second];
+  pc.weight += weight;
+  pc.exposure_s_per_cycle += weight;
+  pc.combinations++;
+  if (("+" + pc.phases + "+").find("+" + phase_name + "+") == std::string::npos) pc.phases += "+" + phase_name;
+  return true;
+}
+
+void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phase) {
+  Combination k = combine(chosen, phase);
+  const std::string air_text = k.air ? serialize(*k.air) : std::string();
+  const std::string ship_text = k.ship ? serialize(*k.ship) : std::string();
+  toml::table& c = *k.cas["case"].as_table();
+  const toml::node* original_air = c.get("aircraft");
+  const toml::node* original_ship = c.get("ship");
+  const std::string air_rel = original_air->value<std::string>().value_or("");
+  const std::string ship_rel = original_ship->value<std::string>().value_or("");
+  const std::uint64_t id = case_id(k, air_text, ship_text);
+  const std::string id_hex = hex16(id);
+  const std::uint64_t wave_seed = derive_wave_seed(plan_.seed, id);
+  const Phase& ph = phases_[phase];
+  const double weight = p * ph.time_s;  // normalised by the total phase time at the end
+  plan_.phases[phase].p_sum += p;
+  plan_.phases[phase].combinations++;
+  plan_.combinations++;
+  if (merge_into_known(id_hex, weight, ph.name)) return;
+
+  c.insert_or_assign("name", plan_.name + "/" + id_hex);
+  c.insert_or_assign("seed", static_cast<std::int64_t>(wave_seed));
+  c.insert_or_assign("aircraft", k.air ? std::string(kAircraftPlaceholder) : air_rel);
+  c.insert_or_assign("ship", k.ship ? std::string(kShipPlaceholder) : ship_rel);
+  PlannedCase pc;
+  pc.id = id_hex;
+  pc.wave_seed = wave_seed;
+  pc.weight = weight;
+  pc.exposure_s_per_cycle = weight;
+  pc.combinations = 1;
+  pc.phases = ph.name;
+  for (std::size_t a = 0; a < axes_.size(); ++a)
+    pc.levels.push_back(chosen[a] < 0 ? "-" : axes_[a].levels[static_cast<std::size_t>(chosen[a])].name);
+  pc.duration_s = c["duration_s"].value<double>().value_or(0.0);
+  pc.ramp_s = c["ramp_s"].value<double>().value_or(20.0);
+  pc.case_text = serialize(k.cas);
+  auto intern = [&](const std::string& text) {
+    auto [it, fresh] = file_index_.emplace(text, static_cast<int>(plan_.resolved_files.size()));
+    if (fresh) plan_.resolved_files.push_back(text);
+    return it->second;
+  };
+  if (k.air) pc.aircraft_text = intern(air_text);
+  if (k.ship) pc.ship_text = intern(ship_text);
+  validate_covering(pc, k, chosen, phase, air_text, ship_text);
+  by_id_.emplace(id_hex, plan_.cases.size());
+  plan_.cases.push_back(std::move(pc));
+}
+
+// Validate a covering set: the first case of every phase and of every level.
+void Planner::validate_covering(const PlannedCase& pc, const Combination& k, const std::vector<int>& chosen,
+                                std::size_t phase, const std::string& air_text,
+                                const std::string& ship_text) {
+  bool fresh = !phase_validated_[phase];
+  for (std::size_t a = 0; a < axes_.size(); ++a)
+    if (chosen[a] >= 0 && !level_validated_[a][static_cast<std::size_t>(chosen[a])]) fresh = true;
+  if (options_.validate && fresh) {
+    validate_case(pc.case_text, air_text, ship_text, k.origins);
+    phase_validated_[phase] = true;
+    for (std::size_t a = 0; a < axes_.size(); ++a)
+      if (chosen[a] >= 0) level_validated_[a][static_cast<std::size_t>(chosen[a])] = true;
+  }
+  if (options_.validate && !template_checked_) {
+    validate_template_values(k.applied, air_text, ship_text);
+    template_checked_ = true;
+  }
+}
+
+// The plan's phases (with their time shares) and axes as read; returns the total phase time.
+double Planner::summarise_phases_and_axes() {
+  double total_time = 0.0;
+  for (const auto& ph : phases_) {
+    total_time += ph.time_s;
+    plan_.phases.push_back({ph.name, ph.time_s, 0.0, 0.0, 0});
+  }
+  for (auto& ph : plan_.phases) ph.share = ph.time_s / total_time;
+  for (const auto& ax : axes_) {
+    PlannedAxis pa;
+    pa.name = ax.name;
+    for (const auto& l : ax.levels) {
+      pa.levels.push_back(l.name);
+      pa.p.push_back(l.p);
+    }
+    pa.when = ax.when_text;
+    plan_.axes.push_back(std::move(pa));
+    level_validated_.emplace_back(ax.levels.size(), false);
+  }
+  phase_validated_.assign(phases_.size(), false);
+  return total_time;
+}
+
+void Planner::check_combination_count() const {
+  std::vector<int> chosen(axes_.size(), -1);
+  std::size_t n = 0;
+  for (std::size_t ph = 0; ph < phases_.size(); ++ph)
+    if (!count(0, chosen, ph, n))
+      throw InputError(path_ + ":" + std::to_string(axes_.empty() ? 1 : axes_.back().line) + ": axis[" +
+                       std::to_string(axes_.size() - 1) + "]: the phases and axes multiply to more than " +
+                       std::to_string(kMaxCombinations) + " combinations (split the campaign)");
+}
+
+CampaignPlan Planner::run() {
+  plan_.path = std::filesystem::absolute(path_).lexically_normal().string();  // the store records it; post re-plans from it
+  plan_.config_text = read_input_file(path_);
+  plan_.config_hash = bytes_checksum(plan_.config_text);
+  const fs::path p(path_);
+  plan_.case_virtual_path = (p.parent_path() / (p.stem().string() + ".case.toml")).string();
+  const TomlDocument doc = TomlDocument::parse_string(plan_.config_text, path_);
+  raw_ = toml::parse(plan_.config_text, path_);
+  const TomlTableReader root = doc.root();
+  read_header(root);
+  read_template(root);
+  read_phases(root);
+  read_axes(root);
+  root.finish();
+
+  const double total_time = summarise_phases_and_axes();
+  check_combination_count();
+  std::vector<int> chosen(axes_.size(), -1);
+  for (std::size_t ph = 0; ph < phases_.size(); ++ph) expand(0, chosen, 1.0, ph);
+  for (auto& c : plan_.cases) {
+    c.weight /= total_time;  // (product of p) x time share
+  }
+  std::sort(plan_.cases.begin(), plan_.cases.end(),
+            [](const PlannedCase& a, const PlannedCase& b) { return a.id < b.id; });
+  return std::move(plan_);
+}
+
+}  // namespace dicamp::campaign::plan_detail
