@@ -5,7 +5,7 @@
 //
 // Both programs use x forward, y to PORT, z UP and give the wave direction as the direction
 // the waves travel TO (beta, measured from +x towards +y). The conversion, derived in
-// rao_formats.cpp, is:
+// rao_convention.cpp, is:
 //   heading = 180 deg - beta (mod 360);
 //   surge, roll unchanged; sway, heave, pitch, yaw sign-reversed (axes turned 180 deg about x);
 //   WAMIT: rotations divided by ULEN (file is per A/ULEN); phase convention e^{+i omega t} as ours;
