@@ -1,6 +1,7 @@
 // One HDF5 identifier owned by RAII (closed with its own H5*close on scope exit): the small
-// layer the campaign's HDF5 readers and writers (h5_io.cpp, rao_formats.cpp) share. Include it
-// only where <hdf5.h> is included: the rest of dicamp does not see the HDF5 C API.
+// layer the campaign's HDF5 readers and writers (h5_writer.cpp, h5_reader.cpp,
+// rao_capytaine.cpp) share. Include it only where <hdf5.h> is included: the rest of dicamp does
+// not see the HDF5 C API.
 #pragma once
 
 #include <hdf5.h>
