@@ -10,6 +10,7 @@
 #include <filesystem>
 
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/io/sqlite_support.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "core/error.hpp"
 
@@ -25,108 +26,9 @@ struct CampaignStore::Db {
   }
 };
 
+using namespace store_detail;
+
 namespace {
-
-std::int64_t mtime_ns(const struct stat& st) {
-  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-}
-
-std::string now_iso() {
-  const auto t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char buf[32];
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
-
-// SQLite's message, with the OS reason of a failed file operation ("disk I/O error, File too
-// large"; "database or disk is full, No space left on device"). sqlite3_system_errno() reads
-// errno only after SQLite's clean-up calls, so `os_errno` (errno right after the failing call,
-// cleared before it) is the fallback.
-std::string sqlite_reason(sqlite3* db, int os_errno) {
-  if (!db) return "out of memory";
-  std::string m = sqlite3_errmsg(db);
-  switch (sqlite3_errcode(db) & 0xff) {
-    case SQLITE_IOERR:
-    case SQLITE_FULL:
-    case SQLITE_CANTOPEN:
-    case SQLITE_READONLY: {
-      const int err = sqlite3_system_errno(db) ? sqlite3_system_errno(db) : os_errno;
-      if (err) m += std::string(", ") + std::strerror(err);
-      break;
-    }
-    default:
-      break;
-  }
-  return m;
-}
-
-[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what, int os_errno = 0) {
-  throw RunError(path + ": " + what + " (SQLite: " + sqlite_reason(db, os_errno) + ")");
-}
-
-class Stmt {
- public:
-  Stmt(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) fail(db, path, std::string("prepare ") + sql);
-  }
-  ~Stmt() { sqlite3_finalize(s_); }
-  Stmt& bind(int i, const std::string& v) {
-    sqlite3_bind_text(s_, i, v.c_str(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
-    return *this;
-  }
-  Stmt& bind(int i, double v) {
-    sqlite3_bind_double(s_, i, v);
-    return *this;
-  }
-  Stmt& bind(int i, std::int64_t v) {
-    sqlite3_bind_int64(s_, i, v);
-    return *this;
-  }
-  bool step() {
-    errno = 0;
-    const int rc = sqlite3_step(s_);
-    if (rc == SQLITE_ROW) return true;
-    if (rc == SQLITE_DONE) return false;
-    fail(db_, path_, "step", errno);
-  }
-  void reset() {
-    sqlite3_reset(s_);
-    sqlite3_clear_bindings(s_);
-  }
-  std::string text(int c) const {
-    const auto* p = sqlite3_column_text(s_, c);
-    return p ? reinterpret_cast<const char*>(p) : "";
-  }
-  double real(int c) const { return sqlite3_column_double(s_, c); }
-  std::int64_t integer(int c) const { return sqlite3_column_int64(s_, c); }
-
- private:
-  sqlite3* db_;
-  const std::string& path_;
-  sqlite3_stmt* s_ = nullptr;
-};
-
-// `what` names the operation in the error message (default: the SQL itself).
-void exec(sqlite3* db, const std::string& path, const char* sql, const char* what = nullptr) {
-  errno = 0;
-  if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK) fail(db, path, what ? what : sql, errno);
-}
-
-// BEGIN IMMEDIATE ... COMMIT, rolled back if the body or the COMMIT fails (after a failed
-// COMMIT, e.g. SQLITE_FULL, the transaction may still be open: every later BEGIN would fail).
-template <class F>
-void transaction(sqlite3* db, const std::string& path, F&& body) {
-  exec(db, path, "BEGIN IMMEDIATE");
-  try {
-    body();
-    exec(db, path, "COMMIT");
-  } catch (...) {
-    if (!sqlite3_get_autocommit(db)) sqlite3_exec(db, "ROLLBACK", nullptr, nullptr, nullptr);
-    throw;
-  }
-}
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS campaign (
@@ -152,26 +54,6 @@ CREATE TABLE IF NOT EXISTS runs (
 }  // namespace
 
 bool CampaignStore::exists(const std::string& dir) { return fs::exists(fs::path(dir) / "campaign.sqlite"); }
-
-namespace {
-
-// A URI for sqlite3_open_v2 with SQLITE_OPEN_URI: the path percent-encoded where URI syntax
-// would read it differently.
-std::string file_uri(const std::string& path, const char* query) {
-  std::string out = "file:";
-  for (const unsigned char c : path) {
-    if (c == '%' || c == '?' || c == '#' || c < 0x20) {
-      char buf[4];
-      std::snprintf(buf, sizeof buf, "%%%02X", c);
-      out += buf;
-    } else {
-      out += static_cast<char>(c);
-    }
-  }
-  return out + query;
-}
-
-}  // namespace
 
 void CampaignStore::open_read_only(const std::string& dir) {
   const std::string wal = db_->path + "-wal";
