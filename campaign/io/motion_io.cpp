@@ -65,26 +65,35 @@ void check_range(const CsvTable& t, std::size_t r, const UnitColumn& c, const Ru
   if (!rule.allows(v)) fail_row(t, r, c.name, v, rule.describe());
 }
 
-}  // namespace
-
-core::RaoTable read_rao_csv(const std::string& path) {
-  const CsvTable t = read_numeric_csv(path);
-  const UnitColumn w = find_with_unit(t, "omega", {{"rad_s", 1.0}}, true);
-  const UnitColumn h = find_with_unit(t, "heading", {{"deg", kDeg}}, true);
-  const UnitColumn s = find_with_unit(t, "speed", {{"kn", core::kKnot}, {"m_s", 1.0}}, false);
+// The columns of an RAO CSV (motion_io.hpp): omega, heading, optional speed, and per
+// degree of freedom its amplitude and phase.
+struct RaoColumns {
+  UnitColumn w, h, s;
   std::array<UnitColumn, 6> amp, ph;
+};
+
+RaoColumns find_rao_columns(const CsvTable& t) {
+  RaoColumns c;
+  c.w = find_with_unit(t, "omega", {{"rad_s", 1.0}}, true);
+  c.h = find_with_unit(t, "heading", {{"deg", kDeg}}, true);
+  c.s = find_with_unit(t, "speed", {{"kn", core::kKnot}, {"m_s", 1.0}}, false);
   for (int d = 0; d < 6; ++d) {
     const std::string dof = core::kDofNames[d];
-    amp[d] = d < 3 ? find_with_unit(t, dof + "_amp", {{"m_per_m", 1.0}}, true)
-                   : find_with_unit(t, dof + "_amp", {{"deg_per_m", kDeg}, {"rad_per_m", 1.0}}, true);
-    ph[d] = find_with_unit(t, dof + "_phase", {{"deg", kDeg}, {"rad", 1.0}}, true);
+    c.amp[d] = d < 3 ? find_with_unit(t, dof + "_amp", {{"m_per_m", 1.0}}, true)
+                     : find_with_unit(t, dof + "_amp", {{"deg_per_m", kDeg}, {"rad_per_m", 1.0}}, true);
+    c.ph[d] = find_with_unit(t, dof + "_phase", {{"deg", kDeg}, {"rad", 1.0}}, true);
   }
-  if (t.rows.empty()) fail_header(t, "no data rows");
+  return c;
+}
 
-  // Rows grouped by (speed, heading); omega strictly increasing within a group.
-  using Key = std::pair<double, double>;
-  std::map<Key, std::vector<std::size_t>> groups;
-  std::vector<double> omegas;
+// Rows grouped by (speed, heading); omega strictly increasing within a group.
+using RaoGroups = std::map<std::pair<double, double>, std::vector<std::size_t>>;
+
+RaoGroups group_rao_rows(const CsvTable& t, const RaoColumns& c) {
+  const UnitColumn &w = c.w, &h = c.h, &s = c.s;
+  const auto& amp = c.amp;
+  const auto& ph = c.ph;
+  RaoGroups groups;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
     const double omega = row[w.index];
@@ -106,7 +115,15 @@ core::RaoTable read_rao_csv(const std::string& path) {
                    std::to_string(t.rows[g.back()][w.index]) + ")");
     g.push_back(r);
   }
+  return groups;
+}
 
+// The table's axes (sorted speeds and headings, the first group's frequencies) and values; the
+// groups must form a full grid with the same frequencies.
+core::RaoTable fill_rao_table(const CsvTable& t, const RaoColumns& c, const RaoGroups& groups) {
+  const UnitColumn& w = c.w;
+  const auto& amp = c.amp;
+  const auto& ph = c.ph;
   core::RaoTable tab;
   for (const auto& [key, rows] : groups) {
     if (std::find(tab.speed.begin(), tab.speed.end(), key.first) == tab.speed.end())
@@ -146,6 +163,17 @@ core::RaoTable read_rao_csv(const std::string& path) {
     }
   }
   tab.starboard_only = true;
+  return tab;
+}
+
+}  // namespace
+
+core::RaoTable read_rao_csv(const std::string& path) {
+  const CsvTable t = read_numeric_csv(path);
+  const RaoColumns c = find_rao_columns(t);
+  if (t.rows.empty()) fail_header(t, "no data rows");
+  const RaoGroups groups = group_rao_rows(t, c);
+  core::RaoTable tab = fill_rao_table(t, c, groups);
   if (auto e = core::validate(tab)) throw InputError(path + ": " + *e);
   return tab;
 }
