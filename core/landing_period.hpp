@@ -1,4 +1,4 @@
-// Landing-period designator (001_eaf14c20826f4f4e.txt, "LPD" / energy index).
+// Landing-period designator ([FERRIER12], "LPD" / energy index).
 //
 // The index dicamp defines (README "Landing-period index"): for each deck-motion quantity x with
 // limit L and mean zero-crossing frequency w = std(dx/dt) / std(x) over the record,

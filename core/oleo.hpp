@@ -1,6 +1,6 @@
 // Landing-gear shock strut (oleo): gas or linear spring with an extension stop, a bottoming
 // stop and extra stiffness stages; multistage compression/extension damping with relief valves;
-// seal and bearing friction. Source: the Dynaface paper (shared/reference/000_*, "suspension
+// seal and bearing friction. Source: the Dynaface paper ([DYNAFACE], "suspension
 // model"): ideal-gas compression, stiff linear extension, cubic transition, multistage damping
 // whose breakpoints move with the transmitted force, friction
 //   F_f = sign(v) F_fmax (1 - exp(-alpha |v|)),  F_fmax = F_seal + mu F_N.

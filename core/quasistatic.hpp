@@ -1,5 +1,5 @@
 // Quasi-static dynamic-interface check: the aircraft treated as a rigid extension of the ship
-// (001_eaf14c20826f4f4e.txt, "Aircraft/Ship Interface Simulation (DI)", eqs 4-15). Per sample of
+// ([FERRIER12], "Aircraft/Ship Interface Simulation (DI)", eqs 4-15). Per sample of
 // the ship motion it forms the load at the CG (gravity + inertia + wind), and tells how close that
 // load is to turning the aircraft over, pitching it back about the main gear, or sliding it.
 //

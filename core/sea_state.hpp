@@ -1,5 +1,5 @@
 // Sea-state tables. The built-in table is Table 1 of the probe-fatigue reference study
-// (002_bd756fbd0791414c.txt): significant wave height (mean of the sea state), modal period
+// ([PROBE]): significant wave height (mean of the sea state), modal period
 // (most probable value) and wind speed, for sea states 0-1 to 5.
 #pragma once
 

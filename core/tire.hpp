@@ -1,4 +1,4 @@
-// Tire model for the dynamic interface (000_fdd086fde935aa02.txt, "Tire forces"):
+// Tire model for the dynamic interface ([DYNAFACE], "Tire forces"):
 // multistage cubic vertical stiffness with linear damping; longitudinal and lateral stiffness
 // with contact-point tracking; sliding when the horizontal resultant reaches the friction limit;
 // lift-off releases the residual deformation and touchdown starts from none; brakes on =

@@ -243,7 +243,7 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
                       {"case", spec.path},
                       {"aircraft", spec.aircraft->name},
                       {"ship", spec.ship.name},
-                      {"method", "quasi-static DI check (001_eaf14c20826f4f4e.txt eqs 4-15)"},
+                      {"method", "quasi-static DI check ([FERRIER12] eqs 4-15)"},
                       {"wind_speed_kn", core::number_text(wind_kn)},
                       {"wind_dir_deg", core::number_text(wind_dir_deg)},
                       {"drag_coefficient", core::number_text(params.drag_coefficient)},

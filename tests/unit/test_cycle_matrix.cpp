@@ -2,7 +2,7 @@
 // (postproc/cycle_matrix.hpp).
 //
 // Reference values: the ASTM E1049-85 Fig. 6 cycles (see test_rainflow.cpp) binned by hand;
-// exposure numbers from the probe-fatigue reference paper (shared/reference/002_*.txt): 10,000 s
+// exposure numbers from the probe-fatigue reference paper ([PROBE]): 10,000 s
 // records, 480 embarked cycles a year, 12,000 over the design life, 2.5-minute phases (Table 3).
 // Tolerance: bin counts of halves and ones are exact in binary; scaled counts are compared to
 // 4 ulp (EXPECT_DOUBLE_EQ) or 1e-14 relative, because each multiply or divide rounds once.

@@ -2,7 +2,7 @@
 // (postproc/fatigue.hpp).
 //
 // Reference values are hand calculations from the formulas of the probe-fatigue reference paper
-// (shared/reference/002_*.txt: eq. 6 hotspot stress, eq. 7 Soderberg, eq. 8 Miner, eq. 9 life)
+// ([PROBE]: eq. 6 hotspot stress, eq. 7 Soderberg, eq. 8 Miner, eq. 9 life)
 // and the textbook Goodman and Gerber relations (Shigley's Mechanical Engineering Design,
 // ch. 6): sigma_e = sigma_a / (1 - sigma_m / sigma_u) and sigma_a / (1 - (sigma_m / sigma_u)^2).
 // Tolerances: 1e-12 relative for results that go through pow() (a few ulp per call, summed over

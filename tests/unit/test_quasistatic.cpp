@@ -1,4 +1,4 @@
-// Quasi-static DI check (core/quasistatic.hpp; 001_eaf14c20826f4f4e.txt eqs 4-15).
+// Quasi-static DI check (core/quasistatic.hpp; [FERRIER12] eqs 4-15).
 //
 // Test geometry T (tricycle), deck axes from the CG's foot point, x forward, y starboard:
 //   nose (2.0, 0.0), main_left (-0.4, -1.8), main_right (-0.4, 1.8); CG height h = 1.6 m;

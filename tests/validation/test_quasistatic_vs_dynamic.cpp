@@ -1,4 +1,4 @@
-// The quasi-static DI check (001_eaf14c20826f4f4e.txt eqs 4-15, core/quasistatic.hpp) against the
+// The quasi-static DI check ([FERRIER12] eqs 4-15, core/quasistatic.hpp) against the
 // dynamic model on the same ship motion:
 // - sea state 3: the quasi-static and dynamic turnover margins agree within 10%;
 // - unsecured, brakes on, rising sea state: the dynamic slide appears where the quasi-static
