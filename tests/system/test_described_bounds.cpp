@@ -185,8 +185,10 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
         "heading_deg = 0.0\n\n[[axis]]\nname = \"bad\"\nkey = \"" + r.override_key + "\"\n"
         "values = [" + value + "]\np = [1.0]\n";
     write_text(d + "/c.toml", campaign);
-    const int values_line = 20;
-    ASSERT_EQ(lines_of(campaign)[values_line - 1].rfind("values = ", 0), 0u);
+    const auto campaign_lines = lines_of(campaign);
+    int values_line = 0;
+    while (campaign_lines[static_cast<std::size_t>(values_line)].rfind("values = ", 0) != 0) ++values_line;
+    ++values_line;  // 1-based
     const auto res = run_dicamp("plan '" + d + "/c.toml'");
     const std::string where = r.override_key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;

@@ -20,12 +20,11 @@
 namespace dicamp::campaign {
 namespace {
 
-// Keys that are dimensionless by name (a ratio, an exponent, a count, a shape factor) or a
-// choice; every other key must carry its unit as suffix.
+// Numeric keys that are dimensionless by name (a ratio, an exponent, a count, a seed, a shape
+// factor); every other number must carry its unit as suffix (choices and flags have none).
 const std::set<std::string> kDimensionless{
-    "spring", "polytropic_exponent", "bearing_friction_coeff", "exponent", "rolling_resistance",
-    "spectrum", "gamma", "sigma_a", "sigma_b", "spreading_s", "components", "binning",
-    "integrator", "rel_tol", "max_steps", "station_model"};
+    "polytropic_exponent", "bearing_friction_coeff", "exponent", "rolling_resistance",
+    "gamma", "sigma_a", "sigma_b", "spreading_s", "components", "rel_tol", "max_steps", "seed", "thrust_fraction"};
 // Keys whose unit depends on another key, stated in their doc line instead.
 const std::set<std::string> kUnitInDoc{
     "coefficient",  // N / (m/s)^exponent
@@ -41,13 +40,17 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_FALSE(r.key.empty()) << where;
     EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
     const bool unit_named = !unit_of_key(r.key).empty();
-    EXPECT_TRUE(unit_named || kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
+    const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag;
+    EXPECT_TRUE(unit_named || unitless_kind || kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
         << where << ": no unit suffix and not dimensionless by name";
     EXPECT_FALSE(unit_named && kDimensionless.count(r.key)) << where << ": listed dimensionless";
     EXPECT_TRUE(r.required || !r.default_text.empty()) << where << ": neither required nor a default";
-    if (r.kind == ParamKind::number || r.kind == ParamKind::integer)
+    if (r.kind == ParamKind::number || r.kind == ParamKind::integer) {
       EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
-    if (r.kind == ParamKind::choice) EXPECT_FALSE(r.choices.empty()) << where;
+    }
+    if (r.kind == ParamKind::choice) {
+      EXPECT_FALSE(r.choices.empty()) << where;
+    }
     EXPECT_GT(r.doc.size(), 8u) << where << ": no doc line";
     EXPECT_EQ(r.doc.find('\n'), std::string::npos) << where << ": doc is one line";
     EXPECT_FALSE(r.override_key.empty()) << where;
@@ -91,6 +94,24 @@ TEST(ParamDescriptions, TheCommittedReferenceIsTheGeneratedOne) {
 
 // validate() reads the same descriptions: every described number of the strut set outside its
 // rule is refused, naming that key, without a file.
+// Sets the one field a row names, through the description itself (a visitor that writes).
+struct Setter {
+  const std::string& key;
+  double value;
+  void number(const core::Param& q, double& x) const {
+    if (q.key == key) x = value;
+  }
+  template <class Int>
+  void integer(const core::Param&, Int&) const {}
+  void flag(const core::Param&, bool&) const {}
+  template <class E, class N>
+  void choice(const core::Param&, E&, const N&) const {}
+  template <class F>
+  void when(bool, std::string_view, F&& more) const {
+    more();
+  }
+};
+
 TEST(ParamDescriptions, ValidateAppliesTheDescribedRules) {
   const core::OleoParams good = test::sample_oleo();
   ASSERT_EQ(core::validate(good), std::nullopt);
@@ -99,22 +120,7 @@ TEST(ParamDescriptions, ValidateAppliesTheDescribedRules) {
     if (r.table != "[station.oleo]" || r.kind != ParamKind::number || r.condition == "spring = \"linear\"")
       continue;
     core::OleoParams p = good;
-    // Set the field the row names through the description itself (a visitor that writes).
-    struct Setter {
-      const std::string& key;
-      double value;
-      void number(const core::Param& q, double& x) const {
-        if (q.key == key) x = value;
-      }
-      void integer(const core::Param&, int&) const {}
-      void flag(const core::Param&, bool&) const {}
-      template <class E, class N>
-      void choice(const core::Param&, E&, const N&) const {}
-      template <class F>
-      void when(bool, std::string_view, F&& more) const {
-        more();
-      }
-    } set{r.key, *r.rule.outside_value()};
+    Setter set{r.key, *r.rule.outside_value()};
     describe(set, p);
     const auto e = core::validate(p);
     ASSERT_TRUE(e.has_value()) << r.key;
