@@ -13,6 +13,7 @@
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/io/campaign_store.hpp"
 #include "campaign/io/h5_io.hpp"
+#include "campaign/io/result_schema.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 
@@ -22,6 +23,7 @@ namespace dicamp::campaign {
 namespace {
 
 using namespace dicamp::postproc;
+using namespace result_schema;
 
 constexpr std::size_t kReadBlock = 65536;    // turning points read at a time
 constexpr std::size_t kCycleBlock = 4096;    // stress cycles per miner_damage call
@@ -145,11 +147,11 @@ std::vector<CaseFile> cases_from_files(const std::string& dir, PostResult& res) 
   std::vector<CaseFile> listed, out;
   std::error_code ec;
   // cases/ab/<id>.h5, and cases/<id>.h5 of folders written before the subfolders.
-  for (auto it = fs::recursive_directory_iterator(fs::path(dir) / "cases", ec); !ec && it != fs::recursive_directory_iterator();
+  for (auto it = fs::recursive_directory_iterator(fs::path(dir) / kCasesFolder, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec)) {
     const fs::path& p = it->path();
     const std::string name = p.filename().string();
-    if (!it->is_regular_file() || p.extension() != ".h5" || name.find(".tmp-") != std::string::npos) continue;
+    if (!it->is_regular_file() || p.extension() != kExtension || name.find(".tmp-") != std::string::npos) continue;
     listed.push_back({p.stem().string(), p.string(), -1.0, -1.0});
   }
   std::sort(listed.begin(), listed.end(),
@@ -236,9 +238,9 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
   // Check the channels against the first case's stored channels.
   {
     H5Reader first(files.front().file);
-    const std::vector<std::string> tp = first.exists("/turning_points") ? first.list("/turning_points")
+    const std::vector<std::string> tp = first.exists(kTurningPoints.path) ? first.list(kTurningPoints.path)
                                                                         : std::vector<std::string>{};
-    const std::vector<std::string> summary = first.read_strings("/summary/channel");
+    const std::vector<std::string> summary = first.read_strings(kSummaryChannel.path);
     auto need_tp = [&](const std::string& ch, const std::string& where) {
       if (std::find(tp.begin(), tp.end(), ch) == tp.end())
         throw InputError(where + " = \"" + ch + "\": unknown channel (" + files.front().file +
@@ -254,7 +256,8 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
     for (const auto& p : cfg.polars) need_summary(p.channel, p.where);
     for (const auto& e : cfg.envelopes)
       if (!e.channel.empty()) need_summary(e.channel, e.where);
-    if (res.campaign.empty() && first.has_attr("/", "campaign")) res.campaign = first.attr_string("/", "campaign");
+    if (res.campaign.empty() && first.has_attr(kCampaign.object, kCampaign.name))
+      res.campaign = first.attr_string(kCampaign.object, kCampaign.name);
   }
 
   // Campaign-level exposure: embarked cycles a year and over the design life, from post.toml,
@@ -263,10 +266,10 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
   for (const CaseFile& f : files) {
     if (cpy > 0 && dlc > 0) break;
     H5Reader r(f.file);
-    const double w = r.attr_double("/", "weight");
+    const double w = r.attr_double(kWeight.object, kWeight.name);
     if (!(w > 0)) continue;
-    if (!(cpy > 0)) cpy = r.attr_double("/", "cycles_per_year") / w;
-    if (!(dlc > 0)) dlc = r.attr_double("/", "cycles_design_life") / w;
+    if (!(cpy > 0)) cpy = r.attr_double(kCyclesPerYear.object, kCyclesPerYear.name) / w;
+    if (!(dlc > 0)) dlc = r.attr_double(kCyclesDesignLife.object, kCyclesDesignLife.name) / w;
   }
   if (!(cpy > 0) || !(dlc > 0))
     throw InputError(dir + ": no case has a positive weight: cannot derive cycles_per_year and design_life_cycles "
@@ -309,21 +312,21 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
     CaseFacts c;
     c.id = f.id;
     c.file = f.file;
-    c.weight = res.weights_from_plan ? f.weight : r.attr_double("/", "weight");
+    c.weight = res.weights_from_plan ? f.weight : r.attr_double(kWeight.object, kWeight.name);
     res.weight_read += c.weight;
-    c.levels = r.has_attr("/", "levels") ? r.attr_string("/", "levels") : "";
-    c.phases = r.has_attr("/", "phases") ? r.attr_string("/", "phases") : "";
-    const double exposure = res.weights_from_plan ? f.exposure_s_per_cycle : r.attr_double("/", "exposure_s_per_cycle");
-    const double t_end = r.read_doubles("/summary/t_end").at(0);
-    const double from_t = r.exists("/turning_points") && r.has_attr("/turning_points", "from_t_s")
-                              ? r.attr_double("/turning_points", "from_t_s")
+    c.levels = r.has_attr(kLevels.object, kLevels.name) ? r.attr_string(kLevels.object, kLevels.name) : "";
+    c.phases = r.has_attr(kPhases.object, kPhases.name) ? r.attr_string(kPhases.object, kPhases.name) : "";
+    const double exposure = res.weights_from_plan ? f.exposure_s_per_cycle : r.attr_double(kExposure.object, kExposure.name);
+    const double t_end = r.read_doubles(kTEnd.path).at(0);
+    const double from_t = r.exists(kTurningPoints.path) && r.has_attr(kTpFromT.object, kTpFromT.name)
+                              ? r.attr_double(kTpFromT.object, kTpFromT.name)
                               : 0.0;
     const double record_s = t_end - from_t;
     c.repeats_per_year = record_s > 0 ? cpy * exposure / record_s : 0.0;
 
     // Operating point from the resolved case.
     {
-      const TomlDocument doc = TomlDocument::parse_string(r.read_strings("/inputs/case_toml").at(0), f.file + ":/inputs/case_toml");
+      const TomlDocument doc = TomlDocument::parse_string(r.read_strings(kCaseToml.path).at(0), f.file + ":" + kCaseToml.path);
       const TomlTableReader root = doc.root();
       if (const auto m = root.optional_table("motion")) {
         if (m->has("sea_state")) c.sea_state = m->required_string("sea_state");
@@ -333,13 +336,13 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
       }
       if (c.sea_state.empty()) c.sea_state = "-";
     }
-    if (r.exists("/events/name")) c.events = r.read_strings("/events/name");
+    if (r.exists(kEventName.path)) c.events = r.read_strings(kEventName.path);
 
     // Fatigue: one streaming rainflow pass per stored channel, shared by its consumers.
     c.damage_life.assign(cfg.hotspots.size(), 0.0);
     for (const auto& [channel, consumer] : consumers) {
       const auto& use = consumer;  // clang < 16 cannot capture a structured binding in a lambda
-      const std::string path = "/turning_points/" + channel;
+      const std::string path = turning_points(channel);
       if (!r.exists(path)) throw RunError(f.file + ": " + path + ": missing (the first case has it)");
       for (std::size_t k : use.first) {
         std::fill(case_rm[k].counts.begin(), case_rm[k].counts.end(), 0.0);
@@ -348,7 +351,7 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
           std::fill(case_ft[k].counts.begin(), case_ft[k].counts.end(), 0.0);
           case_ft[k].clamped = 0.0;
         }
-        if (res.spectra[k].unit.empty() && r.has_attr(path, "unit")) res.spectra[k].unit = r.attr_string(path, "unit");
+        if (res.spectra[k].unit.empty() && r.has_attr(path, kUnitAttr)) res.spectra[k].unit = r.attr_string(path, kUnitAttr);
       }
       std::vector<CycleMatrixSink> rm_sinks, ft_sinks;
       for (std::size_t k : use.first) {
@@ -397,9 +400,9 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
     // Envelopes and polars: the case's summary statistics and events.
     CaseEnvelopeData ed;
     if (!cfg.polars.empty() || !cfg.envelopes.empty()) {
-      const auto names = r.read_strings("/summary/channel");
-      const auto peak = r.read_doubles("/summary/peak"), mx = r.read_doubles("/summary/max"),
-                 mn = r.read_doubles("/summary/min");
+      const auto names = r.read_strings(kSummaryChannel.path);
+      const auto peak = r.read_doubles(kSummaryPeak.path), mx = r.read_doubles(kSummaryMax.path),
+                 mn = r.read_doubles(kSummaryMin.path);
       auto value_of = [&](const std::string& ch, PeakStatistic st) {
         const auto it = std::find(names.begin(), names.end(), ch);
         if (it == names.end()) return std::numeric_limits<double>::quiet_NaN();
@@ -416,8 +419,8 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
           PolarResult pr;
           pr.name = p.name;
           pr.channel = p.channel;
-          if (r.exists("/summary/unit")) {
-            const auto units = r.read_strings("/summary/unit");
+          if (r.exists(kSummaryUnit.path)) {
+            const auto units = r.read_strings(kSummaryUnit.path);
             const auto it = std::find(names.begin(), names.end(), p.channel);
             if (it != names.end()) pr.unit = units[static_cast<std::size_t>(it - names.begin())];
           }

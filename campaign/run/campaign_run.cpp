@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include "campaign/io/folder_lock.hpp"
+#include "campaign/io/result_schema.hpp"
 #include "campaign/run/dispatcher.hpp"
 #include "campaign/run/run_session.hpp"
 #include "campaign/run/store_recovery.hpp"
@@ -20,7 +21,7 @@ namespace dicamp::campaign {
 namespace run_detail {
 
 void create_output_folder(const std::string& out) {
-  const std::string cases = (fs::path(out) / "cases").string();
+  const std::string cases = (fs::path(out) / result_schema::kCasesFolder).string();
   std::error_code ec;
   fs::create_directories(cases, ec);
   if (ec) throw OutputError(cases + ": cannot create the output folder: " + ec.message());

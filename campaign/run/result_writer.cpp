@@ -9,12 +9,15 @@
 
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/io/h5_io.hpp"
+#include "campaign/io/result_schema.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/run/campaign_run.hpp"
 
 namespace fs = std::filesystem;
 
 namespace dicamp::campaign::run_detail {
+
+using namespace result_schema;
 
 ResultSink::ResultSink(std::vector<int> fatigue, std::vector<int> series, std::vector<Derived> derived,
                        double ramp_s, double gate, const std::atomic<bool>* stop)
@@ -56,7 +59,7 @@ void ResultSink::finish() {
   }
 }
 
-std::string result_rel(const std::string& id) { return "cases/" + id.substr(0, 2) + "/" + id + ".h5"; }
+std::string result_rel(const std::string& id) { return result_file_rel(id); }
 
 std::string result_path(const std::string& out, const std::string& id) {
   return (fs::path(out) / result_rel(id)).string();
@@ -90,7 +93,6 @@ std::uint64_t dataset_digest(const std::string& path, const std::vector<std::str
   for (const auto& s : v) h = fnv1a64(std::string_view(s.c_str(), s.size() + 1), h);
   return h;
 }
-constexpr const char* kDigestGroups[] = {"/inputs", "/summary", "/events", "/limits", "/turning_points", "/timeseries"};
 
 // An H5Writer that keeps the content digest of what it writes.
 class DigestWriter {
@@ -115,6 +117,10 @@ class DigestWriter {
   void set_attr(const std::string& object, const std::string& name, T&& value) {
     h5_.set_attr(object, name, std::forward<T>(value));
   }
+  template <class T>
+  void set_attr(const result_schema::Attr& a, T&& value) {
+    h5_.set_attr(a.object, a.name, std::forward<T>(value));
+  }
   void create_group(const std::string& p) { h5_.create_group(p); }
   std::uint64_t digest() const { return digest_; }
 
@@ -136,25 +142,25 @@ struct ResultContext {
 void write_identity(DigestWriter& h5, const ResultContext& x) {
   const CampaignPlan& plan = x.plan;
   const PlannedCase& c = x.c;
-  h5.set_attr("/", "format", "dicamp case result 1");
-  h5.set_attr("/", "case_id", c.id);
-  h5.set_attr("/", "campaign", plan.name);
-  h5.set_attr("/", "wave_seed", static_cast<std::int64_t>(c.wave_seed));
-  h5.set_attr("/", "weight", c.weight);
-  h5.set_attr("/", "cycles_per_year", c.weight * plan.cycles_per_year);
-  h5.set_attr("/", "cycles_design_life", c.weight * plan.design_life_cycles);
-  h5.set_attr("/", "exposure_s_per_cycle", c.exposure_s_per_cycle);
-  h5.set_attr("/", "phases", c.phases);
-  h5.set_attr("/", "aircraft", x.spec.aircraft->name);
-  h5.set_attr("/", "ship", x.spec.ship.name);
+  h5.set_attr(kFormat, kFormatValue);
+  h5.set_attr(kCaseId, c.id);
+  h5.set_attr(kCampaign, plan.name);
+  h5.set_attr(kWaveSeed, static_cast<std::int64_t>(c.wave_seed));
+  h5.set_attr(kWeight, c.weight);
+  h5.set_attr(kCyclesPerYear, c.weight * plan.cycles_per_year);
+  h5.set_attr(kCyclesDesignLife, c.weight * plan.design_life_cycles);
+  h5.set_attr(kExposure, c.exposure_s_per_cycle);
+  h5.set_attr(kPhases, c.phases);
+  h5.set_attr(kAircraft, x.spec.aircraft->name);
+  h5.set_attr(kShip, x.spec.ship.name);
   std::string levels;
   for (std::size_t a = 0; a < c.levels.size(); ++a) levels += (a ? "," : "") + plan.axes[a].name + "=" + c.levels[a];
-  h5.set_attr("/", "levels", levels);
+  h5.set_attr(kLevels, levels);
 
   // Inputs: the resolved case (and aircraft/ship files when a level changed them).
-  h5.write_strings("/inputs/case_toml", {c.case_text});
-  if (c.aircraft_text >= 0) h5.write_strings("/inputs/aircraft_toml", {plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]});
-  if (c.ship_text >= 0) h5.write_strings("/inputs/ship_toml", {plan.resolved_files[static_cast<std::size_t>(c.ship_text)]});
+  h5.write_strings(kCaseToml.path, {c.case_text});
+  if (c.aircraft_text >= 0) h5.write_strings(kAircraftToml.path, {plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]});
+  if (c.ship_text >= 0) h5.write_strings(kShipToml.path, {plan.resolved_files[static_cast<std::size_t>(c.ship_text)]});
 }
 
 // Summary: one entry per channel, registry order, and how the run ended.
@@ -176,21 +182,21 @@ void write_summary(DigestWriter& h5, const ResultContext& x) {
     tmax[i] = st.t_max;
     count[i] = st.count;
   }
-  h5.write_strings("/summary/channel", names);
-  h5.write_strings("/summary/unit", units);
-  h5.write("/summary/min", mn);
-  h5.write("/summary/max", mx);
-  h5.write("/summary/mean", mean);
-  h5.write("/summary/std", sd);
-  h5.write("/summary/peak", peak);
-  h5.write("/summary/t_min", tmin);
-  h5.write("/summary/t_max", tmax);
-  h5.write("/summary/count", std::span<const std::int64_t>(count));
+  h5.write_strings(kSummaryChannel.path, names);
+  h5.write_strings(kSummaryUnit.path, units);
+  h5.write(kSummaryMin.path, mn);
+  h5.write(kSummaryMax.path, mx);
+  h5.write(kSummaryMean.path, mean);
+  h5.write(kSummaryStd.path, sd);
+  h5.write(kSummaryPeak.path, peak);
+  h5.write(kSummaryTMin.path, tmin);
+  h5.write(kSummaryTMax.path, tmax);
+  h5.write(kSummaryCount.path, std::span<const std::int64_t>(count));
   const auto& in = x.s.integration;
-  h5.write_strings("/summary/termination", {std::string(core::termination_name(in.termination))});
-  h5.write_strings("/summary/reason", {in.reason});
-  h5.write("/summary/t_end", std::vector<double>{in.t_end});
-  h5.write("/summary/steps", std::vector<std::int64_t>{in.steps_accepted, in.steps_rejected, in.rhs_evaluations});
+  h5.write_strings(kTermination.path, {std::string(core::termination_name(in.termination))});
+  h5.write_strings(kReason.path, {in.reason});
+  h5.write(kTEnd.path, std::vector<double>{in.t_end});
+  h5.write(kSteps.path, std::vector<std::int64_t>{in.steps_accepted, in.steps_rejected, in.rhs_evaluations});
 }
 
 void write_events(DigestWriter& h5, const ResultContext& x) {
@@ -201,12 +207,12 @@ void write_events(DigestWriter& h5, const ResultContext& x) {
     ev_t.push_back(e.t);
     ev_detail.push_back(e.detail);
   }
-  h5.create_group("/events");
-  h5.set_attr("/events", "count", ev_t.size());
+  h5.create_group(kEvents.path);
+  h5.set_attr(kEventCount, ev_t.size());
   if (!ev_t.empty()) {
-    h5.write_strings("/events/name", ev_name);
-    h5.write("/events/t", ev_t);
-    h5.write_strings("/events/detail", ev_detail);
+    h5.write_strings(kEventName.path, ev_name);
+    h5.write(kEventT.path, ev_t);
+    h5.write_strings(kEventDetail.path, ev_detail);
   }
 }
 
@@ -224,15 +230,15 @@ void write_limits(DigestWriter& h5, const ResultContext& x) {
       val_max.push_back(st.max);
       exceeded.push_back(st.count > 0 && (st.min < lim.min || st.max > lim.max) ? 1 : 0);
     }
-  h5.create_group("/limits");
-  h5.set_attr("/limits", "count", lim_channel.size());
+  h5.create_group(kLimits.path);
+  h5.set_attr(kLimitCount, lim_channel.size());
   if (!lim_channel.empty()) {
-    h5.write_strings("/limits/channel", lim_channel);
-    h5.write("/limits/min", lim_min);
-    h5.write("/limits/max", lim_max);
-    h5.write("/limits/value_min", val_min);
-    h5.write("/limits/value_max", val_max);
-    h5.write("/limits/exceeded", std::span<const std::int64_t>(exceeded));
+    h5.write_strings(kLimitChannel.path, lim_channel);
+    h5.write(kLimitMin.path, lim_min);
+    h5.write(kLimitMax.path, lim_max);
+    h5.write(kLimitValueMin.path, val_min);
+    h5.write(kLimitValueMax.path, val_max);
+    h5.write(kLimitExceeded.path, std::span<const std::int64_t>(exceeded));
   }
 }
 
@@ -240,25 +246,25 @@ const WriteOptions kCompressed{.compress = true};
 
 void write_turning_points(DigestWriter& h5, const ResultContext& x) {
   const ResultSink& sink = x.sink;
-  h5.create_group("/turning_points");
-  h5.set_attr("/turning_points", "gate", x.plan.fatigue_gate);
-  h5.set_attr("/turning_points", "samples", sink.fatigue_samples_);
-  h5.set_attr("/turning_points", "from_t_s", x.spec.sim.ramp_s);
+  h5.create_group(kTurningPoints.path);
+  h5.set_attr(kTpGate, x.plan.fatigue_gate);
+  h5.set_attr(kTpSamples, sink.fatigue_samples_);
+  h5.set_attr(kTpFromT, x.spec.sim.ramp_s);
   for (std::size_t k = 0; k < sink.fatigue_.size(); ++k) {
-    const std::string p = "/turning_points/" + x.reg[sink.fatigue_[k]].name;
+    const std::string p = turning_points(x.reg[sink.fatigue_[k]].name);
     h5.write(p, sink.tp_[k], {}, sink.tp_[k].size() > 4096 ? kCompressed : WriteOptions{});
-    h5.set_attr(p, "unit", x.reg[sink.fatigue_[k]].unit);
+    h5.set_attr(p, kUnitAttr, x.reg[sink.fatigue_[k]].unit);
   }
   for (std::size_t j = 0; j < sink.derived_.size(); ++j) {
     const DerivedChannel& d = *sink.derived_[j].def;
     const auto& tp = sink.tp_[sink.fatigue_.size() + j];
-    const std::string p = "/turning_points/" + d.name;
+    const std::string p = turning_points(d.name);
     h5.write(p, tp, {}, tp.size() > 4096 ? kCompressed : WriteOptions{});
-    h5.set_attr(p, "unit", d.unit);
+    h5.set_attr(p, kUnitAttr, d.unit);
     std::string formula;
     for (const auto& [ch, f] : d.terms) formula += (formula.empty() ? "" : " + ") + format_factor(f) + " * " + ch;
-    h5.set_attr(p, "derived", formula + " + " + format_factor(d.offset));
-    h5.set_attr(p, "gate", d.gate);
+    h5.set_attr(p, kDerivedAttr, formula + " + " + format_factor(d.offset));
+    h5.set_attr(p, kGateAttr, d.gate);
   }
 }
 
@@ -275,12 +281,12 @@ void pick_samples(DigestWriter& h5, const ResultContext& x, std::vector<std::siz
     for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i;
     return;
   }
-  h5.create_group("/timeseries");
-  h5.set_attr("/timeseries", "peak_window_s", plan.peak_window_s);
+  h5.create_group(kTimeseries.path);
+  h5.set_attr(kPeakWindow, plan.peak_window_s);
   for (std::size_t w = 0; w < peaks.size(); ++w) {
     const auto& st = x.s.stats[static_cast<std::size_t>(peaks[w])];
     const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
-    h5.set_attr("/timeseries", "window_" + std::to_string(w),
+    h5.set_attr(kTimeseries.path, timeseries_window_attr(w),
                 x.reg[peaks[w]].name + " peak at t = " + format_factor(t_peak) + " s");
     for (std::size_t i = 0; i < times.size(); ++i) {
       // Only samples the peak statistics saw: a window of a peak just after the ramp-in
@@ -304,25 +310,25 @@ void write_timeseries(DigestWriter& h5, const ResultContext& x) {
     for (std::size_t i = 0; i < keep.size(); ++i) out[i] = v[keep[i]];
     return out;
   };
-  h5.write("/timeseries/time_s", pick(sink.times_), {}, kCompressed);
-  if (!window.empty()) h5.write("/timeseries/window", std::span<const std::int64_t>(window));
+  h5.write(kTimeseriesTime.path, pick(sink.times_), {}, kCompressed);
+  if (!window.empty()) h5.write(kTimeseriesWindow.path, std::span<const std::int64_t>(window));
   for (std::size_t k = 0; k < sink.series_.size(); ++k) {
-    const std::string p = "/timeseries/" + x.reg[sink.series_[k]].name;
+    const std::string p = timeseries(x.reg[sink.series_[k]].name);
     h5.write(p, pick(sink.series_values_[k]), {}, kCompressed);
-    h5.set_attr(p, "unit", x.reg[sink.series_[k]].unit);
+    h5.set_attr(p, kUnitAttr, x.reg[sink.series_[k]].unit);
   }
 }
 
 // Facts of this particular run (not part of the result: they differ between runs).
 void write_run_facts(DigestWriter& h5, const CampaignPlan& plan, double wall_s) {
-  h5.create_group("/run");
-  h5.set_attr("/run", "wall_s", wall_s);
-  h5.set_attr("/run", "host", host_name());
-  h5.set_attr("/run", "pid", static_cast<std::int64_t>(getpid()));
-  h5.set_attr("/run", "dicamp_version", DICAMP_VERSION);
-  h5.set_attr("/run", "git_commit", DICAMP_GIT_COMMIT);
-  h5.set_attr("/run", "model_revision", static_cast<std::int64_t>(core::kModelRevision));
-  h5.set_attr("/run", "campaign_config_hash", plan.config_hash);
+  h5.create_group(kRun.path);
+  h5.set_attr(kWallS, wall_s);
+  h5.set_attr(kHost, host_name());
+  h5.set_attr(kPid, static_cast<std::int64_t>(getpid()));
+  h5.set_attr(kDicampVersion, DICAMP_VERSION);
+  h5.set_attr(kGitCommit, DICAMP_GIT_COMMIT);
+  h5.set_attr(kModelRevision, static_cast<std::int64_t>(core::kModelRevision));
+  h5.set_attr(kCampaignConfigHash, plan.config_hash);
 }
 
 }  // namespace
@@ -363,7 +369,7 @@ void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c
   write_turning_points(h5, x);
   write_timeseries(h5, x);
   write_run_facts(h5, plan, wall_s);
-  h5.set_attr("/", "content_digest", digest_text(h5.digest()));
+  h5.set_attr(kContentDigest, digest_text(h5.digest()));
 }
 
 }  // namespace dicamp::campaign::run_detail

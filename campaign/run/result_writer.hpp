@@ -1,5 +1,6 @@
 // The result of one case: the sink that collects turning points and time series while the case
-// runs, and the writer of its HDF5 result file (README "HDF5 layout") with its content digest.
+// runs, and the writer of its HDF5 result file (campaign/io/result_schema.hpp, README "HDF5
+// layout") with its content digest.
 #pragma once
 
 #include <atomic>
@@ -59,8 +60,8 @@ void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c
 std::uint64_t content_digest(const H5Reader& r);
 std::string digest_text(std::uint64_t d);
 
-// cases/<first two hex digits>/<id>.h5: 256 folders, so that 100,000 results are ~400 per
-// folder, not 100,000 in one (directory operations on parallel file systems slow with size).
+// The result file of a case, relative to the output folder (result_schema::result_file_rel),
+// and its path.
 std::string result_rel(const std::string& id);
 std::string result_path(const std::string& out, const std::string& id);
 

@@ -9,6 +9,7 @@
 
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/io/h5_io.hpp"
+#include "campaign/io/result_schema.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/run/case_threads.hpp"
 #include "campaign/run/result_writer.hpp"
@@ -18,11 +19,13 @@ namespace fs = std::filesystem;
 namespace dicamp::campaign::run_detail {
 namespace {
 
+using namespace result_schema;
+
 // Removes temporaries a killed run left behind (result files not yet renamed, and the scratch
 // folder that runs before this one kept in the output folder).
 void remove_stale(const std::string& out) {
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(fs::path(out) / "cases", ec); !ec && it != fs::recursive_directory_iterator();
+  for (auto it = fs::recursive_directory_iterator(fs::path(out) / kCasesFolder, ec); !ec && it != fs::recursive_directory_iterator();
        it.increment(ec))
     if (it->path().filename().string().find(".tmp-") != std::string::npos) fs::remove(it->path(), ec);
   fs::remove_all(fs::path(out) / ".scratch", ec);
@@ -36,10 +39,10 @@ std::int64_t iso_seconds(const std::string& iso) {
 
 // The outcome a result file records (termination, error, wall time); throws when unreadable.
 void read_outcome(const H5Reader& h5, CaseOutcome& o) {
-  o.termination = h5.read_strings("/summary/termination").at(0);
+  o.termination = h5.read_strings(kTermination.path).at(0);
   o.ok = o.termination == core::termination_name(core::Termination::completed);
-  if (!o.ok) o.error = h5.read_strings("/summary/reason").at(0);
-  o.wall_s = h5.attr_double("/run", "wall_s");
+  if (!o.ok) o.error = h5.read_strings(kReason.path).at(0);
+  o.wall_s = h5.attr_double(kWallS.object, kWallS.name);
 }
 
 bool is_regular_file(const std::string& f, struct stat& st) { return ::stat(f.c_str(), &st) == 0 && S_ISREG(st.st_mode); }
@@ -83,18 +86,19 @@ std::int64_t adopt_interrupted(CampaignStore& store, const std::string& out) {
 // a complete result (HDF5 readable throughout, its content digest verified) of this very case
 // (case id, resolved inputs and model revision as planned).
 std::string result_file_problem(const H5Reader& h5, const CampaignPlan& plan, const PlannedCase& c) {
-  if (!h5.has_attr("/", "case_id") || h5.attr_string("/", "case_id") != c.id) return "written for another case id";
-  if (!h5.has_attr("/run", "model_revision") || h5.attr_int("/run", "model_revision") != core::kModelRevision)
+  if (!h5.has_attr(kCaseId.object, kCaseId.name) || h5.attr_string(kCaseId.object, kCaseId.name) != c.id) return "written for another case id";
+  if (!h5.has_attr(kModelRevision.object, kModelRevision.name) ||
+      h5.attr_int(kModelRevision.object, kModelRevision.name) != core::kModelRevision)
     return "written by another model revision";
-  if (h5.read_strings("/inputs/case_toml") != std::vector<std::string>{c.case_text}) return "its inputs differ from the plan's";
+  if (h5.read_strings(kCaseToml.path) != std::vector<std::string>{c.case_text}) return "its inputs differ from the plan's";
   auto same_file = [&](const char* p, int idx) {
     if (idx < 0) return !h5.exists(p);
     return h5.exists(p) && h5.read_strings(p) == std::vector<std::string>{plan.resolved_files[static_cast<std::size_t>(idx)]};
   };
-  if (!same_file("/inputs/aircraft_toml", c.aircraft_text) || !same_file("/inputs/ship_toml", c.ship_text))
+  if (!same_file(kAircraftToml.path, c.aircraft_text) || !same_file(kShipToml.path, c.ship_text))
     return "its aircraft or ship inputs differ from the plan's";
-  if (!h5.has_attr("/", "content_digest")) return "it carries no content digest (written before dicamp recorded one)";
-  if (h5.attr_string("/", "content_digest") != digest_text(content_digest(h5))) return "its content fails its digest (damaged)";
+  if (!h5.has_attr(kContentDigest.object, kContentDigest.name)) return "it carries no content digest (written before dicamp recorded one)";
+  if (h5.attr_string(kContentDigest.object, kContentDigest.name) != digest_text(content_digest(h5))) return "its content fails its digest (damaged)";
   return {};
 }
 

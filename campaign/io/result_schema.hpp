@@ -1,0 +1,138 @@
+// The layout of a case result file, <out>/cases/<ab>/<id>.h5 (README "HDF5 layout"): every
+// group, dataset and attribute of it named once, with the unit of its values. The writer
+// (campaign/run/result_writer.cpp) and every reader (post, the run's store recovery) spell the
+// layout through these constants only, so that a renamed or added object is one edit here.
+//
+// Units: "" text (or a name); "1" a dimensionless number; "channel" the unit of the channel the
+// value belongs to (/summary/unit, or the dataset's `unit` attribute); "count", "index" integers.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace dicamp::campaign::result_schema {
+
+// A group or dataset, by its absolute path.
+struct Object {
+  const char* path;
+  const char* unit;
+};
+
+// An attribute: the object it sits on and its name.
+struct Attr {
+  const char* object;
+  const char* name;
+  const char* unit;
+};
+
+// ---- files ------------------------------------------------------------------------------------
+
+inline constexpr const char* kCasesFolder = "cases";  // under the output folder
+inline constexpr const char* kExtension = ".h5";
+
+// cases/<first two hex digits>/<id>.h5: 256 folders, so that 100,000 results are ~400 per
+// folder, not 100,000 in one (directory operations on parallel file systems slow with size).
+inline std::string result_file_rel(const std::string& id) {
+  return std::string(kCasesFolder) + "/" + id.substr(0, 2) + "/" + id + kExtension;
+}
+
+// ---- root attributes: what the case is --------------------------------------------------------
+
+inline constexpr const char* kRoot = "/";
+inline constexpr const char* kFormatValue = "dicamp case result 1";
+inline constexpr Attr kFormat{kRoot, "format", ""};
+inline constexpr Attr kCaseId{kRoot, "case_id", ""};
+inline constexpr Attr kCampaign{kRoot, "campaign", ""};
+inline constexpr Attr kWaveSeed{kRoot, "wave_seed", "1"};
+inline constexpr Attr kWeight{kRoot, "weight", "1"};
+inline constexpr Attr kCyclesPerYear{kRoot, "cycles_per_year", "cycles/year"};        // weight x the campaign's
+inline constexpr Attr kCyclesDesignLife{kRoot, "cycles_design_life", "cycles"};       // weight x the campaign's
+inline constexpr Attr kExposure{kRoot, "exposure_s_per_cycle", "s/cycle"};
+inline constexpr Attr kPhases{kRoot, "phases", ""};                // "launch_1+recovery_2"
+inline constexpr Attr kAircraft{kRoot, "aircraft", ""};
+inline constexpr Attr kShip{kRoot, "ship", ""};
+inline constexpr Attr kLevels{kRoot, "levels", ""};                // "axis=level,axis=level"
+inline constexpr Attr kContentDigest{kRoot, "content_digest", ""};  // "fnv1a64sum:<16 hex>"
+
+// ---- /inputs: the resolved input files ----------------------------------------------------------
+
+inline constexpr Object kInputs{"/inputs", ""};
+inline constexpr Object kCaseToml{"/inputs/case_toml", ""};
+inline constexpr Object kAircraftToml{"/inputs/aircraft_toml", ""};  // when a level changed it
+inline constexpr Object kShipToml{"/inputs/ship_toml", ""};          // when a level changed it
+
+// ---- /summary: per channel (registry order), after the ramp-in; how the run ended ---------------
+
+inline constexpr Object kSummary{"/summary", ""};
+inline constexpr Object kSummaryChannel{"/summary/channel", ""};
+inline constexpr Object kSummaryUnit{"/summary/unit", ""};
+inline constexpr Object kSummaryMin{"/summary/min", "channel"};
+inline constexpr Object kSummaryMax{"/summary/max", "channel"};
+inline constexpr Object kSummaryMean{"/summary/mean", "channel"};
+inline constexpr Object kSummaryStd{"/summary/std", "channel"};
+inline constexpr Object kSummaryPeak{"/summary/peak", "channel"};
+inline constexpr Object kSummaryTMin{"/summary/t_min", "s"};
+inline constexpr Object kSummaryTMax{"/summary/t_max", "s"};
+inline constexpr Object kSummaryCount{"/summary/count", "count"};
+inline constexpr Object kTermination{"/summary/termination", ""};
+inline constexpr Object kReason{"/summary/reason", ""};
+inline constexpr Object kTEnd{"/summary/t_end", "s"};
+inline constexpr Object kSteps{"/summary/steps", "count"};  // accepted, rejected, rhs evaluations
+
+// ---- /events ------------------------------------------------------------------------------------
+
+inline constexpr Object kEvents{"/events", ""};
+inline constexpr Attr kEventCount{"/events", "count", "count"};
+inline constexpr Object kEventName{"/events/name", ""};
+inline constexpr Object kEventT{"/events/t", "s"};
+inline constexpr Object kEventDetail{"/events/detail", ""};
+
+// ---- /limits: the campaign's limits, per matched channel -----------------------------------------
+
+inline constexpr Object kLimits{"/limits", ""};
+inline constexpr Attr kLimitCount{"/limits", "count", "count"};
+inline constexpr Object kLimitChannel{"/limits/channel", ""};
+inline constexpr Object kLimitMin{"/limits/min", "channel"};
+inline constexpr Object kLimitMax{"/limits/max", "channel"};
+inline constexpr Object kLimitValueMin{"/limits/value_min", "channel"};
+inline constexpr Object kLimitValueMax{"/limits/value_max", "channel"};
+inline constexpr Object kLimitExceeded{"/limits/exceeded", "0/1"};
+
+// ---- /turning_points/<channel>: lossless turning points after the ramp-in, for rainflow -----------
+
+inline constexpr Object kTurningPoints{"/turning_points", ""};
+inline constexpr Attr kTpGate{"/turning_points", "gate", "channel"};
+inline constexpr Attr kTpSamples{"/turning_points", "samples", "count"};
+inline constexpr Attr kTpFromT{"/turning_points", "from_t_s", "s"};
+inline std::string turning_points(std::string_view channel) { return std::string(kTurningPoints.path) + "/" + std::string(channel); }
+// Attributes of /turning_points/<channel> (and of /timeseries/<channel>).
+inline constexpr const char* kUnitAttr = "unit";        // the channel's unit (text)
+inline constexpr const char* kDerivedAttr = "derived";  // derived channels: "a * x + b * y + c"
+inline constexpr const char* kGateAttr = "gate";        // derived channels: their gate (channel unit)
+
+// ---- /timeseries: the selected channels' records (or the windows around their peaks) -------------
+
+inline constexpr Object kTimeseries{"/timeseries", ""};
+inline constexpr Attr kPeakWindow{"/timeseries", "peak_window_s", "s"};
+inline std::string timeseries_window_attr(std::size_t w) { return "window_" + std::to_string(w); }  // text
+inline constexpr Object kTimeseriesTime{"/timeseries/time_s", "s"};
+inline constexpr Object kTimeseriesWindow{"/timeseries/window", "index"};  // which peak's window
+inline std::string timeseries(std::string_view channel) { return std::string(kTimeseries.path) + "/" + std::string(channel); }
+
+// ---- /run: facts of the run that wrote it (differ between runs; not results) ----------------------
+
+inline constexpr Object kRun{"/run", ""};
+inline constexpr Attr kWallS{"/run", "wall_s", "s"};
+inline constexpr Attr kHost{"/run", "host", ""};
+inline constexpr Attr kPid{"/run", "pid", ""};
+inline constexpr Attr kDicampVersion{"/run", "dicamp_version", ""};
+inline constexpr Attr kGitCommit{"/run", "git_commit", ""};
+inline constexpr Attr kModelRevision{"/run", "model_revision", ""};
+inline constexpr Attr kCampaignConfigHash{"/run", "campaign_config_hash", ""};
+
+// The groups whose datasets the content digest covers (attributes are not covered).
+inline constexpr const char* kDigestGroups[] = {kInputs.path, kSummary.path, kEvents.path,
+                                                kLimits.path, kTurningPoints.path, kTimeseries.path};
+
+}  // namespace dicamp::campaign::result_schema
