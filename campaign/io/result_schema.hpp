@@ -1,15 +1,24 @@
 // The layout of a case result file, <out>/cases/<ab>/<id>.h5 (README "HDF5 layout"): every
 // group, dataset and attribute of it named once, with the unit of its values. The writer
 // (campaign/run/result_writer.cpp) and every reader (post, the run's store recovery) spell the
-// layout through these constants only, so that a renamed or added object is one edit here.
+// layout through these constants only, so that a renamed or added object is one edit here; the
+// /case group has one writer and one reader (write_result_case, read_result_case).
 //
 // Units: "" text (or a name); "1" a dimensionless number; "channel" the unit of the channel the
 // value belongs to (/summary/unit, or the dataset's `unit` attribute); "count", "index" integers.
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
+
+namespace dicamp::campaign {
+class H5Writer;
+class H5Reader;
+}  // namespace dicamp::campaign
 
 namespace dicamp::campaign::result_schema {
 
@@ -131,7 +140,59 @@ inline constexpr Attr kGitCommit{"/run", "git_commit", ""};
 inline constexpr Attr kModelRevision{"/run", "model_revision", ""};
 inline constexpr Attr kCampaignConfigHash{"/run", "campaign_config_hash", ""};
 
-// The groups whose datasets the content digest covers (attributes are not covered).
+// ---- /case: the case as data (what post needs of it, without reading the TOML in /inputs) -------
+
+inline constexpr Object kCase{"/case", ""};
+inline constexpr Attr kCaseIdentity{"/case", "id", ""};
+inline constexpr Attr kCaseWaveSeed{"/case", "wave_seed", "1"};
+inline constexpr Attr kCaseWeight{"/case", "weight", "1"};              // as planned by the run
+inline constexpr Attr kCaseExposure{"/case", "exposure_s_per_cycle", "s/cycle"};
+inline constexpr Attr kCasePhases{"/case", "phases", ""};
+// The operating point: sea state name (or "Hs 2.50 m" for a case given hs_m, "-" without a
+// seaway), heading and ship speed (0 where the case's motion has none).
+inline constexpr Attr kCaseSeaState{"/case", "sea_state", ""};
+inline constexpr Attr kCaseHeading{"/case", "heading_deg", "deg"};
+inline constexpr Attr kCaseSpeed{"/case", "speed_kn", "kn"};
+// The factor levels, one entry per campaign axis in the campaign's order ("-": the axis does
+// not apply); absent when the campaign has no axes.
+inline constexpr Object kCaseAxis{"/case/axis", ""};
+inline constexpr Object kCaseLevel{"/case/level", ""};
+// The resolved case: one attribute per key of the resolved case file, named by its dotted key
+// ("motion.heading_deg", "gear.stations[1].x_m"): integers int64, numbers float64, booleans
+// int64 0/1, strings text, arrays text ("[1, 2, 3]").
+inline constexpr Object kCaseParameters{"/case/parameters", ""};
+
+// One resolved parameter of a case.
+struct CaseParameter {
+  enum Kind { integer, number, text } kind = text;
+  std::string key;
+  std::int64_t integer_value = 0;
+  double number_value = 0.0;
+  std::string text_value;
+};
+
+// The /case group as a struct: written by the run, read by post.
+struct ResultCase {
+  std::string id;
+  std::uint64_t wave_seed = 0;
+  double weight = 0.0, exposure_s_per_cycle = 0.0;
+  std::string phases;
+  std::vector<std::pair<std::string, std::string>> levels;  // (axis, level), campaign order
+  std::string sea_state = "-";
+  double heading_deg = 0.0, speed_kn = 0.0;
+  std::vector<CaseParameter> parameters;  // written; read_result_case leaves it empty
+
+  // "axis=level,axis=level" (the root attribute `levels`, and post's tables).
+  std::string levels_text() const;
+};
+
+// Writes /case (not covered by the content digest: attributes and the case as planned).
+void write_result_case(H5Writer& h5, const ResultCase& c);
+// Reads /case but its parameters; RunError naming the file when it has none (a result of a
+// dicamp before /case: run the campaign again).
+ResultCase read_result_case(const H5Reader& h5);
+
+// The groups whose datasets the content digest covers (not attributes, not /case).
 inline constexpr const char* kDigestGroups[] = {kInputs.path, kSummary.path, kEvents.path,
                                                 kLimits.path, kTurningPoints.path, kTimeseries.path};
 

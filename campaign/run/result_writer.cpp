@@ -11,6 +11,7 @@
 #include "campaign/io/h5_io.hpp"
 #include "campaign/io/result_schema.hpp"
 #include "campaign/plan/campaign_plan.hpp"
+#include "campaign/run/case_record.hpp"
 #include "campaign/run/campaign_run.hpp"
 
 namespace fs = std::filesystem;
@@ -137,6 +138,7 @@ struct ResultContext {
   const core::ChannelRegistry& reg;
   const core::SimulationSummary& s;
   ResultSink& sink;
+  const ResultCase& record;
 };
 
 void write_identity(DigestWriter& h5, const ResultContext& x) {
@@ -153,9 +155,7 @@ void write_identity(DigestWriter& h5, const ResultContext& x) {
   h5.set_attr(kPhases, c.phases);
   h5.set_attr(kAircraft, x.spec.aircraft->name);
   h5.set_attr(kShip, x.spec.ship.name);
-  std::string levels;
-  for (std::size_t a = 0; a < c.levels.size(); ++a) levels += (a ? "," : "") + plan.axes[a].name + "=" + c.levels[a];
-  h5.set_attr(kLevels, levels);
+  h5.set_attr(kLevels, x.record.levels_text());
 
   // Inputs: the resolved case (and aircraft/ship files when a level changed them).
   h5.write_strings(kCaseToml.path, {c.case_text});
@@ -361,7 +361,8 @@ std::uint64_t content_digest(const H5Reader& r) {
 void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c, const CaseSpec& spec,
                   core::Simulation& sim, const core::SimulationSummary& s, ResultSink& sink, double wall_s) {
   DigestWriter h5(file);
-  const ResultContext x{plan, c, spec, sim.channels(), s, sink};
+  const ResultCase record = case_record(plan, c);
+  const ResultContext x{plan, c, spec, sim.channels(), s, sink, record};
   write_identity(h5, x);
   write_summary(h5, x);
   write_events(h5, x);
@@ -369,6 +370,7 @@ void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c
   write_turning_points(h5, x);
   write_timeseries(h5, x);
   write_run_facts(h5, plan, wall_s);
+  write_result_case(file, record);  // not through h5: the digest covers the results, not /case
   h5.set_attr(kContentDigest, digest_text(h5.digest()));
 }
 

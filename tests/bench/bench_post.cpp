@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "campaign/io/h5_io.hpp"
+#include "campaign/io/result_schema.hpp"
 #include "campaign/post/post.hpp"
 
 namespace fs = std::filesystem;
@@ -37,7 +38,7 @@ std::vector<double> history(std::uint64_t seed, double mean, double scale) {
 }
 
 void build_folder(const std::string& dir) {
-  if (fs::exists(dir + "/complete")) return;
+  if (fs::exists(dir + "/complete_2")) return;
   fs::remove_all(dir);
   fs::create_directories(dir + "/cases");
   const char* ss[] = {"3", "4", "5"};
@@ -56,6 +57,14 @@ void build_folder(const std::string& dir) {
     std::snprintf(toml, sizeof toml, "[motion]\nsea_state = \"%s\"\nheading_deg = %d\nspeed_kn = %d\n", ss[k % 3],
                   (k / 3) % 13 * 15, (k / 39) % 7 * 5);
     h5.write_strings("/inputs/case_toml", {toml});
+    campaign::result_schema::ResultCase rc;  // what post reads of the case
+    rc.id = id;
+    rc.weight = w;
+    rc.exposure_s_per_cycle = w * 1200.0;
+    rc.sea_state = ss[k % 3];
+    rc.heading_deg = (k / 3) % 13 * 15;
+    rc.speed_kn = (k / 39) % 7 * 5;
+    campaign::result_schema::write_result_case(h5, rc);
     h5.write_strings("/summary/channel", {"probe.radial", "probe.vertical"});
     h5.write_strings("/summary/unit", {"N", "N"});
     const double level = 1.0 + (k % 3);
@@ -70,7 +79,7 @@ void build_folder(const std::string& dir) {
     h5.write("/turning_points/probe.vertical", history(2 * k + 1, 5e3, 3e3 * level));
     h5.close();
   }
-  std::ofstream(dir + "/complete") << kCases << "\n";
+  std::ofstream(dir + "/complete_2") << kCases << "\n";
 }
 
 std::string write_config(const std::string& dir) {

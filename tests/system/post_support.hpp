@@ -1,5 +1,5 @@
 // Synthetic campaign output folders for the post-processing tests: case files written directly
-// in the layout of campaign_run.cpp's write_result (README "HDF5 per case"), no simulation.
+// in the layout of campaign/run/result_writer.cpp (README "HDF5 layout"), no simulation.
 #pragma once
 
 #include <filesystem>
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "campaign/io/h5_io.hpp"
+#include "campaign/io/result_schema.hpp"
 
 namespace dicamp::test {
 
@@ -40,6 +41,16 @@ inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c)
   std::snprintf(toml, sizeof toml, "[motion]\nkind = \"seaway\"\nsea_state = \"%s\"\nheading_deg = %.17g\nspeed_kn = %.17g\n",
                 c.sea_state.c_str(), c.heading_deg, c.speed_kn);
   h5.write_strings("/inputs/case_toml", {toml});
+  campaign::result_schema::ResultCase rc;  // what post reads of the case
+  rc.id = c.id;
+  rc.weight = c.weight;
+  rc.exposure_s_per_cycle = c.weight * 600.0;
+  rc.phases = "all";
+  rc.levels = {{"sea_state", c.sea_state}};
+  rc.sea_state = c.sea_state;
+  rc.heading_deg = c.heading_deg;
+  rc.speed_kn = c.speed_kn;
+  campaign::result_schema::write_result_case(h5, rc);
   h5.write_strings("/summary/channel", {"load", "aircraft.slide_distance"});
   h5.write_strings("/summary/unit", {"N", "m"});
   h5.write("/summary/min", std::vector<double>{-c.peak_load, 0.0});
