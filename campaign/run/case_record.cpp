@@ -34,7 +34,7 @@ void operating_point(const TomlTableReader& root, ResultCase& rc) {
     rc.heading_deg = m->optional_double("heading_deg", 0.0);
     rc.speed_kn = m->optional_double("speed_kn", 0.0);
   }
-  if (rc.sea_state.empty()) rc.sea_state = "-";
+  if (rc.sea_state.empty()) rc.sea_state.assign(1, '-');
 }
 
 // The reader has no type query: a key's type is the first read that accepts it (the resolved

@@ -76,6 +76,14 @@ std::string report_line(const Report& r) {
   return {};
 }
 
+// The reports as lines after the request's first line.
+void append_reports(std::string& body, const std::vector<Report>& reports) {
+  for (const Report& r : reports) {
+    body += '\n';
+    body += report_line(r);
+  }
+}
+
 Report parse_report(const std::string& line) {
   const auto f = split_tabs(line);
   Report r;
@@ -189,7 +197,7 @@ void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int
     if (!in_flight) {
       std::string body;
       if (threads_done && ended) {
-        for (const Report& r : outbox) body += "\n" + report_line(r);
+        append_reports(body, outbox);
         send_text("B" + body, 0, kTagRequest);
         break;
       }
@@ -197,9 +205,12 @@ void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int
       const bool flush = !outbox.empty() &&
                          (outbox.size() >= 32 || ended || Clock::now() - last_send >= std::chrono::milliseconds(50));
       if (want > 0 || flush) {
-        for (const Report& r : outbox) body += "\n" + report_line(r);
+        append_reports(body, outbox);
         outbox.clear();
-        send_text("W" + std::to_string(want) + body, 0, kTagRequest);
+        std::string request(1, 'W');  // not "W" + ...: GCC 12 -O3 warns falsely (-Wrestrict)
+        request += std::to_string(want);
+        request += body;
+        send_text(request, 0, kTagRequest);
         in_flight = true;
         last_send = Clock::now();
         worked = true;
