@@ -9,8 +9,10 @@
 #include <utility>
 #include <vector>
 
+#include "core/aero.hpp"
 #include "core/oleo.hpp"
-#include "core/securing.hpp"
+#include "core/probe.hpp"
+#include "core/rotor.hpp"
 #include "core/tire.hpp"
 #include "core/types.hpp"
 

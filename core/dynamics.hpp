@@ -10,9 +10,11 @@
 #pragma once
 
 #include <array>
+#include <vector>
 
 #include "core/aircraft.hpp"
 #include "core/kinematics.hpp"
+#include "core/lashing.hpp"
 #include "core/oleo.hpp"
 #include "core/ship_motion.hpp"
 #include "core/tire.hpp"

@@ -19,7 +19,7 @@
 //    lateral gear load and no incremental roll, which is not what the gear sees.)
 //  * Eq 6, wind: the paper's FW_y = 3.5 Ay (VWlat/100)^2 is lbf, ft^2 and knots. dicamp uses the
 //    SI drag form FW_i = 0.5 rho Cd_i A_i V_i|V_i| per axis (rho = 1.225 kg/m^3), the dynamic
-//    model's fuselage_drag (core/securing.hpp, where the choice is argued): lateral with the
+//    model's fuselage_drag (core/aero.hpp, where the choice is argued): lateral with the
 //    lateral area, and (an extension, 0 unless given) longitudinal with the frontal area.
 //    Eq 6 IS that form with Cd = 3.5 [lbf/ft^2] / q(100 kn) = 3.5 / 33.855 = 0.1034
 //    (q = 0.5 * 0.0023769 slug/ft^3 * (168.78 ft/s)^2); kEq6DragCoefficient reproduces eq 6

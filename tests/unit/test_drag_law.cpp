@@ -1,5 +1,5 @@
 // One drag law (issue 11): the quasi-static wind load and the dynamic model's fuselage drag are
-// the same function (core/securing.hpp fuselage_drag: component-wise 1/2 rho Cd_i A_i V_i|V_i|,
+// the same function (core/aero.hpp fuselage_drag: component-wise 1/2 rho Cd_i A_i V_i|V_i|,
 // argued there from 001 eq 6, 000 "Aerodynamics" and Hoerner's cross-flow principle). Before the
 // fix the dynamic model used |V| V_i: 41% (sqrt 2) more at 45 deg off the bow.
 #include <gtest/gtest.h>

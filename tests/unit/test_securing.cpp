@@ -1,9 +1,12 @@
-// Securing devices, drag and rotor force laws (core/securing.hpp) against hand values.
+// Securing devices, drag and rotor force laws (core/probe.hpp, core/lashing.hpp, core/aero.hpp, core/rotor.hpp) against hand values.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "core/securing.hpp"
+#include "core/aero.hpp"
+#include "core/lashing.hpp"
+#include "core/probe.hpp"
+#include "core/rotor.hpp"
 
 using namespace dicamp::core;
 

@@ -1,0 +1,38 @@
+// Aircraft-mounted probe (harpoon) held by the RSD or deck grid (000_fdd086fde935aa02.txt
+// "Securing systems"; 002_bd756fbd0791414c.txt eq 5: K_V d_V = F_V, K_R d_R = F_R).
+#pragma once
+
+#include "core/types.hpp"
+
+namespace dicamp::core {
+
+// Aircraft-mounted probe (or harpoon) and the stiffness of its capture in the RSD/grid: vertical
+// hold-down stiffness KV and horizontal (radial) restraint stiffness KR.
+struct ProbeParams {
+  bool fitted = false;
+  Vec3 tip_A = Vec3::Zero();               // probe tip, aircraft axes from CG
+  double vertical_stiffness_n_m = 5.0e6;   // KV
+  double radial_stiffness_n_m = 3.0e6;     // KR
+  double vertical_damping_n_s_m = 2.0e4;
+  double radial_damping_n_s_m = 2.0e4;
+};
+
+// Where and how the probe is held: the anchor moves along the deck with the traverse speed.
+struct ProbeEngagement {
+  bool engaged = false;
+  double preload_n = 0.0;          // hold-down pull at zero deflection (RSD claw preload)
+  double traverse_speed_m_s = 0.0; // anchor speed along deck x (traversing phase)
+  Vec3 anchor_S = Vec3::Zero();    // set at the start: under the probe tip at equilibrium
+};
+
+struct ProbeForce {
+  Vec3 force_S = Vec3::Zero();  // on the aircraft at the probe tip, ship axes
+  double radial = 0.0;          // resultant of longitudinal and lateral load on the probe (N)
+  double vertical = 0.0;        // hold-down tension in the probe, > 0 pulling the aircraft down
+};
+
+// d_S: tip displacement from the anchor, v_S its rate (ship axes).
+ProbeForce probe_force(const ProbeParams& p, const ProbeEngagement& e, const Vec3& d_S,
+                       const Vec3& v_S);
+
+}  // namespace dicamp::core
