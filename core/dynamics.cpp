@@ -313,8 +313,8 @@ void station_rates(const DynamicsContext& ctx, int n_st, const State& x, const V
 }  // namespace
 
 // The body and the unsprung point masses are solved together: M acc = b, 9x9 (body 6, stations 3).
-void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, State& dx,
-                       Evaluation* eval) {
+void evaluate_dynamics(const DynamicsContext& ctx, DynamicsWorkspace& ws, double t, const State& x,
+                       State& dx, Evaluation* eval) {
   const BodyState B = body_state(ctx, t, x);
   Mat9 M = Mat9::Zero();
   Vec9 b = Vec9::Zero();
@@ -322,11 +322,8 @@ void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, Sta
   dx.setZero();
   const int n_st = static_cast<int>(ctx.model->stations.size());
   for (int i = 0; i < n_st; ++i) {
-    const std::size_t si = static_cast<std::size_t>(i);
-    RootWarmStart warm{ctx.station_rate_guess[si], ctx.station_rate_slope[si]};
+    RootWarmStart& warm = ws.station_rate[static_cast<std::size_t>(i)];
     const StationForces s = station_forces(ctx, warm, B, i, x, dx, eval);
-    ctx.station_rate_guess[si] = warm.guess;
-    ctx.station_rate_slope[si] = warm.slope;
     add_station(ctx, B, i, s, x, M, b, dx, eval);
   }
   // External loads on the sprung body.

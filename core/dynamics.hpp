@@ -16,6 +16,7 @@
 #include "core/kinematics.hpp"
 #include "core/lashing.hpp"
 #include "core/oleo.hpp"
+#include "core/root_finder.hpp"
 #include "core/ship_motion.hpp"
 #include "core/tire.hpp"
 
@@ -68,10 +69,18 @@ struct DynamicsContext {
   Vec3 air_velocity_E = Vec3::Zero();   // true wind plus the ship's mean speed, earth axes
   // Stations as massless force elements (Dynaface): the station rate follows from the force
   // balance between tire and oleo instead of the unsprung mass's inertia, which removes the
-  // stiff unsprung modes. The last root is the next evaluation's starting guess.
+  // stiff unsprung modes. The last root is the next evaluation's starting guess
+  // (DynamicsWorkspace).
   bool massless_stations = false;
-  mutable std::array<double, kMaxStations> station_rate_guess{};
-  mutable std::array<double, kMaxStations> station_rate_slope{};  // d residual / d rate (< 0)
+};
+
+// What evaluate_dynamics carries from one evaluation to the next, owned by whoever drives the
+// evaluations (the simulation's integration loop): the force-element stations' warm starts (the
+// last station rate and residual slope; rate and slope change little between evaluations).
+// Fixed-size, so it never allocates. Results depend on it only within the root tolerance; a
+// sequence of evaluations is reproduced bit for bit from the same workspace.
+struct DynamicsWorkspace {
+  std::array<RootWarmStart, kMaxStations> station_rate{};
 };
 
 inline constexpr int kMaxLashings = 8;
@@ -125,9 +134,10 @@ bool any_wheel_in_contact(const DynamicsContext& ctx, double t, const State& x);
 
 MotionSample ship_motion_at(const DynamicsContext& ctx, double t);
 
-// dx/dt at (t, x); `eval` (optional) receives the forces and kinematics.
-void evaluate_dynamics(const DynamicsContext& ctx, double t, const State& x, State& dxdt,
-                       Evaluation* eval = nullptr);
+// dx/dt at (t, x); `eval` (optional) receives the forces and kinematics. Reads and updates the
+// warm starts in `ws`.
+void evaluate_dynamics(const DynamicsContext& ctx, DynamicsWorkspace& ws, double t, const State& x,
+                       State& dxdt, Evaluation* eval = nullptr);
 
 // Total mechanical energy (kinetic + gravity + oleo springs + tire springs) for a FIXED ship:
 // the conserved quantity of the energy-drift validation.

@@ -193,6 +193,7 @@ void Simulation::settle(State& x) {
   // equilibrium, which in turn changes the pretensions. Stiff lashings converge slowly (they
   // dominate the horizontal stiffness), so repeat until every pretension holds to 1e-5.
   DynamicsContext still = ctx_;
+  DynamicsWorkspace still_ws = ws_;  // the settle's own warm starts, from where the run's stand
   still.motion = nullptr;
   still.fixed_ship = ship_motion_at(ctx_, 0.0);
   still.fixed_ship.qd.setZero();
@@ -202,7 +203,9 @@ void Simulation::settle(State& x) {
     still.probe = ctx_.probe;
     still.lashings = ctx_.lashings;
     OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
-    auto rhs = [&still](double t, const State& s, State& d) { evaluate_dynamics(still, t, s, d); };
+    auto rhs = [&still, &still_ws](double t, const State& s, State& d) {
+      evaluate_dynamics(still, still_ws, t, s, d);
+    };
     // Over the budget: stop settling; run_from() then ends the case with wall_time.
     bool out_of_time = false;
     auto budget = [&](double, State&) {
@@ -228,7 +231,7 @@ void Simulation::settle(State& x) {
 void Simulation::channel_values(double t, const State& x, std::span<double> out) {
   State dx;
   Evaluation ev;
-  evaluate_dynamics(ctx_, t, x, dx, &ev);
+  evaluate_dynamics(ctx_, ws_, t, x, dx, &ev);
   const MotionSample ship = ship_motion_at(ctx_, t);
   int k = idx_.ship;
   for (int d = 0; d < 6; ++d) out[k++] = d < 3 ? ship.q[d] : rad2deg(ship.q[d]);
@@ -360,7 +363,7 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   const int roll_rel = idx_.aircraft + 3;
   const bool descent = model_->rotor.fitted && ctx_.rotor.mode == RotorMode::descent;
 
-  auto rhs = [this](double t, const State& s, State& d) { evaluate_dynamics(ctx_, t, s, d); };
+  auto rhs = [this](double t, const State& s, State& d) { evaluate_dynamics(ctx_, ws_, t, s, d); };
   auto output = [&](double t, const State& s) {
     channel_values(t, s, values);
     if (sink) sink->on_sample(t, values);

@@ -109,6 +109,8 @@ class Simulation {
 
   const ChannelRegistry& channels() const { return channels_; }
   const DynamicsContext& context() const { return ctx_; }
+  // The warm starts the run's evaluations left (copy it to evaluate as the run would next).
+  const DynamicsWorkspace& workspace() const { return ws_; }
   const SimulationOptions& options() const { return options_; }
   // Static equilibrium on the deck at its t = 0 pose, then (with pretensioned lashings, an
   // engaged probe with preload, or a heeled/trimmed deck) settled on the still deck with the
@@ -134,6 +136,7 @@ class Simulation {
   std::shared_ptr<const MotionSource> motion_source_;
   std::unique_ptr<MotionEvaluator> motion_;
   DynamicsContext ctx_;
+  DynamicsWorkspace ws_;  // shared by the integration and the output samples, as they alternate
   ChannelRegistry channels_;
   struct Index {
     int ship = -1, aircraft = -1, slide = -1, station = -1, wheel = -1, tires_fz_total = -1;

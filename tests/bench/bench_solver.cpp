@@ -57,10 +57,11 @@ void rhs_cost(benchmark::State& state, bool massless) {
   campaign::PreparedCase pc = campaign::prepare_case(spec);
   const auto s = pc.simulation->run();
   const core::DynamicsContext& ctx = pc.simulation->context();
+  core::DynamicsWorkspace ws = pc.simulation->workspace();  // warm from the run, kept warm below
   core::State dx;
   double t = s.simulated_s;
   for (auto _ : state) {
-    core::evaluate_dynamics(ctx, t, s.final_state, dx);
+    core::evaluate_dynamics(ctx, ws, t, s.final_state, dx);
     benchmark::DoNotOptimize(dx);
     t += 1e-4;  // moves the ship a little, as the stages of a step do
   }

@@ -63,7 +63,8 @@ TEST(DragLaw, QuasiStaticWindEqualsTheDynamicModelsAeroForceAtRest) {
   x[state_index::kPosition + 2] = -10.0;
   State dx;
   Evaluation ev;
-  evaluate_dynamics(ctx, 0.0, x, dx, &ev);
+  DynamicsWorkspace ws;
+  evaluate_dynamics(ctx, ws, 0.0, x, dx, &ev);
 
   ASSERT_GT(q.wind_D.norm(), 100.0);
   // 1e-12 relative: the same function of the same numbers; only rounding may differ.

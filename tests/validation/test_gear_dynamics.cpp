@@ -163,7 +163,8 @@ TEST(StaticEquilibrium, TireLoadsCarryTheWeightAndSplitAsStatics) {
   const State& x = summary.final_state;
   State dx;
   Evaluation ev;
-  evaluate_dynamics(sim.context(), 0.0, x, dx, &ev);
+  DynamicsWorkspace ws = sim.workspace();
+  evaluate_dynamics(sim.context(), ws, 0.0, x, dx, &ev);
   const double weight = model->mass_kg * kGravity;
   double total = 0;
   std::vector<double> load;

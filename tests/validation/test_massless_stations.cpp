@@ -43,7 +43,8 @@ TEST(MasslessStations, StaticTireLoadsCarryTheWeight) {
   const double w = spec.aircraft->mass_kg * core::kGravity;
   core::State dx;
   core::Evaluation ev;
-  core::evaluate_dynamics(pc.simulation->context(), 0.0, s.final_state, dx, &ev);
+  core::DynamicsWorkspace ws = pc.simulation->workspace();
+  core::evaluate_dynamics(pc.simulation->context(), ws, 0.0, s.final_state, dx, &ev);
   double total = 0;
   for (std::size_t i = 0; i < spec.aircraft->stations.size(); ++i)
     for (int j = 0; j < spec.aircraft->stations[i].wheels; ++j) total += ev.stations[i].wheels[j].fz;
@@ -67,7 +68,8 @@ TEST(MasslessStations, StaticEquilibriumIsAtRest) {
     const core::State x = core::static_equilibrium(ctx, pc.simulation->options().placement);
     ctx.probe.anchor_S = core::probe_tip_S(ctx, 0.0, x);  // claw closed at the resting pose: pulls the preload
     core::State dx;
-    core::evaluate_dynamics(ctx, 0.0, x, dx);
+    core::DynamicsWorkspace ws = pc.simulation->workspace();
+    core::evaluate_dynamics(ctx, ws, 0.0, x, dx);
     // 1e-4 g is 10 N of the 98 kN weight: micrometres of tire deflection (measured 3.6e-5 g
     // for the unsprung-mass model, the statics' residual). The misplaced unsprung weight gave
     // 1.1e-3 g. Vertical only: the tire force states start at zero, so the few newtons of oleo

@@ -49,7 +49,8 @@ TEST(Probe, RestraintOnHeeledTrimmedDeckMatchesStatics) {
   ASSERT_TRUE(s.completed()) << s.integration.reason;
   State dx;
   Evaluation ev;
-  evaluate_dynamics(sim.context(), 0.0, s.final_state, dx, &ev);
+  DynamicsWorkspace ws = sim.workspace();
+  evaluate_dynamics(sim.context(), ws, 0.0, s.final_state, dx, &ev);
   // Deck-plane force balance at rest: probe + tires + weight = 0 (ship axes x, y).
   const Vec3 weight_S = ev.ship.R_ES.transpose() * Vec3(0, 0, model->mass_kg * kGravity);
   Vec3 tires_S = Vec3::Zero();

@@ -41,7 +41,8 @@ StationResult dynamic_loads(bool massless) {
   EXPECT_TRUE(s.completed()) << s.integration.reason;
   State dx;
   Evaluation ev;
-  evaluate_dynamics(sim.context(), s.integration.t_end, s.final_state, dx, &ev);
+  DynamicsWorkspace ws = sim.workspace();
+  evaluate_dynamics(sim.context(), ws, s.integration.t_end, s.final_state, dx, &ev);
   const Vec3 cg_S = ev.ship.R_ES.transpose() * (s.final_state.segment<3>(0) - ev.ship.p_E);
   StationResult r;
   for (std::size_t i = 0; i < model->stations.size(); ++i) {
