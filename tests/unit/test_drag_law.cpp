@@ -1,5 +1,5 @@
 // One drag law (issue 11): the quasi-static wind load and the dynamic model's fuselage drag are
-// the same function (core/securing.hpp fuselage_drag: component-wise 1/2 rho Cd_i A_i V_i|V_i|,
+// the same function (core/aero.hpp fuselage_drag: component-wise 1/2 rho Cd_i A_i V_i|V_i|,
 // argued there from 001 eq 6, 000 "Aerodynamics" and Hoerner's cross-flow principle). Before the
 // fix the dynamic model used |V| V_i: 41% (sqrt 2) more at 45 deg off the bow.
 #include <gtest/gtest.h>
@@ -63,7 +63,8 @@ TEST(DragLaw, QuasiStaticWindEqualsTheDynamicModelsAeroForceAtRest) {
   x[state_index::kPosition + 2] = -10.0;
   State dx;
   Evaluation ev;
-  evaluate_dynamics(ctx, 0.0, x, dx, &ev);
+  DynamicsWorkspace ws;
+  evaluate_dynamics(ctx, ws, 0.0, x, dx, &ev);
 
   ASSERT_GT(q.wind_D.norm(), 100.0);
   // 1e-12 relative: the same function of the same numbers; only rounding may differ.
