@@ -1,4 +1,4 @@
-// Fuselage aerodynamic drag (000_fdd086fde935aa02.txt "Aerodynamics").
+// Fuselage aerodynamic drag ([DYNAFACE] "Aerodynamics").
 #pragma once
 
 #include "core/types.hpp"

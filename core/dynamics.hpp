@@ -1,5 +1,5 @@
-// Equations of motion of the aircraft on a moving deck (000_fdd086fde935aa02.txt, "Governing
-// dynamics"; 002_bd756fbd0791414c.txt eqs 1-4): ship 6 DOF prescribed, aircraft 6 DOF rigid body,
+// Equations of motion of the aircraft on a moving deck ([DYNAFACE], "Governing
+// dynamics"; [PROBE] eqs 1-4): ship 6 DOF prescribed, aircraft 6 DOF rigid body,
 // one generalized coordinate per suspension station (stroke, or arm angle) carrying the
 // unsprung point mass at the axle, plus two tire-deformation states per wheel.
 //

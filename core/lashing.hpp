@@ -1,4 +1,4 @@
-// Lashings: tension-only links between the aircraft and the deck (000_fdd086fde935aa02.txt
+// Lashings: tension-only links between the aircraft and the deck ([DYNAFACE]
 // "Securing systems").
 #pragma once
 

@@ -1,5 +1,5 @@
-// Aircraft-mounted probe (harpoon) held by the RSD or deck grid (000_fdd086fde935aa02.txt
-// "Securing systems"; 002_bd756fbd0791414c.txt eq 5: K_V d_V = F_V, K_R d_R = F_R).
+// Aircraft-mounted probe (harpoon) held by the RSD or deck grid ([DYNAFACE]
+// "Securing systems"; [PROBE] eq 5: K_V d_V = F_V, K_R d_R = F_R).
 #pragma once
 
 #include "core/types.hpp"

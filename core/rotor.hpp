@@ -1,4 +1,4 @@
-// Rotor force at minimum collective (000_fdd086fde935aa02.txt "Aerodynamics").
+// Rotor force at minimum collective ([DYNAFACE] "Aerodynamics").
 #pragma once
 
 #include "core/types.hpp"

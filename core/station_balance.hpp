@@ -1,7 +1,7 @@
 // One suspension station's loads at an evaluation of the equations of motion (core/dynamics.hpp):
 // the wheels' contact with the deck (ground force and moment, tire-state rates) for a station
 // rate, and, for a station modelled as a massless force element (Dynaface), the station rate at
-// which the ground's generalized force balances the oleo's (000_fdd086fde935aa02.txt "Governing
+// which the ground's generalized force balances the oleo's ([DYNAFACE] "Governing
 // dynamics"). Internal to core's dynamics (dynamics.cpp, deck_statics.cpp), which also share
 // the pose and wheel helpers below.
 #pragma once
