@@ -105,9 +105,7 @@ void print_minimum(const char* what, const core::MarginMinimum& m, double scale)
   else std::printf(" %12s\n", "-");
 }
 
-}  // namespace
-
-int cmd_quasistatic(const std::vector<std::string>& args) {
+po::options_description quasistatic_options() {
   po::options_description opts(
       "dicamp quasistatic: quasi-static dynamic-interface check of a case (the aircraft as a rigid\n"
       "extension of the ship): turnover, pitchback and slide margins over the case's ship motion,\n"
@@ -141,62 +139,74 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
                                                 "reproduces the paper's eq 6). Drag law: "
                                                 "0.5 rho Cd_i A_i V_i|V_i| per axis, the dynamic "
                                                 "model's");
-  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "quasistatic");
-  if (!parsed) return kExitOk;
-  const po::variables_map& vm = *parsed;
-  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+  return opts;
+}
 
-  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
-  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
-
-  // Defaults from the case and the aircraft file: the apparent wind over the deck (true wind of
-  // the case's [wind] plus the ship's speed) on the aircraft's [aero] side and frontal areas;
-  // the flags override.
+// The wind over the deck and the aircraft's wind areas.
+struct WindSetup {
+  double wind_kn = 0.0;
+  double wind_dir_deg = 0.0;
   core::QuasiStaticAero aero;
+  bool has_aero = false;  // the aircraft file has an [aero] area
+};
+
+// Defaults from the case and the aircraft file: the apparent wind over the deck (true wind of
+// the case's [wind] plus the ship's speed) on the aircraft's [aero] side and frontal areas;
+// the flags override.
+WindSetup wind_from_flags(const po::variables_map& vm, const CaseSpec& spec) {
+  WindSetup w;
+  core::QuasiStaticAero& aero = w.aero;
   const core::Vec3 air = [&] {
     const double c = std::cos(spec.sim.wind.from_rad), s = std::sin(spec.sim.wind.from_rad);
     return core::Vec3(-spec.sim.wind.speed_m_s * c - spec.sim.ship_speed_m_s, -spec.sim.wind.speed_m_s * s, 0.0);
   }();
   const double apparent_kn = core::ms2knots(std::hypot(air.x(), air.y()));
   const double apparent_from_deg = core::rad2deg(std::atan2(-air.y(), -air.x()));
-  const double wind_kn = flag_value(vm, "wind-speed-kn", apparent_kn, false, 200.0);
+  w.wind_kn = flag_value(vm, "wind-speed-kn", apparent_kn, false, 200.0);
   if (vm.count("wind-dir-deg")) {
     const double d = vm["wind-dir-deg"].as<double>();
     if (!(std::abs(d) <= 360.0)) throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
   }
-  const double wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : apparent_from_deg;
+  w.wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : apparent_from_deg;
   const core::AeroParams& fuselage = spec.aircraft->aero;
   aero.lateral_area_m2 = flag_value(vm, "lateral-area-m2", fuselage.side_area_m2, false);
   aero.frontal_area_m2 = flag_value(vm, "frontal-area-m2", fuselage.frontal_area_m2, false);
   if (vm.count("cp-height-m")) aero.cp_height_m = flag_value(vm, "cp-height-m", 0.0, false);
   // The dynamic model's coefficients per area unless one is given for both.
-  const bool has_aero = fuselage.side_area_m2 > 0 || fuselage.frontal_area_m2 > 0;
-  aero.drag_coefficient = flag_value(vm, "drag-coefficient", has_aero ? fuselage.cd_side : 1.0, false, 5.0);
-  aero.frontal_drag_coefficient = vm.count("drag-coefficient") || !has_aero
+  w.has_aero = fuselage.side_area_m2 > 0 || fuselage.frontal_area_m2 > 0;
+  aero.drag_coefficient = flag_value(vm, "drag-coefficient", w.has_aero ? fuselage.cd_side : 1.0, false, 5.0);
+  aero.frontal_drag_coefficient = vm.count("drag-coefficient") || !w.has_aero
                                       ? aero.drag_coefficient
                                       : fuselage.cd_frontal;
-  if (wind_kn > 0 && !(aero.lateral_area_m2 > 0))
-    throw InputError("--wind-speed-kn " + core::number_text(wind_kn) +
+  if (w.wind_kn > 0 && !(aero.lateral_area_m2 > 0))
+    throw InputError("--wind-speed-kn " + core::number_text(w.wind_kn) +
                      ": needs --lateral-area-m2 (the aircraft file carries no [aero] side area)");
+  return w;
+}
 
+core::QuasiStaticParams checked_params(const po::variables_map& vm, const CaseSpec& spec, const WindSetup& w) {
   // The gear layout comes from the aircraft file: its errors name that file too.
   core::QuasiStaticParams params = [&] {
     try {
-      return core::quasistatic_params(*spec.aircraft, aero, spec.sim.deck.friction.mu_static);
+      return core::quasistatic_params(*spec.aircraft, w.aero, spec.sim.deck.friction.mu_static);
     } catch (const InputError& e) {
       throw InputError(gear_layout_error(spec, e.what()));
     }
   }();
-  if (!vm.count("cp-height-m") && has_aero)
-    params.cp_height_m = params.cg_height_m - fuselage.center_of_pressure_A.z();  // z down
+  if (!vm.count("cp-height-m") && w.has_aero)
+    params.cp_height_m = params.cg_height_m - spec.aircraft->aero.center_of_pressure_A.z();  // z down
   if (auto e = core::validate(params))
     throw InputError(spec.aircraft_file + ": quasi-static parameters: " + *e);
-  core::QuasiStaticOperation op;
-  op.placement = spec.sim.placement;
-  op.deck_z_S = spec.sim.deck.z_S;
-  op.wind_speed_m_s = core::knots2ms(wind_kn);
-  op.wind_from_rad = core::deg2rad(wind_dir_deg);
+  return params;
+}
 
+// The sample times and the ship motion at them (the fixed pose for a fixed ship).
+struct MotionSeries {
+  std::vector<double> t;
+  std::vector<core::MotionSample> motion;
+};
+
+MotionSeries sample_motion(const po::variables_map& vm, const CaseSpec& spec, double duration) {
   const double rate = spec.sim.output_rate_hz;
   // The series is held in memory: at most kMaxSamples samples (a 1e6 s case at 10 Hz).
   constexpr double kMaxSamples = 1e7;
@@ -206,20 +216,23 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
                      ": more than " + core::number_text(kMaxSamples) +
                      " quasi-static samples (shorten it or lower the rate)");
   const auto n = static_cast<std::size_t>(std::llround(duration * rate)) + 1;
-  std::vector<double> t(n);
-  std::vector<core::MotionSample> motion(n, spec.fixed_pose);
-  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) / rate;
+  MotionSeries m{std::vector<double>(n), std::vector<core::MotionSample>(n, spec.fixed_pose)};
+  for (std::size_t i = 0; i < n; ++i) m.t[i] = static_cast<double>(i) / rate;
   if (!spec.fixed_ship) {
     const BuiltMotion built = build_motion(spec.motion, spec.ship);
     core::MotionEvaluator eval(built.source);
-    for (std::size_t i = 0; i < n; ++i) motion[i] = eval(t[i]);
+    for (std::size_t i = 0; i < n; ++i) m.motion[i] = eval(m.t[i]);
   }
-  const core::QuasiStaticSeries r = core::quasistatic_series(params, op, t, motion);
-  const core::FootprintGeometry g = core::footprint_geometry(params);
+  return m;
+}
 
+void print_summary(const CaseSpec& spec, const core::QuasiStaticParams& params, const core::QuasiStaticOperation& op,
+                   const WindSetup& w, const core::FootprintGeometry& g, const core::QuasiStaticSeries& r,
+                   std::size_t n, double duration) {
+  const double rate = spec.sim.output_rate_hz;
   std::printf("quasi-static check, case %s: %s at (%.2f, %.2f) m, yaw %.1f deg, mu %.2f, wind %.1f kn from %.1f deg\n",
               spec.name.c_str(), spec.aircraft->name.c_str(), op.placement.x_S, op.placement.y_S,
-              rad2deg(op.placement.yaw_rad), params.mu, wind_kn, wind_dir_deg);
+              rad2deg(op.placement.yaw_rad), params.mu, w.wind_kn, w.wind_dir_deg);
   std::printf("footprint: CG height %.3f m, TOR %.2f deg, TOL %.2f deg, PBD %.3f m (pitchback angle %.2f deg), "
               "track %.3f m, K %.4g N/m\n",
               params.cg_height_m, rad2deg(g.tor_rad), rad2deg(g.tol_rad), g.pbd_m,
@@ -236,30 +249,58 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
   print_minimum("turnover left (deg)", r.summary.turnover_left, to_deg);
   print_minimum("pitchback (deg)", r.summary.pitchback, to_deg);
   print_minimum("slide (mu - ratio)", r.summary.slide, 1.0);
+}
 
-  if (vm.count("out")) {
-    Record rec = margins_record(r, motion);
-    rec.attributes = {{"dicamp_version", DICAMP_VERSION},
-                      {"case", spec.path},
-                      {"aircraft", spec.aircraft->name},
-                      {"ship", spec.ship.name},
-                      {"method", "quasi-static DI check ([FERRIER12] eqs 4-15)"},
-                      {"wind_speed_kn", core::number_text(wind_kn)},
-                      {"wind_dir_deg", core::number_text(wind_dir_deg)},
-                      {"drag_coefficient", core::number_text(params.drag_coefficient)},
-                      {"frontal_drag_coefficient",
-                       core::number_text(params.frontal_drag_coefficient.value_or(params.drag_coefficient))},
-                      {"lateral_area_m2", core::number_text(params.lateral_area_m2)},
-                      {"frontal_area_m2", core::number_text(params.frontal_area_m2)},
-                      {"cp_height_m", core::number_text(params.cp_height_m)},
-                      {"cg_height_m", core::number_text(params.cg_height_m)},
-                      {"tor_deg", core::number_text(rad2deg(g.tor_rad))},
-                      {"tol_deg", core::number_text(rad2deg(g.tol_rad))},
-                      {"pbd_m", core::number_text(g.pbd_m)},
-                      {"gear_stiffness_n_m", core::number_text(params.gear_stiffness_n_m)},
-                      {"mu", core::number_text(params.mu)}};
-    write_record(vm["out"].as<std::string>(), rec);
-  }
+void write_margins(const std::string& path, const CaseSpec& spec, const core::QuasiStaticParams& params,
+                   const WindSetup& w, const core::FootprintGeometry& g, const core::QuasiStaticSeries& r,
+                   const std::vector<core::MotionSample>& motion) {
+  Record rec = margins_record(r, motion);
+  rec.attributes = {{"dicamp_version", DICAMP_VERSION},
+                    {"case", spec.path},
+                    {"aircraft", spec.aircraft->name},
+                    {"ship", spec.ship.name},
+                    {"method", "quasi-static DI check ([FERRIER12] eqs 4-15)"},
+                    {"wind_speed_kn", core::number_text(w.wind_kn)},
+                    {"wind_dir_deg", core::number_text(w.wind_dir_deg)},
+                    {"drag_coefficient", core::number_text(params.drag_coefficient)},
+                    {"frontal_drag_coefficient",
+                     core::number_text(params.frontal_drag_coefficient.value_or(params.drag_coefficient))},
+                    {"lateral_area_m2", core::number_text(params.lateral_area_m2)},
+                    {"frontal_area_m2", core::number_text(params.frontal_area_m2)},
+                    {"cp_height_m", core::number_text(params.cp_height_m)},
+                    {"cg_height_m", core::number_text(params.cg_height_m)},
+                    {"tor_deg", core::number_text(rad2deg(g.tor_rad))},
+                    {"tol_deg", core::number_text(rad2deg(g.tol_rad))},
+                    {"pbd_m", core::number_text(g.pbd_m)},
+                    {"gear_stiffness_n_m", core::number_text(params.gear_stiffness_n_m)},
+                    {"mu", core::number_text(params.mu)}};
+  write_record(path, rec);
+}
+
+}  // namespace
+
+int cmd_quasistatic(const std::vector<std::string>& args) {
+  const po::options_description opts = quasistatic_options();
+  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "quasistatic");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
+  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+
+  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
+  const WindSetup wind = wind_from_flags(vm, spec);
+  const core::QuasiStaticParams params = checked_params(vm, spec, wind);
+  core::QuasiStaticOperation op;
+  op.placement = spec.sim.placement;
+  op.deck_z_S = spec.sim.deck.z_S;
+  op.wind_speed_m_s = core::knots2ms(wind.wind_kn);
+  op.wind_from_rad = core::deg2rad(wind.wind_dir_deg);
+
+  const MotionSeries m = sample_motion(vm, spec, duration);
+  const core::QuasiStaticSeries r = core::quasistatic_series(params, op, m.t, m.motion);
+  const core::FootprintGeometry g = core::footprint_geometry(params);
+  print_summary(spec, params, op, wind, g, r, m.t.size(), duration);
+  if (vm.count("out")) write_margins(vm["out"].as<std::string>(), spec, params, wind, g, r, m.motion);
   return kExitOk;
 }
 
