@@ -12,8 +12,8 @@
 #include <numeric>
 
 #include "campaign/io/atomic_file.hpp"
-#include "campaign/io/h5_io.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/post/post_h5.hpp"
 #include "campaign/post/svg_plot.hpp"
 #include "core/error.hpp"
 #include "core/simulation.hpp"
@@ -292,6 +292,35 @@ std::string manifest(const PostResult& r, const PostConfig& cfg, const std::vect
   return m;
 }
 
+// The files of the temporary set, written one by one (each atomically) in the order they are
+// listed in the MANIFEST.
+struct SetWriter {
+  fs::path dir;
+  std::vector<std::string> written;
+  void put(const std::string& name, const std::string& text) {
+    const std::string p = (dir / name).string();
+    write_file_atomically(p, text);
+    written.push_back(p);
+    fault_point();
+  }
+};
+
+void put_tables_and_figures(SetWriter& set, const PostResult& r, const PostConfig& cfg) {
+  if (!r.hotspots.empty()) set.put("damage.csv", hotspot_table(r).csv());
+  if (!r.hotspots.empty()) set.put("worst_cases.csv", worst_table(r, cfg.worst_cases).csv());
+  set.put("cases.csv", cases_table(r).csv());
+  for (const auto& s : r.spectra) {
+    set.put("matrix_" + safe(s.channel) + "_range_mean.csv", matrix_table(s.range_mean_year, s.range_mean_life).csv());
+    if (s.from_to_year) set.put("matrix_" + safe(s.channel) + "_from_to.csv", matrix_table(*s.from_to_year, *s.from_to_life).csv());
+    Table ex{{"range", "cycles_exceeding_design_life"}, {}};
+    for (const auto& p : s.exceedance_life) ex.rows.push_back({num(p.level), num(p.cycles)});
+    set.put("exceedance_" + safe(s.channel) + ".csv", ex.csv());
+  }
+  for (const auto& p : r.polars) set.put("polar_" + safe(p.name) + ".csv", polar_table(p).csv());
+  for (const auto& e : r.envelopes) set.put("envelope_" + safe(e.name) + ".csv", envelope_table(e).csv());
+  for (const auto& f : figures(r)) set.put(f.file, f.svg);
+}
+
 }  // namespace
 
 std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfig& cfg, const std::string& parent_dir) {
@@ -301,127 +330,11 @@ std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfi
   const fs::path final_dir = parent / "post";
   const fs::path dir = parent / (".post-new-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::vector<std::string> written;
-  auto put = [&](const std::string& name, const std::string& text) {
-    const std::string p = (dir / name).string();
-    write_file_atomically(p, text);
-    written.push_back(p);
-    fault_point();
-  };
-  if (!r.hotspots.empty()) put("damage.csv", hotspot_table(r).csv());
-  if (!r.hotspots.empty()) put("worst_cases.csv", worst_table(r, cfg.worst_cases).csv());
-  put("cases.csv", cases_table(r).csv());
-  for (const auto& s : r.spectra) {
-    put("matrix_" + safe(s.channel) + "_range_mean.csv", matrix_table(s.range_mean_year, s.range_mean_life).csv());
-    if (s.from_to_year) put("matrix_" + safe(s.channel) + "_from_to.csv", matrix_table(*s.from_to_year, *s.from_to_life).csv());
-    Table ex{{"range", "cycles_exceeding_design_life"}, {}};
-    for (const auto& p : s.exceedance_life) ex.rows.push_back({num(p.level), num(p.cycles)});
-    put("exceedance_" + safe(s.channel) + ".csv", ex.csv());
-  }
-  for (const auto& p : r.polars) put("polar_" + safe(p.name) + ".csv", polar_table(p).csv());
-  for (const auto& e : r.envelopes) put("envelope_" + safe(e.name) + ".csv", envelope_table(e).csv());
-  for (const auto& f : figures(r)) put(f.file, f.svg);
-
-  // post.h5 for users' own tools, inside the set.
+  SetWriter set{dir, {}};
+  put_tables_and_figures(set, r, cfg);
+  std::vector<std::string>& written = set.written;
   const std::string h5path = (dir / "post.h5").string();
-  AtomicFile out(h5path);
-  {
-    H5Writer h5(out.temp_path());
-    h5.set_attr("/", "format", "dicamp post 1");
-    h5.set_attr("/", "campaign", r.campaign);
-    h5.set_attr("/", "post_config_path", fs::absolute(cfg.path).string());
-    h5.set_attr("/", "cycles_per_year", r.cycles_per_year);
-    h5.set_attr("/", "design_life_cycles", r.design_life_cycles);
-    h5.set_attr("/", "design_life_years", r.design_life_years);
-    h5.set_attr("/", "cases_read", r.cases.size());
-    h5.set_attr("/", "cases_failed", r.failed.size());
-    h5.set_attr("/", "cases_excluded", r.excluded.size());
-    h5.set_attr("/", "campaign_file", r.campaign_path);
-    h5.set_attr("/", "campaign_hash", r.campaign_hash);
-    h5.set_attr("/", "weight_read_share", weight_read_share(r));  // NaN: unknown (no store)
-    h5.write_strings("/post_toml", {cfg.text});
-    for (const auto& s : r.spectra) {
-      const std::string g = "/spectra/" + s.channel;
-      auto matrix = [&](const std::string& name, const CycleMatrix& m) {
-        h5.write(g + "/" + name, m.counts, {static_cast<std::size_t>(m.rows.n), static_cast<std::size_t>(m.cols.n)});
-        h5.set_attr(g + "/" + name, "rows_lo", m.rows.lo);
-        h5.set_attr(g + "/" + name, "rows_hi", m.rows.hi);
-        h5.set_attr(g + "/" + name, "cols_lo", m.cols.lo);
-        h5.set_attr(g + "/" + name, "cols_hi", m.cols.hi);
-        h5.set_attr(g + "/" + name, "clamped", m.clamped);
-      };
-      matrix("range_mean_year", s.range_mean_year);
-      matrix("range_mean_design_life", s.range_mean_life);
-      if (s.from_to_year) {
-        matrix("from_to_year", *s.from_to_year);
-        matrix("from_to_design_life", *s.from_to_life);
-      }
-      std::vector<double> lv, cy;
-      for (const auto& p : s.exceedance_life) lv.push_back(p.level), cy.push_back(p.cycles);
-      h5.write(g + "/exceedance_range", lv);
-      h5.write(g + "/exceedance_cycles_design_life", cy);
-      h5.set_attr(g, "unit", s.unit);
-    }
-    if (!r.hotspots.empty()) {
-      std::vector<std::string> names, channels;
-      std::vector<double> dl, dy, ly, lc, del;
-      for (const auto& h : r.hotspots) {
-        names.push_back(h.name), channels.push_back(h.channel), dl.push_back(h.life.damage), dy.push_back(h.year.damage);
-        ly.push_back(h.life_years), lc.push_back(h.life_cycles), del.push_back(h.del);
-      }
-      h5.write_strings("/hotspots/name", names);
-      h5.write_strings("/hotspots/channel", channels);
-      h5.write("/hotspots/damage_design_life", dl);
-      h5.write("/hotspots/damage_per_year", dy);
-      h5.write("/hotspots/life_years", ly);
-      h5.write("/hotspots/life_embarked_cycles", lc);
-      h5.write("/hotspots/del_range", del);
-    }
-    std::vector<std::string> ids, ss;
-    std::vector<double> w, hd, sp, rep, dmg;
-    for (const auto& c : r.cases) {
-      ids.push_back(c.id), ss.push_back(c.sea_state), w.push_back(c.weight), hd.push_back(c.heading_deg);
-      sp.push_back(c.speed_kn), rep.push_back(c.repeats_per_year);
-      dmg.insert(dmg.end(), c.damage_life.begin(), c.damage_life.end());
-    }
-    h5.write_strings("/cases/id", ids);
-    h5.write_strings("/cases/sea_state", ss);
-    h5.write("/cases/weight", w);
-    h5.write("/cases/heading_deg", hd);
-    h5.write("/cases/speed_kn", sp);
-    h5.write("/cases/repeats_per_year", rep);
-    if (!r.hotspots.empty()) h5.write("/cases/damage_design_life", dmg, {r.cases.size(), r.hotspots.size()});
-    for (const auto& p : r.polars) {
-      const std::string g = "/polars/" + p.name;
-      std::vector<double> hdg;
-      for (int h = 0; h < p.grid.n_headings; ++h) hdg.push_back(grid_heading_deg(p.grid.headings, h));
-      h5.write(g + "/heading_deg", hdg);
-      h5.write_strings(g + "/sea_state", p.groups);
-      h5.write(g + "/peak", p.grid.peak, {static_cast<std::size_t>(p.grid.n_sea_states), static_cast<std::size_t>(p.grid.n_headings)});
-      h5.set_attr(g, "channel", p.channel);
-      h5.set_attr(g, "unit", p.unit);
-    }
-    for (const auto& e : r.envelopes) {
-      const std::string g = "/envelopes/" + e.name;
-      if (e.per_group.empty()) continue;
-      const auto& env0 = e.per_group.front();
-      std::vector<double> hdg, spd;
-      for (int h = 0; h < env0.n_headings; ++h) hdg.push_back(grid_heading_deg(env0.headings, h));
-      for (int v = 0; v < env0.speeds.n; ++v) spd.push_back(env0.speeds.min_kn + v * env0.speeds.step_kn);
-      std::vector<std::int64_t> verdict;
-      for (const auto& env : e.per_group)
-        for (Verdict v : env.cells) verdict.push_back(static_cast<std::int64_t>(v));
-      h5.write(g + "/heading_deg", hdg);
-      h5.write(g + "/speed_kn", spd);
-      h5.write_strings(g + "/sea_state", e.groups);
-      h5.write(g + "/verdict", std::span<const std::int64_t>(verdict),
-               {e.groups.size(), static_cast<std::size_t>(env0.n_headings), static_cast<std::size_t>(env0.speeds.n)});
-      h5.set_attr(g + "/verdict", "meaning", "0 unknown (no case), 1 allowed, 2 forbidden");
-      h5.set_attr(g, "limit", e.what);
-    }
-    h5.close();
-  }
-  out.commit();
+  write_post_h5(h5path, r, cfg);
   written.push_back(h5path);
   fault_point();
   write_file_atomically((dir / "MANIFEST").string(), manifest(r, cfg, written));
