@@ -233,11 +233,9 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
   t.finish();
 }
 
-}  // namespace
-
-CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
-  CaseSpec c;
-  c.path = root.file();
+// [case]: the name, the aircraft and ship files (or their texts already read) and the
+// described [case] keys.
+void read_case_table(const TomlTableReader& root, const ResolvedFiles& resolved, CaseSpec& c) {
   const TomlTableReader cs = root.required_table("case");
   // A campaign names its cases "<campaign>/<id>": '/' is allowed here, and the length holds
   // a campaign name, the '/' and the 16-digit id.
@@ -258,15 +256,14 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     c.ship_file = cs.existing_file("ship");
     c.ship = load_ship_config(c.ship_file);
   }
-  auto& o = c.sim;
-  o.integrator.max_steps = kDefaultMaxSteps;  // [solver] max_steps may change it
+  c.sim.integrator.max_steps = kDefaultMaxSteps;  // [solver] max_steps may change it
   TomlParams case_params(cs);
   describe_case_table(case_params, c);
   cs.finish();
+}
 
-  o.deck.z_S = c.ship.landing_spot_S.z();
-  o.placement.x_S = c.ship.landing_spot_S.x();
-  o.placement.y_S = c.ship.landing_spot_S.y();
+// The wind of the [motion] table's named sea state (0 without one); [wind] may override it.
+double sea_state_wind_kn(const TomlTableReader& root) {
   double wind_default_kn = 0.0;
   if (const auto mt = root.optional_table("motion")) {
     if (mt->has("sea_state")) {
@@ -274,36 +271,41 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
         wind_default_kn = ms2knots(ss->wind_speed_m_s);
     }
   }
-  AircraftModel aircraft = *c.aircraft;
-  if (const auto op = root.optional_table("operation")) {
-    read_operation_aircraft(*op, aircraft);
-    o.rotor.mode = op->optional_enum("rotor", RotorMode::stopped, kRotorModeNames);
-    if (o.rotor.mode != RotorMode::stopped && !aircraft.rotor.fitted)
-      op->fail("rotor", "the aircraft file " + c.aircraft_file + " has no [rotor]");
-    TomlParams operation_params(*op);
-    describe_operation(operation_params, o);
-    if (op->has("position")) {
-      const std::string name = op->required_string("position");
-      bool found = false;
-      for (const auto& [n, xy] : c.ship.positions)
-        if (n == name) { o.placement.x_S = xy.x(); o.placement.y_S = xy.y(); found = true; }
-      if (!found) op->fail("position", "no such position in [deck.positions] of the ship file " + c.ship_file);
-    }
-    o.brakes_on = op->optional_enum("brakes", OnOff::on, kOnOffNames) == OnOff::on;
-    o.deck.friction = deck_friction(op->optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames));
-    o.deck.friction.mu_static = op->optional_double("mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
-    o.deck.friction.mu_dynamic = op->optional_double("mu_dynamic", std::min(o.deck.friction.mu_dynamic, o.deck.friction.mu_static), Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
-    if (o.deck.friction.mu_dynamic > o.deck.friction.mu_static) op->fail("mu_dynamic", "must not exceed mu_static");
-    if (op->has("position_m")) {
-      const auto p = op->double_array("position_m", 2, rg::ship_coordinate_m());
-      o.placement.x_S = p[0];
-      o.placement.y_S = p[1];
-    }
-    op->finish();
+  return wind_default_kn;
+}
+
+// [operation]: the aircraft's configuration for this case, rotor, placement and deck friction.
+void read_operation(const TomlTableReader& op, CaseSpec& c, AircraftModel& aircraft) {
+  auto& o = c.sim;
+  read_operation_aircraft(op, aircraft);
+  o.rotor.mode = op.optional_enum("rotor", RotorMode::stopped, kRotorModeNames);
+  if (o.rotor.mode != RotorMode::stopped && !aircraft.rotor.fitted)
+    op.fail("rotor", "the aircraft file " + c.aircraft_file + " has no [rotor]");
+  TomlParams operation_params(op);
+  describe_operation(operation_params, o);
+  if (op.has("position")) {
+    const std::string name = op.required_string("position");
+    bool found = false;
+    for (const auto& [n, xy] : c.ship.positions)
+      if (n == name) { o.placement.x_S = xy.x(); o.placement.y_S = xy.y(); found = true; }
+    if (!found) op.fail("position", "no such position in [deck.positions] of the ship file " + c.ship_file);
   }
-  c.aircraft = std::make_shared<AircraftModel>(std::move(aircraft));
-  read_motion(root.required_table("motion"), c);
-  if (!c.fixed_ship && c.motion.kind == MotionKind::seaway) o.ship_speed_m_s = c.motion.seaway.speed_m_s;
+  o.brakes_on = op.optional_enum("brakes", OnOff::on, kOnOffNames) == OnOff::on;
+  o.deck.friction = deck_friction(op.optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames));
+  o.deck.friction.mu_static = op.optional_double("mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
+  o.deck.friction.mu_dynamic = op.optional_double("mu_dynamic", std::min(o.deck.friction.mu_dynamic, o.deck.friction.mu_static), Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
+  if (o.deck.friction.mu_dynamic > o.deck.friction.mu_static) op.fail("mu_dynamic", "must not exceed mu_static");
+  if (op.has("position_m")) {
+    const auto p = op.double_array("position_m", 2, rg::ship_coordinate_m());
+    o.placement.x_S = p[0];
+    o.placement.y_S = p[1];
+  }
+  op.finish();
+}
+
+// The true wind: the sea state's, from the waves' heading, unless [wind] says otherwise.
+void read_wind(const TomlTableReader& root, CaseSpec& c, double wind_default_kn) {
+  auto& o = c.sim;
   const double wave_heading = c.fixed_ship || c.motion.kind != MotionKind::seaway ? 0.0 : c.motion.seaway.heading_rad;
   o.wind.speed_m_s = knots2ms(wind_default_kn);
   o.wind.from_rad = wave_heading;
@@ -313,7 +315,9 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     o.wind.from_rad = wave_heading + deg2rad(w->optional_double("offset_deg", 0.0, Rule::range(-180.0, 180.0)));
     w->finish();
   }
-  if (const auto sec = root.optional_table("securing")) read_securing(*sec, c);
+}
+
+void read_clearances(const TomlTableReader& root, CaseSpec& c) {
   for (const auto& cl : root.table_array("clearance")) {
     ClearancePair cp;
     cp.name = cl.required_name("name");
@@ -328,21 +332,44 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
     cl.finish();
     c.sim.clearances.push_back(cp);
   }
+}
+
+void read_output(const TomlTableReader& out, CaseSpec& c) {
+  c.channels = out.optional_string("channels", "*");
+  c.peak_window_s = out.optional_double("peak_window_s", 0.0, rg::peak_window_s());
+  c.peak_channels = out.optional_string("peak_channels", "");
+  // Which channels exist is known once the model is built: the CLI names these lines then.
+  auto where = [&](const char* key) {
+    return out.has(key) ? out.file() + ":" + std::to_string(out.line_of(key)) + ": " + out.dotted(key) : std::string();
+  };
+  c.channels_where = where("channels");
+  c.peak_channels_where = where("peak_channels");
+  if (c.peak_window_s > 0 && c.peak_channels.empty())
+    out.fail("peak_channels", "missing: peak_window_s needs the channels whose peaks it frames");
+  out.finish();
+}
+
+}  // namespace
+
+CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
+  CaseSpec c;
+  c.path = root.file();
+  read_case_table(root, resolved, c);
+  auto& o = c.sim;
+  o.deck.z_S = c.ship.landing_spot_S.z();
+  o.placement.x_S = c.ship.landing_spot_S.x();
+  o.placement.y_S = c.ship.landing_spot_S.y();
+  const double wind_default_kn = sea_state_wind_kn(root);
+  AircraftModel aircraft = *c.aircraft;
+  if (const auto op = root.optional_table("operation")) read_operation(*op, c, aircraft);
+  c.aircraft = std::make_shared<AircraftModel>(std::move(aircraft));
+  read_motion(root.required_table("motion"), c);
+  if (!c.fixed_ship && c.motion.kind == MotionKind::seaway) o.ship_speed_m_s = c.motion.seaway.speed_m_s;
+  read_wind(root, c, wind_default_kn);
+  if (const auto sec = root.optional_table("securing")) read_securing(*sec, c);
+  read_clearances(root, c);
   if (const auto s = root.optional_table("solver")) read_solver(*s, o, *c.aircraft);
-  if (const auto out = root.optional_table("output")) {
-    c.channels = out->optional_string("channels", "*");
-    c.peak_window_s = out->optional_double("peak_window_s", 0.0, rg::peak_window_s());
-    c.peak_channels = out->optional_string("peak_channels", "");
-    // Which channels exist is known once the model is built: the CLI names these lines then.
-    auto where = [&](const char* key) {
-      return out->has(key) ? out->file() + ":" + std::to_string(out->line_of(key)) + ": " + out->dotted(key) : std::string();
-    };
-    c.channels_where = where("channels");
-    c.peak_channels_where = where("peak_channels");
-    if (c.peak_window_s > 0 && c.peak_channels.empty())
-      out->fail("peak_channels", "missing: peak_window_s needs the channels whose peaks it frames");
-    out->finish();
-  }
+  if (const auto out = root.optional_table("output")) read_output(*out, c);
   if (auto e = validate(o)) root.fail("case", *e);
   return c;
 }
