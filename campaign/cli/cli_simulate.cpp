@@ -36,9 +36,7 @@ class SeriesSink : public core::ChannelSink {
   throw InputError(where + " = \"" + shown + "\"" + rule);
 }
 
-}  // namespace
-
-int cmd_simulate(const std::vector<std::string>& args) {
+po::options_description simulate_options() {
   po::options_description opts(
       "dicamp simulate: run one case (aircraft on the moving deck) and print peaks, events and\n"
       "run time; optionally write the selected channels' time series.\n\n"
@@ -55,11 +53,11 @@ int cmd_simulate(const std::vector<std::string>& args) {
       ("peak-channel", po::value<std::string>(), "channels whose peaks the windows frame (globs); "
                                                  "default [output] peak_channels")
       ("list-channels", "print the available channels and exit");
-  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "simulate");
-  if (!parsed) return kExitOk;
-  const po::variables_map& vm = *parsed;
-  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
-  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  return opts;
+}
+
+// The flags over the case file's [case] duration and [output] keys.
+void apply_flags(const po::variables_map& vm, CaseSpec& spec) {
   if (vm.count("duration")) {
     const double d = vm["duration"].as<double>();
     if (!(d > 0)) throw InputError("--duration " + std::to_string(d) + ": must be > 0");
@@ -71,6 +69,74 @@ int cmd_simulate(const std::vector<std::string>& args) {
   if (spec.peak_window_s < 0) throw InputError("--peak-window: must be >= 0");
   if (spec.peak_window_s > 0 && spec.peak_channels.empty())
     throw InputError("--peak-window " + std::to_string(spec.peak_window_s) + ": needs --peak-channel");
+}
+
+void print_summary(const CaseSpec& spec, const core::SimulationSummary& s, const core::ChannelRegistry& reg,
+                   const std::vector<int>& selected) {
+  const auto& in = s.integration;
+  std::printf("case %s: %s at t = %.3f s (%s, %lld steps, %lld rejected, h %.2e..%.2e s)\n",
+              spec.name.c_str(), std::string(core::termination_name(in.termination)).c_str(), in.t_end,
+              std::string(core::integrator_name(spec.sim.integrator.method)).c_str(),
+              static_cast<long long>(in.steps_accepted), static_cast<long long>(in.steps_rejected),
+              in.h_min_used, in.h_max_used);
+  std::printf("run time %.2f s, real-time factor %.1f (simulated %.1f s)\n", s.wall_s,
+              s.real_time_factor(), s.simulated_s);
+  std::printf("%-34s %14s %14s %14s %14s\n", "channel", "min", "max", "mean", "std");
+  for (int i : selected) {
+    const auto& st = s.stats[static_cast<std::size_t>(i)];
+    if (st.count == 0) continue;
+    std::printf("%-34s %14.6g %14.6g %14.6g %14.6g  %s\n", reg[i].name.c_str(), st.min, st.max,
+                st.mean(), st.stddev(), reg[i].unit.c_str());
+  }
+  if (s.events.empty()) std::printf("events: none\n");
+  for (const auto& e : s.events) std::printf("event %-12s t = %9.3f s  %s\n", e.name.c_str(), e.t, e.detail.c_str());
+}
+
+// The window around the peak (largest magnitude after the ramp-in) of each peak channel;
+// the record holds the selected series, so a peak channel must be among them.
+Record peak_windows(const Record& rec, const CaseSpec& spec, const core::SimulationSummary& s,
+                    const core::ChannelRegistry& reg) {
+  const std::vector<int> peaks = reg.select(spec.peak_channels);  // not empty: checked before the run
+  Record windows;
+  windows.attributes = rec.attributes;
+  windows.add("window", "1");
+  for (std::size_t c = 0; c < rec.names.size(); ++c) windows.add(rec.names[c], rec.units[c]);
+  for (std::size_t w = 0; w < peaks.size(); ++w) {
+    const auto& st = s.stats[static_cast<std::size_t>(peaks[w])];
+    const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
+    windows.attributes.emplace_back("window_" + std::to_string(w),
+                                    reg[peaks[w]].name + " peak " + std::to_string(st.peak()) + " " +
+                                        reg[peaks[w]].unit + " at t = " + std::to_string(t_peak) + " s");
+    const auto& time = rec.columns[0];
+    for (std::size_t i = 0; i < time.size(); ++i) {
+      if (std::abs(time[i] - t_peak) > 0.5 * spec.peak_window_s) continue;
+      windows.columns[0].push_back(static_cast<double>(w));
+      for (std::size_t c = 0; c < rec.columns.size(); ++c) windows.columns[c + 1].push_back(rec.columns[c][i]);
+    }
+  }
+  return windows;
+}
+
+int termination_status(const core::IntegrationStats& in) {
+  if (in.termination == core::Termination::completed) return kExitOk;
+  // The time budget is no divergence: say which limit ended the case.
+  if (in.termination == core::Termination::wall_time)
+    std::fprintf(stderr, "dicamp simulate: case over its time budget: %s\n", in.reason.c_str());
+  else
+    std::fprintf(stderr, "dicamp simulate: case diverged: %s\n", in.reason.c_str());
+  return kExitRunFailure;
+}
+
+}  // namespace
+
+int cmd_simulate(const std::vector<std::string>& args) {
+  const po::options_description opts = simulate_options();
+  const auto parsed = parse_subcommand(opts, args, "case", "a case file", "simulate");
+  if (!parsed) return kExitOk;
+  const po::variables_map& vm = *parsed;
+  if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
+  CaseSpec spec = load_case_file(vm["case"].as<std::string>());
+  apply_flags(vm, spec);
   PreparedCase pc = prepare_case(spec);
   core::Simulation& sim = *pc.simulation;
   const auto& reg = sim.channels();
@@ -91,61 +157,13 @@ int cmd_simulate(const std::vector<std::string>& args) {
                     {"ship", spec.ship.name}};
   SeriesSink sink(rec, selected);
   const core::SimulationSummary s = sim.run(vm.count("out") ? &sink : nullptr);
-
-  const auto& in = s.integration;
-  std::printf("case %s: %s at t = %.3f s (%s, %lld steps, %lld rejected, h %.2e..%.2e s)\n",
-              spec.name.c_str(), std::string(core::termination_name(in.termination)).c_str(), in.t_end,
-              std::string(core::integrator_name(spec.sim.integrator.method)).c_str(),
-              static_cast<long long>(in.steps_accepted), static_cast<long long>(in.steps_rejected),
-              in.h_min_used, in.h_max_used);
-  std::printf("run time %.2f s, real-time factor %.1f (simulated %.1f s)\n", s.wall_s,
-              s.real_time_factor(), s.simulated_s);
-  std::printf("%-34s %14s %14s %14s %14s\n", "channel", "min", "max", "mean", "std");
-  for (int i : selected) {
-    const auto& st = s.stats[static_cast<std::size_t>(i)];
-    if (st.count == 0) continue;
-    std::printf("%-34s %14.6g %14.6g %14.6g %14.6g  %s\n", reg[i].name.c_str(), st.min, st.max,
-                st.mean(), st.stddev(), reg[i].unit.c_str());
-  }
-  if (s.events.empty()) std::printf("events: none\n");
-  for (const auto& e : s.events) std::printf("event %-12s t = %9.3f s  %s\n", e.name.c_str(), e.t, e.detail.c_str());
+  print_summary(spec, s, reg, selected);
   if (vm.count("out")) {
     const std::string out = vm["out"].as<std::string>();
-    if (spec.peak_window_s <= 0) {
-      write_record(out, rec);
-    } else {
-      // The window around the peak (largest magnitude after the ramp-in) of each peak channel;
-      // the record holds the selected series, so a peak channel must be among them.
-      const std::vector<int> peaks = reg.select(spec.peak_channels);  // not empty: checked above
-      Record windows;
-      windows.attributes = rec.attributes;
-      windows.add("window", "1");
-      for (std::size_t c = 0; c < rec.names.size(); ++c) windows.add(rec.names[c], rec.units[c]);
-      for (std::size_t w = 0; w < peaks.size(); ++w) {
-        const auto& st = s.stats[static_cast<std::size_t>(peaks[w])];
-        const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
-        windows.attributes.emplace_back("window_" + std::to_string(w),
-                                        reg[peaks[w]].name + " peak " + std::to_string(st.peak()) + " " +
-                                            reg[peaks[w]].unit + " at t = " + std::to_string(t_peak) + " s");
-        const auto& time = rec.columns[0];
-        for (std::size_t i = 0; i < time.size(); ++i) {
-          if (std::abs(time[i] - t_peak) > 0.5 * spec.peak_window_s) continue;
-          windows.columns[0].push_back(static_cast<double>(w));
-          for (std::size_t c = 0; c < rec.columns.size(); ++c) windows.columns[c + 1].push_back(rec.columns[c][i]);
-        }
-      }
-      write_record(out, windows);
-    }
+    if (spec.peak_window_s <= 0) write_record(out, rec);
+    else write_record(out, peak_windows(rec, spec, s, reg));
   }
-  if (in.termination != core::Termination::completed) {
-    // The time budget is no divergence: say which limit ended the case.
-    if (in.termination == core::Termination::wall_time)
-      std::fprintf(stderr, "dicamp simulate: case over its time budget: %s\n", in.reason.c_str());
-    else
-      std::fprintf(stderr, "dicamp simulate: case diverged: %s\n", in.reason.c_str());
-    return kExitRunFailure;
-  }
-  return kExitOk;
+  return termination_status(s.integration);
 }
 
 }  // namespace dicamp::campaign
