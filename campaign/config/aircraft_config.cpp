@@ -145,102 +145,105 @@ std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m) 
   return FootprintProblem{std::max(s1, s2), os.str()};
 }
 
-core::AircraftModel read_aircraft(const TomlTableReader& root) {
-  core::AircraftModel m;
-  {
-    const TomlTableReader a = root.required_table("aircraft");
-    m.name = a.required_name("name");
-    m.mass_kg = a.required_double("mass_kg", rg::mass_kg());
-    const TomlTableReader in = a.required_table("inertia");
-    const double ixx = in.required_double("ixx_kg_m2", rg::inertia_kg_m2());
-    const double iyy = in.required_double("iyy_kg_m2", rg::inertia_kg_m2());
-    const double izz = in.required_double("izz_kg_m2", rg::inertia_kg_m2());
-    // Products of inertia as integrals (ixz = int x z dm); the tensor holds their negatives.
-    const Rule product = rg::product_of_inertia_kg_m2();
-    const double ixy = in.optional_double("ixy_kg_m2", 0.0, product),
-                 ixz = in.optional_double("ixz_kg_m2", 0.0, product),
-                 iyz = in.optional_double("iyz_kg_m2", 0.0, product);
-    m.inertia_A << ixx, -ixy, -ixz, -ixy, iyy, -iyz, -ixz, -iyz, izz;
-    in.finish();
-    a.finish();
+namespace {
+
+// [aircraft] and its [aircraft.inertia].
+void read_aircraft_table(const TomlTableReader& root, core::AircraftModel& m) {
+  const TomlTableReader a = root.required_table("aircraft");
+  m.name = a.required_name("name");
+  m.mass_kg = a.required_double("mass_kg", rg::mass_kg());
+  const TomlTableReader in = a.required_table("inertia");
+  const double ixx = in.required_double("ixx_kg_m2", rg::inertia_kg_m2());
+  const double iyy = in.required_double("iyy_kg_m2", rg::inertia_kg_m2());
+  const double izz = in.required_double("izz_kg_m2", rg::inertia_kg_m2());
+  // Products of inertia as integrals (ixz = int x z dm); the tensor holds their negatives.
+  const Rule product = rg::product_of_inertia_kg_m2();
+  const double ixy = in.optional_double("ixy_kg_m2", 0.0, product),
+               ixz = in.optional_double("ixz_kg_m2", 0.0, product),
+               iyz = in.optional_double("iyz_kg_m2", 0.0, product);
+  m.inertia_A << ixx, -ixy, -ixz, -ixy, iyy, -iyz, -ixz, -iyz, izz;
+  in.finish();
+  a.finish();
+}
+
+// One [[station]]; its name must differ from those of the stations before it.
+core::StationParams read_station(const TomlTableReader& s, const std::vector<core::StationParams>& before) {
+  core::StationParams st;
+  st.name = s.required_name("name");
+  st.kind = s.optional_enum("kind", core::StationKind::cantilever, core::kStationKindNames);
+  st.attach_A = vec3(s, "attach_m");
+  st.unsprung_mass_kg = s.required_double("unsprung_mass_kg", rg::unsprung_mass_kg());
+  if (st.kind == core::StationKind::cantilever) {
+    const Vec3 axis = s.has("axis") ? vec3(s, "axis", rg::direction_component()) : Vec3::UnitZ();
+    if (!(axis.norm() > 0)) s.fail("axis", "must not be zero");
+    st.axis_A = axis.normalized();
+    st.extended_length_m = s.required_double("extended_length_m", rg::gear_length_m());
+  } else {
+    st.arm_length_m = s.required_double("arm_length_m", rg::gear_length_m());
+    st.arm_angle_extended_rad = core::deg2rad(s.required_double("arm_angle_extended_deg", Rule::range(-80, 80)));
+    st.arm_leading = s.optional_bool("arm_leading", false);
+    st.stroke_per_rad_m = s.required_double("stroke_per_rad_m", rg::stroke_per_rad_m());
   }
-  const auto stations = root.table_array("station");
-  if (stations.empty()) root.fail("station", "at least one [[station]] is required");
-  if (stations.size() > static_cast<std::size_t>(core::kMaxStations))
-    root.fail("station", "at most 3 suspension stations");
-  for (const auto& s : stations) {
-    core::StationParams st;
-    st.name = s.required_name("name");
-    st.kind = s.optional_enum("kind", core::StationKind::cantilever, core::kStationKindNames);
-    st.attach_A = vec3(s, "attach_m");
-    st.unsprung_mass_kg = s.required_double("unsprung_mass_kg", rg::unsprung_mass_kg());
-    if (st.kind == core::StationKind::cantilever) {
-      const Vec3 axis = s.has("axis") ? vec3(s, "axis", rg::direction_component()) : Vec3::UnitZ();
-      if (!(axis.norm() > 0)) s.fail("axis", "must not be zero");
-      st.axis_A = axis.normalized();
-      st.extended_length_m = s.required_double("extended_length_m", rg::gear_length_m());
-    } else {
-      st.arm_length_m = s.required_double("arm_length_m", rg::gear_length_m());
-      st.arm_angle_extended_rad = core::deg2rad(s.required_double("arm_angle_extended_deg", Rule::range(-80, 80)));
-      st.arm_leading = s.optional_bool("arm_leading", false);
-      st.stroke_per_rad_m = s.required_double("stroke_per_rad_m", rg::stroke_per_rad_m());
-    }
-    st.wheels = static_cast<int>(s.optional_int64("wheels", 1, Rule::range(1, 2)));
-    st.wheel_spacing_m = s.optional_double("wheel_spacing_m", 0.0, rg::gear_length_or_zero_m());
-    if (st.wheels == 2 && !(st.wheel_spacing_m > 0)) s.fail("wheel_spacing_m", "must be > 0 for twin wheels");
-    st.brakes = s.optional_bool("brakes", false);
-    st.swivel = s.optional_enum("swivel", core::Swivel::fixed, core::kSwivelNames);
-    st.swivel_angle_rad = core::deg2rad(s.optional_double("swivel_angle_deg", 0.0, Rule::range(-180, 180)));
-    st.oleo = read_oleo(s.required_table("oleo"));
-    st.tire = read_tire(s.required_table("tire"));
-    for (const auto& prev : m.stations)
-      if (prev.name == st.name) s.fail("name", "\"" + st.name + "\": duplicate station name");
-    if (st.kind == core::StationKind::cantilever && !(st.extended_length_m > st.oleo.stroke_max_m))
-      s.fail("extended_length_m", "must exceed the oleo's stroke_max_m");
-    s.finish();
-    m.stations.push_back(st);
-  }
-  if (auto p = footprint_problem(m)) stations[p->station].fail("attach_m", p->message);
-  if (const auto pr = root.optional_table("probe")) {
-    m.probe.fitted = true;
-    m.probe.tip_A = vec3(*pr, "tip_m");
-    m.probe.vertical_stiffness_n_m = pr->required_double("vertical_stiffness_n_m", rg::stiffness_n_m());
-    m.probe.radial_stiffness_n_m = pr->required_double("radial_stiffness_n_m", rg::stiffness_n_m());
-    m.probe.vertical_damping_n_s_m = pr->optional_double("vertical_damping_n_s_m", 0.0, rg::damping_n_s_m());
-    m.probe.radial_damping_n_s_m = pr->optional_double("radial_damping_n_s_m", 0.0, rg::damping_n_s_m());
-    pr->finish();
-  }
-  if (const auto ae = root.optional_table("aero")) {
-    m.aero.frontal_area_m2 = ae->required_double("frontal_area_m2", rg::area_m2());
-    m.aero.side_area_m2 = ae->required_double("side_area_m2", rg::area_m2());
-    m.aero.plan_area_m2 = ae->optional_double("plan_area_m2", 0.0, rg::area_m2());
-    m.aero.cd_frontal = ae->optional_double("cd_frontal", 1.0, rg::drag_coefficient());
-    m.aero.cd_side = ae->optional_double("cd_side", 1.0, rg::drag_coefficient());
-    m.aero.cd_plan = ae->optional_double("cd_plan", 1.0, rg::drag_coefficient());
-    m.aero.center_of_pressure_A = vec3(*ae, "center_of_pressure_m");
-    ae->finish();
-  }
-  if (const auto ro = root.optional_table("rotor")) {
-    m.rotor.fitted = true;
-    m.rotor.hub_A = vec3(*ro, "hub_m");
-    m.rotor.max_force_fraction = ro->optional_double("max_force_fraction", 0.3, Rule::range(0.0, 1.0));
-    m.rotor.reference_wind_speed_m_s = core::knots2ms(ro->optional_double("reference_wind_speed_kn", 35.0, rg::wind_speed_kn()));
-    m.rotor.aoa_saturation_rad = core::deg2rad(ro->optional_double("aoa_saturation_deg", 10.0, Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}));
-    ro->finish();
-  }
-  if (const auto li = root.optional_table("limits")) {
-    auto& l = m.limits;
-    l.roll_rel_deg = li->optional_double("roll_rel_deg", 0.0, rg::attitude_limit_deg());
-    l.pitch_rel_deg = li->optional_double("pitch_rel_deg", 0.0, rg::attitude_limit_deg());
-    l.oleo_force_n = li->optional_double("oleo_force_n", 0.0, rg::force_or_zero_n());
-    l.tire_fz_n = li->optional_double("tire_fz_n", 0.0, rg::force_or_zero_n());
-    l.tire_lateral_deflection_m = li->optional_double("tire_lateral_deflection_m", 0.0, rg::gear_length_or_zero_m());
-    l.probe_radial_n = li->optional_double("probe_radial_n", 0.0, rg::force_or_zero_n());
-    l.probe_vertical_n = li->optional_double("probe_vertical_n", 0.0, rg::force_or_zero_n());
-    l.lashing_n = li->optional_double("lashing_n", 0.0, rg::force_or_zero_n());
-    l.turnover_roll_deg = li->optional_double("turnover_roll_deg", 10.0, Rule::range_above(0.0, 180.0));
-    li->finish();
-  }
+  st.wheels = static_cast<int>(s.optional_int64("wheels", 1, Rule::range(1, 2)));
+  st.wheel_spacing_m = s.optional_double("wheel_spacing_m", 0.0, rg::gear_length_or_zero_m());
+  if (st.wheels == 2 && !(st.wheel_spacing_m > 0)) s.fail("wheel_spacing_m", "must be > 0 for twin wheels");
+  st.brakes = s.optional_bool("brakes", false);
+  st.swivel = s.optional_enum("swivel", core::Swivel::fixed, core::kSwivelNames);
+  st.swivel_angle_rad = core::deg2rad(s.optional_double("swivel_angle_deg", 0.0, Rule::range(-180, 180)));
+  st.oleo = read_oleo(s.required_table("oleo"));
+  st.tire = read_tire(s.required_table("tire"));
+  for (const auto& prev : before)
+    if (prev.name == st.name) s.fail("name", "\"" + st.name + "\": duplicate station name");
+  if (st.kind == core::StationKind::cantilever && !(st.extended_length_m > st.oleo.stroke_max_m))
+    s.fail("extended_length_m", "must exceed the oleo's stroke_max_m");
+  s.finish();
+  return st;
+}
+
+void read_probe(const TomlTableReader& pr, core::ProbeParams& p) {
+  p.fitted = true;
+  p.tip_A = vec3(pr, "tip_m");
+  p.vertical_stiffness_n_m = pr.required_double("vertical_stiffness_n_m", rg::stiffness_n_m());
+  p.radial_stiffness_n_m = pr.required_double("radial_stiffness_n_m", rg::stiffness_n_m());
+  p.vertical_damping_n_s_m = pr.optional_double("vertical_damping_n_s_m", 0.0, rg::damping_n_s_m());
+  p.radial_damping_n_s_m = pr.optional_double("radial_damping_n_s_m", 0.0, rg::damping_n_s_m());
+  pr.finish();
+}
+
+void read_aero(const TomlTableReader& ae, core::AeroParams& aero) {
+  aero.frontal_area_m2 = ae.required_double("frontal_area_m2", rg::area_m2());
+  aero.side_area_m2 = ae.required_double("side_area_m2", rg::area_m2());
+  aero.plan_area_m2 = ae.optional_double("plan_area_m2", 0.0, rg::area_m2());
+  aero.cd_frontal = ae.optional_double("cd_frontal", 1.0, rg::drag_coefficient());
+  aero.cd_side = ae.optional_double("cd_side", 1.0, rg::drag_coefficient());
+  aero.cd_plan = ae.optional_double("cd_plan", 1.0, rg::drag_coefficient());
+  aero.center_of_pressure_A = vec3(ae, "center_of_pressure_m");
+  ae.finish();
+}
+
+void read_rotor(const TomlTableReader& ro, core::RotorParams& r) {
+  r.fitted = true;
+  r.hub_A = vec3(ro, "hub_m");
+  r.max_force_fraction = ro.optional_double("max_force_fraction", 0.3, Rule::range(0.0, 1.0));
+  r.reference_wind_speed_m_s = core::knots2ms(ro.optional_double("reference_wind_speed_kn", 35.0, rg::wind_speed_kn()));
+  r.aoa_saturation_rad = core::deg2rad(ro.optional_double("aoa_saturation_deg", 10.0, Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}));
+  ro.finish();
+}
+
+void read_limits(const TomlTableReader& li, core::AircraftLimits& l) {
+  l.roll_rel_deg = li.optional_double("roll_rel_deg", 0.0, rg::attitude_limit_deg());
+  l.pitch_rel_deg = li.optional_double("pitch_rel_deg", 0.0, rg::attitude_limit_deg());
+  l.oleo_force_n = li.optional_double("oleo_force_n", 0.0, rg::force_or_zero_n());
+  l.tire_fz_n = li.optional_double("tire_fz_n", 0.0, rg::force_or_zero_n());
+  l.tire_lateral_deflection_m = li.optional_double("tire_lateral_deflection_m", 0.0, rg::gear_length_or_zero_m());
+  l.probe_radial_n = li.optional_double("probe_radial_n", 0.0, rg::force_or_zero_n());
+  l.probe_vertical_n = li.optional_double("probe_vertical_n", 0.0, rg::force_or_zero_n());
+  l.lashing_n = li.optional_double("lashing_n", 0.0, rg::force_or_zero_n());
+  l.turnover_roll_deg = li.optional_double("turnover_roll_deg", 10.0, Rule::range_above(0.0, 180.0));
+  li.finish();
+}
+
+void read_points(const TomlTableReader& root, core::AircraftModel& m) {
   for (const auto& pt : root.table_array("point")) {
     core::NamedPoint np{pt.required_name("name"), vec3(pt, "position_m")};
     for (const auto& prev : m.points)
@@ -248,6 +251,24 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
     pt.finish();
     m.points.push_back(np);
   }
+}
+
+}  // namespace
+
+core::AircraftModel read_aircraft(const TomlTableReader& root) {
+  core::AircraftModel m;
+  read_aircraft_table(root, m);
+  const auto stations = root.table_array("station");
+  if (stations.empty()) root.fail("station", "at least one [[station]] is required");
+  if (stations.size() > static_cast<std::size_t>(core::kMaxStations))
+    root.fail("station", "at most 3 suspension stations");
+  for (const auto& s : stations) m.stations.push_back(read_station(s, m.stations));
+  if (auto p = footprint_problem(m)) stations[p->station].fail("attach_m", p->message);
+  if (const auto pr = root.optional_table("probe")) read_probe(*pr, m.probe);
+  if (const auto ae = root.optional_table("aero")) read_aero(*ae, m.aero);
+  if (const auto ro = root.optional_table("rotor")) read_rotor(*ro, m.rotor);
+  if (const auto li = root.optional_table("limits")) read_limits(*li, m.limits);
+  read_points(root, m);
   if (auto e = core::validate(m)) root.fail("aircraft", *e);
   return m;
 }
