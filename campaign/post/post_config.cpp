@@ -184,6 +184,98 @@ PostSnCurve read_sn(const TomlTableReader& t) {
   return c;
 }
 
+void read_post_table(const TomlTableReader& p, PostConfig& cfg) {
+  cfg.residual = p.optional_enum("residual", ResidualMode::half_cycles, kResidualNames);
+  if (p.has("cycles_per_year")) cfg.cycles_per_year = p.required_double("cycles_per_year", ranges::cycles_per_year());
+  if (p.has("design_life_cycles"))
+    cfg.design_life_cycles = p.required_double("design_life_cycles", ranges::design_life_cycles());
+  cfg.worst_cases = static_cast<int>(p.optional_int64("worst_cases", 10, Rule::range(0, 10000)));
+}
+
+PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
+  PostSpectrum s;
+  s.channel = t.required_string("channel");
+  s.where = where(t, "channel");
+  for (const auto& o : cfg.spectra)
+    if (o.channel == s.channel) t.fail("channel", "\"" + s.channel + "\": a second [[spectrum]] of this channel");
+  s.range = read_bins(t, "range_bins");
+  s.mean = read_bins(t, "mean_bins");
+  check_cells(t, "mean_bins", s.range, s.mean);
+  if (t.has("from_to_bins")) {
+    s.levels = read_bins(t, "from_to_bins");
+    check_cells(t, "from_to_bins", *s.levels, *s.levels);
+  }
+  return s;
+}
+
+PostHotspot read_hotspot(const TomlTableReader& t, const PostConfig& cfg) {
+  PostHotspot h;
+  h.name = t.required_string("name");
+  check_output_name(t, "name", h.name);
+  check_unique(t, "name", cfg.hotspots, h.name, "hotspot");
+  h.channel = t.required_string("channel");
+  h.where = where(t, "channel");
+  h.pa_per_unit = t.optional_double("pa_per_unit", 1.0, ranges::stress_factor());
+  h.offset_pa = t.optional_double("offset_pa", 0.0, ranges::stress_offset_pa());
+  if (h.pa_per_unit == 0.0) t.fail("pa_per_unit", "must not be 0");
+  const std::string sn = t.required_string("sn_curve");
+  bool found = false;
+  for (std::size_t k = 0; k < cfg.sn_curves.size(); ++k)
+    if (cfg.sn_curves[k].name == sn) h.sn = k, found = true;
+  if (!found) {
+    std::string names;
+    for (const auto& c : cfg.sn_curves) names += (names.empty() ? "" : ", ") + c.name;
+    t.fail("sn_curve", "unknown S-N curve (defined: " + (names.empty() ? "none" : names) + ")");
+  }
+  const TomlTableReader m = t.required_table("mean_stress");
+  h.mean_stress.rule = m.required_enum("rule", kRuleNames);
+  h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0, ranges::stress_or_zero_pa());
+  h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0, ranges::stress_or_zero_pa());
+  h.mean_stress.compressive = m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
+  check(m, validate(h.mean_stress, m.prefix()));
+  if (const auto d = t.optional_table("del")) {
+    DamageEquivalentParams p;
+    p.slope = d->required_double("slope", ranges::sn_slope());
+    p.reference_cycles = d->required_double("reference_cycles", ranges::sn_cycles());
+    h.del = p;
+  }
+  return h;
+}
+
+PostPolar read_polar(const TomlTableReader& t, const PostConfig& cfg) {
+  PostPolar p;
+  p.channel = t.required_string("channel");
+  p.where = where(t, "channel");
+  p.name = t.optional_string("name", p.channel);
+  check_output_name(t, t.has("name") ? "name" : "channel", p.name);
+  check_unique(t, t.has("name") ? "name" : "channel", cfg.polars, p.name, "polar");
+  p.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
+  p.headings = read_headings(t);
+  return p;
+}
+
+PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
+  PostEnvelope e;
+  e.name = t.required_string("name");
+  check_output_name(t, "name", e.name);
+  check_unique(t, "name", cfg.envelopes, e.name, "envelope");
+  if (t.has("event") == t.has("channel")) t.fail("event", "give exactly one of event or channel");
+  if (t.has("event")) {
+    e.event = t.required_string("event");
+    e.where = where(t, "event");
+  } else {
+    e.channel = t.required_string("channel");
+    e.where = where(t, "channel");
+    e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
+    e.allowable = t.required_double("allowable", ranges::channel_value());
+  }
+  e.headings = read_headings(t);
+  e.speeds.min_kn = t.optional_double("speed_min_kn", 0.0, Rule::range(-100.0, 100.0));
+  e.speeds.step_kn = t.optional_double("speed_step_kn", 5.0, Rule::range(0.01, 100.0));
+  e.speeds.n = static_cast<int>(t.optional_int64("speed_count", 7, Rule::range(1, 1000)));
+  return e;
+}
+
 }  // namespace
 
 PostConfig read_post_config(const std::string& path) {
@@ -192,99 +284,17 @@ PostConfig read_post_config(const std::string& path) {
   cfg.text = read_input_file(path);
   const TomlDocument doc = TomlDocument::parse_string(cfg.text, path);
   const TomlTableReader root = doc.root();
-  if (const auto p = root.optional_table("post")) {
-    cfg.residual = p->optional_enum("residual", ResidualMode::half_cycles, kResidualNames);
-    if (p->has("cycles_per_year")) cfg.cycles_per_year = p->required_double("cycles_per_year", ranges::cycles_per_year());
-    if (p->has("design_life_cycles"))
-      cfg.design_life_cycles = p->required_double("design_life_cycles", ranges::design_life_cycles());
-    cfg.worst_cases = static_cast<int>(p->optional_int64("worst_cases", 10, Rule::range(0, 10000)));
-  }
-  for (const TomlTableReader& t : root.table_array("spectrum")) {
-    PostSpectrum s;
-    s.channel = t.required_string("channel");
-    s.where = where(t, "channel");
-    for (const auto& o : cfg.spectra)
-      if (o.channel == s.channel) t.fail("channel", "\"" + s.channel + "\": a second [[spectrum]] of this channel");
-    s.range = read_bins(t, "range_bins");
-    s.mean = read_bins(t, "mean_bins");
-    check_cells(t, "mean_bins", s.range, s.mean);
-    if (t.has("from_to_bins")) {
-      s.levels = read_bins(t, "from_to_bins");
-      check_cells(t, "from_to_bins", *s.levels, *s.levels);
-    }
-    cfg.spectra.push_back(std::move(s));
-  }
+  if (const auto p = root.optional_table("post")) read_post_table(*p, cfg);
+  for (const TomlTableReader& t : root.table_array("spectrum")) cfg.spectra.push_back(read_spectrum(t, cfg));
   for (const TomlTableReader& t : root.table_array("sn_curve")) {
     PostSnCurve c = read_sn(t);
     check_output_name(t, "name", c.name);
     check_unique(t, "name", cfg.sn_curves, c.name, "S-N curve");
     cfg.sn_curves.push_back(std::move(c));
   }
-  for (const TomlTableReader& t : root.table_array("hotspot")) {
-    PostHotspot h;
-    h.name = t.required_string("name");
-    check_output_name(t, "name", h.name);
-    check_unique(t, "name", cfg.hotspots, h.name, "hotspot");
-    h.channel = t.required_string("channel");
-    h.where = where(t, "channel");
-    h.pa_per_unit = t.optional_double("pa_per_unit", 1.0, ranges::stress_factor());
-    h.offset_pa = t.optional_double("offset_pa", 0.0, ranges::stress_offset_pa());
-    if (h.pa_per_unit == 0.0) t.fail("pa_per_unit", "must not be 0");
-    const std::string sn = t.required_string("sn_curve");
-    bool found = false;
-    for (std::size_t k = 0; k < cfg.sn_curves.size(); ++k)
-      if (cfg.sn_curves[k].name == sn) h.sn = k, found = true;
-    if (!found) {
-      std::string names;
-      for (const auto& c : cfg.sn_curves) names += (names.empty() ? "" : ", ") + c.name;
-      t.fail("sn_curve", "unknown S-N curve (defined: " + (names.empty() ? "none" : names) + ")");
-    }
-    const TomlTableReader m = t.required_table("mean_stress");
-    h.mean_stress.rule = m.required_enum("rule", kRuleNames);
-    h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0, ranges::stress_or_zero_pa());
-    h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0, ranges::stress_or_zero_pa());
-    h.mean_stress.compressive = m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
-    check(m, validate(h.mean_stress, m.prefix()));
-    if (const auto d = t.optional_table("del")) {
-      DamageEquivalentParams p;
-      p.slope = d->required_double("slope", ranges::sn_slope());
-      p.reference_cycles = d->required_double("reference_cycles", ranges::sn_cycles());
-      h.del = p;
-    }
-    cfg.hotspots.push_back(std::move(h));
-  }
-  for (const TomlTableReader& t : root.table_array("polar")) {
-    PostPolar p;
-    p.channel = t.required_string("channel");
-    p.where = where(t, "channel");
-    p.name = t.optional_string("name", p.channel);
-    check_output_name(t, t.has("name") ? "name" : "channel", p.name);
-    check_unique(t, t.has("name") ? "name" : "channel", cfg.polars, p.name, "polar");
-    p.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
-    p.headings = read_headings(t);
-    cfg.polars.push_back(std::move(p));
-  }
-  for (const TomlTableReader& t : root.table_array("envelope")) {
-    PostEnvelope e;
-    e.name = t.required_string("name");
-    check_output_name(t, "name", e.name);
-    check_unique(t, "name", cfg.envelopes, e.name, "envelope");
-    if (t.has("event") == t.has("channel")) t.fail("event", "give exactly one of event or channel");
-    if (t.has("event")) {
-      e.event = t.required_string("event");
-      e.where = where(t, "event");
-    } else {
-      e.channel = t.required_string("channel");
-      e.where = where(t, "channel");
-      e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
-      e.allowable = t.required_double("allowable", ranges::channel_value());
-    }
-    e.headings = read_headings(t);
-    e.speeds.min_kn = t.optional_double("speed_min_kn", 0.0, Rule::range(-100.0, 100.0));
-    e.speeds.step_kn = t.optional_double("speed_step_kn", 5.0, Rule::range(0.01, 100.0));
-    e.speeds.n = static_cast<int>(t.optional_int64("speed_count", 7, Rule::range(1, 1000)));
-    cfg.envelopes.push_back(std::move(e));
-  }
+  for (const TomlTableReader& t : root.table_array("hotspot")) cfg.hotspots.push_back(read_hotspot(t, cfg));
+  for (const TomlTableReader& t : root.table_array("polar")) cfg.polars.push_back(read_polar(t, cfg));
+  for (const TomlTableReader& t : root.table_array("envelope")) cfg.envelopes.push_back(read_envelope(t, cfg));
   root.finish();
   if (cfg.spectra.empty() && cfg.hotspots.empty() && cfg.polars.empty() && cfg.envelopes.empty())
     throw InputError(path + ":1: nothing to do (give [[spectrum]], [[hotspot]], [[polar]] or [[envelope]])");
