@@ -15,6 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
+
 namespace dicamp::core {
 
 using Complex = std::complex<double>;
@@ -80,6 +83,34 @@ struct HullParams {
 };
 
 std::optional<std::string> validate(const HullParams& h);
+
+// The ship file's [hull] keys (core/param.hpp); rao_file and its options are read by the ship
+// reader. Dimensions are required (the initialisers are the reference frigate's, for code).
+template <class V>
+void describe(V& v, HullParams& h) {
+  v.number({"length_m", "length between perpendiculars", ranges::hull_length_m(), kRequired}, h.length_m);
+  v.number({"beam_m", "moulded beam", ranges::hull_beam_m(), kRequired}, h.beam_m);
+  v.number({"draught_m", "draught at the design waterline", ranges::hull_draught_m(), kRequired},
+           h.draught_m);
+  v.number({"block_coefficient", "Cb, checked against ship.displacement_t (5 %)",
+            Rule::range(0.3, 1.0), kRequired}, h.block_coefficient);
+  v.number({"waterplane_coefficient", "Cwp (0: estimated as (1 + 2 Cb) / 3)", Rule::range(0.0, 1.0)},
+           h.waterplane_coefficient);
+  v.number({"gm_m", "transverse metacentric height", ranges::gm_m(), kRequired}, h.gm_m);
+  v.number({"roll_damping_ratio", "linear viscous roll damping as a fraction of critical",
+            Rule::range(0.0, 0.99)}, h.roll_damping_ratio);
+  v.number({"roll_period_s", "natural roll period (0: from GM and the inertia)", Rule::range(0.0, 100.0)},
+           h.roll_period_s);
+  v.number({"roll_gyradius_m", "dry roll radius of gyration about G (0: 0.38 B)", Rule::range(0.0, 200.0)},
+           h.roll_gyradius_m);
+  v.number({"roll_added_inertia_ratio", "added roll inertia as a fraction of the dry inertia",
+            Rule::range(0.0, 1.0)}, h.roll_added_inertia_ratio);
+  v.number({"roll_quadratic_damping_nms2", "quadratic roll damping B2 (moment B2 |p| p)",
+            Rule::range(0.0, 1e15)}, h.roll_quadratic_damping);
+  v.flag({"roll_lift_damping", "Ikeda's lift damping at forward speed"}, h.roll_lift_damping);
+  v.number({"roll_aft_beam_ratio", "Jensen's kappa in [0, Cwp] (0: Cwp, a uniform section)",
+            Rule::range(0.0, 1.0)}, h.roll_aft_beam_ratio);
+}
 double roll_natural_period(const HullParams& h);
 
 // The single-DOF roll oscillator of the parametric hull about G, at ship speed U:

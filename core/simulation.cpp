@@ -1,5 +1,7 @@
 #include "core/simulation.hpp"
 
+#include "core/event_monitor.hpp"
+
 #include "core/validation.hpp"
 
 #include <algorithm>
@@ -11,7 +13,7 @@ namespace dicamp::core {
 namespace {
 using namespace state_index;
 
-constexpr int kWheelChannels = 6;  // fz, fx, fy, deflection, lateral_deflection, sliding
+constexpr int kWheelChannels = detail::kEventWheelChannels;  // per wheel, as the events read them
 
 // Per-component absolute-tolerance scales: the error norm compares like with like (metres,
 // radians, newtons of tire force).
@@ -287,7 +289,13 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
     const Vec3 r_S = ev.ship.R_ES.transpose() * reaction;
     for (int a = 0; a < 3; ++a) out[static_cast<std::size_t>(idx_.tires_fz_total + 1 + a)] = r_S[a];
   }
-  k = idx_.probe;
+  securing_channel_values(ev, x, out);
+}
+
+// The probe, lashing, aero/rotor and clearance channels of an evaluation.
+void Simulation::securing_channel_values(const Evaluation& ev, const State& x,
+                                         std::span<double> out) const {
+  int k = idx_.probe;
   if (model_->probe.fitted && options_.probe.engaged) {
     for (int a = 0; a < 3; ++a) out[k++] = ev.probe.force_S[a];
     out[k++] = ev.probe.radial;
@@ -332,107 +340,23 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
     footprint_set_ = false;
     channel_values(t0, x, values);
   }
-  const std::size_t n_wheels = wheel_names_.size();
-  std::vector<bool> lifted(n_wheels, false), slid(n_wheels, false), in_contact(n_wheels, false);
-  for (std::size_t w = 0; w < n_wheels; ++w)
-    in_contact[w] = values[static_cast<std::size_t>(idx_.wheel) + kWheelChannels * w] > 0.0;
-  bool slide_reported = false, turnover_reported = false, pitchback_reported = false;
-  bool touchdown_reported = false;
-  bool nose_landed = false;  // the nose gear has been on the deck (pitchback needs it to lift)
-  const AircraftLimits& lim = model_->limits;
-  // Limit checks: (channel index, allowable) pairs, each reported once.
-  struct Check {
-    int channel;
-    double allowable;
-  };
-  std::vector<Check> checks;
-  auto add_checks = [&](const std::string& pattern, double allowable) {
-    if (allowable > 0)
-      for (int c : channels_.select(pattern)) checks.push_back({c, allowable});
-  };
-  add_checks("aircraft.roll_rel_deg", lim.roll_rel_deg);
-  add_checks("aircraft.pitch_rel_deg", lim.pitch_rel_deg);
-  add_checks("gear.*.oleo.force", lim.oleo_force_n);
-  add_checks("tire.*.fz", lim.tire_fz_n);
-  add_checks("tire.*.lateral_deflection", lim.tire_lateral_deflection_m);
-  add_checks("probe.radial", lim.probe_radial_n);
-  add_checks("probe.vertical", lim.probe_vertical_n);
-  add_checks("lashing.*.tension", lim.lashing_n);
-  std::vector<bool> exceeded(checks.size(), false);
-  std::string stop_reason;
-  const int roll_rel = idx_.aircraft + 3;
   const bool descent = model_->rotor.fitted && ctx_.rotor.mode == RotorMode::descent;
+  detail::EventMonitor events({model_.get(), &options_, &channels_, &wheel_names_, idx_.wheel, idx_.slide,
+                       idx_.aircraft + 3, nose_station_, stats_from, descent},
+                      values);
 
   auto rhs = [this](double t, const State& s, State& d) { evaluate_dynamics(ctx_, ws_, t, s, d); };
   auto output = [&](double t, const State& s) {
     channel_values(t, s, values);
     if (sink) sink->on_sample(t, values);
-    // Blow-up: a case that capsizes or falls through the deck ends, marked failed.
-    const double roll = std::abs(values[static_cast<std::size_t>(roll_rel)]);
-    if (stop_reason.empty() && roll > 60.0) stop_reason = "blow-up: relative roll " + number_text(roll) + " deg > 60 deg";
-    for (std::size_t w = 0; w < n_wheels; ++w) {
-      const std::size_t base = static_cast<std::size_t>(idx_.wheel) + kWheelChannels * w;
-      const bool contact = values[base] > 0.0;
-      if (!lifted[w] && in_contact[w] && !contact) {
-        lifted[w] = true;
-        summary.events.push_back({"lift_off", t, wheel_names_[w]});
-      }
-      in_contact[w] = contact;
-      if (!slid[w] && values[base + 5] > 0.5 && t >= stats_from) {
-        slid[w] = true;
-        summary.events.push_back({"tire_slide", t, wheel_names_[w]});
-      }
-    }
-    if (descent && !touchdown_reported) {
-      for (std::size_t w = 0; w < n_wheels; ++w) {
-        if (in_contact[w]) {
-          summary.events.push_back({"touchdown", t, wheel_names_[w]});
-          touchdown_reported = true;
-          break;
-        }
-      }
-    }
-    // Pitchback = the nose gear LIFTS OFF with the others on the deck: in a landing the nose is
-    // still in the air at the first main-wheel contact, which is no pitchback.
-    bool nose_up = nose_station_ >= 0, others_down = false;
-    for (std::size_t i = 0, w = 0; i < model_->stations.size(); ++i)
-      for (int j = 0; j < model_->stations[i].wheels; ++j, ++w) {
-        if (static_cast<int>(i) == nose_station_) nose_up = nose_up && !in_contact[w];
-        else others_down = others_down || in_contact[w];
-      }
-    nose_landed = nose_landed || (nose_station_ >= 0 && !nose_up);
-    nose_up = nose_up && nose_landed;
-    if (t < stats_from - 1e-12) return;
-    for (int c = 0; c < nc; ++c) summary.stats[static_cast<std::size_t>(c)].add(t, values[static_cast<std::size_t>(c)]);
-    if (!slide_reported && values[static_cast<std::size_t>(idx_.slide)] > options_.slide_threshold_m) {
-      slide_reported = true;
-      summary.events.push_back({"first_slide", t, "footprint moved " + number_text(values[static_cast<std::size_t>(idx_.slide)]) + " m over the deck"});
-    }
-    if (!turnover_reported && roll > lim.turnover_roll_deg) {
-      turnover_reported = true;
-      summary.events.push_back({"turnover", t, "relative roll " + number_text(roll) + " deg"});
-    }
-    if (!pitchback_reported && nose_up && others_down) {
-      pitchback_reported = true;
-      summary.events.push_back({"pitchback", t, model_->stations[static_cast<std::size_t>(nose_station_)].name + " off the deck"});
-    }
-    for (std::size_t k = 0; k < checks.size(); ++k) {
-      const double v = std::abs(values[static_cast<std::size_t>(checks[k].channel)]);
-      if (!exceeded[k] && v > checks[k].allowable) {
-        exceeded[k] = true;
-        const std::string what = channels_[checks[k].channel].name + " = " + number_text(v) + " " +
-                                 channels_[checks[k].channel].unit + " > allowable " + number_text(checks[k].allowable);
-        summary.events.push_back({"limit_exceeded", t, what});
-        if (options_.stop_on_limit && stop_reason.empty()) stop_reason = "limit exceeded: " + what;
-      }
-    }
+    events.on_sample(t, values, summary);
   };
   // The wall clock is read every 64 accepted steps (a step costs microseconds, a clock read
   // tens of nanoseconds: the budget is overrun by well under a millisecond).
   bool out_of_time = over_budget();
   std::int64_t steps = 0;
   auto after_step = [&](double t, State& s) {
-    if (!stop_reason.empty()) return StepAction::stop;
+    if (!events.stop_reason.empty()) return StepAction::stop;
     if ((++steps & 63) == 0 && over_budget()) out_of_time = true;
     if (out_of_time) return StepAction::stop;
     if (descent && ctx_.touchdown_time < 0.0 && any_wheel_in_contact(ctx_, t, s)) {
@@ -444,6 +368,14 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
   summary.integration = out_of_time ? IntegrationStats{}
                                     : solver.integrate(rhs, after_step, output, t0, t1, x, 1.0 / options_.output_rate_hz);
+  finish_summary(summary, out_of_time, events.stop_reason, t0, t1);
+  summary.final_state = x;
+  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  return summary;
+}
+
+void Simulation::finish_summary(SimulationSummary& summary, bool out_of_time,
+                                const std::string& stop_reason, double t0, double t1) const {
   if (out_of_time) {
     auto& in = summary.integration;
     if (in.steps_accepted == 0) in.t_end = t0;
@@ -455,10 +387,7 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
     summary.stop_reason = stop_reason;
     summary.integration.reason = stop_reason + " at t = " + number_text(summary.integration.t_end) + " s";
   }
-  summary.final_state = x;
   summary.simulated_s = summary.integration.t_end - t0;
-  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-  return summary;
 }
 
 }  // namespace dicamp::core

@@ -151,10 +151,14 @@ class Simulation {
 
  private:
   void build_channels();
+  void securing_channel_values(const Evaluation& ev, const State& x, std::span<double> out) const;
   void resolve_securing(const State& x);
   void settle(State& x);
   // Starts the budget clock if not started; true once max_wall_s has passed.
   bool over_budget();
+  // Termination reason of a run stopped by the budget or by the model.
+  void finish_summary(SimulationSummary& summary, bool out_of_time, const std::string& stop_reason,
+                      double t0, double t1) const;
   std::chrono::steady_clock::time_point budget_start_{};
   bool budget_started_ = false;
   std::shared_ptr<const AircraftModel> model_;

@@ -7,6 +7,7 @@
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/config/param_toml.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 
@@ -15,6 +16,79 @@ namespace dicamp::campaign {
 namespace rg = ranges;
 
 ShipConfig load_ship_config(const std::string& path) { return load_ship_config_text(read_input_file(path), path); }
+
+namespace {
+
+void read_hull(const TomlTableReader& hull, ShipConfig& s) {
+  auto& h = s.hull;
+  read_described(hull, h);
+  if (hull.has("rao_file")) {
+    s.rao_file = hull.existing_file("rao_file");
+    RaoFileOptions opt;
+    opt.wamit_ulen_m = hull.optional_double("rao_length_m", 0.0, Rule::range(0.0, 1e4));
+    opt.speed_kn = hull.optional_double("rao_speed_kn", 0.0, Rule::range(0.0, 60.0));
+    opt.capytaine_variable = hull.optional_string("rao_variable", "RAO");
+    s.rao = std::make_shared<core::RaoTable>(read_rao_file(s.rao_file, opt));
+  }
+  if (auto e = core::validate(h)) {
+    // validate() starts its message with the field's key: point the error at that line.
+    const std::string key = e->substr(0, e->find(' '));
+    hull.fail(hull.has(key) ? key : std::string("length_m"), *e);
+  }
+  if (s.displacement_kg > 0) {
+    const double from_hull =
+        core::kSeawaterDensity * h.length_m * h.beam_m * h.draught_m * h.block_coefficient;
+    if (std::abs(from_hull / s.displacement_kg - 1.0) > 0.05) {
+      std::ostringstream os;
+      os << "= " << h.block_coefficient << ": rho L B T Cb = " << from_hull / 1000.0
+         << " t differs from ship.displacement_t = " << s.displacement_kg / 1000.0
+         << " t by more than 5%";
+      hull.fail("block_coefficient", os.str());
+    }
+  }
+  hull.finish();
+}
+
+void read_deck_points(const TomlTableReader& deck, ShipConfig& s) {
+  for (const auto& pt : deck.table_array("point")) {
+    const auto v = pt.double_array("position_m", 3, rg::ship_coordinate_m());
+    std::string name = pt.required_name("name");
+    for (const auto& prev : s.points)
+      if (prev.first == name) pt.fail("name", "\"" + name + "\": duplicate deck point name");
+    s.points.emplace_back(std::move(name), core::Vec3(v[0], v[1], v[2]));
+    pt.finish();
+  }
+  for (const auto& ob : deck.table_array("object")) {
+    ShipConfig::Object o;
+    o.name = ob.required_name("name");
+    const auto a = ob.double_array("a_m", 3, rg::ship_coordinate_m());
+    o.a = core::Vec3(a[0], a[1], a[2]);
+    o.b = o.a;
+    if (ob.has("b_m")) {
+      const auto b = ob.double_array("b_m", 3, rg::ship_coordinate_m());
+      o.b = core::Vec3(b[0], b[1], b[2]);
+    }
+    ob.finish();
+    s.objects.push_back(o);
+  }
+}
+
+void read_deck(const TomlTableReader& deck, ShipConfig& s) {
+  const auto p = deck.double_array("landing_spot_m", 3, rg::ship_coordinate_m());
+  s.landing_spot_S = core::Vec3(p[0], p[1], p[2]);
+  if (const auto pos = deck.optional_table("positions")) {
+    for (const char* name : {"dla", "traverse", "hangar", "launch", "recovery"}) {
+      if (!pos->has(name)) continue;
+      const auto xy = pos->double_array(name, 2, rg::ship_coordinate_m());
+      s.positions.emplace_back(name, core::Vec3(xy[0], xy[1], s.landing_spot_S.z()));
+    }
+    pos->finish();
+  }
+  read_deck_points(deck, s);
+  deck.finish();
+}
+
+}  // namespace
 
 ShipConfig load_ship_config_text(const std::string& text, const std::string& path) {
   const TomlDocument doc = TomlDocument::parse_string(text, path);
@@ -27,85 +101,8 @@ ShipConfig load_ship_config_text(const std::string& text, const std::string& pat
     s.displacement_kg = 1000.0 * ship.optional_double("displacement_t", 0.0, rg::displacement_t());
     ship.finish();
   }
-  {
-    TomlTableReader hull = root.required_table("hull");
-    auto& h = s.hull;
-    h.length_m = hull.required_double("length_m", rg::hull_length_m());
-    h.beam_m = hull.required_double("beam_m", rg::hull_beam_m());
-    h.draught_m = hull.required_double("draught_m", rg::hull_draught_m());
-    h.block_coefficient = hull.required_double("block_coefficient", Rule::range(0.3, 1.0));
-    h.waterplane_coefficient =
-        hull.optional_double("waterplane_coefficient", 0.0, Rule::range(0.0, 1.0));
-    h.gm_m = hull.required_double("gm_m", rg::gm_m());
-    h.roll_damping_ratio = hull.optional_double("roll_damping_ratio", 0.08, Rule::range(0.0, 0.99));
-    h.roll_period_s = hull.optional_double("roll_period_s", 0.0, Rule::range(0.0, 100.0));
-    h.roll_gyradius_m = hull.optional_double("roll_gyradius_m", 0.0, Rule::range(0.0, 200.0));
-    h.roll_added_inertia_ratio =
-        hull.optional_double("roll_added_inertia_ratio", 0.2, Rule::range(0.0, 1.0));
-    h.roll_quadratic_damping =
-        hull.optional_double("roll_quadratic_damping_nms2", 0.0, Rule::range(0.0, 1e15));
-    h.roll_lift_damping = hull.optional_bool("roll_lift_damping", true);
-    h.roll_aft_beam_ratio = hull.optional_double("roll_aft_beam_ratio", 0.0, Rule::range(0.0, 1.0));
-    if (hull.has("rao_file")) {
-      s.rao_file = hull.existing_file("rao_file");
-      RaoFileOptions opt;
-      opt.wamit_ulen_m = hull.optional_double("rao_length_m", 0.0, Rule::range(0.0, 1e4));
-      opt.speed_kn = hull.optional_double("rao_speed_kn", 0.0, Rule::range(0.0, 60.0));
-      opt.capytaine_variable = hull.optional_string("rao_variable", "RAO");
-      s.rao = std::make_shared<core::RaoTable>(read_rao_file(s.rao_file, opt));
-    }
-    if (auto e = core::validate(h)) {
-      // validate() starts its message with the field's key: point the error at that line.
-      const std::string key = e->substr(0, e->find(' '));
-      hull.fail(hull.has(key) ? key : std::string("length_m"), *e);
-    }
-    if (s.displacement_kg > 0) {
-      const double from_hull =
-          core::kSeawaterDensity * h.length_m * h.beam_m * h.draught_m * h.block_coefficient;
-      if (std::abs(from_hull / s.displacement_kg - 1.0) > 0.05) {
-        std::ostringstream os;
-        os << "= " << h.block_coefficient << ": rho L B T Cb = " << from_hull / 1000.0
-           << " t differs from ship.displacement_t = " << s.displacement_kg / 1000.0
-           << " t by more than 5%";
-        hull.fail("block_coefficient", os.str());
-      }
-    }
-    hull.finish();
-  }
-  if (auto deck = root.optional_table("deck")) {
-    const auto p = deck->double_array("landing_spot_m", 3, rg::ship_coordinate_m());
-    s.landing_spot_S = core::Vec3(p[0], p[1], p[2]);
-    if (const auto pos = deck->optional_table("positions")) {
-      for (const char* name : {"dla", "traverse", "hangar", "launch", "recovery"}) {
-        if (!pos->has(name)) continue;
-        const auto xy = pos->double_array(name, 2, rg::ship_coordinate_m());
-        s.positions.emplace_back(name, core::Vec3(xy[0], xy[1], s.landing_spot_S.z()));
-      }
-      pos->finish();
-    }
-    for (const auto& pt : deck->table_array("point")) {
-      const auto v = pt.double_array("position_m", 3, rg::ship_coordinate_m());
-      std::string name = pt.required_name("name");
-      for (const auto& prev : s.points)
-        if (prev.first == name) pt.fail("name", "\"" + name + "\": duplicate deck point name");
-      s.points.emplace_back(std::move(name), core::Vec3(v[0], v[1], v[2]));
-      pt.finish();
-    }
-    for (const auto& ob : deck->table_array("object")) {
-      ShipConfig::Object o;
-      o.name = ob.required_name("name");
-      const auto a = ob.double_array("a_m", 3, rg::ship_coordinate_m());
-      o.a = core::Vec3(a[0], a[1], a[2]);
-      o.b = o.a;
-      if (ob.has("b_m")) {
-        const auto b = ob.double_array("b_m", 3, rg::ship_coordinate_m());
-        o.b = core::Vec3(b[0], b[1], b[2]);
-      }
-      ob.finish();
-      s.objects.push_back(o);
-    }
-    deck->finish();
-  }
+  read_hull(root.required_table("hull"), s);
+  if (auto deck = root.optional_table("deck")) read_deck(*deck, s);
   root.finish();
   return s;
 }
