@@ -7,6 +7,7 @@
 #include "campaign/config/case_config.hpp"
 #include "core/name_table.hpp"
 #include "core/oleo.hpp"
+#include "core/rao.hpp"
 #include "core/seaway.hpp"
 #include "core/simulation.hpp"
 #include "core/spectrum.hpp"
@@ -102,6 +103,8 @@ std::vector<ParamRow> described_parameters() {
   collect<core::TireStage>(
       rows, table("aircraft", "[[station.tire.stiffness_stage]]", "1 to 4, the first at 0",
                   "aircraft_file.station[0].tire.stiffness_stage[0]."), any);
+  // The ship file.
+  collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
   // The case file (and a campaign's [template.*] tables).
   collect<core::SpectrumParams>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
   collect<core::SeawayParams>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
@@ -117,8 +120,8 @@ std::vector<ParamRow> described_parameters() {
 std::string unit_of_key(const std::string& key) {
   // Keys whose last word is a name, not a unit (the cos-2s exponent is "s").
   if (key == "spreading_s") return "";
-  static constexpr std::array<std::pair<std::string_view, std::string_view>, 21> suffixes{{
-      {"_n_s_m", "N s/m"}, {"_n_m2", "N/m^2"}, {"_n_m3", "N/m^3"}, {"_n_m", "N/m"},
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 22> suffixes{{
+      {"_nms2", "N m s^2"}, {"_n_s_m", "N s/m"}, {"_n_m2", "N/m^2"}, {"_n_m3", "N/m^3"}, {"_n_m", "N/m"},
       {"_kg_m2", "kg m^2"}, {"_rad_s", "rad/s"}, {"_m_s", "m/s"}, {"_s_m", "s/m"},
       {"_m2", "m^2"}, {"_m3", "m^3"}, {"_pa", "Pa"}, {"_kg", "kg"}, {"_deg", "deg"},
       {"_kn", "kn"}, {"_hz", "Hz"}, {"_rad", "rad"}, {"_n", "N"}, {"_m", "m"}, {"_s", "s"},

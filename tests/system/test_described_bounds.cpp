@@ -2,7 +2,7 @@
 // a value outside it, put where a user puts it, is refused with exit 2 naming the file, line
 // and key (or the flag). The cases are generated from the descriptions, not written by hand, so
 // a parameter described tomorrow is tested tomorrow:
-//   - in a case file / aircraft file, at the line where the value is written;
+//   - in a case, aircraft or ship file, at the line where the value is written;
 //   - as a campaign override (an axis setting the key), at the campaign line of the value;
 //   - as a `dicamp seaway` flag, for the parameters that are flags.
 // The out-of-range value is Rule::outside_value() (past a bound by the bound's own size, so no
@@ -99,13 +99,13 @@ Placed place(const std::string& text, const ParamRow& r, const std::string& valu
 }
 
 // The case file with absolute paths, so that it can live in a scratch folder.
-std::string case_text(const std::string& aircraft) {
+std::string case_text(const std::string& aircraft, const std::string& ship = kShip) {
   std::string t = slurp(kCase);
   const auto swap = [&t](const std::string& from, const std::string& to) {
     t.replace(t.find(from), from.size(), to);
   };
   swap("\"../aircraft/helo_10t.toml\"", "\"" + aircraft + "\"");
-  swap("\"../ships/frigate_3200t.toml\"", "\"" + kShip + "\"");
+  swap("\"../ships/frigate_3200t.toml\"", "\"" + ship + "\"");
   return t;
 }
 
@@ -150,6 +150,11 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       write_text(aircraft, p.text);
       write_text(d + "/case.toml", case_text(aircraft));
       file = aircraft;
+    } else if (r.file == "ship") {
+      file = d + "/ship.toml";
+      p = place(slurp(kShip), r, value, all, "");
+      write_text(file, p.text);
+      write_text(d + "/case.toml", case_text(aircraft, file));
     } else {
       p = place(case_text(aircraft), r, value, all, "");
       write_text(d + "/case.toml", p.text);

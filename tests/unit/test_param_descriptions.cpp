@@ -23,8 +23,14 @@ namespace {
 // Numeric keys that are dimensionless by name (a ratio, an exponent, a count, a seed, a shape
 // factor); every other number must carry its unit as suffix (choices and flags have none).
 const std::set<std::string> kDimensionless{
-    "polytropic_exponent", "bearing_friction_coeff", "exponent", "rolling_resistance",
+    "exponent", "rolling_resistance",
     "gamma", "sigma_a", "sigma_b", "spreading_s", "components", "rel_tol", "max_steps", "seed", "thrust_fraction"};
+// A ratio, a coefficient or an exponent is dimensionless by its name's last word.
+bool dimensionless_by_name(const std::string& key) {
+  for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
+    if (key.ends_with(word)) return true;
+  return false;
+}
 // Keys whose unit depends on another key, stated in their doc line instead.
 const std::set<std::string> kUnitInDoc{
     "coefficient",  // N / (m/s)^exponent
@@ -41,7 +47,8 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
     const bool unit_named = !unit_of_key(r.key).empty();
     const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag;
-    EXPECT_TRUE(unit_named || unitless_kind || kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
+    EXPECT_TRUE(unit_named || unitless_kind || dimensionless_by_name(r.key) ||
+                kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
         << where << ": no unit suffix and not dimensionless by name";
     EXPECT_FALSE(unit_named && kDimensionless.count(r.key)) << where << ": listed dimensionless";
     EXPECT_TRUE(r.required || !r.default_text.empty()) << where << ": neither required nor a default";
@@ -78,6 +85,7 @@ TEST(ParamDescriptions, UnitsComeFromTheKeySuffix) {
   EXPECT_EQ(unit_of_key("speed_kn"), "kn");
   EXPECT_EQ(unit_of_key("spreading_s"), "");  // the cos-2s exponent, not seconds
   EXPECT_EQ(unit_of_key("gamma"), "");
+  EXPECT_EQ(unit_of_key("roll_quadratic_damping_nms2"), "N m s^2");
   EXPECT_EQ(flag_of_key("omega_max_rad_s"), "--omega-max-rad-s");
 }
 
