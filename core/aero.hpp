@@ -25,6 +25,7 @@ struct AeroParams {
 // Drag", 1965, on inclined cylinders and bodies: the normal force follows the dynamic pressure of
 // the normal velocity component, q sin^2(beta)); with |V| V_i a 45 deg wind would load the side
 // area sqrt(2) (41%) more than its own cross-flow does.
-Vec3 fuselage_drag(const AeroParams& p, const Vec3& air_velocity_A, double air_density = kAirDensity);
+Vec3 fuselage_drag(const AeroParams& p, const Vec3& air_velocity_A,
+                   double air_density = kAirDensity);
 
 }  // namespace dicamp::core

@@ -23,32 +23,32 @@ inline constexpr int kMaxWheelsPerStation = 2;
 inline constexpr int kMaxWheels = kMaxStations * kMaxWheelsPerStation;
 
 enum class StationKind { cantilever, trailing_arm };
-inline constexpr std::array<std::pair<std::string_view, StationKind>, 3> kStationKindNames{{
-    {"cantilever", StationKind::cantilever},
-    {"trailing_arm", StationKind::trailing_arm},
-    {"leading_arm", StationKind::trailing_arm}}};  // leading = trailing with the arm forward
+inline constexpr std::array<std::pair<std::string_view, StationKind>, 3> kStationKindNames{
+    {{"cantilever", StationKind::cantilever},
+     {"trailing_arm", StationKind::trailing_arm},
+     {"leading_arm", StationKind::trailing_arm}}};  // leading = trailing with the arm forward
 
 enum class Swivel { fixed, free_castor, locked };
-inline constexpr std::array<std::pair<std::string_view, Swivel>, 3> kSwivelNames{{
-    {"fixed", Swivel::fixed}, {"free_castor", Swivel::free_castor}, {"locked", Swivel::locked}}};
+inline constexpr std::array<std::pair<std::string_view, Swivel>, 3> kSwivelNames{
+    {{"fixed", Swivel::fixed}, {"free_castor", Swivel::free_castor}, {"locked", Swivel::locked}}};
 
 struct StationParams {
   std::string name;  // "nose", "main_left", ...
   StationKind kind = StationKind::cantilever;
   // Cantilever: oleo top attachment; trailing/leading arm: arm pivot. Aircraft axes, from CG.
   Vec3 attach_A = Vec3::Zero();
-  Vec3 axis_A = Vec3::UnitZ();       // cantilever strut direction (unit, pointing down/outward)
-  double extended_length_m = 0.8;    // cantilever: attachment to axle at full extension
-  double arm_length_m = 0.5;         // arm: pivot to axle
+  Vec3 axis_A = Vec3::UnitZ();          // cantilever strut direction (unit, pointing down/outward)
+  double extended_length_m = 0.8;       // cantilever: attachment to axle at full extension
+  double arm_length_m = 0.5;            // arm: pivot to axle
   double arm_angle_extended_rad = 0.6;  // arm below the horizontal at full extension
-  bool arm_leading = false;          // arm points forward of the pivot (leading arm)
-  double stroke_per_rad_m = 0.4;     // arm: oleo stroke per radian of arm rotation
-  double unsprung_mass_kg = 60.0;    // point mass at the axle (wheels, axle, piston or arm)
+  bool arm_leading = false;             // arm points forward of the pivot (leading arm)
+  double stroke_per_rad_m = 0.4;        // arm: oleo stroke per radian of arm rotation
+  double unsprung_mass_kg = 60.0;       // point mass at the axle (wheels, axle, piston or arm)
   int wheels = 1;
-  double wheel_spacing_m = 0.0;      // lateral distance between twin wheels
-  bool brakes = false;               // wheel brakes fitted (used when the case sets brakes on)
+  double wheel_spacing_m = 0.0;  // lateral distance between twin wheels
+  bool brakes = false;           // wheel brakes fitted (used when the case sets brakes on)
   Swivel swivel = Swivel::fixed;
-  double swivel_angle_rad = 0.0;     // locked swivel angle (wheel heading relative to aircraft x)
+  double swivel_angle_rad = 0.0;  // locked swivel angle (wheel heading relative to aircraft x)
   OleoParams oleo;
   TireParams tire;
 };
@@ -68,7 +68,7 @@ struct NamedPoint {
 
 struct AircraftModel {
   std::string name;
-  double mass_kg = 10000.0;      // total, unsprung masses included
+  double mass_kg = 10000.0;                 // total, unsprung masses included
   Mat3 inertia_A = Mat3::Identity() * 1e4;  // total inertia about the CG, aircraft axes
   std::vector<StationParams> stations;
   ProbeParams probe;

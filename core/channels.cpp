@@ -40,7 +40,8 @@ std::vector<int> ChannelRegistry::select(std::string_view patterns) const {
   std::size_t start = 0;
   while (start <= patterns.size()) {
     const std::size_t comma = patterns.find(',', start);
-    std::string_view p = patterns.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
+    std::string_view p = patterns.substr(
+        start, comma == std::string_view::npos ? std::string_view::npos : comma - start);
     while (!p.empty() && p.front() == ' ') p.remove_prefix(1);
     while (!p.empty() && p.back() == ' ') p.remove_suffix(1);
     if (!p.empty()) pats.push_back(p);

@@ -41,8 +41,14 @@ struct ChannelStats {
   std::int64_t count = 0;
 
   void add(double t, double v) {
-    if (v < min) { min = v; t_min = t; }
-    if (v > max) { max = v; t_max = t; }
+    if (v < min) {
+      min = v;
+      t_min = t;
+    }
+    if (v > max) {
+      max = v;
+      t_max = t;
+    }
     sum += v;
     sum_sq += v * v;
     ++count;

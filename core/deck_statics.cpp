@@ -25,8 +25,8 @@ ShipKinematics still_deck(const DynamicsContext& ctx) {
 // its CG (the origin): the normal gravity share, the deck-plane share reacted in the deck plane
 // at the CG height h (moments sum N x = h m g_x, sum N y = h m g_y), steady rotor thrust (up),
 // probe preload and lashing pretensions (their normal share at the starting pose).
-Eigen::VectorXd station_tire_loads(const DynamicsContext& ctx, const Placement& pl, const Mat3& R_SA,
-                                   const State& x, const Vec3& g_S, double h) {
+Eigen::VectorXd station_tire_loads(const DynamicsContext& ctx, const Placement& pl,
+                                   const Mat3& R_SA, const State& x, const Vec3& g_S, double h) {
   const AircraftModel& model = *ctx.model;
   const int n = static_cast<int>(model.stations.size());
   Eigen::Matrix<double, 3, Eigen::Dynamic> A(3, n);
@@ -58,8 +58,9 @@ double static_station_coordinate(const StationParams& st, double body_load) {
     const StationGeometry g = station_geometry(st, q);
     return oleo_spring_force(st.oleo, g.stroke) * g.dstroke_dq + body_load * g.J_A.z();
   };
-  const double q_max = st.kind == StationKind::cantilever ? st.oleo.stroke_max_m
-                                                          : st.oleo.stroke_max_m / st.stroke_per_rad_m;
+  const double q_max = st.kind == StationKind::cantilever
+                           ? st.oleo.stroke_max_m
+                           : st.oleo.stroke_max_m / st.stroke_per_rad_m;
   double lo = -0.05 * q_max, hi = q_max;
   if (residual(hi) < 0) return hi;  // bottomed: the load exceeds the oleo's full-stroke force
   for (int it = 0; it < 100; ++it) {
@@ -79,7 +80,8 @@ Vec3 deck_pose(const DynamicsContext& ctx, const Placement& pl, const State& x,
     const Mat3 R = rotation_from_euler(p.y(), p.z(), pl.yaw_rad);
     Eigen::VectorXd h(n);
     for (int i = 0; i < n; ++i)
-      h[i] = p.x() + (R * station_geometry(model.stations[i], x[state_index::kStation + i]).axle_A).z() -
+      h[i] = p.x() +
+             (R * station_geometry(model.stations[i], x[state_index::kStation + i]).axle_A).z() -
              target_axle_z[static_cast<std::size_t>(i)];
     return h;
   };
@@ -169,13 +171,15 @@ InplaneLoads inplane_loads(const DynamicsContext& ctx, State& x) {
   const Vec3 x_S = K.R_ES.transpose() * a.R.col(0);
   for (std::size_t i = 0; i < model.stations.size(); ++i) {
     const StationParams& st = model.stations[i];
-    const Vec3 axle = a.p + a.R * station_geometry(st, x[state_index::kStation + static_cast<int>(i)]).axle_A;
+    const Vec3 axle =
+        a.p + a.R * station_geometry(st, x[state_index::kStation + static_cast<int>(i)]).axle_A;
     const Vec2 h = wheel_heading(st, x_S);
     const WheelMode mode = wheel_mode(ctx, st);
     for (int j = 0; j < st.wheels; ++j) {
       const int k = static_cast<int>(i) * kMaxWheelsPerStation + j;
       const Vec3 r_S = K.R_ES.transpose() * (axle + a.R * wheel_offset_A(st, j) - K.p_E);
-      const double fz = tire_vertical_force(st.tire, r_S.z() + st.tire.radius_m - ctx.deck.z_S, 0.0);
+      const double fz =
+          tire_vertical_force(st.tire, r_S.z() + st.tire.radius_m - ctx.deck.z_S, 0.0);
       if (!(fz > 0.0)) continue;
       auto add = [&](const Vec2& e) {
         dirs.push_back({k, e});
@@ -201,7 +205,8 @@ InplaneLoads inplane_loads(const DynamicsContext& ctx, State& x) {
   // directions cannot balance the load (brakes off, castoring), the rest is left to roll.
   const Eigen::MatrixXd AW = A * w.asDiagonal();
   const Eigen::Vector3d b(force.x(), force.y(), yaw_moment);
-  const Eigen::VectorXd a_dir = AW.transpose() * (AW * A.transpose()).completeOrthogonalDecomposition().solve(b);
+  const Eigen::VectorXd a_dir =
+      AW.transpose() * (AW * A.transpose()).completeOrthogonalDecomposition().solve(b);
   for (int c = 0; c < nd; ++c) {
     const Dir& d = dirs[static_cast<std::size_t>(c)];
     x.segment<2>(state_index::kTire + 2 * d.k) += a_dir[c] * d.e;

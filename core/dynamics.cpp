@@ -22,8 +22,15 @@ Mat3 skew(const Vec3& v) {
 
 // Smooth 0 -> 1 ramp (C2 quintic) and its first two derivatives.
 void ramp(double t, double T, double& r, double& rd, double& rdd) {
-  if (T <= 0.0 || t >= T) { r = 1.0; rd = rdd = 0.0; return; }
-  if (t <= 0.0) { r = rd = rdd = 0.0; return; }
+  if (T <= 0.0 || t >= T) {
+    r = 1.0;
+    rd = rdd = 0.0;
+    return;
+  }
+  if (t <= 0.0) {
+    r = rd = rdd = 0.0;
+    return;
+  }
   const double u = t / T;
   r = u * u * u * (10 - 15 * u + 6 * u * u);
   rd = 30 * u * u * (1 - u) * (1 - u) / T;
@@ -79,7 +86,8 @@ void prepare_context(DynamicsContext& ctx) {
   // the whole CG stays at the origin, and it gets the remaining inertia about its own CG.
   const AircraftModel& m = *ctx.model;
   Vec3 first_moment = Vec3::Zero();
-  for (const auto& s : m.stations) first_moment += s.unsprung_mass_kg * station_geometry(s, 0.0).axle_A;
+  for (const auto& s : m.stations)
+    first_moment += s.unsprung_mass_kg * station_geometry(s, 0.0).axle_A;
   ctx.sprung_cg_A = -first_moment / m.sprung_mass();
   Mat3 I = m.inertia_A;
   if (ctx.massless_stations) {
@@ -89,7 +97,8 @@ void prepare_context(DynamicsContext& ctx) {
   auto parallel_axis = [](double mass, const Vec3& r) {
     return mass * (r.squaredNorm() * Mat3::Identity() - r * r.transpose());
   };
-  for (const auto& s : m.stations) I -= parallel_axis(s.unsprung_mass_kg, station_geometry(s, 0.0).axle_A);
+  for (const auto& s : m.stations)
+    I -= parallel_axis(s.unsprung_mass_kg, station_geometry(s, 0.0).axle_A);
   I -= parallel_axis(m.sprung_mass(), ctx.sprung_cg_A);
   ctx.inertia_body_A = I;
 }
@@ -204,7 +213,8 @@ void apply_load(Vec9& b, const Vec3& F_E, const Vec3& r_E) {
   b.segment<3>(3) += r_E.cross(F_E);
 }
 
-void add_rotor(const DynamicsContext& ctx, const BodyState& B, double t, Vec9& b, Evaluation* eval) {
+void add_rotor(const DynamicsContext& ctx, const BodyState& B, double t, Vec9& b,
+               Evaluation* eval) {
   const AircraftModel& model = *ctx.model;
   const double thrust = rotor_thrust_fraction(ctx, t);
   if (!model.rotor.fitted || ctx.rotor.mode == RotorMode::stopped) return;
@@ -230,7 +240,8 @@ void add_fuselage_drag(const DynamicsContext& ctx, const BodyState& B, Vec9& b, 
   }
 }
 
-void add_probe(const DynamicsContext& ctx, const BodyState& B, double t, Vec9& b, Evaluation* eval) {
+void add_probe(const DynamicsContext& ctx, const BodyState& B, double t, Vec9& b,
+               Evaluation* eval) {
   const AircraftModel& model = *ctx.model;
   if (!(model.probe.fitted && ctx.probe.engaged)) return;
   const ShipKinematics& K = B.K;
@@ -250,7 +261,8 @@ void add_probe(const DynamicsContext& ctx, const BodyState& B, double t, Vec9& b
 
 void add_lashings(const DynamicsContext& ctx, const BodyState& B, Vec9& b, Evaluation* eval) {
   const ShipKinematics& K = B.K;
-  for (std::size_t k = 0; k < ctx.lashings.size() && k < static_cast<std::size_t>(kMaxLashings); ++k) {
+  for (std::size_t k = 0; k < ctx.lashings.size() && k < static_cast<std::size_t>(kMaxLashings);
+       ++k) {
     const LashingParams& l = ctx.lashings[k];
     const Vec3 r_a = B.R * l.aircraft_A;
     const Vec3 deck_E = K.p_E + K.R_ES * l.deck_S;
@@ -302,7 +314,8 @@ void body_rates(const BodyState& B, const State& x, const Vec3& a, const Vec3& a
 }
 
 // Unsprung-mass stations: coordinate and rate states (force elements set theirs in add_station).
-void station_rates(const DynamicsContext& ctx, int n_st, const State& x, const Vec9& acc, State& dx) {
+void station_rates(const DynamicsContext& ctx, int n_st, const State& x, const Vec9& acc,
+                   State& dx) {
   if (ctx.massless_stations) return;
   for (int i = 0; i < n_st; ++i) {
     dx[kStation + i] = ctx.dofs.station[i] ? x[kStationRate + i] : 0.0;
@@ -357,7 +370,8 @@ Vec3 probe_tip_S(const DynamicsContext& ctx, double t, const State& x) {
   return K.R_ES.transpose() * (a.p + a.R * ctx.model->probe.tip_A - K.p_E);
 }
 
-double lashing_length(const DynamicsContext& ctx, double t, const State& x, const LashingParams& l) {
+double lashing_length(const DynamicsContext& ctx, double t, const State& x,
+                      const LashingParams& l) {
   const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, t));
   const Pose a = pose_of(x);
   return (K.p_E + K.R_ES * l.deck_S - (a.p + a.R * l.aircraft_A)).norm();
@@ -386,7 +400,8 @@ double mechanical_energy(const DynamicsContext& ctx, const State& x) {
   const Vec3 w = R * w_A;
   const Vec3 c_E = R * ctx.sprung_cg_A;  // sprung CG from the reference point
   double e = 0.5 * model.sprung_mass() * (v + w.cross(c_E)).squaredNorm() +
-             0.5 * w_A.dot(ctx.inertia_body_A * w_A) - model.sprung_mass() * kGravity * (p + c_E).z();
+             0.5 * w_A.dot(ctx.inertia_body_A * w_A) -
+             model.sprung_mass() * kGravity * (p + c_E).z();
   const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, 0.0));
   for (std::size_t i = 0; i < model.stations.size(); ++i) {
     const StationParams& st = model.stations[i];
@@ -400,8 +415,10 @@ double mechanical_energy(const DynamicsContext& ctx, const State& x) {
     // smooth curves.
     const double s = g.stroke;
     const int panels = std::max(1, static_cast<int>(std::ceil(std::abs(s) / 1e-3)));
-    static const double gx[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267, 0.9602898564975363};
-    static const double gw[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745, 0.1012285362903763};
+    static const double gx[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
+                                 0.9602898564975363};
+    static const double gw[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
+                                 0.1012285362903763};
     const double h = s / panels;
     for (int k = 0; k < panels; ++k) {
       const double mid = (k + 0.5) * h;

@@ -25,13 +25,13 @@ namespace dicamp::core {
 // State layout. Pose and velocity are kept as separate blocks (STYLE.md 2): the quaternion is
 // only ever advanced through its kinematic equation, never added to a velocity.
 namespace state_index {
-inline constexpr int kPosition = 0;   // CG position, earth axes (3)
-inline constexpr int kQuat = 3;       // body->earth unit quaternion w, x, y, z (4)
-inline constexpr int kVelocity = 7;   // CG velocity, earth axes (3)
-inline constexpr int kOmega = 10;     // angular velocity, body axes (3)
-inline constexpr int kStation = 13;   // generalized coordinate per station (3)
+inline constexpr int kPosition = 0;  // CG position, earth axes (3)
+inline constexpr int kQuat = 3;      // body->earth unit quaternion w, x, y, z (4)
+inline constexpr int kVelocity = 7;  // CG velocity, earth axes (3)
+inline constexpr int kOmega = 10;    // angular velocity, body axes (3)
+inline constexpr int kStation = 13;  // generalized coordinate per station (3)
 inline constexpr int kStationRate = 16;
-inline constexpr int kTire = 19;      // elastic horizontal tire force per wheel, deck axes (2 x 6)
+inline constexpr int kTire = 19;  // elastic horizontal tire force per wheel, deck axes (2 x 6)
 inline constexpr int kSize = 31;
 }  // namespace state_index
 
@@ -57,7 +57,7 @@ struct DynamicsContext {
   bool brakes_on = true;
   MotionEvaluator* motion = nullptr;  // null: ship fixed at `fixed_ship`
   MotionSample fixed_ship;
-  double ramp_s = 0.0;                // ship motion fades in over [0, ramp_s]
+  double ramp_s = 0.0;                     // ship motion fades in over [0, ramp_s]
   Mat3 inertia_body_A = Mat3::Identity();  // sprung-body inertia about its own CG (precomputed)
   // Sprung-body CG, aircraft axes from the aircraft origin (the WHOLE aircraft's CG, unsprung
   // masses included, with the gear fully extended): -sum m_u r_axle / m_sprung (precomputed).
@@ -65,8 +65,8 @@ struct DynamicsContext {
   ProbeEngagement probe;
   std::vector<LashingParams> lashings;  // rest lengths resolved at the start
   RotorSetup rotor;
-  double touchdown_time = -1.0;         // first wheel contact (rotor thrust decay starts)
-  Vec3 air_velocity_E = Vec3::Zero();   // true wind plus the ship's mean speed, earth axes
+  double touchdown_time = -1.0;        // first wheel contact (rotor thrust decay starts)
+  Vec3 air_velocity_E = Vec3::Zero();  // true wind plus the ship's mean speed, earth axes
   // Stations as massless force elements (Dynaface): the station rate follows from the force
   // balance between tire and oleo instead of the unsprung mass's inertia, which removes the
   // stiff unsprung modes. The last root is the next evaluation's starting guess
@@ -93,12 +93,12 @@ void prepare_context(DynamicsContext& ctx);
 struct WheelState {
   bool contact = false;
   double deflection = 0.0, deflection_rate = 0.0;
-  double fz = 0.0;                  // N, >= 0
+  double fz = 0.0;                        // N, >= 0
   double fx_wheel = 0.0, fy_wheel = 0.0;  // horizontal force in wheel axes (long, lat)
   bool sliding = false;
   double friction_limit = 0.0;
-  Vec3 force_E = Vec3::Zero();      // on the tire from the deck
-  Vec3 contact_S = Vec3::Zero();    // contact point, ship axes
+  Vec3 force_E = Vec3::Zero();    // on the tire from the deck
+  Vec3 contact_S = Vec3::Zero();  // contact point, ship axes
 };
 
 struct StationState {

@@ -14,7 +14,8 @@
 
 namespace dicamp::core::detail {
 
-inline constexpr int kEventWheelChannels = 6;  // fz, fx, fy, deflection, lateral_deflection, sliding
+inline constexpr int kEventWheelChannels =
+    6;  // fz, fx, fy, deflection, lateral_deflection, sliding
 
 // The events a run reports (each once) and its blow-up and limit stops, judged sample by sample
 // from the channel values: the state the output callback of run_from() carries between samples.
@@ -43,12 +44,14 @@ class EventMonitor {
   void on_sample(double t, std::span<const double> values, SimulationSummary& summary) {
     // Blow-up: a case that capsizes or falls through the deck ends, marked failed.
     const double roll = std::abs(values[static_cast<std::size_t>(in_.roll_rel_channel)]);
-    if (stop_reason.empty() && roll > 60.0) stop_reason = "blow-up: relative roll " + number_text(roll) + " deg > 60 deg";
+    if (stop_reason.empty() && roll > 60.0)
+      stop_reason = "blow-up: relative roll " + number_text(roll) + " deg > 60 deg";
     wheel_events(t, values, summary);
     const auto [nose_up, others_down] = nose_and_others(values);
     if (t < in_.stats_from - 1e-12) return;
     const int nc = in_.channels->size();
-    for (int c = 0; c < nc; ++c) summary.stats[static_cast<std::size_t>(c)].add(t, values[static_cast<std::size_t>(c)]);
+    for (int c = 0; c < nc; ++c)
+      summary.stats[static_cast<std::size_t>(c)].add(t, values[static_cast<std::size_t>(c)]);
     attitude_events(t, values, roll, nose_up, others_down, summary);
     limit_events(t, values, summary);
   }
@@ -116,8 +119,10 @@ class EventMonitor {
     const auto& stations = in_.model->stations;
     for (std::size_t i = 0, w = 0; i < stations.size(); ++i)
       for (int j = 0; j < stations[i].wheels; ++j, ++w) {
-        if (static_cast<int>(i) == in_.nose_station) nose_up = nose_up && !in_contact_[w];
-        else others_down = others_down || in_contact_[w];
+        if (static_cast<int>(i) == in_.nose_station)
+          nose_up = nose_up && !in_contact_[w];
+        else
+          others_down = others_down || in_contact_[w];
       }
     nose_landed_ = nose_landed_ || (in_.nose_station >= 0 && !nose_up);
     return {nose_up && nose_landed_, others_down};
@@ -128,7 +133,8 @@ class EventMonitor {
     const double slide = values[static_cast<std::size_t>(in_.slide_channel)];
     if (!slide_reported_ && slide > in_.options->slide_threshold_m) {
       slide_reported_ = true;
-      summary.events.push_back({"first_slide", t, "footprint moved " + number_text(slide) + " m over the deck"});
+      summary.events.push_back(
+          {"first_slide", t, "footprint moved " + number_text(slide) + " m over the deck"});
     }
     if (!turnover_reported_ && roll > in_.model->limits.turnover_roll_deg) {
       turnover_reported_ = true;
@@ -136,7 +142,9 @@ class EventMonitor {
     }
     if (!pitchback_reported_ && nose_up && others_down) {
       pitchback_reported_ = true;
-      summary.events.push_back({"pitchback", t, in_.model->stations[static_cast<std::size_t>(in_.nose_station)].name + " off the deck"});
+      summary.events.push_back(
+          {"pitchback", t,
+           in_.model->stations[static_cast<std::size_t>(in_.nose_station)].name + " off the deck"});
     }
   }
 
@@ -147,9 +155,11 @@ class EventMonitor {
       if (!exceeded_[k] && v > checks_[k].allowable) {
         exceeded_[k] = true;
         const std::string what = channels[checks_[k].channel].name + " = " + number_text(v) + " " +
-                                 channels[checks_[k].channel].unit + " > allowable " + number_text(checks_[k].allowable);
+                                 channels[checks_[k].channel].unit + " > allowable " +
+                                 number_text(checks_[k].allowable);
         summary.events.push_back({"limit_exceeded", t, what});
-        if (in_.options->stop_on_limit && stop_reason.empty()) stop_reason = "limit exceeded: " + what;
+        if (in_.options->stop_on_limit && stop_reason.empty())
+          stop_reason = "limit exceeded: " + what;
       }
     }
   }

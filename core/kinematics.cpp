@@ -28,11 +28,11 @@ ShipKinematics ship_kinematics(const MotionSample& m) {
   const double sf = std::sin(phi), cf = std::cos(phi), st = std::sin(th), ct = std::cos(th);
   // Body rates from z-y-x Euler rates, and their exact time derivative.
   k.w_S = Vec3(dphi - dpsi * st, dth * cf + dpsi * ct * sf, -dth * sf + dpsi * ct * cf);
-  k.dw_S = Vec3(ddphi - ddpsi * st - dpsi * ct * dth,
-                ddth * cf - dth * sf * dphi + ddpsi * ct * sf - dpsi * st * dth * sf +
-                    dpsi * ct * cf * dphi,
-                -ddth * sf - dth * cf * dphi + ddpsi * ct * cf - dpsi * st * dth * cf -
-                    dpsi * ct * sf * dphi);
+  k.dw_S = Vec3(
+      ddphi - ddpsi * st - dpsi * ct * dth,
+      ddth * cf - dth * sf * dphi + ddpsi * ct * sf - dpsi * st * dth * sf + dpsi * ct * cf * dphi,
+      -ddth * sf - dth * cf * dphi + ddpsi * ct * cf - dpsi * st * dth * cf -
+          dpsi * ct * sf * dphi);
   return k;
 }
 

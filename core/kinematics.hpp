@@ -11,12 +11,12 @@
 namespace dicamp::core {
 
 struct ShipKinematics {
-  Mat3 R_ES;      // ship -> earth rotation
-  Vec3 p_E;       // reference point position in E
-  Vec3 v_E;       // its velocity in E
-  Vec3 a_E;       // its acceleration in E
-  Vec3 w_S;       // ship angular velocity, ship axes
-  Vec3 dw_S;      // ship angular acceleration, ship axes
+  Mat3 R_ES;  // ship -> earth rotation
+  Vec3 p_E;   // reference point position in E
+  Vec3 v_E;   // its velocity in E
+  Vec3 a_E;   // its acceleration in E
+  Vec3 w_S;   // ship angular velocity, ship axes
+  Vec3 dw_S;  // ship angular acceleration, ship axes
 };
 
 Mat3 rotation_from_euler(double roll, double pitch, double yaw);

@@ -28,13 +28,18 @@ void accumulate_term(std::span<const double> x, std::span<const double> xd, doub
 
 std::optional<std::string> validate(const EnergyIndexParams& p) {
   std::ostringstream os;
-  if (!(p.roll_limit_rad > 0)) os << "roll_limit = " << p.roll_limit_rad << ": must be > 0";
-  else if (!(p.pitch_limit_rad > 0)) os << "pitch_limit = " << p.pitch_limit_rad << ": must be > 0";
+  if (!(p.roll_limit_rad > 0))
+    os << "roll_limit = " << p.roll_limit_rad << ": must be > 0";
+  else if (!(p.pitch_limit_rad > 0))
+    os << "pitch_limit = " << p.pitch_limit_rad << ": must be > 0";
   else if (!(p.heave_rate_limit_m_s > 0))
     os << "heave_rate_limit_m_s = " << p.heave_rate_limit_m_s << ": must be > 0";
-  else if (!(p.threshold > 0)) os << "threshold = " << p.threshold << ": must be > 0";
-  else if (!(p.min_window_s > 0)) os << "min_window_s = " << p.min_window_s << ": must be > 0";
-  else return std::nullopt;
+  else if (!(p.threshold > 0))
+    os << "threshold = " << p.threshold << ": must be > 0";
+  else if (!(p.min_window_s > 0))
+    os << "min_window_s = " << p.min_window_s << ": must be > 0";
+  else
+    return std::nullopt;
   return os.str();
 }
 
@@ -50,12 +55,16 @@ std::vector<double> energy_index(const EnergyIndexParams& p, std::span<const dou
   return ei;
 }
 
-std::vector<QuiescentWindow> quiescent_windows(const EnergyIndexParams& p, std::span<const double> t,
+std::vector<QuiescentWindow> quiescent_windows(const EnergyIndexParams& p,
+                                               std::span<const double> t,
                                                std::span<const double> index) {
   std::vector<QuiescentWindow> out;
   std::size_t i = 0;
   while (i < index.size()) {
-    if (index[i] > p.threshold) { ++i; continue; }
+    if (index[i] > p.threshold) {
+      ++i;
+      continue;
+    }
     std::size_t j = i;
     while (j + 1 < index.size() && index[j + 1] <= p.threshold) ++j;
     if (t[j] - t[i] >= p.min_window_s) out.push_back({t[i], t[j]});

@@ -39,7 +39,8 @@ std::vector<double> energy_index(const EnergyIndexParams& p, std::span<const dou
 struct QuiescentWindow {
   double t_start, t_end;
 };
-std::vector<QuiescentWindow> quiescent_windows(const EnergyIndexParams& p, std::span<const double> t,
+std::vector<QuiescentWindow> quiescent_windows(const EnergyIndexParams& p,
+                                               std::span<const double> t,
                                                std::span<const double> index);
 
 }  // namespace dicamp::core

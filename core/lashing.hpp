@@ -19,9 +19,9 @@ struct LashingParams {
   LashingMode mode = LashingMode::slack;
   double stiffness_n_m = 1.0e6;
   double damping_n_s_m = 1.0e3;
-  double slack_m = 0.0;         // slack: extra length beyond the initial distance
-  double pretension_n = 0.0;    // pretensioned / active: tension at the static equilibrium
-  double rest_length_m = 0.0;   // resolved at the start (see Simulation)
+  double slack_m = 0.0;        // slack: extra length beyond the initial distance
+  double pretension_n = 0.0;   // pretensioned / active: tension at the static equilibrium
+  double rest_length_m = 0.0;  // resolved at the start (see Simulation)
 };
 
 // Tension (>= 0: a lashing never pushes) for the current length and its rate. Damping acts only

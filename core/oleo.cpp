@@ -136,8 +136,8 @@ OleoForces oleo_spring_part(const OleoParams& params, double stroke_m) {
   return f;
 }
 
-OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_part, double velocity_m_s,
-                          double bearing_normal_force_n) {
+OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_part,
+                          double velocity_m_s, double bearing_normal_force_n) {
   OleoForces f = spring_part;
   f.damping = oleo_damping_force(params, velocity_m_s, f.spring);
   f.friction = oleo_friction_force(params, velocity_m_s, bearing_normal_force_n);
@@ -147,7 +147,8 @@ OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_par
 
 OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity_m_s,
                       double bearing_normal_force_n) {
-  return oleo_with_rate(params, oleo_spring_part(params, stroke_m), velocity_m_s, bearing_normal_force_n);
+  return oleo_with_rate(params, oleo_spring_part(params, stroke_m), velocity_m_s,
+                        bearing_normal_force_n);
 }
 
 double oleo_static_stroke(const OleoParams& params, double load_n) {
@@ -205,13 +206,15 @@ std::optional<std::string> validate_damping(std::string_view name, const OleoDam
 std::optional<FieldProblem> breakpoint_problem(const OleoDampingCurve& c, int k) {
   const double v = c.stages[k].v_start_m_s;
   if (k == 0) {
-    if (v != 0.0) return FieldProblem{"v_start_m_s", v, "must be 0 (the first stage starts at rest)"};
+    if (v != 0.0)
+      return FieldProblem{"v_start_m_s", v, "must be 0 (the first stage starts at rest)"};
     return std::nullopt;
   }
   const double previous = c.stages[k - 1].v_start_m_s;
   if (!(v > previous))
-    return FieldProblem{"v_start_m_s", v, "must be > the previous stage's v_start_m_s = " +
-                                              number_text(previous) + " (breakpoints must increase)"};
+    return FieldProblem{"v_start_m_s", v,
+                        "must be > the previous stage's v_start_m_s = " + number_text(previous) +
+                            " (breakpoints must increase)"};
   return std::nullopt;
 }
 

@@ -119,7 +119,8 @@ static_assert(std::is_trivially_copyable_v<OleoParams>);
 
 template <class V>
 void describe(V& v, OleoStiffnessStage& p) {
-  v.number({"start_m", "stroke at which the stage engages", ranges::stage_start_m(), kRequired}, p.start_m);
+  v.number({"start_m", "stroke at which the stage engages", ranges::stage_start_m(), kRequired},
+           p.start_m);
   v.number({"stiffness_n_m", "stiffness added beyond start_m", ranges::stiffness_n_m(), kRequired},
            p.stiffness_n_m);
 }
@@ -127,15 +128,18 @@ void describe(V& v, OleoStiffnessStage& p) {
 template <class V>
 void describe(V& v, OleoDampingStage& p) {
   v.number({"v_start_m_s", "stroke speed where the stage begins (the first at 0)",
-            ranges::stroke_speed_m_s(), kRequired}, p.v_start_m_s);
-  v.number({"coefficient", "N / (m/s)^exponent", ranges::damping_n_s_m(), kRequired}, p.coefficient);
+            ranges::stroke_speed_m_s(), kRequired},
+           p.v_start_m_s);
+  v.number({"coefficient", "N / (m/s)^exponent", ranges::damping_n_s_m(), kRequired},
+           p.coefficient);
   v.number({"exponent", "1 a linear damper, 2 an orifice", Rule::range(0.5, 3.0)}, p.exponent);
 }
 
 template <class V>
 void describe(V& v, OleoReliefValve& p) {
-  v.number({"crack_force_n", "transmitted force at which the valve opens", ranges::force_n(), kRequired},
-           p.crack_force_n);
+  v.number(
+      {"crack_force_n", "transmitted force at which the valve opens", ranges::force_n(), kRequired},
+      p.crack_force_n);
   v.number({"open_damping_n_s_m", "damping of the open valve", ranges::damping_n_s_m(), kRequired},
            p.open_damping_n_s_m);
 }
@@ -149,31 +153,44 @@ void describe(V& v, OleoParams& p) {
   v.number({"stroke_max_m", "full stroke from full extension", ranges::gear_length_m(), kRequired},
            p.stroke_max_m);
   v.when(p.spring_model == OleoSpringModel::gas, "spring = \"gas\"", [&] {
-    v.number({"piston_area_m2", "gas piston area A", ranges::piston_area_m2(), kRequired}, p.piston_area_m2);
+    v.number({"piston_area_m2", "gas piston area A", ranges::piston_area_m2(), kRequired},
+             p.piston_area_m2);
     v.number({"precharge_pressure_pa", "absolute gas pressure at full extension",
-              ranges::pressure_pa(), kRequired}, p.precharge_pressure_pa);
+              ranges::pressure_pa(), kRequired},
+             p.precharge_pressure_pa);
     v.number({"gas_volume_m3", "gas volume at full extension (> A stroke_max_m)",
-              ranges::gas_volume_m3(), kRequired}, p.gas_volume_m3);
-    v.number({"polytropic_exponent", "1 isothermal ... 1.4 adiabatic (nitrogen)",
-              Rule::range(1.0, 1.4)}, p.polytropic_exponent);
+              ranges::gas_volume_m3(), kRequired},
+             p.gas_volume_m3);
+    v.number(
+        {"polytropic_exponent", "1 isothermal ... 1.4 adiabatic (nitrogen)", Rule::range(1.0, 1.4)},
+        p.polytropic_exponent);
     v.number({"atmospheric_pressure_pa", "outside pressure on the piston (0: p0 is gauge)",
-              ranges::atmospheric_pressure_pa()}, p.atmospheric_pressure_pa);
+              ranges::atmospheric_pressure_pa()},
+             p.atmospheric_pressure_pa);
   });
   v.when(p.spring_model == OleoSpringModel::linear, "spring = \"linear\"", [&] {
-    v.number({"linear_stiffness_n_m", "spring stiffness k of F = k s", ranges::stiffness_n_m(), kRequired},
+    v.number({"linear_stiffness_n_m", "spring stiffness k of F = k s", ranges::stiffness_n_m(),
+              kRequired},
              p.linear_stiffness_n_m);
   });
   v.number({"extension_stiffness_n_m", "stiffness of the extension stop (s < 0)",
-            ranges::stiffness_n_m(), kRequired}, p.extension_stiffness_n_m);
-  v.number({"transition_m", "width of the cubic joining the stop to the spring (< stroke_max_m / 2)",
-            ranges::smoothing_m()}, p.transition_m);
+            ranges::stiffness_n_m(), kRequired},
+           p.extension_stiffness_n_m);
+  v.number(
+      {"transition_m", "width of the cubic joining the stop to the spring (< stroke_max_m / 2)",
+       ranges::smoothing_m()},
+      p.transition_m);
   v.number({"bottoming_stiffness_n_m", "stiffness added beyond full stroke (0: no stop)",
-            ranges::stiffness_or_zero_n_m(), kRequired}, p.bottoming_stiffness_n_m);
-  v.number({"seal_friction_n", "seal friction force F_seal", ranges::force_or_zero_n()}, p.seal_friction_n);
+            ranges::stiffness_or_zero_n_m(), kRequired},
+           p.bottoming_stiffness_n_m);
+  v.number({"seal_friction_n", "seal friction force F_seal", ranges::force_or_zero_n()},
+           p.seal_friction_n);
   v.number({"bearing_friction_coeff", "bearing friction coefficient on the normal force",
-            Rule::range(0.0, 1.0)}, p.bearing_friction_coeff);
+            Rule::range(0.0, 1.0)},
+           p.bearing_friction_coeff);
   v.number({"friction_decay_s_m", "alpha: 63 % of the friction force at |v| = 1/alpha",
-            ranges::friction_decay_s_m()}, p.friction_decay_s_m);
+            ranges::friction_decay_s_m()},
+           p.friction_decay_s_m);
 }
 
 struct OleoForces {
@@ -201,8 +218,8 @@ OleoForces oleo_force(const OleoParams& params, double stroke_m, double velocity
 // station's balance): the spring part (spring, stiffness; total = spring), then the same forces
 // with the rate-dependent damping and friction added to it.
 OleoForces oleo_spring_part(const OleoParams& params, double stroke_m);
-OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_part, double velocity_m_s,
-                          double bearing_normal_force_n);
+OleoForces oleo_with_rate(const OleoParams& params, const OleoForces& spring_part,
+                          double velocity_m_s, double bearing_normal_force_n);
 
 double oleo_spring_force(const OleoParams& params, double stroke_m);
 double oleo_spring_stiffness(const OleoParams& params, double stroke_m);

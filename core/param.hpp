@@ -39,8 +39,8 @@ struct Rule {
   std::optional<double> min{}, max{};
   bool min_exclusive = false, max_exclusive = false;
 
-  static Rule positive() { return {.min = 0.0, .min_exclusive = true}; }  // "must be > 0"
-  static Rule non_negative() { return {.min = 0.0}; }                     // "must be >= 0"
+  static Rule positive() { return {.min = 0.0, .min_exclusive = true}; }      // "must be > 0"
+  static Rule non_negative() { return {.min = 0.0}; }                         // "must be >= 0"
   static Rule range(double lo, double hi) { return {.min = lo, .max = hi}; }  // "[lo, hi]"
   // (lo, hi]: "must be in (lo, hi]".
   static Rule range_above(double lo, double hi) {
@@ -60,17 +60,23 @@ enum class KeyUnit { si, deg, kn };
 
 inline double to_si(KeyUnit u, double v) {
   switch (u) {
-    case KeyUnit::deg: return deg2rad(v);
-    case KeyUnit::kn: return knots2ms(v);
-    case KeyUnit::si: break;
+    case KeyUnit::deg:
+      return deg2rad(v);
+    case KeyUnit::kn:
+      return knots2ms(v);
+    case KeyUnit::si:
+      break;
   }
   return v;
 }
 inline double from_si(KeyUnit u, double v) {
   switch (u) {
-    case KeyUnit::deg: return rad2deg(v);
-    case KeyUnit::kn: return ms2knots(v);
-    case KeyUnit::si: break;
+    case KeyUnit::deg:
+      return rad2deg(v);
+    case KeyUnit::kn:
+      return ms2knots(v);
+    case KeyUnit::si:
+      break;
   }
   return v;
 }
@@ -78,10 +84,10 @@ inline double from_si(KeyUnit u, double v) {
 inline constexpr bool kRequired = true;
 
 struct Param {
-  std::string_view key;    // as written, unit suffix included
-  std::string_view doc;    // one line: what it is and why it matters
-  Rule rule{};             // on the value as written
-  bool required = false;   // else the struct's initialiser is the default
+  std::string_view key;   // as written, unit suffix included
+  std::string_view doc;   // one line: what it is and why it matters
+  Rule rule{};            // on the value as written
+  bool required = false;  // else the struct's initialiser is the default
   KeyUnit unit = KeyUnit::si;
 };
 
@@ -107,7 +113,9 @@ class RuleCheck {
 
   void number(const Param& p, const double& x) { check(p, from_si(p.unit, x)); }
   template <class Int>
-  void integer(const Param& p, const Int& x) { check(p, static_cast<double>(x)); }
+  void integer(const Param& p, const Int& x) {
+    check(p, static_cast<double>(x));
+  }
   void flag(const Param&, const bool&) {}
   template <class E, class Names>
   void choice(const Param&, const E&, const Names&) {}

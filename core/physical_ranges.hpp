@@ -86,7 +86,7 @@ inline Rule stroke_speed_m_s() { return Rule::range(0.0, 100.0); }
 inline Rule friction_decay_s_m() { return positive_up_to(1e6); }
 
 // ---- aerodynamics --------------------------------------------------------------------------
-inline Rule area_m2() { return Rule::range(0.0, 1e4); }      // a 100 m x 100 m plate
+inline Rule area_m2() { return Rule::range(0.0, 1e4); }  // a 100 m x 100 m plate
 inline Rule drag_coefficient() { return Rule::range(0.0, 10.0); }
 inline Rule wind_speed_kn() { return positive_up_to(200.0); }  // above any hurricane
 // Attitude limits (roll, pitch, turnover): at most half a turn.

@@ -4,7 +4,8 @@
 
 namespace dicamp::core {
 
-ProbeForce probe_force(const ProbeParams& p, const ProbeEngagement& e, const Vec3& d, const Vec3& v) {
+ProbeForce probe_force(const ProbeParams& p, const ProbeEngagement& e, const Vec3& d,
+                       const Vec3& v) {
   ProbeForce out;
   if (!p.fitted || !e.engaged) return out;
   // Radial restraint in the deck plane, vertical hold-down about the preloaded state.

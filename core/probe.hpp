@@ -10,9 +10,9 @@ namespace dicamp::core {
 // hold-down stiffness KV and horizontal (radial) restraint stiffness KR.
 struct ProbeParams {
   bool fitted = false;
-  Vec3 tip_A = Vec3::Zero();               // probe tip, aircraft axes from CG
-  double vertical_stiffness_n_m = 5.0e6;   // KV
-  double radial_stiffness_n_m = 3.0e6;     // KR
+  Vec3 tip_A = Vec3::Zero();              // probe tip, aircraft axes from CG
+  double vertical_stiffness_n_m = 5.0e6;  // KV
+  double radial_stiffness_n_m = 3.0e6;    // KR
   double vertical_damping_n_s_m = 2.0e4;
   double radial_damping_n_s_m = 2.0e4;
 };
@@ -20,9 +20,9 @@ struct ProbeParams {
 // Where and how the probe is held: the anchor moves along the deck with the traverse speed.
 struct ProbeEngagement {
   bool engaged = false;
-  double preload_n = 0.0;          // hold-down pull at zero deflection (RSD claw preload)
-  double traverse_speed_m_s = 0.0; // anchor speed along deck x (traversing phase)
-  Vec3 anchor_S = Vec3::Zero();    // set at the start: under the probe tip at equilibrium
+  double preload_n = 0.0;           // hold-down pull at zero deflection (RSD claw preload)
+  double traverse_speed_m_s = 0.0;  // anchor speed along deck x (traversing phase)
+  Vec3 anchor_S = Vec3::Zero();     // set at the start: under the probe tip at equilibrium
 };
 
 struct ProbeForce {

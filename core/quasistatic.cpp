@@ -1,12 +1,11 @@
 #include "core/quasistatic.hpp"
 
+#include <Eigen/QR>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
-
-#include <Eigen/QR>
 
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
@@ -104,27 +103,32 @@ std::optional<std::string> validate(const QuasiStaticParams& p) {
       if (auto e = check_finite(f, p.contacts[i].r_D[a], true, "")) return e;
     }
   const auto edges = hull_edges(p.contacts);
-  if (edges.empty()) return std::string("contacts: the contact points are collinear (no footprint area)");
+  if (edges.empty())
+    return std::string("contacts: the contact points are collinear (no footprint area)");
   for (const auto& e : edges)
     if (!(e.tod > 0.0))
-      return "contacts: the CG's foot point is not inside the footprint (" +
-             number_text(e.tod) + " m inside the line " + p.contacts[static_cast<std::size_t>(e.a)].name +
-             " - " + p.contacts[static_cast<std::size_t>(e.b)].name + ")";
+      return "contacts: the CG's foot point is not inside the footprint (" + number_text(e.tod) +
+             " m inside the line " + p.contacts[static_cast<std::size_t>(e.a)].name + " - " +
+             p.contacts[static_cast<std::size_t>(e.b)].name + ")";
   for (int a = 0; a < 2; ++a) {
     const char* axis = a == 0 ? ".x" : ".y";
-    if (auto e = check_finite(std::string("main_left_D") + axis, p.main_left_D[a], true, "")) return e;
-    if (auto e = check_finite(std::string("main_right_D") + axis, p.main_right_D[a], true, "")) return e;
+    if (auto e = check_finite(std::string("main_left_D") + axis, p.main_left_D[a], true, ""))
+      return e;
+    if (auto e = check_finite(std::string("main_right_D") + axis, p.main_right_D[a], true, ""))
+      return e;
   }
-  if (auto e = check_finite("main_right_D.y", p.main_right_D.y(), p.main_right_D.y() > p.main_left_D.y(),
-                            "must be > main_left_D.y = " + number_text(p.main_left_D.y()) +
-                                " (the right main gear lies to starboard of the left)"))
+  if (auto e =
+          check_finite("main_right_D.y", p.main_right_D.y(), p.main_right_D.y() > p.main_left_D.y(),
+                       "must be > main_left_D.y = " + number_text(p.main_left_D.y()) +
+                           " (the right main gear lies to starboard of the left)"))
     return e;
   if (auto e = check_non_negative("cp_height_m", p.cp_height_m)) return e;
   if (auto e = check_non_negative("lateral_area_m2", p.lateral_area_m2)) return e;
   if (auto e = check_non_negative("frontal_area_m2", p.frontal_area_m2)) return e;
   if (auto e = check_non_negative("drag_coefficient", p.drag_coefficient)) return e;
   if (p.frontal_drag_coefficient)
-    if (auto e = check_non_negative("frontal_drag_coefficient", *p.frontal_drag_coefficient)) return e;
+    if (auto e = check_non_negative("frontal_drag_coefficient", *p.frontal_drag_coefficient))
+      return e;
   if (auto e = check_positive("gear_stiffness_n_m", p.gear_stiffness_n_m)) return e;
   if (auto e = check_positive("mu", p.mu)) return e;
   return std::nullopt;
@@ -149,7 +153,8 @@ AeroParams wind_aero(const QuasiStaticParams& p) {
   return a;
 }
 
-std::vector<double> station_loads(const QuasiStaticParams& p, const Vec3& body_D, const Vec3& wind_D) {
+std::vector<double> station_loads(const QuasiStaticParams& p, const Vec3& body_D,
+                                  const Vec3& wind_D) {
   int n = 0;
   for (const auto& c : p.contacts) n = std::max(n, c.station + 1);
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(3, n);
@@ -190,7 +195,8 @@ FootprintGeometry footprint_geometry(const QuasiStaticParams& p) {
     const Vec2& pa = p.contacts[static_cast<std::size_t>(e.a)].r_D;
     const Vec2& pb = p.contacts[static_cast<std::size_t>(e.b)].r_D;
     // The hinge line is pitchback's, not a turnover line.
-    if (std::abs(hn.dot(pa - p.main_left_D)) < on_line && std::abs(hn.dot(pb - p.main_left_D)) < on_line)
+    if (std::abs(hn.dot(pa - p.main_left_D)) < on_line &&
+        std::abs(hn.dot(pb - p.main_left_D)) < on_line)
       continue;
     TipLine t;
     t.a = e.a;
@@ -199,7 +205,9 @@ FootprintGeometry footprint_geometry(const QuasiStaticParams& p) {
     t.tod_m = e.tod;
     t.angle_rad = std::atan2(e.tod, h);
     const double out_y = -e.normal_in.y();
-    t.side = out_y > 1e-9 ? TipLine::Side::right : out_y < -1e-9 ? TipLine::Side::left : TipLine::Side::fore_aft;
+    t.side = out_y > 1e-9    ? TipLine::Side::right
+             : out_y < -1e-9 ? TipLine::Side::left
+                             : TipLine::Side::fore_aft;
     if (t.side == TipLine::Side::right) g.tor_rad = std::min(g.tor_rad, t.angle_rad);
     if (t.side == TipLine::Side::left) g.tol_rad = std::min(g.tol_rad, t.angle_rad);
     g.tip_lines.push_back(t);
@@ -222,7 +230,8 @@ QuasiStaticSample quasistatic_sample(const QuasiStaticParams& p, const Footprint
   s.level = rotation_from_euler(motion.q[kRoll], motion.q[kPitch], 0.0) * body_S;
   s.normal_load_factor = s.body_D.z() / weight;
 
-  const Vec3 air_S = -op.wind_speed_m_s * Vec3(std::cos(op.wind_from_rad), std::sin(op.wind_from_rad), 0.0);
+  const Vec3 air_S =
+      -op.wind_speed_m_s * Vec3(std::cos(op.wind_from_rad), std::sin(op.wind_from_rad), 0.0);
   const Vec3 air_D = R_DS * air_S;
   const Vec3 wind = fuselage_drag(wind_aero(p), air_D);
   s.wind_D = Vec3(wind.x(), wind.y(), 0.0);
@@ -233,20 +242,24 @@ QuasiStaticSample quasistatic_sample(const QuasiStaticParams& p, const Footprint
   for (const TipLine& t : geo.tip_lines) {
     const double m = t.angle_rad - resultant_angle(t.normal_in, s.body_D, s.wind_D, h, h_cp);
     s.turnover_margin_rad = std::min(s.turnover_margin_rad, m);
-    if (t.side == TipLine::Side::right) s.turnover_right_margin_rad = std::min(s.turnover_right_margin_rad, m);
-    if (t.side == TipLine::Side::left) s.turnover_left_margin_rad = std::min(s.turnover_left_margin_rad, m);
+    if (t.side == TipLine::Side::right)
+      s.turnover_right_margin_rad = std::min(s.turnover_right_margin_rad, m);
+    if (t.side == TipLine::Side::left)
+      s.turnover_left_margin_rad = std::min(s.turnover_left_margin_rad, m);
   }
   // A side without a tip line (never for a footprint around the CG) cannot turn over: report the
   // largest possible margin rather than infinity, which CSV readers choke on.
-  for (double* m : {&s.turnover_margin_rad, &s.turnover_right_margin_rad, &s.turnover_left_margin_rad})
+  for (double* m :
+       {&s.turnover_margin_rad, &s.turnover_right_margin_rad, &s.turnover_left_margin_rad})
     if (!std::isfinite(*m)) *m = kPi;
   s.pitchback_margin_rad =
       geo.pitchback_angle_rad - resultant_angle(geo.hinge_normal_in, s.body_D, s.wind_D, h, h_cp);
 
   const Vec3 total = s.body_D + s.wind_D;
   const double horizontal = total.head<2>().norm();
-  s.slide_ratio = total.z() > 0.0 && horizontal < kMaxSlideRatio * total.z() ? horizontal / total.z()
-                                                                              : kMaxSlideRatio;
+  s.slide_ratio = total.z() > 0.0 && horizontal < kMaxSlideRatio * total.z()
+                      ? horizontal / total.z()
+                      : kMaxSlideRatio;
   s.slide_margin = p.mu - s.slide_ratio;
 
   s.fmg_right_wind_n = s.wind_D.y() * h_cp / geo.track_m;
@@ -259,7 +272,8 @@ QuasiStaticSample quasistatic_sample(const QuasiStaticParams& p, const Footprint
 }
 
 QuasiStaticSeries quasistatic_series(const QuasiStaticParams& p, const QuasiStaticOperation& op,
-                                     std::span<const double> t, std::span<const MotionSample> motion) {
+                                     std::span<const double> t,
+                                     std::span<const MotionSample> motion) {
   if (t.size() != motion.size())
     throw std::invalid_argument("quasistatic_series: " + std::to_string(t.size()) + " times but " +
                                 std::to_string(motion.size()) + " motion samples");
@@ -307,7 +321,8 @@ QuasiStaticSeries quasistatic_series(const QuasiStaticParams& p, const QuasiStat
   return r;
 }
 
-QuasiStaticParams quasistatic_params(const AircraftModel& model, const QuasiStaticAero& aero, double mu) {
+QuasiStaticParams quasistatic_params(const AircraftModel& model, const QuasiStaticAero& aero,
+                                     double mu) {
   DynamicsContext ctx;
   ctx.model = &model;
   ctx.deck.z_S = 0.0;
@@ -315,7 +330,8 @@ QuasiStaticParams quasistatic_params(const AircraftModel& model, const QuasiStat
   using namespace state_index;
   const State x = static_equilibrium(ctx, Placement{});
   const Vec3 cg_E = x.segment<3>(kPosition);
-  const Mat3 R_EA = Quat(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]).normalized().toRotationMatrix();
+  const Mat3 R_EA =
+      Quat(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]).normalized().toRotationMatrix();
   const Vec3 y_E = R_EA * Vec3::UnitY();
 
   QuasiStaticParams p;
@@ -354,7 +370,8 @@ QuasiStaticParams quasistatic_params(const AircraftModel& model, const QuasiStat
   if (mains != 2 || left < 0 || right < 0)
     throw InputError("aircraft " + model.name +
                      ": the quasi-static check needs exactly two main-gear stations (named main*), "
-                     "one each side of the CG (found " + std::to_string(mains) + ")");
+                     "one each side of the CG (found " +
+                     std::to_string(mains) + ")");
   p.gear_stiffness_n_m = stiffness_sum / 2.0;
   return p;
 }

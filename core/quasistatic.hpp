@@ -80,27 +80,27 @@ inline constexpr double kEq6DragCoefficient = 0.10338118;
 inline constexpr double kMaxSlideRatio = 100.0;
 
 struct ContactPoint {
-  std::string name;          // "main_left", "nose.0", ... (for messages and output)
-  Vec2 r_D = Vec2::Zero();   // from the CG's foot point, deck axes (m)
-  int station = -1;          // gear station it belongs to (station_loads); -1: none
+  std::string name;         // "main_left", "nose.0", ... (for messages and output)
+  Vec2 r_D = Vec2::Zero();  // from the CG's foot point, deck axes (m)
+  int station = -1;         // gear station it belongs to (station_loads); -1: none
 };
 
 // The aircraft as the quasi-static check sees it (immutable, validated).
 struct QuasiStaticParams {
-  double mass_kg = 0.0;            // weight W = m g
-  double cg_height_m = 0.0;        // CG above the deck along the deck normal (WLW - WLG)
+  double mass_kg = 0.0;                // weight W = m g
+  double cg_height_m = 0.0;            // CG above the deck along the deck normal (WLW - WLG)
   std::vector<ContactPoint> contacts;  // tire contact points: the footprint (>= 3, not collinear)
   Vec2 main_left_D = Vec2::Zero();     // main-gear station centres: hinge line, track, eqs 7-11
   Vec2 main_right_D = Vec2::Zero();
-  double cp_height_m = 0.0;        // centre of pressure above the deck (WLCP - WLG)
-  double lateral_area_m2 = 0.0;    // projected side area (the paper's Ay)
-  double frontal_area_m2 = 0.0;    // projected frontal area (0: no longitudinal wind, as eq 6)
-  double drag_coefficient = 1.0;   // Cd of the lateral area (and of the frontal area unless
-                                   // frontal_drag_coefficient is set); kEq6DragCoefficient
-                                   // reproduces eq 6
+  double cp_height_m = 0.0;       // centre of pressure above the deck (WLCP - WLG)
+  double lateral_area_m2 = 0.0;   // projected side area (the paper's Ay)
+  double frontal_area_m2 = 0.0;   // projected frontal area (0: no longitudinal wind, as eq 6)
+  double drag_coefficient = 1.0;  // Cd of the lateral area (and of the frontal area unless
+                                  // frontal_drag_coefficient is set); kEq6DragCoefficient
+                                  // reproduces eq 6
   std::optional<double> frontal_drag_coefficient;  // Cd of the frontal area
-  double gear_stiffness_n_m = 0.0; // K: vertical spring constant of one main gear
-  double mu = 0.0;                 // deck friction coefficient (static)
+  double gear_stiffness_n_m = 0.0;                 // K: vertical spring constant of one main gear
+  double mu = 0.0;                                 // deck friction coefficient (static)
 };
 
 // nullopt if valid, else "field = value: rule".
@@ -121,10 +121,10 @@ std::vector<double> station_loads(const QuasiStaticParams& p, const Vec3& body_D
 
 // Where the aircraft stands and the wind over the deck.
 struct QuasiStaticOperation {
-  Placement placement;         // CG's foot point on the deck (ship axes) and yaw to the ship
-  double deck_z_S = 0.0;       // deck plane height in ship axes (z down)
-  double wind_speed_m_s = 0.0; // relative to the ship
-  double wind_from_rad = 0.0;  // direction it blows FROM, relative to the bow, + to starboard
+  Placement placement;          // CG's foot point on the deck (ship axes) and yaw to the ship
+  double deck_z_S = 0.0;        // deck plane height in ship axes (z down)
+  double wind_speed_m_s = 0.0;  // relative to the ship
+  double wind_from_rad = 0.0;   // direction it blows FROM, relative to the bow, + to starboard
 };
 
 std::optional<std::string> validate(const QuasiStaticOperation& o);
@@ -154,38 +154,38 @@ QuasiStaticParams quasistatic_params(const AircraftModel& model, const QuasiStat
 
 // Footprint geometry, computed once per aircraft.
 struct TipLine {
-  int a = 0, b = 0;            // contact indices of the edge's ends
+  int a = 0, b = 0;               // contact indices of the edge's ends
   Vec2 normal_in = Vec2::Zero();  // unit, towards the footprint's interior
-  double tod_m = 0.0;          // CG's distance inside the line (TOD)
-  double angle_rad = 0.0;      // turnover angle atan(TOD / h)
+  double tod_m = 0.0;             // CG's distance inside the line (TOD)
+  double angle_rad = 0.0;         // turnover angle atan(TOD / h)
   enum class Side { right, left, fore_aft } side = Side::fore_aft;
 };
 
 struct FootprintGeometry {
-  std::vector<TipLine> tip_lines;      // hull edges except the pitchback hinge
+  std::vector<TipLine> tip_lines;       // hull edges except the pitchback hinge
   double tor_rad = 0.0, tol_rad = 0.0;  // eqs 13-14 (pi/2 when a side has no edge)
-  Vec2 hinge_normal_in = Vec2::Zero(); // pitchback hinge (main gears), unit normal inwards
-  double pbd_m = 0.0;                  // eq 15
-  double pitchback_angle_rad = 0.0;    // atan(PBD / h)
-  double track_m = 0.0;                // lateral distance between the main gears
+  Vec2 hinge_normal_in = Vec2::Zero();  // pitchback hinge (main gears), unit normal inwards
+  double pbd_m = 0.0;                   // eq 15
+  double pitchback_angle_rad = 0.0;     // atan(PBD / h)
+  double track_m = 0.0;                 // lateral distance between the main gears
 };
 
 FootprintGeometry footprint_geometry(const QuasiStaticParams& p);
 
 struct QuasiStaticSample {
-  Vec3 inertial_D = Vec3::Zero();  // eq 4: -m a_cg (N)
-  Vec3 body_D = Vec3::Zero();      // inertia + gravity (N)
-  Vec3 level = Vec3::Zero();       // eq 5: body load in level axes (N)
-  Vec3 wind_D = Vec3::Zero();      // eq 6 (N)
-  double normal_load_factor = 0.0; // body_D.z / W
-  double fmg_right_wind_n = 0.0;   // eq 7 (left: eq 10, the negative)
+  Vec3 inertial_D = Vec3::Zero();    // eq 4: -m a_cg (N)
+  Vec3 body_D = Vec3::Zero();        // inertia + gravity (N)
+  Vec3 level = Vec3::Zero();         // eq 5: body load in level axes (N)
+  Vec3 wind_D = Vec3::Zero();        // eq 6 (N)
+  double normal_load_factor = 0.0;   // body_D.z / W
+  double fmg_right_wind_n = 0.0;     // eq 7 (left: eq 10, the negative)
   double fmg_right_inertia_n = 0.0;  // eq 9
   double roll_wind_rad = 0.0, roll_inertia_rad = 0.0, roll_total_rad = 0.0;  // eqs 8, 11, 12
-  double turnover_margin_rad = 0.0;   // min over the tip lines
+  double turnover_margin_rad = 0.0;  // min over the tip lines
   double turnover_right_margin_rad = 0.0, turnover_left_margin_rad = 0.0;
   double pitchback_margin_rad = 0.0;
-  double slide_ratio = 0.0;           // |F_xy| / F_z
-  double slide_margin = 0.0;          // mu - slide_ratio
+  double slide_ratio = 0.0;   // |F_xy| / F_z
+  double slide_margin = 0.0;  // mu - slide_ratio
 };
 
 // One sample. `geometry` must be footprint_geometry(p).
@@ -206,8 +206,8 @@ struct QuasiStaticSeries {
   std::vector<double> t;
   std::vector<double> turnover_margin_rad, turnover_right_margin_rad, turnover_left_margin_rad;
   std::vector<double> pitchback_margin_rad, slide_margin, slide_ratio, normal_load_factor;
-  std::vector<double> body_x_n, body_y_n, body_z_n;      // deck axes
-  std::vector<double> level_x_n, level_y_n, level_z_n;   // eq 5
+  std::vector<double> body_x_n, body_y_n, body_z_n;     // deck axes
+  std::vector<double> level_x_n, level_y_n, level_z_n;  // eq 5
   std::vector<double> wind_y_n;
   std::vector<double> fmg_right_wind_n, fmg_right_inertia_n;
   std::vector<double> roll_wind_rad, roll_inertia_rad, roll_total_rad;

@@ -38,8 +38,16 @@ Complex blend(const Complex& a, const Complex& b, double t) {
 
 // Index i and weight t such that x lies in [v[i], v[i+1]]; clamps outside.
 void bracket(const std::vector<double>& v, double x, std::size_t& i, double& t) {
-  if (v.size() == 1 || x <= v.front()) { i = 0; t = 0.0; return; }
-  if (x >= v.back()) { i = v.size() - 2; t = 1.0; return; }
+  if (v.size() == 1 || x <= v.front()) {
+    i = 0;
+    t = 0.0;
+    return;
+  }
+  if (x >= v.back()) {
+    i = v.size() - 2;
+    t = 1.0;
+    return;
+  }
   i = static_cast<std::size_t>(std::upper_bound(v.begin(), v.end(), x) - v.begin()) - 1;
   t = (x - v[i]) / (v[i + 1] - v[i]);
 }
@@ -138,7 +146,8 @@ Rao6 interpolate(const RaoTable& tab, double omega, double heading_rad, double s
 namespace {
 
 double waterplane_coefficient(const HullParams& h) {
-  return h.waterplane_coefficient > 0 ? h.waterplane_coefficient : (1.0 + 2.0 * h.block_coefficient) / 3.0;
+  return h.waterplane_coefficient > 0 ? h.waterplane_coefficient
+                                      : (1.0 + 2.0 * h.block_coefficient) / 3.0;
 }
 double displaced_volume(const HullParams& h) {
   return h.length_m * h.beam_m * h.draught_m * h.block_coefficient;
@@ -164,17 +173,22 @@ std::optional<std::string> validate(const HullParams& h) {
   const double cwp = waterplane_coefficient(h);
   const double kappa = h.roll_aft_beam_ratio > 0 ? h.roll_aft_beam_ratio : cwp;
   const double b1 = std::max(kappa / (1.0 - std::max(cwp - kappa, 0.0)), 1.0 / 6.0) * h.beam_m;
-  if (!(h.length_m > 0)) os << "length_m = " << h.length_m << ": must be > 0";
-  else if (!(h.beam_m > 0)) os << "beam_m = " << h.beam_m << ": must be > 0";
-  else if (!(h.draught_m > 0)) os << "draught_m = " << h.draught_m << ": must be > 0";
+  if (!(h.length_m > 0))
+    os << "length_m = " << h.length_m << ": must be > 0";
+  else if (!(h.beam_m > 0))
+    os << "beam_m = " << h.beam_m << ": must be > 0";
+  else if (!(h.draught_m > 0))
+    os << "draught_m = " << h.draught_m << ": must be > 0";
   else if (!(h.block_coefficient > 0.3 && h.block_coefficient <= 1.0))
     os << "block_coefficient = " << h.block_coefficient << ": must be in (0.3, 1]";
   else if (!(cwp >= h.block_coefficient && cwp <= 1.0))
     os << "waterplane_coefficient = " << cwp << ": must be in [block_coefficient, 1]";
-  else if (!(h.gm_m > 0)) os << "gm_m = " << h.gm_m << ": must be > 0 (stable ship)";
+  else if (!(h.gm_m > 0))
+    os << "gm_m = " << h.gm_m << ": must be > 0 (stable ship)";
   else if (!(h.roll_damping_ratio >= 0 && h.roll_damping_ratio < 1))
     os << "roll_damping_ratio = " << h.roll_damping_ratio << ": must be in [0, 1)";
-  else if (!(h.roll_period_s >= 0)) os << "roll_period_s = " << h.roll_period_s << ": must be >= 0";
+  else if (!(h.roll_period_s >= 0))
+    os << "roll_period_s = " << h.roll_period_s << ": must be >= 0";
   else if (!(h.roll_gyradius_m >= 0 && h.roll_gyradius_m <= h.beam_m))
     os << "roll_gyradius_m = " << h.roll_gyradius_m << ": must be in [0, beam_m]";
   else if (!(h.roll_added_inertia_ratio >= 0 && h.roll_added_inertia_ratio <= 1))
@@ -189,7 +203,8 @@ std::optional<std::string> validate(const HullParams& h) {
   else if (!(b1 / h.draught_m >= 0.99 && b1 / h.draught_m <= 6.0))
     os << "aft beam / draught_m = " << b1 / h.draught_m
        << ": Jensen's roll damping fit needs 0.99 <= B1/T <= 6 (adjust roll_aft_beam_ratio)";
-  else return std::nullopt;
+  else
+    return std::nullopt;
   return os.str();
 }
 
@@ -208,9 +223,13 @@ double section_roll_damping(double area, double b, double t_eff, double omega_e)
   const double bt = b / t_eff;
   double a, bb, d;
   if (bt >= 3.0) {
-    a = 0.256 * bt - 0.286; bb = -0.11 * bt - 2.55; d = 0.033 * bt - 1.419;
+    a = 0.256 * bt - 0.286;
+    bb = -0.11 * bt - 2.55;
+    d = 0.033 * bt - 1.419;
   } else {
-    a = -3.94 * bt + 13.69; bb = -2.12 * bt - 1.89; d = 1.16 * bt - 7.97;
+    a = -3.94 * bt + 13.69;
+    bb = -2.12 * bt - 1.89;
+    d = 1.16 * bt - 7.97;
   }
   const double w = omega_e * std::sqrt(b / (2.0 * kGravity));
   if (w < 1e-3) return 0.0;  // exp(b w^-1.3) < 1e-100 there
@@ -268,8 +287,8 @@ RollOscillator roll_oscillator(const HullParams& h, double speed_m_s) {
   o.inertia = roll_inertia(h);
   o.stiffness = roll_stiffness(h);
   const double critical = 2.0 * std::sqrt(o.inertia * o.stiffness);
-  o.viscous_damping = h.roll_damping_ratio * critical + roll_lift_damping(h, speed_m_s) +
-                      h.roll_linearised_damping;
+  o.viscous_damping =
+      h.roll_damping_ratio * critical + roll_lift_damping(h, speed_m_s) + h.roll_linearised_damping;
   return o;
 }
 
@@ -283,7 +302,8 @@ HullSection hull_section(const HullParams& h, double u) {
   const double cwp = waterplane_coefficient(h);
   // Midship-section coefficient from the block coefficient: Kerlen's formula (1970), as given in
   // [SCHNEEK98]; the prismatic coefficient follows.
-  const double cm = std::clamp(1.006 - 0.0056 * std::pow(h.block_coefficient, -3.56), h.block_coefficient, 1.0);
+  const double cm =
+      std::clamp(1.006 - 0.0056 * std::pow(h.block_coefficient, -3.56), h.block_coefficient, 1.0);
   const double cp = std::min(h.block_coefficient / cm, 0.99);
   const double nw = cwp / (1.0 - std::min(cwp, 0.99)), np = cp / (1.0 - cp);
   const double au = std::min(std::abs(u), 1.0);
@@ -311,8 +331,8 @@ constexpr int kRollStrips = 48;
 // dz and I0 = int_0^d e^{-kz} dz. Long waves: b^3/12 - b d^2/2 + z_G b d.
 double section_roll_moment(const HullSection& s, double k, double q, double zg) {
   const double b = s.beam_m, d = s.draught_m, x = k * d, y = 0.5 * q * b;
-  return b * b * b / 12.0 * std::exp(-x) * moment_sinc(y) - b * sinc(y) * d * d * first_moment_decay(x) +
-         zg * b * sinc(y) * d * mean_decay(x);
+  return b * b * b / 12.0 * std::exp(-x) * moment_sinc(y) -
+         b * sinc(y) * d * d * first_moment_decay(x) + zg * b * sinc(y) * d * mean_decay(x);
 }
 
 // Depth of G below the waterline that gives the strip hull the ship's GM:
@@ -423,7 +443,8 @@ Rao6 parametric_rao(const HullParams& h, double omega, double heading, double sp
   const double avg = kappa * sinc(x) * sinc(0.5 * k * std::abs(sin_h) * h.beam_m);
   out[kSurge] = kI * cos_h * avg;
   out[kSway] = kI * sin_h * avg;
-  out[kYaw] = -k * sin_h * cos_h * kappa * moment_sinc(x) * sinc(0.5 * k * std::abs(sin_h) * h.beam_m);
+  out[kYaw] =
+      -k * sin_h * cos_h * kappa * moment_sinc(x) * sinc(0.5 * k * std::abs(sin_h) * h.beam_m);
   return out;
 }
 
@@ -450,6 +471,5 @@ HullParams linearise_roll_damping(HullParams h, const std::vector<WaveComponent>
   }
   return h;
 }
-
 
 }  // namespace dicamp::core

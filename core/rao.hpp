@@ -57,8 +57,8 @@ Rao6 interpolate(const RaoTable& t, double omega, double heading_rad, double spe
 
 // Main particulars for the parametric monohull model.
 struct HullParams {
-  double length_m = 109.0;             // length between perpendiculars
-  double beam_m = 14.8;                // moulded beam
+  double length_m = 109.0;  // length between perpendiculars
+  double beam_m = 14.8;     // moulded beam
   double draught_m = 4.1;
   double block_coefficient = 0.472;
   double waterplane_coefficient = 0.0;  // 0: estimated as (1 + 2 Cb)/3
@@ -68,7 +68,7 @@ struct HullParams {
   // inertia ([BHATTA78] 10-30 %). A given roll_period_s overrides both (inertia from the period).
   double roll_gyradius_m = 0.0;
   double roll_added_inertia_ratio = 0.2;
-  double roll_period_s = 0.0;           // 0: from GM and the inertia above
+  double roll_period_s = 0.0;  // 0: from GM and the inertia above
   // Viscous roll damping (bilge keels, appendages, eddies, skin friction) beyond the potential
   // radiation damping: a linear part as a fraction of critical, and a quadratic coefficient B2
   // (moment B2 |p| p, N m s^2) that linearise_roll_damping() turns into an equivalent linear
@@ -76,7 +76,7 @@ struct HullParams {
   double roll_damping_ratio = 0.08;
   double roll_quadratic_damping = 0.0;  // N m s^2
   bool roll_lift_damping = true;
-  double roll_aft_beam_ratio = 0.0;     // Jensen's kappa in [0, Cwp]; 0: Cwp (uniform section)
+  double roll_aft_beam_ratio = 0.0;  // Jensen's kappa in [0, Cwp]; 0: Cwp (uniform section)
   // Set by linearise_roll_damping() for one sea state: sqrt(8/pi) B2 sigma(roll rate), N m s.
   // Not a ship-file key.
   double roll_linearised_damping = 0.0;
@@ -88,28 +88,37 @@ std::optional<std::string> validate(const HullParams& h);
 // reader. Dimensions are required (the initialisers are the reference frigate's, for code).
 template <class V>
 void describe(V& v, HullParams& h) {
-  v.number({"length_m", "length between perpendiculars", ranges::hull_length_m(), kRequired}, h.length_m);
+  v.number({"length_m", "length between perpendiculars", ranges::hull_length_m(), kRequired},
+           h.length_m);
   v.number({"beam_m", "moulded beam", ranges::hull_beam_m(), kRequired}, h.beam_m);
   v.number({"draught_m", "draught at the design waterline", ranges::hull_draught_m(), kRequired},
            h.draught_m);
   v.number({"block_coefficient", "Cb, checked against ship.displacement_t (5 %)",
-            Rule::range(0.3, 1.0), kRequired}, h.block_coefficient);
-  v.number({"waterplane_coefficient", "Cwp (0: estimated as (1 + 2 Cb) / 3)", Rule::range(0.0, 1.0)},
-           h.waterplane_coefficient);
+            Rule::range(0.3, 1.0), kRequired},
+           h.block_coefficient);
+  v.number(
+      {"waterplane_coefficient", "Cwp (0: estimated as (1 + 2 Cb) / 3)", Rule::range(0.0, 1.0)},
+      h.waterplane_coefficient);
   v.number({"gm_m", "transverse metacentric height", ranges::gm_m(), kRequired}, h.gm_m);
   v.number({"roll_damping_ratio", "linear viscous roll damping as a fraction of critical",
-            Rule::range(0.0, 0.99)}, h.roll_damping_ratio);
-  v.number({"roll_period_s", "natural roll period (0: from GM and the inertia)", Rule::range(0.0, 100.0)},
+            Rule::range(0.0, 0.99)},
+           h.roll_damping_ratio);
+  v.number({"roll_period_s", "natural roll period (0: from GM and the inertia)",
+            Rule::range(0.0, 100.0)},
            h.roll_period_s);
-  v.number({"roll_gyradius_m", "dry roll radius of gyration about G (0: 0.38 B)", Rule::range(0.0, 200.0)},
+  v.number({"roll_gyradius_m", "dry roll radius of gyration about G (0: 0.38 B)",
+            Rule::range(0.0, 200.0)},
            h.roll_gyradius_m);
   v.number({"roll_added_inertia_ratio", "added roll inertia as a fraction of the dry inertia",
-            Rule::range(0.0, 1.0)}, h.roll_added_inertia_ratio);
+            Rule::range(0.0, 1.0)},
+           h.roll_added_inertia_ratio);
   v.number({"roll_quadratic_damping_nms2", "quadratic roll damping B2 (moment B2 |p| p)",
-            Rule::range(0.0, 1e15)}, h.roll_quadratic_damping);
+            Rule::range(0.0, 1e15)},
+           h.roll_quadratic_damping);
   v.flag({"roll_lift_damping", "Ikeda's lift damping at forward speed"}, h.roll_lift_damping);
   v.number({"roll_aft_beam_ratio", "Jensen's kappa in [0, Cwp] (0: Cwp, a uniform section)",
-            Rule::range(0.0, 1.0)}, h.roll_aft_beam_ratio);
+            Rule::range(0.0, 1.0)},
+           h.roll_aft_beam_ratio);
 }
 double roll_natural_period(const HullParams& h);
 
@@ -117,8 +126,8 @@ double roll_natural_period(const HullParams& h);
 // (I + A) p'' + B(we) p' + C p = M(w, heading). Radiation damping depends on the encounter
 // frequency; the viscous, lift and linearised parts do not.
 struct RollOscillator {
-  double inertia = 0.0;    // dry + added, kg m^2
-  double stiffness = 0.0;  // rho g V GM, N m/rad
+  double inertia = 0.0;          // dry + added, kg m^2
+  double stiffness = 0.0;        // rho g V GM, N m/rad
   double viscous_damping = 0.0;  // linear viscous + lift + linearised quadratic, N m s
 };
 RollOscillator roll_oscillator(const HullParams& h, double speed_m_s);

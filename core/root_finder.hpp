@@ -33,7 +33,10 @@ double secant_root(Residual& residual, double tol, double q0, double r0, RootWar
     if (r1 == r0) break;
     c = q1 - r1 * (q1 - q0) / (r1 - r0);
     const double rc = residual(c);
-    q0 = q1; r0 = r1; q1 = c; r1 = rc;
+    q0 = q1;
+    r0 = r1;
+    q1 = c;
+    r1 = rc;
     converged = std::abs(rc) <= tol;
   }
   if (q1 != q0 && (r1 - r0) / (q1 - q0) < 0.0) warm.slope = (r1 - r0) / (q1 - q0);
@@ -50,8 +53,17 @@ double illinois_root(Residual& residual, double tol, double centre) {
   double ra = residual(a), rb = residual(b);
   for (int grow = 0; grow < 40 && ra * rb > 0.0; ++grow) {
     const double span = 2.0 * (b - a);
-    if (ra > 0.0) { a = b; ra = rb; b += span; rb = residual(b); }
-    else { b = a; rb = ra; a -= span; ra = residual(a); }
+    if (ra > 0.0) {
+      a = b;
+      ra = rb;
+      b += span;
+      rb = residual(b);
+    } else {
+      b = a;
+      rb = ra;
+      a -= span;
+      ra = residual(a);
+    }
   }
   double c = centre;
   int side = 0;
@@ -60,11 +72,13 @@ double illinois_root(Residual& residual, double tol, double centre) {
     const double rc = residual(c);
     if (std::abs(rc) <= tol || b - a < 1e-13) break;
     if (rc * rb > 0.0) {
-      b = c; rb = rc;
+      b = c;
+      rb = rc;
       if (side == -1) ra *= 0.5;
       side = -1;
     } else {
-      a = c; ra = rc;
+      a = c;
+      ra = rc;
       if (side == 1) rb *= 0.5;
       side = 1;
     }

@@ -6,8 +6,8 @@ namespace dicamp::core {
 
 std::span<const SeaState> builtin_sea_states() {
   static const std::vector<SeaState> table = {
-      {"0-1", 0.05, 7.5, knots2ms(9.0)},  {"2", 0.30, 7.5, knots2ms(14.0)},
-      {"3", 0.88, 7.5, knots2ms(21.5)},   {"4", 1.88, 8.8, knots2ms(27.5)},
+      {"0-1", 0.05, 7.5, knots2ms(9.0)}, {"2", 0.30, 7.5, knots2ms(14.0)},
+      {"3", 0.88, 7.5, knots2ms(21.5)},  {"4", 1.88, 8.8, knots2ms(27.5)},
       {"5", 3.25, 9.7, knots2ms(35.0)},
   };
   return table;

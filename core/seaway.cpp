@@ -16,8 +16,9 @@ struct EnergyTable {
   double at(double w) const {
     if (w <= omega.front()) return 0.0;
     if (w >= omega.back()) return cumulative.back();
-    const auto i = static_cast<std::size_t>(std::upper_bound(omega.begin(), omega.end(), w) -
-                                            omega.begin()) - 1;
+    const auto i =
+        static_cast<std::size_t>(std::upper_bound(omega.begin(), omega.end(), w) - omega.begin()) -
+        1;
     const double t = (w - omega[i]) / (omega[i + 1] - omega[i]);
     return cumulative[i] + t * (cumulative[i + 1] - cumulative[i]);
   }
@@ -58,18 +59,23 @@ std::optional<std::string> validate(const SeawayParams& p) {
   std::ostringstream os;
   if (p.components < 1 || p.components > 100000)
     os << "components = " << p.components << ": must be in [1, 100000]";
-  else if (!(p.speed_m_s >= 0.0)) os << "speed = " << p.speed_m_s << ": must be >= 0";
-  else if (!(p.spreading_s >= 0.0)) os << "spreading_s = " << p.spreading_s << ": must be >= 0";
+  else if (!(p.speed_m_s >= 0.0))
+    os << "speed = " << p.speed_m_s << ": must be >= 0";
+  else if (!(p.spreading_s >= 0.0))
+    os << "spreading_s = " << p.spreading_s << ": must be >= 0";
   else if (p.omega_min < 0.0 || p.omega_max < 0.0 ||
            (p.omega_max > 0.0 && p.omega_min >= p.omega_max))
     os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be 0 <= min < max";
   else if (p.omega_min > kMaxWaveOmega || p.omega_max > kMaxWaveOmega)
-    os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be <= " << kMaxWaveOmega << " rad/s";
-  else if (const double hi = p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999);
+    os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be <= " << kMaxWaveOmega
+       << " rad/s";
+  else if (const double hi =
+               p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999);
            !(hi <= kMaxWaveOmega))
     os << "the spectrum's 99.9 % energy frequency is " << hi << " rad/s, above " << kMaxWaveOmega
        << " rad/s: not a ship-motion sea (or set omega_max)";
-  else return std::nullopt;
+  else
+    return std::nullopt;
   return os.str();
 }
 
@@ -105,7 +111,8 @@ std::vector<WaveComponent> discretize_seaway(const SeawayParams& p) {
     c.amplitude = std::sqrt(2.0 * std::max(energy, 0.0));
     c.phase = kTwoPi * rng.uniform();
     const double u = (order[i] + rng.uniform()) / n;
-    c.heading_rad = p.heading_rad + (p.spreading_s > 0.0 ? spreading_quantile(p.spreading_s, u) : 0.0);
+    c.heading_rad =
+        p.heading_rad + (p.spreading_s > 0.0 ? spreading_quantile(p.spreading_s, u) : 0.0);
     c.omega_e = encounter_frequency(c.omega, p.speed_m_s, c.heading_rad);
     out.push_back(c);
   }

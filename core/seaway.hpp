@@ -28,19 +28,19 @@
 namespace dicamp::core {
 
 enum class FrequencyBinning { equal_energy, equal_width };
-inline constexpr std::array<std::pair<std::string_view, FrequencyBinning>, 2> kBinningNames{{
-    {"equal_energy", FrequencyBinning::equal_energy},
-    {"equal_width", FrequencyBinning::equal_width}}};
+inline constexpr std::array<std::pair<std::string_view, FrequencyBinning>, 2> kBinningNames{
+    {{"equal_energy", FrequencyBinning::equal_energy},
+     {"equal_width", FrequencyBinning::equal_width}}};
 
 struct SeawayParams {
   SpectrumParams spectrum;
-  double heading_rad = 0.0;      // mean wave heading relative to the ship, 0 = head seas
-  double speed_m_s = 0.0;        // ship speed
-  double spreading_s = 0.0;      // cos-2s exponent; 0 = long-crested
-  int components = 200;          // N harmonic components
+  double heading_rad = 0.0;  // mean wave heading relative to the ship, 0 = head seas
+  double speed_m_s = 0.0;    // ship speed
+  double spreading_s = 0.0;  // cos-2s exponent; 0 = long-crested
+  int components = 200;      // N harmonic components
   FrequencyBinning binning = FrequencyBinning::equal_energy;
-  double omega_min = 0.0;        // rad/s; 0 = energy quantile 0.05 %
-  double omega_max = 0.0;        // rad/s; 0 = energy quantile 99.9 %
+  double omega_min = 0.0;  // rad/s; 0 = energy quantile 0.05 %
+  double omega_max = 0.0;  // rad/s; 0 = energy quantile 99.9 %
   std::uint64_t seed = 1;
 };
 
@@ -57,16 +57,20 @@ std::optional<std::string> validate(const SeawayParams& p);
 template <class V>
 void describe(V& v, SeawayParams& p) {
   v.number({"heading_deg", "mean wave heading: 0 head seas, 90 from starboard, 180 following",
-            Rule::range(-360.0, 360.0), kRequired, KeyUnit::deg}, p.heading_rad);
+            Rule::range(-360.0, 360.0), kRequired, KeyUnit::deg},
+           p.heading_rad);
   v.number({"speed_kn", "ship speed", Rule::range(0.0, 60.0), false, KeyUnit::kn}, p.speed_m_s);
   v.number({"spreading_s", "cos-2s spreading exponent (0 = long-crested)", ranges::spreading_s()},
            p.spreading_s);
-  v.integer({"components", "number of harmonic components N", Rule::range(1, 100000)}, p.components);
+  v.integer({"components", "number of harmonic components N", Rule::range(1, 100000)},
+            p.components);
   v.choice({"binning", "frequency bins of equal energy or equal width"}, p.binning, kBinningNames);
   v.number({"omega_min_rad_s", "lowest wave frequency (0 = the spectrum's 0.05 % energy point)",
-            Rule::range(0.0, kMaxWaveOmega)}, p.omega_min);
+            Rule::range(0.0, kMaxWaveOmega)},
+           p.omega_min);
   v.number({"omega_max_rad_s", "highest wave frequency (0 = the spectrum's 99.9 % energy point)",
-            Rule::range(0.0, kMaxWaveOmega)}, p.omega_max);
+            Rule::range(0.0, kMaxWaveOmega)},
+           p.omega_max);
 }
 
 struct WaveComponent {

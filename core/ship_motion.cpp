@@ -39,7 +39,10 @@ void HarmonicSource::fill_nodes(std::int64_t first, int count, MotionNode* out) 
   const std::size_t n = we_.size();
   // Phasors e^{i we t} at the first node, exact; then rotated by e^{i we h} per node.
   thread_local std::vector<double> pr, pi, rr, ri;
-  pr.resize(n); pi.resize(n); rr.resize(n); ri.resize(n);
+  pr.resize(n);
+  pi.resize(n);
+  rr.resize(n);
+  ri.resize(n);
   const double t0 = static_cast<double>(first) * h_;
   for (std::size_t i = 0; i < n; ++i) {
     pr[i] = std::cos(we_[i] * t0);
@@ -134,8 +137,8 @@ std::array<double, 3> SampledSource::eval(int channel, double t) const {
   const double a = (t_[i + 1] - t) / h, b = (t - t_[i]) / h;
   const double y = a * sp.y[i] + b * sp.y[i + 1] +
                    ((a * a * a - a) * sp.m[i] + (b * b * b - b) * sp.m[i + 1]) * h * h / 6.0;
-  const double yd = (sp.y[i + 1] - sp.y[i]) / h -
-                    (3.0 * a * a - 1.0) / 6.0 * h * sp.m[i] + (3.0 * b * b - 1.0) / 6.0 * h * sp.m[i + 1];
+  const double yd = (sp.y[i + 1] - sp.y[i]) / h - (3.0 * a * a - 1.0) / 6.0 * h * sp.m[i] +
+                    (3.0 * b * b - 1.0) / 6.0 * h * sp.m[i + 1];
   const double ydd = a * sp.m[i] + b * sp.m[i + 1];
   return {y, yd, ydd};
 }
@@ -175,15 +178,21 @@ MotionSample MotionEvaluator::operator()(double t) {
   const double h = source_->node_interval();
   const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
   // Quintic Hermite basis on [0, 1] and its first and second derivatives.
-  const double b[6] = {1 - 10 * u3 + 15 * u4 - 6 * u5,   u - 6 * u3 + 8 * u4 - 3 * u5,
+  const double b[6] = {1 - 10 * u3 + 15 * u4 - 6 * u5,    u - 6 * u3 + 8 * u4 - 3 * u5,
                        0.5 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5,
                        -4 * u3 + 7 * u4 - 3 * u5,         0.5 * (u3 - 2 * u4 + u5)};
-  const double d1[6] = {-30 * u2 + 60 * u3 - 30 * u4,        1 - 18 * u2 + 32 * u3 - 15 * u4,
-                        0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4), 30 * u2 - 60 * u3 + 30 * u4,
-                        -12 * u2 + 28 * u3 - 15 * u4,        0.5 * (3 * u2 - 8 * u3 + 5 * u4)};
-  const double d2[6] = {-60 * u + 180 * u2 - 120 * u3,     -36 * u + 96 * u2 - 60 * u3,
-                        0.5 * (2 - 18 * u + 36 * u2 - 20 * u3), 60 * u - 180 * u2 + 120 * u3,
-                        -24 * u + 84 * u2 - 60 * u3,       0.5 * (6 * u - 24 * u2 + 20 * u3)};
+  const double d1[6] = {-30 * u2 + 60 * u3 - 30 * u4,
+                        1 - 18 * u2 + 32 * u3 - 15 * u4,
+                        0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4),
+                        30 * u2 - 60 * u3 + 30 * u4,
+                        -12 * u2 + 28 * u3 - 15 * u4,
+                        0.5 * (3 * u2 - 8 * u3 + 5 * u4)};
+  const double d2[6] = {-60 * u + 180 * u2 - 120 * u3,
+                        -36 * u + 96 * u2 - 60 * u3,
+                        0.5 * (2 - 18 * u + 36 * u2 - 20 * u3),
+                        60 * u - 180 * u2 + 120 * u3,
+                        -24 * u + 84 * u2 - 60 * u3,
+                        0.5 * (6 * u - 24 * u2 + 20 * u3)};
   const double ih = 1.0 / h, ih2 = ih * ih;
   double r[kMotionChannels][3];
   for (int c = 0; c < kMotionChannels; ++c) {

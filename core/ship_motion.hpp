@@ -59,7 +59,7 @@ class HarmonicSource final : public MotionSource {
 
  private:
   std::vector<Harmonic> harmonics_;
-  std::vector<double> we_;                                  // SoA copies for the fill loop
+  std::vector<double> we_;  // SoA copies for the fill loop
   std::array<std::vector<double>, kMotionChannels> re_, im_;
 };
 

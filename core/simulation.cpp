@@ -1,13 +1,12 @@
 #include "core/simulation.hpp"
 
-#include "core/event_monitor.hpp"
-
-#include "core/validation.hpp"
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
+
+#include "core/event_monitor.hpp"
+#include "core/validation.hpp"
 
 namespace dicamp::core {
 namespace {
@@ -19,7 +18,7 @@ constexpr int kWheelChannels = detail::kEventWheelChannels;  // per wheel, as th
 // radians, newtons of tire force).
 State tolerance_scale() {
   State s = State::Ones();
-  s.segment<4>(kQuat).setConstant(0.1);       // rad-equivalent
+  s.segment<4>(kQuat).setConstant(0.1);  // rad-equivalent
   s.segment<3>(kOmega).setConstant(0.1);
   s.segment<2 * kMaxWheels>(kTire).setConstant(1e3);  // N
   return s;
@@ -37,16 +36,24 @@ double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 std::optional<std::string> validate(const SimulationOptions& o) {
   std::ostringstream os;
   if (auto e = validate(o.integrator)) return "integrator." + *e;
-  if (!(o.duration_s > 0)) os << "duration_s = " << o.duration_s << ": must be > 0";
-  else if (!(o.output_rate_hz > 0)) os << "output_rate_hz = " << o.output_rate_hz << ": must be > 0";
-  else if (!(o.ramp_s >= 0)) os << "ramp_s = " << o.ramp_s << ": must be >= 0";
-  else if (!(o.max_wall_s > 0)) os << "max_wall_s = " << o.max_wall_s << ": must be > 0";
-  else if (auto e2 = validate(o.deck.friction)) return "deck." + *e2;
-  else if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings)) os << "lashings: at most " << kMaxLashings;
-  else if (!(o.initial_height_m >= 0)) os << "initial_height_m = " << o.initial_height_m << ": must be >= 0";
+  if (!(o.duration_s > 0))
+    os << "duration_s = " << o.duration_s << ": must be > 0";
+  else if (!(o.output_rate_hz > 0))
+    os << "output_rate_hz = " << o.output_rate_hz << ": must be > 0";
+  else if (!(o.ramp_s >= 0))
+    os << "ramp_s = " << o.ramp_s << ": must be >= 0";
+  else if (!(o.max_wall_s > 0))
+    os << "max_wall_s = " << o.max_wall_s << ": must be > 0";
+  else if (auto e2 = validate(o.deck.friction))
+    return "deck." + *e2;
+  else if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings))
+    os << "lashings: at most " << kMaxLashings;
+  else if (!(o.initial_height_m >= 0))
+    os << "initial_height_m = " << o.initial_height_m << ": must be >= 0";
   else if (o.rotor.mode == RotorMode::descent && !(o.rotor.decay_time_s > 0))
     os << "rotor.decay_time_s = " << o.rotor.decay_time_s << ": must be > 0";
-  else return std::nullopt;
+  else
+    return std::nullopt;
   return os.str();
 }
 
@@ -89,7 +96,8 @@ void Simulation::build_channels() {
     c.add(std::string("ship.") + kDofNames[d] + (d < 3 ? "_m" : "_deg"), d < 3 ? "m" : "deg");
   idx_.aircraft = c.size();
   for (const char* n : {"x_rel_m", "y_rel_m", "z_rel_m"}) c.add(std::string("aircraft.") + n, "m");
-  for (const char* n : {"roll_rel_deg", "pitch_rel_deg", "yaw_rel_deg"}) c.add(std::string("aircraft.") + n, "deg");
+  for (const char* n : {"roll_rel_deg", "pitch_rel_deg", "yaw_rel_deg"})
+    c.add(std::string("aircraft.") + n, "deg");
   idx_.slide = c.add("aircraft.slide_distance", "m");
   idx_.station = c.size();
   for (const auto& s : model_->stations) {
@@ -122,7 +130,8 @@ void Simulation::build_channels() {
   for (const char* n : {"fx", "fy", "fz"}) c.add(std::string("reaction.") + n, "N");
   idx_.probe = c.size();
   if (model_->probe.fitted && options_.probe.engaged) {
-    for (const char* n : {"fx", "fy", "fz", "radial", "vertical"}) c.add(std::string("probe.") + n, "N");
+    for (const char* n : {"fx", "fy", "fz", "radial", "vertical"})
+      c.add(std::string("probe.") + n, "N");
     for (const char* n : {"dx", "dy", "dz"}) c.add(std::string("probe.") + n, "m");
   }
   idx_.lashing = c.size();
@@ -151,9 +160,15 @@ void Simulation::resolve_securing(const State& x) {
   for (auto& l : ctx_.lashings) {
     const double len = lashing_length(ctx_, 0.0, x, l);
     switch (l.mode) {
-      case LashingMode::slack: l.rest_length_m = len + l.slack_m; break;
-      case LashingMode::pretensioned: l.rest_length_m = len - l.pretension_n / l.stiffness_n_m; break;
-      case LashingMode::active: l.rest_length_m = len; break;
+      case LashingMode::slack:
+        l.rest_length_m = len + l.slack_m;
+        break;
+      case LashingMode::pretensioned:
+        l.rest_length_m = len - l.pretension_n / l.stiffness_n_m;
+        break;
+      case LashingMode::active:
+        l.rest_length_m = len;
+        break;
     }
   }
 }
@@ -223,7 +238,8 @@ void Simulation::settle(State& x) {
     for (const auto& l : ctx_.lashings) {
       if (l.mode == LashingMode::slack) continue;
       const double len = lashing_length(ctx_, 0.0, x, l);
-      worst = std::max(worst, std::abs(lashing_tension(l, len, 0.0) - l.pretension_n) / l.pretension_n);
+      worst =
+          std::max(worst, std::abs(lashing_tension(l, len, 0.0) - l.pretension_n) / l.pretension_n);
     }
     resolve_securing(x);
     if (worst < 1e-5 && pass > 0) break;
@@ -249,13 +265,15 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   Vec3 footprint = Vec3::Zero();
   int n_wheels = 0;
   for (std::size_t i = 0; i < model_->stations.size(); ++i)
-    for (int j = 0; j < model_->stations[i].wheels; ++j, ++n_wheels) footprint += ev.stations[i].wheels[j].contact_S;
+    for (int j = 0; j < model_->stations[i].wheels; ++j, ++n_wheels)
+      footprint += ev.stations[i].wheels[j].contact_S;
   footprint /= std::max(n_wheels, 1);
   if (!footprint_set_) {
     initial_footprint_S_ = footprint;
     footprint_set_ = true;
   }
-  out[idx_.slide] = std::hypot(footprint.x() - initial_footprint_S_.x(), footprint.y() - initial_footprint_S_.y());
+  out[idx_.slide] = std::hypot(footprint.x() - initial_footprint_S_.x(),
+                               footprint.y() - initial_footprint_S_.y());
   k = idx_.station;
   for (std::size_t i = 0; i < model_->stations.size(); ++i) {
     const StationState& s = ev.stations[i];
@@ -285,7 +303,8 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   {
     Vec3 reaction = ev.securing_force_E;
     for (std::size_t i = 0; i < model_->stations.size(); ++i)
-      for (int j = 0; j < model_->stations[i].wheels; ++j) reaction += ev.stations[i].wheels[j].force_E;
+      for (int j = 0; j < model_->stations[i].wheels; ++j)
+        reaction += ev.stations[i].wheels[j].force_E;
     const Vec3 r_S = ev.ship.R_ES.transpose() * reaction;
     for (int a = 0; a < 3; ++a) out[static_cast<std::size_t>(idx_.tires_fz_total + 1 + a)] = r_S[a];
   }
@@ -317,7 +336,8 @@ void Simulation::securing_channel_values(const Evaluation& ev, const State& x,
   out[k++] = ev.rotor_thrust_fraction;
   k = idx_.clearance;
   for (const auto& cp : options_.clearances) {
-    const Vec3 p_S = ev.ship.R_ES.transpose() * (x.segment<3>(kPosition) + ev.R_EA * cp.aircraft_A - ev.ship.p_E);
+    const Vec3 p_S = ev.ship.R_ES.transpose() *
+                     (x.segment<3>(kPosition) + ev.R_EA * cp.aircraft_A - ev.ship.p_E);
     out[k++] = point_segment_distance(p_S, cp.object_a_S, cp.object_b_S);
   }
 }
@@ -341,9 +361,9 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
     channel_values(t0, x, values);
   }
   const bool descent = model_->rotor.fitted && ctx_.rotor.mode == RotorMode::descent;
-  detail::EventMonitor events({model_.get(), &options_, &channels_, &wheel_names_, idx_.wheel, idx_.slide,
-                       idx_.aircraft + 3, nose_station_, stats_from, descent},
-                      values);
+  detail::EventMonitor events({model_.get(), &options_, &channels_, &wheel_names_, idx_.wheel,
+                               idx_.slide, idx_.aircraft + 3, nose_station_, stats_from, descent},
+                              values);
 
   auto rhs = [this](double t, const State& s, State& d) { evaluate_dynamics(ctx_, ws_, t, s, d); };
   auto output = [&](double t, const State& s) {
@@ -367,7 +387,8 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   };
   OdeSolver<kSize> solver(options_.integrator, tolerance_scale());
   summary.integration = out_of_time ? IntegrationStats{}
-                                    : solver.integrate(rhs, after_step, output, t0, t1, x, 1.0 / options_.output_rate_hz);
+                                    : solver.integrate(rhs, after_step, output, t0, t1, x,
+                                                       1.0 / options_.output_rate_hz);
   finish_summary(summary, out_of_time, events.stop_reason, t0, t1);
   summary.final_state = x;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
@@ -385,7 +406,8 @@ void Simulation::finish_summary(SimulationSummary& summary, bool out_of_time,
                 number_text(t1) + " s ([solver] max_wall_s)";
   } else if (summary.integration.termination == Termination::stopped_by_model) {
     summary.stop_reason = stop_reason;
-    summary.integration.reason = stop_reason + " at t = " + number_text(summary.integration.t_end) + " s";
+    summary.integration.reason =
+        stop_reason + " at t = " + number_text(summary.integration.t_end) + " s";
   }
   summary.simulated_s = summary.integration.t_end - t0;
 }

@@ -52,9 +52,9 @@ inline constexpr std::int64_t kDefaultMaxSteps = 100'000'000;
 
 struct SimulationOptions {
   IntegratorOptions integrator{.max_steps = kDefaultMaxSteps};
-  double duration_s = 600.0;      // after the ramp-in
-  double output_rate_hz = 20.0;   // channel sampling rate
-  double ramp_s = 20.0;           // ship motion fades in smoothly; statistics start after it
+  double duration_s = 600.0;     // after the ramp-in
+  double output_rate_hz = 20.0;  // channel sampling rate
+  double ramp_s = 20.0;          // ship motion fades in smoothly; statistics start after it
   DofMask dofs;
   bool brakes_on = true;
   DeckParams deck;
@@ -65,19 +65,20 @@ struct SimulationOptions {
   std::vector<LashingParams> lashings;
   RotorSetup rotor;
   WindSetup wind;
-  double ship_speed_m_s = 0.0;      // mean speed: adds -U x to the air velocity over the deck
+  double ship_speed_m_s = 0.0;  // mean speed: adds -U x to the air velocity over the deck
   // Landing: start this far above the resting height, sinking at this speed, gear extended.
   double initial_height_m = 0.0;
   double sink_speed_m_s = 0.0;
   std::vector<ClearancePair> clearances;
-  bool stop_on_limit = false;       // end the case at the first limit exceedance
-  bool massless_stations = true;    // stations as force elements (see DynamicsContext)
+  bool stop_on_limit = false;            // end the case at the first limit exceedance
+  bool massless_stations = true;         // stations as force elements (see DynamicsContext)
   double max_wall_s = kDefaultMaxWallS;  // wall-clock budget of initial_state() + run (s)
 };
 
 std::optional<std::string> validate(const SimulationOptions& o);
 
-inline constexpr NameTable<bool, 2> kStationModelNames{{{"unsprung_mass", false}, {"massless", true}}};
+inline constexpr NameTable<bool, 2> kStationModelNames{
+    {{"unsprung_mass", false}, {"massless", true}}};
 
 // The [solver] table's described keys (core/param.hpp); its `freeze` list is read by hand.
 template <class V>
@@ -88,21 +89,25 @@ void describe_solver(V& v, SimulationOptions& o) {
   v.number({"abs_tol", "absolute error tolerance per step", Rule::range(1e-16, 1e-1)}, in.abs_tol);
   v.number({"h_initial_s", "first step, clamped into [h_min_s, h_max_s]", ranges::h_initial_s()},
            in.h_initial);
-  v.number({"h_min_s", "a step that must go below it ends the case (step_underflow)",
-            ranges::h_min_s()}, in.h_min);
+  v.number(
+      {"h_min_s", "a step that must go below it ends the case (step_underflow)", ranges::h_min_s()},
+      in.h_min);
   v.number({"h_max_s", "largest step", ranges::h_max_s()}, in.h_max);
-  v.number({"rk4_step_s", "rk4: the largest uniform step <= this", ranges::rk4_step_s()}, in.rk4_step);
+  v.number({"rk4_step_s", "rk4: the largest uniform step <= this", ranges::rk4_step_s()},
+           in.rk4_step);
   v.integer({"max_steps", "time budget in attempted steps (-1 = unlimited, 0 not allowed)",
-             ranges::max_steps()}, in.max_steps);
-  v.number({"max_wall_s", "time budget in wall-clock seconds, settling included",
-            ranges::max_wall_s()}, o.max_wall_s);
+             ranges::max_steps()},
+            in.max_steps);
+  v.number(
+      {"max_wall_s", "time budget in wall-clock seconds, settling included", ranges::max_wall_s()},
+      o.max_wall_s);
   v.choice({"station_model", "stations as force elements (massless) or with their own mass"},
            o.massless_stations, kStationModelNames);
 }
 
 struct Event {
-  std::string name;    // first_slide, tire_slide, lift_off, turnover, pitchback, touchdown,
-                       // limit_exceeded
+  std::string name;  // first_slide, tire_slide, lift_off, turnover, pitchback, touchdown,
+                     // limit_exceeded
   double t = 0.0;
   std::string detail;  // which wheel or channel, by how much
 };
@@ -115,7 +120,7 @@ struct SimulationSummary {
   State final_state = State::Zero();  // state at integration.t_end (warm starts, checks)
   double simulated_s = 0.0;
   double wall_s = 0.0;
-  std::string stop_reason;            // limit or blow-up that ended the case early
+  std::string stop_reason;  // limit or blow-up that ended the case early
   double real_time_factor() const { return wall_s > 0 ? simulated_s / wall_s : 0.0; }
   bool completed() const { return integration.termination == Termination::completed; }
 };
@@ -175,7 +180,7 @@ class Simulation {
   std::vector<std::string> wheel_names_;
   std::vector<double> lateral_stiffness_;  // per wheel, for the lateral deflection channel
   int nose_station_ = -1;                  // forward-most station: pitchback = it lifts off
-  Vec3 probe_inplane_S_ = Vec3::Zero();   // probe's static deck-plane share (inplane_loads)
+  Vec3 probe_inplane_S_ = Vec3::Zero();    // probe's static deck-plane share (inplane_loads)
   Vec3 initial_S_ = Vec3::Zero();
   Vec3 initial_footprint_S_ = Vec3::Zero();
   bool footprint_set_ = false;

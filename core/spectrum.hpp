@@ -24,14 +24,14 @@ inline constexpr std::array<std::pair<std::string_view, SpectrumKind>, 4> kSpect
 
 // Which characteristic period the user gave for the two-parameter spectra.
 enum class PeriodKind { tp, t1, tz };
-inline constexpr std::array<std::pair<std::string_view, PeriodKind>, 3> kPeriodNames{{
-    {"tp", PeriodKind::tp}, {"t1", PeriodKind::t1}, {"tz", PeriodKind::tz}}};
+inline constexpr std::array<std::pair<std::string_view, PeriodKind>, 3> kPeriodNames{
+    {{"tp", PeriodKind::tp}, {"t1", PeriodKind::t1}, {"tz", PeriodKind::tz}}};
 
 struct SpectrumParams {
   SpectrumKind kind = SpectrumKind::bretschneider;
-  double hs_m = 1.0;   // significant wave height (4 sqrt(m0))
-  double tp_s = 8.0;   // peak (modal) period
-  double gamma = 3.3;  // JONSWAP peak enhancement (1 = Bretschneider)
+  double hs_m = 1.0;      // significant wave height (4 sqrt(m0))
+  double tp_s = 8.0;      // peak (modal) period
+  double gamma = 3.3;     // JONSWAP peak enhancement (1 = Bretschneider)
   double sigma_a = 0.07;  // JONSWAP width for omega <= omega_p
   double sigma_b = 0.09;  // JONSWAP width for omega > omega_p
 };
@@ -45,13 +45,15 @@ template <class V>
 void describe(V& v, SpectrumParams& p) {
   v.choice({"spectrum", "spectrum shape"}, p.kind, kSpectrumNames);
   v.number({"hs_m", "significant wave height (required unless sea_state gives it)",
-            ranges::wave_height_m()}, p.hs_m);
+            ranges::wave_height_m()},
+           p.hs_m);
   v.number({"gamma", "JONSWAP peak enhancement (1 = Bretschneider)", Rule::range(1.0, 20.0)},
            p.gamma);
   v.number({"sigma_a", "JONSWAP width below the peak", ranges::spectral_width()}, p.sigma_a);
   v.number({"sigma_b", "JONSWAP width above the peak", ranges::spectral_width()}, p.sigma_b);
   v.number({"tp_s", "peak (modal) period (required unless sea_state, tz_s or t1_s gives it)",
-            ranges::wave_period_s()}, p.tp_s);
+            ranges::wave_period_s()},
+           p.tp_s);
 }
 
 // Fully developed Pierson-Moskowitz sea for a wind speed at 19.5 m:

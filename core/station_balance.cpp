@@ -87,8 +87,8 @@ struct StationGround {
       const Vec2 u = f.u0.head<2>() + qd * J_S.head<2>();
       const double fz = tire_vertical_force(st.tire, f.defl, v_rel.z());
       const Vec2 fs = x.segment<2>(kTire + 2 * k);
-      const TireHorizontal th =
-          tire_horizontal(st.tire, ctx.deck.friction, plane.mode, plane.heading, plane.heading_rate, fs, u, fz);
+      const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, plane.mode,
+                                                plane.heading, plane.heading_rate, fs, u, fz);
       const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
       force += F_E;
       moment += f.arm_E.cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
@@ -125,13 +125,15 @@ OleoForces oleo_at(const StationParams& st, const StationGeometry& g, const Oleo
 // generalized force (with the unsprung weight) equal the oleo's:
 // J.(Fg(qd) + m_u g) = F_oleo(s, s' qd) s'. The residual falls monotonically with qd (more
 // compression rate: less tire, more oleo force), so the bracketed solver finds the unique root.
-double force_element_rate(const StationParams& st, const StationForces& s, const OleoForces& spring_only,
-                          const Vec3& Jn, StationGround& ground, RootWarmStart& warm) {
+double force_element_rate(const StationParams& st, const StationForces& s,
+                          const OleoForces& spring_only, const Vec3& Jn, StationGround& ground,
+                          RootWarmStart& warm) {
   const Vec3 gz(0.0, 0.0, kGravity);
   const double weight_q = st.unsprung_mass_kg * s.J.dot(gz);
   auto residual = [&](double qd) {
     ground(qd);
-    return s.J.dot(ground.force) + weight_q - oleo_at(st, s.g, spring_only, Jn, ground.force, qd).total * s.g.dstroke_dq;
+    return s.J.dot(ground.force) + weight_q -
+           oleo_at(st, s.g, spring_only, Jn, ground.force, qd).total * s.g.dstroke_dq;
   };
   const double tol = 1e-9 * (std::abs(spring_only.spring) + 1.0);
   return find_falling_root(residual, tol, warm);
@@ -139,8 +141,8 @@ double force_element_rate(const StationParams& st, const StationForces& s, const
 
 }  // namespace
 
-StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, const BodyState& B, int i,
-                             const State& x, State& dx, Evaluation* eval) {
+StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, const BodyState& B,
+                             int i, const State& x, State& dx, Evaluation* eval) {
   const StationParams& st = ctx.model->stations[static_cast<std::size_t>(i)];
   StationForces s;
   s.g = station_geometry(st, x[kStation + i]);
@@ -148,7 +150,8 @@ StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, co
   s.J = B.R * s.g.J_A;
   s.dJ = B.R * s.g.dJ_A;
   const WheelFrames wf = wheel_frames(ctx, B, st, s.r);
-  StationGround ground{ctx, B.K, st, i, wf, wheel_plane(ctx, B, st), B.K.R_ES.transpose() * s.J, x, dx, eval};
+  StationGround ground{ctx, B.K, st,  i, wf, wheel_plane(ctx, B, st), B.K.R_ES.transpose() * s.J,
+                       x,   dx,  eval};
   const Vec3 Jn = s.J.normalized();
   // The gas spring depends on the stroke only: once per station, not per residual.
   const OleoForces spring_only = oleo_spring_part(st.oleo, s.g.stroke);

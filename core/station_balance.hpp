@@ -23,19 +23,19 @@ struct BodyState {
 
 // What a station puts into the body's equations.
 struct StationForces {
-  StationGeometry g;      // at the state's station coordinate q
-  Vec3 r, J, dJ;          // axle from the reference point and its q-derivatives, earth axes
-  double q_rate = 0.0;    // the state's rate, or the force balance's root (force element)
-  Vec3 ground_force_E;    // deck on the wheels
-  Vec3 ground_moment_E;   // of the deck's forces about the axle (plus the tires' yaw moments)
+  StationGeometry g;     // at the state's station coordinate q
+  Vec3 r, J, dJ;         // axle from the reference point and its q-derivatives, earth axes
+  double q_rate = 0.0;   // the state's rate, or the force balance's root (force element)
+  Vec3 ground_force_E;   // deck on the wheels
+  Vec3 ground_moment_E;  // of the deck's forces about the axle (plus the tires' yaw moments)
   OleoForces oleo;
 };
 
 // Station i's loads at the state x. Writes the wheels' tire-state rates into dx and, with
 // `eval`, the wheel outputs; `warm` is this station's force-balance warm start (read and
 // updated only for a force-element station whose DOF is free).
-StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, const BodyState& body, int i,
-                             const State& x, State& dx, Evaluation* eval);
+StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, const BodyState& body,
+                             int i, const State& x, State& dx, Evaluation* eval);
 
 // The body's position and attitude (body -> earth) at a state, for the geometric queries and
 // the statics.

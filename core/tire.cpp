@@ -9,7 +9,9 @@ namespace {
 
 // Force and stiffness at the end of each stage, so a deflection evaluates in O(stages).
 double stage_force(const TireStage& s, double d) { return d * (s.k1 + d * (s.k2 + d * s.k3)); }
-double stage_stiffness(const TireStage& s, double d) { return s.k1 + d * (2 * s.k2 + 3 * d * s.k3); }
+double stage_stiffness(const TireStage& s, double d) {
+  return s.k1 + d * (2 * s.k2 + 3 * d * s.k3);
+}
 double stage_energy(const TireStage& s, double d) {
   return d * d * (s.k1 / 2 + d * (s.k2 / 3 + d * s.k3 / 4));
 }
@@ -23,16 +25,26 @@ double smoothstep(double x) {
 
 std::optional<std::string> validate(const TireParams& p) {
   std::ostringstream os;
-  if (!(p.radius_m > 0)) os << "radius_m = " << p.radius_m << ": must be > 0";
-  else if (p.stage_count < 1 || p.stage_count > 4) os << "stages: " << p.stage_count << " given, 1 to 4 allowed";
-  else if (p.stages[0].start_m != 0.0) os << "stages[0].start_m = " << p.stages[0].start_m << ": must be 0";
-  else if (!(p.vertical_damping_n_s_m >= 0)) os << "vertical_damping_n_s_m = " << p.vertical_damping_n_s_m << ": must be >= 0";
-  else if (!(p.damping_ramp_m > 0)) os << "damping_ramp_m = " << p.damping_ramp_m << ": must be > 0";
-  else if (!(p.longitudinal_stiffness_n_m >= 0)) os << "longitudinal_stiffness_n_m = " << p.longitudinal_stiffness_n_m << ": must be >= 0";
-  else if (!(p.lateral_stiffness_n_m >= 0)) os << "lateral_stiffness_n_m = " << p.lateral_stiffness_n_m << ": must be >= 0";
-  else if (!(p.longitudinal_damping_n_s_m >= 0 && p.lateral_damping_n_s_m >= 0)) os << "horizontal damping: must be >= 0";
-  else if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 1)) os << "rolling_resistance = " << p.rolling_resistance << ": must be in [0, 1)";
-  else if (!(p.max_deflection_m > 0 && p.max_deflection_m < p.radius_m)) os << "max_deflection_m = " << p.max_deflection_m << ": must be in (0, radius_m)";
+  if (!(p.radius_m > 0))
+    os << "radius_m = " << p.radius_m << ": must be > 0";
+  else if (p.stage_count < 1 || p.stage_count > 4)
+    os << "stages: " << p.stage_count << " given, 1 to 4 allowed";
+  else if (p.stages[0].start_m != 0.0)
+    os << "stages[0].start_m = " << p.stages[0].start_m << ": must be 0";
+  else if (!(p.vertical_damping_n_s_m >= 0))
+    os << "vertical_damping_n_s_m = " << p.vertical_damping_n_s_m << ": must be >= 0";
+  else if (!(p.damping_ramp_m > 0))
+    os << "damping_ramp_m = " << p.damping_ramp_m << ": must be > 0";
+  else if (!(p.longitudinal_stiffness_n_m >= 0))
+    os << "longitudinal_stiffness_n_m = " << p.longitudinal_stiffness_n_m << ": must be >= 0";
+  else if (!(p.lateral_stiffness_n_m >= 0))
+    os << "lateral_stiffness_n_m = " << p.lateral_stiffness_n_m << ": must be >= 0";
+  else if (!(p.longitudinal_damping_n_s_m >= 0 && p.lateral_damping_n_s_m >= 0))
+    os << "horizontal damping: must be >= 0";
+  else if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 1))
+    os << "rolling_resistance = " << p.rolling_resistance << ": must be in [0, 1)";
+  else if (!(p.max_deflection_m > 0 && p.max_deflection_m < p.radius_m))
+    os << "max_deflection_m = " << p.max_deflection_m << ": must be in (0, radius_m)";
   else {
     for (int i = 0; i < p.stage_count; ++i) {
       const TireStage& s = p.stages[i];
@@ -45,8 +57,9 @@ std::optional<std::string> validate(const TireParams& p) {
                                                : std::max(p.max_deflection_m - s.start_m, 1e-3);
       for (int k = 0; k <= 8; ++k) {
         if (!(stage_stiffness(s, end * k / 8.0) > 0)) {
-          os << "stages[" << i << "]: stiffness k1 + 2 k2 d + 3 k3 d^2 = "
-             << stage_stiffness(s, end * k / 8.0) << " at d = " << end * k / 8.0 << ": must be > 0";
+          os << "stages[" << i
+             << "]: stiffness k1 + 2 k2 d + 3 k3 d^2 = " << stage_stiffness(s, end * k / 8.0)
+             << " at d = " << end * k / 8.0 << ": must be > 0";
           return os.str();
         }
       }
@@ -114,22 +127,30 @@ double tire_static_deflection(const TireParams& p, double load) {
 
 DeckFriction deck_friction(DeckSurface s) {
   switch (s) {
-    case DeckSurface::dry: return {0.80, 0.70};
-    case DeckSurface::wet: return {0.60, 0.50};
-    case DeckSurface::oily: return {0.35, 0.30};
+    case DeckSurface::dry:
+      return {0.80, 0.70};
+    case DeckSurface::wet:
+      return {0.60, 0.50};
+    case DeckSurface::oily:
+      return {0.35, 0.30};
   }
   return {};
 }
 
 std::optional<std::string> validate(const DeckFriction& f) {
   std::ostringstream os;
-  if (!(f.mu_static > 0 && f.mu_static < 3)) os << "mu_static = " << f.mu_static << ": must be in (0, 3)";
+  if (!(f.mu_static > 0 && f.mu_static < 3))
+    os << "mu_static = " << f.mu_static << ": must be in (0, 3)";
   else if (!(f.mu_dynamic > 0 && f.mu_dynamic <= f.mu_static))
     os << "mu_dynamic = " << f.mu_dynamic << ": must be in (0, mu_static]";
-  else if (!(f.stribeck_velocity_m_s > 0)) os << "stribeck_velocity_m_s: must be > 0";
-  else if (!(f.relaxation_s > 0)) os << "relaxation_s: must be > 0";
-  else if (!(f.release_s > 0)) os << "release_s: must be > 0";
-  else return std::nullopt;
+  else if (!(f.stribeck_velocity_m_s > 0))
+    os << "stribeck_velocity_m_s: must be > 0";
+  else if (!(f.relaxation_s > 0))
+    os << "relaxation_s: must be > 0";
+  else if (!(f.release_s > 0))
+    os << "release_s: must be > 0";
+  else
+    return std::nullopt;
   return os.str();
 }
 
@@ -184,7 +205,8 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, Wh
   if (mode == WheelMode::free_rolling && fz > 0) {
     out.force -= p.rolling_resistance * fz * std::tanh(ux / kRollSmoothing) * ex;
   } else if (mode == WheelMode::free_castor && fz > 0) {
-    out.force -= p.rolling_resistance * fz / std::sqrt(u.squaredNorm() + kRollSmoothing * kRollSmoothing) * u;
+    out.force -= p.rolling_resistance * fz /
+                 std::sqrt(u.squaredNorm() + kRollSmoothing * kRollSmoothing) * u;
   }
   return out;
 }

@@ -14,13 +14,12 @@
 // stalls on stick/slip.
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
-
-#include <Eigen/Core>
 
 #include "core/param.hpp"
 #include "core/physical_ranges.hpp"
@@ -30,7 +29,7 @@ namespace dicamp::core {
 using Vec2 = Eigen::Vector2d;
 
 struct TireStage {
-  double start_m = 0.0;  // deflection where the stage begins
+  double start_m = 0.0;                 // deflection where the stage begins
   double k1 = 0.0, k2 = 0.0, k3 = 0.0;  // F = F(start) + k1 d + k2 d^2 + k3 d^3, d = defl - start
 };
 
@@ -39,14 +38,14 @@ struct TireParams {
   std::array<TireStage, 4> stages{{{0.0, 8.0e5, 0.0, 0.0}}};
   int stage_count = 1;
   double vertical_damping_n_s_m = 3000.0;
-  double damping_ramp_m = 0.002;   // damping fades in over the first mm of deflection: no force
-                                   // jump at touchdown
+  double damping_ramp_m = 0.002;  // damping fades in over the first mm of deflection: no force
+                                  // jump at touchdown
   double longitudinal_stiffness_n_m = 4.0e5;
   double lateral_stiffness_n_m = 3.0e5;
   double longitudinal_damping_n_s_m = 0.0;
   double lateral_damping_n_s_m = 0.0;
-  double rolling_resistance = 0.02;   // Fx / Fz when rolling free
-  double max_deflection_m = 0.15;     // for limit checks and validation
+  double rolling_resistance = 0.02;  // Fx / Fz when rolling free
+  double max_deflection_m = 0.15;    // for limit checks and validation
 };
 
 std::optional<std::string> validate(const TireParams& p);
@@ -58,7 +57,8 @@ void describe(V& v, TireStage& p) {
   v.number({"start_m", "deflection where the stage begins", ranges::stage_start_m(), kRequired},
            p.start_m);
   v.number({"k1_n_m", "linear term of F(d) = F(start) + k1 d + k2 d^2 + k3 d^3",
-            ranges::stiffness_n_m(), kRequired}, p.k1);
+            ranges::stiffness_n_m(), kRequired},
+           p.k1);
   v.number({"k2_n_m2", "quadratic term", ranges::stiffness_n_m2()}, p.k2);
   v.number({"k3_n_m3", "cubic term", ranges::stiffness_n_m3()}, p.k3);
 }
@@ -67,21 +67,28 @@ template <class V>
 void describe(V& v, TireParams& p) {
   v.number({"radius_m", "unloaded rolling radius", ranges::tire_radius_m(), kRequired}, p.radius_m);
   v.number({"vertical_damping_n_s_m", "vertical damping, faded in over damping_ramp_m",
-            ranges::damping_n_s_m()}, p.vertical_damping_n_s_m);
+            ranges::damping_n_s_m()},
+           p.vertical_damping_n_s_m);
   v.number({"damping_ramp_m", "deflection over which the damping fades in (no jump at touchdown)",
-            ranges::smoothing_m()}, p.damping_ramp_m);
+            ranges::smoothing_m()},
+           p.damping_ramp_m);
   v.number({"longitudinal_stiffness_n_m", "horizontal stiffness along the wheel",
-            ranges::stiffness_n_m(), kRequired}, p.longitudinal_stiffness_n_m);
+            ranges::stiffness_n_m(), kRequired},
+           p.longitudinal_stiffness_n_m);
   v.number({"lateral_stiffness_n_m", "horizontal stiffness across the wheel",
-            ranges::stiffness_n_m(), kRequired}, p.lateral_stiffness_n_m);
-  v.number({"longitudinal_damping_n_s_m", "horizontal damping along the wheel",
-            ranges::damping_n_s_m()}, p.longitudinal_damping_n_s_m);
-  v.number({"lateral_damping_n_s_m", "horizontal damping across the wheel",
-            ranges::damping_n_s_m()}, p.lateral_damping_n_s_m);
+            ranges::stiffness_n_m(), kRequired},
+           p.lateral_stiffness_n_m);
+  v.number(
+      {"longitudinal_damping_n_s_m", "horizontal damping along the wheel", ranges::damping_n_s_m()},
+      p.longitudinal_damping_n_s_m);
+  v.number(
+      {"lateral_damping_n_s_m", "horizontal damping across the wheel", ranges::damping_n_s_m()},
+      p.lateral_damping_n_s_m);
   v.number({"rolling_resistance", "Fx / Fz when rolling free", Rule::range(0.0, 0.5)},
            p.rolling_resistance);
   v.number({"max_deflection_m", "deflection limit (< radius_m), for limit checks",
-            ranges::gear_length_m(), kRequired}, p.max_deflection_m);
+            ranges::gear_length_m(), kRequired},
+           p.max_deflection_m);
 }
 
 // Vertical force (>= 0, N) for a deflection (m, > 0 in contact) and its rate (m/s).
@@ -92,8 +99,8 @@ double tire_vertical_energy(const TireParams& p, double deflection);     // inte
 double tire_static_deflection(const TireParams& p, double load_n);
 
 enum class DeckSurface { dry, wet, oily };
-inline constexpr std::array<std::pair<std::string_view, DeckSurface>, 3> kDeckSurfaceNames{{
-    {"dry", DeckSurface::dry}, {"wet", DeckSurface::wet}, {"oily", DeckSurface::oily}}};
+inline constexpr std::array<std::pair<std::string_view, DeckSurface>, 3> kDeckSurfaceNames{
+    {{"dry", DeckSurface::dry}, {"wet", DeckSurface::wet}, {"oily", DeckSurface::oily}}};
 
 struct DeckFriction {
   double mu_static = 0.8;
@@ -104,7 +111,8 @@ struct DeckFriction {
   // free castor) and of a wheel in the air. Slower than the circle's: the force it releases is
   // not applied (airborne) or is small, and as an eigenvalue -1/release_s of the tire states it
   // bounds the explicit step (DOPRI5: h < 3.3 release_s), so 5 ms halved the steps of every
-  // brakes-off case. A tire's own relaxation length over a traverse's rolling speed is longer still.
+  // brakes-off case. A tire's own relaxation length over a traverse's rolling speed is longer
+  // still.
   double release_s = 0.05;
 };
 // Typical non-skid flight-deck coefficients (assumed; see README): dry 0.80/0.70,
@@ -115,11 +123,11 @@ std::optional<std::string> validate(const DeckFriction& f);
 enum class WheelMode { braked, free_rolling, free_castor };
 
 struct TireHorizontal {
-  Vec2 force;      // on the tire from the deck, deck axes (N): elastic + damping + rolling
+  Vec2 force;         // on the tire from the deck, deck axes (N): elastic + damping + rolling
   double yaw_moment;  // about the deck normal (z down), N m: the work of anisotropic stiffness
-  Vec2 f_rate;     // d(state)/dt
-  bool sliding;    // at the friction limit and slipping
-  double limit;    // mu Fz
+  Vec2 f_rate;        // d(state)/dt
+  bool sliding;       // at the friction limit and slipping
+  double limit;       // mu Fz
 };
 
 // heading: unit vector of the wheel plane's direction in the deck plane (deck axes: cos, sin of

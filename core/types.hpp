@@ -18,7 +18,7 @@ inline constexpr double kPi = std::numbers::pi;
 inline constexpr double kTwoPi = 2.0 * std::numbers::pi;
 // Standard gravity; all g-dependent formulas (dispersion, encounter frequency) use this value.
 inline constexpr double kGravity = 9.80665;
-inline constexpr double kKnot = 1852.0 / 3600.0;  // m/s per knot
+inline constexpr double kKnot = 1852.0 / 3600.0;    // m/s per knot
 inline constexpr double kSeawaterDensity = 1025.0;  // kg/m^3
 inline constexpr double kAirDensity = 1.225;        // kg/m^3, ISA sea level
 

@@ -1,7 +1,5 @@
 #include "campaign/cli/cli.hpp"
 
-#include "campaign/config/param_reference.hpp"
-
 #include <array>
 #include <boost/program_options.hpp>
 #include <exception>
@@ -9,6 +7,7 @@
 #include <iostream>
 #include <string_view>
 
+#include "campaign/config/param_reference.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
@@ -42,22 +41,30 @@ struct Subcommand {
 constexpr std::array kSubcommands{
     Subcommand{"seaway", "synthesize a 6-DOF ship-motion record for a sea state, heading, speed",
                &cmd_seaway},
-    Subcommand{"simulate", "run one case file: aircraft on the moving deck, peaks, events, time series",
+    Subcommand{"simulate",
+               "run one case file: aircraft on the moving deck, peaks, events, time series",
                &cmd_simulate},
-    Subcommand{"quasistatic", "quasi-static DI check of a case: turnover, pitchback, slide margins over the motion",
-               &cmd_quasistatic},
-    Subcommand{"plan", "expand a campaign file: counts, weights, simulated hours, run-time estimate",
+    Subcommand{
+        "quasistatic",
+        "quasi-static DI check of a case: turnover, pitchback, slide margins over the motion",
+        &cmd_quasistatic},
+    Subcommand{"plan",
+               "expand a campaign file: counts, weights, simulated hours, run-time estimate",
                &cmd_plan},
     Subcommand{"run", "run or resume a campaign into an output folder (TBB, MPI, SQLite, HDF5)",
                &cmd_run},
     Subcommand{"status", "report a campaign output folder", &cmd_status},
     Subcommand{"rainflow", "rainflow-count one signal of a CSV/HDF5 record: cycle table and matrix",
                &cmd_rainflow},
-    Subcommand{"post", "post-process a campaign: weighted spectra, damage and life, polars, envelopes",
+    Subcommand{"post",
+               "post-process a campaign: weighted spectra, damage and life, polars, envelopes",
                &cmd_post},
-    Subcommand{"report", "one self-contained HTML report of a post-processed campaign", &cmd_report},
-    Subcommand{"config-reference", "print the configuration reference (every described key, unit, "
-                                   "default, rule) as Markdown", &cmd_config_reference},
+    Subcommand{"report", "one self-contained HTML report of a post-processed campaign",
+               &cmd_report},
+    Subcommand{"config-reference",
+               "print the configuration reference (every described key, unit, "
+               "default, rule) as Markdown",
+               &cmd_config_reference},
 };
 
 void print_usage(std::ostream& os) {
@@ -81,7 +88,8 @@ void reject_empty_values(const boost::program_options::options_description& opts
     if (option == nullptr || option->semantic()->max_tokens() == 0) continue;
     const auto* s = boost::any_cast<std::string>(&value.value());
     if (s != nullptr && s->empty())
-      throw InputError("--" + name + ": must not be empty (a file or folder name, or a value, is required)");
+      throw InputError("--" + name +
+                       ": must not be empty (a file or folder name, or a value, is required)");
   }
 }
 

@@ -21,7 +21,8 @@ int run_cli(int argc, char** argv);
 // vector of strings) receives any further positional arguments.
 std::optional<boost::program_options::variables_map> parse_subcommand(
     const boost::program_options::options_description& opts, const std::vector<std::string>& args,
-    const char* positional, const char* what, const char* subcommand, const char* more_positional = nullptr);
+    const char* positional, const char* what, const char* subcommand,
+    const char* more_positional = nullptr);
 
 // An empty string given to any option (`--out ""`, `--list ""`, a positional "") is a usage
 // error: InputError "--out: must not be empty". parse_subcommand() calls it.
@@ -32,7 +33,7 @@ void reject_empty_values(const boost::program_options::options_description& opts
 int cmd_seaway(const std::vector<std::string>& args);
 int cmd_simulate(const std::vector<std::string>& args);
 int cmd_quasistatic(const std::vector<std::string>& args);
-int cmd_plan(const std::vector<std::string>& args);    // cli_campaign.cpp
+int cmd_plan(const std::vector<std::string>& args);  // cli_campaign.cpp
 int cmd_run(const std::vector<std::string>& args);
 int cmd_status(const std::vector<std::string>& args);
 int cmd_rainflow(const std::vector<std::string>& args);  // cli_post.cpp

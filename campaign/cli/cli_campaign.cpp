@@ -10,13 +10,13 @@
 #include <sstream>
 #include <thread>
 
+#include "campaign/cli/cli.hpp"
+#include "campaign/config/case_config.hpp"
+#include "campaign/config/toml_reader.hpp"
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/io/campaign_store.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/run/campaign_run.hpp"
-#include "campaign/io/campaign_store.hpp"
-#include "campaign/config/case_config.hpp"
-#include "campaign/cli/cli.hpp"
-#include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 
 namespace po = boost::program_options;
@@ -66,10 +66,14 @@ double calibrate(const CampaignPlan& plan, double& simulated) {
 
 std::string duration_text(double s) {
   char buf[64];
-  if (s < 120) std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 7200) std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
-  else if (s < 172800) std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  else std::snprintf(buf, sizeof buf, "%.1f days", s / 86400);
+  if (s < 120)
+    std::snprintf(buf, sizeof buf, "%.1f s", s);
+  else if (s < 7200)
+    std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
+  else if (s < 172800)
+    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  else
+    std::snprintf(buf, sizeof buf, "%.1f days", s / 86400);
   return buf;
 }
 
@@ -77,13 +81,16 @@ std::string duration_text(double s) {
 
 int cmd_plan(const std::vector<std::string>& args) {
   po::options_description opts(
-      "dicamp plan: expand a campaign file into its weighted cases and report counts, weight sums,\n"
+      "dicamp plan: expand a campaign file into its weighted cases and report counts, weight "
+      "sums,\n"
       "simulated time and an estimated run time (from a short calibration run).\n\n"
       "usage: dicamp plan campaign.toml [--list cases.csv] [--jobs N] [--no-calibrate]\n\noptions");
-  opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(), "campaign file (TOML)")
-      ("list", po::value<std::string>(), "write the case table as CSV")
-      ("jobs,j", po::value<int>()->default_value(0), "threads assumed for the estimate (0: all cores)")
-      ("no-calibrate", "skip the calibration run");
+  opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(),
+                                            "campaign file (TOML)")(
+      "list", po::value<std::string>(), "write the case table as CSV")(
+      "jobs,j", po::value<int>()->default_value(0),
+      "threads assumed for the estimate (0: all cores)")("no-calibrate",
+                                                         "skip the calibration run");
   const auto parsed = parse_subcommand(opts, args, "campaign", "a campaign file", "plan");
   if (!parsed) return kExitOk;
   const po::variables_map& vm = *parsed;
@@ -94,25 +101,32 @@ int cmd_plan(const std::vector<std::string>& args) {
   for (const auto& a : plan.axes)
     std::printf("%-22s %7zu %12zu  %s\n", a.name.c_str(), a.levels.size(), a.active,
                 a.when.empty() ? "always" : a.when.c_str());
-  std::printf("%-22s %7s %12s %14s %12s\n", "phase", "time_s", "combinations", "sum of p", "time share");
+  std::printf("%-22s %7s %12s %14s %12s\n", "phase", "time_s", "combinations", "sum of p",
+              "time share");
   double wsum = 0.0;
   for (const auto& p : plan.phases) {
-    std::printf("%-22s %7.1f %12zu %14.12f %12.6f\n", p.name.c_str(), p.time_s, p.combinations, p.p_sum, p.share);
+    std::printf("%-22s %7.1f %12zu %14.12f %12.6f\n", p.name.c_str(), p.time_s, p.combinations,
+                p.p_sum, p.share);
   }
   for (const auto& c : plan.cases) wsum += c.weight;
   std::printf("combinations %zu, distinct cases %zu, weight sum %.12f\n", plan.combinations,
               plan.cases.size(), wsum);
   const double sim_s = plan.simulated_s();
-  std::printf("simulated time %.2f h (ramp-in included); exposure: %.0f cycles/year, %.0f cycles "
-              "over the design life\n", sim_s / 3600.0, plan.cycles_per_year, plan.design_life_cycles);
+  std::printf(
+      "simulated time %.2f h (ramp-in included); exposure: %.0f cycles/year, %.0f cycles "
+      "over the design life\n",
+      sim_s / 3600.0, plan.cycles_per_year, plan.design_life_cycles);
   if (!vm.count("no-calibrate") && !plan.cases.empty()) {
     int jobs = vm["jobs"].as<int>();
     if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     double cal_s = 0.0;
     const double rtf = calibrate(plan, cal_s);
     if (rtf > 0)
-      std::printf("calibration: %.0f s of case %s at %.1fx real time; estimated run time %s on %d threads\n",
-                  cal_s, plan.cases.front().id.c_str(), rtf, duration_text(sim_s / rtf / jobs).c_str(), jobs);
+      std::printf(
+          "calibration: %.0f s of case %s at %.1fx real time; estimated run time %s on %d "
+          "threads\n",
+          cal_s, plan.cases.front().id.c_str(), rtf, duration_text(sim_s / rtf / jobs).c_str(),
+          jobs);
   }
   if (vm.count("list")) {
     write_file_atomically(vm["list"].as<std::string>(), cases_csv(plan));
@@ -127,17 +141,21 @@ int cmd_run(const std::vector<std::string>& args) {
       "campaign.sqlite and one HDF5 result per case under cases/. Interrupting (Ctrl-C, SIGTERM)\n"
       "leaves the folder resumable: run the same command again. Under mpirun or srun --mpi=pmix,\n"
       "rank 0 owns the store and hands out cases in chunks; every rank runs cases.\n\n"
-      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed] [--verify] [--shard I/N]\n\noptions");
-  opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(), "campaign file (TOML)")
-      ("out,o", po::value<std::string>(), "output folder (created if needed)")
-      ("jobs,j", po::value<int>()->default_value(0), "threads per process (0: all cores)")
-      ("retry-failed", "run failed cases again")
-      ("verify", "on resume, read every recorded result whole and check its checksum (default: its size "
-                 "and modification time; post checks every result it reads by checksum)")
-      ("limit", po::value<int>(), "run at most this many pending cases")
-      ("shard", po::value<std::string>(), "I/N: run only shard I (0-based) of N, a stable partition of the case ids, "
-                                          "into a folder of its own (job arrays without MPI; post reads the N folders "
-                                          "together)");
+      "usage: dicamp run campaign.toml --out dir [--jobs N] [--retry-failed] [--verify] [--shard "
+      "I/N]\n\noptions");
+  opts.add_options()("help,h", "this help")("campaign", po::value<std::string>(),
+                                            "campaign file (TOML)")(
+      "out,o", po::value<std::string>(), "output folder (created if needed)")(
+      "jobs,j", po::value<int>()->default_value(0), "threads per process (0: all cores)")(
+      "retry-failed", "run failed cases again")(
+      "verify",
+      "on resume, read every recorded result whole and check its checksum (default: its size "
+      "and modification time; post checks every result it reads by checksum)")(
+      "limit", po::value<int>(), "run at most this many pending cases")(
+      "shard", po::value<std::string>(),
+      "I/N: run only shard I (0-based) of N, a stable partition of the case ids, "
+      "into a folder of its own (job arrays without MPI; post reads the N folders "
+      "together)");
   const auto parsed = parse_subcommand(opts, args, "campaign", "a campaign file", "run");
   if (!parsed) return kExitOk;
   const po::variables_map& vm = *parsed;
@@ -163,28 +181,34 @@ int cmd_status(const std::vector<std::string>& args) {
   po::options_description opts(
       "dicamp status: report a campaign output folder (counts per status, failures).\n\n"
       "usage: dicamp status dir [--cases]\n\noptions");
-  opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "output folder")
-      ("cases", "list every case");
+  opts.add_options()("help,h", "this help")("dir", po::value<std::string>(), "output folder")(
+      "cases", "list every case");
   const auto parsed = parse_subcommand(opts, args, "dir", "an output folder", "status");
   if (!parsed) return kExitOk;
   const po::variables_map& vm = *parsed;
   const std::string dir = vm["dir"].as<std::string>();
-  if (!CampaignStore::exists(dir)) throw InputError(dir + ": no campaign store (campaign.sqlite) here");
+  if (!CampaignStore::exists(dir))
+    throw InputError(dir + ": no campaign store (campaign.sqlite) here");
   CampaignStore store(dir, StoreAccess::read_only);
   const StoreCounts c = store.counts();
   const std::string shard = store.shard().empty() ? "" : " (shard " + store.shard() + ")";
-  std::printf("campaign %s%s: %lld cases: %lld done, %lld failed, %lld running, %lld pending "
-              "(%lld older cases no longer in the campaign)\n",
-              store.campaign_name().c_str(), shard.c_str(), static_cast<long long>(c.total), static_cast<long long>(c.done),
-              static_cast<long long>(c.failed), static_cast<long long>(c.running),
-              static_cast<long long>(c.pending), static_cast<long long>(c.retired));
+  std::printf(
+      "campaign %s%s: %lld cases: %lld done, %lld failed, %lld running, %lld pending "
+      "(%lld older cases no longer in the campaign)\n",
+      store.campaign_name().c_str(), shard.c_str(), static_cast<long long>(c.total),
+      static_cast<long long>(c.done), static_cast<long long>(c.failed),
+      static_cast<long long>(c.running), static_cast<long long>(c.pending),
+      static_cast<long long>(c.retired));
   for (const auto& r : store.cases()) {
     if (r.status == "failed" && r.in_plan)
-      std::printf("failed %s (%s, %d attempts): %s\n", r.id.c_str(), r.termination.c_str(), r.attempts, r.error.c_str());
+      std::printf("failed %s (%s, %d attempts): %s\n", r.id.c_str(), r.termination.c_str(),
+                  r.attempts, r.error.c_str());
     else if (r.status == "pending" && r.in_plan && r.error.rfind("re-queued: ", 0) == 0)
-      std::printf("pending %s: %s\n", r.id.c_str(), r.error.c_str());  // its result file was damaged
+      std::printf("pending %s: %s\n", r.id.c_str(),
+                  r.error.c_str());  // its result file was damaged
     else if (vm.count("cases"))
-      std::printf("%s %-8s %s %.6g %s\n", r.id.c_str(), r.status.c_str(), r.phases.c_str(), r.weight, r.levels.c_str());
+      std::printf("%s %-8s %s %.6g %s\n", r.id.c_str(), r.status.c_str(), r.phases.c_str(),
+                  r.weight, r.levels.c_str());
   }
   return c.failed ? kExitRunFailure : kExitOk;
 }

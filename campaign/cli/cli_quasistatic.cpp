@@ -5,11 +5,11 @@
 #include <cstdio>
 #include <iostream>
 
-#include "campaign/config/case_config.hpp"
 #include "campaign/cli/cli.hpp"
+#include "campaign/config/case_config.hpp"
 #include "campaign/config/motion_setup.hpp"
-#include "campaign/io/record_output.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/record_output.hpp"
 #include "core/error.hpp"
 #include "core/quasistatic.hpp"
 #include "core/validation.hpp"
@@ -39,9 +39,13 @@ std::string gear_layout_error(const CaseSpec& spec, const std::string& what) {
       at = mains[2];
     } else if (mains.size() < 2) {
       for (std::size_t i = st.size(); i-- > 0;)
-        if (st[i].name.rfind("main", 0) != 0 && std::abs(core::station_geometry(st[i], 0.0).axle_A.y()) > 1e-9) at = i;
+        if (st[i].name.rfind("main", 0) != 0 &&
+            std::abs(core::station_geometry(st[i], 0.0).axle_A.y()) > 1e-9)
+          at = i;
     } else {
-      const auto y = [&](std::size_t i) { return std::abs(core::station_geometry(st[i], 0.0).axle_A.y()); };
+      const auto y = [&](std::size_t i) {
+        return std::abs(core::station_geometry(st[i], 0.0).axle_A.y());
+      };
       at = y(mains[0]) <= y(mains[1]) ? mains[0] : mains[1];
       key = "attach_m";
     }
@@ -53,18 +57,20 @@ std::string gear_layout_error(const CaseSpec& spec, const std::string& what) {
 
 using core::rad2deg;
 
-double flag_value(const po::variables_map& vm, const std::string& flag, double fallback, bool positive,
-                  double max = 1e300) {
+double flag_value(const po::variables_map& vm, const std::string& flag, double fallback,
+                  bool positive, double max = 1e300) {
   if (!vm.count(flag)) return fallback;
   const double v = vm[flag].as<double>();
   const bool ok = std::isfinite(v) && (positive ? v > 0 : v >= 0) && v <= max;
   if (!ok)
-    throw InputError("--" + flag + " " + core::number_text(v) + ": must be " + (positive ? "> 0" : ">= 0") +
+    throw InputError("--" + flag + " " + core::number_text(v) + ": must be " +
+                     (positive ? "> 0" : ">= 0") +
                      (max < 1e300 ? " and <= " + core::number_text(max) : ""));
   return v;
 }
 
-Record margins_record(const core::QuasiStaticSeries& r, const std::vector<core::MotionSample>& motion) {
+Record margins_record(const core::QuasiStaticSeries& r,
+                      const std::vector<core::MotionSample>& motion) {
   Record rec;
   auto column = [&](const std::string& name, const std::string& unit, auto&& value) {
     rec.add(name, unit);
@@ -72,7 +78,9 @@ Record margins_record(const core::QuasiStaticSeries& r, const std::vector<core::
     c.reserve(r.t.size());
     for (std::size_t i = 0; i < r.t.size(); ++i) c.push_back(value(i));
   };
-  auto deg = [](const std::vector<double>& v) { return [&v](std::size_t i) { return rad2deg(v[i]); }; };
+  auto deg = [](const std::vector<double>& v) {
+    return [&v](std::size_t i) { return rad2deg(v[i]); };
+  };
   auto raw = [](const std::vector<double>& v) { return [&v](std::size_t i) { return v[i]; }; };
   column("time_s", "s", raw(r.t));
   column("roll_deg", "deg", [&](std::size_t i) { return rad2deg(motion[i].q[core::kRoll]); });
@@ -100,45 +108,52 @@ Record margins_record(const core::QuasiStaticSeries& r, const std::vector<core::
 }
 
 void print_minimum(const char* what, const core::MarginMinimum& m, double scale) {
-  std::printf("  %-28s %12.4f %12.3f %10zu", what, m.value * scale, m.t, m.samples_at_or_below_zero);
-  if (m.samples_at_or_below_zero > 0) std::printf(" %12.3f\n", m.first_t_at_or_below_zero);
-  else std::printf(" %12s\n", "-");
+  std::printf("  %-28s %12.4f %12.3f %10zu", what, m.value * scale, m.t,
+              m.samples_at_or_below_zero);
+  if (m.samples_at_or_below_zero > 0)
+    std::printf(" %12.3f\n", m.first_t_at_or_below_zero);
+  else
+    std::printf(" %12s\n", "-");
 }
 
 po::options_description quasistatic_options() {
   po::options_description opts(
-      "dicamp quasistatic: quasi-static dynamic-interface check of a case (the aircraft as a rigid\n"
+      "dicamp quasistatic: quasi-static dynamic-interface check of a case (the aircraft as a "
+      "rigid\n"
       "extension of the ship): turnover, pitchback and slide margins over the case's ship motion,\n"
       "sampled at its output_rate_hz from t = 0 (no ramp: there is no transient to suppress).\n"
       "Margins <= 0 mean turnover / pitchback / slide (README \"Quasi-static DI check\").\n\n"
       "usage: dicamp quasistatic case.toml [--duration s] [--out margins.csv|.h5]\n"
       "                          [--wind-speed-kn V --wind-dir-deg D --lateral-area-m2 A]\n\n"
       "options");
-  opts.add_options()("help,h", "this help")
-      ("case", po::value<std::string>(), "case file (TOML)")
-      ("duration", po::value<double>(), "override [case] duration_s (s)")
-      ("out", po::value<std::string>(), "margins time series, .csv or .h5")
-      ("wind-speed-kn", po::value<double>(), "wind over the deck (kn, relative to the ship; default "
-                                             "the case's apparent wind: its [wind] true wind, the "
-                                             "sea state's by default, plus the ship's speed)")
-      ("wind-dir-deg", po::value<double>(), "direction the wind blows from, relative to the bow, "
-                                            "+ to starboard (deg; default that of the case's "
-                                            "apparent wind)")
-      ("lateral-area-m2", po::value<double>(), "aircraft side area (m^2; default the aircraft "
-                                               "file's [aero] side_area_m2, else 0; required > 0 "
-                                               "with wind)")
-      ("frontal-area-m2", po::value<double>(), "aircraft frontal area (m^2; default the aircraft "
-                                               "file's [aero] frontal_area_m2, else 0: lateral "
-                                               "wind only, as the paper)")
-      ("cp-height-m", po::value<double>(), "centre of pressure above the deck (m; default the CG "
-                                           "height less the z of the aircraft file's [aero] "
-                                           "center_of_pressure_m, else the CG height)")
-      ("drag-coefficient", po::value<double>(), "Cd of both areas (default the aircraft file's "
-                                                "[aero] cd_side for the side area and cd_frontal "
-                                                "for the frontal area, else 1.0; 0.1034 "
-                                                "reproduces the paper's eq 6). Drag law: "
-                                                "0.5 rho Cd_i A_i V_i|V_i| per axis, the dynamic "
-                                                "model's");
+  opts.add_options()("help,h", "this help")("case", po::value<std::string>(), "case file (TOML)")(
+      "duration", po::value<double>(), "override [case] duration_s (s)")(
+      "out", po::value<std::string>(), "margins time series, .csv or .h5")(
+      "wind-speed-kn", po::value<double>(),
+      "wind over the deck (kn, relative to the ship; default "
+      "the case's apparent wind: its [wind] true wind, the "
+      "sea state's by default, plus the ship's speed)")(
+      "wind-dir-deg", po::value<double>(),
+      "direction the wind blows from, relative to the bow, "
+      "+ to starboard (deg; default that of the case's "
+      "apparent wind)")("lateral-area-m2", po::value<double>(),
+                        "aircraft side area (m^2; default the aircraft "
+                        "file's [aero] side_area_m2, else 0; required > 0 "
+                        "with wind)")("frontal-area-m2", po::value<double>(),
+                                      "aircraft frontal area (m^2; default the aircraft "
+                                      "file's [aero] frontal_area_m2, else 0: lateral "
+                                      "wind only, as the paper)")(
+      "cp-height-m", po::value<double>(),
+      "centre of pressure above the deck (m; default the CG "
+      "height less the z of the aircraft file's [aero] "
+      "center_of_pressure_m, else the CG height)")(
+      "drag-coefficient", po::value<double>(),
+      "Cd of both areas (default the aircraft file's "
+      "[aero] cd_side for the side area and cd_frontal "
+      "for the frontal area, else 1.0; 0.1034 "
+      "reproduces the paper's eq 6). Drag law: "
+      "0.5 rho Cd_i A_i V_i|V_i| per axis, the dynamic "
+      "model's");
   return opts;
 }
 
@@ -158,14 +173,16 @@ WindSetup wind_from_flags(const po::variables_map& vm, const CaseSpec& spec) {
   core::QuasiStaticAero& aero = w.aero;
   const core::Vec3 air = [&] {
     const double c = std::cos(spec.sim.wind.from_rad), s = std::sin(spec.sim.wind.from_rad);
-    return core::Vec3(-spec.sim.wind.speed_m_s * c - spec.sim.ship_speed_m_s, -spec.sim.wind.speed_m_s * s, 0.0);
+    return core::Vec3(-spec.sim.wind.speed_m_s * c - spec.sim.ship_speed_m_s,
+                      -spec.sim.wind.speed_m_s * s, 0.0);
   }();
   const double apparent_kn = core::ms2knots(std::hypot(air.x(), air.y()));
   const double apparent_from_deg = core::rad2deg(std::atan2(-air.y(), -air.x()));
   w.wind_kn = flag_value(vm, "wind-speed-kn", apparent_kn, false, 200.0);
   if (vm.count("wind-dir-deg")) {
     const double d = vm["wind-dir-deg"].as<double>();
-    if (!(std::abs(d) <= 360.0)) throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
+    if (!(std::abs(d) <= 360.0))
+      throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
   }
   w.wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : apparent_from_deg;
   const core::AeroParams& fuselage = spec.aircraft->aero;
@@ -174,17 +191,18 @@ WindSetup wind_from_flags(const po::variables_map& vm, const CaseSpec& spec) {
   if (vm.count("cp-height-m")) aero.cp_height_m = flag_value(vm, "cp-height-m", 0.0, false);
   // The dynamic model's coefficients per area unless one is given for both.
   w.has_aero = fuselage.side_area_m2 > 0 || fuselage.frontal_area_m2 > 0;
-  aero.drag_coefficient = flag_value(vm, "drag-coefficient", w.has_aero ? fuselage.cd_side : 1.0, false, 5.0);
-  aero.frontal_drag_coefficient = vm.count("drag-coefficient") || !w.has_aero
-                                      ? aero.drag_coefficient
-                                      : fuselage.cd_frontal;
+  aero.drag_coefficient =
+      flag_value(vm, "drag-coefficient", w.has_aero ? fuselage.cd_side : 1.0, false, 5.0);
+  aero.frontal_drag_coefficient =
+      vm.count("drag-coefficient") || !w.has_aero ? aero.drag_coefficient : fuselage.cd_frontal;
   if (w.wind_kn > 0 && !(aero.lateral_area_m2 > 0))
     throw InputError("--wind-speed-kn " + core::number_text(w.wind_kn) +
                      ": needs --lateral-area-m2 (the aircraft file carries no [aero] side area)");
   return w;
 }
 
-core::QuasiStaticParams checked_params(const po::variables_map& vm, const CaseSpec& spec, const WindSetup& w) {
+core::QuasiStaticParams checked_params(const po::variables_map& vm, const CaseSpec& spec,
+                                       const WindSetup& w) {
   // The gear layout comes from the aircraft file: its errors name that file too.
   core::QuasiStaticParams params = [&] {
     try {
@@ -194,7 +212,8 @@ core::QuasiStaticParams checked_params(const po::variables_map& vm, const CaseSp
     }
   }();
   if (!vm.count("cp-height-m") && w.has_aero)
-    params.cp_height_m = params.cg_height_m - spec.aircraft->aero.center_of_pressure_A.z();  // z down
+    params.cp_height_m =
+        params.cg_height_m - spec.aircraft->aero.center_of_pressure_A.z();  // z down
   if (auto e = core::validate(params))
     throw InputError(spec.aircraft_file + ": quasi-static parameters: " + *e);
   return params;
@@ -211,10 +230,11 @@ MotionSeries sample_motion(const po::variables_map& vm, const CaseSpec& spec, do
   // The series is held in memory: at most kMaxSamples samples (a 1e6 s case at 10 Hz).
   constexpr double kMaxSamples = 1e7;
   if (!(duration * rate <= kMaxSamples))
-    throw InputError(std::string(vm.count("duration") ? "--duration" : spec.path + ": case.duration_s") +
-                     " = " + core::number_text(duration) + " s at output_rate_hz = " + core::number_text(rate) +
-                     ": more than " + core::number_text(kMaxSamples) +
-                     " quasi-static samples (shorten it or lower the rate)");
+    throw InputError(
+        std::string(vm.count("duration") ? "--duration" : spec.path + ": case.duration_s") + " = " +
+        core::number_text(duration) + " s at output_rate_hz = " + core::number_text(rate) +
+        ": more than " + core::number_text(kMaxSamples) +
+        " quasi-static samples (shorten it or lower the rate)");
   const auto n = static_cast<std::size_t>(std::llround(duration * rate)) + 1;
   MotionSeries m{std::vector<double>(n), std::vector<core::MotionSample>(n, spec.fixed_pose)};
   for (std::size_t i = 0; i < n; ++i) m.t[i] = static_cast<double>(i) / rate;
@@ -226,21 +246,27 @@ MotionSeries sample_motion(const po::variables_map& vm, const CaseSpec& spec, do
   return m;
 }
 
-void print_summary(const CaseSpec& spec, const core::QuasiStaticParams& params, const core::QuasiStaticOperation& op,
-                   const WindSetup& w, const core::FootprintGeometry& g, const core::QuasiStaticSeries& r,
+void print_summary(const CaseSpec& spec, const core::QuasiStaticParams& params,
+                   const core::QuasiStaticOperation& op, const WindSetup& w,
+                   const core::FootprintGeometry& g, const core::QuasiStaticSeries& r,
                    std::size_t n, double duration) {
   const double rate = spec.sim.output_rate_hz;
-  std::printf("quasi-static check, case %s: %s at (%.2f, %.2f) m, yaw %.1f deg, mu %.2f, wind %.1f kn from %.1f deg\n",
-              spec.name.c_str(), spec.aircraft->name.c_str(), op.placement.x_S, op.placement.y_S,
-              rad2deg(op.placement.yaw_rad), params.mu, w.wind_kn, w.wind_dir_deg);
-  std::printf("footprint: CG height %.3f m, TOR %.2f deg, TOL %.2f deg, PBD %.3f m (pitchback angle %.2f deg), "
-              "track %.3f m, K %.4g N/m\n",
-              params.cg_height_m, rad2deg(g.tor_rad), rad2deg(g.tol_rad), g.pbd_m,
-              rad2deg(g.pitchback_angle_rad), g.track_m, params.gear_stiffness_n_m);
-  std::printf("wind areas: side %.3g m^2 (Cd %.4g), frontal %.3g m^2 (Cd %.4g), centre of pressure %.3f m "
-              "above the deck\n",
-              params.lateral_area_m2, params.drag_coefficient, params.frontal_area_m2,
-              params.frontal_drag_coefficient.value_or(params.drag_coefficient), params.cp_height_m);
+  std::printf(
+      "quasi-static check, case %s: %s at (%.2f, %.2f) m, yaw %.1f deg, mu %.2f, wind %.1f kn from "
+      "%.1f deg\n",
+      spec.name.c_str(), spec.aircraft->name.c_str(), op.placement.x_S, op.placement.y_S,
+      rad2deg(op.placement.yaw_rad), params.mu, w.wind_kn, w.wind_dir_deg);
+  std::printf(
+      "footprint: CG height %.3f m, TOR %.2f deg, TOL %.2f deg, PBD %.3f m (pitchback angle %.2f "
+      "deg), "
+      "track %.3f m, K %.4g N/m\n",
+      params.cg_height_m, rad2deg(g.tor_rad), rad2deg(g.tol_rad), g.pbd_m,
+      rad2deg(g.pitchback_angle_rad), g.track_m, params.gear_stiffness_n_m);
+  std::printf(
+      "wind areas: side %.3g m^2 (Cd %.4g), frontal %.3g m^2 (Cd %.4g), centre of pressure %.3f m "
+      "above the deck\n",
+      params.lateral_area_m2, params.drag_coefficient, params.frontal_area_m2,
+      params.frontal_drag_coefficient.value_or(params.drag_coefficient), params.cp_height_m);
   std::printf("%zu samples, %.1f s at %.4g Hz\n", n, duration, rate);
   std::printf("  %-28s %12s %12s %10s %12s\n", "margin", "min", "at t (s)", "n <= 0", "first (s)");
   const double to_deg = 180.0 / core::kPi;
@@ -251,29 +277,31 @@ void print_summary(const CaseSpec& spec, const core::QuasiStaticParams& params, 
   print_minimum("slide (mu - ratio)", r.summary.slide, 1.0);
 }
 
-void write_margins(const std::string& path, const CaseSpec& spec, const core::QuasiStaticParams& params,
-                   const WindSetup& w, const core::FootprintGeometry& g, const core::QuasiStaticSeries& r,
+void write_margins(const std::string& path, const CaseSpec& spec,
+                   const core::QuasiStaticParams& params, const WindSetup& w,
+                   const core::FootprintGeometry& g, const core::QuasiStaticSeries& r,
                    const std::vector<core::MotionSample>& motion) {
   Record rec = margins_record(r, motion);
-  rec.attributes = {{"dicamp_version", DICAMP_VERSION},
-                    {"case", spec.path},
-                    {"aircraft", spec.aircraft->name},
-                    {"ship", spec.ship.name},
-                    {"method", "quasi-static DI check ([FERRIER12] eqs 4-15)"},
-                    {"wind_speed_kn", core::number_text(w.wind_kn)},
-                    {"wind_dir_deg", core::number_text(w.wind_dir_deg)},
-                    {"drag_coefficient", core::number_text(params.drag_coefficient)},
-                    {"frontal_drag_coefficient",
-                     core::number_text(params.frontal_drag_coefficient.value_or(params.drag_coefficient))},
-                    {"lateral_area_m2", core::number_text(params.lateral_area_m2)},
-                    {"frontal_area_m2", core::number_text(params.frontal_area_m2)},
-                    {"cp_height_m", core::number_text(params.cp_height_m)},
-                    {"cg_height_m", core::number_text(params.cg_height_m)},
-                    {"tor_deg", core::number_text(rad2deg(g.tor_rad))},
-                    {"tol_deg", core::number_text(rad2deg(g.tol_rad))},
-                    {"pbd_m", core::number_text(g.pbd_m)},
-                    {"gear_stiffness_n_m", core::number_text(params.gear_stiffness_n_m)},
-                    {"mu", core::number_text(params.mu)}};
+  rec.attributes = {
+      {"dicamp_version", DICAMP_VERSION},
+      {"case", spec.path},
+      {"aircraft", spec.aircraft->name},
+      {"ship", spec.ship.name},
+      {"method", "quasi-static DI check ([FERRIER12] eqs 4-15)"},
+      {"wind_speed_kn", core::number_text(w.wind_kn)},
+      {"wind_dir_deg", core::number_text(w.wind_dir_deg)},
+      {"drag_coefficient", core::number_text(params.drag_coefficient)},
+      {"frontal_drag_coefficient",
+       core::number_text(params.frontal_drag_coefficient.value_or(params.drag_coefficient))},
+      {"lateral_area_m2", core::number_text(params.lateral_area_m2)},
+      {"frontal_area_m2", core::number_text(params.frontal_area_m2)},
+      {"cp_height_m", core::number_text(params.cp_height_m)},
+      {"cg_height_m", core::number_text(params.cg_height_m)},
+      {"tor_deg", core::number_text(rad2deg(g.tor_rad))},
+      {"tol_deg", core::number_text(rad2deg(g.tol_rad))},
+      {"pbd_m", core::number_text(g.pbd_m)},
+      {"gear_stiffness_n_m", core::number_text(params.gear_stiffness_n_m)},
+      {"mu", core::number_text(params.mu)}};
   write_record(path, rec);
 }
 
@@ -300,7 +328,8 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
   const core::QuasiStaticSeries r = core::quasistatic_series(params, op, m.t, m.motion);
   const core::FootprintGeometry g = core::footprint_geometry(params);
   print_summary(spec, params, op, wind, g, r, m.t.size(), duration);
-  if (vm.count("out")) write_margins(vm["out"].as<std::string>(), spec, params, wind, g, r, m.motion);
+  if (vm.count("out"))
+    write_margins(vm["out"].as<std::string>(), spec, params, wind, g, r, m.motion);
   return kExitOk;
 }
 

@@ -11,11 +11,11 @@
 
 #include "campaign/cli/cli.hpp"
 #include "campaign/cli/param_flags.hpp"
-#include "campaign/io/motion_io.hpp"
-#include "campaign/config/rao_formats.hpp"
 #include "campaign/config/motion_setup.hpp"
-#include "campaign/io/record_output.hpp"
+#include "campaign/config/rao_formats.hpp"
 #include "campaign/config/ship_config.hpp"
+#include "campaign/io/motion_io.hpp"
+#include "campaign/io/record_output.hpp"
 #include "core/error.hpp"
 #include "core/kinematics.hpp"
 #include "core/landing_period.hpp"
@@ -27,7 +27,8 @@ using namespace dicamp::core;
 namespace dicamp::campaign {
 namespace {
 
-[[noreturn]] void bad_flag(const std::string& flag, const std::string& value, const std::string& rule) {
+[[noreturn]] void bad_flag(const std::string& flag, const std::string& value,
+                           const std::string& rule) {
   throw InputError("--" + flag + " " + value + ": " + rule);
 }
 
@@ -44,7 +45,8 @@ std::vector<double> parse_list(const std::string& flag, const std::string& text,
   while (std::getline(ss, item, sep)) {
     char* end = nullptr;
     const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) bad_flag(flag, text, "'" + item + "' is not a number");
+    if (item.empty() || *end != '\0' || !std::isfinite(v))
+      bad_flag(flag, text, "'" + item + "' is not a number");
     out.push_back(v);
   }
   return out;
@@ -68,10 +70,12 @@ Sinusoid parse_sinusoid(const std::string& text, int& dof) {
   for (int d = 0; d < 6; ++d)
     if (name == kDofNames[d]) dof = d;
   if (dof < 0 || colon == std::string::npos)
-    bad_flag("sinusoid", text, "expected DOF:AMPLITUDE:PERIOD_S:PHASE_DEG with DOF one of surge, "
-                               "sway, heave, roll, pitch, yaw (amplitude in m or deg)");
+    bad_flag("sinusoid", text,
+             "expected DOF:AMPLITUDE:PERIOD_S:PHASE_DEG with DOF one of surge, "
+             "sway, heave, roll, pitch, yaw (amplitude in m or deg)");
   const auto v = parse_list("sinusoid", text.substr(colon + 1), ':');
-  if (v.size() != 3 || !(v[1] > 0)) bad_flag("sinusoid", text, "needs AMPLITUDE:PERIOD_S>0:PHASE_DEG");
+  if (v.size() != 3 || !(v[1] > 0))
+    bad_flag("sinusoid", text, "needs AMPLITUDE:PERIOD_S>0:PHASE_DEG");
   return {dof >= 3 ? deg2rad(v[0]) : v[0], v[1], deg2rad(v[2])};
 }
 
@@ -94,35 +98,43 @@ po::options_description seaway_options() {
       "dicamp seaway: synthesize a 6-DOF ship-motion record (wave elevation at the reference\n"
       "point, surge/sway/heave, roll/pitch/yaw and optionally a deck point) and write it.\n\n"
       "usage: dicamp seaway --sea-state 5 --heading-deg 120 --speed-kn 15 --duration 600\n"
-      "                     --rate 20 --seed 1 --out motion.csv|motion.h5 [--point x,y,z] [--stats]\n\n"
+      "                     --rate 20 --seed 1 --out motion.csv|motion.h5 [--point x,y,z] "
+      "[--stats]\n\n"
       "options");
-  opts.add_options()
-      ("help,h", "this help")
-      ("sea-state", po::value<std::string>(), "sea state from the table (built-in: Table 1 of the "
-                                              "probe study, 0-1, 2, 3, 4, 5)")
-      ("sea-state-table", po::value<std::string>(), "TOML file with [[sea_state]] name, hs_m, tp_s, wind_speed_kn")
-      ("tz-s", po::value<double>(), "zero-crossing period (s), converted to Tp for the spectrum shape")
-      ("t1-s", po::value<double>(), "mean period T1 (s), converted to Tp")
-      ("wind-speed-kn", po::value<double>(), "pierson_moskowitz: wind speed at 19.5 m (kn); "
-                                             "default the sea state's wind")
-      ("seed", po::value<std::uint64_t>()->default_value(1), "random-phase seed")
-      ("ship", po::value<std::string>(), "ship file (default configs/ships/frigate_3200t.toml)")
-      ("rao", po::value<std::string>(), "RAO file (.csv, WAMIT .4, Capytaine .nc), overrides the ship's")
-      ("rao-length-m", po::value<double>(), "WAMIT ULEN of a .4 --rao file (m)")
-      ("measured", po::value<std::string>(), "use a measured motion CSV instead of synthesis")
-      ("sinusoid", po::value<std::vector<std::string>>(), "DOF:AMPLITUDE:PERIOD_S:PHASE_DEG "
-                                                          "(repeatable) instead of synthesis")
-      ("duration", po::value<double>()->default_value(600.0), "record length (s)")
-      ("rate", po::value<double>()->default_value(20.0), "output sample rate (Hz)")
-      ("point", po::value<std::string>(), "deck point x,y,z (m, ship axes from the reference point): "
-                                          "adds its position, velocity and acceleration")
-      ("out", po::value<std::string>(), "output file, .csv or .h5")
-      ("stats", "print spectral and sampled statistics side by side")
-      ("lpd-roll-deg", po::value<double>()->default_value(2.5), "energy index roll limit (deg)")
-      ("lpd-pitch-deg", po::value<double>()->default_value(1.5), "energy index pitch limit (deg)")
-      ("lpd-heave-rate", po::value<double>()->default_value(1.0), "energy index deck vertical velocity limit (m/s)")
-      ("lpd-threshold", po::value<double>()->default_value(1.0), "quiescent when the index is at or below this")
-      ("lpd-min-window-s", po::value<double>()->default_value(30.0), "minimum quiescent window (s)");
+  opts.add_options()("help,h", "this help")("sea-state", po::value<std::string>(),
+                                            "sea state from the table (built-in: Table 1 of the "
+                                            "probe study, 0-1, 2, 3, 4, 5)")(
+      "sea-state-table", po::value<std::string>(),
+      "TOML file with [[sea_state]] name, hs_m, tp_s, wind_speed_kn")(
+      "tz-s", po::value<double>(),
+      "zero-crossing period (s), converted to Tp for the spectrum shape")(
+      "t1-s", po::value<double>(), "mean period T1 (s), converted to Tp")(
+      "wind-speed-kn", po::value<double>(),
+      "pierson_moskowitz: wind speed at 19.5 m (kn); "
+      "default the sea state's wind")("seed", po::value<std::uint64_t>()->default_value(1),
+                                      "random-phase seed")(
+      "ship", po::value<std::string>(), "ship file (default configs/ships/frigate_3200t.toml)")(
+      "rao", po::value<std::string>(),
+      "RAO file (.csv, WAMIT .4, Capytaine .nc), overrides the ship's")(
+      "rao-length-m", po::value<double>(), "WAMIT ULEN of a .4 --rao file (m)")(
+      "measured", po::value<std::string>(), "use a measured motion CSV instead of synthesis")(
+      "sinusoid", po::value<std::vector<std::string>>(),
+      "DOF:AMPLITUDE:PERIOD_S:PHASE_DEG "
+      "(repeatable) instead of synthesis")("duration", po::value<double>()->default_value(600.0),
+                                           "record length (s)")(
+      "rate", po::value<double>()->default_value(20.0), "output sample rate (Hz)")(
+      "point", po::value<std::string>(),
+      "deck point x,y,z (m, ship axes from the reference point): "
+      "adds its position, velocity and acceleration")("out", po::value<std::string>(),
+                                                      "output file, .csv or .h5")(
+      "stats", "print spectral and sampled statistics side by side")(
+      "lpd-roll-deg", po::value<double>()->default_value(2.5), "energy index roll limit (deg)")(
+      "lpd-pitch-deg", po::value<double>()->default_value(1.5), "energy index pitch limit (deg)")(
+      "lpd-heave-rate", po::value<double>()->default_value(1.0),
+      "energy index deck vertical velocity limit (m/s)")(
+      "lpd-threshold", po::value<double>()->default_value(1.0),
+      "quiescent when the index is at or below this")(
+      "lpd-min-window-s", po::value<double>()->default_value(30.0), "minimum quiescent window (s)");
   // The seaway's own parameters: the flags of their descriptions (core/spectrum.hpp,
   // core/seaway.hpp), with the same rules and defaults as a case file's [motion] keys.
   MotionSpec defaults;
@@ -145,7 +157,8 @@ void check_output_flags(const po::variables_map& vm) {
 }
 
 ShipConfig ship_from_flags(const po::variables_map& vm) {
-  ShipConfig ship = load_ship_config(vm.count("ship") ? vm["ship"].as<std::string>() : default_ship_file());
+  ShipConfig ship =
+      load_ship_config(vm.count("ship") ? vm["ship"].as<std::string>() : default_ship_file());
   if (vm.count("rao")) {
     ship.rao_file = vm["rao"].as<std::string>();
     RaoFileOptions opt;
@@ -160,25 +173,33 @@ void seaway_from_flags(const po::variables_map& vm, SeawayParams& sw) {
   double wind_m_s = 0.0;
   const FlagValues flags(vm);
   std::vector<SeaState> table(builtin_sea_states().begin(), builtin_sea_states().end());
-  if (vm.count("sea-state-table")) table = load_sea_state_table(vm["sea-state-table"].as<std::string>());
+  if (vm.count("sea-state-table"))
+    table = load_sea_state_table(vm["sea-state-table"].as<std::string>());
   if (vm.count("sea-state")) {
     const std::string name = vm["sea-state"].as<std::string>();
     const SeaState* ss = find_sea_state(table, name);
-    if (!ss) bad_flag("sea-state", name, "unknown sea state (valid values are " + sea_state_names(table) + ")");
+    if (!ss)
+      bad_flag("sea-state", name,
+               "unknown sea state (valid values are " + sea_state_names(table) + ")");
     sw.spectrum.hs_m = ss->hs_m;
     sw.spectrum.tp_s = ss->tp_s;
     wind_m_s = ss->wind_speed_m_s;
   }
   describe(flags, sw.spectrum);  // the sea state's Hs and Tp unless --hs-m / --tp-s
-  if (!vm.count("sea-state") && !vm.count("hs-m") && sw.spectrum.kind != SpectrumKind::pierson_moskowitz)
+  if (!vm.count("sea-state") && !vm.count("hs-m") &&
+      sw.spectrum.kind != SpectrumKind::pierson_moskowitz)
     throw InputError("--sea-state or --hs-m with --tp-s/--tz-s/--t1-s is required");
-  if (vm.count("tz-s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, vm["tz-s"].as<double>());
-  if (vm.count("t1-s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, vm["t1-s"].as<double>());
-  if (vm.count("hs-m") && !vm.count("sea-state") && !vm.count("tp-s") && !vm.count("tz-s") && !vm.count("t1-s"))
+  if (vm.count("tz-s"))
+    sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, vm["tz-s"].as<double>());
+  if (vm.count("t1-s"))
+    sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, vm["t1-s"].as<double>());
+  if (vm.count("hs-m") && !vm.count("sea-state") && !vm.count("tp-s") && !vm.count("tz-s") &&
+      !vm.count("t1-s"))
     throw InputError("--hs-m needs a period: --tp-s, --tz-s or --t1-s");
   if (sw.spectrum.kind == SpectrumKind::pierson_moskowitz) {
     if (vm.count("wind-speed-kn")) wind_m_s = knots2ms(vm["wind-speed-kn"].as<double>());
-    if (!(wind_m_s > 0)) throw InputError("--spectrum pierson_moskowitz needs --wind-speed-kn or --sea-state");
+    if (!(wind_m_s > 0))
+      throw InputError("--spectrum pierson_moskowitz needs --wind-speed-kn or --sea-state");
     sw.spectrum = pierson_moskowitz_from_wind(wind_m_s);
   }
   describe(flags, sw);
@@ -231,14 +252,16 @@ struct SampleGrid {
   std::size_t n = 0;
 };
 
-SampleGrid sample_grid(const po::variables_map& vm, const MotionSpec& spec, const BuiltMotion& motion) {
+SampleGrid sample_grid(const po::variables_map& vm, const MotionSpec& spec,
+                       const BuiltMotion& motion) {
   SampleGrid g;
   g.duration = vm["duration"].as<double>();
   g.dt = 1.0 / vm["rate"].as<double>();
   g.t0 = spec.kind == MotionKind::measured ? motion.source->t_begin() : 0.0;
   if (spec.kind == MotionKind::measured && g.t0 + g.duration > motion.source->t_end() + 1e-9)
-    bad_flag("duration", std::to_string(g.duration), "longer than the measured record (" +
-             std::to_string(motion.source->t_end() - g.t0) + " s)");
+    bad_flag("duration", std::to_string(g.duration),
+             "longer than the measured record (" + std::to_string(motion.source->t_end() - g.t0) +
+                 " s)");
   g.n = static_cast<std::size_t>(std::floor(g.duration / g.dt + 1e-9)) + 1;
   return g;
 }
@@ -247,19 +270,22 @@ SampleGrid sample_grid(const po::variables_map& vm, const MotionSpec& spec, cons
 Record record_layout(const MotionSpec& spec, const ShipConfig& ship, bool with_point) {
   const SeawayParams& sw = spec.seaway;
   Record rec;
-  rec.attributes = {{"dicamp_version", DICAMP_VERSION}, {"ship", ship.name},
-                    {"motion", spec.kind == MotionKind::seaway ? "seaway" :
-                               spec.kind == MotionKind::measured ? "measured" : "sinusoidal"}};
+  rec.attributes = {{"dicamp_version", DICAMP_VERSION},
+                    {"ship", ship.name},
+                    {"motion", spec.kind == MotionKind::seaway     ? "seaway"
+                               : spec.kind == MotionKind::measured ? "measured"
+                                                                   : "sinusoidal"}};
   if (spec.kind == MotionKind::seaway) {
     std::ostringstream os;
-    os << "hs_m=" << sw.spectrum.hs_m << " tp_s=" << sw.spectrum.tp_s << " heading_deg="
-       << rad2deg(sw.heading_rad) << " speed_kn=" << ms2knots(sw.speed_m_s) << " components="
-       << sw.components << " seed=" << sw.seed;
+    os << "hs_m=" << sw.spectrum.hs_m << " tp_s=" << sw.spectrum.tp_s
+       << " heading_deg=" << rad2deg(sw.heading_rad) << " speed_kn=" << ms2knots(sw.speed_m_s)
+       << " components=" << sw.components << " seed=" << sw.seed;
     rec.attributes.emplace_back("seaway", os.str());
   }
   rec.add("time_s", "s");
   rec.add("wave_m", "m");
-  for (int d = 0; d < 6; ++d) rec.add(std::string(kDofNames[d]) + (d < 3 ? "_m" : "_deg"), d < 3 ? "m" : "deg");
+  for (int d = 0; d < 6; ++d)
+    rec.add(std::string(kDofNames[d]) + (d < 3 ? "_m" : "_deg"), d < 3 ? "m" : "deg");
   if (with_point) {
     for (const char* a : {"x", "y", "z"}) rec.add(std::string("point_") + a + "_m", "m");
     rec.add("point_vz_m_s", "m/s");
@@ -309,27 +335,34 @@ std::vector<double> sample_record(Record& rec, const BuiltMotion& motion, const 
 }
 
 void print_stats(const Record& rec, const BuiltMotion& motion, const SampleGrid& g,
-                 const EnergyIndexParams& lpd, const Vec3& lpd_point, const std::vector<double>& ei) {
+                 const EnergyIndexParams& lpd, const Vec3& lpd_point,
+                 const std::vector<double>& ei) {
   const auto windows = quiescent_windows(lpd, rec.columns[0], ei);
   const bool spectral = !motion.harmonics.empty();
   const ChannelMoments m = spectral ? spectral_moments(motion.harmonics) : ChannelMoments{};
   auto line = [&](const char* what, double spec_v, double sampled) {
-    if (spectral) std::printf("  %-34s %12.4f %12.4f\n", what, spec_v, sampled);
-    else std::printf("  %-34s %12s %12.4f\n", what, "-", sampled);
+    if (spectral)
+      std::printf("  %-34s %12.4f %12.4f\n", what, spec_v, sampled);
+    else
+      std::printf("  %-34s %12s %12.4f\n", what, "-", sampled);
   };
   std::printf("seaway statistics (%zu samples, %.1f s):\n  %-34s %12s %12s\n", g.n, g.duration,
               "quantity", "spectral", "sampled");
   line("Hs at reference point (m)", 4 * std::sqrt(m.m0[0]), 4 * stddev(rec.columns[1]));
   line("Tz encountered (s)", m.m2[0] > 0 ? kTwoPi * std::sqrt(m.m0[0] / m.m2[0]) : 0.0,
        zero_upcrossing_period(rec.columns[1], g.dt));
-  line("heave significant amplitude (m)", 2 * std::sqrt(m.m0[1 + kHeave]), 2 * stddev(rec.columns[4]));
-  line("roll significant amplitude (deg)", rad2deg(2 * std::sqrt(m.m0[1 + kRoll])), 2 * stddev(rec.columns[5]));
-  line("pitch significant amplitude (deg)", rad2deg(2 * std::sqrt(m.m0[1 + kPitch])), 2 * stddev(rec.columns[6]));
+  line("heave significant amplitude (m)", 2 * std::sqrt(m.m0[1 + kHeave]),
+       2 * stddev(rec.columns[4]));
+  line("roll significant amplitude (deg)", rad2deg(2 * std::sqrt(m.m0[1 + kRoll])),
+       2 * stddev(rec.columns[5]));
+  line("pitch significant amplitude (deg)", rad2deg(2 * std::sqrt(m.m0[1 + kPitch])),
+       2 * stddev(rec.columns[6]));
   double quiet = 0;
   for (const auto& w : windows) quiet += w.t_end - w.t_start;
-  std::printf("  quiescent windows (EI <= %.2f for >= %.0f s at %.1f,%.1f,%.1f): %zu, %.0f s in all\n",
-              lpd.threshold, lpd.min_window_s, lpd_point.x(), lpd_point.y(), lpd_point.z(),
-              windows.size(), quiet);
+  std::printf(
+      "  quiescent windows (EI <= %.2f for >= %.0f s at %.1f,%.1f,%.1f): %zu, %.0f s in all\n",
+      lpd.threshold, lpd.min_window_s, lpd_point.x(), lpd_point.y(), lpd_point.z(), windows.size(),
+      quiet);
 }
 
 }  // namespace

@@ -3,8 +3,8 @@
 #include <cstdio>
 #include <iostream>
 
-#include "campaign/config/case_config.hpp"
 #include "campaign/cli/cli.hpp"
+#include "campaign/config/case_config.hpp"
 #include "campaign/io/record_output.hpp"
 #include "core/error.hpp"
 
@@ -18,7 +18,8 @@ class SeriesSink : public core::ChannelSink {
   SeriesSink(Record& r, std::vector<int> idx) : rec_(r), idx_(std::move(idx)) {}
   void on_sample(double t, std::span<const double> v) override {
     rec_.columns[0].push_back(t);
-    for (std::size_t k = 0; k < idx_.size(); ++k) rec_.columns[k + 1].push_back(v[static_cast<std::size_t>(idx_[k])]);
+    for (std::size_t k = 0; k < idx_.size(); ++k)
+      rec_.columns[k + 1].push_back(v[static_cast<std::size_t>(idx_[k])]);
   }
 
  private:
@@ -28,8 +29,8 @@ class SeriesSink : public core::ChannelSink {
 
 // A channel pattern that selects nothing: said at the flag that gave it, else at the case
 // file's line (`case.toml:37: output.channels = "x*": no channel matches`).
-[[noreturn]] void no_channel_matches(const std::string& flag, bool from_flag, const std::string& where,
-                                     const std::string& pattern) {
+[[noreturn]] void no_channel_matches(const std::string& flag, bool from_flag,
+                                     const std::string& where, const std::string& pattern) {
   const std::string shown = pattern.size() <= 60 ? pattern : pattern.substr(0, 60) + "...";
   const std::string rule = ": no channel matches (see --list-channels)";
   if (from_flag || where.empty()) throw InputError(flag + " '" + shown + "'" + rule);
@@ -40,19 +41,21 @@ po::options_description simulate_options() {
   po::options_description opts(
       "dicamp simulate: run one case (aircraft on the moving deck) and print peaks, events and\n"
       "run time; optionally write the selected channels' time series.\n\n"
-      "usage: dicamp simulate case.toml [--duration s] [--channels pattern] [--out case.h5|.csv]\n\n"
+      "usage: dicamp simulate case.toml [--duration s] [--channels pattern] [--out "
+      "case.h5|.csv]\n\n"
       "options");
-  opts.add_options()("help,h", "this help")
-      ("case", po::value<std::string>(), "case file (TOML)")
-      ("duration", po::value<double>(), "override [case] duration_s (s, after the ramp-in)")
-      ("channels", po::value<std::string>(), "channels to write and print, comma-separated globs "
-                                             "(e.g. 'gear.*.oleo.force,tire.*.fz'); default [output] channels")
-      ("out", po::value<std::string>(), "time series output, .csv or .h5")
-      ("peak-window", po::value<double>(), "keep only this many seconds around the peak of each "
-                                           "--peak-channel (e.g. 40); default [output] peak_window_s")
-      ("peak-channel", po::value<std::string>(), "channels whose peaks the windows frame (globs); "
-                                                 "default [output] peak_channels")
-      ("list-channels", "print the available channels and exit");
+  opts.add_options()("help,h", "this help")("case", po::value<std::string>(), "case file (TOML)")(
+      "duration", po::value<double>(), "override [case] duration_s (s, after the ramp-in)")(
+      "channels", po::value<std::string>(),
+      "channels to write and print, comma-separated globs "
+      "(e.g. 'gear.*.oleo.force,tire.*.fz'); default [output] channels")(
+      "out", po::value<std::string>(), "time series output, .csv or .h5")(
+      "peak-window", po::value<double>(),
+      "keep only this many seconds around the peak of each "
+      "--peak-channel (e.g. 40); default [output] peak_window_s")(
+      "peak-channel", po::value<std::string>(),
+      "channels whose peaks the windows frame (globs); "
+      "default [output] peak_channels")("list-channels", "print the available channels and exit");
   return opts;
 }
 
@@ -68,15 +71,16 @@ void apply_flags(const po::variables_map& vm, CaseSpec& spec) {
   if (vm.count("peak-channel")) spec.peak_channels = vm["peak-channel"].as<std::string>();
   if (spec.peak_window_s < 0) throw InputError("--peak-window: must be >= 0");
   if (spec.peak_window_s > 0 && spec.peak_channels.empty())
-    throw InputError("--peak-window " + std::to_string(spec.peak_window_s) + ": needs --peak-channel");
+    throw InputError("--peak-window " + std::to_string(spec.peak_window_s) +
+                     ": needs --peak-channel");
 }
 
-void print_summary(const CaseSpec& spec, const core::SimulationSummary& s, const core::ChannelRegistry& reg,
-                   const std::vector<int>& selected) {
+void print_summary(const CaseSpec& spec, const core::SimulationSummary& s,
+                   const core::ChannelRegistry& reg, const std::vector<int>& selected) {
   const auto& in = s.integration;
   std::printf("case %s: %s at t = %.3f s (%s, %lld steps, %lld rejected, h %.2e..%.2e s)\n",
-              spec.name.c_str(), std::string(core::termination_name(in.termination)).c_str(), in.t_end,
-              std::string(core::integrator_name(spec.sim.integrator.method)).c_str(),
+              spec.name.c_str(), std::string(core::termination_name(in.termination)).c_str(),
+              in.t_end, std::string(core::integrator_name(spec.sim.integrator.method)).c_str(),
               static_cast<long long>(in.steps_accepted), static_cast<long long>(in.steps_rejected),
               in.h_min_used, in.h_max_used);
   std::printf("run time %.2f s, real-time factor %.1f (simulated %.1f s)\n", s.wall_s,
@@ -89,14 +93,16 @@ void print_summary(const CaseSpec& spec, const core::SimulationSummary& s, const
                 st.mean(), st.stddev(), reg[i].unit.c_str());
   }
   if (s.events.empty()) std::printf("events: none\n");
-  for (const auto& e : s.events) std::printf("event %-12s t = %9.3f s  %s\n", e.name.c_str(), e.t, e.detail.c_str());
+  for (const auto& e : s.events)
+    std::printf("event %-12s t = %9.3f s  %s\n", e.name.c_str(), e.t, e.detail.c_str());
 }
 
 // The window around the peak (largest magnitude after the ramp-in) of each peak channel;
 // the record holds the selected series, so a peak channel must be among them.
 Record peak_windows(const Record& rec, const CaseSpec& spec, const core::SimulationSummary& s,
                     const core::ChannelRegistry& reg) {
-  const std::vector<int> peaks = reg.select(spec.peak_channels);  // not empty: checked before the run
+  const std::vector<int> peaks =
+      reg.select(spec.peak_channels);  // not empty: checked before the run
   Record windows;
   windows.attributes = rec.attributes;
   windows.add("window", "1");
@@ -105,13 +111,15 @@ Record peak_windows(const Record& rec, const CaseSpec& spec, const core::Simulat
     const auto& st = s.stats[static_cast<std::size_t>(peaks[w])];
     const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
     windows.attributes.emplace_back("window_" + std::to_string(w),
-                                    reg[peaks[w]].name + " peak " + std::to_string(st.peak()) + " " +
-                                        reg[peaks[w]].unit + " at t = " + std::to_string(t_peak) + " s");
+                                    reg[peaks[w]].name + " peak " + std::to_string(st.peak()) +
+                                        " " + reg[peaks[w]].unit +
+                                        " at t = " + std::to_string(t_peak) + " s");
     const auto& time = rec.columns[0];
     for (std::size_t i = 0; i < time.size(); ++i) {
       if (std::abs(time[i] - t_peak) > 0.5 * spec.peak_window_s) continue;
       windows.columns[0].push_back(static_cast<double>(w));
-      for (std::size_t c = 0; c < rec.columns.size(); ++c) windows.columns[c + 1].push_back(rec.columns[c][i]);
+      for (std::size_t c = 0; c < rec.columns.size(); ++c)
+        windows.columns[c + 1].push_back(rec.columns[c][i]);
     }
   }
   return windows;
@@ -145,23 +153,29 @@ int cmd_simulate(const std::vector<std::string>& args) {
     return kExitOk;
   }
   const std::vector<int> selected = reg.select(spec.channels);
-  if (selected.empty()) no_channel_matches("--channels", vm.count("channels") > 0, spec.channels_where, spec.channels);
+  if (selected.empty())
+    no_channel_matches("--channels", vm.count("channels") > 0, spec.channels_where, spec.channels);
   // Checked before the run, which may be long (the windows are cut after it).
   if (vm.count("out") && spec.peak_window_s > 0 && reg.select(spec.peak_channels).empty())
-    no_channel_matches("--peak-channel", vm.count("peak-channel") > 0, spec.peak_channels_where, spec.peak_channels);
+    no_channel_matches("--peak-channel", vm.count("peak-channel") > 0, spec.peak_channels_where,
+                       spec.peak_channels);
 
   Record rec;
   rec.add("time_s", "s");
   for (int i : selected) rec.add(reg[i].name, reg[i].unit);
-  rec.attributes = {{"dicamp_version", DICAMP_VERSION}, {"case", spec.path}, {"aircraft", spec.aircraft->name},
+  rec.attributes = {{"dicamp_version", DICAMP_VERSION},
+                    {"case", spec.path},
+                    {"aircraft", spec.aircraft->name},
                     {"ship", spec.ship.name}};
   SeriesSink sink(rec, selected);
   const core::SimulationSummary s = sim.run(vm.count("out") ? &sink : nullptr);
   print_summary(spec, s, reg, selected);
   if (vm.count("out")) {
     const std::string out = vm["out"].as<std::string>();
-    if (spec.peak_window_s <= 0) write_record(out, rec);
-    else write_record(out, peak_windows(rec, spec, s, reg));
+    if (spec.peak_window_s <= 0)
+      write_record(out, rec);
+    else
+      write_record(out, peak_windows(rec, spec, s, reg));
   }
   return termination_status(s.integration);
 }

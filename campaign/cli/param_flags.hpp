@@ -97,8 +97,9 @@ class FlagValues {
     if (!vm_.count(f)) return;
     const std::string v = vm_[f].as<std::string>();
     const auto e = core::find_by_name(names, v);
-    if (!e) throw InputError("--" + f + " " + v + ": unknown value (valid values are " +
-                                   core::joined_names(names) + ")");
+    if (!e)
+      throw InputError("--" + f + " " + v + ": unknown value (valid values are " +
+                       core::joined_names(names) + ")");
     x = *e;
   }
   template <class F>

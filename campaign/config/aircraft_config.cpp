@@ -6,10 +6,10 @@
 #include <sstream>
 #include <vector>
 
-#include "campaign/config/physical_ranges.hpp"
-#include "campaign/io/atomic_file.hpp"
 #include "campaign/config/param_toml.hpp"
+#include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
@@ -19,7 +19,8 @@ using core::Vec3;
 namespace rg = ranges;
 
 // A point in aircraft axes from the CG (metres), within the aircraft's size.
-Vec3 vec3(const TomlTableReader& t, std::string_view key, const Rule& rule = rg::aircraft_coordinate_m()) {
+Vec3 vec3(const TomlTableReader& t, std::string_view key,
+          const Rule& rule = rg::aircraft_coordinate_m()) {
   const auto v = t.double_array(key, 3, rule);
   return Vec3(v[0], v[1], v[2]);
 }
@@ -42,7 +43,8 @@ core::OleoParams read_oleo(const TomlTableReader& t) {
   core::OleoParams o;
   read_described(t, o);
   for (const auto& s : t.table_array("stiffness_stage")) {
-    if (o.stiffness_stage_count == core::kMaxOleoStages) t.fail("stiffness_stage", "at most 4 stages");
+    if (o.stiffness_stage_count == core::kMaxOleoStages)
+      t.fail("stiffness_stage", "at most 4 stages");
     read_described(s, o.stiffness_stages[static_cast<std::size_t>(o.stiffness_stage_count++)]);
     s.finish();
   }
@@ -66,7 +68,8 @@ core::TireParams read_tire(const TomlTableReader& t) {
   core::TireParams p;
   read_described(t, p);
   const auto stages = t.table_array("stiffness_stage");
-  if (stages.empty()) t.fail("stiffness_stage", "at least one [[...tire.stiffness_stage]] is required");
+  if (stages.empty())
+    t.fail("stiffness_stage", "at least one [[...tire.stiffness_stage]] is required");
   if (stages.size() > 4) t.fail("stiffness_stage", "at most 4 stages");
   p.stage_count = 0;
   for (const auto& s : stages) {
@@ -92,11 +95,14 @@ std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m) 
     const Vec3 axle = core::station_geometry(s, 0.0).axle_A;
     height = std::max(height, axle.z() + s.tire.radius_m);
     for (int k = 0; k < s.wheels; ++k)
-      w.push_back({axle.x(), axle.y() + (s.wheels == 1 ? 0.0 : (k - 0.5 * (s.wheels - 1)) * s.wheel_spacing_m), i});
+      w.push_back(
+          {axle.x(),
+           axle.y() + (s.wheels == 1 ? 0.0 : (k - 0.5 * (s.wheels - 1)) * s.wheel_spacing_m), i});
   }
   auto name = [&](std::size_t i) { return "'" + m.stations[i].name + "'"; };
   // Convex hull, counter-clockwise seen from above (monotone chain; collinear points dropped).
-  std::sort(w.begin(), w.end(), [](const Wheel& a, const Wheel& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
+  std::sort(w.begin(), w.end(),
+            [](const Wheel& a, const Wheel& b) { return a.x < b.x || (a.x == b.x && a.y < b.y); });
   auto cross = [](const Wheel& o, const Wheel& a, const Wheel& b) {
     return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
   };
@@ -114,8 +120,10 @@ std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m) 
   if (hull.size() < 3) {
     std::size_t last = 0;
     for (const Wheel& x : w) last = std::max(last, x.station);
-    return FootprintProblem{last, "the wheels lie on one line (or one point) seen from above: the aircraft cannot "
-                                  "stand on a level deck (it needs three wheels not in a line around the CG)"};
+    return FootprintProblem{
+        last,
+        "the wheels lie on one line (or one point) seen from above: the aircraft cannot "
+        "stand on a level deck (it needs three wheels not in a line around the CG)"};
   }
   // Distance of the CG inside each edge (negative: outside).
   double worst = std::numeric_limits<double>::infinity();
@@ -138,10 +146,12 @@ std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m) 
   if (worst > 0)
     os << std::abs(worst) << " m inside";
   else
-    os << (worst < 0 ? "outside" : "on the edge of") << " the footprint of the wheels, " << std::abs(worst) << " m beyond";
-  os << " the line through the wheels of stations " << name(std::min(s1, s2)) << " and " << name(std::max(s1, s2))
-     << " (seen from above), " << height << " m above them: a static turnover angle of " << angle << " deg (at least "
-     << min_angle << " deg: the aircraft could not stand on a ship's deck)";
+    os << (worst < 0 ? "outside" : "on the edge of") << " the footprint of the wheels, "
+       << std::abs(worst) << " m beyond";
+  os << " the line through the wheels of stations " << name(std::min(s1, s2)) << " and "
+     << name(std::max(s1, s2)) << " (seen from above), " << height
+     << " m above them: a static turnover angle of " << angle << " deg (at least " << min_angle
+     << " deg: the aircraft could not stand on a ship's deck)";
   return FootprintProblem{std::max(s1, s2), os.str()};
 }
 
@@ -167,7 +177,8 @@ void read_aircraft_table(const TomlTableReader& root, core::AircraftModel& m) {
 }
 
 // One [[station]]; its name must differ from those of the stations before it.
-core::StationParams read_station(const TomlTableReader& s, const std::vector<core::StationParams>& before) {
+core::StationParams read_station(const TomlTableReader& s,
+                                 const std::vector<core::StationParams>& before) {
   core::StationParams st;
   st.name = s.required_name("name");
   st.kind = s.optional_enum("kind", core::StationKind::cantilever, core::kStationKindNames);
@@ -180,16 +191,19 @@ core::StationParams read_station(const TomlTableReader& s, const std::vector<cor
     st.extended_length_m = s.required_double("extended_length_m", rg::gear_length_m());
   } else {
     st.arm_length_m = s.required_double("arm_length_m", rg::gear_length_m());
-    st.arm_angle_extended_rad = core::deg2rad(s.required_double("arm_angle_extended_deg", Rule::range(-80, 80)));
+    st.arm_angle_extended_rad =
+        core::deg2rad(s.required_double("arm_angle_extended_deg", Rule::range(-80, 80)));
     st.arm_leading = s.optional_bool("arm_leading", false);
     st.stroke_per_rad_m = s.required_double("stroke_per_rad_m", rg::stroke_per_rad_m());
   }
   st.wheels = static_cast<int>(s.optional_int64("wheels", 1, Rule::range(1, 2)));
   st.wheel_spacing_m = s.optional_double("wheel_spacing_m", 0.0, rg::gear_length_or_zero_m());
-  if (st.wheels == 2 && !(st.wheel_spacing_m > 0)) s.fail("wheel_spacing_m", "must be > 0 for twin wheels");
+  if (st.wheels == 2 && !(st.wheel_spacing_m > 0))
+    s.fail("wheel_spacing_m", "must be > 0 for twin wheels");
   st.brakes = s.optional_bool("brakes", false);
   st.swivel = s.optional_enum("swivel", core::Swivel::fixed, core::kSwivelNames);
-  st.swivel_angle_rad = core::deg2rad(s.optional_double("swivel_angle_deg", 0.0, Rule::range(-180, 180)));
+  st.swivel_angle_rad =
+      core::deg2rad(s.optional_double("swivel_angle_deg", 0.0, Rule::range(-180, 180)));
   st.oleo = read_oleo(s.required_table("oleo"));
   st.tire = read_tire(s.required_table("tire"));
   for (const auto& prev : before)
@@ -225,8 +239,10 @@ void read_rotor(const TomlTableReader& ro, core::RotorParams& r) {
   r.fitted = true;
   r.hub_A = vec3(ro, "hub_m");
   r.max_force_fraction = ro.optional_double("max_force_fraction", 0.3, Rule::range(0.0, 1.0));
-  r.reference_wind_speed_m_s = core::knots2ms(ro.optional_double("reference_wind_speed_kn", 35.0, rg::wind_speed_kn()));
-  r.aoa_saturation_rad = core::deg2rad(ro.optional_double("aoa_saturation_deg", 10.0, Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}));
+  r.reference_wind_speed_m_s =
+      core::knots2ms(ro.optional_double("reference_wind_speed_kn", 35.0, rg::wind_speed_kn()));
+  r.aoa_saturation_rad = core::deg2rad(ro.optional_double(
+      "aoa_saturation_deg", 10.0, Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}));
   ro.finish();
 }
 
@@ -235,11 +251,13 @@ void read_limits(const TomlTableReader& li, core::AircraftLimits& l) {
   l.pitch_rel_deg = li.optional_double("pitch_rel_deg", 0.0, rg::attitude_limit_deg());
   l.oleo_force_n = li.optional_double("oleo_force_n", 0.0, rg::force_or_zero_n());
   l.tire_fz_n = li.optional_double("tire_fz_n", 0.0, rg::force_or_zero_n());
-  l.tire_lateral_deflection_m = li.optional_double("tire_lateral_deflection_m", 0.0, rg::gear_length_or_zero_m());
+  l.tire_lateral_deflection_m =
+      li.optional_double("tire_lateral_deflection_m", 0.0, rg::gear_length_or_zero_m());
   l.probe_radial_n = li.optional_double("probe_radial_n", 0.0, rg::force_or_zero_n());
   l.probe_vertical_n = li.optional_double("probe_vertical_n", 0.0, rg::force_or_zero_n());
   l.lashing_n = li.optional_double("lashing_n", 0.0, rg::force_or_zero_n());
-  l.turnover_roll_deg = li.optional_double("turnover_roll_deg", 10.0, Rule::range_above(0.0, 180.0));
+  l.turnover_roll_deg =
+      li.optional_double("turnover_roll_deg", 10.0, Rule::range_above(0.0, 180.0));
   li.finish();
 }
 

@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "campaign/config/aircraft_config.hpp"
-#include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/param_toml.hpp"
+#include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 #include "core/validation.hpp"
@@ -17,11 +17,13 @@ using namespace dicamp::core;
 namespace rg = dicamp::campaign::ranges;
 
 enum class OnOff { on, off };
-constexpr std::array<std::pair<std::string_view, OnOff>, 2> kOnOffNames{{{"on", OnOff::on}, {"off", OnOff::off}}};
+constexpr std::array<std::pair<std::string_view, OnOff>, 2> kOnOffNames{
+    {{"on", OnOff::on}, {"off", OnOff::off}}};
 
-constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindNames{{
-    {"seaway", MotionKind::seaway}, {"measured", MotionKind::measured},
-    {"sinusoidal", MotionKind::sinusoidal}}};
+constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindNames{
+    {{"seaway", MotionKind::seaway},
+     {"measured", MotionKind::measured},
+     {"sinusoidal", MotionKind::sinusoidal}}};
 
 // core::kMaxWaveOmega (no ship-motion sea has periods below 0.2 s) keeps the motion evaluator's
 // automatic node interval (0.25 / highest encounter frequency, core/ship_motion.hpp) above
@@ -37,28 +39,40 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) 
   if (named) {  // the table's Hs and Tp, which hs_m / tp_s below may still override
     const std::string name = m.required_string("sea_state");
     const SeaState* ss = find_sea_state(table, name);
-    if (!ss) m.fail("sea_state", "\"" + name + "\": unknown sea state (valid values are " + sea_state_names(table) + ")");
+    if (!ss)
+      m.fail("sea_state", "\"" + name + "\": unknown sea state (valid values are " +
+                              sea_state_names(table) + ")");
     sw.spectrum.hs_m = ss->hs_m;
     sw.spectrum.tp_s = ss->tp_s;
   }
   read_described(m, sw.spectrum);
   if (!named && sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
     (void)m.required_double("hs_m", rg::wave_height_m());  // "missing required key" when absent
-    if (!m.has("tp_s") && !m.has("tz_s") && !m.has("t1_s")) m.fail("tp_s", "missing required key (or tz_s / t1_s)");
+    if (!m.has("tp_s") && !m.has("tz_s") && !m.has("t1_s"))
+      m.fail("tp_s", "missing required key (or tz_s / t1_s)");
   }
-  if (m.has("tz_s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, m.required_double("tz_s", rg::wave_period_s()));
-  if (m.has("t1_s")) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, m.required_double("t1_s", rg::wave_period_s()));
+  if (m.has("tz_s"))
+    sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz,
+                                        m.required_double("tz_s", rg::wave_period_s()));
+  if (m.has("t1_s"))
+    sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1,
+                                        m.required_double("t1_s", rg::wave_period_s()));
   if (sw.spectrum.kind == SpectrumKind::pierson_moskowitz)
-    sw.spectrum = pierson_moskowitz_from_wind(knots2ms(m.required_double("wind_speed_kn", rg::wind_speed_kn())));
+    sw.spectrum = pierson_moskowitz_from_wind(
+        knots2ms(m.required_double("wind_speed_kn", rg::wind_speed_kn())));
   read_described(m, sw);
   if (!(sw.omega_max > 0)) {  // the spectrum's own upper frequency, as discretize_seaway() takes it
     const double hi = WaveSpectrum(sw.spectrum).energy_quantile(0.999);
     if (!(hi <= kMaxWaveOmega)) {
-      const char* key = m.has("t1_s") ? "t1_s" : m.has("tz_s") ? "tz_s" : m.has("tp_s") ? "tp_s" : "wind_speed_kn";
+      const char* key = m.has("t1_s")   ? "t1_s"
+                        : m.has("tz_s") ? "tz_s"
+                        : m.has("tp_s") ? "tp_s"
+                                        : "wind_speed_kn";
       char text[32];
       std::snprintf(text, sizeof text, "%.3g", hi);
-      m.fail(key, std::string("the spectrum's 99.9 % energy frequency is ") + text + " rad/s, above " +
-                      number_text(kMaxWaveOmega) + " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
+      m.fail(key, std::string("the spectrum's 99.9 % energy frequency is ") + text +
+                      " rad/s, above " + number_text(kMaxWaveOmega) +
+                      " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
     }
   }
   if (auto e = validate(sw)) m.fail("heading_deg", *e);
@@ -78,15 +92,20 @@ void read_motion(const TomlTableReader& m, CaseSpec& c) {
   if (c.motion.node_interval_s > 0 && c.motion.node_interval_s < kMinNodeInterval)
     m.fail("node_interval_s", "must be 0 (automatic) or in [1e-05, 1]");
   switch (c.motion.kind) {
-    case MotionKind::seaway: read_seaway(m, c.motion.seaway, c.ship); break;
-    case MotionKind::measured: c.motion.measured_file = m.existing_file("file"); break;
+    case MotionKind::seaway:
+      read_seaway(m, c.motion.seaway, c.ship);
+      break;
+    case MotionKind::measured:
+      c.motion.measured_file = m.existing_file("file");
+      break;
     case MotionKind::sinusoidal:
       for (int d = 0; d < 6; ++d) {
         const auto t = m.optional_table(kDofNames[d]);
         if (!t) continue;
         auto& s = c.motion.sinusoids[static_cast<std::size_t>(d)];
-        s.amplitude = d < 3 ? t->required_double("amplitude_m", rg::motion_amplitude_m())
-                            : deg2rad(t->required_double("amplitude_deg", rg::motion_amplitude_deg()));
+        s.amplitude =
+            d < 3 ? t->required_double("amplitude_m", rg::motion_amplitude_m())
+                  : deg2rad(t->required_double("amplitude_deg", rg::motion_amplitude_deg()));
         s.period_s = t->required_double("period_s", rg::motion_period_s());
         s.phase_rad = deg2rad(t->optional_double("phase_deg", 0.0, rg::phase_deg()));
         t->finish();
@@ -105,50 +124,79 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
   // "aircraft_pitch", "aircraft_yaw", "aircraft_translation", "aircraft_rotation",
   // "stations", "station:<name>"]
   for (const std::string& f : s.string_array("freeze")) {
-    static constexpr std::array<std::string_view, 6> axes{"aircraft_x", "aircraft_y", "aircraft_z",
-                                                          "aircraft_roll", "aircraft_pitch", "aircraft_yaw"};
+    static constexpr std::array<std::string_view, 6> axes{"aircraft_x",     "aircraft_y",
+                                                          "aircraft_z",     "aircraft_roll",
+                                                          "aircraft_pitch", "aircraft_yaw"};
     bool known = false;
     for (int k = 0; k < 6; ++k) {
       if (f != axes[static_cast<std::size_t>(k)]) continue;
-      (k < 3 ? o.dofs.translation[static_cast<std::size_t>(k)] : o.dofs.rotation[static_cast<std::size_t>(k - 3)]) = false;
+      (k < 3 ? o.dofs.translation[static_cast<std::size_t>(k)]
+             : o.dofs.rotation[static_cast<std::size_t>(k - 3)]) = false;
       known = true;
     }
-    if (f == "aircraft_translation") { o.dofs.translation = {false, false, false}; known = true; }
-    if (f == "aircraft_rotation") { o.dofs.rotation = {false, false, false}; known = true; }
-    if (f == "stations") { o.dofs.station = {false, false, false}; known = true; }
+    if (f == "aircraft_translation") {
+      o.dofs.translation = {false, false, false};
+      known = true;
+    }
+    if (f == "aircraft_rotation") {
+      o.dofs.rotation = {false, false, false};
+      known = true;
+    }
+    if (f == "stations") {
+      o.dofs.station = {false, false, false};
+      known = true;
+    }
     if (f.rfind("station:", 0) == 0) {
       const std::string name = f.substr(8);
       for (std::size_t i = 0; i < model.stations.size(); ++i)
-        if (model.stations[i].name == name) { o.dofs.station[i] = false; known = true; }
+        if (model.stations[i].name == name) {
+          o.dofs.station[i] = false;
+          known = true;
+        }
       if (!known) s.fail("freeze", "\"" + f + "\": no station named " + name);
     }
     if (!known)
-      s.fail("freeze", "\"" + f + "\": unknown DOF (valid: aircraft_x/y/z/roll/pitch/yaw, "
-                       "aircraft_translation, aircraft_rotation, stations, station:<name>)");
+      s.fail("freeze", "\"" + f +
+                           "\": unknown DOF (valid: aircraft_x/y/z/roll/pitch/yaw, "
+                           "aircraft_translation, aircraft_rotation, stations, station:<name>)");
   }
   if (auto e = validate(o.integrator)) s.fail("rel_tol", *e);
   s.finish();
 }
 
-constexpr std::array<std::pair<std::string_view, RotorMode>, 3> kRotorModeNames{{
-    {"stopped", RotorMode::stopped}, {"turning", RotorMode::turning}, {"descent", RotorMode::descent}}};
+constexpr std::array<std::pair<std::string_view, RotorMode>, 3> kRotorModeNames{
+    {{"stopped", RotorMode::stopped},
+     {"turning", RotorMode::turning},
+     {"descent", RotorMode::descent}}};
 
 enum class SwivelSetting { as_fitted, aligned, misaligned };
-constexpr std::array<std::pair<std::string_view, SwivelSetting>, 3> kSwivelSettingNames{{
-    {"as_fitted", SwivelSetting::as_fitted}, {"aligned", SwivelSetting::aligned},
-    {"misaligned", SwivelSetting::misaligned}}};
+constexpr std::array<std::pair<std::string_view, SwivelSetting>, 3> kSwivelSettingNames{
+    {{"as_fitted", SwivelSetting::as_fitted},
+     {"aligned", SwivelSetting::aligned},
+     {"misaligned", SwivelSetting::misaligned}}};
 
-constexpr std::array<std::pair<std::string_view, LashingMode>, 3> kLashingModeNames{{
-    {"slack", LashingMode::slack}, {"pretensioned", LashingMode::pretensioned}, {"active", LashingMode::active}}};
+constexpr std::array<std::pair<std::string_view, LashingMode>, 3> kLashingModeNames{
+    {{"slack", LashingMode::slack},
+     {"pretensioned", LashingMode::pretensioned},
+     {"active", LashingMode::active}}};
 
 bool find_aircraft_point(const AircraftModel& m, const std::string& name, Vec3& out) {
   for (const auto& p : m.points)
-    if (p.name == name) { out = p.position; return true; }
+    if (p.name == name) {
+      out = p.position;
+      return true;
+    }
   if (name.rfind("gear:", 0) == 0) {  // gear restraint: the axle of a station at full extension
     for (const auto& s : m.stations)
-      if (s.name == name.substr(5)) { out = station_geometry(s, 0.0).axle_A; return true; }
+      if (s.name == name.substr(5)) {
+        out = station_geometry(s, 0.0).axle_A;
+        return true;
+      }
   }
-  if (name == "probe" && m.probe.fitted) { out = m.probe.tip_A; return true; }
+  if (name == "probe" && m.probe.fitted) {
+    out = m.probe.tip_A;
+    return true;
+  }
   return false;
 }
 
@@ -174,12 +222,16 @@ void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
   for (auto& s : a.stations) {
     for (int k = 0; k < s.tire.stage_count; ++k) {
       auto& st = s.tire.stages[static_cast<std::size_t>(k)];
-      st.k1 *= tire; st.k2 *= tire; st.k3 *= tire;
+      st.k1 *= tire;
+      st.k2 *= tire;
+      st.k3 *= tire;
     }
     s.oleo.precharge_pressure_pa *= oleo;  // under/over-serviced pre-charge
   }
-  const SwivelSetting sw = op.optional_enum("swivel", SwivelSetting::as_fitted, kSwivelSettingNames);
-  const double angle = deg2rad(op.optional_double("swivel_angle_deg", 90.0, Rule::range(-180.0, 180.0)));
+  const SwivelSetting sw =
+      op.optional_enum("swivel", SwivelSetting::as_fitted, kSwivelSettingNames);
+  const double angle =
+      deg2rad(op.optional_double("swivel_angle_deg", 90.0, Rule::range(-180.0, 180.0)));
   for (auto& s : a.stations) {
     if (s.swivel != Swivel::free_castor || sw == SwivelSetting::as_fitted) continue;
     s.swivel = Swivel::locked;
@@ -195,9 +247,11 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
   auto& o = c.sim;
   if (t.has("probe")) {
     const std::string state = t.required_string("probe");
-    if (state != "engaged" && state != "free") t.fail("probe", "\"" + state + "\": unknown value (valid values are engaged, free)");
+    if (state != "engaged" && state != "free")
+      t.fail("probe", "\"" + state + "\": unknown value (valid values are engaged, free)");
     o.probe.engaged = state == "engaged";
-    if (o.probe.engaged && !c.aircraft->probe.fitted) t.fail("probe", "the aircraft file " + c.aircraft_file + " has no [probe]");
+    if (o.probe.engaged && !c.aircraft->probe.fitted)
+      t.fail("probe", "the aircraft file " + c.aircraft_file + " has no [probe]");
   }
   o.probe.preload_n = t.optional_double("probe_preload_n", 0.0, rg::force_or_zero_n());
   o.probe.traverse_speed_m_s = t.optional_double("traverse_speed_m_s", 0.0, Rule::range(-2.0, 2.0));
@@ -206,12 +260,16 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
     lp.name = l.required_name("name");
     const std::string ap = l.required_string("aircraft_point");
     if (!find_aircraft_point(*c.aircraft, ap, lp.aircraft_A))
-      l.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file + " (or gear:<station>, probe)");
+      l.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file +
+                                   " (or gear:<station>, probe)");
     if (l.has("deck_point")) {
       const std::string dp = l.required_string("deck_point");
       bool found = false;
       for (const auto& [n, p] : c.ship.points)
-        if (n == dp) { lp.deck_S = p; found = true; }
+        if (n == dp) {
+          lp.deck_S = p;
+          found = true;
+        }
       if (!found) l.fail("deck_point", "no such [[deck.point]] in the ship file " + c.ship_file);
     } else {
       const auto v = l.double_array("deck_m", 3, rg::ship_coordinate_m());
@@ -222,14 +280,18 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
     lp.damping_n_s_m = l.optional_double("damping_n_s_m", 0.0, rg::damping_n_s_m());
     lp.slack_m = l.optional_double("slack_m", 0.0, rg::slack_m());
     lp.pretension_n = l.optional_double("pretension_n", 0.0, rg::force_or_zero_n());
-    if (lp.mode != LashingMode::slack && !(lp.pretension_n > 0)) l.fail("pretension_n", "must be > 0 for a pretensioned or active lashing");
-    if (lp.mode != LashingMode::slack && lp.slack_m > 0) l.fail("slack_m", "contradicts mode = \"" + std::string(l.optional_string("mode", "")) + "\" (a pretensioned lashing has no slack)");
+    if (lp.mode != LashingMode::slack && !(lp.pretension_n > 0))
+      l.fail("pretension_n", "must be > 0 for a pretensioned or active lashing");
+    if (lp.mode != LashingMode::slack && lp.slack_m > 0)
+      l.fail("slack_m", "contradicts mode = \"" + std::string(l.optional_string("mode", "")) +
+                            "\" (a pretensioned lashing has no slack)");
     for (const auto& prev : o.lashings)
       if (prev.name == lp.name) l.fail("name", "\"" + lp.name + "\": duplicate lashing name");
     l.finish();
     o.lashings.push_back(lp);
   }
-  if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings)) t.fail("lashing", "at most 8 lashings");
+  if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings))
+    t.fail("lashing", "at most 8 lashings");
   t.finish();
 }
 
@@ -267,7 +329,8 @@ double sea_state_wind_kn(const TomlTableReader& root) {
   double wind_default_kn = 0.0;
   if (const auto mt = root.optional_table("motion")) {
     if (mt->has("sea_state")) {
-      if (const SeaState* ss = find_sea_state(builtin_sea_states(), mt->optional_string("sea_state", "")))
+      if (const SeaState* ss =
+              find_sea_state(builtin_sea_states(), mt->optional_string("sea_state", "")))
         wind_default_kn = ms2knots(ss->wind_speed_m_s);
     }
   }
@@ -287,14 +350,23 @@ void read_operation(const TomlTableReader& op, CaseSpec& c, AircraftModel& aircr
     const std::string name = op.required_string("position");
     bool found = false;
     for (const auto& [n, xy] : c.ship.positions)
-      if (n == name) { o.placement.x_S = xy.x(); o.placement.y_S = xy.y(); found = true; }
-    if (!found) op.fail("position", "no such position in [deck.positions] of the ship file " + c.ship_file);
+      if (n == name) {
+        o.placement.x_S = xy.x();
+        o.placement.y_S = xy.y();
+        found = true;
+      }
+    if (!found)
+      op.fail("position", "no such position in [deck.positions] of the ship file " + c.ship_file);
   }
   o.brakes_on = op.optional_enum("brakes", OnOff::on, kOnOffNames) == OnOff::on;
   o.deck.friction = deck_friction(op.optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames));
-  o.deck.friction.mu_static = op.optional_double("mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
-  o.deck.friction.mu_dynamic = op.optional_double("mu_dynamic", std::min(o.deck.friction.mu_dynamic, o.deck.friction.mu_static), Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
-  if (o.deck.friction.mu_dynamic > o.deck.friction.mu_static) op.fail("mu_dynamic", "must not exceed mu_static");
+  o.deck.friction.mu_static = op.optional_double(
+      "mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
+  o.deck.friction.mu_dynamic = op.optional_double(
+      "mu_dynamic", std::min(o.deck.friction.mu_dynamic, o.deck.friction.mu_static),
+      Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
+  if (o.deck.friction.mu_dynamic > o.deck.friction.mu_static)
+    op.fail("mu_dynamic", "must not exceed mu_static");
   if (op.has("position_m")) {
     const auto p = op.double_array("position_m", 2, rg::ship_coordinate_m());
     o.placement.x_S = p[0];
@@ -306,13 +378,16 @@ void read_operation(const TomlTableReader& op, CaseSpec& c, AircraftModel& aircr
 // The true wind: the sea state's, from the waves' heading, unless [wind] says otherwise.
 void read_wind(const TomlTableReader& root, CaseSpec& c, double wind_default_kn) {
   auto& o = c.sim;
-  const double wave_heading = c.fixed_ship || c.motion.kind != MotionKind::seaway ? 0.0 : c.motion.seaway.heading_rad;
+  const double wave_heading =
+      c.fixed_ship || c.motion.kind != MotionKind::seaway ? 0.0 : c.motion.seaway.heading_rad;
   o.wind.speed_m_s = knots2ms(wind_default_kn);
   o.wind.from_rad = wave_heading;
   if (const auto w = root.optional_table("wind")) {
-    o.wind.speed_m_s = knots2ms(w->optional_double("speed_kn", wind_default_kn, Rule::range(0.0, 150.0)));
+    o.wind.speed_m_s =
+        knots2ms(w->optional_double("speed_kn", wind_default_kn, Rule::range(0.0, 150.0)));
     // Direction relative to the waves (developing seas: aligned; the probe study adds +-30 deg).
-    o.wind.from_rad = wave_heading + deg2rad(w->optional_double("offset_deg", 0.0, Rule::range(-180.0, 180.0)));
+    o.wind.from_rad =
+        wave_heading + deg2rad(w->optional_double("offset_deg", 0.0, Rule::range(-180.0, 180.0)));
     w->finish();
   }
 }
@@ -323,11 +398,16 @@ void read_clearances(const TomlTableReader& root, CaseSpec& c) {
     cp.name = cl.required_name("name");
     const std::string ap = cl.required_string("aircraft_point");
     if (!find_aircraft_point(*c.aircraft, ap, cp.aircraft_A))
-      cl.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file + " (or gear:<station>, probe)");
+      cl.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file +
+                                    " (or gear:<station>, probe)");
     const std::string obj = cl.required_string("ship_object");
     bool found = false;
     for (const auto& ob : c.ship.objects)
-      if (ob.name == obj) { cp.object_a_S = ob.a; cp.object_b_S = ob.b; found = true; }
+      if (ob.name == obj) {
+        cp.object_a_S = ob.a;
+        cp.object_b_S = ob.b;
+        found = true;
+      }
     if (!found) cl.fail("ship_object", "no such [[deck.object]] in the ship file " + c.ship_file);
     cl.finish();
     c.sim.clearances.push_back(cp);
@@ -340,7 +420,9 @@ void read_output(const TomlTableReader& out, CaseSpec& c) {
   c.peak_channels = out.optional_string("peak_channels", "");
   // Which channels exist is known once the model is built: the CLI names these lines then.
   auto where = [&](const char* key) {
-    return out.has(key) ? out.file() + ":" + std::to_string(out.line_of(key)) + ": " + out.dotted(key) : std::string();
+    return out.has(key)
+               ? out.file() + ":" + std::to_string(out.line_of(key)) + ": " + out.dotted(key)
+               : std::string();
   };
   c.channels_where = where("channels");
   c.peak_channels_where = where("peak_channels");
@@ -364,7 +446,8 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
   if (const auto op = root.optional_table("operation")) read_operation(*op, c, aircraft);
   c.aircraft = std::make_shared<AircraftModel>(std::move(aircraft));
   read_motion(root.required_table("motion"), c);
-  if (!c.fixed_ship && c.motion.kind == MotionKind::seaway) o.ship_speed_m_s = c.motion.seaway.speed_m_s;
+  if (!c.fixed_ship && c.motion.kind == MotionKind::seaway)
+    o.ship_speed_m_s = c.motion.seaway.speed_m_s;
   read_wind(root, c, wind_default_kn);
   if (const auto sec = root.optional_table("securing")) read_securing(*sec, c);
   read_clearances(root, c);
@@ -385,8 +468,8 @@ CaseSpec load_case_file(const std::string& path) {
 PreparedCase prepare_case(const CaseSpec& spec) {
   PreparedCase p;
   if (!spec.fixed_ship) p.motion = build_motion(spec.motion, spec.ship);
-  p.simulation = std::make_unique<core::Simulation>(spec.aircraft, spec.sim, p.motion.source,
-                                                    spec.fixed_pose);
+  p.simulation =
+      std::make_unique<core::Simulation>(spec.aircraft, spec.sim, p.motion.source, spec.fixed_pose);
   return p;
 }
 

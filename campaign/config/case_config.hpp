@@ -32,7 +32,7 @@ struct CaseSpec {
   bool fixed_ship = false;
   core::MotionSample fixed_pose;  // kind = "fixed": static heel and trim
   core::SimulationOptions sim;
-  std::string channels = "*";     // time-series selection
+  std::string channels = "*";  // time-series selection
   // Keep only the window of this length around the peak of each of these channels (Dynaface
   // practice: the 40 s around a peak event); 0 = whole record.
   double peak_window_s = 0.0;
@@ -48,13 +48,15 @@ void describe_case_table(V& v, CaseSpec& c) {
   namespace rg = core::ranges;
   v.number({"duration_s", "simulated time after the ramp-in", rg::duration_s(), core::kRequired},
            c.sim.duration_s);
-  v.number({"ramp_s", "ship motion fades in over this time; statistics start after it",
-            rg::ramp_s()}, c.sim.ramp_s);
+  v.number(
+      {"ramp_s", "ship motion fades in over this time; statistics start after it", rg::ramp_s()},
+      c.sim.ramp_s);
   v.number({"output_rate_hz", "channel sampling rate", core::Rule{.min = 0.1, .max = 10000.0}},
            c.sim.output_rate_hz);
   // 2^62: the wave seeds a campaign derives are below it (derive_wave_seed).
   v.integer({"seed", "random-phase seed of the seaway (a campaign derives it)",
-             core::Rule::range(0.0, 0x1p62)}, c.motion.seaway.seed);
+             core::Rule::range(0.0, 0x1p62)},
+            c.motion.seaway.seed);
 }
 
 // Described keys of the [operation] table that set the simulation directly (the aircraft's
@@ -63,18 +65,22 @@ template <class V>
 void describe_operation(V& v, core::SimulationOptions& o) {
   namespace rg = core::ranges;
   v.number({"thrust_fraction", "rotor thrust / weight (descent: before touchdown; turning: steady)",
-            core::Rule::range(0.0, 1.5)}, o.rotor.thrust_fraction);
+            core::Rule::range(0.0, 1.5)},
+           o.rotor.thrust_fraction);
   v.number({"thrust_decay_s", "descent: thrust decay after the first wheel contact",
-            rg::time_constant_s()}, o.rotor.decay_time_s);
+            rg::time_constant_s()},
+           o.rotor.decay_time_s);
   v.number({"initial_height_m", "landing: start this far above the resting height", rg::height_m()},
            o.initial_height_m);
   v.number({"sink_speed_m_s", "landing: sink speed at the start", core::Rule::range(-10.0, 10.0)},
            o.sink_speed_m_s);
   v.flag({"stop_on_limit", "end the case at the first limit exceedance"}, o.stop_on_limit);
   v.number({"yaw_deg", "aircraft alignment relative to the ship centreline",
-            core::Rule::range(-180.0, 180.0), false, core::KeyUnit::deg}, o.placement.yaw_rad);
+            core::Rule::range(-180.0, 180.0), false, core::KeyUnit::deg},
+           o.placement.yaw_rad);
   v.number({"slide_threshold_m", "footprint movement over the deck that counts as a slide",
-            rg::slide_threshold_m()}, o.slide_threshold_m);
+            rg::slide_threshold_m()},
+           o.slide_threshold_m);
 }
 
 // A campaign case's aircraft and ship files as resolved by its levels, in memory: when given,

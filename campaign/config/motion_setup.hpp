@@ -17,10 +17,10 @@ enum class MotionKind { seaway, measured, sinusoidal };
 
 struct MotionSpec {
   MotionKind kind = MotionKind::seaway;
-  core::SeawayParams seaway;                 // kind == seaway
-  std::string measured_file;                 // kind == measured
+  core::SeawayParams seaway;                  // kind == seaway
+  std::string measured_file;                  // kind == measured
   std::array<core::Sinusoid, 6> sinusoids{};  // kind == sinusoidal
-  double node_interval_s = 0.0;              // 0 = automatic
+  double node_interval_s = 0.0;               // 0 = automatic
 };
 
 struct BuiltMotion {

@@ -21,7 +21,8 @@ namespace {
 // struct (the initialisers are the defaults), conditions are entered whatever their value.
 class RowCollector {
  public:
-  RowCollector(std::vector<ParamRow>& rows, ParamRow table) : rows_(rows), table_(std::move(table)) {}
+  RowCollector(std::vector<ParamRow>& rows, ParamRow table)
+      : rows_(rows), table_(std::move(table)) {}
 
   void number(const core::Param& p, double& x) {
     add(p, ParamKind::number, core::number_text(core::from_si(p.unit, x)), "");
@@ -90,24 +91,36 @@ std::vector<ParamRow> described_parameters() {
   std::vector<ParamRow> rows;
   const auto any = [](auto& v, auto& s) { describe(v, s); };
   // The aircraft file: every [[station]]'s strut and tire (station[0] in the generated tests).
-  collect<core::OleoParams>(rows, table("aircraft", "[station.oleo]", "", "aircraft_file.station[0].oleo."), any);
-  collect<core::OleoStiffnessStage>(
-      rows, table("aircraft", "[[station.oleo.stiffness_stage]]", "0 to 4", "aircraft_file.station[0].oleo.stiffness_stage[0]."), any);
+  collect<core::OleoParams>(
+      rows, table("aircraft", "[station.oleo]", "", "aircraft_file.station[0].oleo."), any);
+  collect<core::OleoStiffnessStage>(rows,
+                                    table("aircraft", "[[station.oleo.stiffness_stage]]", "0 to 4",
+                                          "aircraft_file.station[0].oleo.stiffness_stage[0]."),
+                                    any);
   collect<core::OleoDampingStage>(
-      rows, table("aircraft", "[[station.oleo.compression_damping]]", "0 to 4; also extension_damping",
-                  "aircraft_file.station[0].oleo.compression_damping[0]."), any);
+      rows,
+      table("aircraft", "[[station.oleo.compression_damping]]", "0 to 4; also extension_damping",
+            "aircraft_file.station[0].oleo.compression_damping[0]."),
+      any);
   collect<core::OleoReliefValve>(
-      rows, table("aircraft", "[station.oleo.compression_relief]", "optional; also extension_relief",
-                  "aircraft_file.station[0].oleo.compression_relief."), any);
-  collect<core::TireParams>(rows, table("aircraft", "[station.tire]", "", "aircraft_file.station[0].tire."), any);
+      rows,
+      table("aircraft", "[station.oleo.compression_relief]", "optional; also extension_relief",
+            "aircraft_file.station[0].oleo.compression_relief."),
+      any);
+  collect<core::TireParams>(
+      rows, table("aircraft", "[station.tire]", "", "aircraft_file.station[0].tire."), any);
   collect<core::TireStage>(
-      rows, table("aircraft", "[[station.tire.stiffness_stage]]", "1 to 4, the first at 0",
-                  "aircraft_file.station[0].tire.stiffness_stage[0]."), any);
+      rows,
+      table("aircraft", "[[station.tire.stiffness_stage]]", "1 to 4, the first at 0",
+            "aircraft_file.station[0].tire.stiffness_stage[0]."),
+      any);
   // The ship file.
   collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
   // The case file (and a campaign's [template.*] tables).
-  collect<core::SpectrumParams>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
-  collect<core::SeawayParams>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<core::SpectrumParams>(
+      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<core::SeawayParams>(
+      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
   collect<CaseSpec>(rows, table("case", "[case]", "", "case."),
                     [](auto& v, auto& s) { describe_case_table(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[operation]", "", "operation."),
@@ -120,12 +133,13 @@ std::vector<ParamRow> described_parameters() {
 std::string unit_of_key(const std::string& key) {
   // Keys whose last word is a name, not a unit (the cos-2s exponent is "s").
   if (key == "spreading_s") return "";
-  static constexpr std::array<std::pair<std::string_view, std::string_view>, 22> suffixes{{
-      {"_nms2", "N m s^2"}, {"_n_s_m", "N s/m"}, {"_n_m2", "N/m^2"}, {"_n_m3", "N/m^3"}, {"_n_m", "N/m"},
-      {"_kg_m2", "kg m^2"}, {"_rad_s", "rad/s"}, {"_m_s", "m/s"}, {"_s_m", "s/m"},
-      {"_m2", "m^2"}, {"_m3", "m^3"}, {"_pa", "Pa"}, {"_kg", "kg"}, {"_deg", "deg"},
-      {"_kn", "kn"}, {"_hz", "Hz"}, {"_rad", "rad"}, {"_n", "N"}, {"_m", "m"}, {"_s", "s"},
-      {"_t", "t"}, {"_j", "J"}}};
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 22> suffixes{
+      {{"_nms2", "N m s^2"}, {"_n_s_m", "N s/m"},  {"_n_m2", "N/m^2"},  {"_n_m3", "N/m^3"},
+       {"_n_m", "N/m"},      {"_kg_m2", "kg m^2"}, {"_rad_s", "rad/s"}, {"_m_s", "m/s"},
+       {"_s_m", "s/m"},      {"_m2", "m^2"},       {"_m3", "m^3"},      {"_pa", "Pa"},
+       {"_kg", "kg"},        {"_deg", "deg"},      {"_kn", "kn"},       {"_hz", "Hz"},
+       {"_rad", "rad"},      {"_n", "N"},          {"_m", "m"},         {"_s", "s"},
+       {"_t", "t"},          {"_j", "J"}}};
   for (const auto& [suffix, unit] : suffixes)
     if (key.size() > suffix.size() && key.ends_with(suffix)) return std::string(unit);
   return "";
@@ -150,16 +164,19 @@ std::string config_reference_markdown() {
       "override's line) and a CLI flag.\n";
   std::string current;
   for (const ParamRow& r : described_parameters()) {
-    const std::string heading = r.file + " file, `" + r.table + "`" + (r.where.empty() ? "" : " (" + r.where + ")");
+    const std::string heading =
+        r.file + " file, `" + r.table + "`" + (r.where.empty() ? "" : " (" + r.where + ")");
     if (heading != current) {
       current = heading;
-      md += "\n## " + heading + "\n\n| key | unit | default | rule | description |\n| --- | --- | --- | --- | --- |\n";
+      md += "\n## " + heading +
+            "\n\n| key | unit | default | rule | description |\n| --- | --- | --- | --- | --- |\n";
     }
     std::string rule = r.kind == ParamKind::choice ? "one of " + r.choices : r.rule.describe();
     std::string doc;
     for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
     if (!r.condition.empty()) doc += " (when " + r.condition + ")";
-    if (!r.cli_command.empty()) doc += "; `dicamp " + r.cli_command + " " + flag_of_key(r.key) + "`";
+    if (!r.cli_command.empty())
+      doc += "; `dicamp " + r.cli_command + " " + flag_of_key(r.key) + "`";
     md += "| `" + r.key + "` | " + (r.unit.empty() ? "-" : r.unit) + " | " +
           (r.required ? "required" : r.default_text) + " | " + rule + " | " + doc + " |\n";
   }

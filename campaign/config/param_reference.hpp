@@ -15,17 +15,17 @@ namespace dicamp::campaign {
 enum class ParamKind { number, integer, choice, flag };
 
 struct ParamRow {
-  std::string file;       // "aircraft", "case", "ship"
-  std::string table;      // as written in the file: "[station.oleo]", "[motion]"
-  std::string where;      // "" or the condition under which the table applies (kind = "seaway")
+  std::string file;   // "aircraft", "case", "ship"
+  std::string table;  // as written in the file: "[station.oleo]", "[motion]"
+  std::string where;  // "" or the condition under which the table applies (kind = "seaway")
   std::string key;
   ParamKind kind = ParamKind::number;
-  std::string unit;       // of the key as written: "m", "N/m", "deg", "" when dimensionless
+  std::string unit;  // of the key as written: "m", "N/m", "deg", "" when dimensionless
   bool required = false;
   std::string default_text;  // "" when required
-  core::Rule rule;        // on the value as written
-  std::string choices;    // "gas, linear" for a choice
-  std::string condition;  // "" or the key's own condition ("spring = \"gas\"")
+  core::Rule rule;           // on the value as written
+  std::string choices;       // "gas, linear" for a choice
+  std::string condition;     // "" or the key's own condition ("spring = \"gas\"")
   std::string doc;
   // Where a generated test puts a value: the dotted key of a campaign override
   // ("aircraft_file.station[0].oleo.stroke_max_m", "motion.heading_deg"), and the

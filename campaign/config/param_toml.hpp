@@ -26,7 +26,7 @@ class TomlParams {
     if (p.required || t_.has(p.key)) x = core::to_si(p.unit, t_.required_double(p.key, p.rule));
   }
   template <class Int>
-    requires std::is_integral_v<Int>
+  requires std::is_integral_v<Int>
   void integer(const core::Param& p, Int& x) const {
     if (p.required || t_.has(p.key)) x = static_cast<Int>(t_.required_int64(p.key, p.rule));
   }

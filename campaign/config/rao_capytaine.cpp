@@ -1,10 +1,6 @@
 // Capytaine netCDF-4 RAO datasets (rao_formats.hpp: read_capytaine_netcdf), read through the
 // HDF5 C API (a netCDF-4 file is an HDF5 file).
-#include "campaign/config/rao_formats.hpp"
-
 #include <hdf5.h>
-
-#include "campaign/io/h5_id.hpp"
 
 #include <algorithm>
 #include <array>
@@ -24,6 +20,8 @@
 #include <vector>
 
 #include "campaign/config/rao_convention.hpp"
+#include "campaign/config/rao_formats.hpp"
+#include "campaign/io/h5_id.hpp"
 #include "core/error.hpp"
 #include "core/types.hpp"
 
@@ -109,8 +107,8 @@ H5T_class_t type_class(hid_t dset) {
 // netCDF-4 names a variable's dimensions through HDF5 dimension scales: the attribute
 // DIMENSION_LIST holds, per axis, references to the scale datasets, whose names are the netCDF
 // dimension names (read here directly, so libhdf5_hl's H5DS API is not needed).
-std::vector<std::string> dimension_names(const NcContext& nc, const std::string& name,
-                                         hid_t dset, std::size_t rank) {
+std::vector<std::string> dimension_names(const NcContext& nc, const std::string& name, hid_t dset,
+                                         std::size_t rank) {
   if (H5Aexists(dset, "DIMENSION_LIST") <= 0)
     nc.fail(name, "has no DIMENSION_LIST attribute (no named dimensions: not written by netCDF-4)");
   Hid attr(H5Aopen(dset, "DIMENSION_LIST", H5P_DEFAULT), H5Aclose);
@@ -260,12 +258,15 @@ RaoLayout rao_layout(const NcContext& nc, const std::string& var, hid_t dset) {
     } else if (l.shape[i] != 1) {
       nc.fail(var, "dimension '" + n + "' has length " + std::to_string(l.shape[i]) +
                        ": only omega, wave_direction, radiating_dof and complex may have more "
-                       "than one value (select one with ds.sel(" + n + "=...))");
+                       "than one value (select one with ds.sel(" +
+                       n + "=...))");
     }
   }
   auto need = [&](int idx, const char* what) {
-    if (idx < 0) nc.fail(var, std::string("dimension '") + what + "' missing (dims must be omega, "
-                              "wave_direction, radiating_dof, complex in any order)");
+    if (idx < 0)
+      nc.fail(var, std::string("dimension '") + what +
+                       "' missing (dims must be omega, "
+                       "wave_direction, radiating_dof, complex in any order)");
   };
   need(l.omega, "omega");
   need(l.direction, "wave_direction");
@@ -368,8 +369,8 @@ core::RaoTable read_capytaine_netcdf(const std::string& path, const CapytaineOpt
   core::RaoTable t = empty_table(w, h, opt.speed_kn);
   for (std::size_t ih = 0; ih < h.values.size(); ++ih) {
     for (std::size_t iw = 0; iw < w.values.size(); ++iw) {
-      const std::size_t base = omega_file_index[w.source[iw]] * l.stride[l.omega] +
-                               h.source[ih] * l.stride[l.direction];
+      const std::size_t base =
+          omega_file_index[w.source[iw]] * l.stride[l.omega] + h.source[ih] * l.stride[l.direction];
       for (int d = 0; d < 6; ++d) {
         const std::size_t at = base + dofs[d] * l.stride[l.dof];
         const core::Complex x{data[at + re * l.stride[l.complex]],

@@ -11,16 +11,16 @@
 namespace dicamp::campaign {
 namespace {
 enum class RaoFormat { csv, wamit4, capytaine_nc };
-constexpr core::NameTable<RaoFormat, 3> kRaoFormatExtensions = {{
-    {".csv", RaoFormat::csv}, {".4", RaoFormat::wamit4}, {".nc", RaoFormat::capytaine_nc}}};
+constexpr core::NameTable<RaoFormat, 3> kRaoFormatExtensions = {
+    {{".csv", RaoFormat::csv}, {".4", RaoFormat::wamit4}, {".nc", RaoFormat::capytaine_nc}}};
 }  // namespace
 
 core::RaoTable read_rao_file(const std::string& path, const RaoFileOptions& opt) {
   const std::string ext = std::filesystem::path(path).extension().string();
   const auto format = core::find_by_name(kRaoFormatExtensions, ext);
   if (!format)
-    throw InputError(path + ": unknown RAO file extension '" + ext +
-                     "': valid are " + core::joined_names(kRaoFormatExtensions) +
+    throw InputError(path + ": unknown RAO file extension '" + ext + "': valid are " +
+                     core::joined_names(kRaoFormatExtensions) +
                      " (dicamp CSV, WAMIT .4 motion RAOs, Capytaine netCDF-4)");
   switch (*format) {
     case RaoFormat::csv:

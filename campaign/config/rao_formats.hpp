@@ -54,8 +54,8 @@ struct CapytaineOptions {
 core::RaoTable read_capytaine_netcdf(const std::string& path, const CapytaineOptions& opt);
 
 struct RaoFileOptions {
-  double wamit_ulen_m = 0.0;              // required for .4 files
-  double speed_kn = 0.0;                  // speed level of .4 and .nc files (CSV has its own)
+  double wamit_ulen_m = 0.0;               // required for .4 files
+  double speed_kn = 0.0;                   // speed level of .4 and .nc files (CSV has its own)
   std::string capytaine_variable = "RAO";  // for .nc files
 };
 

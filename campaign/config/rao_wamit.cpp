@@ -1,6 +1,4 @@
 // WAMIT `.4` motion RAO files (rao_formats.hpp: read_wamit_rao4).
-#include "campaign/config/rao_formats.hpp"
-
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -18,6 +16,7 @@
 #include <vector>
 
 #include "campaign/config/rao_convention.hpp"
+#include "campaign/config/rao_formats.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/types.hpp"
@@ -27,8 +26,7 @@ namespace {
 
 using namespace rao_detail;
 
-constexpr std::array<const char*, 7> kWamitFields = {"PER", "BETA", "I", "Mod", "Pha", "Re",
-                                                     "Im"};
+constexpr std::array<const char*, 7> kWamitFields = {"PER", "BETA", "I", "Mod", "Pha", "Re", "Im"};
 
 struct WamitRecord {
   int line = 0;
@@ -148,8 +146,8 @@ std::map<WamitKey, WamitGroup> group_wamit(const std::string& path,
     auto& slot = g.modes[r.mode - 1];
     if (slot) {
       std::ostringstream os;
-      os << "mode " << r.mode << " appears twice for PER = " << r.period
-         << " s, BETA = " << r.beta << " deg";
+      os << "mode " << r.mode << " appears twice for PER = " << r.period << " s, BETA = " << r.beta
+         << " deg";
       fail_line(path, r.line, os.str());
     }
     slot = r.value;
@@ -176,8 +174,8 @@ void check_wamit_grid(const std::string& path, const std::map<WamitKey, WamitGro
       for (int d = 0; d < 6; ++d)
         if (!it->second.modes[d]) missing += (missing.empty() ? "" : ", ") + std::to_string(d + 1);
       if (missing.empty()) continue;
-      os << "PER = " << per << " s, BETA = " << beta << " deg has no line for mode(s) "
-         << missing << ": all six rigid-body modes are needed (fixed modes or a truncated file?)";
+      os << "PER = " << per << " s, BETA = " << beta << " deg has no line for mode(s) " << missing
+         << ": all six rigid-body modes are needed (fixed modes or a truncated file?)";
       fail_line(path, it->second.first_line, os.str());
     }
   }

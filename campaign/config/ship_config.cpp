@@ -3,19 +3,21 @@
 #include <cmath>
 #include <sstream>
 
-#include "campaign/io/motion_io.hpp"
-#include "campaign/config/rao_formats.hpp"
-#include "campaign/config/physical_ranges.hpp"
-#include "campaign/io/atomic_file.hpp"
 #include "campaign/config/param_toml.hpp"
+#include "campaign/config/physical_ranges.hpp"
+#include "campaign/config/rao_formats.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/atomic_file.hpp"
+#include "campaign/io/motion_io.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
 
 namespace rg = ranges;
 
-ShipConfig load_ship_config(const std::string& path) { return load_ship_config_text(read_input_file(path), path); }
+ShipConfig load_ship_config(const std::string& path) {
+  return load_ship_config_text(read_input_file(path), path);
+}
 
 namespace {
 
@@ -124,7 +126,8 @@ std::vector<core::SeaState> read_sea_state_table(const TomlTableReader& root,
     s.name = t.required_name("name");
     s.hs_m = t.required_double("hs_m", rg::wave_height_m());
     s.tp_s = t.required_double("tp_s", rg::wave_period_s());
-    s.wind_speed_m_s = core::knots2ms(t.optional_double("wind_speed_kn", 0.0, Rule::range(0.0, 200.0)));
+    s.wind_speed_m_s =
+        core::knots2ms(t.optional_double("wind_speed_kn", 0.0, Rule::range(0.0, 200.0)));
     for (const auto& prev : out)
       if (prev.name == s.name) t.fail("name", "\"" + s.name + "\": duplicate sea state name");
     t.finish();

@@ -1,13 +1,12 @@
 // The toml++ plumbing of the TOML reader: parsing a document, rendering values and keys for
 // messages, and the per-table state the TomlTableReader methods (toml_reader.cpp) work on.
-#include "campaign/config/toml_state.hpp"
-
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
 
+#include "campaign/config/toml_state.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
 

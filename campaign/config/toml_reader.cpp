@@ -96,7 +96,8 @@ std::vector<std::string> TomlTableReader::string_array(std::string_view key) con
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto* str = array->get(i)->as_string();
     if (str == nullptr)
-      fail_value(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), "expected a string");
+      fail_value(*state_, name + "[" + std::to_string(i) + "]", *array->get(i),
+                 "expected a string");
     out.push_back(str->get());
   }
   return out;
@@ -171,7 +172,8 @@ std::string TomlTableReader::existing_file(std::string_view key) const {
 std::string TomlTableReader::required_name(std::string_view key, std::size_t max_length,
                                            bool allow_slash) const {
   std::string s = required_string(key);
-  if (const std::string why = name_problem(s, max_length, allow_slash); !why.empty()) fail(key, why);
+  if (const std::string why = name_problem(s, max_length, allow_slash); !why.empty())
+    fail(key, why);
   return s;
 }
 

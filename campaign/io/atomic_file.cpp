@@ -48,7 +48,6 @@ int fsync_path(const std::string& path, bool directory) {
 
 std::atomic<std::uint64_t> g_temp_counter{0};
 
-
 }  // namespace
 
 AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_path)) {

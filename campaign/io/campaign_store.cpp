@@ -53,14 +53,17 @@ CREATE TABLE IF NOT EXISTS runs (
 
 }  // namespace
 
-bool CampaignStore::exists(const std::string& dir) { return fs::exists(fs::path(dir) / "campaign.sqlite"); }
+bool CampaignStore::exists(const std::string& dir) {
+  return fs::exists(fs::path(dir) / "campaign.sqlite");
+}
 
 void CampaignStore::open_read_only(const std::string& dir) {
   const std::string wal = db_->path + "-wal";
   std::error_code ec;
   const bool has_wal = fs::exists(wal, ec) && fs::file_size(wal, ec) > 0;
   const std::string uri = file_uri(db_->path, has_wal ? "?mode=ro" : "?immutable=1");
-  if (sqlite3_open_v2(uri.c_str(), &db_->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) != SQLITE_OK)
+  if (sqlite3_open_v2(uri.c_str(), &db_->db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
+      SQLITE_OK)
     fail(db_->db, db_->path, "cannot open read-only");
   sqlite3_busy_timeout(db_->db, 10000);
   try {
@@ -69,19 +72,22 @@ void CampaignStore::open_read_only(const std::string& dir) {
   } catch (const RunError& e) {
     if (!has_wal) throw;
     throw RunError(db_->path + ": the store has a write-ahead log (" + wal +
-                   ") with commits not yet in the database, and reading it needs write access to " + dir +
-                   " (" + e.what() + "): run `dicamp status` once where the folder is writable, or copy it");
+                   ") with commits not yet in the database, and reading it needs write access to " +
+                   dir + " (" + e.what() +
+                   "): run `dicamp status` once where the folder is writable, or copy it");
   }
   db_->dir = dir;
 }
 
-CampaignStore::CampaignStore(const std::string& dir, StoreAccess access) : db_(std::make_unique<Db>()) {
+CampaignStore::CampaignStore(const std::string& dir, StoreAccess access)
+    : db_(std::make_unique<Db>()) {
   db_->path = (fs::path(dir) / "campaign.sqlite").string();
   if (access == StoreAccess::read_only) {
     open_read_only(dir);
     return;
   }
-  if (sqlite3_open_v2(db_->path.c_str(), &db_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
+  if (sqlite3_open_v2(db_->path.c_str(), &db_->db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
+                      nullptr) != SQLITE_OK)
     fail(db_->db, db_->path, "cannot open");
   sqlite3_busy_timeout(db_->db, 10000);
   try {
@@ -91,8 +97,10 @@ CampaignStore::CampaignStore(const std::string& dir, StoreAccess access) : db_(s
     // "unable to open database file": say what is wrong instead.
     if (sqlite3_db_readonly(db_->db, "main") != 1) throw;
     std::string why = "the database file is read-only";
-    if (::access(dir.c_str(), W_OK) != 0) why = std::strerror(errno);
-    else if (::access(db_->path.c_str(), W_OK) != 0) why = std::strerror(errno);
+    if (::access(dir.c_str(), W_OK) != 0)
+      why = std::strerror(errno);
+    else if (::access(db_->path.c_str(), W_OK) != 0)
+      why = std::strerror(errno);
     throw RunError(db_->path + ": cannot open the store for writing: " + why);
   }
   // NORMAL in WAL mode: a commit survives the process being killed (only a power loss can lose
@@ -109,10 +117,12 @@ CampaignStore::CampaignStore(const std::string& dir, StoreAccess access) : db_(s
     }
   }
   if (!has_bytes)
-    exec(db_->db, db_->path, "ALTER TABLE cases ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT -1",
+    exec(db_->db, db_->path,
+         "ALTER TABLE cases ADD COLUMN result_bytes INTEGER NOT NULL DEFAULT -1",
          "cannot add the result_bytes column");
   if (!has_mtime)
-    exec(db_->db, db_->path, "ALTER TABLE cases ADD COLUMN result_mtime_ns INTEGER NOT NULL DEFAULT -1",
+    exec(db_->db, db_->path,
+         "ALTER TABLE cases ADD COLUMN result_mtime_ns INTEGER NOT NULL DEFAULT -1",
          "cannot add the result_mtime_ns column");
   bool has_shard = false;
   {
@@ -139,26 +149,39 @@ SyncReport CampaignStore::sync(const CampaignPlan& plan) {
         r.config_changed = q.text(0) != plan.config_hash;
         // One folder, one shard: another shard's cases would be retired from this store.
         if (q.text(1) != plan.shard) {
-          auto name = [](const std::string& s) { return s.empty() ? std::string("the whole campaign") : "shard " + s; };
-          throw InputError(db_->dir + ": this folder holds " + name(q.text(1)) + ", not " + name(plan.shard) +
-                           ": give each shard its own folder (post reads them together: dicamp post A B ...)");
+          auto name = [](const std::string& s) {
+            return s.empty() ? std::string("the whole campaign") : "shard " + s;
+          };
+          throw InputError(
+              db_->dir + ": this folder holds " + name(q.text(1)) + ", not " + name(plan.shard) +
+              ": give each shard its own folder (post reads them together: dicamp post A B ...)");
         }
       }
     }
-    Stmt up(db, path,
-            "INSERT INTO campaign (id, name, path, config, config_hash, seed, dicamp_version, updated, shard) "
-            "VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) ON CONFLICT(id) DO UPDATE SET name = ?1, path = ?2, "
-            "config = ?3, config_hash = ?4, seed = ?5, dicamp_version = ?6, updated = ?7, shard = ?8");
-    up.bind(1, plan.name).bind(2, plan.path).bind(3, plan.config_text).bind(4, plan.config_hash)
-        .bind(5, static_cast<std::int64_t>(plan.seed)).bind(6, std::string(DICAMP_VERSION)).bind(7, now_iso())
+    Stmt up(
+        db, path,
+        "INSERT INTO campaign (id, name, path, config, config_hash, seed, dicamp_version, updated, "
+        "shard) "
+        "VALUES (1, ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8) ON CONFLICT(id) DO UPDATE SET name = ?1, path "
+        "= ?2, "
+        "config = ?3, config_hash = ?4, seed = ?5, dicamp_version = ?6, updated = ?7, shard = ?8");
+    up.bind(1, plan.name)
+        .bind(2, plan.path)
+        .bind(3, plan.config_text)
+        .bind(4, plan.config_hash)
+        .bind(5, static_cast<std::int64_t>(plan.seed))
+        .bind(6, std::string(DICAMP_VERSION))
+        .bind(7, now_iso())
         .bind(8, plan.shard);
     up.step();
-    exec(db, path, "CREATE TEMP TABLE IF NOT EXISTS plan_ids (id TEXT PRIMARY KEY); DELETE FROM plan_ids");
+    exec(db, path,
+         "CREATE TEMP TABLE IF NOT EXISTS plan_ids (id TEXT PRIMARY KEY); DELETE FROM plan_ids");
     Stmt ins_id(db, path, "INSERT INTO plan_ids (id) VALUES (?1)");
-    Stmt ins(db, path,
-             "INSERT INTO cases (id, weight, phases, levels, duration_s, status, updated) "
-             "VALUES (?1, ?2, ?3, ?4, ?5, 'pending', ?6) ON CONFLICT(id) DO UPDATE SET weight = ?2, "
-             "phases = ?3, levels = ?4, in_plan = 1");
+    Stmt ins(
+        db, path,
+        "INSERT INTO cases (id, weight, phases, levels, duration_s, status, updated) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, 'pending', ?6) ON CONFLICT(id) DO UPDATE SET weight = ?2, "
+        "phases = ?3, levels = ?4, in_plan = 1");
     const std::string now = now_iso();
     std::int64_t before = 0;
     {
@@ -170,7 +193,12 @@ SyncReport CampaignStore::sync(const CampaignPlan& plan) {
       std::string levels;
       for (std::size_t a = 0; a < c.levels.size(); ++a)
         levels += (a ? "," : "") + plan.axes[a].name + "=" + c.levels[a];
-      ins.bind(1, c.id).bind(2, c.weight).bind(3, c.phases).bind(4, levels).bind(5, c.duration_s).bind(6, now);
+      ins.bind(1, c.id)
+          .bind(2, c.weight)
+          .bind(3, c.phases)
+          .bind(4, levels)
+          .bind(5, c.duration_s)
+          .bind(6, now);
       ins.step();
       ins.reset();
       ins_id.bind(1, c.id);
@@ -196,7 +224,9 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed, 
   RecoverReport report;
   transaction(db, path, [&] {
     // Attempts that never reached an outcome do not count (see interrupted cases in the run).
-    exec(db, path, "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE status = 'running'");
+    exec(db, path,
+         "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE status = "
+         "'running'");
     report.reset_running = sqlite3_changes(db);
     if (retry_failed) {
       exec(db, path, "UPDATE cases SET status = 'pending', attempts = 0 WHERE status = 'failed'");
@@ -217,10 +247,13 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed, 
         if (::stat(f.c_str(), &st) != 0 || !S_ISREG(st.st_mode)) {
           why = "result file " + rel + " is missing";
         } else if (bytes >= 0 && st.st_size < bytes) {
-          why = "result file " + rel + " is truncated (" + std::to_string(st.st_size) + " of " + std::to_string(bytes) + " bytes)";
+          why = "result file " + rel + " is truncated (" + std::to_string(st.st_size) + " of " +
+                std::to_string(bytes) + " bytes)";
         } else if (bytes >= 0 && st.st_size > bytes) {
-          why = "result file " + rel + " has changed (" + std::to_string(st.st_size) + " bytes, " + std::to_string(bytes) + " recorded)";
-        } else if (check == ResumeCheck::checksum || bytes < 0 || mtime < 0 || mtime_ns(st) != mtime) {
+          why = "result file " + rel + " has changed (" + std::to_string(st.st_size) + " bytes, " +
+                std::to_string(bytes) + " recorded)";
+        } else if (check == ResumeCheck::checksum || bytes < 0 || mtime < 0 ||
+                   mtime_ns(st) != mtime) {
           // Without a recorded size and time, or touched since (same size, new time): read it.
           std::string now;
           try {
@@ -229,7 +262,8 @@ RecoverReport CampaignStore::recover(const std::string& dir, bool retry_failed, 
             why = "result file " + rel + " cannot be read: " + e.what();
           }
           if (why.empty() && now != recorded)
-            why = "result file " + rel + " fails its checksum (corrupted: " + now + ", " + recorded + " recorded)";
+            why = "result file " + rel + " fails its checksum (corrupted: " + now + ", " +
+                  recorded + " recorded)";
           else if (why.empty() && mtime_ns(st) != mtime)
             report.touched.emplace_back(q.text(0), mtime_ns(st));  // intact: record its new time
           report.checksummed++;
@@ -265,18 +299,28 @@ void CampaignStore::finish_many(const std::vector<FinishedCase>& done) {
   std::lock_guard lock(mutex_);
   transaction(db_->db, db_->path, [&] {
     Stmt s(db_->db, db_->path,
-           "UPDATE cases SET status = ?2, termination = ?3, error = ?4, wall_s = ?5, result_file = ?6, "
+           "UPDATE cases SET status = ?2, termination = ?3, error = ?4, wall_s = ?5, result_file = "
+           "?6, "
            "checksum = ?7, updated = ?8, result_bytes = ?9, result_mtime_ns = ?10 WHERE id = ?1");
     const std::string now = now_iso();
     for (const FinishedCase& c : done) {
       std::int64_t bytes = -1, mtime = -1;
       struct stat st {};
-      if (!c.result_file.empty() && ::stat((fs::path(db_->dir) / c.result_file).c_str(), &st) == 0) {
+      if (!c.result_file.empty() &&
+          ::stat((fs::path(db_->dir) / c.result_file).c_str(), &st) == 0) {
         bytes = static_cast<std::int64_t>(st.st_size);
         mtime = mtime_ns(st);
       }
-      s.bind(1, c.id).bind(2, std::string(c.ok ? "done" : "failed")).bind(3, c.termination).bind(4, c.error)
-          .bind(5, c.wall_s).bind(6, c.result_file).bind(7, c.checksum).bind(8, now).bind(9, bytes).bind(10, mtime);
+      s.bind(1, c.id)
+          .bind(2, std::string(c.ok ? "done" : "failed"))
+          .bind(3, c.termination)
+          .bind(4, c.error)
+          .bind(5, c.wall_s)
+          .bind(6, c.result_file)
+          .bind(7, c.checksum)
+          .bind(8, now)
+          .bind(9, bytes)
+          .bind(10, mtime);
       s.step();
       s.reset();
     }
@@ -287,7 +331,9 @@ void CampaignStore::mark_running_many(const std::vector<std::string>& ids) {
   if (ids.empty()) return;
   std::lock_guard lock(mutex_);
   transaction(db_->db, db_->path, [&] {
-    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'running', attempts = attempts + 1, updated = ?2 WHERE id = ?1");
+    Stmt s(
+        db_->db, db_->path,
+        "UPDATE cases SET status = 'running', attempts = attempts + 1, updated = ?2 WHERE id = ?1");
     const std::string now = now_iso();
     for (const std::string& id : ids) {
       s.bind(1, id).bind(2, now);
@@ -301,7 +347,8 @@ void CampaignStore::mark_pending_many(const std::vector<std::string>& ids) {
   if (ids.empty()) return;
   std::lock_guard lock(mutex_);
   transaction(db_->db, db_->path, [&] {
-    Stmt s(db_->db, db_->path, "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE id = ?1");
+    Stmt s(db_->db, db_->path,
+           "UPDATE cases SET status = 'pending', attempts = max(attempts - 1, 0) WHERE id = ?1");
     for (const std::string& id : ids) {
       s.bind(1, id);
       s.step();
@@ -316,9 +363,13 @@ std::int64_t CampaignStore::begin_run(int ranks, int jobs) {
   char host[256] = {};
   gethostname(host, sizeof host - 1);
   transaction(db_->db, db_->path, [&] {
-    Stmt s(db_->db, db_->path, "INSERT INTO runs (host, pid, ranks, jobs, started) VALUES (?1, ?2, ?3, ?4, ?5)");
-    s.bind(1, std::string(host)).bind(2, static_cast<std::int64_t>(getpid())).bind(3, static_cast<std::int64_t>(ranks))
-        .bind(4, static_cast<std::int64_t>(jobs)).bind(5, now_iso());
+    Stmt s(db_->db, db_->path,
+           "INSERT INTO runs (host, pid, ranks, jobs, started) VALUES (?1, ?2, ?3, ?4, ?5)");
+    s.bind(1, std::string(host))
+        .bind(2, static_cast<std::int64_t>(getpid()))
+        .bind(3, static_cast<std::int64_t>(ranks))
+        .bind(4, static_cast<std::int64_t>(jobs))
+        .bind(5, now_iso());
     s.step();
     id = sqlite3_last_insert_rowid(db_->db);
   });
@@ -337,7 +388,8 @@ void CampaignStore::end_run(std::int64_t run, const std::string& outcome) {
 StoreCounts CampaignStore::counts() const {
   std::lock_guard lock(mutex_);
   StoreCounts c;
-  Stmt q(db_->db, db_->path, "SELECT status, in_plan, count(*) FROM cases GROUP BY status, in_plan");
+  Stmt q(db_->db, db_->path,
+         "SELECT status, in_plan, count(*) FROM cases GROUP BY status, in_plan");
   while (q.step()) {
     const std::int64_t n = q.integer(2);
     if (q.integer(1) == 0) {
@@ -346,7 +398,10 @@ StoreCounts CampaignStore::counts() const {
     }
     c.total += n;
     const std::string s = q.text(0);
-    (s == "pending" ? c.pending : s == "running" ? c.running : s == "done" ? c.done : c.failed) += n;
+    (s == "pending"   ? c.pending
+     : s == "running" ? c.running
+     : s == "done"    ? c.done
+                      : c.failed) += n;
   }
   return c;
 }
@@ -355,8 +410,10 @@ std::vector<CaseRow> CampaignStore::cases(const std::string& status) const {
   std::lock_guard lock(mutex_);
   std::vector<CaseRow> rows;
   Stmt q(db_->db, db_->path,
-         "SELECT id, status, error, termination, result_file, checksum, phases, levels, weight, wall_s, "
-         "attempts, in_plan, updated, result_bytes FROM cases WHERE ?1 = '' OR status = ?1 ORDER BY id");
+         "SELECT id, status, error, termination, result_file, checksum, phases, levels, weight, "
+         "wall_s, "
+         "attempts, in_plan, updated, result_bytes FROM cases WHERE ?1 = '' OR status = ?1 ORDER "
+         "BY id");
   q.bind(1, status);
   while (q.step()) {
     CaseRow r;
@@ -382,7 +439,8 @@ std::vector<CaseRow> CampaignStore::cases(const std::string& status) const {
 std::vector<std::string> CampaignStore::pending_in_plan() const {
   std::lock_guard lock(mutex_);
   std::vector<std::string> ids;
-  Stmt q(db_->db, db_->path, "SELECT id FROM cases WHERE status = 'pending' AND in_plan = 1 ORDER BY id");
+  Stmt q(db_->db, db_->path,
+         "SELECT id FROM cases WHERE status = 'pending' AND in_plan = 1 ORDER BY id");
   while (q.step()) ids.push_back(q.text(0));
   return ids;
 }

@@ -32,7 +32,8 @@ struct CampaignPlan;
 
 struct CaseRow {
   std::string id, status, error, termination, result_file, checksum, phases, levels;
-  std::string updated;  // ISO 8601 UTC, seconds: when the row last changed (mark_running: the start)
+  std::string
+      updated;  // ISO 8601 UTC, seconds: when the row last changed (mark_running: the start)
   double weight = 0.0, wall_s = 0.0;
   int attempts = 0;
   std::int64_t result_bytes = -1;  // size of the result file when recorded (-1 unknown)
@@ -44,7 +45,7 @@ struct RecoverReport {
   std::int64_t retried_failed = 0;  // failed rows reset by --retry-failed
   // done/failed rows whose result file is missing, truncated or corrupted: (id, why)
   std::vector<std::pair<std::string, std::string>> requeued;
-  std::int64_t checksummed = 0;      // files read whole (ResumeCheck::checksum, or touched ones)
+  std::int64_t checksummed = 0;  // files read whole (ResumeCheck::checksum, or touched ones)
   // Intact files with a new modification time: (id, that time), recorded now.
   std::vector<std::pair<std::string, std::int64_t>> touched;
 };
@@ -69,9 +70,9 @@ struct StoreCounts {
 };
 
 struct SyncReport {
-  std::int64_t added = 0;      // ids new to the store (new or changed cases)
-  std::int64_t kept = 0;       // ids already in the store
-  std::int64_t retired = 0;    // ids in the store that the campaign no longer has
+  std::int64_t added = 0;    // ids new to the store (new or changed cases)
+  std::int64_t kept = 0;     // ids already in the store
+  std::int64_t retired = 0;  // ids in the store that the campaign no longer has
   bool config_changed = false;
 };
 
@@ -98,7 +99,8 @@ class CampaignStore {
   // After a crash or kill: running rows -> pending (their attempt not counted; the run adopts
   // the finished ones first); done or failed rows whose file is missing, truncated or changed
   // (ResumeCheck) -> pending, with the reason in `error`; with retry_failed, failed -> pending.
-  RecoverReport recover(const std::string& dir, bool retry_failed, ResumeCheck check = ResumeCheck::stat);
+  RecoverReport recover(const std::string& dir, bool retry_failed,
+                        ResumeCheck check = ResumeCheck::stat);
 
   void mark_finished(const std::string& id, bool ok, const std::string& termination,
                      const std::string& error, double wall_s, const std::string& result_file,

@@ -141,8 +141,9 @@ CsvTable read_numeric_csv(const std::string& path) {
   }
   // Every error names a line: the first of an empty file, else the last one read.
   if (!have_header)
-    throw InputError(where(path, std::max(line_no, 1)) +
-                     (line_no == 0 ? "empty file (no header)" : "no header (only comments and blank lines)"));
+    throw InputError(
+        where(path, std::max(line_no, 1)) +
+        (line_no == 0 ? "empty file (no header)" : "no header (only comments and blank lines)"));
   return table;
 }
 

@@ -53,30 +53,35 @@ std::string describe_holder(const std::string& text) {
     return text.substr(start, text.find('\n', start) - start);
   };
   if (text.empty()) return "a process that has not yet written its name";
-  return "host " + field("host") + ", PID " + field("pid") + ", since " + field("started") + ": " + field("command");
+  return "host " + field("host") + ", PID " + field("pid") + ", since " + field("started") + ": " +
+         field("command");
 }
 
 }  // namespace
 
-std::string FolderLock::lock_path(const std::string& dir) { return (fs::path(dir) / ".dicamp-lock").string(); }
+std::string FolderLock::lock_path(const std::string& dir) {
+  return (fs::path(dir) / ".dicamp-lock").string();
+}
 
 FolderLock::FolderLock(const std::string& dir, const std::string& command) {
   const std::string path = lock_path(dir);
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (fd_ < 0) throw RunError(path + ": cannot open the folder's lock file: " + std::strerror(errno));
+  if (fd_ < 0)
+    throw RunError(path + ": cannot open the folder's lock file: " + std::strerror(errno));
   if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     const std::string holder = read_all(fd_);
     ::close(fd_);
     fd_ = -1;
     if (err == EWOULDBLOCK)
-      throw FolderBusy(dir + ": the folder is in use by " + describe_holder(holder) +
-                       " (one run or post at a time; wait for it, or stop it: its results are kept)");
+      throw FolderBusy(
+          dir + ": the folder is in use by " + describe_holder(holder) +
+          " (one run or post at a time; wait for it, or stop it: its results are kept)");
     throw RunError(path + ": cannot lock the folder (" + std::strerror(err) +
                    "): the file system does not support flock (Lustre: mount with -o flock)");
   }
-  const std::string info = "host=" + host_name() + "\npid=" + std::to_string(::getpid()) + "\nstarted=" + now_utc() +
-                           "\ncommand=" + command + "\n";
+  const std::string info = "host=" + host_name() + "\npid=" + std::to_string(::getpid()) +
+                           "\nstarted=" + now_utc() + "\ncommand=" + command + "\n";
   // Best effort: the lock holds whether or not the description could be written.
   if (::ftruncate(fd_, 0) == 0) {
     const ssize_t n = ::pwrite(fd_, info.data(), info.size(), 0);

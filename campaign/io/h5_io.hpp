@@ -120,7 +120,8 @@ std::string h5_seal_problem(const std::string& path);
 
 enum class H5Open {
   trusted,  // the caller has verified the file (a store checksum) or it is the user's own input
-  sealed,   // check the seal first: RunError "<file>: damaged or unsealed: <why>" before HDF5 reads it
+  sealed,   // check the seal first: RunError "<file>: damaged or unsealed: <why>" before HDF5 reads
+            // it
 };
 
 class H5Reader {

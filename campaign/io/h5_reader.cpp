@@ -1,9 +1,7 @@
 // H5Reader (h5_io.hpp): datasets, attributes and groups of an HDF5 file (its seal checked first
 // with H5Open::sealed).
-#include "campaign/io/h5_io.hpp"
-
-#include <hdf5.h>
 #include <fcntl.h>
+#include <hdf5.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -15,6 +13,7 @@
 #include <utility>
 
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "campaign/io/h5_support.hpp"
 #include "core/error.hpp"
 
@@ -144,7 +143,8 @@ void H5Reader::read_doubles_slice(const std::string& path, std::size_t offset, s
   if (!space.ok()) fail(path_, p, "cannot read dataspace");
   if (H5Sget_simple_extent_ndims(space.get()) != 1) fail(path_, p, "is not a 1-D dataset", false);
   const std::size_t n = element_count(path_, p, space.get());
-  if (offset > n || count > n - offset) fail(path_, p, "slice beyond the end of the dataset", false);
+  if (offset > n || count > n - offset)
+    fail(path_, p, "slice beyond the end of the dataset", false);
   out.resize(count);
   if (count == 0) return;
   const hsize_t start = offset, len = count;

@@ -1,12 +1,11 @@
 // The seal of every file H5Writer writes: a 512-byte user block that records the FNV-1a 64 and
 // the length of the rest of the file, so a reader tells a whole file from a damaged one.
-#include "campaign/io/h5_io.hpp"
-
 #include <cstdio>
 #include <cstring>
 #include <exception>
 
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "campaign/io/h5_support.hpp"
 
 namespace dicamp::campaign {
@@ -45,16 +44,19 @@ std::string h5_seal_problem(const std::string& path) {
   } catch (const std::exception& e) {
     return e.what();
   }
-  if (block.size() < kSealBytes) return std::to_string(block.size()) + " bytes, shorter than its seal";
+  if (block.size() < kSealBytes)
+    return std::to_string(block.size()) + " bytes, shorter than its seal";
   unsigned long long h = 0, n = 0;
   const std::string head(block.data(), ::strnlen(block.data(), kSealBytes));
   char again[kSealBytes] = {};
   // Parsed, then printed again and compared: scanf alone accepts other whitespace and signs.
   if (std::sscanf(head.c_str(), "dicamp-seal 1 fnv1a64:%16llx bytes:%llu", &h, &n) != 2 ||
       std::snprintf(again, sizeof again, kSealFormat, h, n) <= 0 || head != again)
-    return "no dicamp seal in its first 512 bytes (not written by dicamp, written before seals, or damaged there)";
+    return "no dicamp seal in its first 512 bytes (not written by dicamp, written before seals, or "
+           "damaged there)";
   if (n != body)
-    return std::to_string(body) + " bytes after the seal, which records " + std::to_string(n) + " (truncated or extended)";
+    return std::to_string(body) + " bytes after the seal, which records " + std::to_string(n) +
+           " (truncated or extended)";
   if (hash != h) return "its bytes fail the seal's checksum (damaged)";
   for (std::size_t i = head.size(); i < kSealBytes; ++i)
     if (block[i] != '\0') return "bytes after the seal line in its user block (damaged)";

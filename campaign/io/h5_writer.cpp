@@ -1,8 +1,6 @@
 // H5Writer (h5_io.hpp): a case result file built in memory and written, sealed, in one go.
-#include "campaign/io/h5_io.hpp"
-
-#include <hdf5.h>
 #include <fcntl.h>
+#include <hdf5.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -14,6 +12,7 @@
 #include <utility>
 
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/io/h5_io.hpp"
 #include "campaign/io/h5_support.hpp"
 #include "core/error.hpp"
 
@@ -33,7 +32,8 @@ H5Writer::H5Writer(const std::string& path) : path_(path) {
   do {
     fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
   } while (fd_ < 0 && errno == EINTR);
-  if (fd_ < 0) fail(path_, "", std::string("cannot create HDF5 file: ") + std::strerror(errno), false);
+  if (fd_ < 0)
+    fail(path_, "", std::string("cannot create HDF5 file: ") + std::strerror(errno), false);
   Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   constexpr std::size_t kIncrement = 256 * 1024;  // memory grows in these steps
   if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), kIncrement, false) < 0) {
@@ -53,8 +53,10 @@ H5Writer::H5Writer(const std::string& path) : path_(path) {
 }
 
 H5Writer::H5Writer(H5Writer&& other) noexcept
-    : path_(std::move(other.path_)), file_(std::exchange(other.file_, -1)),
-      fd_(std::exchange(other.fd_, -1)), written_checksum_(std::move(other.written_checksum_)) {}
+    : path_(std::move(other.path_)),
+      file_(std::exchange(other.file_, -1)),
+      fd_(std::exchange(other.fd_, -1)),
+      written_checksum_(std::move(other.written_checksum_)) {}
 
 H5Writer::~H5Writer() {
   try {
@@ -84,7 +86,8 @@ void H5Writer::close() {
     const std::string msg = take_hdf5_message();
     H5Fclose(f);
     ::close(std::exchange(fd_, -1));
-    throw RunError(path_ + ": cannot close HDF5 file" + (msg.empty() ? "" : " (HDF5: " + msg + ")"));
+    throw RunError(path_ + ": cannot close HDF5 file" +
+                   (msg.empty() ? "" : " (HDF5: " + msg + ")"));
   }
   if (H5Fclose(f) < 0) {  // in memory: nothing left to flush, but report what HDF5 says
     ::close(std::exchange(fd_, -1));
@@ -228,7 +231,8 @@ void H5Writer::write_strings(const std::string& path, const std::vector<std::str
   // its default size (1 MiB) on every write unless told otherwise: ~1 ms of memset per string
   // dataset. Size it to the data instead.
   Id dxpl(H5Pcreate(H5P_DATASET_XFER), H5Pclose);
-  if (!dxpl.ok() || H5Pset_buffer(dxpl.get(), std::max<std::size_t>(4096, 32 * n), nullptr, nullptr) < 0)
+  if (!dxpl.ok() ||
+      H5Pset_buffer(dxpl.get(), std::max<std::size_t>(4096, 32 * n), nullptr, nullptr) < 0)
     fail(path_, p, "cannot create transfer property list");
   if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, dxpl.get(), ptrs.data()) < 0)
     fail(path_, p, "cannot write dataset");

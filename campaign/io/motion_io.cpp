@@ -6,8 +6,8 @@
 #include <sstream>
 #include <tuple>
 
-#include "campaign/io/csv_io.hpp"
 #include "campaign/config/physical_ranges.hpp"
+#include "campaign/io/csv_io.hpp"
 #include "core/error.hpp"
 #include "core/types.hpp"
 
@@ -79,8 +79,9 @@ RaoColumns find_rao_columns(const CsvTable& t) {
   c.s = find_with_unit(t, "speed", {{"kn", core::kKnot}, {"m_s", 1.0}}, false);
   for (int d = 0; d < 6; ++d) {
     const std::string dof = core::kDofNames[d];
-    c.amp[d] = d < 3 ? find_with_unit(t, dof + "_amp", {{"m_per_m", 1.0}}, true)
-                     : find_with_unit(t, dof + "_amp", {{"deg_per_m", kDeg}, {"rad_per_m", 1.0}}, true);
+    c.amp[d] =
+        d < 3 ? find_with_unit(t, dof + "_amp", {{"m_per_m", 1.0}}, true)
+              : find_with_unit(t, dof + "_amp", {{"deg_per_m", kDeg}, {"rad_per_m", 1.0}}, true);
     c.ph[d] = find_with_unit(t, dof + "_phase", {{"deg", kDeg}, {"rad", 1.0}}, true);
   }
   return c;
@@ -102,10 +103,12 @@ RaoGroups group_rao_rows(const CsvTable& t, const RaoColumns& c) {
     check_range(t, r, w, ranges::rao_omega_rad_s());
     if (heading < 0 || heading > core::kPi + 1e-12)
       fail_row(t, r, h.name, row[h.index], "must be in [0, 180] (port side follows by symmetry)");
-    if (s.index >= 0) check_range(t, r, s, in_column_unit(ranges::rao_speed_kn(), core::kKnot, s.to_si));
+    if (s.index >= 0)
+      check_range(t, r, s, in_column_unit(ranges::rao_speed_kn(), core::kKnot, s.to_si));
     for (int d = 0; d < 6; ++d) {
-      check_range(t, r, amp[d], d < 3 ? ranges::rao_translation_m_per_m()
-                                      : in_column_unit(ranges::rao_rotation_deg_per_m(), kDeg, amp[d].to_si));
+      check_range(t, r, amp[d],
+                  d < 3 ? ranges::rao_translation_m_per_m()
+                        : in_column_unit(ranges::rao_rotation_deg_per_m(), kDeg, amp[d].to_si));
       check_range(t, r, ph[d], in_column_unit(ranges::rao_phase_deg(), kDeg, ph[d].to_si));
     }
     auto& g = groups[{speed, heading}];

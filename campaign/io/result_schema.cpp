@@ -8,7 +8,8 @@ namespace dicamp::campaign::result_schema {
 
 std::string ResultCase::levels_text() const {
   std::string s;
-  for (std::size_t a = 0; a < levels.size(); ++a) s += (a ? "," : "") + levels[a].first + "=" + levels[a].second;
+  for (std::size_t a = 0; a < levels.size(); ++a)
+    s += (a ? "," : "") + levels[a].first + "=" + levels[a].second;
   return s;
 }
 
@@ -22,9 +23,15 @@ void write_parameters(H5Writer& h5, const std::vector<CaseParameter>& parameters
   h5.create_group(kCaseParameters.path);
   for (const CaseParameter& p : parameters) {
     switch (p.kind) {
-      case CaseParameter::integer: h5.set_attr(kCaseParameters.path, p.key, p.integer_value); break;
-      case CaseParameter::number: h5.set_attr(kCaseParameters.path, p.key, p.number_value); break;
-      case CaseParameter::text: h5.set_attr(kCaseParameters.path, p.key, std::string_view(p.text_value)); break;
+      case CaseParameter::integer:
+        h5.set_attr(kCaseParameters.path, p.key, p.integer_value);
+        break;
+      case CaseParameter::number:
+        h5.set_attr(kCaseParameters.path, p.key, p.number_value);
+        break;
+      case CaseParameter::text:
+        h5.set_attr(kCaseParameters.path, p.key, std::string_view(p.text_value));
+        break;
     }
   }
 }
@@ -55,8 +62,8 @@ void write_result_case(H5Writer& h5, const ResultCase& c) {
 
 ResultCase read_result_case(const H5Reader& h5) {
   if (!h5.exists(kCase.path))
-    throw RunError(h5.path() + ": no " + kCase.path + " group (a result of a dicamp before " + kCase.path +
-                   "): run the campaign again into a new folder");
+    throw RunError(h5.path() + ": no " + kCase.path + " group (a result of a dicamp before " +
+                   kCase.path + "): run the campaign again into a new folder");
   auto text = [&](const Attr& a) { return h5.attr_string(a.object, a.name); };
   auto number = [&](const Attr& a) { return h5.attr_double(a.object, a.name); };
   ResultCase c;
@@ -69,9 +76,11 @@ ResultCase read_result_case(const H5Reader& h5) {
   c.heading_deg = number(kCaseHeading);
   c.speed_kn = number(kCaseSpeed);
   if (h5.exists(kCaseAxis.path)) {
-    const std::vector<std::string> axes = h5.read_strings(kCaseAxis.path), levels = h5.read_strings(kCaseLevel.path);
+    const std::vector<std::string> axes = h5.read_strings(kCaseAxis.path),
+                                   levels = h5.read_strings(kCaseLevel.path);
     if (axes.size() != levels.size())
-      throw RunError(h5.path() + ": " + kCaseAxis.path + " and " + kCaseLevel.path + " differ in length");
+      throw RunError(h5.path() + ": " + kCaseAxis.path + " and " + kCaseLevel.path +
+                     " differ in length");
     for (std::size_t a = 0; a < axes.size(); ++a) c.levels.emplace_back(axes[a], levels[a]);
   }
   return c;

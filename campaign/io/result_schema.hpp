@@ -55,13 +55,15 @@ inline constexpr Attr kCaseId{kRoot, "case_id", ""};
 inline constexpr Attr kCampaign{kRoot, "campaign", ""};
 inline constexpr Attr kWaveSeed{kRoot, "wave_seed", "1"};
 inline constexpr Attr kWeight{kRoot, "weight", "1"};
-inline constexpr Attr kCyclesPerYear{kRoot, "cycles_per_year", "cycles/year"};        // weight x the campaign's
-inline constexpr Attr kCyclesDesignLife{kRoot, "cycles_design_life", "cycles"};       // weight x the campaign's
+inline constexpr Attr kCyclesPerYear{kRoot, "cycles_per_year",
+                                     "cycles/year"};  // weight x the campaign's
+inline constexpr Attr kCyclesDesignLife{kRoot, "cycles_design_life",
+                                        "cycles"};  // weight x the campaign's
 inline constexpr Attr kExposure{kRoot, "exposure_s_per_cycle", "s/cycle"};
-inline constexpr Attr kPhases{kRoot, "phases", ""};                // "launch_1+recovery_2"
+inline constexpr Attr kPhases{kRoot, "phases", ""};  // "launch_1+recovery_2"
 inline constexpr Attr kAircraft{kRoot, "aircraft", ""};
 inline constexpr Attr kShip{kRoot, "ship", ""};
-inline constexpr Attr kLevels{kRoot, "levels", ""};                // "axis=level,axis=level"
+inline constexpr Attr kLevels{kRoot, "levels", ""};                 // "axis=level,axis=level"
 inline constexpr Attr kContentDigest{kRoot, "content_digest", ""};  // "fnv1a64sum:<16 hex>"
 
 // ---- /inputs: the resolved input files ----------------------------------------------------------
@@ -97,7 +99,8 @@ inline constexpr Object kEventName{"/events/name", ""};
 inline constexpr Object kEventT{"/events/t", "s"};
 inline constexpr Object kEventDetail{"/events/detail", ""};
 
-// ---- /limits: the campaign's limits, per matched channel -----------------------------------------
+// ---- /limits: the campaign's limits, per matched channel
+// -----------------------------------------
 
 inline constexpr Object kLimits{"/limits", ""};
 inline constexpr Attr kLimitCount{"/limits", "count", "count"};
@@ -108,28 +111,37 @@ inline constexpr Object kLimitValueMin{"/limits/value_min", "channel"};
 inline constexpr Object kLimitValueMax{"/limits/value_max", "channel"};
 inline constexpr Object kLimitExceeded{"/limits/exceeded", "0/1"};
 
-// ---- /turning_points/<channel>: lossless turning points after the ramp-in, for rainflow -----------
+// ---- /turning_points/<channel>: lossless turning points after the ramp-in, for rainflow
+// -----------
 
 inline constexpr Object kTurningPoints{"/turning_points", ""};
 inline constexpr Attr kTpGate{"/turning_points", "gate", "channel"};
 inline constexpr Attr kTpSamples{"/turning_points", "samples", "count"};
 inline constexpr Attr kTpFromT{"/turning_points", "from_t_s", "s"};
-inline std::string turning_points(std::string_view channel) { return std::string(kTurningPoints.path) + "/" + std::string(channel); }
+inline std::string turning_points(std::string_view channel) {
+  return std::string(kTurningPoints.path) + "/" + std::string(channel);
+}
 // Attributes of /turning_points/<channel> (and of /timeseries/<channel>).
 inline constexpr const char* kUnitAttr = "unit";        // the channel's unit (text)
 inline constexpr const char* kDerivedAttr = "derived";  // derived channels: "a * x + b * y + c"
-inline constexpr const char* kGateAttr = "gate";        // derived channels: their gate (channel unit)
+inline constexpr const char* kGateAttr = "gate";  // derived channels: their gate (channel unit)
 
-// ---- /timeseries: the selected channels' records (or the windows around their peaks) -------------
+// ---- /timeseries: the selected channels' records (or the windows around their peaks)
+// -------------
 
 inline constexpr Object kTimeseries{"/timeseries", ""};
 inline constexpr Attr kPeakWindow{"/timeseries", "peak_window_s", "s"};
-inline std::string timeseries_window_attr(std::size_t w) { return "window_" + std::to_string(w); }  // text
+inline std::string timeseries_window_attr(std::size_t w) {
+  return "window_" + std::to_string(w);
+}  // text
 inline constexpr Object kTimeseriesTime{"/timeseries/time_s", "s"};
 inline constexpr Object kTimeseriesWindow{"/timeseries/window", "index"};  // which peak's window
-inline std::string timeseries(std::string_view channel) { return std::string(kTimeseries.path) + "/" + std::string(channel); }
+inline std::string timeseries(std::string_view channel) {
+  return std::string(kTimeseries.path) + "/" + std::string(channel);
+}
 
-// ---- /run: facts of the run that wrote it (differ between runs; not results) ----------------------
+// ---- /run: facts of the run that wrote it (differ between runs; not results)
+// ----------------------
 
 inline constexpr Object kRun{"/run", ""};
 inline constexpr Attr kWallS{"/run", "wall_s", "s"};
@@ -145,7 +157,7 @@ inline constexpr Attr kCampaignConfigHash{"/run", "campaign_config_hash", ""};
 inline constexpr Object kCase{"/case", ""};
 inline constexpr Attr kCaseIdentity{"/case", "id", ""};
 inline constexpr Attr kCaseWaveSeed{"/case", "wave_seed", "1"};
-inline constexpr Attr kCaseWeight{"/case", "weight", "1"};              // as planned by the run
+inline constexpr Attr kCaseWeight{"/case", "weight", "1"};  // as planned by the run
 inline constexpr Attr kCaseExposure{"/case", "exposure_s_per_cycle", "s/cycle"};
 inline constexpr Attr kCasePhases{"/case", "phases", ""};
 // The operating point: sea state name (or "Hs 2.50 m" for a case given hs_m, "-" without a
@@ -193,7 +205,7 @@ void write_result_case(H5Writer& h5, const ResultCase& c);
 ResultCase read_result_case(const H5Reader& h5);
 
 // The groups whose datasets the content digest covers (not attributes, not /case).
-inline constexpr const char* kDigestGroups[] = {kInputs.path, kSummary.path, kEvents.path,
-                                                kLimits.path, kTurningPoints.path, kTimeseries.path};
+inline constexpr const char* kDigestGroups[] = {
+    kInputs.path, kSummary.path, kEvents.path, kLimits.path, kTurningPoints.path, kTimeseries.path};
 
 }  // namespace dicamp::campaign::result_schema

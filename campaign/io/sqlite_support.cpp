@@ -40,13 +40,15 @@ std::string sqlite_reason(sqlite3* db, int os_errno) {
   return m;
 }
 
-[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what, int os_errno) {
+[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what,
+                       int os_errno) {
   throw RunError(path + ": " + what + " (SQLite: " + sqlite_reason(db, os_errno) + ")");
 }
 
 void exec(sqlite3* db, const std::string& path, const char* sql, const char* what) {
   errno = 0;
-  if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK) fail(db, path, what ? what : sql, errno);
+  if (sqlite3_exec(db, sql, nullptr, nullptr, nullptr) != SQLITE_OK)
+    fail(db, path, what ? what : sql, errno);
 }
 
 std::string file_uri(const std::string& path, const char* query) {

@@ -22,12 +22,14 @@ std::string now_iso();
 std::string sqlite_reason(sqlite3* db, int os_errno);
 
 // RunError "<path>: <what> (SQLite: <reason>)".
-[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what, int os_errno = 0);
+[[noreturn]] void fail(sqlite3* db, const std::string& path, const std::string& what,
+                       int os_errno = 0);
 
 class Stmt {
  public:
   Stmt(sqlite3* db, const std::string& path, const char* sql) : db_(db), path_(path) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) fail(db, path, std::string("prepare ") + sql);
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
+      fail(db, path, std::string("prepare ") + sql);
   }
   ~Stmt() { sqlite3_finalize(s_); }
   Stmt& bind(int i, const std::string& v) {

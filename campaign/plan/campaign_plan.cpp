@@ -21,7 +21,8 @@ CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options) 
   try {
     return plan_detail::Planner(path, options).run();
   } catch (const toml::parse_error& e) {
-    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " + std::string(e.description()));
+    throw InputError(path + ":" + std::to_string(e.source().begin.line) + ": " +
+                     std::string(e.description()));
   }
 }
 
@@ -33,9 +34,11 @@ Shard parse_shard(const std::string& spec) {
     return ec == std::errc() && p == t.data() + t.size() && !t.empty();
   };
   const std::string_view sv(spec);
-  if (slash == std::string::npos || !number(sv.substr(0, slash), s.index) || !number(sv.substr(slash + 1), s.count) ||
-      s.count < 1 || s.count > 100000 || s.index >= s.count)
-    throw InputError("--shard " + spec + ": expected I/N with 0 <= I < N <= 100000 (e.g. $SLURM_ARRAY_TASK_ID/8)");
+  if (slash == std::string::npos || !number(sv.substr(0, slash), s.index) ||
+      !number(sv.substr(slash + 1), s.count) || s.count < 1 || s.count > 100000 ||
+      s.index >= s.count)
+    throw InputError("--shard " + spec +
+                     ": expected I/N with 0 <= I < N <= 100000 (e.g. $SLURM_ARRAY_TASK_ID/8)");
   return s;
 }
 

@@ -11,35 +11,35 @@
 // whose weight is the sum of theirs.
 #pragma once
 
-#include "campaign/config/case_config.hpp"
-
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "campaign/config/case_config.hpp"
+
 namespace dicamp::campaign {
 
 struct PlannedCase {
-  std::string id;              // 16 lower-case hex digits
+  std::string id;  // 16 lower-case hex digits
   std::uint64_t wave_seed = 0;
-  double weight = 0.0;         // sum over its combinations of (product of p) x phase time share
+  double weight = 0.0;  // sum over its combinations of (product of p) x phase time share
   double exposure_s_per_cycle = 0.0;  // sum of (product of p) x phase time (s per on-deck cycle)
-  int combinations = 0;        // how many factor combinations resolved to this case
-  std::string phases;          // contributing phases, "launch_1+recovery_2"
-  std::vector<std::string> levels;  // per axis, the level of the first combination ("-": n/a)
+  int combinations = 0;               // how many factor combinations resolved to this case
+  std::string phases;                 // contributing phases, "launch_1+recovery_2"
+  std::vector<std::string> levels;    // per axis, the level of the first combination ("-": n/a)
   double duration_s = 0.0, ramp_s = 0.0;
-  std::string case_text;       // resolved case file (TOML), relative paths against the campaign
-  int aircraft_text = -1;      // index into CampaignPlan::resolved_files; -1: the base file
+  std::string case_text;   // resolved case file (TOML), relative paths against the campaign
+  int aircraft_text = -1;  // index into CampaignPlan::resolved_files; -1: the base file
   int ship_text = -1;
 };
 
 struct PlannedPhase {
   std::string name;
   double time_s = 0.0;
-  double share = 0.0;       // time_s / sum of phase times
-  double p_sum = 0.0;       // sum over this phase's combinations of the product of p (1)
+  double share = 0.0;  // time_s / sum of phase times
+  double p_sum = 0.0;  // sum over this phase's combinations of the product of p (1)
   std::size_t combinations = 0;
 };
 
@@ -47,12 +47,12 @@ struct PlannedAxis {
   std::string name;
   std::vector<std::string> levels;
   std::vector<double> p;
-  std::string when;         // "" or a description of the condition
-  std::size_t active = 0;   // combinations in which the axis applies
+  std::string when;        // "" or a description of the condition
+  std::size_t active = 0;  // combinations in which the axis applies
 };
 
 struct Limit {
-  std::string channels;     // glob patterns
+  std::string channels;  // glob patterns
   double min = -1e300, max = 1e300;
 };
 
@@ -71,14 +71,14 @@ struct DerivedChannel {
 };
 
 struct CampaignPlan {
-  std::string path;         // the campaign file
+  std::string path;  // the campaign file
   std::string name;
   std::string config_text;  // the file's bytes
   std::string config_hash;  // fnv1a64:... of config_text
   std::uint64_t seed = 0;
   double cycles_per_year = 480.0;
   double design_life_cycles = 12000.0;
-  std::string fatigue_channels;     // turning points stored for these (globs)
+  std::string fatigue_channels;  // turning points stored for these (globs)
   double fatigue_gate = 0.0;
   std::string timeseries_channels;  // time series stored for these ("" none)
   // With peak_window_s > 0 only the windows of that length around the peaks of peak_channels
@@ -90,9 +90,9 @@ struct CampaignPlan {
   std::vector<PlannedPhase> phases;
   std::vector<PlannedAxis> axes;
   std::size_t combinations = 0;
-  std::vector<PlannedCase> cases;   // distinct cases, sorted by id
+  std::vector<PlannedCase> cases;           // distinct cases, sorted by id
   std::vector<std::string> resolved_files;  // resolved aircraft/ship TOML texts (overridden only)
-  std::string case_virtual_path;    // path given to the resolved case text (campaign's directory)
+  std::string case_virtual_path;  // path given to the resolved case text (campaign's directory)
   // The names the resolved texts go by in errors: "<template's file> (resolved by <campaign>)",
   // so that their relative paths (a ship's rao_file) start from the template file's folder.
   std::string aircraft_virtual_path, ship_virtual_path;

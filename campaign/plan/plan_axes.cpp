@@ -1,11 +1,10 @@
 // Reading a campaign file's [[axis]] tables: levels given as `values` (with `p` or `fold`) or as
 // [[axis.levels]] tables, their probabilities, and `when` conditions on the phase and on
 // earlier axes.
-#include "campaign/plan/planner.hpp"
-
 #include <algorithm>
 #include <cmath>
 
+#include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign::plan_detail {
@@ -13,14 +12,16 @@ namespace dicamp::campaign::plan_detail {
 void Planner::read_axes(const TomlTableReader& root) {
   const auto arr = root.table_array("axis");
   const toml::array* raw = raw_["axis"].as_array();
-  for (std::size_t i = 0; i < arr.size(); ++i) axes_.push_back(read_axis(arr[i], *raw->get(i)->as_table()));
+  for (std::size_t i = 0; i < arr.size(); ++i)
+    axes_.push_back(read_axis(arr[i], *raw->get(i)->as_table()));
 }
 
 Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
   Axis ax;
   ax.line = t.line();
   ax.name = t.required_string("name");
-  if (ax.name == "phase") t.fail("name", "\"phase\" is reserved (conditions on the phase use when.phase)");
+  if (ax.name == "phase")
+    t.fail("name", "\"phase\" is reserved (conditions on the phase use when.phase)");
   for (const auto& other : axes_)
     if (other.name == ax.name) t.fail("name", "duplicate axis name");
   const std::string key = t.optional_string("key", "");
@@ -30,7 +31,8 @@ Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
   if (!fold.empty() && fold != "port_starboard")
     t.fail("fold", "unknown value (valid values are port_starboard)");
   if (has_values == !level_tables.empty())
-    t.fail(has_values ? "levels" : "values", "give either values (with p or fold) or [[axis.levels]]");
+    t.fail(has_values ? "levels" : "values",
+           "give either values (with p or fold) or [[axis.levels]]");
   if (has_values)
     read_value_levels(t, rt, key, fold, ax);
   else
@@ -39,7 +41,8 @@ Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
   for (const auto& lv : ax.levels) sum += lv.p;
   if (std::abs(sum - 1.0) > 1e-9) {
     const std::string last = has_values ? t.dotted("p") : level_tables.back().dotted("p");
-    const int line = has_values ? (fold.empty() ? t.line_of("p") : t.line_of("values")) : level_tables.back().line_of("p");
+    const int line = has_values ? (fold.empty() ? t.line_of("p") : t.line_of("values"))
+                                : level_tables.back().line_of("p");
     throw InputError(path_ + ":" + std::to_string(line) + ": " + last + ": probabilities of axis " +
                      ax.name + " sum to " + fmt_number(sum) + ", must sum to 1 (within 1e-9)");
   }
@@ -50,8 +53,8 @@ Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
 }
 
 // `values = [...]` with `p = [...]` or `fold`: one level per value, each setting the axis key.
-void Planner::read_value_levels(const TomlTableReader& t, const toml::table& rt, const std::string& key,
-                                const std::string& fold, Axis& ax) {
+void Planner::read_value_levels(const TomlTableReader& t, const toml::table& rt,
+                                const std::string& key, const std::string& fold, Axis& ax) {
   if (key.empty()) t.fail("key", "missing required key (values set this key)");
   const toml::array* vals = rt["values"].as_array();
   if (!vals || vals->empty()) t.fail("values", "must be a non-empty array");
@@ -65,9 +68,11 @@ void Planner::read_value_levels(const TomlTableReader& t, const toml::table& rt,
   for (std::size_t k = 0; k < vals->size(); ++k) {
     const toml::node& v = *vals->get(k);
     Level lv;
-    lv.name = v.is_string() ? v.value<std::string>().value_or("") : fmt_number(v.value<double>().value_or(0.0));
+    lv.name = v.is_string() ? v.value<std::string>().value_or("")
+                            : fmt_number(v.value<double>().value_or(0.0));
     lv.p = p[k];
-    lv.overrides.push_back(make_override(path_, key, t.dotted("values") + "[" + std::to_string(k) + "]",
+    lv.overrides.push_back(make_override(path_, key,
+                                         t.dotted("values") + "[" + std::to_string(k) + "]",
                                          line_of(v, t.line()), &v, false));
     ax.levels.push_back(std::move(lv));
   }
@@ -84,15 +89,18 @@ std::vector<double> Planner::fold_probabilities(const TomlTableReader& t, const 
     if (!(step > 0) || std::abs(v - static_cast<double>(k) * step) > 1e-9 ||
         std::abs(n360 - std::round(n360)) > 1e-9 ||
         std::abs(vals.get(vals.size() - 1)->value<double>().value_or(0.0) - 180.0) > 1e-9)
-      fail_at(path_, {line_of(*vals.get(k), t.line()), t.dotted("values") + "[" + std::to_string(k) + "]"},
-              "fold = \"port_starboard\" needs values 0, step, 2 step, ..., 180 with 360/step whole");
+      fail_at(
+          path_,
+          {line_of(*vals.get(k), t.line()), t.dotted("values") + "[" + std::to_string(k) + "]"},
+          "fold = \"port_starboard\" needs values 0, step, 2 step, ..., 180 with 360/step whole");
     p.push_back((k == 0 || k + 1 == vals.size() ? 1.0 : 2.0) / std::round(n360));
   }
   return p;
 }
 
 // [[axis.levels]]: each level a table with its name, p, and `value` (the axis key) or set/scale.
-void Planner::read_table_levels(const TomlTableReader& t, const toml::table& rt, const std::string& key,
+void Planner::read_table_levels(const TomlTableReader& t, const toml::table& rt,
+                                const std::string& key,
                                 const std::vector<TomlTableReader>& level_tables, Axis& ax) {
   if (t.has("p")) t.fail("p", "belongs to each level (levels[i].p) when levels are tables");
   const toml::array* rl = rt["levels"].as_array();
@@ -108,7 +116,8 @@ void Planner::read_table_levels(const TomlTableReader& t, const toml::table& rt,
     const toml::table* lt = rl->get(k)->as_table();
     if (l.has("value")) {
       if (key.empty()) l.fail("value", "needs the axis key (axis." + ax.name + ".key)");
-      lv.overrides.push_back(make_override(path_, key, l.dotted("value"), l.line_of("value"), lt->get("value"), false));
+      lv.overrides.push_back(make_override(path_, key, l.dotted("value"), l.line_of("value"),
+                                           lt->get("value"), false));
     }
     for (auto& o : read_overrides(lt, l.prefix(), l.line())) lv.overrides.push_back(std::move(o));
     ax.levels.push_back(std::move(lv));
@@ -126,7 +135,8 @@ void Planner::read_when(const TomlTableReader& t, const toml::table& rt, Axis& a
     Condition cond = read_condition(ref, node, o, names);
     if (!ax.when_text.empty()) ax.when_text += " and ";
     ax.when_text += ref + " in {";
-    for (std::size_t q = 0; q < cond.levels.size(); ++q) ax.when_text += (q ? "," : "") + names[static_cast<std::size_t>(cond.levels[q])];
+    for (std::size_t q = 0; q < cond.levels.size(); ++q)
+      ax.when_text += (q ? "," : "") + names[static_cast<std::size_t>(cond.levels[q])];
     ax.when_text += "}";
     ax.when.push_back(std::move(cond));
   }
@@ -140,11 +150,13 @@ Condition Planner::read_condition(const std::string& ref, const toml::node& node
     cond.axis = -1;
     for (const auto& ph : phases_) names.push_back(ph.name);
   } else {
-    auto it = std::find_if(axes_.begin(), axes_.end(), [&](const Axis& a) { return a.name == ref; });
+    auto it =
+        std::find_if(axes_.begin(), axes_.end(), [&](const Axis& a) { return a.name == ref; });
     if (it == axes_.end()) {
       std::string valid = "phase";
       for (const auto& a : axes_) valid += ", " + a.name;
-      fail_at(path_, o, "unknown axis (a condition refers to the phase or an earlier axis: " + valid + ")");
+      fail_at(path_, o,
+              "unknown axis (a condition refers to the phase or an earlier axis: " + valid + ")");
     }
     cond.axis = static_cast<int>(it - axes_.begin());
     for (const auto& lv : it->levels) names.push_back(lv.name);

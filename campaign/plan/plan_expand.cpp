@@ -1,11 +1,10 @@
 // Expanding a campaign's phases and axes into its combinations, and each combination into a
 // resolved case: same parameters, same id, one case whose weight sums theirs.
-#include "campaign/plan/planner.hpp"
-
 #include <algorithm>
 #include <filesystem>
 
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 #include "core/simulation.hpp"
 
@@ -69,9 +68,9 @@ Combination Planner::combine(const std::vector<int>& chosen, std::size_t phase) 
     for (const Override& o : list) {
       k.applied.push_back(&o);
       if (auto it = k.origins.find(o.target); it != k.origins.end())
-        fail_at(path_, o.origin, "contradicts " + it->second.display + " (line " +
-                                     std::to_string(it->second.line) + "): both set " + o.target +
-                                     " in one case; make their conditions exclusive");
+        fail_at(path_, o.origin,
+                "contradicts " + it->second.display + " (line " + std::to_string(it->second.line) +
+                    "): both set " + o.target + " in one case; make their conditions exclusive");
       k.origins[o.target] = o.origin;
       if (o.file == 1 && !k.air) k.air = base_aircraft_;
       if (o.file == 2 && !k.ship) k.ship = base_ship_;
@@ -92,20 +91,22 @@ std::uint64_t Planner::case_id(Combination& k, const std::string& air_text,
   c.insert_or_assign("aircraft", k.air ? bytes_checksum(air_text) : base_aircraft_hash_);
   c.insert_or_assign("ship", k.ship ? bytes_checksum(ship_text) : base_ship_hash_);
   c.erase("name");
-  return fnv1a64("seed=" + std::to_string(plan_.seed) + "\nmodel_revision=" +
-                     std::to_string(core::kModelRevision) + "\n",
+  return fnv1a64("seed=" + std::to_string(plan_.seed) +
+                     "\nmodel_revision=" + std::to_string(core::kModelRevision) + "\n",
                  fnv1a64(serialize(k.cas)));
 }
 
 // Adds a combination to the case of the same id if there is one already.
-bool Planner::merge_into_known(const std::string& id_hex, double weight, const std::string& phase_name) {
+bool Planner::merge_into_known(const std::string& id_hex, double weight,
+                               const std::string& phase_name) {
   auto it = by_id_.find(id_hex);
   if (it == by_id_.end()) return false;
   PlannedCase& pc = plan_.cases[it->second];
   pc.weight += weight;
   pc.exposure_s_per_cycle += weight;
   pc.combinations++;
-  if (("+" + pc.phases + "+").find("+" + phase_name + "+") == std::string::npos) pc.phases += "+" + phase_name;
+  if (("+" + pc.phases + "+").find("+" + phase_name + "+") == std::string::npos)
+    pc.phases += "+" + phase_name;
   return true;
 }
 
@@ -140,7 +141,8 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   pc.combinations = 1;
   pc.phases = ph.name;
   for (std::size_t a = 0; a < axes_.size(); ++a)
-    pc.levels.push_back(chosen[a] < 0 ? "-" : axes_[a].levels[static_cast<std::size_t>(chosen[a])].name);
+    pc.levels.push_back(chosen[a] < 0 ? "-"
+                                      : axes_[a].levels[static_cast<std::size_t>(chosen[a])].name);
   pc.duration_s = c["duration_s"].value<double>().value_or(0.0);
   pc.ramp_s = c["ramp_s"].value<double>().value_or(20.0);
   pc.case_text = serialize(k.cas);
@@ -157,9 +159,9 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
 }
 
 // Validate a covering set: the first case of every phase and of every level.
-void Planner::validate_covering(const PlannedCase& pc, const Combination& k, const std::vector<int>& chosen,
-                                std::size_t phase, const std::string& air_text,
-                                const std::string& ship_text) {
+void Planner::validate_covering(const PlannedCase& pc, const Combination& k,
+                                const std::vector<int>& chosen, std::size_t phase,
+                                const std::string& air_text, const std::string& ship_text) {
   bool fresh = !phase_validated_[phase];
   for (std::size_t a = 0; a < axes_.size(); ++a)
     if (chosen[a] >= 0 && !level_validated_[a][static_cast<std::size_t>(chosen[a])]) fresh = true;
@@ -203,13 +205,16 @@ void Planner::check_combination_count() const {
   std::size_t n = 0;
   for (std::size_t ph = 0; ph < phases_.size(); ++ph)
     if (!count(0, chosen, ph, n))
-      throw InputError(path_ + ":" + std::to_string(axes_.empty() ? 1 : axes_.back().line) + ": axis[" +
-                       std::to_string(axes_.size() - 1) + "]: the phases and axes multiply to more than " +
+      throw InputError(path_ + ":" + std::to_string(axes_.empty() ? 1 : axes_.back().line) +
+                       ": axis[" + std::to_string(axes_.size() - 1) +
+                       "]: the phases and axes multiply to more than " +
                        std::to_string(kMaxCombinations) + " combinations (split the campaign)");
 }
 
 CampaignPlan Planner::run() {
-  plan_.path = std::filesystem::absolute(path_).lexically_normal().string();  // the store records it; post re-plans from it
+  plan_.path = std::filesystem::absolute(path_)
+                   .lexically_normal()
+                   .string();  // the store records it; post re-plans from it
   plan_.config_text = read_input_file(path_);
   plan_.config_hash = bytes_checksum(plan_.config_text);
   const fs::path p(path_);

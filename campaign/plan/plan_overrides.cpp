@@ -45,15 +45,18 @@ int line_of(const toml::node& n, int fallback) {
 }
 
 [[noreturn]] void fail_at(const std::string& file, const Origin& o, std::string_view what) {
-  throw InputError(file + ":" + std::to_string(o.line) + ": " + o.display + ": " + std::string(what));
+  throw InputError(file + ":" + std::to_string(o.line) + ": " + o.display + ": " +
+                   std::string(what));
 }
 
-std::vector<PathPart> parse_path(const std::string& file, const Origin& o, std::string_view dotted) {
+std::vector<PathPart> parse_path(const std::string& file, const Origin& o,
+                                 std::string_view dotted) {
   std::vector<PathPart> parts;
   std::size_t start = 0;
   while (start <= dotted.size()) {
     const std::size_t dot = dotted.find('.', start);
-    std::string_view part = dotted.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start);
+    std::string_view part =
+        dotted.substr(start, dot == std::string_view::npos ? std::string_view::npos : dot - start);
     PathPart p;
     if (const auto br = part.find('['); br != std::string_view::npos) {
       if (part.back() != ']') fail_at(file, o, "bad key path (expected name[index])");
@@ -77,11 +80,13 @@ std::vector<PathPart> parse_path(const std::string& file, const Origin& o, std::
 void flatten(const toml::table& t, const std::string& prefix, const std::string& display_prefix,
              std::vector<std::tuple<std::string, std::string, const toml::node*>>& out) {
   for (const auto& [k, node] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     const bool bare = std::all_of(k.str().begin(), k.str().end(), [](char c) {
       return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
     });
-    const std::string shown = display_prefix + "." + (bare ? std::string(k.str()) : toml_string_literal(k.str()));
+    const std::string shown =
+        display_prefix + "." + (bare ? std::string(k.str()) : toml_string_literal(k.str()));
     if (const auto* sub = node.as_table())
       flatten(*sub, key, shown, out);
     else
@@ -102,14 +107,17 @@ Override make_override(const std::string& file, std::string target, std::string 
     o.file = 2;
     rest.remove_prefix(kShipPrefix.size());
   } else {
-    static constexpr std::array<std::string_view, 5> kTables{"case", "operation", "motion", "solver", "output"};
+    static constexpr std::array<std::string_view, 5> kTables{"case", "operation", "motion",
+                                                             "solver", "output"};
     (void)kTables;  // further case-file tables (rotor, securing, aero) are accepted generically
     if (rest.starts_with("case.seed") || rest == "case.aircraft" || rest == "case.ship")
-      fail_at(file, o.origin, "cannot be set by a level (the campaign derives case seeds, and "
-                              "aircraft/ship parameters are set through aircraft_file./ship_file.)");
+      fail_at(file, o.origin,
+              "cannot be set by a level (the campaign derives case seeds, and "
+              "aircraft/ship parameters are set through aircraft_file./ship_file.)");
     // The planner edits [case] itself (name, seed, files): its keys can be set, not the table.
     if (rest == "case")
-      fail_at(file, o.origin, "cannot replace the [case] table (set its keys: case.duration_s, ...)");
+      fail_at(file, o.origin,
+              "cannot replace the [case] table (set its keys: case.duration_s, ...)");
   }
   o.parts = parse_path(file, o.origin, rest);
   o.target = std::move(target);
@@ -132,9 +140,15 @@ void apply_override(const std::string& file, toml::table& root, const Override& 
     const bool last = i + 1 == o.parts.size();
     if (p.index >= 0) {
       toml::array* a = t->get(p.key) ? t->get(p.key)->as_array() : nullptr;
-      if (!a) fail("'" + p.key + "' is not an array of tables in the " + std::string(o.file == 1 ? "aircraft" : o.file == 2 ? "ship" : "case") + " file");
+      if (!a)
+        fail("'" + p.key + "' is not an array of tables in the " +
+             std::string(o.file == 1   ? "aircraft"
+                         : o.file == 2 ? "ship"
+                                       : "case") +
+             " file");
       if (static_cast<std::size_t>(p.index) >= a->size())
-        fail("index " + std::to_string(p.index) + " out of range ('" + p.key + "' has " + std::to_string(a->size()) + " entries)");
+        fail("index " + std::to_string(p.index) + " out of range ('" + p.key + "' has " +
+             std::to_string(a->size()) + " entries)");
       toml::node* e = a->get(static_cast<std::size_t>(p.index));
       if (last) {
         if (o.scale) fail("cannot scale a table");
@@ -149,7 +163,8 @@ void apply_override(const std::string& file, toml::table& root, const Override& 
       if (o.scale) {
         toml::node* n = t->get(p.key);
         if (!n) fail("cannot scale '" + o.target + "': not set in the template or file");
-        if (!(n->is_integer() || n->is_floating_point())) fail("cannot scale '" + o.target + "': not a number");
+        if (!(n->is_integer() || n->is_floating_point()))
+          fail("cannot scale '" + o.target + "': not a number");
         t->insert_or_assign(p.key, n->value<double>().value_or(0.0) * o.factor);
       } else {
         o.value->visit([&](auto&& v) { t->insert_or_assign(p.key, v); });
@@ -175,7 +190,9 @@ bool template_sets(const toml::table* tmpl, const Override& o) {
     n = t ? t->get(p.key) : nullptr;
     if (n && p.index >= 0) {
       const toml::array* a = n->as_array();
-      n = a && static_cast<std::size_t>(p.index) < a->size() ? a->get(static_cast<std::size_t>(p.index)) : nullptr;
+      n = a && static_cast<std::size_t>(p.index) < a->size()
+              ? a->get(static_cast<std::size_t>(p.index))
+              : nullptr;
     }
     if (!n) return false;
   }

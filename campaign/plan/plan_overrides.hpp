@@ -39,7 +39,7 @@ struct PathPart {
 };
 
 struct Override {
-  std::string target;  // "case.duration_s", "aircraft_file.station[0].oleo.gas_volume_m3"
+  std::string target;           // "case.duration_s", "aircraft_file.station[0].oleo.gas_volume_m3"
   std::vector<PathPart> parts;  // target without the file prefix
   int file = 0;                 // 0 case, 1 aircraft, 2 ship
   bool scale = false;

@@ -1,11 +1,10 @@
 // Reading a campaign file's [campaign] header, its [template] with the aircraft and ship files
 // it names, and its phases (the axes: plan_axes.cpp).
-#include "campaign/plan/planner.hpp"
-
 #include <filesystem>
 
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -20,11 +19,13 @@ std::vector<Override> Planner::read_overrides(const toml::table* t, const std::s
     const toml::node* n = t->get(what);
     if (!n) continue;
     const toml::table* tab = n->as_table();
-    if (!tab) fail_at(path_, {line_of(*n, line), display + "." + what}, "must be a table of dotted keys");
+    if (!tab)
+      fail_at(path_, {line_of(*n, line), display + "." + what}, "must be a table of dotted keys");
     std::vector<std::tuple<std::string, std::string, const toml::node*>> flat;
     flatten(*tab, "", display + "." + what, flat);
     for (auto& [key, shown, node] : flat)
-      out.push_back(make_override(path_, key, shown, line_of(*node, line), node, std::string_view(what) == "scale"));
+      out.push_back(make_override(path_, key, shown, line_of(*node, line), node,
+                                  std::string_view(what) == "scale"));
   }
   return out;
 }
@@ -34,14 +35,16 @@ void Planner::read_header(const TomlTableReader& root) {
   plan_.name = c.required_name("name");  // cases are "<name>/<id>": no '/', at most 64 characters
   plan_.seed = static_cast<std::uint64_t>(c.optional_int64("seed", 1, Rule::non_negative()));
   plan_.cycles_per_year = c.optional_double("cycles_per_year", 480.0, ranges::cycles_per_year());
-  plan_.design_life_cycles = c.optional_double("design_life_cycles", 12000.0, ranges::design_life_cycles());
+  plan_.design_life_cycles =
+      c.optional_double("design_life_cycles", 12000.0, ranges::design_life_cycles());
   plan_.fatigue_channels = c.optional_string("fatigue_channels", "");
   plan_.fatigue_gate = c.optional_double("fatigue_gate", 0.0, ranges::channel_magnitude());
   plan_.timeseries_channels = c.optional_string("timeseries_channels", "");
   plan_.peak_window_s = c.optional_double("peak_window_s", 0.0, ranges::duration_or_zero_s());
   plan_.peak_channels = c.optional_string("peak_channels", "");
   if (plan_.peak_window_s > 0 && plan_.peak_channels.empty())
-    c.fail("peak_channels", "missing: peak_window_s needs the channels whose peaks the windows frame");
+    c.fail("peak_channels",
+           "missing: peak_window_s needs the channels whose peaks the windows frame");
   if (plan_.peak_window_s > 0 && plan_.timeseries_channels.empty())
     c.fail("peak_window_s", "needs timeseries_channels (the channels stored in the windows)");
   read_limits(c);
@@ -53,7 +56,8 @@ void Planner::read_limits(const TomlTableReader& c) {
   for (const TomlTableReader& l : c.table_array("limit")) {
     Limit lim;
     lim.channels = l.required_string("channels");
-    if (!l.has("min") && !l.has("max")) l.fail("max", "missing required key (a limit needs min or max)");
+    if (!l.has("min") && !l.has("max"))
+      l.fail("max", "missing required key (a limit needs min or max)");
     lim.min = l.optional_double("min", lim.min, ranges::channel_value());
     lim.max = l.optional_double("max", lim.max, ranges::channel_value());
     if (lim.min > lim.max) l.fail("min", "must not exceed max");
@@ -73,7 +77,8 @@ void Planner::read_derived(const TomlTableReader& c) {
     dc.offset = d.optional_double("offset", 0.0, ranges::channel_value());
     dc.gate = d.optional_double("gate", 0.0, ranges::channel_magnitude());
     const TomlTableReader terms = d.required_table("terms");
-    for (const std::string& k : terms.keys()) dc.terms.emplace_back(k, terms.required_double(k, ranges::channel_value()));
+    for (const std::string& k : terms.keys())
+      dc.terms.emplace_back(k, terms.required_double(k, ranges::channel_value()));
     if (dc.terms.empty()) d.fail("terms", "needs at least one \"channel\" = factor");
     dc.where = d.file() + ":" + std::to_string(d.line_of("terms")) + ": " + d.dotted("terms");
     plan_.derived.push_back(std::move(dc));
@@ -81,15 +86,19 @@ void Planner::read_derived(const TomlTableReader& c) {
 }
 
 void Planner::read_template(const TomlTableReader& root) {
-  if (!root.has("template")) root.fail("template", "missing required key (the case template: [template.case], [template.motion], ...)");
+  if (!root.has("template"))
+    root.fail("template",
+              "missing required key (the case template: [template.case], [template.motion], ...)");
   const toml::node* t = raw_.get("template");
   template_ = t->as_table();
   template_line_ = line_of(*t, 1);
-  if (!template_) fail_at(path_, {template_line_, "template"}, "must be a table (a case file's tables)");
+  if (!template_)
+    fail_at(path_, {template_line_, "template"}, "must be a table (a case file's tables)");
   const toml::table* cs = (*template_)["case"].as_table();
   if (!cs) fail_at(path_, {template_line_, "template.case"}, "missing required table");
   if (cs->get("seed"))
-    fail_at(path_, template_origin("case.seed"), "not allowed: case seeds are derived from [campaign] seed and the case id");
+    fail_at(path_, template_origin("case.seed"),
+            "not allowed: case seeds are derived from [campaign] seed and the case id");
   load_base_file("aircraft", base_aircraft_, aircraft_file_, base_aircraft_hash_);
   load_base_file("ship", base_ship_, ship_file_, base_ship_hash_);
   const std::string by = " (resolved by " + fs::path(path_).filename().string() + ")";
@@ -99,7 +108,8 @@ void Planner::read_template(const TomlTableReader& root) {
 
 // The base aircraft or ship file that [template.case] `key` names (relative to the campaign
 // file), parsed, with the checksum of its canonical text.
-void Planner::load_base_file(const char* key, toml::table& out, std::string& file, std::string& hash) {
+void Planner::load_base_file(const char* key, toml::table& out, std::string& file,
+                             std::string& hash) {
   const toml::table* cs = (*template_)["case"].as_table();
   const fs::path dir = fs::path(path_).parent_path();
   const toml::node* n = cs->get(key);
@@ -128,7 +138,8 @@ Origin Planner::template_origin(const std::string& key) const {
   std::size_t start = 0;
   while (n && start <= key.size()) {
     const std::size_t dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     const toml::table* t = n->as_table();
     const toml::node* next = t ? t->get(part) : nullptr;
     if (!next) break;

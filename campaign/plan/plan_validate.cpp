@@ -1,10 +1,9 @@
 // Checking a covering set of planned cases through the case reader, with its messages mapped
 // back to the campaign file's line and key (a level, a phase or the template).
-#include "campaign/plan/planner.hpp"
-
 #include <cctype>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign::plan_detail {
@@ -69,7 +68,8 @@ void Planner::validate_case(const std::string& case_text, const std::string& air
                             const std::string& ship_text,
                             const std::map<std::string, Origin>& origins) {
   ResolvedFiles resolved;
-  if (!air_text.empty()) resolved.aircraft = &air_text, resolved.aircraft_path = plan_.aircraft_virtual_path;
+  if (!air_text.empty())
+    resolved.aircraft = &air_text, resolved.aircraft_path = plan_.aircraft_virtual_path;
   if (!ship_text.empty()) resolved.ship = &ship_text, resolved.ship_path = plan_.ship_virtual_path;
   try {
     const TomlDocument doc = TomlDocument::parse_string(case_text, plan_.case_virtual_path);
@@ -79,7 +79,8 @@ void Planner::validate_case(const std::string& case_text, const std::string& air
     if (!plan_.derived.empty() && !derived_checked_) check_derived_channels(spec);
   } catch (const InputError& e) {
     std::string m = map_error(e.what(), plan_.case_virtual_path, "", origins);
-    if (resolved.aircraft) m = map_error(m, resolved.aircraft_path, std::string(kAircraftPrefix), origins);
+    if (resolved.aircraft)
+      m = map_error(m, resolved.aircraft_path, std::string(kAircraftPrefix), origins);
     if (resolved.ship) m = map_error(m, resolved.ship_path, std::string(kShipPrefix), origins);
     throw InputError(m);
   }
@@ -92,10 +93,12 @@ void Planner::check_derived_channels(const CaseSpec& spec) {
   const auto& reg = pc.simulation->channels();
   for (const auto& d : plan_.derived) {
     if (reg.find(d.name) >= 0)
-      throw InputError(d.where + ": derived channel '" + d.name + "' has the name of a model channel");
+      throw InputError(d.where + ": derived channel '" + d.name +
+                       "' has the name of a model channel");
     for (const auto& [ch, f] : d.terms)
       if (reg.find(ch) < 0)
-        throw InputError(d.where + ".\"" + ch + "\": unknown channel (`dicamp simulate CASE --list-channels` lists them)");
+        throw InputError(d.where + ".\"" + ch +
+                         "\": unknown channel (`dicamp simulate CASE --list-channels` lists them)");
   }
   derived_checked_ = true;
 }

@@ -92,18 +92,20 @@ class Planner {
   bool count(std::size_t axis, std::vector<int>& chosen, std::size_t phase, std::size_t& n) const;
   void resolve(const std::vector<int>& chosen, double p, std::size_t phase);
   Combination combine(const std::vector<int>& chosen, std::size_t phase) const;
-  std::uint64_t case_id(Combination& k, const std::string& air_text, const std::string& ship_text) const;
+  std::uint64_t case_id(Combination& k, const std::string& air_text,
+                        const std::string& ship_text) const;
   bool merge_into_known(const std::string& id_hex, double weight, const std::string& phase_name);
-  void validate_covering(const PlannedCase& pc, const Combination& k, const std::vector<int>& chosen,
-                         std::size_t phase, const std::string& air_text, const std::string& ship_text);
+  void validate_covering(const PlannedCase& pc, const Combination& k,
+                         const std::vector<int>& chosen, std::size_t phase,
+                         const std::string& air_text, const std::string& ship_text);
   // plan_validate.cpp
   void validate_case(const std::string& case_text, const std::string& air_text,
                      const std::string& ship_text, const std::map<std::string, Origin>& origins);
   void check_derived_channels(const CaseSpec& spec);
   std::string map_error(const std::string& msg, const std::string& vpath, const std::string& prefix,
                         const std::map<std::string, Origin>& origins) const;
-  void validate_template_values(const std::vector<const Override*>& applied, const std::string& air_text,
-                                const std::string& ship_text);
+  void validate_template_values(const std::vector<const Override*>& applied,
+                                const std::string& air_text, const std::string& ship_text);
 
   std::string path_;
   PlanOptions options_;

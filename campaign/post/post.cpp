@@ -23,8 +23,8 @@ namespace {
 using namespace dicamp::postproc;
 using namespace result_schema;
 
-constexpr std::size_t kReadBlock = 65536;    // turning points read at a time
-constexpr std::size_t kCycleBlock = 4096;    // stress cycles per miner_damage call
+constexpr std::size_t kReadBlock = 65536;  // turning points read at a time
+constexpr std::size_t kCycleBlock = 4096;  // stress cycles per miner_damage call
 
 std::string joined(const std::vector<std::string>& v) {
   std::string s;
@@ -42,18 +42,21 @@ void add_scaled(DamageResult& total, const DamageResult& part, double w) {
 double statistic(PeakStatistic s, std::size_t i, const std::vector<double>& peak,
                  const std::vector<double>& mx, const std::vector<double>& mn) {
   switch (s) {
-    case PeakStatistic::max: return mx[i];
-    case PeakStatistic::min: return mn[i];
-    case PeakStatistic::peak: break;
+    case PeakStatistic::max:
+      return mx[i];
+    case PeakStatistic::min:
+      return mn[i];
+    case PeakStatistic::peak:
+      break;
   }
   return peak[i];
 }
 
 // What the envelopes and polars need of one case, kept for the second pass.
 struct CaseEnvelopeData {
-  std::vector<double> polar_value;    // per polar
-  std::vector<double> limit_value;    // per envelope: NaN = no result
-  std::vector<bool> event_seen;       // per envelope
+  std::vector<double> polar_value;  // per polar
+  std::vector<double> limit_value;  // per envelope: NaN = no result
+  std::vector<bool> event_seen;     // per envelope
 };
 
 // The spectra and hotspots being summed over the cases, and each case's scratch matrices.
@@ -68,17 +71,19 @@ struct FatigueSums {
 // Checks the channels against the first case's stored channels.
 void check_channels(const std::string& file, const PostConfig& cfg, PostResult& res) {
   H5Reader first(file);
-  const std::vector<std::string> tp = first.exists(kTurningPoints.path) ? first.list(kTurningPoints.path)
-                                                                       : std::vector<std::string>{};
+  const std::vector<std::string> tp = first.exists(kTurningPoints.path)
+                                          ? first.list(kTurningPoints.path)
+                                          : std::vector<std::string>{};
   const std::vector<std::string> summary = first.read_strings(kSummaryChannel.path);
   auto need_tp = [&](const std::string& ch, const std::string& where) {
     if (std::find(tp.begin(), tp.end(), ch) == tp.end())
-      throw InputError(where + " = \"" + ch + "\": unknown channel (" + file + " stores turning points of: " +
-                       joined(tp) + ")");
+      throw InputError(where + " = \"" + ch + "\": unknown channel (" + file +
+                       " stores turning points of: " + joined(tp) + ")");
   };
   auto need_summary = [&](const std::string& ch, const std::string& where) {
     if (std::find(summary.begin(), summary.end(), ch) == summary.end())
-      throw InputError(where + " = \"" + ch + "\": unknown channel (" + file + " has: " + joined(summary) + ")");
+      throw InputError(where + " = \"" + ch + "\": unknown channel (" + file +
+                       " has: " + joined(summary) + ")");
   };
   for (const auto& s : cfg.spectra) need_tp(s.channel, s.where);
   for (const auto& h : cfg.hotspots) need_tp(h.channel, h.where);
@@ -91,9 +96,10 @@ void check_channels(const std::string& file, const PostConfig& cfg, PostResult& 
 
 // Campaign-level exposure: embarked cycles a year and over the design life, from post.toml,
 // else the campaign (with a store), else the result files.
-void campaign_exposure(const std::string& dir, const std::vector<CaseFile>& files, const PostConfig& cfg,
-                       PostResult& res) {
-  double cpy = cfg.cycles_per_year.value_or(res.cycles_per_year), dlc = cfg.design_life_cycles.value_or(res.design_life_cycles);
+void campaign_exposure(const std::string& dir, const std::vector<CaseFile>& files,
+                       const PostConfig& cfg, PostResult& res) {
+  double cpy = cfg.cycles_per_year.value_or(res.cycles_per_year),
+         dlc = cfg.design_life_cycles.value_or(res.design_life_cycles);
   for (const CaseFile& f : files) {
     if (cpy > 0 && dlc > 0) break;
     H5Reader r(f.file);
@@ -103,8 +109,10 @@ void campaign_exposure(const std::string& dir, const std::vector<CaseFile>& file
     if (!(dlc > 0)) dlc = r.attr_double(kCyclesDesignLife.object, kCyclesDesignLife.name) / w;
   }
   if (!(cpy > 0) || !(dlc > 0))
-    throw InputError(dir + ": no case has a positive weight: cannot derive cycles_per_year and design_life_cycles "
-                           "(give them in [post])");
+    throw InputError(
+        dir +
+        ": no case has a positive weight: cannot derive cycles_per_year and design_life_cycles "
+        "(give them in [post])");
   res.cycles_per_year = cpy;
   res.design_life_cycles = dlc;
   res.design_life_years = dlc / cpy;
@@ -112,8 +120,10 @@ void campaign_exposure(const std::string& dir, const std::vector<CaseFile>& file
 
 FatigueSums start_sums(const PostConfig& cfg, PostResult& res) {
   FatigueSums sums;
-  for (std::size_t k = 0; k < cfg.spectra.size(); ++k) sums.consumers[cfg.spectra[k].channel].first.push_back(k);
-  for (std::size_t k = 0; k < cfg.hotspots.size(); ++k) sums.consumers[cfg.hotspots[k].channel].second.push_back(k);
+  for (std::size_t k = 0; k < cfg.spectra.size(); ++k)
+    sums.consumers[cfg.spectra[k].channel].first.push_back(k);
+  for (std::size_t k = 0; k < cfg.hotspots.size(); ++k)
+    sums.consumers[cfg.hotspots[k].channel].second.push_back(k);
   res.spectra.resize(cfg.spectra.size());
   sums.case_rm.resize(cfg.spectra.size());
   sums.case_ft.resize(cfg.spectra.size());
@@ -129,7 +139,8 @@ FatigueSums start_sums(const PostConfig& cfg, PostResult& res) {
     }
   }
   for (const auto& h : cfg.hotspots) {
-    sums.models.push_back({h.mean_stress, cfg.sn_curves[h.sn].curve, cfg.sn_curves[h.sn].modifiers});
+    sums.models.push_back(
+        {h.mean_stress, cfg.sn_curves[h.sn].curve, cfg.sn_curves[h.sn].modifiers});
     HotspotResult hr;
     hr.name = h.name;
     hr.channel = h.channel;
@@ -166,8 +177,8 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
 // (`use`: spectra, hotspots): the case's counts and damage added to the sums with its yearly
 // repeats as weight.
 void count_channel(const H5Reader& r, const CaseFile& f, const std::string& channel,
-                   const std::pair<std::vector<std::size_t>, std::vector<std::size_t>>& use, const PostConfig& cfg,
-                   FatigueSums& sums, PostResult& res, CaseFacts& c) {
+                   const std::pair<std::vector<std::size_t>, std::vector<std::size_t>>& use,
+                   const PostConfig& cfg, FatigueSums& sums, PostResult& res, CaseFacts& c) {
   const std::string path = turning_points(channel);
   if (!r.exists(path)) throw RunError(f.file + ": " + path + ": missing (the first case has it)");
   for (std::size_t k : use.first) {
@@ -177,7 +188,8 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
       std::fill(sums.case_ft[k].counts.begin(), sums.case_ft[k].counts.end(), 0.0);
       sums.case_ft[k].clamped = 0.0;
     }
-    if (res.spectra[k].unit.empty() && r.has_attr(path, kUnitAttr)) res.spectra[k].unit = r.attr_string(path, kUnitAttr);
+    if (res.spectra[k].unit.empty() && r.has_attr(path, kUnitAttr))
+      res.spectra[k].unit = r.attr_string(path, kUnitAttr);
   }
   std::vector<CycleMatrixSink> rm_sinks, ft_sinks;
   for (std::size_t k : use.first) {
@@ -205,15 +217,18 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
     }
   };
   RainflowCounter counter(cfg.residual);
-  r.read_doubles_blocked(path, kReadBlock, [&](std::span<const double> block) { counter.push(block, sink); });
+  r.read_doubles_blocked(path, kReadBlock,
+                         [&](std::span<const double> block) { counter.push(block, sink); });
   counter.finish(sink);
   for (std::size_t j = 0; j < use.second.size(); ++j) flush(j);
 
   const double w_year = c.repeats_per_year;
   for (std::size_t k : use.first) {
-    if (auto e = accumulate(res.spectra[k].range_mean_year, sums.case_rm[k], w_year)) throw RunError(*e);
+    if (auto e = accumulate(res.spectra[k].range_mean_year, sums.case_rm[k], w_year))
+      throw RunError(*e);
     if (cfg.spectra[k].levels)
-      if (auto e = accumulate(*res.spectra[k].from_to_year, sums.case_ft[k], w_year)) throw RunError(*e);
+      if (auto e = accumulate(*res.spectra[k].from_to_year, sums.case_ft[k], w_year))
+        throw RunError(*e);
   }
   for (std::size_t j = 0; j < use.second.size(); ++j) {
     const std::size_t h = use.second[j];
@@ -225,7 +240,8 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
 
 // Envelopes and polars: the case's summary statistics and events (and, from the first case,
 // the polars' units).
-CaseEnvelopeData envelope_data(const H5Reader& r, const PostConfig& cfg, const CaseFacts& c, PostResult& res) {
+CaseEnvelopeData envelope_data(const H5Reader& r, const PostConfig& cfg, const CaseFacts& c,
+                               PostResult& res) {
   CaseEnvelopeData ed;
   if (cfg.polars.empty() && cfg.envelopes.empty()) return ed;
   const auto names = r.read_strings(kSummaryChannel.path);
@@ -239,7 +255,8 @@ CaseEnvelopeData envelope_data(const H5Reader& r, const PostConfig& cfg, const C
   for (const auto& p : cfg.polars) ed.polar_value.push_back(value_of(p.channel, p.statistic));
   for (const auto& e : cfg.envelopes) {
     ed.limit_value.push_back(e.channel.empty() ? 0.0 : value_of(e.channel, e.statistic));
-    ed.event_seen.push_back(!e.event.empty() && std::find(c.events.begin(), c.events.end(), e.event) != c.events.end());
+    ed.event_seen.push_back(!e.event.empty() &&
+                            std::find(c.events.begin(), c.events.end(), e.event) != c.events.end());
   }
   if (res.polars.empty())
     for (const auto& p : cfg.polars) {
@@ -274,7 +291,8 @@ void design_life_totals(const PostConfig& cfg, const FatigueSums& sums, PostResu
     hr.life_years = fatigue_life(res.design_life_years, hr.life);
     hr.life_cycles = fatigue_life(res.design_life_cycles, hr.life);
     const auto& del = cfg.hotspots[h].del;
-    hr.del = del ? std::pow(res.design_life_years * sums.del_sum[h] / del->reference_cycles, 1.0 / del->slope)
+    hr.del = del ? std::pow(res.design_life_years * sums.del_sum[h] / del->reference_cycles,
+                            1.0 / del->slope)
                  : std::numeric_limits<double>::quiet_NaN();
   }
 }
@@ -283,12 +301,15 @@ std::string envelope_what(const PostEnvelope& pe) {
   if (!pe.event.empty()) return "no " + pe.event + " event";
   char b[64];
   std::snprintf(b, sizeof b, " <= %g", pe.allowable);
-  return std::string(pe.statistic == PeakStatistic::peak ? "peak" : pe.statistic == PeakStatistic::max ? "max" : "min") +
+  return std::string(pe.statistic == PeakStatistic::peak  ? "peak"
+                     : pe.statistic == PeakStatistic::max ? "max"
+                                                          : "min") +
          " " + pe.channel + b;
 }
 
 // Polars and envelopes, grouped by sea state.
-void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeData>& env_data, PostResult& res) {
+void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeData>& env_data,
+                          PostResult& res) {
   std::set<std::string> group_set;
   for (const auto& c : res.cases) group_set.insert(c.sea_state);
   const std::vector<std::string> groups(group_set.begin(), group_set.end());
@@ -298,10 +319,11 @@ void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeD
   for (std::size_t p = 0; p < cfg.polars.size(); ++p) {
     std::vector<PeakRecord> recs;
     for (std::size_t i = 0; i < res.cases.size(); ++i)
-      recs.push_back({group_of(res.cases[i].sea_state), res.cases[i].heading_deg, res.cases[i].speed_kn,
-                      env_data[i].polar_value[p]});
+      recs.push_back({group_of(res.cases[i].sea_state), res.cases[i].heading_deg,
+                      res.cases[i].speed_kn, env_data[i].polar_value[p]});
     res.polars[p].groups = groups;
-    res.polars[p].grid = polar_peak_grid(recs, static_cast<int>(groups.size()), cfg.polars[p].headings);
+    res.polars[p].grid =
+        polar_peak_grid(recs, static_cast<int>(groups.size()), cfg.polars[p].headings);
   }
   for (std::size_t e = 0; e < cfg.envelopes.size(); ++e) {
     const PostEnvelope& pe = cfg.envelopes[e];
@@ -317,7 +339,8 @@ void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeD
         if (!pe.event.empty())
           recs.push_back({c.heading_deg, c.speed_kn, !env_data[i].event_seen[e]});
         else
-          recs.push_back(limit_record(c.heading_deg, c.speed_kn, env_data[i].limit_value[e], pe.allowable));
+          recs.push_back(
+              limit_record(c.heading_deg, c.speed_kn, env_data[i].limit_value[e], pe.allowable));
       }
       er.per_group.push_back(operating_envelope(recs, pe.headings, pe.speeds));
     }
@@ -335,11 +358,14 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
   const std::vector<CaseFile> files = list_cases(dir, opt, res);
   // A damaged result is never used silently: without --allow-missing nothing is computed.
   if (!res.excluded.empty() && !opt.allow_missing)
-    throw RunError(excluded_summary(res) + "\n(rerun `dicamp run --verify` to recompute them, or give --allow-missing)");
-  if (files.empty() && !res.excluded.empty()) throw RunError(excluded_summary(res) + "\n(no result left to use)");
+    throw RunError(excluded_summary(res) +
+                   "\n(rerun `dicamp run --verify` to recompute them, or give --allow-missing)");
+  if (files.empty() && !res.excluded.empty())
+    throw RunError(excluded_summary(res) + "\n(no result left to use)");
   if (files.empty())
-    throw InputError(dir + ": empty campaign: no finished case results (" + std::to_string(res.cases_total) +
-                     " cases, " + std::to_string(res.failed.size()) + " failed, " + std::to_string(res.pending) +
+    throw InputError(dir + ": empty campaign: no finished case results (" +
+                     std::to_string(res.cases_total) + " cases, " +
+                     std::to_string(res.failed.size()) + " failed, " + std::to_string(res.pending) +
                      " pending)");
   check_channels(files.front().file, cfg, res);
   campaign_exposure(dir, files, cfg, res);
@@ -350,7 +376,8 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
     CaseFacts c = case_facts(r, f, res);
     res.weight_read += c.weight;
     c.damage_life.assign(cfg.hotspots.size(), 0.0);
-    for (const auto& [channel, use] : sums.consumers) count_channel(r, f, channel, use, cfg, sums, res, c);
+    for (const auto& [channel, use] : sums.consumers)
+      count_channel(r, f, channel, use, cfg, sums, res, c);
     env_data.push_back(envelope_data(r, cfg, c, res));
     res.cases.push_back(std::move(c));
   }
@@ -373,9 +400,11 @@ std::string excluded_summary(const PostResult& r) {
   if (std::isnan(w))  // a folder without a store: the weights are in the files that cannot be read
     std::snprintf(share, sizeof share, "unknown: no store to plan the weights from");
   else
-    std::snprintf(share, sizeof share, "%.6g %%", r.weight_total > 0 ? 100.0 * w / r.weight_total : 0.0);
-  std::string s = "post: " + std::to_string(r.excluded.size()) + " of " + std::to_string(r.cases_total) +
-                  " results damaged or missing (weight share " + share + "), not used:";
+    std::snprintf(share, sizeof share, "%.6g %%",
+                  r.weight_total > 0 ? 100.0 * w / r.weight_total : 0.0);
+  std::string s = "post: " + std::to_string(r.excluded.size()) + " of " +
+                  std::to_string(r.cases_total) + " results damaged or missing (weight share " +
+                  share + "), not used:";
   for (const auto& e : r.excluded) s += "\n  " + e.id + " (" + e.file + "): " + e.reason;
   return s;
 }

@@ -33,10 +33,11 @@ struct PostSnCurve {
 
 struct PostHotspot {
   std::string name;
-  std::string channel;       // stored channel counted for this hotspot
-  double pa_per_unit = 1.0;  // sigma = pa_per_unit * value + offset_pa (1, 0 for a derived Pa channel)
+  std::string channel;  // stored channel counted for this hotspot
+  double pa_per_unit =
+      1.0;  // sigma = pa_per_unit * value + offset_pa (1, 0 for a derived Pa channel)
   double offset_pa = 0.0;
-  std::size_t sn = 0;        // index into PostConfig::sn_curves
+  std::size_t sn = 0;  // index into PostConfig::sn_curves
   postproc::MeanStressCorrection mean_stress;
   std::optional<postproc::DamageEquivalentParams> del;  // of the channel's ranges
   std::string where;
@@ -101,7 +102,7 @@ struct HotspotResult {
 struct CaseFacts {
   std::string id, file, levels, phases, sea_state;
   double weight = 0.0, heading_deg = 0.0, speed_kn = 0.0;
-  double repeats_per_year = 0.0;  // how often its record repeats in a year of service
+  double repeats_per_year = 0.0;    // how often its record repeats in a year of service
   std::vector<double> damage_life;  // per hotspot, design-life damage of this case
   std::vector<std::string> events;
 };
@@ -149,11 +150,11 @@ struct PostResult {
   std::vector<FailedCase> failed;
   std::size_t pending = 0;
   std::vector<ExcludedCase> excluded;  // damaged or missing results, not used
-  std::size_t not_in_campaign = 0;     // results in the folder whose case the campaign no longer has
-  double weight_total = 0.0;           // of the campaign's cases
-  double weight_read = 0.0;            // of the cases read
-  double verify_seconds = 0.0;         // size and checksum checks of the results
-  std::vector<CaseFacts> cases;  // the cases read
+  std::size_t not_in_campaign = 0;  // results in the folder whose case the campaign no longer has
+  double weight_total = 0.0;        // of the campaign's cases
+  double weight_read = 0.0;         // of the cases read
+  double verify_seconds = 0.0;      // size and checksum checks of the results
+  std::vector<CaseFacts> cases;     // the cases read
   std::vector<SpectrumResult> spectra;
   std::vector<HotspotResult> hotspots;
   std::vector<PolarResult> polars;
@@ -164,9 +165,11 @@ struct PostResult {
 // Reads every finished case of the folder: with a store, the campaign's cases (planned from
 // the campaign file as it now stands: weights, exposure, design life) whose rows are done, each
 // result checked against the store (size, then checksum) before it is read; without a store,
-// cases/*.h5 with the weights they carry, each checked against its seal (h5_io.hpp) first. Opens nothing for writing. InputError for an unknown
-// channel (checked against the first case), an empty campaign, a missing campaign file.
-PostResult run_post(const std::string& dir, const PostConfig& config, const PostOptions& options = {});
+// cases/*.h5 with the weights they carry, each checked against its seal (h5_io.hpp) first. Opens
+// nothing for writing. InputError for an unknown channel (checked against the first case), an empty
+// campaign, a missing campaign file.
+PostResult run_post(const std::string& dir, const PostConfig& config,
+                    const PostOptions& options = {});
 
 // The damaged-result summary line ("" when none): "post: 2 of 48 results damaged or missing
 // (weight share 4.1667 %), not used: <id> (<file>: <reason>); ...".

@@ -1,5 +1,7 @@
 // Which results post reads: the campaign's done rows checked against their files (with a
 // store, one folder or the folders of its shards), or every sealed cases/**/*.h5 (without).
+#include "campaign/post/post_cases.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -12,7 +14,6 @@
 #include "campaign/io/h5_io.hpp"
 #include "campaign/io/result_schema.hpp"
 #include "campaign/plan/campaign_plan.hpp"
-#include "campaign/post/post_cases.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -30,7 +31,8 @@ std::string verify_result(const std::string& file, const CaseRow& row) {
   const auto size = fs::file_size(file, ec);
   if (ec) return "cannot read its size: " + ec.message();
   if (row.result_bytes >= 0 && static_cast<std::int64_t>(size) != row.result_bytes)
-    return std::to_string(size) + " bytes, the store recorded " + std::to_string(row.result_bytes) + " (truncated or changed)";
+    return std::to_string(size) + " bytes, the store recorded " + std::to_string(row.result_bytes) +
+           " (truncated or changed)";
   if (row.checksum.empty()) return "";
   std::string sum;
   try {
@@ -38,26 +40,31 @@ std::string verify_result(const std::string& file, const CaseRow& row) {
   } catch (const std::exception& e) {
     return std::string("cannot be read: ") + e.what();
   }
-  if (sum != row.checksum) return "checksum " + sum + " differs from the store's " + row.checksum + " (damaged)";
+  if (sum != row.checksum)
+    return "checksum " + sum + " differs from the store's " + row.checksum + " (damaged)";
   return "";
 }
 
 // The campaign as it now stands: planned from its file (the store's record unless given).
-CampaignPlan current_plan(const std::string& dir, const CampaignStore& store, const PostOptions& opt) {
+CampaignPlan current_plan(const std::string& dir, const CampaignStore& store,
+                          const PostOptions& opt) {
   const std::string path = opt.campaign_path.empty() ? store.campaign_path() : opt.campaign_path;
-  if (path.empty()) throw InputError(dir + ": the store records no campaign file: give --campaign FILE");
+  if (path.empty())
+    throw InputError(dir + ": the store records no campaign file: give --campaign FILE");
   std::error_code ec;
   if (!fs::exists(path, ec))
     throw InputError(dir + ": the campaign file " + path +
-                     (opt.campaign_path.empty() ? " (recorded in the store) is not there: give --campaign FILE"
-                                                : ": no such file"));
+                     (opt.campaign_path.empty()
+                          ? " (recorded in the store) is not there: give --campaign FILE"
+                          : ": no such file"));
   return plan_campaign(path);
 }
 
 // The campaign's done rows from one folder, or from the folders of its shards together
 // (`dicamp run --shard I/N` into one folder each): each must hold the same campaign (name and
 // seed, so the same case ids), no case may be in two of them, and each shard at most once.
-std::vector<CaseFile> cases_from_store(const std::vector<std::string>& dirs, const PostOptions& opt, PostResult& res) {
+std::vector<CaseFile> cases_from_store(const std::vector<std::string>& dirs, const PostOptions& opt,
+                                       PostResult& res) {
   const std::string& dir = dirs.front();
   const CampaignStore store(dir, StoreAccess::read_only);
   res.campaign = store.campaign_name();
@@ -74,11 +81,13 @@ std::vector<CaseFile> cases_from_store(const std::vector<std::string>& dirs, con
   std::map<std::string, Row> rows;
   std::map<std::string, std::string> shards;  // shard -> folder
   for (const std::string& d : dirs) {
-    if (!CampaignStore::exists(d)) throw InputError(d + ": no campaign.sqlite: not a campaign output folder");
+    if (!CampaignStore::exists(d))
+      throw InputError(d + ": no campaign.sqlite: not a campaign output folder");
     const CampaignStore s(d, StoreAccess::read_only);
     if (s.campaign_name() != res.campaign || s.campaign_seed() != store.campaign_seed())
-      throw InputError(d + ": holds campaign '" + s.campaign_name() + "' (seed " + std::to_string(s.campaign_seed()) +
-                       "), " + dir + " holds '" + res.campaign + "' (seed " + std::to_string(store.campaign_seed()) +
+      throw InputError(d + ": holds campaign '" + s.campaign_name() + "' (seed " +
+                       std::to_string(s.campaign_seed()) + "), " + dir + " holds '" + res.campaign +
+                       "' (seed " + std::to_string(store.campaign_seed()) +
                        "): post reads the folders of one campaign only");
     if (dirs.size() > 1) {
       const std::string sh = s.shard().empty() ? "the whole campaign" : "shard " + s.shard();
@@ -107,7 +116,8 @@ std::vector<CaseFile> cases_from_store(const std::vector<std::string>& dirs, con
     ++res.cases_total;
     res.weight_total += pc.weight;
     const auto it = rows.find(pc.id);
-    if (it == rows.end() || (it->second.row.status != "done" && it->second.row.status != "failed")) {
+    if (it == rows.end() ||
+        (it->second.row.status != "done" && it->second.row.status != "failed")) {
       ++res.pending;
       continue;
     }
@@ -136,21 +146,25 @@ std::vector<CaseFile> cases_from_files(const std::string& dir, PostResult& res) 
   std::vector<CaseFile> listed, out;
   std::error_code ec;
   // cases/ab/<id>.h5, and cases/<id>.h5 of folders written before the subfolders.
-  for (auto it = fs::recursive_directory_iterator(fs::path(dir) / kCasesFolder, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(fs::path(dir) / kCasesFolder, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     const fs::path& p = it->path();
     const std::string name = p.filename().string();
-    if (!it->is_regular_file() || p.extension() != kExtension || name.find(".tmp-") != std::string::npos) continue;
+    if (!it->is_regular_file() || p.extension() != kExtension ||
+        name.find(".tmp-") != std::string::npos)
+      continue;
     listed.push_back({p.stem().string(), p.string(), -1.0, -1.0});
   }
-  std::sort(listed.begin(), listed.end(),
-            [](const CaseFile& a, const CaseFile& b) { return a.id != b.id ? a.id < b.id : a.file < b.file; });
+  std::sort(listed.begin(), listed.end(), [](const CaseFile& a, const CaseFile& b) {
+    return a.id != b.id ? a.id < b.id : a.file < b.file;
+  });
   // One case in two files (a flat cases/<id>.h5 of an older dicamp beside cases/<ab>/<id>.h5):
   // counting both would double its weight, and which one is right is a guess.
   for (std::size_t i = 1; i < listed.size(); ++i)
     if (listed[i].id == listed[i - 1].id)
-      throw InputError(dir + ": case " + listed[i].id + " has two result files, " + listed[i - 1].file + " and " +
-                       listed[i].file + ": remove the one that does not belong");
+      throw InputError(dir + ": case " + listed[i].id + " has two result files, " +
+                       listed[i - 1].file + " and " + listed[i].file +
+                       ": remove the one that does not belong");
   res.cases_total = listed.size();
   const auto v0 = std::chrono::steady_clock::now();
   for (CaseFile& f : listed) {
@@ -169,7 +183,8 @@ std::vector<CaseFile> list_cases(const std::string& dir, const PostOptions& opt,
   std::vector<std::string> dirs{dir};
   dirs.insert(dirs.end(), opt.more_dirs.begin(), opt.more_dirs.end());
   if (dirs.size() > 1 && !CampaignStore::exists(dir))
-    throw InputError(dir + ": no campaign.sqlite: several folders are read together through their stores");
+    throw InputError(
+        dir + ": no campaign.sqlite: several folders are read together through their stores");
   return CampaignStore::exists(dir) ? cases_from_store(dirs, opt, res) : cases_from_files(dir, res);
 }
 

@@ -7,10 +7,10 @@
 #include <cstdio>
 #include <utility>
 
-#include "campaign/io/csv_io.hpp"
-#include "campaign/post/post.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/csv_io.hpp"
+#include "campaign/post/post.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
@@ -18,22 +18,28 @@ namespace {
 
 using namespace dicamp::postproc;
 
-constexpr std::array kResidualNames{std::pair<std::string_view, ResidualMode>{"half_cycles", ResidualMode::half_cycles},
-                                    std::pair<std::string_view, ResidualMode>{"repeat", ResidualMode::repeat}};
-constexpr std::array kRuleNames{std::pair<std::string_view, MeanStressRule>{"none", MeanStressRule::none},
-                                std::pair<std::string_view, MeanStressRule>{"soderberg", MeanStressRule::soderberg},
-                                std::pair<std::string_view, MeanStressRule>{"goodman", MeanStressRule::goodman},
-                                std::pair<std::string_view, MeanStressRule>{"gerber", MeanStressRule::gerber}};
-constexpr std::array kCompressiveNames{std::pair<std::string_view, CompressiveMean>{"ignore", CompressiveMean::ignore},
-                                       std::pair<std::string_view, CompressiveMean>{"apply", CompressiveMean::apply}};
-constexpr std::array kTailNames{std::pair<std::string_view, SnTail>{"extrapolate", SnTail::extrapolate},
-                                std::pair<std::string_view, SnTail>{"endurance_limit", SnTail::endurance_limit},
-                                std::pair<std::string_view, SnTail>{"cutoff", SnTail::cutoff}};
-constexpr std::array kJoinNames{std::pair<std::string_view, LifeReductionJoin>{"fade", LifeReductionJoin::fade},
-                                std::pair<std::string_view, LifeReductionJoin>{"step", LifeReductionJoin::step}};
-constexpr std::array kStatisticNames{std::pair<std::string_view, PeakStatistic>{"peak", PeakStatistic::peak},
-                                     std::pair<std::string_view, PeakStatistic>{"max", PeakStatistic::max},
-                                     std::pair<std::string_view, PeakStatistic>{"min", PeakStatistic::min}};
+constexpr std::array kResidualNames{
+    std::pair<std::string_view, ResidualMode>{"half_cycles", ResidualMode::half_cycles},
+    std::pair<std::string_view, ResidualMode>{"repeat", ResidualMode::repeat}};
+constexpr std::array kRuleNames{
+    std::pair<std::string_view, MeanStressRule>{"none", MeanStressRule::none},
+    std::pair<std::string_view, MeanStressRule>{"soderberg", MeanStressRule::soderberg},
+    std::pair<std::string_view, MeanStressRule>{"goodman", MeanStressRule::goodman},
+    std::pair<std::string_view, MeanStressRule>{"gerber", MeanStressRule::gerber}};
+constexpr std::array kCompressiveNames{
+    std::pair<std::string_view, CompressiveMean>{"ignore", CompressiveMean::ignore},
+    std::pair<std::string_view, CompressiveMean>{"apply", CompressiveMean::apply}};
+constexpr std::array kTailNames{
+    std::pair<std::string_view, SnTail>{"extrapolate", SnTail::extrapolate},
+    std::pair<std::string_view, SnTail>{"endurance_limit", SnTail::endurance_limit},
+    std::pair<std::string_view, SnTail>{"cutoff", SnTail::cutoff}};
+constexpr std::array kJoinNames{
+    std::pair<std::string_view, LifeReductionJoin>{"fade", LifeReductionJoin::fade},
+    std::pair<std::string_view, LifeReductionJoin>{"step", LifeReductionJoin::step}};
+constexpr std::array kStatisticNames{
+    std::pair<std::string_view, PeakStatistic>{"peak", PeakStatistic::peak},
+    std::pair<std::string_view, PeakStatistic>{"max", PeakStatistic::max},
+    std::pair<std::string_view, PeakStatistic>{"min", PeakStatistic::min}};
 
 // A postproc validate() message "prefix.key[2] = v: rule" raised at the line of `key` in `t`.
 [[noreturn]] void fail_validation(const TomlTableReader& t, const std::string& message) {
@@ -44,7 +50,8 @@ constexpr std::array kStatisticNames{std::pair<std::string_view, PeakStatistic>{
     const std::size_t e = message.find_first_of(".[ :=", b);
     key = message.substr(b, e == std::string::npos ? std::string::npos : e - b);
   }
-  throw InputError(t.file() + ":" + std::to_string(key.empty() ? t.line() : t.line_of(key)) + ": " + message);
+  throw InputError(t.file() + ":" + std::to_string(key.empty() ? t.line() : t.line_of(key)) + ": " +
+                   message);
 }
 
 void check(const TomlTableReader& t, const std::optional<std::string>& error) {
@@ -74,11 +81,13 @@ BinSpec read_bins(const TomlTableReader& parent, std::string_view key) {
   return s;
 }
 
-void check_cells(const TomlTableReader& t, std::string_view key, const BinSpec& rows, const BinSpec& cols) {
+void check_cells(const TomlTableReader& t, std::string_view key, const BinSpec& rows,
+                 const BinSpec& cols) {
   const std::int64_t cells = static_cast<std::int64_t>(rows.n) * cols.n;
   if (cells > kMaxMatrixCells)
-    t.fail(key, "= " + std::to_string(rows.n) + " x " + std::to_string(cols.n) + " = " + std::to_string(cells) +
-                    " cells: at most " + std::to_string(kMaxMatrixCells) + " cells per matrix (8 MB)");
+    t.fail(key, "= " + std::to_string(rows.n) + " x " + std::to_string(cols.n) + " = " +
+                    std::to_string(cells) + " cells: at most " + std::to_string(kMaxMatrixCells) +
+                    " cells per matrix (8 MB)");
 }
 
 // A name as text a terminal shows: control characters (NUL included) as \xNN, cut at 80.
@@ -103,12 +112,13 @@ void check_output_name(const TomlTableReader& t, std::string_view key, const std
   const bool chars_ok = std::all_of(name.begin(), name.end(), [](unsigned char c) {
     return std::isalnum(c) || c == '_' || c == '-' || c == '.';
   });
-  if (name.empty() || name.size() > kMaxNameLength || name.front() == '.' || !chars_ok)
-  {
+  if (name.empty() || name.size() > kMaxNameLength || name.front() == '.' || !chars_ok) {
     // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on the chained operator+.
     std::string msg = "\"";
     msg += printable(name);
-    msg += "\": a name must be 1-64 letters, digits, '_', '-' or '.', not starting with '.' (it names output files)";
+    msg +=
+        "\": a name must be 1-64 letters, digits, '_', '-' or '.', not starting with '.' (it names "
+        "output files)";
     t.fail(key, msg);
   }
 }
@@ -124,7 +134,8 @@ HeadingGrid read_headings(const TomlTableReader& t) {
   HeadingGrid g;
   g.step_deg = t.optional_double("heading_step_deg", 15.0, Rule::range(kMinHeadingStepDeg, 180.0));
   g.mirror = t.optional_bool("mirror", true);
-  if (auto e = validate(g, t.dotted("heading_step_deg"))) t.fail("heading_step_deg", "must divide 360");
+  if (auto e = validate(g, t.dotted("heading_step_deg")))
+    t.fail("heading_step_deg", "must divide 360");
   return g;
 }
 
@@ -134,14 +145,16 @@ PostSnCurve read_sn(const TomlTableReader& t) {
   const std::string form = t.required_string("form");
   SnTailParams tail;
   tail.kind = t.optional_enum("tail", SnTail::extrapolate, kTailNames);
-  tail.endurance_stress_pa = t.optional_double("endurance_stress_pa", 0.0, ranges::stress_or_zero_pa());
+  tail.endurance_stress_pa =
+      t.optional_double("endurance_stress_pa", 0.0, ranges::stress_or_zero_pa());
   tail.cutoff_cycles = t.optional_double("cutoff_cycles", 0.0, ranges::sn_cycles_or_zero());
   if (form == "basquin") {
     BasquinParams p;
     p.stress_pa = t.required_double("stress_pa", ranges::stress_pa());
     p.cycles = t.required_double("cycles", ranges::sn_cycles());
     p.slopes = t.double_array("slopes", 0, ranges::sn_slope());
-    p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles", 0, ranges::sn_cycles()) : std::vector<double>{};
+    p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles", 0, ranges::sn_cycles())
+                                         : std::vector<double>{};
     p.tail = tail;
     check(t, validate(p, t.prefix()));
     c.curve = make_sn_curve(p);
@@ -177,7 +190,8 @@ PostSnCurve read_sn(const TomlTableReader& t) {
     d.corrosion = m->optional_double("corrosion", 1.0, ranges::fatigue_factor());
     d.flaw = m->optional_double("flaw", 1.0, ranges::fatigue_factor());
     d.life_reduction = m->optional_double("life_reduction", 1.0, ranges::fatigue_factor());
-    d.life_reduction_below_cycles = m->optional_double("life_reduction_below_cycles", 1e4, ranges::sn_cycles());
+    d.life_reduction_below_cycles =
+        m->optional_double("life_reduction_below_cycles", 1e4, ranges::sn_cycles());
     d.join = m->optional_enum("join", LifeReductionJoin::fade, kJoinNames);
     check(*m, validate(d, m->prefix()));
   }
@@ -186,7 +200,8 @@ PostSnCurve read_sn(const TomlTableReader& t) {
 
 void read_post_table(const TomlTableReader& p, PostConfig& cfg) {
   cfg.residual = p.optional_enum("residual", ResidualMode::half_cycles, kResidualNames);
-  if (p.has("cycles_per_year")) cfg.cycles_per_year = p.required_double("cycles_per_year", ranges::cycles_per_year());
+  if (p.has("cycles_per_year"))
+    cfg.cycles_per_year = p.required_double("cycles_per_year", ranges::cycles_per_year());
   if (p.has("design_life_cycles"))
     cfg.design_life_cycles = p.required_double("design_life_cycles", ranges::design_life_cycles());
   cfg.worst_cases = static_cast<int>(p.optional_int64("worst_cases", 10, Rule::range(0, 10000)));
@@ -197,7 +212,8 @@ PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
   s.channel = t.required_string("channel");
   s.where = where(t, "channel");
   for (const auto& o : cfg.spectra)
-    if (o.channel == s.channel) t.fail("channel", "\"" + s.channel + "\": a second [[spectrum]] of this channel");
+    if (o.channel == s.channel)
+      t.fail("channel", "\"" + s.channel + "\": a second [[spectrum]] of this channel");
   s.range = read_bins(t, "range_bins");
   s.mean = read_bins(t, "mean_bins");
   check_cells(t, "mean_bins", s.range, s.mean);
@@ -231,7 +247,8 @@ PostHotspot read_hotspot(const TomlTableReader& t, const PostConfig& cfg) {
   h.mean_stress.rule = m.required_enum("rule", kRuleNames);
   h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0, ranges::stress_or_zero_pa());
   h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0, ranges::stress_or_zero_pa());
-  h.mean_stress.compressive = m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
+  h.mean_stress.compressive =
+      m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
   check(m, validate(h.mean_stress, m.prefix()));
   if (const auto d = t.optional_table("del")) {
     DamageEquivalentParams p;
@@ -285,19 +302,24 @@ PostConfig read_post_config(const std::string& path) {
   const TomlDocument doc = TomlDocument::parse_string(cfg.text, path);
   const TomlTableReader root = doc.root();
   if (const auto p = root.optional_table("post")) read_post_table(*p, cfg);
-  for (const TomlTableReader& t : root.table_array("spectrum")) cfg.spectra.push_back(read_spectrum(t, cfg));
+  for (const TomlTableReader& t : root.table_array("spectrum"))
+    cfg.spectra.push_back(read_spectrum(t, cfg));
   for (const TomlTableReader& t : root.table_array("sn_curve")) {
     PostSnCurve c = read_sn(t);
     check_output_name(t, "name", c.name);
     check_unique(t, "name", cfg.sn_curves, c.name, "S-N curve");
     cfg.sn_curves.push_back(std::move(c));
   }
-  for (const TomlTableReader& t : root.table_array("hotspot")) cfg.hotspots.push_back(read_hotspot(t, cfg));
-  for (const TomlTableReader& t : root.table_array("polar")) cfg.polars.push_back(read_polar(t, cfg));
-  for (const TomlTableReader& t : root.table_array("envelope")) cfg.envelopes.push_back(read_envelope(t, cfg));
+  for (const TomlTableReader& t : root.table_array("hotspot"))
+    cfg.hotspots.push_back(read_hotspot(t, cfg));
+  for (const TomlTableReader& t : root.table_array("polar"))
+    cfg.polars.push_back(read_polar(t, cfg));
+  for (const TomlTableReader& t : root.table_array("envelope"))
+    cfg.envelopes.push_back(read_envelope(t, cfg));
   root.finish();
   if (cfg.spectra.empty() && cfg.hotspots.empty() && cfg.polars.empty() && cfg.envelopes.empty())
-    throw InputError(path + ":1: nothing to do (give [[spectrum]], [[hotspot]], [[polar]] or [[envelope]])");
+    throw InputError(
+        path + ":1: nothing to do (give [[spectrum]], [[hotspot]], [[polar]] or [[envelope]])");
   return cfg;
 }
 

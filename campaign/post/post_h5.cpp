@@ -34,7 +34,8 @@ void h5_spectra(H5Writer& h5, const PostResult& r) {
   for (const auto& s : r.spectra) {
     const std::string g = "/spectra/" + s.channel;
     auto matrix = [&](const std::string& name, const CycleMatrix& m) {
-      h5.write(g + "/" + name, m.counts, {static_cast<std::size_t>(m.rows.n), static_cast<std::size_t>(m.cols.n)});
+      h5.write(g + "/" + name, m.counts,
+               {static_cast<std::size_t>(m.rows.n), static_cast<std::size_t>(m.cols.n)});
       h5.set_attr(g + "/" + name, "rows_lo", m.rows.lo);
       h5.set_attr(g + "/" + name, "rows_hi", m.rows.hi);
       h5.set_attr(g + "/" + name, "cols_lo", m.cols.lo);
@@ -60,7 +61,8 @@ void h5_hotspots(H5Writer& h5, const PostResult& r) {
   std::vector<std::string> names, channels;
   std::vector<double> dl, dy, ly, lc, del;
   for (const auto& h : r.hotspots) {
-    names.push_back(h.name), channels.push_back(h.channel), dl.push_back(h.life.damage), dy.push_back(h.year.damage);
+    names.push_back(h.name), channels.push_back(h.channel), dl.push_back(h.life.damage),
+        dy.push_back(h.year.damage);
     ly.push_back(h.life_years), lc.push_back(h.life_cycles), del.push_back(h.del);
   }
   h5.write_strings("/hotspots/name", names);
@@ -76,7 +78,8 @@ void h5_cases(H5Writer& h5, const PostResult& r) {
   std::vector<std::string> ids, ss;
   std::vector<double> w, hd, sp, rep, dmg;
   for (const auto& c : r.cases) {
-    ids.push_back(c.id), ss.push_back(c.sea_state), w.push_back(c.weight), hd.push_back(c.heading_deg);
+    ids.push_back(c.id), ss.push_back(c.sea_state), w.push_back(c.weight),
+        hd.push_back(c.heading_deg);
     sp.push_back(c.speed_kn), rep.push_back(c.repeats_per_year);
     dmg.insert(dmg.end(), c.damage_life.begin(), c.damage_life.end());
   }
@@ -86,7 +89,8 @@ void h5_cases(H5Writer& h5, const PostResult& r) {
   h5.write("/cases/heading_deg", hd);
   h5.write("/cases/speed_kn", sp);
   h5.write("/cases/repeats_per_year", rep);
-  if (!r.hotspots.empty()) h5.write("/cases/damage_design_life", dmg, {r.cases.size(), r.hotspots.size()});
+  if (!r.hotspots.empty())
+    h5.write("/cases/damage_design_life", dmg, {r.cases.size(), r.hotspots.size()});
 }
 
 void h5_polars_and_envelopes(H5Writer& h5, const PostResult& r) {
@@ -96,7 +100,9 @@ void h5_polars_and_envelopes(H5Writer& h5, const PostResult& r) {
     for (int h = 0; h < p.grid.n_headings; ++h) hdg.push_back(grid_heading_deg(p.grid.headings, h));
     h5.write(g + "/heading_deg", hdg);
     h5.write_strings(g + "/sea_state", p.groups);
-    h5.write(g + "/peak", p.grid.peak, {static_cast<std::size_t>(p.grid.n_sea_states), static_cast<std::size_t>(p.grid.n_headings)});
+    h5.write(g + "/peak", p.grid.peak,
+             {static_cast<std::size_t>(p.grid.n_sea_states),
+              static_cast<std::size_t>(p.grid.n_headings)});
     h5.set_attr(g, "channel", p.channel);
     h5.set_attr(g, "unit", p.unit);
   }
@@ -106,7 +112,8 @@ void h5_polars_and_envelopes(H5Writer& h5, const PostResult& r) {
     const auto& env0 = e.per_group.front();
     std::vector<double> hdg, spd;
     for (int h = 0; h < env0.n_headings; ++h) hdg.push_back(grid_heading_deg(env0.headings, h));
-    for (int v = 0; v < env0.speeds.n; ++v) spd.push_back(env0.speeds.min_kn + v * env0.speeds.step_kn);
+    for (int v = 0; v < env0.speeds.n; ++v)
+      spd.push_back(env0.speeds.min_kn + v * env0.speeds.step_kn);
     std::vector<std::int64_t> verdict;
     for (const auto& env : e.per_group)
       for (Verdict v : env.cells) verdict.push_back(static_cast<std::int64_t>(v));
@@ -114,7 +121,8 @@ void h5_polars_and_envelopes(H5Writer& h5, const PostResult& r) {
     h5.write(g + "/speed_kn", spd);
     h5.write_strings(g + "/sea_state", e.groups);
     h5.write(g + "/verdict", std::span<const std::int64_t>(verdict),
-             {e.groups.size(), static_cast<std::size_t>(env0.n_headings), static_cast<std::size_t>(env0.speeds.n)});
+             {e.groups.size(), static_cast<std::size_t>(env0.n_headings),
+              static_cast<std::size_t>(env0.speeds.n)});
     h5.set_attr(g + "/verdict", "meaning", "0 unknown (no case), 1 allowed, 2 forbidden");
     h5.set_attr(g, "limit", e.what);
   }

@@ -3,11 +3,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <numeric>
 
@@ -46,7 +46,8 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
   std::string csv() const {
     std::string s;
-    for (std::size_t i = 0; i < header.size(); ++i) s.append(i ? "," : "").append(csv_field(header[i]));
+    for (std::size_t i = 0; i < header.size(); ++i)
+      s.append(i ? "," : "").append(csv_field(header[i]));
     s += "\n";
     for (const auto& r : rows) {
       for (std::size_t i = 0; i < r.size(); ++i) s.append(i ? "," : "").append(csv_field(r[i]));
@@ -69,27 +70,40 @@ struct Table {
 
 std::string safe(const std::string& name) {
   std::string o;
-  for (char c : name) o += (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
+  for (char c : name)
+    o +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
   return o;
 }
 
 Table hotspot_table(const PostResult& r) {
-  Table t{{"hotspot", "channel", "damage_design_life", "damage_per_year", "life_years", "life_embarked_cycles",
-           "cycles_design_life", "cycles_below_endurance", "static_failure_cycles", "del_range"}, {}};
+  Table t{{"hotspot", "channel", "damage_design_life", "damage_per_year", "life_years",
+           "life_embarked_cycles", "cycles_design_life", "cycles_below_endurance",
+           "static_failure_cycles", "del_range"},
+          {}};
   for (const auto& h : r.hotspots)
-    t.rows.push_back({h.name, h.channel, num(h.life.damage), num(h.year.damage), num(h.life_years), num(h.life_cycles),
-                      num(h.life.cycles), num(h.life.cycles_below_endurance), num(h.life.static_failure_cycles), num(h.del)});
+    t.rows.push_back({h.name, h.channel, num(h.life.damage), num(h.year.damage), num(h.life_years),
+                      num(h.life_cycles), num(h.life.cycles), num(h.life.cycles_below_endurance),
+                      num(h.life.static_failure_cycles), num(h.del)});
   return t;
 }
 
 Table cases_table(const PostResult& r) {
-  Table t{{"case_id", "weight", "sea_state", "heading_deg", "speed_kn", "repeats_per_year", "levels", "events"}, {}};
+  Table t{{"case_id", "weight", "sea_state", "heading_deg", "speed_kn", "repeats_per_year",
+           "levels", "events"},
+          {}};
   for (const auto& h : r.hotspots) t.header.push_back("damage_life." + h.name);
   for (const auto& c : r.cases) {
     std::string ev;
     for (const auto& e : c.events) ev += (ev.empty() ? "" : " ") + e;
-    std::vector<std::string> row{c.id, num(c.weight), c.sea_state, num(c.heading_deg), num(c.speed_kn),
-                                 num(c.repeats_per_year), c.levels, ev};
+    std::vector<std::string> row{c.id,
+                                 num(c.weight),
+                                 c.sea_state,
+                                 num(c.heading_deg),
+                                 num(c.speed_kn),
+                                 num(c.repeats_per_year),
+                                 c.levels,
+                                 ev};
     for (double d : c.damage_life) row.push_back(num(d));
     t.rows.push_back(std::move(row));
   }
@@ -97,19 +111,22 @@ Table cases_table(const PostResult& r) {
 }
 
 Table worst_table(const PostResult& r, int n) {
-  Table t{{"hotspot", "rank", "case_id", "share_of_damage_pct", "damage_design_life", "sea_state", "heading_deg",
-           "speed_kn", "levels"}, {}};
+  Table t{{"hotspot", "rank", "case_id", "share_of_damage_pct", "damage_design_life", "sea_state",
+           "heading_deg", "speed_kn", "levels"},
+          {}};
   for (std::size_t h = 0; h < r.hotspots.size(); ++h) {
     std::vector<std::size_t> idx(r.cases.size());
     std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(),
-                     [&](std::size_t a, std::size_t b) { return r.cases[a].damage_life[h] > r.cases[b].damage_life[h]; });
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+      return r.cases[a].damage_life[h] > r.cases[b].damage_life[h];
+    });
     const double total = r.hotspots[h].life.damage;
     for (int k = 0; k < n && k < static_cast<int>(idx.size()); ++k) {
       const auto& c = r.cases[idx[static_cast<std::size_t>(k)]];
       t.rows.push_back({r.hotspots[h].name, std::to_string(k + 1), c.id,
-                        num(total > 0 ? 100 * c.damage_life[h] / total : 0.0), num(c.damage_life[h]), c.sea_state,
-                        num(c.heading_deg), num(c.speed_kn), c.levels});
+                        num(total > 0 ? 100 * c.damage_life[h] / total : 0.0),
+                        num(c.damage_life[h]), c.sea_state, num(c.heading_deg), num(c.speed_kn),
+                        c.levels});
     }
   }
   return t;
@@ -117,12 +134,14 @@ Table worst_table(const PostResult& r, int n) {
 
 Table matrix_table(const CycleMatrix& year, const CycleMatrix& life) {
   const bool rm = year.kind == MatrixKind::range_mean;
-  Table t{{rm ? "range_lo" : "from_lo", rm ? "range_hi" : "from_hi", rm ? "mean_lo" : "to_lo", rm ? "mean_hi" : "to_hi",
-           "cycles_per_year", "cycles_design_life"}, {}};
+  Table t{{rm ? "range_lo" : "from_lo", rm ? "range_hi" : "from_hi", rm ? "mean_lo" : "to_lo",
+           rm ? "mean_hi" : "to_hi", "cycles_per_year", "cycles_design_life"},
+          {}};
   for (int i = 0; i < year.rows.n; ++i)
     for (int j = 0; j < year.cols.n; ++j)
-      t.rows.push_back({num(bin_lower(year.rows, i)), num(bin_lower(year.rows, i + 1)), num(bin_lower(year.cols, j)),
-                        num(bin_lower(year.cols, j + 1)), num(year.at(i, j)), num(life.at(i, j))});
+      t.rows.push_back({num(bin_lower(year.rows, i)), num(bin_lower(year.rows, i + 1)),
+                        num(bin_lower(year.cols, j)), num(bin_lower(year.cols, j + 1)),
+                        num(year.at(i, j)), num(life.at(i, j))});
   return t;
 }
 
@@ -148,7 +167,8 @@ Table envelope_table(const EnvelopeResult& e) {
     for (int h = 0; h < env.n_headings; ++h)
       for (int v = 0; v < env.speeds.n; ++v)
         t.rows.push_back({e.groups[g], num(grid_heading_deg(env.headings, h)),
-                          num(env.speeds.min_kn + v * env.speeds.step_kn), verdict_name(env.at(h, v))});
+                          num(env.speeds.min_kn + v * env.speeds.step_kn),
+                          verdict_name(env.at(h, v))});
   }
   return t;
 }
@@ -161,23 +181,29 @@ std::vector<Figure> figures(const PostResult& r) {
   std::vector<Figure> f;
   for (const auto& s : r.spectra) {
     const std::string u = s.unit.empty() ? "" : " (" + s.unit + ")";
-    f.push_back({"matrix_" + safe(s.channel) + ".svg", "Rainflow range/mean matrix of " + s.channel + " over the design life",
-                 svg::heat_map(s.range_mean_life, {"Range/mean matrix, design life: " + s.channel, "mean" + u, "range" + u})});
+    f.push_back({"matrix_" + safe(s.channel) + ".svg",
+                 "Rainflow range/mean matrix of " + s.channel + " over the design life",
+                 svg::heat_map(s.range_mean_life, {"Range/mean matrix, design life: " + s.channel,
+                                                   "mean" + u, "range" + u})});
     svg::Series ex{"design life", {}, {}};
     for (const auto& p : s.exceedance_life)
       if (p.cycles > 0) ex.x.push_back(p.cycles), ex.y.push_back(p.level);
     svg::Series ey{"per year", {}, {}};
     for (const auto& p : exceedance(s.range_mean_year))
       if (p.cycles > 0) ey.x.push_back(p.cycles), ey.y.push_back(p.level);
-    f.push_back({"exceedance_" + safe(s.channel) + ".svg", "Range exceedance spectrum of " + s.channel,
-                 svg::line_chart({ex, ey}, {"Exceedance spectrum: " + s.channel, "cycles exceeding (weighted)", "range" + u, true, false})});
+    f.push_back(
+        {"exceedance_" + safe(s.channel) + ".svg", "Range exceedance spectrum of " + s.channel,
+         svg::line_chart({ex, ey}, {"Exceedance spectrum: " + s.channel,
+                                    "cycles exceeding (weighted)", "range" + u, true, false})});
   }
   if (!r.hotspots.empty()) {
     std::vector<std::string> labels;
     std::vector<double> d;
     for (const auto& h : r.hotspots) labels.push_back(h.name), d.push_back(h.life.damage);
-    f.push_back({"damage.svg", "Miner damage per hotspot over the design life (red: D >= 1)",
-                 svg::bar_chart(labels, d, {"Design-life damage per hotspot", "Miner damage D", "", true, false})});
+    f.push_back(
+        {"damage.svg", "Miner damage per hotspot over the design life (red: D >= 1)",
+         svg::bar_chart(labels, d,
+                        {"Design-life damage per hotspot", "Miner damage D", "", true, false})});
   }
   for (const auto& p : r.polars) {
     std::vector<svg::Series> ser;
@@ -187,14 +213,16 @@ std::vector<Figure> figures(const PostResult& r) {
         sr.x.push_back(grid_heading_deg(p.grid.headings, h)), sr.y.push_back(p.grid.at(g, h));
       ser.push_back(std::move(sr));
     }
-    f.push_back({"polar_" + safe(p.name) + ".svg", "Peak " + p.channel + " vs heading per sea state",
+    f.push_back({"polar_" + safe(p.name) + ".svg",
+                 "Peak " + p.channel + " vs heading per sea state",
                  svg::polar_chart(ser, "Peak " + p.channel + " vs heading", p.unit)});
   }
   for (const auto& e : r.envelopes)
     for (std::size_t g = 0; g < e.groups.size(); ++g)
-      f.push_back({"shol_" + safe(e.name) + "_" + safe(e.groups[g]) + ".svg",
-                   "Operating envelope '" + e.name + "' (" + e.what + "), sea state " + e.groups[g],
-                   svg::shol_chart(e.per_group[g], e.name + ": " + e.what + ", SS " + e.groups[g])});
+      f.push_back(
+          {"shol_" + safe(e.name) + "_" + safe(e.groups[g]) + ".svg",
+           "Operating envelope '" + e.name + "' (" + e.what + "), sea state " + e.groups[g],
+           svg::shol_chart(e.per_group[g], e.name + ": " + e.what + ", SS " + e.groups[g])});
   return f;
 }
 
@@ -224,7 +252,8 @@ void remove_leftovers(const fs::path& parent) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind(".post-new-", 0) == 0 || n.rfind(".post-old-", 0) == 0) fs::remove_all(e.path(), ec);
+    if (n.rfind(".post-new-", 0) == 0 || n.rfind(".post-old-", 0) == 0)
+      fs::remove_all(e.path(), ec);
   }
 }
 
@@ -234,10 +263,12 @@ void remove_leftovers(const fs::path& parent) {
 void swap_in_two_steps(const fs::path& temp, const fs::path& final) {
   const fs::path old = final.parent_path() / (".post-old-" + std::to_string(::getpid()));
   if (::rename(final.c_str(), old.c_str()) != 0)
-    throw RunError(final.string() + ": cannot move the old output set aside: " + std::strerror(errno));
+    throw RunError(final.string() +
+                   ": cannot move the old output set aside: " + std::strerror(errno));
   fault_point();
   if (::rename(temp.c_str(), final.c_str()) != 0)
-    throw RunError(final.string() + ": cannot move the new output set into place: " + std::strerror(errno));
+    throw RunError(final.string() +
+                   ": cannot move the new output set into place: " + std::strerror(errno));
   std::error_code ec;
   fs::remove_all(old, ec);
 }
@@ -259,17 +290,19 @@ void swap_in(const fs::path& temp, const fs::path& final) {
     } else if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) {
       swap_in_two_steps(temp, final);
     } else {
-      throw RunError(final.string() + ": cannot swap in the new output set " + temp.string() + ": " +
-                     std::strerror(errno));
+      throw RunError(final.string() + ": cannot swap in the new output set " + temp.string() +
+                     ": " + std::strerror(errno));
     }
   } else {
     if (::rename(temp.c_str(), final.c_str()) != 0)
-      throw RunError(final.string() + ": cannot move the new output set into place: " + std::strerror(errno));
+      throw RunError(final.string() +
+                     ": cannot move the new output set into place: " + std::strerror(errno));
   }
   fsync_path(final.parent_path(), O_RDONLY | O_DIRECTORY);
 }
 
-std::string manifest(const PostResult& r, const PostConfig& cfg, const std::vector<std::string>& files) {
+std::string manifest(const PostResult& r, const PostConfig& cfg,
+                     const std::vector<std::string>& files) {
   std::string m = "format = \"dicamp post set 1\"\n";
   auto kv = [&](const std::string& k, const std::string& v) { m += k + " = \"" + v + "\"\n"; };
   kv("dicamp_version", DICAMP_VERSION);
@@ -277,18 +310,23 @@ std::string manifest(const PostResult& r, const PostConfig& cfg, const std::vect
   kv("campaign", r.campaign);
   kv("campaign_file", r.campaign_path);
   kv("campaign_hash", r.campaign_hash);
-  kv("weights", r.weights_from_plan ? "the campaign file as planned by this post" : "the result files (no store)");
+  kv("weights", r.weights_from_plan ? "the campaign file as planned by this post"
+                                    : "the result files (no store)");
   kv("post_config", cfg.path);
   kv("post_config_hash", bytes_checksum(cfg.text));
-  m += "cases_in_campaign = " + std::to_string(r.cases_total) + "\ncases_read = " + std::to_string(r.cases.size()) +
-       "\ncases_failed = " + std::to_string(r.failed.size()) + "\ncases_pending = " + std::to_string(r.pending) +
+  m += "cases_in_campaign = " + std::to_string(r.cases_total) +
+       "\ncases_read = " + std::to_string(r.cases.size()) +
+       "\ncases_failed = " + std::to_string(r.failed.size()) +
+       "\ncases_pending = " + std::to_string(r.pending) +
        "\ncases_excluded = " + std::to_string(r.excluded.size()) +
        "\nresults_not_in_campaign = " + std::to_string(r.not_in_campaign) + "\n";
   const double share = weight_read_share(r);
-  m += "weight_read_share = " + (std::isnan(share) ? std::string("\"unknown\"") : num(share)) + "\n";
+  m +=
+      "weight_read_share = " + (std::isnan(share) ? std::string("\"unknown\"") : num(share)) + "\n";
   for (const auto& e : r.excluded) m += "excluded = \"" + e.id + ": " + e.reason + "\"\n";
   m += "[files]\n";
-  for (const auto& f : files) m += "\"" + fs::path(f).filename().string() + "\" = \"" + file_checksum(f) + "\"\n";
+  for (const auto& f : files)
+    m += "\"" + fs::path(f).filename().string() + "\" = \"" + file_checksum(f) + "\"\n";
   return m;
 }
 
@@ -310,20 +348,25 @@ void put_tables_and_figures(SetWriter& set, const PostResult& r, const PostConfi
   if (!r.hotspots.empty()) set.put("worst_cases.csv", worst_table(r, cfg.worst_cases).csv());
   set.put("cases.csv", cases_table(r).csv());
   for (const auto& s : r.spectra) {
-    set.put("matrix_" + safe(s.channel) + "_range_mean.csv", matrix_table(s.range_mean_year, s.range_mean_life).csv());
-    if (s.from_to_year) set.put("matrix_" + safe(s.channel) + "_from_to.csv", matrix_table(*s.from_to_year, *s.from_to_life).csv());
+    set.put("matrix_" + safe(s.channel) + "_range_mean.csv",
+            matrix_table(s.range_mean_year, s.range_mean_life).csv());
+    if (s.from_to_year)
+      set.put("matrix_" + safe(s.channel) + "_from_to.csv",
+              matrix_table(*s.from_to_year, *s.from_to_life).csv());
     Table ex{{"range", "cycles_exceeding_design_life"}, {}};
     for (const auto& p : s.exceedance_life) ex.rows.push_back({num(p.level), num(p.cycles)});
     set.put("exceedance_" + safe(s.channel) + ".csv", ex.csv());
   }
   for (const auto& p : r.polars) set.put("polar_" + safe(p.name) + ".csv", polar_table(p).csv());
-  for (const auto& e : r.envelopes) set.put("envelope_" + safe(e.name) + ".csv", envelope_table(e).csv());
+  for (const auto& e : r.envelopes)
+    set.put("envelope_" + safe(e.name) + ".csv", envelope_table(e).csv());
   for (const auto& f : figures(r)) set.put(f.file, f.svg);
 }
 
 }  // namespace
 
-std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfig& cfg, const std::string& parent_dir) {
+std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfig& cfg,
+                                            const std::string& parent_dir) {
   const fs::path parent = parent_dir.empty() ? fs::path(r.dir) : fs::path(parent_dir);
   fs::create_directories(parent);
   remove_leftovers(parent);
@@ -347,32 +390,40 @@ std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfi
 
 std::string render_report(const PostResult& r, const PostConfig& cfg) {
   std::string h =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dicamp report: " + svg::escape(r.campaign) +
+      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dicamp report: " +
+      svg::escape(r.campaign) +
       "</title>\n<style>body{font-family:sans-serif;max-width:1150px;margin:20px auto;color:#222}"
-      "table{border-collapse:collapse;margin:8px 0 18px}td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:right}"
-      "th{background:#eee}td:first-child{text-align:left}figure{display:inline-block;margin:8px;vertical-align:top}"
-      "figcaption{font-size:13px;color:#555;max-width:640px}.bad{color:#b00}</style></head><body>\n";
+      "table{border-collapse:collapse;margin:8px 0 18px}td,th{border:1px solid #bbb;padding:3px "
+      "7px;font-size:13px;text-align:right}"
+      "th{background:#eee}td:first-child{text-align:left}figure{display:inline-block;margin:8px;"
+      "vertical-align:top}"
+      "figcaption{font-size:13px;color:#555;max-width:640px}.bad{color:#b00}</style></"
+      "head><body>\n";
   h += "<h1>dicamp campaign report: " + svg::escape(r.campaign) + "</h1>\n";
   Table facts{{"fact", "value"}, {}};
-  facts.rows = {{"campaign folder", r.dir},
-                {"post config", cfg.path},
-                {"cases in campaign", std::to_string(r.cases_total)},
-                {"cases read (done)", std::to_string(r.cases.size())},
-                {"failed cases", std::to_string(r.failed.size())},
-                {"pending cases", std::to_string(r.pending)},
-                {"damaged or missing results (not used)", std::to_string(r.excluded.size())},
-                {"results no longer in the campaign (ignored)", std::to_string(r.not_in_campaign)},
-                {"weight share of the cases read", std::isnan(weight_read_share(r)) ? "unknown (no store)" : num(weight_read_share(r))},
-                {"weights and exposure from", r.weights_from_plan ? "the campaign file " + r.campaign_path + " as it is now"
-                                                                  : "the result files (no store)"},
-                {"embarked cycles per year", num(r.cycles_per_year)},
-                {"design life (embarked cycles)", num(r.design_life_cycles)},
-                {"design life (years)", num(r.design_life_years)},
-                {"post-processing time (s)", num(r.seconds)}};
+  facts.rows = {
+      {"campaign folder", r.dir},
+      {"post config", cfg.path},
+      {"cases in campaign", std::to_string(r.cases_total)},
+      {"cases read (done)", std::to_string(r.cases.size())},
+      {"failed cases", std::to_string(r.failed.size())},
+      {"pending cases", std::to_string(r.pending)},
+      {"damaged or missing results (not used)", std::to_string(r.excluded.size())},
+      {"results no longer in the campaign (ignored)", std::to_string(r.not_in_campaign)},
+      {"weight share of the cases read",
+       std::isnan(weight_read_share(r)) ? "unknown (no store)" : num(weight_read_share(r))},
+      {"weights and exposure from", r.weights_from_plan
+                                        ? "the campaign file " + r.campaign_path + " as it is now"
+                                        : "the result files (no store)"},
+      {"embarked cycles per year", num(r.cycles_per_year)},
+      {"design life (embarked cycles)", num(r.design_life_cycles)},
+      {"design life (years)", num(r.design_life_years)},
+      {"post-processing time (s)", num(r.seconds)}};
   h += "<h2>Campaign</h2>\n" + facts.html();
   if (!r.failed.empty() || r.pending || !r.excluded.empty())
-    h += "<p class=\"bad\">Results are incomplete: " + std::to_string(r.failed.size()) + " failed, " +
-         std::to_string(r.pending) + " pending and " + std::to_string(r.excluded.size()) +
+    h += "<p class=\"bad\">Results are incomplete: " + std::to_string(r.failed.size()) +
+         " failed, " + std::to_string(r.pending) + " pending and " +
+         std::to_string(r.excluded.size()) +
          " damaged or missing cases are not in the totals below (the cases read carry " +
          (r.weight_total > 0 ? num(100.0 * r.weight_read / r.weight_total) : std::string("-")) +
          " % of the campaign's weight).</p>\n";
@@ -383,7 +434,8 @@ std::string render_report(const PostResult& r, const PostConfig& cfg) {
   }
   if (!r.hotspots.empty()) {
     h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
-    h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" + worst_table(r, cfg.worst_cases).html();
+    h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" +
+         worst_table(r, cfg.worst_cases).html();
   }
   h += "<h2>Plots</h2>\n";
   for (const auto& f : figures(r))

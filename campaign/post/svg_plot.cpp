@@ -9,8 +9,8 @@
 namespace dicamp::campaign::svg {
 namespace {
 
-constexpr double kW = 640, kH = 420;                      // canvas
-constexpr double kL = 90, kR = 20, kT = 40, kB = 60;      // plot margins
+constexpr double kW = 640, kH = 420;                  // canvas
+constexpr double kL = 90, kR = 20, kT = 40, kB = 60;  // plot margins
 const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                 "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
 
@@ -28,17 +28,22 @@ std::string px(double v) {
 std::string open_svg(double w, double h, const std::string& title) {
   return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + px(w) + "\" height=\"" + px(h) +
          "\" viewBox=\"0 0 " + px(w) + " " + px(h) +
-         "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-         "<text x=\"" + px(w / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + escape(title) + "</text>\n";
+         "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
+         "fill=\"white\"/>\n"
+         "<text x=\"" +
+         px(w / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + escape(title) +
+         "</text>\n";
 }
 
-std::string text(double x, double y, const std::string& s, const char* anchor = "middle", double rotate = 0) {
+std::string text(double x, double y, const std::string& s, const char* anchor = "middle",
+                 double rotate = 0) {
   std::string t = "<text x=\"" + px(x) + "\" y=\"" + px(y) + "\" text-anchor=\"" + anchor + "\"";
   if (rotate != 0) t += " transform=\"rotate(" + px(rotate) + " " + px(x) + " " + px(y) + ")\"";
   return t + ">" + escape(s) + "</text>\n";
 }
 
-std::string line(double x1, double y1, double x2, double y2, const char* stroke = "#000", double width = 1) {
+std::string line(double x1, double y1, double x2, double y2, const char* stroke = "#000",
+                 double width = 1) {
   return "<line x1=\"" + px(x1) + "\" y1=\"" + px(y1) + "\" x2=\"" + px(x2) + "\" y2=\"" + px(y2) +
          "\" stroke=\"" + stroke + "\" stroke-width=\"" + px(width) + "\"/>\n";
 }
@@ -48,7 +53,8 @@ struct Scale {
   double lo = 0, hi = 1, p0 = 0, p1 = 1;
   bool log = false;
   double operator()(double v) const {
-    const double a = log ? std::log10(v) : v, l = log ? std::log10(lo) : lo, h = log ? std::log10(hi) : hi;
+    const double a = log ? std::log10(v) : v, l = log ? std::log10(lo) : lo,
+                 h = log ? std::log10(hi) : hi;
     return p0 + (a - l) / (h - l) * (p1 - p0);
   }
   std::vector<double> ticks() const {
@@ -102,13 +108,17 @@ std::string heat_colour(double t) {
   t = std::clamp(t, 0.0, 1.0);
   double r, g, b;
   if (t < 0.5) {
-    r = 1.0; g = 1.0 - 0.2 * t / 0.5; b = 0.6 * (1 - t / 0.5);
+    r = 1.0;
+    g = 1.0 - 0.2 * t / 0.5;
+    b = 0.6 * (1 - t / 0.5);
   } else {
-    r = 1.0 - 0.5 * (t - 0.5) / 0.5; g = 0.8 * (1 - (t - 0.5) / 0.5); b = 0.0;
+    r = 1.0 - 0.5 * (t - 0.5) / 0.5;
+    g = 0.8 * (1 - (t - 0.5) / 0.5);
+    b = 0.0;
   }
   char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(r * 255), static_cast<int>(g * 255),
-                static_cast<int>(b * 255));
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(r * 255),
+                static_cast<int>(g * 255), static_cast<int>(b * 255));
   return buf;
 }
 
@@ -118,11 +128,20 @@ std::string escape(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -147,23 +166,26 @@ std::string heat_map(const postproc::CycleMatrix& m, const Axes& a) {
       const double y0 = y(postproc::bin_lower(rows, i + 1)), y1 = y(postproc::bin_lower(rows, i));
       const double t = l1 > l0 ? (std::log10(c) - l0) / (l1 - l0) : 1.0;
       s += "<rect x=\"" + px(x0) + "\" y=\"" + px(y0) + "\" width=\"" + px(std::max(0.5, x1 - x0)) +
-           "\" height=\"" + px(std::max(0.5, y1 - y0)) + "\" fill=\"" + heat_colour(t) + "\"><title>" +
-           num(c) + " cycles</title></rect>\n";
+           "\" height=\"" + px(std::max(0.5, y1 - y0)) + "\" fill=\"" + heat_colour(t) +
+           "\"><title>" + num(c) + " cycles</title></rect>\n";
     }
   s += "</g>\n";
   // Frame over the plot width without the colour bar.
   const double right = kW - kR - 70;
-  s += "<rect x=\"" + px(kL) + "\" y=\"" + px(kT) + "\" width=\"" + px(right - kL) + "\" height=\"" +
-       px(kH - kT - kB) + "\" fill=\"none\" stroke=\"#000\"/>\n";
-  for (double t : x.ticks()) s += line(x(t), kH - kB, x(t), kH - kB + 5) + text(x(t), kH - kB + 18, num(t));
-  for (double t : y.ticks()) s += line(kL - 5, y(t), kL, y(t)) + text(kL - 8, y(t) + 4, num(t), "end");
+  s += "<rect x=\"" + px(kL) + "\" y=\"" + px(kT) + "\" width=\"" + px(right - kL) +
+       "\" height=\"" + px(kH - kT - kB) + "\" fill=\"none\" stroke=\"#000\"/>\n";
+  for (double t : x.ticks())
+    s += line(x(t), kH - kB, x(t), kH - kB + 5) + text(x(t), kH - kB + 18, num(t));
+  for (double t : y.ticks())
+    s += line(kL - 5, y(t), kL, y(t)) + text(kL - 8, y(t) + 4, num(t), "end");
   s += text((kL + right) / 2, kH - 18, a.x_label);
   s += text(20, (kT + kH - kB) / 2, a.y_label, "middle", -90);
   // Colour bar (log10 cycles).
   const double bx = kW - kR - 45, bh = kH - kT - kB;
   for (int k = 0; k < 20; ++k)
-    s += "<rect x=\"" + px(bx) + "\" y=\"" + px(kT + bh * (19 - k) / 20.0) + "\" width=\"14\" height=\"" +
-         px(bh / 20.0 + 0.5) + "\" fill=\"" + heat_colour(k / 19.0) + "\"/>\n";
+    s += "<rect x=\"" + px(bx) + "\" y=\"" + px(kT + bh * (19 - k) / 20.0) +
+         "\" width=\"14\" height=\"" + px(bh / 20.0 + 0.5) + "\" fill=\"" + heat_colour(k / 19.0) +
+         "\"/>\n";
   s += text(bx + 7, kT - 6, cmax > 0 ? num(cmax) : "0", "middle");
   s += text(bx + 7, kH - kB + 14, cmax > 0 ? num(cmin) : "0", "middle");
   s += text(bx + 30, (kT + kH - kB) / 2, "cycles (log)", "middle", 90);
@@ -176,45 +198,58 @@ std::string line_chart(const std::vector<Series>& series, const Axes& a) {
   for (const auto& sr : series)
     for (std::size_t i = 0; i < sr.x.size(); ++i)
       if (ok(sr.x[i], a.log_x) && ok(sr.y[i], a.log_y)) {
-        xl = std::min(xl, sr.x[i]); xh = std::max(xh, sr.x[i]);
-        yl = std::min(yl, sr.y[i]); yh = std::max(yh, sr.y[i]);
+        xl = std::min(xl, sr.x[i]);
+        xh = std::max(xh, sr.x[i]);
+        yl = std::min(yl, sr.y[i]);
+        yh = std::max(yh, sr.y[i]);
       }
-  if (!std::isfinite(xl)) xl = a.log_x ? 1 : 0, xh = a.log_x ? 10 : 1, yl = a.log_y ? 1 : 0, yh = a.log_y ? 10 : 1;
-  const Scale x = make_scale(xl, xh, kL, kW - kR, a.log_x), y = make_scale(yl, yh, kH - kB, kT, a.log_y);
+  if (!std::isfinite(xl))
+    xl = a.log_x ? 1 : 0, xh = a.log_x ? 10 : 1, yl = a.log_y ? 1 : 0, yh = a.log_y ? 10 : 1;
+  const Scale x = make_scale(xl, xh, kL, kW - kR, a.log_x),
+              y = make_scale(yl, yh, kH - kB, kT, a.log_y);
   std::string s = open_svg(kW, kH, a.title) + frame(x, y, a);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& sr = series[k];
     std::string pts;
     for (std::size_t i = 0; i < sr.x.size(); ++i)
-      if (ok(sr.x[i], a.log_x) && ok(sr.y[i], a.log_y)) pts += px(x(sr.x[i])) + "," + px(y(sr.y[i])) + " ";
+      if (ok(sr.x[i], a.log_x) && ok(sr.y[i], a.log_y))
+        pts += px(x(sr.x[i])) + "," + px(y(sr.y[i])) + " ";
     const char* colour = kPalette[k % 10];
     s += "<polyline class=\"series\" fill=\"none\" stroke=\"" + std::string(colour) +
          "\" stroke-width=\"2\" points=\"" + pts + "\"/>\n";
-    s += "<rect x=\"" + px(kW - kR - 180) + "\" y=\"" + px(kT + 8 + 16 * k) + "\" width=\"12\" height=\"3\" fill=\"" +
-         colour + "\"/>" + text(kW - kR - 164, kT + 13 + 16 * k, sr.label, "start");
+    s += "<rect x=\"" + px(kW - kR - 180) + "\" y=\"" + px(kT + 8 + 16 * k) +
+         "\" width=\"12\" height=\"3\" fill=\"" + colour + "\"/>" +
+         text(kW - kR - 164, kT + 13 + 16 * k, sr.label, "start");
   }
   return s + "</svg>\n";
 }
 
-std::string bar_chart(const std::vector<std::string>& labels, const std::vector<double>& values, const Axes& a) {
-  const double left = 200, h = std::max(160.0, 60.0 + 26.0 * static_cast<double>(labels.size()) + kB);
+std::string bar_chart(const std::vector<std::string>& labels, const std::vector<double>& values,
+                      const Axes& a) {
+  const double left = 200,
+               h = std::max(160.0, 60.0 + 26.0 * static_cast<double>(labels.size()) + kB);
   double lo = std::numeric_limits<double>::infinity(), hi = 0;
   for (double v : values)
     if (std::isfinite(v) && v > 0) lo = std::min(lo, v), hi = std::max(hi, v);
   if (!(hi > 0)) lo = 1e-3, hi = 1;
-  const Scale x = a.log_x ? make_scale(lo, std::max(hi, 1.0), left, kW - kR, true) : make_scale(0, hi * 1.1, left, kW - kR, false);
+  const Scale x = a.log_x ? make_scale(lo, std::max(hi, 1.0), left, kW - kR, true)
+                          : make_scale(0, hi * 1.1, left, kW - kR, false);
   std::string s = open_svg(kW, h, a.title);
   const double bottom = h - kB;
   s += line(left, kT, left, bottom) + line(left, bottom, kW - kR, bottom);
-  for (double t : x.ticks()) s += line(x(t), bottom, x(t), bottom + 5) + line(x(t), kT, x(t), bottom, "#ddd") + text(x(t), bottom + 18, num(t));
+  for (double t : x.ticks())
+    s += line(x(t), bottom, x(t), bottom + 5) + line(x(t), kT, x(t), bottom, "#ddd") +
+         text(x(t), bottom + 18, num(t));
   for (std::size_t i = 0; i < labels.size(); ++i) {
     const double yc = kT + 14 + 26.0 * static_cast<double>(i);
     s += text(left - 8, yc + 4, labels[i], "end");
     const double v = values[i];
     if (std::isfinite(v) && v > 0) {
       const double x1 = std::min(x(v), kW - kR);
-      s += "<rect class=\"bar\" x=\"" + px(left) + "\" y=\"" + px(yc - 9) + "\" width=\"" + px(std::max(1.0, x1 - left)) +
-           "\" height=\"18\" fill=\"" + std::string(v >= 1 ? "#d62728" : "#1f77b4") + "\"><title>" + num(v) + "</title></rect>\n";
+      s += "<rect class=\"bar\" x=\"" + px(left) + "\" y=\"" + px(yc - 9) + "\" width=\"" +
+           px(std::max(1.0, x1 - left)) + "\" height=\"18\" fill=\"" +
+           std::string(v >= 1 ? "#d62728" : "#1f77b4") + "\"><title>" + num(v) +
+           "</title></rect>\n";
       s += text(std::min(x1 + 4, kW - kR - 40), yc + 4, num(v), "start");
     } else {
       s += text(left + 4, yc + 4, v == 0 ? "0" : "n/a", "start");
@@ -235,7 +270,8 @@ std::string polar_grid(double outer, const std::string& unit) {
   std::string s;
   for (int k = 1; k <= 4; ++k) {
     const double r = kRad * k / 4.0;
-    s += "<circle cx=\"" + px(kCx) + "\" cy=\"" + px(kCy) + "\" r=\"" + px(r) + "\" fill=\"none\" stroke=\"#ccc\"/>\n";
+    s += "<circle cx=\"" + px(kCx) + "\" cy=\"" + px(kCy) + "\" r=\"" + px(r) +
+         "\" fill=\"none\" stroke=\"#ccc\"/>\n";
     s += text(kCx + 4, kCy - r - 2, num(outer * k / 4.0) + (k == 4 ? " " + unit : ""), "start");
   }
   for (int h = 0; h < 360; h += 30) {
@@ -247,7 +283,8 @@ std::string polar_grid(double outer, const std::string& unit) {
 }
 }  // namespace
 
-std::string polar_chart(const std::vector<Series>& series, const std::string& title, const std::string& unit) {
+std::string polar_chart(const std::vector<Series>& series, const std::string& title,
+                        const std::string& unit) {
   double vmax = 0;
   for (const auto& sr : series)
     for (double v : sr.y)
@@ -255,7 +292,12 @@ std::string polar_chart(const std::vector<Series>& series, const std::string& ti
   if (!(vmax > 0)) vmax = 1;
   const Scale tick = make_scale(0, vmax, 0, 1, false);
   const auto ticks = tick.ticks();
-  const double outer = ticks.empty() ? vmax : std::max(vmax, ticks.back() < vmax ? ticks.back() + (ticks.size() > 1 ? ticks[1] - ticks[0] : vmax) : ticks.back());
+  const double outer =
+      ticks.empty()
+          ? vmax
+          : std::max(vmax, ticks.back() < vmax
+                               ? ticks.back() + (ticks.size() > 1 ? ticks[1] - ticks[0] : vmax)
+                               : ticks.back());
   std::string s = open_svg(640, 540, title) + polar_grid(outer, unit);
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& sr = series[k];
@@ -264,21 +306,26 @@ std::string polar_chart(const std::vector<Series>& series, const std::string& ti
     std::string d;
     bool pen = false, all = true;
     for (std::size_t i = 0; i < sr.x.size(); ++i) {
-      if (!std::isfinite(sr.y[i])) { pen = false; all = false; continue; }
+      if (!std::isfinite(sr.y[i])) {
+        pen = false;
+        all = false;
+        continue;
+      }
       const auto [x, y] = polar_xy(sr.x[i], kRad * std::abs(sr.y[i]) / outer);
       d.append(pen ? "L" : "M").append(px(x)).append(" ").append(px(y)).append(" ");
       pen = true;
     }
     if (all && !d.empty()) d += "Z";
-    s += "<path class=\"series\" d=\"" + d + "\" fill=\"none\" stroke=\"" + colour + "\" stroke-width=\"2\"/>\n";
+    s += "<path class=\"series\" d=\"" + d + "\" fill=\"none\" stroke=\"" + colour +
+         "\" stroke-width=\"2\"/>\n";
     for (std::size_t i = 0; i < sr.x.size(); ++i)
       if (std::isfinite(sr.y[i])) {
         const auto [x, y] = polar_xy(sr.x[i], kRad * std::abs(sr.y[i]) / outer);
-        s += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"2.5\" fill=\"" + colour + "\"><title>" +
-             num(sr.x[i]) + " deg: " + num(sr.y[i]) + "</title></circle>\n";
+        s += "<circle cx=\"" + px(x) + "\" cy=\"" + px(y) + "\" r=\"2.5\" fill=\"" + colour +
+             "\"><title>" + num(sr.x[i]) + " deg: " + num(sr.y[i]) + "</title></circle>\n";
       }
-    s += "<rect x=\"500\" y=\"" + px(60 + 18 * k) + "\" width=\"14\" height=\"4\" fill=\"" + colour + "\"/>" +
-         text(520, 66 + 18 * k, sr.label, "start");
+    s += "<rect x=\"500\" y=\"" + px(60 + 18 * k) + "\" width=\"14\" height=\"4\" fill=\"" +
+         colour + "\"/>" + text(520, 66 + 18 * k, sr.label, "start");
   }
   s += text(kCx, 530, "heading (deg, 0 = head seas, 90 = waves from starboard)");
   return s + "</svg>\n";
@@ -292,19 +339,25 @@ std::string shol_chart(const postproc::OperatingEnvelope& env, const std::string
   for (int h = 0; h < nh; ++h)
     for (int v = 0; v < ns; ++v) {
       const postproc::Verdict vd = env.at(h, v);
-      const char* fill = vd == postproc::Verdict::allowed ? "#4caf50" : vd == postproc::Verdict::forbidden ? "#e53935" : "#e0e0e0";
-      const char* cls = vd == postproc::Verdict::allowed ? "allowed" : vd == postproc::Verdict::forbidden ? "forbidden" : "unknown";
+      const char* fill = vd == postproc::Verdict::allowed     ? "#4caf50"
+                         : vd == postproc::Verdict::forbidden ? "#e53935"
+                                                              : "#e0e0e0";
+      const char* cls = vd == postproc::Verdict::allowed     ? "allowed"
+                        : vd == postproc::Verdict::forbidden ? "forbidden"
+                                                             : "unknown";
       const double a0 = postproc::grid_heading_deg(env.headings, h) - step / 2, a1 = a0 + step;
       const double ri = r0 + (kRad - r0) * v / ns, ro = r0 + (kRad - r0) * (v + 1) / ns;
       const auto [x0, y0] = polar_xy(a0, ri);
       const auto [x1, y1] = polar_xy(a0, ro);
       const auto [x2, y2] = polar_xy(a1, ro);
       const auto [x3, y3] = polar_xy(a1, ri);
-      s += "<path class=\"" + std::string(cls) + "\" d=\"M" + px(x0) + " " + px(y0) + " L" + px(x1) + " " + px(y1) +
-           " A" + px(ro) + " " + px(ro) + " 0 0 1 " + px(x2) + " " + px(y2) + " L" + px(x3) + " " + px(y3) + " A" +
-           px(ri) + " " + px(ri) + " 0 0 0 " + px(x0) + " " + px(y0) + " Z\" fill=\"" + fill +
-           "\" stroke=\"white\" stroke-width=\"0.5\"><title>" + num(postproc::grid_heading_deg(env.headings, h)) +
-           " deg, " + num(env.speeds.min_kn + v * env.speeds.step_kn) + " kn: " + cls + "</title></path>\n";
+      s += "<path class=\"" + std::string(cls) + "\" d=\"M" + px(x0) + " " + px(y0) + " L" +
+           px(x1) + " " + px(y1) + " A" + px(ro) + " " + px(ro) + " 0 0 1 " + px(x2) + " " +
+           px(y2) + " L" + px(x3) + " " + px(y3) + " A" + px(ri) + " " + px(ri) + " 0 0 0 " +
+           px(x0) + " " + px(y0) + " Z\" fill=\"" + fill +
+           "\" stroke=\"white\" stroke-width=\"0.5\"><title>" +
+           num(postproc::grid_heading_deg(env.headings, h)) + " deg, " +
+           num(env.speeds.min_kn + v * env.speeds.step_kn) + " kn: " + cls + "</title></path>\n";
     }
   for (int h = 0; h < 360; h += 30) {
     const auto [tx, ty] = polar_xy(h, kRad + 16);
@@ -312,11 +365,15 @@ std::string shol_chart(const postproc::OperatingEnvelope& env, const std::string
   }
   for (int v = 0; v <= ns; v += std::max(1, ns / 4)) {
     const double r = r0 + (kRad - r0) * v / ns;
-    s += text(kCx + 3, kCy - r - 2, num(env.speeds.min_kn + (v - 0.5) * env.speeds.step_kn) + " kn", "start");
+    s += text(kCx + 3, kCy - r - 2, num(env.speeds.min_kn + (v - 0.5) * env.speeds.step_kn) + " kn",
+              "start");
   }
-  s += "<rect x=\"500\" y=\"60\" width=\"14\" height=\"14\" fill=\"#4caf50\"/>" + text(520, 72, "allowed", "start");
-  s += "<rect x=\"500\" y=\"80\" width=\"14\" height=\"14\" fill=\"#e53935\"/>" + text(520, 92, "forbidden", "start");
-  s += "<rect x=\"500\" y=\"100\" width=\"14\" height=\"14\" fill=\"#e0e0e0\"/>" + text(520, 112, "no case", "start");
+  s += "<rect x=\"500\" y=\"60\" width=\"14\" height=\"14\" fill=\"#4caf50\"/>" +
+       text(520, 72, "allowed", "start");
+  s += "<rect x=\"500\" y=\"80\" width=\"14\" height=\"14\" fill=\"#e53935\"/>" +
+       text(520, 92, "forbidden", "start");
+  s += "<rect x=\"500\" y=\"100\" width=\"14\" height=\"14\" fill=\"#e0e0e0\"/>" +
+       text(520, 112, "no case", "start");
   s += text(kCx, 530, "heading (deg) around, ship speed (kn) outwards");
   return s + "</svg>\n";
 }

@@ -33,25 +33,31 @@ StoreCounts close_run(CampaignStore& store, std::int64_t run, FatalStop& fatal,
   const bool stopped = g_stop.load();
   try {
     after = store.counts();
-    store.end_run(run, !fatal.what().empty() ? "output error" : stopped ? "stopped" : after.failed ? "failed cases" : "ok");
+    store.end_run(run, !fatal.what().empty() ? "output error"
+                       : stopped             ? "stopped"
+                       : after.failed        ? "failed cases"
+                                             : "ok");
   } catch (const std::exception& e) {
     fatal.raise(e.what());
   }
-  std::printf("ran %lld cases in %.1f s (%lld failed)%s; store: %lld/%lld done, %lld failed, %lld pending\n",
-              static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
-              static_cast<long long>(progress.failed()), where.c_str(), static_cast<long long>(after.done),
-              static_cast<long long>(after.total), static_cast<long long>(after.failed),
-              static_cast<long long>(after.pending));
+  std::printf(
+      "ran %lld cases in %.1f s (%lld failed)%s; store: %lld/%lld done, %lld failed, %lld "
+      "pending\n",
+      static_cast<long long>(progress.done() + progress.failed()), seconds_since(t0),
+      static_cast<long long>(progress.failed()), where.c_str(), static_cast<long long>(after.done),
+      static_cast<long long>(after.total), static_cast<long long>(after.failed),
+      static_cast<long long>(after.pending));
   std::fflush(stdout);
   return after;
 }
 
 int report_fatal(const std::string& what, const std::string& out) {
-  std::fprintf(stderr,
-               "dicamp run: stopped: %s\n"
-               "dicamp run: no case was marked failed for it; free space or fix the folder, then run "
-               "`dicamp run` on %s again to resume\n",
-               what.c_str(), out.c_str());
+  std::fprintf(
+      stderr,
+      "dicamp run: stopped: %s\n"
+      "dicamp run: no case was marked failed for it; free space or fix the folder, then run "
+      "`dicamp run` on %s again to resume\n",
+      what.c_str(), out.c_str());
   return 1;
 }
 
@@ -84,7 +90,8 @@ int run_campaign(const CampaignPlan& plan, const RunOptions& options) {
   const StoreCounts after = close_run(store, run, fatal, progress, t0, "");
   if (const std::string what = fatal.what(); !what.empty()) return report_fatal(what, out);
   if (stopped) {
-    std::printf("stopped by signal %d: run `dicamp run` on %s again to resume\n", g_signal.load(), out.c_str());
+    std::printf("stopped by signal %d: run `dicamp run` on %s again to resume\n", g_signal.load(),
+                out.c_str());
     return 1;
   }
   return after.failed || after.pending ? 1 : 0;
@@ -111,13 +118,16 @@ LaunchInfo launch_info() {
 void check_launch(const LaunchInfo& l) {
   if (l.tasks <= 1) return;
   if (!l.mpi_wired)
-    throw InputError(l.launcher + " started " + std::to_string(l.tasks) +
-                     " tasks without MPI wire-up (no PMIx or PMI in the environment): each task would run the "
-                     "whole campaign alone. Use `srun --mpi=pmix` (Debian's OpenMPI speaks PMIx only) or mpirun, "
-                     "or one task with --cpus-per-task for the threads");
+    throw InputError(
+        l.launcher + " started " + std::to_string(l.tasks) +
+        " tasks without MPI wire-up (no PMIx or PMI in the environment): each task would run the "
+        "whole campaign alone. Use `srun --mpi=pmix` (Debian's OpenMPI speaks PMIx only) or "
+        "mpirun, "
+        "or one task with --cpus-per-task for the threads");
 #ifndef DICAMP_HAVE_MPI
-  throw InputError(l.launcher + " started " + std::to_string(l.tasks) +
-                   " tasks, but this dicamp is built without MPI: each would run the whole campaign alone");
+  throw InputError(
+      l.launcher + " started " + std::to_string(l.tasks) +
+      " tasks, but this dicamp is built without MPI: each would run the whole campaign alone");
 #endif
 }
 
@@ -126,7 +136,9 @@ void check_launch(const LaunchInfo& l) {
 bool mpi_launched() { return launch_info().tasks > 1; }
 
 #ifndef DICAMP_HAVE_MPI
-int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) { return run_campaign(plan, options); }
+int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
+  return run_campaign(plan, options);
+}
 #endif
 
 }  // namespace dicamp::campaign

@@ -1,9 +1,9 @@
 // `dicamp run`: cases of a planned campaign run in parallel (TBB, one case per task; a case is
-// read from the plan in memory, no scratch file), each result written as one HDF5 file <out>/cases/<id>.h5 (README "Campaign results")
-// through an AtomicFile, then recorded as done in the store. SIGINT/SIGTERM stop cleanly (the
-// running cases are abandoned and go back to pending), and so does an output or store write
-// error (OutputError, a failing store); a later run on the same folder resumes, adopting the
-// results an interrupted run had already renamed into place.
+// read from the plan in memory, no scratch file), each result written as one HDF5 file
+// <out>/cases/<id>.h5 (README "Campaign results") through an AtomicFile, then recorded as done in
+// the store. SIGINT/SIGTERM stop cleanly (the running cases are abandoned and go back to pending),
+// and so does an output or store write error (OutputError, a failing store); a later run on the
+// same folder resumes, adopting the results an interrupted run had already renamed into place.
 #pragma once
 
 #include <atomic>
@@ -37,8 +37,9 @@ class OutputError : public RunError {
   using RunError::RunError;
 };
 
-// Runs one case (read from the plan in memory) and writes its result file. Throws CaseCancelled when *stop becomes true and OutputError when the result cannot
-// be written; never throws for a case failure (input error, divergence: see CaseOutcome).
+// Runs one case (read from the plan in memory) and writes its result file. Throws CaseCancelled
+// when *stop becomes true and OutputError when the result cannot be written; never throws for a
+// case failure (input error, divergence: see CaseOutcome).
 CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
                              const std::string& out_dir, const std::atomic<bool>* stop);
 
@@ -47,7 +48,7 @@ struct RunOptions {
   int jobs = 0;  // 0: all cores
   bool retry_failed = false;
   bool verify = false;  // resume: checksum every recorded result (ResumeCheck::checksum)
-  int limit = -1;  // run at most this many cases (tests, calibration); -1 all
+  int limit = -1;       // run at most this many cases (tests, calibration); -1 all
   // The command line, for the folder lock's holder description (campaign/io/folder_lock.hpp): a
   // second run on the folder is refused with exit 2 naming this one.
   std::string command = "dicamp run";

@@ -29,8 +29,10 @@ std::string format_number(double v) {
 void operating_point(const TomlTableReader& root, ResultCase& rc) {
   rc.sea_state.clear();
   if (const auto m = root.optional_table("motion")) {
-    if (m->has("sea_state")) rc.sea_state = m->required_string("sea_state");
-    else if (m->has("hs_m")) rc.sea_state = format_hs(m->required_double("hs_m"));
+    if (m->has("sea_state"))
+      rc.sea_state = m->required_string("sea_state");
+    else if (m->has("hs_m"))
+      rc.sea_state = format_hs(m->required_double("hs_m"));
     rc.heading_deg = m->optional_double("heading_deg", 0.0);
     rc.speed_kn = m->optional_double("speed_kn", 0.0);
   }
@@ -58,12 +60,20 @@ std::string array_text(const std::vector<T>& v, Format&& format) {
 
 // The value of `key` as a parameter; false for a value of no known type (a mixed array).
 bool read_value(const TomlTableReader& t, const std::string& key, CaseParameter& p) {
-  if (attempt([&] { p.integer_value = t.required_int64(key); })) p.kind = CaseParameter::integer;
-  else if (attempt([&] { p.number_value = t.required_double(key); })) p.kind = CaseParameter::number;
-  else if (attempt([&] { p.integer_value = t.required_bool(key) ? 1 : 0; })) p.kind = CaseParameter::integer;
-  else if (attempt([&] { p.text_value = t.required_string(key); })) p.kind = CaseParameter::text;
-  else if (attempt([&] { p.text_value = array_text(t.double_array(key), format_number); })) p.kind = CaseParameter::text;
-  else if (attempt([&] { p.text_value = array_text(t.string_array(key), [](const std::string& s) { return "\"" + s + "\""; }); }))
+  if (attempt([&] { p.integer_value = t.required_int64(key); }))
+    p.kind = CaseParameter::integer;
+  else if (attempt([&] { p.number_value = t.required_double(key); }))
+    p.kind = CaseParameter::number;
+  else if (attempt([&] { p.integer_value = t.required_bool(key) ? 1 : 0; }))
+    p.kind = CaseParameter::integer;
+  else if (attempt([&] { p.text_value = t.required_string(key); }))
+    p.kind = CaseParameter::text;
+  else if (attempt([&] { p.text_value = array_text(t.double_array(key), format_number); }))
+    p.kind = CaseParameter::text;
+  else if (attempt([&] {
+             p.text_value = array_text(t.string_array(key),
+                                       [](const std::string& s) { return "\"" + s + "\""; });
+           }))
     p.kind = CaseParameter::text;
   else
     return false;
@@ -81,7 +91,8 @@ void flatten(const TomlTableReader& t, const std::string& prefix, std::vector<Ca
     }
     std::vector<TomlTableReader> rows;
     if (attempt([&] { rows = t.table_array(key); }) && !rows.empty()) {
-      for (std::size_t i = 0; i < rows.size(); ++i) flatten(rows[i], name + "[" + std::to_string(i) + "]", out);
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        flatten(rows[i], name + "[" + std::to_string(i) + "]", out);
       continue;
     }
     CaseParameter p;
@@ -99,7 +110,8 @@ ResultCase case_record(const CampaignPlan& plan, const PlannedCase& c) {
   rc.weight = c.weight;
   rc.exposure_s_per_cycle = c.exposure_s_per_cycle;
   rc.phases = c.phases;
-  for (std::size_t a = 0; a < c.levels.size(); ++a) rc.levels.emplace_back(plan.axes[a].name, c.levels[a]);
+  for (std::size_t a = 0; a < c.levels.size(); ++a)
+    rc.levels.emplace_back(plan.axes[a].name, c.levels[a]);
   const TomlDocument doc = TomlDocument::parse_string(c.case_text, plan.case_virtual_path);
   const TomlTableReader root = doc.root();
   operating_point(root, rc);

@@ -33,8 +33,8 @@ bool null_cases() {
 
 // The sink of the plan's fatigue, time-series and derived channels, resolved against this
 // case's channels; RunError for a derived channel's term the case does not have.
-ResultSink make_sink(const CampaignPlan& plan, const core::ChannelRegistry& reg, const CaseSpec& spec,
-                     const std::atomic<bool>* stop) {
+ResultSink make_sink(const CampaignPlan& plan, const core::ChannelRegistry& reg,
+                     const CaseSpec& spec, const std::atomic<bool>* stop) {
   std::vector<ResultSink::Derived> derived;
   for (const DerivedChannel& d : plan.derived) {
     ResultSink::Derived rd{&d, {}};
@@ -45,17 +45,21 @@ ResultSink make_sink(const CampaignPlan& plan, const core::ChannelRegistry& reg,
     }
     derived.push_back(std::move(rd));
   }
-  return ResultSink(plan.fatigue_channels.empty() ? std::vector<int>{} : reg.select(plan.fatigue_channels),
-                    plan.timeseries_channels.empty() ? std::vector<int>{} : reg.select(plan.timeseries_channels),
-                    std::move(derived), spec.sim.ramp_s, plan.fatigue_gate, stop);
+  return ResultSink(
+      plan.fatigue_channels.empty() ? std::vector<int>{} : reg.select(plan.fatigue_channels),
+      plan.timeseries_channels.empty() ? std::vector<int>{} : reg.select(plan.timeseries_channels),
+      std::move(derived), spec.sim.ramp_s, plan.fatigue_gate, stop);
 }
 
 // The result file's temporary beside its final place: OutputError when it cannot be made.
-void open_result(const std::string& final_path, std::optional<AtomicFile>& file, std::optional<H5Writer>& h5) {
+void open_result(const std::string& final_path, std::optional<AtomicFile>& file,
+                 std::optional<H5Writer>& h5) {
   try {
     std::error_code ec;
     fs::create_directories(fs::path(final_path).parent_path(), ec);
-    if (ec) throw OutputError(fs::path(final_path).parent_path().string() + ": cannot create the folder: " + ec.message());
+    if (ec)
+      throw OutputError(fs::path(final_path).parent_path().string() +
+                        ": cannot create the folder: " + ec.message());
     file.emplace(final_path);
     h5.emplace(file->temp_path());
   } catch (const std::exception& e) {
@@ -68,8 +72,9 @@ void open_result(const std::string& final_path, std::optional<AtomicFile>& file,
 // the run (OutputError); an error while the result is built in memory fails this case alone,
 // with its cause, and the campaign goes on (false, `out` says why).
 bool write_result_file(const CampaignPlan& plan, const PlannedCase& c, const std::string& out_dir,
-                       const CaseSpec& spec, core::Simulation& sim, const core::SimulationSummary& s,
-                       ResultSink& sink, Clock::time_point t0, CaseOutcome& out) {
+                       const CaseSpec& spec, core::Simulation& sim,
+                       const core::SimulationSummary& s, ResultSink& sink, Clock::time_point t0,
+                       CaseOutcome& out) {
   out.result_file = run_detail::result_rel(c.id);
   const std::string final_path = (fs::path(out_dir) / out.result_file).string();
   std::optional<AtomicFile> file;

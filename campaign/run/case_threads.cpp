@@ -85,7 +85,8 @@ std::size_t CaseQueue::busy() const {
 
 std::size_t CaseQueue::wanted(int jobs) const {
   std::lock_guard l(m_);
-  const std::size_t j = static_cast<std::size_t>(jobs), have = ids_.size() + static_cast<std::size_t>(busy_);
+  const std::size_t j = static_cast<std::size_t>(jobs),
+                    have = ids_.size() + static_cast<std::size_t>(busy_);
   return closed_ || ids_.size() >= j || have >= 2 * j ? 0 : 2 * j - have;
 }
 
@@ -119,7 +120,8 @@ CaseThreads::CaseThreads(const CampaignPlan& plan, const std::string& out, CaseQ
     : q_(q), thread_([this, &plan, &out, &q, jobs] {
         tbb::task_arena arena(jobs);
         arena.execute([&] {
-          tbb::parallel_for(0, jobs, [&](int) { run_queued_cases(plan, out, q); }, tbb::simple_partitioner());
+          tbb::parallel_for(
+              0, jobs, [&](int) { run_queued_cases(plan, out, q); }, tbb::simple_partitioner());
         });
         done_.store(true);
       }) {}

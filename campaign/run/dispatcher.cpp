@@ -43,9 +43,10 @@ void Dispatcher::record(std::vector<Report>&& reports) {
       if (finished_.empty() && back_.empty()) first_ = Clock::now();
       progress_.count(r.o.ok);
       if (!r.o.ok)
-        std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "", r.id.c_str(),
-                     r.o.termination.c_str(), r.o.error.c_str());
-      finished_.push_back({r.id, r.o.ok, r.o.termination, r.o.error, r.o.wall_s, r.o.result_file, r.o.checksum});
+        std::fprintf(stderr, "%scase %s failed (%s): %s\n", isatty(STDERR_FILENO) ? "\n" : "",
+                     r.id.c_str(), r.o.termination.c_str(), r.o.error.c_str());
+      finished_.push_back(
+          {r.id, r.o.ok, r.o.termination, r.o.error, r.o.wall_s, r.o.result_file, r.o.checksum});
       continue;
     }
     if (r.kind == Report::output_error) fatal_.raise(r.what);
@@ -56,7 +57,8 @@ void Dispatcher::record(std::vector<Report>&& reports) {
 
 void Dispatcher::commit(bool force) {
   const std::size_t n = finished_.size() + back_.size();
-  if (n == 0 || (!force && n < 256 && Clock::now() - first_ < std::chrono::milliseconds(50))) return;
+  if (n == 0 || (!force && n < 256 && Clock::now() - first_ < std::chrono::milliseconds(50)))
+    return;
   try {
     store_.finish_many(finished_);
     store_.mark_pending_many(back_);
@@ -70,12 +72,15 @@ void Dispatcher::commit(bool force) {
 std::string Dispatcher::rate_text() const {
   const double s = std::chrono::duration<double>(last_in_ - first_out_).count();
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%zu cases handed out, the last reported %.2f s after the first went out (%.0f cases/s)",
-                next_, s, s > 0 ? static_cast<double>(next_) / s : 0.0);
+  std::snprintf(
+      buf, sizeof buf,
+      "%zu cases handed out, the last reported %.2f s after the first went out (%.0f cases/s)",
+      next_, s, s > 0 ? static_cast<double>(next_) / s : 0.0);
   return buf;
 }
 
-void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, int jobs, Remotes* remotes) {
+void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, int jobs,
+              Remotes* remotes) {
   CaseQueue local;
   CaseThreads threads(plan, out, local, jobs);
   Backoff backoff;
@@ -89,7 +94,8 @@ void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, i
     }
     if (g_stop.load() && !stopped) {  // also after the last hand-out: ids may still wait
       std::vector<Report> back;
-      for (std::string& id : local.close_and_take_waiting()) back.push_back({Report::unstarted, std::move(id), {}, {}});
+      for (std::string& id : local.close_and_take_waiting())
+        back.push_back({Report::unstarted, std::move(id), {}, {}});
       d.record(std::move(back));
       closed = stopped = true;
     } else if (!closed) {

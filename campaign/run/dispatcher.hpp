@@ -59,6 +59,7 @@ class Remotes {
 // Rank 0's (or the single process's) main loop: its own case threads fed from the dispatcher
 // like any other rank's, the other ranks served, commits grouped; until every id is handed
 // out and every rank and thread has reported.
-void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, int jobs, Remotes* remotes);
+void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, int jobs,
+              Remotes* remotes);
 
 }  // namespace dicamp::campaign::run_detail

@@ -6,9 +6,9 @@
 #define OMPI_SKIP_MPICXX 1  // the C API only (the deprecated C++ bindings need libmpi_cxx)
 #include <mpi.h>
 
-#include <ctime>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 
 #include "campaign/io/folder_lock.hpp"
 #include "campaign/run/campaign_run.hpp"
@@ -66,12 +66,15 @@ std::string report_line(const Report& r) {
     case Report::finished: {
       char wall[32];
       std::snprintf(wall, sizeof wall, "%.17g", r.o.wall_s);
-      return "D\t" + r.id + "\t" + (r.o.ok ? "1" : "0") + "\t" + no_tabs(r.o.termination) + "\t" + wall + "\t" +
-             r.o.result_file + "\t" + r.o.checksum + "\t" + no_tabs(r.o.error);
+      return "D\t" + r.id + "\t" + (r.o.ok ? "1" : "0") + "\t" + no_tabs(r.o.termination) + "\t" +
+             wall + "\t" + r.o.result_file + "\t" + r.o.checksum + "\t" + no_tabs(r.o.error);
     }
-    case Report::cancelled: return "C\t" + r.id;
-    case Report::unstarted: return "U\t" + r.id;
-    case Report::output_error: return "F\t" + r.id + "\t" + no_tabs(r.what);
+    case Report::cancelled:
+      return "C\t" + r.id;
+    case Report::unstarted:
+      return "U\t" + r.id;
+    case Report::output_error:
+      return "F\t" + r.id + "\t" + no_tabs(r.what);
   }
   return {};
 }
@@ -129,9 +132,11 @@ class MpiRemotes final : public Remotes {
     bool any = false;
     int flag = 0;
     MPI_Status st;
-    while (MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS && flag) {
+    while (MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &st) == MPI_SUCCESS &&
+           flag) {
       int from = 0;
-      const std::vector<std::string> lines = split_lines(recv_text(st.MPI_SOURCE, kTagRequest, &from));
+      const std::vector<std::string> lines =
+          split_lines(recv_text(st.MPI_SOURCE, kTagRequest, &from));
       any = true;
       std::vector<Report> reports;
       for (std::size_t i = 1; i < lines.size(); ++i)
@@ -176,7 +181,8 @@ void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int
       ended = stopped = true;
     }
     int flag = 0;
-    if (in_flight && MPI_Iprobe(0, kTagReply, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE) == MPI_SUCCESS && flag) {
+    if (in_flight &&
+        MPI_Iprobe(0, kTagReply, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE) == MPI_SUCCESS && flag) {
       std::vector<std::string> lines = split_lines(recv_text(0, kTagReply, nullptr));
       in_flight = false;
       worked = true;
@@ -202,8 +208,9 @@ void serve_cases_for_rank0(const CampaignPlan& plan, const std::string& out, int
         break;
       }
       const std::size_t want = ended ? 0 : q.wanted(jobs);
-      const bool flush = !outbox.empty() &&
-                         (outbox.size() >= 32 || ended || Clock::now() - last_send >= std::chrono::milliseconds(50));
+      const bool flush =
+          !outbox.empty() && (outbox.size() >= 32 || ended ||
+                              Clock::now() - last_send >= std::chrono::milliseconds(50));
       if (want > 0 || flush) {
         append_reports(body, outbox);
         outbox.clear();
@@ -232,10 +239,11 @@ int run_rank0(const CampaignPlan& plan, const RunOptions& options, int size, int
   const PendingWork work = prepare_pending(store, plan, options);
   const std::vector<std::string>& ids = work.ids;
   const StoreCounts& before = work.before;
-  std::printf("store: %lld done, %lld failed, %lld to run now%s; mpi: %d ranks x %d threads (rank 0 "
-              "hands out cases and runs them too)\n",
-              static_cast<long long>(before.done), static_cast<long long>(before.failed),
-              static_cast<long long>(ids.size()), work.reset_note.c_str(), size, jobs);
+  std::printf(
+      "store: %lld done, %lld failed, %lld to run now%s; mpi: %d ranks x %d threads (rank 0 "
+      "hands out cases and runs them too)\n",
+      static_cast<long long>(before.done), static_cast<long long>(before.failed),
+      static_cast<long long>(ids.size()), work.reset_note.c_str(), size, jobs);
   std::fflush(stdout);
   const std::int64_t run = store.begin_run(size, jobs);
   const auto t0 = Clock::now();
@@ -250,9 +258,11 @@ int run_rank0(const CampaignPlan& plan, const RunOptions& options, int size, int
   progress.stop();
   // Rank 0's own load: its main thread (store, MPI), apart from the case threads it also runs.
   std::printf("rank 0: %s; its dispatching thread used %.2f s of CPU\n", d.rate_text().c_str(),
-              static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) + 1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
+              static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
+                  1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
   const bool stopped = g_stop.load();
-  const StoreCounts after = close_run(store, run, fatal, progress, t0, " on " + std::to_string(size) + " ranks");
+  const StoreCounts after =
+      close_run(store, run, fatal, progress, t0, " on " + std::to_string(size) + " ranks");
   int code = 0;
   if (const std::string what = fatal.what(); !what.empty())
     code = report_fatal(what, out);
@@ -282,8 +292,9 @@ int run_campaign_mpi(const CampaignPlan& plan, const RunOptions& options) {
   // The launcher and MPI must agree on the task count, or each task would be a campaign alone.
   if (size != launch.tasks) {
     MPI_Finalize();
-    throw InputError(launch.launcher + " started " + std::to_string(launch.tasks) + " tasks but MPI sees " +
-                     std::to_string(size) + ": refusing to run " + std::to_string(launch.tasks) +
+    throw InputError(launch.launcher + " started " + std::to_string(launch.tasks) +
+                     " tasks but MPI sees " + std::to_string(size) + ": refusing to run " +
+                     std::to_string(launch.tasks) +
                      " copies of the campaign (srun needs --mpi=pmix with Debian's OpenMPI)");
   }
   const int jobs = resolve_jobs(options.jobs);

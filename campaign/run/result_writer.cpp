@@ -11,8 +11,8 @@
 #include "campaign/io/h5_io.hpp"
 #include "campaign/io/result_schema.hpp"
 #include "campaign/plan/campaign_plan.hpp"
-#include "campaign/run/case_record.hpp"
 #include "campaign/run/campaign_run.hpp"
+#include "campaign/run/case_record.hpp"
 
 namespace fs = std::filesystem;
 
@@ -20,10 +20,15 @@ namespace dicamp::campaign::run_detail {
 
 using namespace result_schema;
 
-ResultSink::ResultSink(std::vector<int> fatigue, std::vector<int> series, std::vector<Derived> derived,
-                       double ramp_s, double gate, const std::atomic<bool>* stop)
-    : fatigue_(std::move(fatigue)), series_(std::move(series)), derived_(std::move(derived)),
-      ramp_s_(ramp_s), stop_(stop), tp_(fatigue_.size() + derived_.size()),
+ResultSink::ResultSink(std::vector<int> fatigue, std::vector<int> series,
+                       std::vector<Derived> derived, double ramp_s, double gate,
+                       const std::atomic<bool>* stop)
+    : fatigue_(std::move(fatigue)),
+      series_(std::move(series)),
+      derived_(std::move(derived)),
+      ramp_s_(ramp_s),
+      stop_(stop),
+      tp_(fatigue_.size() + derived_.size()),
       series_values_(series_.size()) {
   extractors_.reserve(tp_.size());
   for (std::size_t k = 0; k < fatigue_.size(); ++k) extractors_.emplace_back(gate);
@@ -37,7 +42,8 @@ void ResultSink::on_sample(double t, std::span<const double> v) {
     ++fatigue_samples_;
     for (std::size_t k = 0; k < fatigue_.size(); ++k) {
       auto& out = tp_[k];
-      extractors_[k].push(v[static_cast<std::size_t>(fatigue_[k])], [&out](double p) { out.push_back(p); });
+      extractors_[k].push(v[static_cast<std::size_t>(fatigue_[k])],
+                          [&out](double p) { out.push_back(p); });
     }
     for (std::size_t j = 0; j < derived_.size(); ++j) {
       double value = derived_[j].def->offset;
@@ -87,7 +93,8 @@ std::string host_name() {
 // since a store-less folder has no recorded file checksum to compare with.
 std::uint64_t dataset_digest(const std::string& path, std::span<const double> v) {
   const std::uint64_t h = fnv1a64(path + '\n');
-  return fnv1a64(std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double)), h);
+  return fnv1a64(
+      std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double)), h);
 }
 std::uint64_t dataset_digest(const std::string& path, const std::vector<std::string>& v) {
   std::uint64_t h = fnv1a64(path + '\n');
@@ -104,8 +111,8 @@ class DigestWriter {
     h5_.write(p, v, std::move(dims), o);
     digest_ += dataset_digest(p, v);
   }
-  void write(const std::string& p, std::span<const std::int64_t> v, std::vector<std::size_t> dims = {},
-             const WriteOptions& o = {}) {
+  void write(const std::string& p, std::span<const std::int64_t> v,
+             std::vector<std::size_t> dims = {}, const WriteOptions& o = {}) {
     h5_.write(p, v, std::move(dims), o);
     const std::vector<double> d(v.begin(), v.end());
     digest_ += dataset_digest(p, d);
@@ -159,8 +166,11 @@ void write_identity(DigestWriter& h5, const ResultContext& x) {
 
   // Inputs: the resolved case (and aircraft/ship files when a level changed them).
   h5.write_strings(kCaseToml.path, {c.case_text});
-  if (c.aircraft_text >= 0) h5.write_strings(kAircraftToml.path, {plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]});
-  if (c.ship_text >= 0) h5.write_strings(kShipToml.path, {plan.resolved_files[static_cast<std::size_t>(c.ship_text)]});
+  if (c.aircraft_text >= 0)
+    h5.write_strings(kAircraftToml.path,
+                     {plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)]});
+  if (c.ship_text >= 0)
+    h5.write_strings(kShipToml.path, {plan.resolved_files[static_cast<std::size_t>(c.ship_text)]});
 }
 
 // Summary: one entry per channel, registry order, and how the run ended.
@@ -196,7 +206,8 @@ void write_summary(DigestWriter& h5, const ResultContext& x) {
   h5.write_strings(kTermination.path, {std::string(core::termination_name(in.termination))});
   h5.write_strings(kReason.path, {in.reason});
   h5.write(kTEnd.path, std::vector<double>{in.t_end});
-  h5.write(kSteps.path, std::vector<std::int64_t>{in.steps_accepted, in.steps_rejected, in.rhs_evaluations});
+  h5.write(kSteps.path,
+           std::vector<std::int64_t>{in.steps_accepted, in.steps_rejected, in.rhs_evaluations});
 }
 
 void write_events(DigestWriter& h5, const ResultContext& x) {
@@ -262,7 +273,8 @@ void write_turning_points(DigestWriter& h5, const ResultContext& x) {
     h5.write(p, tp, {}, tp.size() > 4096 ? kCompressed : WriteOptions{});
     h5.set_attr(p, kUnitAttr, d.unit);
     std::string formula;
-    for (const auto& [ch, f] : d.terms) formula += (formula.empty() ? "" : " + ") + format_factor(f) + " * " + ch;
+    for (const auto& [ch, f] : d.terms)
+      formula += (formula.empty() ? "" : " + ") + format_factor(f) + " * " + ch;
     h5.set_attr(p, kDerivedAttr, formula + " + " + format_factor(d.offset));
     h5.set_attr(p, kGateAttr, d.gate);
   }
@@ -275,7 +287,8 @@ void pick_samples(DigestWriter& h5, const ResultContext& x, std::vector<std::siz
                   std::vector<std::int64_t>& window) {
   const CampaignPlan& plan = x.plan;
   const std::vector<double>& times = x.sink.times_;
-  const std::vector<int> peaks = plan.peak_window_s > 0 ? x.reg.select(plan.peak_channels) : std::vector<int>{};
+  const std::vector<int> peaks =
+      plan.peak_window_s > 0 ? x.reg.select(plan.peak_channels) : std::vector<int>{};
   if (peaks.empty()) {
     keep.resize(times.size());
     for (std::size_t i = 0; i < keep.size(); ++i) keep[i] = i;
@@ -358,8 +371,9 @@ std::uint64_t content_digest(const H5Reader& r) {
   return d;
 }
 
-void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c, const CaseSpec& spec,
-                  core::Simulation& sim, const core::SimulationSummary& s, ResultSink& sink, double wall_s) {
+void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c,
+                  const CaseSpec& spec, core::Simulation& sim, const core::SimulationSummary& s,
+                  ResultSink& sink, double wall_s) {
   DigestWriter h5(file);
   const ResultCase record = case_record(plan, c);
   const ResultContext x{plan, c, spec, sim.channels(), s, sink, record};

@@ -52,8 +52,9 @@ class ResultSink : public core::ChannelSink {
 // Fills the result file in memory (HDF5's core driver: nothing reaches the disk before
 // close()), so an error here is the case's (a name HDF5 refuses, a value it cannot store),
 // never the disk's.
-void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c, const CaseSpec& spec,
-                  core::Simulation& sim, const core::SimulationSummary& s, ResultSink& sink, double wall_s);
+void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c,
+                  const CaseSpec& spec, core::Simulation& sim, const core::SimulationSummary& s,
+                  ResultSink& sink, double wall_s);
 
 // The content digest of a result file, recomputed from what it holds; throws on any unreadable
 // part. digest_text is how the root attribute `content_digest` spells it.

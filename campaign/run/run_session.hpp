@@ -15,8 +15,8 @@ void create_output_folder(const std::string& out);
 
 // The run record closed with its outcome (a store error there becomes the run's fatal error)
 // and the one-line summary printed; `where` is appended to it (" on 4 ranks").
-StoreCounts close_run(CampaignStore& store, std::int64_t run, FatalStop& fatal, const Progress& progress,
-                      Clock::time_point t0, const std::string& where);
+StoreCounts close_run(CampaignStore& store, std::int64_t run, FatalStop& fatal,
+                      const Progress& progress, Clock::time_point t0, const std::string& where);
 
 // The end of a run stopped by an output or store write error: what, and how to go on. Returns 1.
 int report_fatal(const std::string& what, const std::string& out);

@@ -11,7 +11,7 @@ extern "C" void on_stop_signal(int sig) {
 SignalGuard::SignalGuard() {
   g_stop.store(false);
   g_signal.store(0);
-  struct sigaction sa{};
+  struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, &old_int);

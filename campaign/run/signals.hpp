@@ -2,11 +2,11 @@
 // write error), both raise g_stop; the case threads, the dispatcher and MPI poll it.
 #pragma once
 
+#include <signal.h>
+
 #include <atomic>
 #include <mutex>
 #include <string>
-
-#include <signal.h>
 
 namespace dicamp::campaign::run_detail {
 
@@ -16,7 +16,8 @@ inline std::atomic<int> g_signal{0};
 
 // Installs the stop handler for SIGINT and SIGTERM for the life of the run, and clears g_stop.
 struct SignalGuard {
-  struct sigaction old_int{}, old_term{};
+  struct sigaction old_int {
+  }, old_term{};
   SignalGuard();
   ~SignalGuard();
   SignalGuard(const SignalGuard&) = delete;

@@ -25,9 +25,10 @@ using namespace result_schema;
 // folder that runs before this one kept in the output folder).
 void remove_stale(const std::string& out) {
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(fs::path(out) / kCasesFolder, ec); !ec && it != fs::recursive_directory_iterator();
-       it.increment(ec))
-    if (it->path().filename().string().find(".tmp-") != std::string::npos) fs::remove(it->path(), ec);
+  for (auto it = fs::recursive_directory_iterator(fs::path(out) / kCasesFolder, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    if (it->path().filename().string().find(".tmp-") != std::string::npos)
+      fs::remove(it->path(), ec);
   fs::remove_all(fs::path(out) / ".scratch", ec);
 }
 
@@ -45,7 +46,9 @@ void read_outcome(const H5Reader& h5, CaseOutcome& o) {
   o.wall_s = h5.attr_double(kWallS.object, kWallS.name);
 }
 
-bool is_regular_file(const std::string& f, struct stat& st) { return ::stat(f.c_str(), &st) == 0 && S_ISREG(st.st_mode); }
+bool is_regular_file(const std::string& f, struct stat& st) {
+  return ::stat(f.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
 
 // The outcome recorded in a finished result file, if `f` is one written after `since` (ISO).
 std::optional<CaseOutcome> outcome_of_result(const std::string& out, const std::string& id,
@@ -54,7 +57,8 @@ std::optional<CaseOutcome> outcome_of_result(const std::string& out, const std::
   struct stat st {};
   if (!is_regular_file(f, st)) return std::nullopt;
   const std::int64_t t0 = iso_seconds(since);
-  if (t0 < 0 || static_cast<std::int64_t>(st.st_mtim.tv_sec) < t0) return std::nullopt;  // older than the attempt
+  if (t0 < 0 || static_cast<std::int64_t>(st.st_mtim.tv_sec) < t0)
+    return std::nullopt;  // older than the attempt
   try {
     const H5Reader h5(f, H5Open::sealed);
     CaseOutcome o;
@@ -76,7 +80,8 @@ std::int64_t adopt_interrupted(CampaignStore& store, const std::string& out) {
   for (const CaseRow& r : store.cases("running")) {
     const auto o = outcome_of_result(out, r.id, r.updated);
     if (!o) continue;
-    store.mark_finished(r.id, o->ok, o->termination, o->error, o->wall_s, o->result_file, o->checksum);
+    store.mark_finished(r.id, o->ok, o->termination, o->error, o->wall_s, o->result_file,
+                        o->checksum);
     ++adopted;
   }
   return adopted;
@@ -85,25 +90,34 @@ std::int64_t adopt_interrupted(CampaignStore& store, const std::string& out) {
 // Why the result file of `c` cannot stand for a run of it now, or "" when it can: it must be
 // a complete result (HDF5 readable throughout, its content digest verified) of this very case
 // (case id, resolved inputs and model revision as planned).
-std::string result_file_problem(const H5Reader& h5, const CampaignPlan& plan, const PlannedCase& c) {
-  if (!h5.has_attr(kCaseId.object, kCaseId.name) || h5.attr_string(kCaseId.object, kCaseId.name) != c.id) return "written for another case id";
+std::string result_file_problem(const H5Reader& h5, const CampaignPlan& plan,
+                                const PlannedCase& c) {
+  if (!h5.has_attr(kCaseId.object, kCaseId.name) ||
+      h5.attr_string(kCaseId.object, kCaseId.name) != c.id)
+    return "written for another case id";
   if (!h5.has_attr(kModelRevision.object, kModelRevision.name) ||
       h5.attr_int(kModelRevision.object, kModelRevision.name) != core::kModelRevision)
     return "written by another model revision";
-  if (h5.read_strings(kCaseToml.path) != std::vector<std::string>{c.case_text}) return "its inputs differ from the plan's";
+  if (h5.read_strings(kCaseToml.path) != std::vector<std::string>{c.case_text})
+    return "its inputs differ from the plan's";
   auto same_file = [&](const char* p, int idx) {
     if (idx < 0) return !h5.exists(p);
-    return h5.exists(p) && h5.read_strings(p) == std::vector<std::string>{plan.resolved_files[static_cast<std::size_t>(idx)]};
+    return h5.exists(p) &&
+           h5.read_strings(p) ==
+               std::vector<std::string>{plan.resolved_files[static_cast<std::size_t>(idx)]};
   };
   if (!same_file(kAircraftToml.path, c.aircraft_text) || !same_file(kShipToml.path, c.ship_text))
     return "its aircraft or ship inputs differ from the plan's";
-  if (!h5.has_attr(kContentDigest.object, kContentDigest.name)) return "it carries no content digest (written before dicamp recorded one)";
-  if (h5.attr_string(kContentDigest.object, kContentDigest.name) != digest_text(content_digest(h5))) return "its content fails its digest (damaged)";
+  if (!h5.has_attr(kContentDigest.object, kContentDigest.name))
+    return "it carries no content digest (written before dicamp recorded one)";
+  if (h5.attr_string(kContentDigest.object, kContentDigest.name) != digest_text(content_digest(h5)))
+    return "its content fails its digest (damaged)";
   return {};
 }
 
 // Why the result file `f` of `c` is not adopted ("" when it is), its outcome in `o` if it is.
-std::string check_result_file(const std::string& f, const CampaignPlan& plan, const PlannedCase& c, CaseOutcome& o) {
+std::string check_result_file(const std::string& f, const CampaignPlan& plan, const PlannedCase& c,
+                              CaseOutcome& o) {
   std::string why = h5_seal_problem(f);  // before libhdf5 parses a byte of it
   if (!why.empty()) return why;
   try {
@@ -122,7 +136,8 @@ std::string check_result_file(const std::string& f, const CampaignPlan& plan, co
 // others are left pending (the run removes and recomputes them). Only rows that never recorded
 // a result are considered (a row re-queued by recover, or reset by --retry-failed, keeps its
 // result_file and is run again). Returns (adopted, rejected).
-std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store, const CampaignPlan& plan,
+std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store,
+                                                         const CampaignPlan& plan,
                                                          const std::string& out) {
   std::int64_t adopted = 0, rejected = 0;
   for (const CaseRow& r : store.cases("pending")) {
@@ -134,7 +149,8 @@ std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store, c
     CaseOutcome o;
     if (const std::string why = check_result_file(f, plan, *c, o); !why.empty()) {
       ++rejected;
-      std::printf("result file %s not adopted: %s; the case runs again\n", result_rel(r.id).c_str(), why.c_str());
+      std::printf("result file %s not adopted: %s; the case runs again\n", result_rel(r.id).c_str(),
+                  why.c_str());
       continue;
     }
     o.result_file = result_rel(r.id);
@@ -145,16 +161,27 @@ std::pair<std::int64_t, std::int64_t> adopt_result_files(CampaignStore& store, c
   return {adopted, rejected};
 }
 
-std::string plural(std::int64_t n, const char* word) { return std::to_string(n) + " " + word + (n == 1 ? "" : "s"); }
+std::string plural(std::int64_t n, const char* word) {
+  return std::to_string(n) + " " + word + (n == 1 ? "" : "s");
+}
 
 // " (a; b; c)" of what recovery did, or "" when nothing.
-std::string recovery_note(std::int64_t adopted, const RecoverReport& rec, std::int64_t from_files, std::int64_t not_adopted) {
+std::string recovery_note(std::int64_t adopted, const RecoverReport& rec, std::int64_t from_files,
+                          std::int64_t not_adopted) {
   std::vector<std::string> notes;
-  if (adopted) notes.push_back(plural(adopted, "finished result") + " of an interrupted run adopted");
-  if (rec.reset_running) notes.push_back(std::to_string(rec.reset_running) + " reset from an interrupted run");
-  if (!rec.requeued.empty()) notes.push_back(std::to_string(rec.requeued.size()) + " re-queued (result file missing or damaged)");
-  if (from_files) notes.push_back(plural(from_files, "result file") + " not in the store adopted (store rebuilt from cases/)");
-  if (not_adopted) notes.push_back(plural(not_adopted, "result file") + " not adopted (damaged or not of this plan)");
+  if (adopted)
+    notes.push_back(plural(adopted, "finished result") + " of an interrupted run adopted");
+  if (rec.reset_running)
+    notes.push_back(std::to_string(rec.reset_running) + " reset from an interrupted run");
+  if (!rec.requeued.empty())
+    notes.push_back(std::to_string(rec.requeued.size()) +
+                    " re-queued (result file missing or damaged)");
+  if (from_files)
+    notes.push_back(plural(from_files, "result file") +
+                    " not in the store adopted (store rebuilt from cases/)");
+  if (not_adopted)
+    notes.push_back(plural(not_adopted, "result file") +
+                    " not adopted (damaged or not of this plan)");
   if (rec.retried_failed) notes.push_back(std::to_string(rec.retried_failed) + " failed to retry");
   std::string note;
   for (std::size_t i = 0; i < notes.size(); ++i) note += (i ? "; " : " (") + notes[i];
@@ -164,20 +191,24 @@ std::string recovery_note(std::int64_t adopted, const RecoverReport& rec, std::i
 
 }  // namespace
 
-PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan, const RunOptions& options) {
+PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan,
+                            const RunOptions& options) {
   const SyncReport sync = store.sync(plan);
-  std::printf("campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
-              "%lld no longer in the campaign%s\n",
-              plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
-              static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
-              sync.config_changed ? " (campaign file edited)" : "");
+  std::printf(
+      "campaign %s: %zu cases; %lld new or changed since the last run, %lld already known, "
+      "%lld no longer in the campaign%s\n",
+      plan.name.c_str(), plan.cases.size(), static_cast<long long>(sync.added),
+      static_cast<long long>(sync.kept), static_cast<long long>(sync.retired),
+      sync.config_changed ? " (campaign file edited)" : "");
   remove_stale(options.out_dir);
   const std::int64_t adopted = adopt_interrupted(store, options.out_dir);
-  const RecoverReport rec = store.recover(options.out_dir, options.retry_failed,
-                                          options.verify ? ResumeCheck::checksum : ResumeCheck::stat);
+  const RecoverReport rec =
+      store.recover(options.out_dir, options.retry_failed,
+                    options.verify ? ResumeCheck::checksum : ResumeCheck::stat);
   constexpr std::size_t kListed = 20;
   for (std::size_t i = 0; i < rec.requeued.size() && i < kListed; ++i)
-    std::printf("re-queued %s: %s\n", rec.requeued[i].first.c_str(), rec.requeued[i].second.c_str());
+    std::printf("re-queued %s: %s\n", rec.requeued[i].first.c_str(),
+                rec.requeued[i].second.c_str());
   if (rec.requeued.size() > kListed)
     std::printf("re-queued %zu more (dicamp status lists them)\n", rec.requeued.size() - kListed);
   const auto [from_files, not_adopted] = adopt_result_files(store, plan, options.out_dir);

@@ -18,6 +18,7 @@ struct PendingWork {
   std::string reset_note;  // " (n reset from an interrupted run)" or ""
 };
 
-PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan, const RunOptions& options);
+PendingWork prepare_pending(CampaignStore& store, const CampaignPlan& plan,
+                            const RunOptions& options);
 
 }  // namespace dicamp::campaign::run_detail

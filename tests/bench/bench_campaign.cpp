@@ -10,11 +10,11 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/plan/campaign_plan.hpp"
-#include "campaign/run/campaign_run.hpp"
-#include "campaign/io/campaign_store.hpp"
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/campaign_store.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/run/campaign_run.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;
@@ -24,7 +24,9 @@ namespace {
 const std::string kRoot = DICAMP_SOURCE_DIR;
 
 std::string scratch(const std::string& name) {
-  const std::string d = (fs::temp_directory_path() / ("dicamp-bench-" + std::to_string(getpid()) + "-" + name)).string();
+  const std::string d =
+      (fs::temp_directory_path() / ("dicamp-bench-" + std::to_string(getpid()) + "-" + name))
+          .string();
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -41,12 +43,16 @@ std::string write_campaign(const std::string& dir, int n, double duration_s) {
   }
   const std::string path = dir + "/bench.toml";
   std::ofstream(path) << "[campaign]\nname = \"bench\"\nfatigue_channels = \"gear.*.oleo.force\"\n"
-                         "[template.case]\naircraft = \"" << kRoot << "/configs/aircraft/helo_10t.toml\"\n"
-                         "ship = \"" << kRoot << "/configs/ships/frigate_3200t.toml\"\nduration_s = " << duration_s
+                         "[template.case]\naircraft = \""
+                      << kRoot
+                      << "/configs/aircraft/helo_10t.toml\"\n"
+                         "ship = \""
+                      << kRoot << "/configs/ships/frigate_3200t.toml\"\nduration_s = " << duration_s
                       << "\nramp_s = 1.0\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n"
                          "heading_deg = 0.0\ncomponents = 50\n"
-                         "[[axis]]\nname = \"heading\"\nkey = \"motion.heading_deg\"\nvalues = [" << h
-                      << "]\np = [" << p << "]\n[[axis]]\nname = \"speed\"\nkey = \"motion.speed_kn\"\n"
+                         "[[axis]]\nname = \"heading\"\nkey = \"motion.heading_deg\"\nvalues = ["
+                      << h << "]\np = [" << p
+                      << "]\n[[axis]]\nname = \"speed\"\nkey = \"motion.speed_kn\"\n"
                          "values = [5, 15]\np = [0.5, 0.5]\n";
   return path;
 }
@@ -62,8 +68,8 @@ void BM_Throughput(benchmark::State& state) {
     o.jobs = jobs;
     benchmark::DoNotOptimize(run_campaign(plan, o));
   }
-  state.counters["cases_per_s"] = benchmark::Counter(static_cast<double>(plan.cases.size()) * state.iterations(),
-                                                     benchmark::Counter::kIsRate);
+  state.counters["cases_per_s"] = benchmark::Counter(
+      static_cast<double>(plan.cases.size()) * state.iterations(), benchmark::Counter::kIsRate);
   fs::remove_all(dir);
 }
 BENCHMARK(BM_Throughput)->Arg(1)->Arg(2)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
@@ -88,7 +94,8 @@ void BM_OverheadStorePerCase(benchmark::State& state) {
   for (auto _ : state) {
     const std::string& id = plan.cases[i++ % plan.cases.size()].id;
     store.mark_running_many({id});
-    store.mark_finished(id, true, "completed", "", 1.0, "cases/" + id + ".h5", "fnv1a64:0123456789abcdef");
+    store.mark_finished(id, true, "completed", "", 1.0, "cases/" + id + ".h5",
+                        "fnv1a64:0123456789abcdef");
   }
   fs::remove_all(dir);
 }
@@ -118,7 +125,8 @@ void BM_OverheadCaseFileAndSetup(benchmark::State& state) {
   }
   // overhead: what run_planned_case adds to reading, preparing (motion synthesis) and
   // simulating the case: turning points, HDF5 writing, fsync + rename, checksum.
-  state.counters["overhead_ms"] = 1e3 * (full - setup - sim_only) / static_cast<double>(state.iterations());
+  state.counters["overhead_ms"] =
+      1e3 * (full - setup - sim_only) / static_cast<double>(state.iterations());
   state.counters["setup_ms"] = 1e3 * setup / static_cast<double>(state.iterations());
   state.counters["simulation_ms"] = 1e3 * sim_only / static_cast<double>(state.iterations());
   fs::remove_all(dir);

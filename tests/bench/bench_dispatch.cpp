@@ -25,15 +25,16 @@
 #include <string>
 
 #include "campaign/io/atomic_file.hpp"
-#include "campaign/plan/campaign_plan.hpp"
 #include "campaign/io/campaign_store.hpp"
+#include "campaign/plan/campaign_plan.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;
 
 namespace {
 
-std::string axis(const std::string& name, const std::string& key, int n, double step, double first) {
+std::string axis(const std::string& name, const std::string& key, int n, double step,
+                 double first) {
   std::string v, p;
   for (int i = 0; i < n; ++i) {
     char b[64];
@@ -42,20 +43,23 @@ std::string axis(const std::string& name, const std::string& key, int n, double 
     std::snprintf(b, sizeof b, "%s%.17g", i ? ", " : "", 1.0 / n);
     p += b;
   }
-  return "[[axis]]\nname = \"" + name + "\"\nkey = \"" + key + "\"\nvalues = [" + v + "]\np = [" + p + "]\n";
+  return "[[axis]]\nname = \"" + name + "\"\nkey = \"" + key + "\"\nvalues = [" + v + "]\np = [" +
+         p + "]\n";
 }
 
 // 72 headings x 30 speeds x `durations` case durations.
 std::string write_campaign(const std::string& dir, int durations) {
   fs::create_directories(dir);
   const std::string src = DICAMP_SOURCE_DIR;
-  const std::string text = "[campaign]\nname = \"dispatch\"\nseed = 7\n[template.case]\naircraft = \"" + src +
-                           "/configs/aircraft/helo_10t.toml\"\nship = \"" + src +
-                           "/configs/ships/frigate_3200t.toml\"\nduration_s = 1.0\nramp_s = 0.5\n"
-                           "[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0\ncomponents = 10\n" +
-                           axis("heading", "motion.heading_deg", 72, 5.0, 0.0) +
-                           axis("speed", "motion.speed_kn", 30, 1.0, 0.0) +
-                           axis("duration", "case.duration_s", durations, 0.01, 1.0);
+  const std::string text =
+      "[campaign]\nname = \"dispatch\"\nseed = 7\n[template.case]\naircraft = \"" + src +
+      "/configs/aircraft/helo_10t.toml\"\nship = \"" + src +
+      "/configs/ships/frigate_3200t.toml\"\nduration_s = 1.0\nramp_s = 0.5\n"
+      "[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0\ncomponents = "
+      "10\n" +
+      axis("heading", "motion.heading_deg", 72, 5.0, 0.0) +
+      axis("speed", "motion.speed_kn", 30, 1.0, 0.0) +
+      axis("duration", "case.duration_s", durations, 0.01, 1.0);
   std::ofstream(dir + "/c.toml") << text;
   return dir + "/c.toml";
 }
@@ -73,7 +77,9 @@ double timed(const std::string& cmd, double& cpu) {
   if (std::system(cmd.c_str()) != 0) cpu = -1.0;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   getrusage(RUSAGE_CHILDREN, &after);
-  auto sec = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  auto sec = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
   if (cpu >= 0)
     cpu = sec(after.ru_utime) - sec(before.ru_utime) + sec(after.ru_stime) - sec(before.ru_stime);
   return wall;
@@ -90,22 +96,25 @@ void BM_DispatchNullCases(benchmark::State& state) {
     state.SkipWithError("mpirun not installed");
     return;
   }
-  const std::string dir = (fs::temp_directory_path() / ("dicamp-dispatch-" + std::to_string(getpid()))).string();
+  const std::string dir =
+      (fs::temp_directory_path() / ("dicamp-dispatch-" + std::to_string(getpid()))).string();
   const std::string campaign = write_campaign(dir, 10);
   double rate = 0, cpu_per_case = 0, load = 0;
   for (auto _ : state) {
     fs::remove_all(dir + "/out");
     load = load1();
     double cpu = 0;
-    timed("DICAMP_NULL_CASES=1 mpirun --allow-run-as-root --oversubscribe --bind-to none -np " + std::to_string(ranks) +
-              " '" + DICAMP_EXE + "' run '" + campaign + "' --out '" + dir + "/out' -j " + std::to_string(jobs) + " > '" +
-              dir + "/log' 2>/dev/null",
+    timed("DICAMP_NULL_CASES=1 mpirun --allow-run-as-root --oversubscribe --bind-to none -np " +
+              std::to_string(ranks) + " '" + DICAMP_EXE + "' run '" + campaign + "' --out '" + dir +
+              "/out' -j " + std::to_string(jobs) + " > '" + dir + "/log' 2>/dev/null",
           cpu);
     const std::string log = slurp(dir + "/log");
     std::smatch m;
-    if (!std::regex_search(log, m, std::regex("rank 0: (\\d+) cases handed out, the last reported ([0-9.]+) s after "
-                                             "the first went out \\((\\d+) cases/s\\); its dispatching thread used "
-                                             "([0-9.]+) s of CPU"))) {
+    if (!std::regex_search(
+            log, m,
+            std::regex("rank 0: (\\d+) cases handed out, the last reported ([0-9.]+) s after "
+                       "the first went out \\((\\d+) cases/s\\); its dispatching thread used "
+                       "([0-9.]+) s of CPU"))) {
       state.SkipWithError(("no rank 0 line in the run's output: " + log).c_str());
       break;
     }
@@ -117,11 +126,17 @@ void BM_DispatchNullCases(benchmark::State& state) {
   state.counters["load1"] = load;
   fs::remove_all(dir);
 }
-BENCHMARK(BM_DispatchNullCases)->Args({4, 1})->Args({8, 2})->Args({16, 2})->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK(BM_DispatchNullCases)
+    ->Args({4, 1})
+    ->Args({8, 2})
+    ->Args({16, 2})
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond);
 
 void BM_Resume100k(benchmark::State& state) {
   const bool verify = state.range(0) != 0;
-  const std::string dir = (fs::temp_directory_path() / ("dicamp-resume-" + std::to_string(getpid()))).string();
+  const std::string dir =
+      (fs::temp_directory_path() / ("dicamp-resume-" + std::to_string(getpid()))).string();
   fs::remove_all(dir);
   const std::string campaign = write_campaign(dir, 47);
   const std::string out = dir + "/out";
@@ -149,8 +164,16 @@ void BM_Resume100k(benchmark::State& state) {
     load = load1();
     cpu = 0;
     std::string cmd("'");
-    cmd.append(DICAMP_EXE).append("' run '").append(campaign).append("' --out '").append(out).append("' -j 1");
-    cmd.append(verify ? " --verify" : "").append(" > '").append(dir).append("/log' 2>&1");  // append: GCC 12 -Wrestrict false positive on operator+
+    cmd.append(DICAMP_EXE)
+        .append("' run '")
+        .append(campaign)
+        .append("' --out '")
+        .append(out)
+        .append("' -j 1");
+    cmd.append(verify ? " --verify" : "")
+        .append(" > '")
+        .append(dir)
+        .append("/log' 2>&1");  // append: GCC 12 -Wrestrict false positive on operator+
     wall = timed(cmd, cpu);
     if (cpu < 0 || slurp(dir + "/log").find("ran 0 cases") == std::string::npos) {
       state.SkipWithError(("the resume ran cases or failed: " + slurp(dir + "/log")).c_str());

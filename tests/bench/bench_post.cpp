@@ -54,7 +54,8 @@ void build_folder(const std::string& dir) {
     h5.set_attr("/", "exposure_s_per_cycle", w * 1200.0);
     h5.set_attr("/", "levels", "synthetic");
     char toml[200];
-    std::snprintf(toml, sizeof toml, "[motion]\nsea_state = \"%s\"\nheading_deg = %d\nspeed_kn = %d\n", ss[k % 3],
+    std::snprintf(toml, sizeof toml,
+                  "[motion]\nsea_state = \"%s\"\nheading_deg = %d\nspeed_kn = %d\n", ss[k % 3],
                   (k / 3) % 13 * 15, (k / 39) % 7 * 5);
     h5.write_strings("/inputs/case_toml", {toml});
     campaign::result_schema::ResultCase rc;  // what post reads of the case
@@ -143,7 +144,8 @@ void BM_PostTenThousandCases(benchmark::State& state) {
     damage = r.hotspots.front().life.damage;
     benchmark::DoNotOptimize(damage);
   }
-  state.counters["cases_per_s"] = benchmark::Counter(kCases, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["cases_per_s"] =
+      benchmark::Counter(kCases, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["turning_points_per_s"] =
       benchmark::Counter(2.0 * kCases * kPoints, benchmark::Counter::kIsIterationInvariantRate);
 }

@@ -19,10 +19,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "campaign/plan/campaign_plan.hpp"
-#include "campaign/run/campaign_run.hpp"
 #include "campaign/io/campaign_store.hpp"
+#include "campaign/plan/campaign_plan.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/run/campaign_run.hpp"
 #include "tests/support/sample_cases.hpp"
 
 namespace fs = std::filesystem;
@@ -38,10 +38,12 @@ int env_int(const char* name, int fallback) {
 void BM_ReferenceCampaignProjection(benchmark::State& state) {
   const int n_sample = env_int("DICAMP_PROJECTION_CASES", 20);
   const int jobs = env_int("DICAMP_PROJECTION_JOBS", 2);
-  const CampaignPlan full = plan_campaign(std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml");
+  const CampaignPlan full =
+      plan_campaign(std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml");
   CampaignPlan sample = full;
   sample.cases.clear();
-  for (std::size_t i : dicamp::test::sample_indices(full.cases.size(), static_cast<std::size_t>(n_sample), 20261213))
+  for (std::size_t i : dicamp::test::sample_indices(full.cases.size(),
+                                                    static_cast<std::size_t>(n_sample), 20261213))
     sample.cases.push_back(full.cases[i]);
   // A plan's cases are sorted by id (the engine looks them up by binary search).
   std::sort(sample.cases.begin(), sample.cases.end(),
@@ -82,15 +84,19 @@ void BM_ReferenceCampaignProjection(benchmark::State& state) {
   state.counters["sample_wall_s"] = wall;
   state.counters["rtf_per_core"] = simulated / sum;
   state.counters["projected_h"] = mean * cases / jobs / 3600.0;
-  state.counters["projected_h_ci95"] = 1.96 * sd / std::sqrt(static_cast<double>(n)) * cases / jobs / 3600.0;
+  state.counters["projected_h_ci95"] =
+      1.96 * sd / std::sqrt(static_cast<double>(n)) * cases / jobs / 3600.0;
   // Parallel efficiency of the sample itself: busy core-seconds over jobs x wall.
   state.counters["core_utilisation"] = sum / (jobs * wall);
   state.counters["bytes_per_case"] = static_cast<double>(bytes) / static_cast<double>(n);
-  state.counters["projected_GB"] = static_cast<double>(bytes) / static_cast<double>(n) * cases / 1e9;
-  const PostConfig post = read_post_config(std::string(DICAMP_SOURCE_DIR) + "/configs/post_probe_fatigue.toml");
+  state.counters["projected_GB"] =
+      static_cast<double>(bytes) / static_cast<double>(n) * cases / 1e9;
+  const PostConfig post =
+      read_post_config(std::string(DICAMP_SOURCE_DIR) + "/configs/post_probe_fatigue.toml");
   const auto p0 = std::chrono::steady_clock::now();
   benchmark::DoNotOptimize(run_post(dir, post));
-  const double post_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
+  const double post_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - p0).count();
   state.counters["projected_post_s"] = post_s * cases / static_cast<double>(n);
   fs::remove_all(dir);
 }

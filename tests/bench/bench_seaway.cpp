@@ -21,7 +21,8 @@ std::vector<Harmonic> ss5_response(int n) {
   p.speed_m_s = knots2ms(15);
   p.components = n;
   const HullParams hull;
-  return ship_response(discretize_seaway(p),
+  return ship_response(
+      discretize_seaway(p),
       [&](double w, double h, double u) { return parametric_rao(hull, w, h, u); }, p.speed_m_s);
 }
 

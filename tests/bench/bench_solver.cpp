@@ -15,7 +15,8 @@ namespace {
 
 void run_case(benchmark::State& state, const std::string& file, bool massless, double rtol = 1e-6,
               double atol = 1e-8) {
-  campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/" + file);
+  campaign::CaseSpec spec =
+      campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/" + file);
   spec.sim.massless_stations = massless;
   spec.sim.integrator.rel_tol = rtol;
   spec.sim.integrator.abs_tol = atol;
@@ -34,8 +35,9 @@ void run_case(benchmark::State& state, const std::string& file, bool massless, d
     campaign::PreparedCase longer = campaign::prepare_case(spec);
     test::AllocationCounter b;
     const auto s2 = longer.simulation->run();
-    allocs_per_step = static_cast<double>(b.count() - n) /
-                      static_cast<double>(s2.integration.steps_accepted - s.integration.steps_accepted);
+    allocs_per_step =
+        static_cast<double>(b.count() - n) /
+        static_cast<double>(s2.integration.steps_accepted - s.integration.steps_accepted);
     spec.sim.duration_s = 120.0;
     state.ResumeTiming();
     simulated += s.simulated_s;
@@ -46,12 +48,14 @@ void run_case(benchmark::State& state, const std::string& file, bool massless, d
   state.counters["steps_per_sim_s"] = steps / simulated;
   state.counters["rhs_per_step"] = rhs / steps;
   state.counters["allocs_per_step"] = allocs_per_step;
-  state.counters["rhs_evaluations"] = benchmark::Counter(rhs, benchmark::Counter::kIsRate);  // per s
+  state.counters["rhs_evaluations"] =
+      benchmark::Counter(rhs, benchmark::Counter::kIsRate);  // per s
 }
 
 // One right-hand side evaluation at a state of the running probe case (mid-run, ship moving).
 void rhs_cost(benchmark::State& state, bool massless) {
-  campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/ss5_probe.toml");
+  campaign::CaseSpec spec =
+      campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/ss5_probe.toml");
   spec.sim.massless_stations = massless;
   spec.sim.duration_s = 30.0;
   campaign::PreparedCase pc = campaign::prepare_case(spec);
@@ -71,8 +75,12 @@ void BM_RhsUnsprungMass(benchmark::State& state) { rhs_cost(state, false); }
 
 void BM_UnsecuredSS5(benchmark::State& state) { run_case(state, "ss5_unsecured.toml", false); }
 void BM_ProbeSecuredSS5(benchmark::State& state) { run_case(state, "ss5_probe.toml", false); }
-void BM_ProbeSecuredSS5Massless(benchmark::State& state) { run_case(state, "ss5_probe.toml", true); }
-void BM_ProbeSecuredSS5Campaign(benchmark::State& state) { run_case(state, "ss5_probe.toml", true, 1e-4, 1e-6); }
+void BM_ProbeSecuredSS5Massless(benchmark::State& state) {
+  run_case(state, "ss5_probe.toml", true);
+}
+void BM_ProbeSecuredSS5Campaign(benchmark::State& state) {
+  run_case(state, "ss5_probe.toml", true, 1e-4, 1e-6);
+}
 
 }  // namespace
 

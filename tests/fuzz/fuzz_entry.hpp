@@ -45,12 +45,12 @@ inline void fuzz_one(Target t, const std::uint8_t* data, std::size_t size) {
 }  // namespace dicamp::fuzz
 
 // One target per file: DICAMP_FUZZ_TARGET(campaign) defines libFuzzer's entry points.
-#define DICAMP_FUZZ_TARGET(target)                                                   \
-  extern "C" int LLVMFuzzerInitialize(int*, char***) {                              \
-    dicamp::fuzz::fuzz_init();                                                       \
-    return 0;                                                                        \
-  }                                                                                  \
+#define DICAMP_FUZZ_TARGET(target)                                                    \
+  extern "C" int LLVMFuzzerInitialize(int*, char***) {                                \
+    dicamp::fuzz::fuzz_init();                                                        \
+    return 0;                                                                         \
+  }                                                                                   \
   extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) { \
-    dicamp::fuzz::fuzz_one(dicamp::fuzz::Target::target, data, size);                \
-    return 0;                                                                        \
+    dicamp::fuzz::fuzz_one(dicamp::fuzz::Target::target, data, size);                 \
+    return 0;                                                                         \
   }

@@ -35,14 +35,14 @@
 #include <system_error>
 #include <vector>
 
-#include "campaign/config/aircraft_config.hpp"
-#include "campaign/plan/campaign_plan.hpp"
-#include "campaign/config/case_config.hpp"
 #include "campaign/cli/cli.hpp"
+#include "campaign/config/aircraft_config.hpp"
+#include "campaign/config/case_config.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "campaign/io/csv_io.hpp"
 #include "campaign/io/motion_io.hpp"
+#include "campaign/plan/campaign_plan.hpp"
 #include "campaign/post/post.hpp"
-#include "campaign/config/ship_config.hpp"
 #include "core/error.hpp"
 #include "core/rao.hpp"
 #include "core/ship_motion.hpp"
@@ -51,7 +51,17 @@ namespace dicamp::fuzz {
 
 namespace fs = std::filesystem;
 
-enum class Target { campaign, aircraft, case_file, ship, rao_csv, motion_csv, rainflow_csv, post_toml, result_h5 };
+enum class Target {
+  campaign,
+  aircraft,
+  case_file,
+  ship,
+  rao_csv,
+  motion_csv,
+  rainflow_csv,
+  post_toml,
+  result_h5
+};
 
 struct TargetInfo {
   Target target;
@@ -84,11 +94,16 @@ inline std::vector<std::string> extra_seeds(Target t) {
     case Target::campaign:
       return {"configs/quickstart.toml", "configs/probe_fatigue.toml",
               "tests/system/data/bad_campaigns"};
-    case Target::aircraft: return {"configs/aircraft"};
-    case Target::case_file: return {"configs/cases"};
-    case Target::ship: return {"configs/ships"};
-    case Target::post_toml: return {"configs/post_quickstart.toml", "configs/post_probe_fatigue.toml"};
-    default: return {};
+    case Target::aircraft:
+      return {"configs/aircraft"};
+    case Target::case_file:
+      return {"configs/cases"};
+    case Target::ship:
+      return {"configs/ships"};
+    case Target::post_toml:
+      return {"configs/post_quickstart.toml", "configs/post_probe_fatigue.toml"};
+    default:
+      return {};
   }
 }
 
@@ -180,7 +195,8 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
     }
     case Target::rao_csv: {
       const core::RaoTable tab = read_rao_csv(path);
-      for (const double w : {0.0, tab.omega.front(), 0.5 * (tab.omega.front() + tab.omega.back()), 1e3})
+      for (const double w :
+           {0.0, tab.omega.front(), 0.5 * (tab.omega.front() + tab.omega.back()), 1e3})
         for (const double h : {0.0, 1.0, 3.0, 5.0})
           (void)core::interpolate(tab, w, h, tab.speed.back());
       break;
@@ -199,8 +215,8 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
       // fuzz targets; the regression test lets it print).
       const CsvTable table = read_numeric_csv(path);
       if (table.header.empty()) break;
-      (void)cmd_rainflow({path, "--column=" + table.header.back(), "--matrix",
-                          ws.out_dir() + "/matrix.csv"});
+      (void)cmd_rainflow(
+          {path, "--column=" + table.header.back(), "--matrix", ws.out_dir() + "/matrix.csv"});
       break;
     }
     case Target::post_toml:
@@ -209,7 +225,8 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
     case Target::result_h5: {
       // One result file in a folder without a store, through the whole post chain (quickstart's
       // post.toml): damaged bytes must be a RunError/InputError naming the file, not a crash.
-      static const PostConfig cfg = read_post_config(std::string(DICAMP_SOURCE_DIR) + "/configs/post_quickstart.toml");
+      static const PostConfig cfg =
+          read_post_config(std::string(DICAMP_SOURCE_DIR) + "/configs/post_quickstart.toml");
       (void)run_post(ws.results_dir(), cfg);
       break;
     }

@@ -11,8 +11,8 @@
 namespace dicamp::test {
 
 inline std::shared_ptr<core::AircraftModel> reference_helicopter() {
-  return std::make_shared<core::AircraftModel>(
-      *campaign::load_aircraft_config(std::string(DICAMP_SOURCE_DIR) + "/configs/aircraft/helo_10t.toml"));
+  return std::make_shared<core::AircraftModel>(*campaign::load_aircraft_config(
+      std::string(DICAMP_SOURCE_DIR) + "/configs/aircraft/helo_10t.toml"));
 }
 
 }  // namespace dicamp::test

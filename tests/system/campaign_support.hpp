@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <map>
-#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -17,14 +17,17 @@
 
 namespace dicamp::test {
 
-inline std::string source_path(const std::string& rel) { return std::string(DICAMP_SOURCE_DIR) + "/" + rel; }
+inline std::string source_path(const std::string& rel) {
+  return std::string(DICAMP_SOURCE_DIR) + "/" + rel;
+}
 
 // A campaign of nh x ns very short cases (heading x speed), each level equally likely.
 inline std::string tiny_campaign(const std::string& name, int nh, int ns, double duration_s = 1.0,
                                  const std::string& extra = "") {
   std::string h, hp, s, sp;
   for (int i = 0; i < nh; ++i) {
-    h.append(i ? ", " : "").append(std::to_string(i * 10));  // append: GCC 12 -Wrestrict false positive on operator+
+    h.append(i ? ", " : "")
+        .append(std::to_string(i * 10));  // append: GCC 12 -Wrestrict false positive on operator+
     hp += (i ? ", " : "") + std::string("1.0");
   }
   for (int i = 0; i < ns; ++i) {
@@ -40,17 +43,23 @@ inline std::string tiny_campaign(const std::string& name, int nh, int ns, double
     }
     return out;
   };
-  return "[campaign]\nname = \"" + name + "\"\nseed = 7\nfatigue_channels = \"gear.*.oleo.force\"\n"
+  return "[campaign]\nname = \"" + name +
+         "\"\nseed = 7\nfatigue_channels = \"gear.*.oleo.force\"\n"
          "timeseries_channels = \"gear.nose.oleo.force\"\n"
-         "[template.case]\naircraft = \"" + source_path("configs/aircraft/helo_10t.toml") +
-         "\"\nship = \"" + source_path("configs/ships/frigate_3200t.toml") + "\"\nduration_s = " +
-         std::to_string(duration_s) + "\nramp_s = 3.0\noutput_rate_hz = 10.0\n"
-         "[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0\ncomponents = 10\n"
+         "[template.case]\naircraft = \"" +
+         source_path("configs/aircraft/helo_10t.toml") + "\"\nship = \"" +
+         source_path("configs/ships/frigate_3200t.toml") +
+         "\"\nduration_s = " + std::to_string(duration_s) +
+         "\nramp_s = 3.0\noutput_rate_hz = 10.0\n"
+         "[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0\ncomponents = "
+         "10\n"
          // Still air and a 3 s ramp-in: SS5 faded in over half a second throws the aircraft off
          // its wheels (lateral deck accelerations of ~2 g), and these tests are about the engine.
          "[template.wind]\nspeed_kn = 0.0\n"
-         "[[axis]]\nname = \"heading\"\nkey = \"motion.heading_deg\"\nvalues = [" + h + "]\np = [" + probs(nh) +
-         "]\n[[axis]]\nname = \"speed\"\nkey = \"motion.speed_kn\"\nvalues = [" + s + "]\np = [" + probs(ns) + "]\n" + extra;
+         "[[axis]]\nname = \"heading\"\nkey = \"motion.heading_deg\"\nvalues = [" +
+         h + "]\np = [" + probs(nh) +
+         "]\n[[axis]]\nname = \"speed\"\nkey = \"motion.speed_kn\"\nvalues = [" + s + "]\np = [" +
+         probs(ns) + "]\n" + extra;
 }
 
 using Datasets = std::map<std::string, std::vector<unsigned char>>;
@@ -59,7 +68,8 @@ using Datasets = std::map<std::string, std::vector<unsigned char>>;
 inline Datasets read_datasets(const std::string& file) {
   Datasets out;
   campaign::H5Reader r(file);
-  for (const std::string g : {"/inputs", "/summary", "/events", "/limits", "/turning_points", "/timeseries"}) {
+  for (const std::string g :
+       {"/inputs", "/summary", "/events", "/limits", "/turning_points", "/timeseries"}) {
     if (!r.exists(g)) continue;
     for (const auto& name : r.list(g)) {
       const std::string p = g + "/" + name;
@@ -83,9 +93,11 @@ inline Datasets read_datasets(const std::string& file) {
 // `mpirun [options] -np N <ranks>` with its output in `log`; its exit status (std::system's).
 // OpenMPI's own components leak at exit (dlopen'ed, "unknown module" to LeakSanitizer): under
 // the sanitizer preset, leak checking is switched off for the ranks alone (-x exports it).
-inline int run_mpirun(int np, const std::string& options, const std::string& ranks, const std::string& log) {
-  const std::string cmd = "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe " + options +
-                          " -x ASAN_OPTIONS -np " + std::to_string(np) + " " + ranks + " > '" + log + "' 2>&1";
+inline int run_mpirun(int np, const std::string& options, const std::string& ranks,
+                      const std::string& log) {
+  const std::string cmd =
+      "ASAN_OPTIONS=detect_leaks=0 mpirun --allow-run-as-root --oversubscribe " + options +
+      " -x ASAN_OPTIONS -np " + std::to_string(np) + " " + ranks + " > '" + log + "' 2>&1";
   return std::system(cmd.c_str());
 }
 
@@ -101,7 +113,8 @@ inline std::string mpirun_unavailable(int rc, const std::string& log) {
 inline std::vector<std::string> result_files(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir + "/cases"))
-    if (e.is_regular_file()) names.push_back(std::filesystem::relative(e.path(), dir + "/cases").string());
+    if (e.is_regular_file())
+      names.push_back(std::filesystem::relative(e.path(), dir + "/cases").string());
   std::sort(names.begin(), names.end());
   return names;
 }

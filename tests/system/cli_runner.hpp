@@ -32,7 +32,8 @@ inline CliResult run_dicamp(const std::string& args, const std::string& workdir 
   const std::string base = std::string(DICAMP_TEST_TMP) + "/cli_" + std::to_string(::getpid()) +
                            "_" + std::to_string(counter++);
   const std::string cmd = "cd '" + workdir + "' && " + prefix + (prefix.empty() ? "" : " ") + "'" +
-                          std::string(DICAMP_EXE) + "' " + args + " >'" + base + ".out' 2>'" + base + ".err'";
+                          std::string(DICAMP_EXE) + "' " + args + " >'" + base + ".out' 2>'" +
+                          base + ".err'";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -16,10 +16,10 @@ struct SyntheticCase {
   double weight = 1.0;
   std::string sea_state = "5";
   double heading_deg = 0.0, speed_kn = 0.0;
-  double record_s = 100.0;                     // t_end - from_t_s
-  std::vector<double> turning_points;          // stored as /turning_points/load [N]
-  double peak_load = 0.0;                      // /summary peak and max of "load"
-  double slide = 0.0;                          // /summary peak of aircraft.slide_distance
+  double record_s = 100.0;             // t_end - from_t_s
+  std::vector<double> turning_points;  // stored as /turning_points/load [N]
+  double peak_load = 0.0;              // /summary peak and max of "load"
+  double slide = 0.0;                  // /summary peak of aircraft.slide_distance
   std::vector<std::string> events;
 };
 
@@ -38,8 +38,10 @@ inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c)
   h5.set_attr("/", "phases", "all");
   h5.set_attr("/", "levels", "sea_state=" + c.sea_state);
   char toml[256];
-  std::snprintf(toml, sizeof toml, "[motion]\nkind = \"seaway\"\nsea_state = \"%s\"\nheading_deg = %.17g\nspeed_kn = %.17g\n",
-                c.sea_state.c_str(), c.heading_deg, c.speed_kn);
+  std::snprintf(
+      toml, sizeof toml,
+      "[motion]\nkind = \"seaway\"\nsea_state = \"%s\"\nheading_deg = %.17g\nspeed_kn = %.17g\n",
+      c.sea_state.c_str(), c.heading_deg, c.speed_kn);
   h5.write_strings("/inputs/case_toml", {toml});
   campaign::result_schema::ResultCase rc;  // what post reads of the case
   rc.id = c.id;
@@ -86,7 +88,8 @@ inline std::vector<double> sample_load_history() {
 inline std::string synthetic_post_toml(const std::string& extra_post = "") {
   return "[post]\n" + extra_post +
          "[[spectrum]]\nchannel = \"load\"\nrange_bins = { lo = 0.0, hi = 20.0e3, n = 20 }\n"
-         "mean_bins = { lo = 0.0, hi = 40.0e3, n = 20 }\nfrom_to_bins = { lo = 0.0, hi = 40.0e3, n = 20 }\n"
+         "mean_bins = { lo = 0.0, hi = 40.0e3, n = 20 }\nfrom_to_bins = { lo = 0.0, hi = 40.0e3, n "
+         "= 20 }\n"
          "[[sn_curve]]\nname = \"steel\"\nform = \"basquin\"\nstress_pa = 300.0e6\ncycles = 1.0e4\n"
          "slopes = [5.0]\nmodifiers = { surface = 0.9, life_reduction = 2.0 }\n"
          "[[hotspot]]\nname = \"lug\"\nchannel = \"load\"\npa_per_unit = 5.0e3\noffset_pa = 1.0e6\n"

@@ -9,8 +9,8 @@
 // bind-mount checks need CAP_SYS_ADMIN; they run in a private mount namespace of the test
 // process (nothing is mounted for anyone else, and the mounts vanish with the process) and are
 // skipped, with the reason, where that is not permitted.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sched.h>
 #include <signal.h>
 #include <sys/mount.h>
@@ -35,7 +35,9 @@ namespace {
 
 // (No std::regex in this file: GCC 12 reports false -Wmaybe-uninitialized in <regex> under the
 // sanitizer preset.)
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 int ran_count(const std::string& out) {
   const auto at = out.find("\nran ");
@@ -78,7 +80,8 @@ CliResult run_dicamp_fsize_limited(const std::vector<std::string>& args, rlim_t 
   int status = 0;
   waitpid(pid, &status, 0);
   CliResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  r.exit_code =
+      WIFEXITED(status) ? WEXITSTATUS(status) : 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
   r.out = slurp(out);
   r.err = slurp(err);
   return r;
@@ -87,7 +90,8 @@ CliResult run_dicamp_fsize_limited(const std::vector<std::string>& args, rlim_t 
 // A private mount namespace for this test process (once): "" when it works, else the reason.
 const std::string& private_mounts() {
   static const std::string reason = [] {
-    if (::unshare(CLONE_NEWNS) != 0) return std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno);
+    if (::unshare(CLONE_NEWNS) != 0)
+      return std::string("unshare(CLONE_NEWNS): ") + std::strerror(errno);
     if (::mount("none", "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0)
       return std::string("mount --make-rprivate /: ") + std::strerror(errno);
     return std::string();
@@ -122,7 +126,8 @@ StoreFacts store_facts(const std::string& dir) {
 
 // The resume after a fault: it exits 0, every one of the 12 cases ends done after exactly one
 // attempt (none computed twice), and the results equal the uninterrupted run's.
-void expect_resume_completes_once(const std::string& campaign, const std::string& out, const std::string& ref) {
+void expect_resume_completes_once(const std::string& campaign, const std::string& out,
+                                  const std::string& ref) {
   const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   expect_same_results(ref, out);
@@ -215,7 +220,8 @@ TEST(CampaignFaults, ReadOnlyOutputStopsTheRunAndLeavesTheStoreResumable) {
   ASSERT_EQ(ran_count(part.out), 3) << part.out << part.err;
 
   auto read_only = [](const std::string& path, MountGuard& guard) {
-    if (::mount(path.c_str(), path.c_str(), nullptr, MS_BIND, nullptr) != 0) return std::string("bind mount: ") + std::strerror(errno);
+    if (::mount(path.c_str(), path.c_str(), nullptr, MS_BIND, nullptr) != 0)
+      return std::string("bind mount: ") + std::strerror(errno);
     guard.dir = path;
     if (::mount(nullptr, path.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) != 0)
       return std::string("read-only remount: ") + std::strerror(errno);
@@ -228,7 +234,8 @@ TEST(CampaignFaults, ReadOnlyOutputStopsTheRunAndLeavesTheStoreResumable) {
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
     EXPECT_TRUE(contains(r.err, out + "/cases/")) << r.err;
     EXPECT_TRUE(contains(r.err, "Read-only file system")) << r.err;
-    EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
+    EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n"
+                                                               << r.err;
     EXPECT_LE(ran_count(r.out), 0) << r.out;
   }
   StoreFacts f = store_facts(out);
@@ -242,7 +249,8 @@ TEST(CampaignFaults, ReadOnlyOutputStopsTheRunAndLeavesTheStoreResumable) {
     EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
     // The first thing a run writes is the folder's lock (campaign/io/folder_lock.hpp), then the
     // store: either is named with the OS reason.
-    EXPECT_TRUE(contains(r.err, out + "/.dicamp-lock") || contains(r.err, out + "/campaign.sqlite")) << r.err;
+    EXPECT_TRUE(contains(r.err, out + "/.dicamp-lock") || contains(r.err, out + "/campaign.sqlite"))
+        << r.err;
     EXPECT_TRUE(contains(r.err, "read-only") || contains(r.err, "Read-only")) << r.err;
   }
   f = store_facts(out);
@@ -264,12 +272,15 @@ TEST(CampaignFaults, ResultFileWriteFailureStopsTheRunAndTheResumeFinishes) {
   ASSERT_GT(fs::file_size(ref + "/cases/" + result_files(ref).front()), 150000u);
   const std::string out = dir + "/out";
   // 128 kB: room for the store (~60 kB of WAL by the first result) but not for one result file.
-  const auto r = run_dicamp_fsize_limited({"run", campaign, "--out", out, "--jobs", "2"}, 128 * 1024, dir + "/limited");
+  const auto r = run_dicamp_fsize_limited({"run", campaign, "--out", out, "--jobs", "2"},
+                                          128 * 1024, dir + "/limited");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "File too large")) << r.err;
   const auto named = r.err.find(out + "/cases/");  // out/cases/<2 hex>/<16 hex digits>.h5.tmp-...
-  EXPECT_TRUE(named != std::string::npos && r.err.compare(named + out.size() + 26, 3, ".h5") == 0) << r.err;
-  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
+  EXPECT_TRUE(named != std::string::npos && r.err.compare(named + out.size() + 26, 3, ".h5") == 0)
+      << r.err;
+  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n"
+                                                             << r.err;
   EXPECT_TRUE(temporaries(out).empty());
   const StoreFacts f = store_facts(out);
   EXPECT_EQ(f.failed, 0) << "a case that could not be written is not a failed case";
@@ -290,7 +301,8 @@ TEST(CampaignFaults, StoreWriteFailureStopsTheRunAndTheResumeRedoesNothing) {
   const std::string campaign = write_campaign(dir);
   const std::string ref = reference_run(dir, campaign);
   const std::string out = dir + "/out";
-  const auto r = run_dicamp_fsize_limited({"run", campaign, "--out", out, "--jobs", "1"}, 100 * 1024, dir + "/limited");
+  const auto r = run_dicamp_fsize_limited({"run", campaign, "--out", out, "--jobs", "1"},
+                                          100 * 1024, dir + "/limited");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, out + "/campaign.sqlite")) << r.err;
   EXPECT_TRUE(contains(r.err, "File too large")) << r.err;
@@ -321,9 +333,11 @@ TEST(CampaignFaults, FullDiskStopsTheRunAndAResumeAfterFreeingSpaceFinishes) {
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, "No space left on device")) << r.err;
   EXPECT_TRUE(contains(r.err, out + "/")) << r.err;
-  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
+  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n"
+                                                             << r.err;
   EXPECT_TRUE(temporaries(out).empty());
-  ASSERT_EQ(::mount("tmpfs", out.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0) << std::strerror(errno);
+  ASSERT_EQ(::mount("tmpfs", out.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0)
+      << std::strerror(errno);
   const StoreFacts f = store_facts(out);
   EXPECT_EQ(f.failed, 0);
   EXPECT_LT(f.done, 12) << "the disk should have filled up before the end";
@@ -345,14 +359,17 @@ TEST(CampaignFaults, FullDiskUnderTheStoreStopsTheRunAndTheResumeFinishes) {
     GTEST_SKIP() << "cannot mount a tmpfs: " << std::strerror(errno);
   store_disk.dir = out;
   fs::create_directories(out + "/cases");
-  ASSERT_EQ(::mount("tmpfs", (out + "/cases").c_str(), "tmpfs", 0, "size=16m"), 0) << std::strerror(errno);
+  ASSERT_EQ(::mount("tmpfs", (out + "/cases").c_str(), "tmpfs", 0, "size=16m"), 0)
+      << std::strerror(errno);
   cases_disk.dir = out + "/cases";
   const auto r = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_TRUE(contains(r.err, out + "/campaign.sqlite")) << r.err;
   EXPECT_TRUE(contains(r.err, "database or disk is full, No space left on device")) << r.err;
-  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n" << r.err;
-  ASSERT_EQ(::mount("tmpfs", out.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0) << std::strerror(errno);
+  EXPECT_LE(std::count(r.err.begin(), r.err.end(), '\n'), 4) << "one message, not one per case:\n"
+                                                             << r.err;
+  ASSERT_EQ(::mount("tmpfs", out.c_str(), "tmpfs", MS_REMOUNT, "size=16m"), 0)
+      << std::strerror(errno);
   const StoreFacts f = store_facts(out);
   EXPECT_EQ(f.failed, 0);
   EXPECT_LT(f.done, 12) << "the store's disk should have filled up before the end";
@@ -375,25 +392,31 @@ TEST(CampaignFaults, CorruptedAndTruncatedResultFilesAreFoundAndReRun) {
   {
     const std::string p = out + "/cases/" + corrupted;
     std::string bytes = slurp(p);
-    for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 16; ++i) bytes[i] = static_cast<char>(~bytes[i]);
+    for (std::size_t i = bytes.size() / 2; i < bytes.size() / 2 + 16; ++i)
+      bytes[i] = static_cast<char>(~bytes[i]);
     write_text(p, bytes);
     ASSERT_EQ(fs::file_size(p), bytes.size());
     fs::resize_file(out + "/cases/" + truncated, fs::file_size(out + "/cases/" + truncated) / 2);
   }
-  const std::string id_c = fs::path(corrupted).stem().string(), id_t = fs::path(truncated).stem().string();
+  const std::string id_c = fs::path(corrupted).stem().string(),
+                    id_t = fs::path(truncated).stem().string();
   // --limit 0: find them and re-queue them, run nothing; the log and `status` say which and why.
   const auto scan = run_dicamp("run '" + campaign + "' --out '" + out + "' --limit 0");
-  EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_c + ": "), "fails its checksum")) << scan.out;
-  EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_t + ": "), "is truncated")) << scan.out;
+  EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_c + ": "), "fails its checksum"))
+      << scan.out;
+  EXPECT_TRUE(contains(line_starting(scan.out, "re-queued " + id_t + ": "), "is truncated"))
+      << scan.out;
   const auto st = run_dicamp("status '" + out + "'");
   EXPECT_NE(st.out.find("10 done, 0 failed, 0 running, 2 pending"), std::string::npos) << st.out;
-  EXPECT_TRUE(contains(line_starting(st.out, "pending " + id_c + ": "), "fails its checksum")) << st.out;
+  EXPECT_TRUE(contains(line_starting(st.out, "pending " + id_c + ": "), "fails its checksum"))
+      << st.out;
   EXPECT_TRUE(contains(line_starting(st.out, "pending " + id_t + ": "), "is truncated")) << st.out;
   const auto resumed = run_dicamp("run '" + campaign + "' --out '" + out + "' --jobs 2");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.out << resumed.err;
   EXPECT_EQ(ran_count(resumed.out), 2) << resumed.out;
   expect_same_results(ref, out);
-  for (const auto& [id, n] : store_facts(out).attempts) EXPECT_EQ(n, id == id_c || id == id_t ? 2 : 1) << id;
+  for (const auto& [id, n] : store_facts(out).attempts)
+    EXPECT_EQ(n, id == id_c || id == id_t ? 2 : 1) << id;
   const auto again = run_dicamp("run '" + campaign + "' --out '" + out + "'");
   EXPECT_EQ(ran_count(again.out), 0) << again.out;
 }

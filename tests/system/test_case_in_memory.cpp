@@ -29,12 +29,15 @@ std::size_t files_in(const std::string& dir) {
 std::string campaign_on_ship_with_rao_table(const std::string& dir) {
   fs::create_directories(dir + "/ships");
   fs::create_directories(dir + "/rao");
-  fs::copy_file(source_path("tests/fuzz/seeds/ship/frigate_with_rao_table.toml"), dir + "/ships/frigate.toml");
-  fs::copy_file(source_path("tests/fuzz/seeds/rao_csv/frigate_3200t.csv"), dir + "/rao/frigate_3200t.csv");
-  std::string c = tiny_campaign("inmem", 1, 1, 5.0,
-                                "[[axis]]\nname = \"gm\"\n"
-                                "[[axis.levels]]\nname = \"low\"\np = 0.5\nset = { \"ship_file.hull.gm_m\" = 1.2 }\n"
-                                "[[axis.levels]]\nname = \"high\"\np = 0.5\nset = { \"ship_file.hull.gm_m\" = 1.8 }\n");
+  fs::copy_file(source_path("tests/fuzz/seeds/ship/frigate_with_rao_table.toml"),
+                dir + "/ships/frigate.toml");
+  fs::copy_file(source_path("tests/fuzz/seeds/rao_csv/frigate_3200t.csv"),
+                dir + "/rao/frigate_3200t.csv");
+  std::string c = tiny_campaign(
+      "inmem", 1, 1, 5.0,
+      "[[axis]]\nname = \"gm\"\n"
+      "[[axis.levels]]\nname = \"low\"\np = 0.5\nset = { \"ship_file.hull.gm_m\" = 1.2 }\n"
+      "[[axis.levels]]\nname = \"high\"\np = 0.5\nset = { \"ship_file.hull.gm_m\" = 1.8 }\n");
   const std::string from = source_path("configs/ships/frigate_3200t.toml");
   c.replace(c.find(from), from.size(), dir + "/ships/frigate.toml");
   write_text(dir + "/c.toml", c);
@@ -83,19 +86,24 @@ TEST(CaseInMemory, RanksWithEqualPidsGiveTheSingleProcessResults) {
   const std::string c = campaign_on_ship_with_rao_table(dir);
   const auto single = run_dicamp("run '" + c + "' --out '" + dir + "/single' --jobs 1");
   ASSERT_EQ(single.exit_code, 0) << single.out << single.err;
-  const int rc = run_mpirun(3, "--bind-to none --mca btl tcp,self",
-                            "unshare --pid --fork sh -c 'echo rank_pid=$$; exec \"" + std::string(DICAMP_EXE) + "\" run \"" +
-                                c + "\" --out \"" + dir + "/mpi\" --jobs 1'",
-                            dir + "/mpi.log");
+  const int rc =
+      run_mpirun(3, "--bind-to none --mca btl tcp,self",
+                 "unshare --pid --fork sh -c 'echo rank_pid=$$; exec \"" + std::string(DICAMP_EXE) +
+                     "\" run \"" + c + "\" --out \"" + dir + "/mpi\" --jobs 1'",
+                 dir + "/mpi.log");
   const std::string log = slurp(dir + "/mpi.log");
   if (const std::string why = mpirun_unavailable(rc, log); !why.empty()) GTEST_SKIP() << why;
   ASSERT_EQ(rc, 0) << log;
   // Three ranks, all PID 1 in their namespaces.
   std::size_t ones = 0;
-  for (std::size_t p = log.find("rank_pid=1\n"); p != std::string::npos; p = log.find("rank_pid=1\n", p + 1)) ++ones;
+  for (std::size_t p = log.find("rank_pid=1\n"); p != std::string::npos;
+       p = log.find("rank_pid=1\n", p + 1))
+    ++ones;
   EXPECT_EQ(ones, 3u) << log;
   EXPECT_NE(log.find("3 ranks"), std::string::npos) << log;
   expect_same_results(dir + "/single", dir + "/mpi");
-  const dicamp::campaign::CampaignStore store(dir + "/mpi", dicamp::campaign::StoreAccess::read_only);
-  for (const auto& row : store.cases()) EXPECT_EQ(row.attempts, 1) << row.id << " ran " << row.attempts << " times";
+  const dicamp::campaign::CampaignStore store(dir + "/mpi",
+                                              dicamp::campaign::StoreAccess::read_only);
+  for (const auto& row : store.cases())
+    EXPECT_EQ(row.attempts, 1) << row.id << " ran " << row.attempts << " times";
 }

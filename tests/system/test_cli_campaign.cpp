@@ -49,8 +49,10 @@ std::string short_quickstart(const std::string& dir) {
   text = std::regex_replace(text, std::regex("duration_s = 30.0"), "duration_s = 4.0");
   text = std::regex_replace(text, std::regex("ramp_s = 10.0"), "ramp_s = 2.0");
   // (append, not operator+ on a literal: GCC 12 reports a false -Wrestrict for the latter)
-  text = std::regex_replace(text, std::regex("\"aircraft/"), std::string("\"").append(source_path("configs/aircraft/")));
-  text = std::regex_replace(text, std::regex("\"ships/"), std::string("\"").append(source_path("configs/ships/")));
+  text = std::regex_replace(text, std::regex("\"aircraft/"),
+                            std::string("\"").append(source_path("configs/aircraft/")));
+  text = std::regex_replace(text, std::regex("\"ships/"),
+                            std::string("\"").append(source_path("configs/ships/")));
   const std::string path = dir + "/quickstart_short.toml";
   write_text(path, text);
   return path;
@@ -63,11 +65,16 @@ TEST(CliCampaign, PlanReportsCountsWeightsAndWritesTheCaseTable) {
   const auto r = run_dicamp("plan '" + source_path("configs/quickstart.toml") + "' --list '" + dir +
                             "/cases.csv' --no-calibrate");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("combinations 48, distinct cases 48, weight sum 1.000000000000"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("traverse                 300.0           16 1.000000000000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("combinations 48, distinct cases 48, weight sum 1.000000000000"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("traverse                 300.0           16 1.000000000000"),
+            std::string::npos)
+      << r.out;
   const std::string csv = slurp(dir + "/cases.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 49);
-  const auto p = run_dicamp("plan '" + source_path("configs/probe_fatigue.toml") + "' --no-calibrate");
+  const auto p =
+      run_dicamp("plan '" + source_path("configs/probe_fatigue.toml") + "' --no-calibrate");
   ASSERT_EQ(p.exit_code, 0) << p.err;
   EXPECT_NE(p.out.find("weight sum 1.0000000000"), std::string::npos) << p.out;
 }
@@ -128,7 +135,8 @@ TEST(CliCampaign, KilledThreeTimesAndResumedEqualsAnUninterruptedRun) {
   expect_same_results(dir + "/ref", out);
   // Every case done exactly once in the store; no temporaries or scratch left.
   const auto st = run_dicamp("status '" + out + "' --cases");
-  EXPECT_NE(st.out.find("100 cases: 100 done, 0 failed, 0 running, 0 pending"), std::string::npos) << st.out;
+  EXPECT_NE(st.out.find("100 cases: 100 done, 0 failed, 0 running, 0 pending"), std::string::npos)
+      << st.out;
   EXPECT_EQ(result_files(out).size(), 100u);
   for (const auto& f : result_files(out)) EXPECT_EQ(f.find(".tmp-"), std::string::npos) << f;
   EXPECT_FALSE(fs::exists(out + "/.scratch"));
@@ -143,7 +151,8 @@ TEST(CliCampaign, SigtermStopsCleanlyAndTheRunResumes) {
   while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(30)) {
     std::error_code ec;
     int n = 0;
-    for (const auto& e : fs::recursive_directory_iterator(dir + "/out/cases", ec)) n += e.path().extension() == ".h5";
+    for (const auto& e : fs::recursive_directory_iterator(dir + "/out/cases", ec))
+      n += e.path().extension() == ".h5";
     if (n >= 3) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -171,17 +180,21 @@ TEST(CliCampaign, EditingOneLevelRerunsOnlyTheAffectedCases) {
   const auto b = run_dicamp("run '" + campaign + "' --out '" + dir + "/out'");
   ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
   EXPECT_EQ(ran_count(b.out), 4) << b.out;
-  EXPECT_NE(b.out.find("4 new or changed since the last run, 8 already known, 4 no longer in the campaign"),
-            std::string::npos) << b.out;
+  EXPECT_NE(
+      b.out.find(
+          "4 new or changed since the last run, 8 already known, 4 no longer in the campaign"),
+      std::string::npos)
+      << b.out;
 }
 
 TEST(CliCampaign, ADivergingCaseIsMarkedFailedAndTheOthersFinish) {
   const std::string dir = scratch_dir("campaign_diverge");
   const std::string campaign = dir + "/c.toml";
-  write_text(campaign, tiny_campaign("diverge", 3, 1, 1.0,
-                                     "[[axis]]\nname = \"solver_budget\"\nwhen = { heading = \"10\" }\n"
-                                     "[[axis.levels]]\nname = \"starved\"\np = 1.0\n"
-                                     "set = { \"solver.max_steps\" = 10 }\n"));
+  write_text(campaign,
+             tiny_campaign("diverge", 3, 1, 1.0,
+                           "[[axis]]\nname = \"solver_budget\"\nwhen = { heading = \"10\" }\n"
+                           "[[axis.levels]]\nname = \"starved\"\np = 1.0\n"
+                           "set = { \"solver.max_steps\" = 10 }\n"));
   const auto r = run_dicamp("run '" + campaign + "' --out '" + dir + "/out'");
   EXPECT_EQ(r.exit_code, 1) << r.out << r.err;
   EXPECT_NE(r.err.find("failed (max_steps)"), std::string::npos) << r.err;
@@ -204,8 +217,10 @@ TEST(CliCampaign, MpiRunEqualsTheSingleProcessRun) {
   write_text(campaign, tiny_campaign("mpi", 5, 4));
   const auto single = run_dicamp("run '" + campaign + "' --out '" + dir + "/single' --jobs 1");
   ASSERT_EQ(single.exit_code, 0) << single.out << single.err;
-  const int rc = run_mpirun(3, "", "'" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1",
-                            dir + "/mpi.log");
+  const int rc = run_mpirun(
+      3, "",
+      "'" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1",
+      dir + "/mpi.log");
   const std::string log = slurp(dir + "/mpi.log");
   if (const std::string why = mpirun_unavailable(rc, log); !why.empty()) GTEST_SKIP() << why;
   ASSERT_EQ(rc, 0) << log;
@@ -223,9 +238,10 @@ TEST(CliCampaign, MpiRankZeroRunsCasesToo) {
   const std::string dir = scratch_dir("campaign_mpi_rank0");
   const std::string campaign = dir + "/c.toml";
   write_text(campaign, tiny_campaign("mpi0", 4, 2, 20.0));
-  const int rc = run_mpirun(2, "--bind-to none",
-                            "'" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1",
-                            dir + "/mpi.log");
+  const int rc = run_mpirun(
+      2, "--bind-to none",
+      "'" + std::string(DICAMP_EXE) + "' run '" + campaign + "' --out '" + dir + "/mpi' --jobs 1",
+      dir + "/mpi.log");
   const std::string log = slurp(dir + "/mpi.log");
   if (const std::string why = mpirun_unavailable(rc, log); !why.empty()) GTEST_SKIP() << why;
   ASSERT_EQ(rc, 0) << log;
@@ -233,7 +249,8 @@ TEST(CliCampaign, MpiRankZeroRunsCasesToo) {
   std::set<std::int64_t> pids;
   for (const auto& f : result_files(dir + "/mpi"))
     pids.insert(dicamp::campaign::H5Reader(dir + "/mpi/cases/" + f).attr_int("/run", "pid"));
-  EXPECT_EQ(pids.size(), 2u) << "result files written by " << pids.size() << " process(es)\n" << log;
+  EXPECT_EQ(pids.size(), 2u) << "result files written by " << pids.size() << " process(es)\n"
+                             << log;
 }
 
 // Every file in tests/system/data/bad_campaigns/ starts with `# expect: <fragment>`: the run
@@ -254,7 +271,8 @@ TEST(CliCampaign, BrokenCampaignFilesAreRejectedWithFileLineAndKey) {
     const std::string out = dir + "/" + f.stem().string();
     const auto r = run_dicamp("run '" + f.string() + "' --out '" + out + "'");
     EXPECT_EQ(r.exit_code, 2) << f << "\n" << r.out << r.err;
-    EXPECT_NE(r.err.find(expect), std::string::npos) << f << ": expected '" << expect << "' in:\n" << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << f << ": expected '" << expect << "' in:\n"
+                                                     << r.err;
     EXPECT_FALSE(fs::exists(out)) << f << ": the output folder must not be created";
     ++n;
   }
@@ -265,7 +283,8 @@ TEST(CliCampaign, PeakWindowsKeepOnlyTheSamplesAroundEachPeak) {
   const std::string dir = scratch_dir("campaign_windows");
   std::string text = tiny_campaign("windows", 2, 1, 3.0);
   const std::string key = "timeseries_channels = \"gear.nose.oleo.force\"\n";
-  text.replace(text.find(key), key.size(), key + "peak_window_s = 1.0\npeak_channels = \"gear.nose.oleo.force\"\n");
+  text.replace(text.find(key), key.size(),
+               key + "peak_window_s = 1.0\npeak_channels = \"gear.nose.oleo.force\"\n");
   write_text(dir + "/c.toml", text);
   const auto r = run_dicamp("run '" + dir + "/c.toml' --out '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.out << r.err;

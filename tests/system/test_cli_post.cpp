@@ -41,10 +41,11 @@ double hand_damage_one_case() {
   SnModifiers m;
   m.surface = 0.9;
   m.life_reduction = 2.0;
-  FatigueModel model{{MeanStressRule::soderberg, 800e6, 0.0, CompressiveMean::ignore}, make_sn_curve(b), m};
+  FatigueModel model{
+      {MeanStressRule::soderberg, 800e6, 0.0, CompressiveMean::ignore}, make_sn_curve(b), m};
   const double d = miner_damage(stress_cycles(cycles, 5e3, 1e6), model).damage;
   const double repeats_per_year = 480.0 * 600.0 / 100.0;  // embarked cycles x on-deck s / record s
-  return d * repeats_per_year * 25.0;                      // 12,000 / 480 = 25 years
+  return d * repeats_per_year * 25.0;                     // 12,000 / 480 = 25 years
 }
 
 TEST(CliPost, WeightsAddAndDesignLifeScalesDamage) {
@@ -71,14 +72,16 @@ TEST(CliPost, WeightsAddAndDesignLifeScalesDamage) {
   post(two, synthetic_post_toml("design_life_cycles = 24000.0\n"));
   EXPECT_NEAR(hotspot_damage(two), 2.0 * d2, 1e-12 * d2);
   const H5Reader r(two + "/post/post.h5");
-  EXPECT_NEAR(r.read_doubles("/hotspots/life_years").at(0), 25.0 / ((w1 + w2) * d1), 1e-9 * 25.0 / d1);
+  EXPECT_NEAR(r.read_doubles("/hotspots/life_years").at(0), 25.0 / ((w1 + w2) * d1),
+              1e-9 * 25.0 / d1);
 
   // The weighted matrices hold (w1 + w2) x repeats x the one case's cycles.
   const auto m1 = H5Reader(one + "/post/post.h5").read_doubles("/spectra/load/range_mean_year");
   post(two, synthetic_post_toml());
   const auto m2 = H5Reader(two + "/post/post.h5").read_doubles("/spectra/load/range_mean_year");
   ASSERT_EQ(m1.size(), m2.size());
-  for (std::size_t i = 0; i < m1.size(); ++i) EXPECT_NEAR(m2[i], (w1 + w2) * m1[i], 1e-12 * (1 + m1[i]));
+  for (std::size_t i = 0; i < m1.size(); ++i)
+    EXPECT_NEAR(m2[i], (w1 + w2) * m1[i], 1e-12 * (1 + m1[i]));
   EXPECT_TRUE(std::filesystem::exists(two + "/post/damage.csv"));
   EXPECT_TRUE(std::filesystem::exists(two + "/post/matrix_load.svg"));
   EXPECT_TRUE(std::filesystem::exists(two + "/post/shol_slide_5.svg"));
@@ -87,9 +90,13 @@ TEST(CliPost, WeightsAddAndDesignLifeScalesDamage) {
 TEST(CliPost, PolarGridAndEnvelopeFromSyntheticPeaks) {
   const std::string dir = scratch_dir("post_polar");
   // (sea state, heading, speed, peak, slid)
-  struct P { const char* ss; double h, v, peak; bool slid; };
-  const P cases[] = {{"3", 0, 0, 10, false}, {"3", 30, 0, 20, false}, {"3", 30, 10, 25, true},
-                     {"3", 180, 0, 5, false}, {"5", 90, 0, 40, true}, {"5", 330, 10, 33, false}};
+  struct P {
+    const char* ss;
+    double h, v, peak;
+    bool slid;
+  };
+  const P cases[] = {{"3", 0, 0, 10, false},  {"3", 30, 0, 20, false}, {"3", 30, 10, 25, true},
+                     {"3", 180, 0, 5, false}, {"5", 90, 0, 40, true},  {"5", 330, 10, 33, false}};
   int k = 0;
   for (const P& p : cases) {
     SyntheticCase c;
@@ -108,7 +115,9 @@ TEST(CliPost, PolarGridAndEnvelopeFromSyntheticPeaks) {
   const auto peak = r.read_doubles("/polars/load/peak", &dims);
   ASSERT_EQ(dims, (std::vector<std::size_t>{2, 12}));
   EXPECT_EQ(r.read_strings("/polars/load/sea_state"), (std::vector<std::string>{"3", "5"}));
-  auto at = [&](int g, double h) { return peak[static_cast<std::size_t>(g * 12 + static_cast<int>(h / 30))]; };
+  auto at = [&](int g, double h) {
+    return peak[static_cast<std::size_t>(g * 12 + static_cast<int>(h / 30))];
+  };
   EXPECT_EQ(at(0, 0), 10);
   EXPECT_EQ(at(0, 30), 25);   // max over speeds
   EXPECT_EQ(at(0, 330), 25);  // its mirror
@@ -122,7 +131,9 @@ TEST(CliPost, PolarGridAndEnvelopeFromSyntheticPeaks) {
   // Envelope verdicts [sea state][heading][speed]: 0 unknown, 1 allowed, 2 forbidden.
   const auto v = r.read_int64s("/envelopes/slide/verdict", &dims);
   ASSERT_EQ(dims, (std::vector<std::size_t>{2, 12, 2}));
-  auto verdict = [&](int g, double h, int s) { return v[static_cast<std::size_t>((g * 12 + static_cast<int>(h / 30)) * 2 + s)]; };
+  auto verdict = [&](int g, double h, int s) {
+    return v[static_cast<std::size_t>((g * 12 + static_cast<int>(h / 30)) * 2 + s)];
+  };
   EXPECT_EQ(verdict(0, 0, 0), 1);
   EXPECT_EQ(verdict(0, 30, 0), 1);
   EXPECT_EQ(verdict(0, 30, 1), 2);
@@ -139,7 +150,8 @@ TEST(CliPost, BadConfigExitsTwoWithFileLineAndKey) {
   c.id = "a";
   c.turning_points = sample_load_history();
   write_synthetic_case(dir, c);
-  auto expect_bad = [&](const std::string& text, const std::string& dir_arg, const std::string& message) {
+  auto expect_bad = [&](const std::string& text, const std::string& dir_arg,
+                        const std::string& message) {
     write_text(dir + "/bad.toml", text);
     const auto r = run_dicamp("post '" + dir_arg + "' --config '" + dir + "/bad.toml'");
     EXPECT_EQ(r.exit_code, 2) << r.err;
@@ -150,10 +162,14 @@ TEST(CliPost, BadConfigExitsTwoWithFileLineAndKey) {
   std::string unknown = text;
   unknown.replace(unknown.find("channel = \"load\"\npa_per_unit"), 16, "channel = \"nope\"");
   expect_bad(unknown, dir, "bad.toml:16: hotspot[0].channel = \"nope\": unknown channel");
-  std::string sn = "[[sn_curve]]\nname = \"t\"\nform = \"table\"\nstress_pa = [300.0e6, 300.0e6]\ncycles = [1.0e4, 1.0e6]\n"
-                   "[[polar]]\nchannel = \"load\"\n";
+  std::string sn =
+      "[[sn_curve]]\nname = \"t\"\nform = \"table\"\nstress_pa = [300.0e6, 300.0e6]\ncycles = "
+      "[1.0e4, 1.0e6]\n"
+      "[[polar]]\nchannel = \"load\"\n";
   expect_bad(sn, dir, "bad.toml:4: sn_curve[0].stress_pa[1] = 3e8: stresses must decrease");
-  expect_bad(text + "[[hotspot]]\nname = \"x\"\nchannel = \"load\"\nsn_curve = \"steel\"\nmean_stress = { rule = \"sodberg\" }\n",
+  expect_bad(text +
+                 "[[hotspot]]\nname = \"x\"\nchannel = \"load\"\nsn_curve = \"steel\"\nmean_stress "
+                 "= { rule = \"sodberg\" }\n",
              dir, "bad.toml:37: hotspot[1].mean_stress.rule = \"sodberg\": unknown value");
   expect_bad(text + "[post2]\n", dir, "bad.toml:33: post2: unknown key");
   const std::string empty = scratch_dir("post_empty");
@@ -166,10 +182,12 @@ TEST(CliRainflow, CountsACsvColumnLikeTheLibrary) {
   // ASTM E1049-85 Fig. 6 history, with a time column.
   const std::vector<double> x{-2, 1, -3, 5, -1, 3, -4, 4, -2};
   std::string csv = "# a record\ntime_s,load_n\n";
-  for (std::size_t i = 0; i < x.size(); ++i) csv += std::to_string(i) + "," + std::to_string(x[i]) + "\n";
+  for (std::size_t i = 0; i < x.size(); ++i)
+    csv += std::to_string(i) + "," + std::to_string(x[i]) + "\n";
   write_text(dir + "/s.csv", csv);
-  const auto r = run_dicamp("rainflow '" + dir + "/s.csv' --column load_n --out '" + dir + "/c.csv' --matrix '" + dir +
-                            "/m.csv' --range-bins 0:10:10 --mean-bins -5:5:10");
+  const auto r =
+      run_dicamp("rainflow '" + dir + "/s.csv' --column load_n --out '" + dir +
+                 "/c.csv' --matrix '" + dir + "/m.csv' --range-bins 0:10:10 --mean-bins -5:5:10");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = campaign::read_numeric_csv(dir + "/c.csv");
   const auto want = postproc::rainflow(x);
@@ -193,8 +211,10 @@ TEST(CliRainflow, CountsACsvColumnLikeTheLibrary) {
 TEST(CampaignDerived, DerivedChannelIsFormedSampleWiseAndStored) {
   const std::string dir = scratch_dir("derived_campaign");
   const std::string extra =
-      "[[campaign.derived]]\nname = \"hotspot.nose\"\nterms = { \"gear.nose.oleo.force\" = 2.0 }\noffset = 3.0\nunit = \"Pa\"\n"
-      "[[campaign.derived]]\nname = \"hotspot.mains\"\nterms = { \"gear.main_left.oleo.force\" = 1.0, "
+      "[[campaign.derived]]\nname = \"hotspot.nose\"\nterms = { \"gear.nose.oleo.force\" = 2.0 "
+      "}\noffset = 3.0\nunit = \"Pa\"\n"
+      "[[campaign.derived]]\nname = \"hotspot.mains\"\nterms = { \"gear.main_left.oleo.force\" = "
+      "1.0, "
       "\"gear.main_right.oleo.force\" = -1.0 }\n";
   write_text(dir + "/c.toml", tiny_campaign("derived", 1, 1, 1.0, extra));
   const auto r = run_dicamp("run '" + dir + "/c.toml' --out '" + dir + "/out' --jobs 1");
@@ -210,11 +230,15 @@ TEST(CampaignDerived, DerivedChannelIsFormedSampleWiseAndStored) {
   EXPECT_EQ(h5.attr_string("/turning_points/hotspot.nose", "unit"), "Pa");
   EXPECT_TRUE(h5.exists("/turning_points/hotspot.mains"));
 
-  write_text(dir + "/bad.toml", tiny_campaign("derived", 1, 1, 1.0,
-                                              "[[campaign.derived]]\nname = \"h\"\nterms = { \"probe.nope\" = 1.0 }\n"));
+  write_text(
+      dir + "/bad.toml",
+      tiny_campaign("derived", 1, 1, 1.0,
+                    "[[campaign.derived]]\nname = \"h\"\nterms = { \"probe.nope\" = 1.0 }\n"));
   const auto bad = run_dicamp("plan '" + dir + "/bad.toml'");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("campaign.derived[0].terms.\"probe.nope\": unknown channel"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("campaign.derived[0].terms.\"probe.nope\": unknown channel"),
+            std::string::npos)
+      << bad.err;
 }
 
 }  // namespace

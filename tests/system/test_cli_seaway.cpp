@@ -2,7 +2,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <cmath>
 #include <filesystem>
 
@@ -26,7 +25,8 @@ std::string rao_csv(bool increasing) {
       "pitch_phase_deg,yaw_amp_deg_per_m,yaw_phase_deg\n";
   for (int h : {0, 90, 180}) {
     for (double w : {0.3, 0.6, increasing ? 0.9 : 0.5, 1.2}) {
-      s += std::to_string(w) + "," + std::to_string(h) + ",0.1,0,0.2,90,0.9,180,1.5,-90,0.8,90,0.1,0\n";
+      s += std::to_string(w) + "," + std::to_string(h) +
+           ",0.1,0,0.2,90,0.9,180,1.5,-90,0.8,90,0.1,0\n";
     }
   }
   return s;
@@ -50,13 +50,15 @@ TEST(CliBasics, VersionHelpAndUnknownSubcommand) {
 
 TEST(CliSeaway, WritesCsvWithUnitsAndDeckPoint) {
   const std::string d = scratch_dir("seaway_csv");
-  const auto r = run_dicamp("seaway --sea-state 5 --heading-deg 120 --speed-kn 15 --duration 60 "
-                            "--rate 20 --seed 1 --point -42,0,-5.5 --out " + d + "/m.csv");
+  const auto r = run_dicamp(
+      "seaway --sea-state 5 --heading-deg 120 --speed-kn 15 --duration 60 "
+      "--rate 20 --seed 1 --point -42,0,-5.5 --out " +
+      d + "/m.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = dicamp::campaign::read_numeric_csv(d + "/m.csv");
   EXPECT_EQ(t.rows.size(), 1201u);
-  for (const char* c : {"time_s", "wave_m", "surge_m", "heave_m", "roll_deg", "pitch_deg", "yaw_deg",
-                        "point_az_m_s2", "point_vz_m_s", "energy_index"})
+  for (const char* c : {"time_s", "wave_m", "surge_m", "heave_m", "roll_deg", "pitch_deg",
+                        "yaw_deg", "point_az_m_s2", "point_vz_m_s", "energy_index"})
     EXPECT_GE(t.column(c), 0) << c;
   EXPECT_DOUBLE_EQ(t.rows[20][0], 1.0);
 }
@@ -81,7 +83,8 @@ TEST(CliSeaway, SameSeedGivesIdenticalFilesDifferentSeedDoesNot) {
 }
 
 TEST(CliSeaway, StatsPrintSpectralAndSampledSideBySide) {
-  const auto r = run_dicamp("seaway --sea-state 5 --heading-deg 90 --duration 3600 --rate 4 --stats");
+  const auto r =
+      run_dicamp("seaway --sea-state 5 --heading-deg 90 --duration 3600 --rate 4 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"spectral", "sampled", "Hs at reference point", "Tz encountered",
                         "roll significant amplitude", "quiescent windows"})
@@ -90,8 +93,11 @@ TEST(CliSeaway, StatsPrintSpectralAndSampledSideBySide) {
 
 TEST(CliSeaway, MeasuredRecordReadsBackOwnOutput) {
   const std::string d = scratch_dir("seaway_measured");
-  ASSERT_EQ(run_dicamp("seaway --sea-state 5 --duration 100 --rate 10 --out " + d + "/m.csv").exit_code, 0);
-  const auto r = run_dicamp("seaway --measured " + d + "/m.csv --duration 50 --rate 10 --out " + d + "/r.csv");
+  ASSERT_EQ(
+      run_dicamp("seaway --sea-state 5 --duration 100 --rate 10 --out " + d + "/m.csv").exit_code,
+      0);
+  const auto r =
+      run_dicamp("seaway --measured " + d + "/m.csv --duration 50 --rate 10 --out " + d + "/r.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto a = dicamp::campaign::read_numeric_csv(d + "/m.csv");
   const auto b = dicamp::campaign::read_numeric_csv(d + "/r.csv");
@@ -102,12 +108,14 @@ TEST(CliSeaway, MeasuredRecordReadsBackOwnOutput) {
 
 TEST(CliSeaway, SinusoidalMotion) {
   const std::string d = scratch_dir("seaway_sin");
-  const auto r = run_dicamp("seaway --sinusoid roll:5:10:0 --sinusoid heave:1:8:90 --duration 20 "
-                            "--rate 4 --out " + d + "/s.csv");
+  const auto r = run_dicamp(
+      "seaway --sinusoid roll:5:10:0 --sinusoid heave:1:8:90 --duration 20 "
+      "--rate 4 --out " +
+      d + "/s.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = dicamp::campaign::read_numeric_csv(d + "/s.csv");
   const int roll = t.column("roll_deg");
-  EXPECT_NEAR(t.rows[0][roll], 5.0, 1e-9);                  // 5 deg cos(0)
+  EXPECT_NEAR(t.rows[0][roll], 5.0, 1e-9);                        // 5 deg cos(0)
   EXPECT_NEAR(t.rows[10][roll], 5.0 * std::cos(M_PI / 2), 1e-9);  // t = 2.5 s
 }
 
@@ -118,7 +126,8 @@ TEST(CliSeawayBadInput, UnknownSeaState) {
   const auto r = run_dicamp("seaway --sea-state 7 --out " + d + "/m.csv");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--sea-state 7: unknown sea state (valid values are 0-1, 2, 3, 4, 5)"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(fs::exists(d + "/m.csv"));
 }
 
@@ -154,7 +163,8 @@ TEST(CliSeawayBadInput, RaoFrequenciesNotIncreasing) {
 TEST(CliSeawayBadInput, GoodRaoTableIsUsed) {
   const std::string d = scratch_dir("good_rao");
   write_text(d + "/rao.csv", rao_csv(true));
-  const auto r = run_dicamp("seaway --sea-state 3 --rao " + d + "/rao.csv --duration 10 --out " + d + "/m.csv");
+  const auto r = run_dicamp("seaway --sea-state 3 --rao " + d + "/rao.csv --duration 10 --out " +
+                            d + "/m.csv");
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
@@ -197,10 +207,13 @@ TEST(CliSeawayBadInput, ShipFileKeyErrorsNameLineAndKey) {
   EXPECT_EQ(r.exit_code, 2);
   // Line numbers from the file's text, so that comment edits in the frigate file keep the test.
   auto line_of = [](const std::string& text, const std::string& what) {
-    return std::to_string(std::count(text.begin(), text.begin() + static_cast<long>(text.find(what)), '\n') + 1);
+    return std::to_string(
+        std::count(text.begin(), text.begin() + static_cast<long>(text.find(what)), '\n') + 1);
   };
-  EXPECT_NE(r.err.find("typo.toml:" + line_of(typo, "roll_damping") + ": hull.roll_damping: unknown key"),
-            std::string::npos) << r.err;
+  EXPECT_NE(
+      r.err.find("typo.toml:" + line_of(typo, "roll_damping") + ": hull.roll_damping: unknown key"),
+      std::string::npos)
+      << r.err;
   std::string missing = ship;
   missing.replace(missing.find("beam_m"), 6, "bean_m");
   write_text(d + "/missing.toml", missing);
@@ -209,7 +222,8 @@ TEST(CliSeawayBadInput, ShipFileKeyErrorsNameLineAndKey) {
   EXPECT_NE(r.err.find("missing.toml:" + line_of(missing, "[hull]") +
                        ": hull.beam_m: missing required key (found unknown key 'bean_m' at line " +
                        line_of(missing, "bean_m") + ": misspelt?)"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
 
   write_text(d + "/syntax.toml", "[hull\nlength_m = 3\n");
   r = run_dicamp("seaway --sea-state 3 --ship " + d + "/syntax.toml --stats");
@@ -224,18 +238,23 @@ TEST(CliSeawayBadInput, UnknownOutputFormatAndSpectrum) {
   r = run_dicamp("seaway --sea-state 3 --spectrum jonswapp --stats");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("valid values are bretschneider, ittc, jonswap, pierson_moskowitz"),
-            std::string::npos) << r.err;
+            std::string::npos)
+      << r.err;
 }
 
 TEST(CliSeaway, UserSeaStateTable) {
   const std::string d = scratch_dir("seaway_table");
-  write_text(d + "/ss.toml", "[[sea_state]]\nname = \"6\"\nhs_m = 5.0\ntp_s = 12.4\nwind_speed_kn = 50\n");
-  const auto r = run_dicamp("seaway --sea-state-table " + d + "/ss.toml --sea-state 6 "
+  write_text(d + "/ss.toml",
+             "[[sea_state]]\nname = \"6\"\nhs_m = 5.0\ntp_s = 12.4\nwind_speed_kn = 50\n");
+  const auto r = run_dicamp("seaway --sea-state-table " + d +
+                            "/ss.toml --sea-state 6 "
                             "--duration 3600 --rate 2 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Hs at reference point (m)                4.99"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Hs at reference point (m)                4.99"), std::string::npos)
+      << r.out;
   write_text(d + "/bad.toml", "[[sea_state]]\nname = \"6\"\nhs_m = -5.0\ntp_s = 12.4\n");
   const auto b = run_dicamp("seaway --sea-state-table " + d + "/bad.toml --sea-state 6 --stats");
   EXPECT_EQ(b.exit_code, 2);
-  EXPECT_NE(b.err.find("bad.toml:3: sea_state[0].hs_m = -5: must be in (0, 30]"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("bad.toml:3: sea_state[0].hs_m = -5: must be in (0, 30]"), std::string::npos)
+      << b.err;
 }

@@ -16,8 +16,8 @@
 #include <vector>
 
 #include "campaign/config/param_reference.hpp"
-#include "core/validation.hpp"
 #include "cli_runner.hpp"
+#include "core/validation.hpp"
 
 namespace dicamp::test {
 namespace {
@@ -111,7 +111,8 @@ std::string case_text(const std::string& aircraft, const std::string& ship = kSh
 
 // The parent table a missing table is created under (sub-tables of station 0's strut).
 std::string parent_of(const ParamRow& r) {
-  if (r.table.rfind("[[station.oleo.", 0) == 0 || r.table.rfind("[station.oleo.", 0) == 0) return "[station.oleo]";
+  if (r.table.rfind("[[station.oleo.", 0) == 0 || r.table.rfind("[station.oleo.", 0) == 0)
+    return "[station.oleo]";
   if (r.table.rfind("[[station.tire.", 0) == 0) return "[station.tire]";
   return "";
 }
@@ -164,7 +165,8 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
     const std::string where = r.table + " " + r.key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
-        << where << " (line " << p.line << ")\n" << res.err;
+        << where << " (line " << p.line << ")\n"
+        << res.err;
     EXPECT_NE(res.err.find(r.key + " = "), std::string::npos) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(expected_rule(r)), std::string::npos) << where << "\n" << res.err;
     ++checked;
@@ -179,26 +181,35 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
   for (const ParamRow& r : bounded_rows()) {
     // An override sets a key of a table the file has (the planner does not create tables of
     // the aircraft file); the file test above covers the others.
-    if (r.file == "aircraft" && aircraft_text.find("\n" + r.table + "\n") == std::string::npos) continue;
+    if (r.file == "aircraft" && aircraft_text.find("\n" + r.table + "\n") == std::string::npos)
+      continue;
     // A campaign derives case seeds: a level setting one is refused before its value is read.
     if (r.override_key == "case.seed") continue;
     const std::string value = literal(r, *r.rule.outside_value());
     const std::string campaign =
         "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
-        "[template.case]\naircraft = \"" + kAircraft + "\"\nship = \"" + kShip + "\"\n"
+        "[template.case]\naircraft = \"" +
+        kAircraft + "\"\nship = \"" + kShip +
+        "\"\n"
         "duration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n"
-        "heading_deg = 0.0\n\n[[axis]]\nname = \"bad\"\nkey = \"" + r.override_key + "\"\n"
-        "values = [" + value + "]\np = [1.0]\n";
+        "heading_deg = 0.0\n\n[[axis]]\nname = \"bad\"\nkey = \"" +
+        r.override_key +
+        "\"\n"
+        "values = [" +
+        value + "]\np = [1.0]\n";
     write_text(d + "/c.toml", campaign);
     const auto campaign_lines = lines_of(campaign);
     int values_line = 0;
-    while (campaign_lines[static_cast<std::size_t>(values_line)].rfind("values = ", 0) != 0) ++values_line;
+    while (campaign_lines[static_cast<std::size_t>(values_line)].rfind("values = ", 0) != 0)
+      ++values_line;
     ++values_line;  // 1-based
     const auto res = run_dicamp("plan '" + d + "/c.toml'");
     const std::string where = r.override_key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(d + "/c.toml:" + std::to_string(values_line) + ": axis[0].values[0] = "),
-              std::string::npos) << where << "\n" << res.err;
+              std::string::npos)
+        << where << "\n"
+        << res.err;
     EXPECT_NE(res.err.find(expected_rule(r)), std::string::npos) << where << "\n" << res.err;
     ++checked;
   }
@@ -215,7 +226,8 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACommandLineFlag) {
     const auto res = run_dicamp("seaway --sea-state 5 " + flag + " " + value + " --stats");
     EXPECT_EQ(res.exit_code, 2) << flag << " " << value << "\n" << res.err;
     EXPECT_NE(res.err.find(flag + " " + value + ": " + expected_rule(r)), std::string::npos)
-        << flag << " " << value << "\n" << res.err;
+        << flag << " " << value << "\n"
+        << res.err;
     ++checked;
   }
   EXPECT_GE(checked, 10);

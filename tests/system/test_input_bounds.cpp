@@ -27,7 +27,9 @@ using dicamp::campaign::StoreAccess;
 
 namespace {
 
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
 
 // `text` with the first occurrence of `from` replaced (the test fails if there is none).
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -39,7 +41,10 @@ std::string replaced(std::string text, const std::string& from, const std::strin
 
 int line_of(const std::string& text, const std::string& part) {
   const auto at = text.find(part);
-  return at == std::string::npos ? -1 : 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
+  return at == std::string::npos
+             ? -1
+             : 1 + static_cast<int>(
+                       std::count(text.begin(), text.begin() + static_cast<long>(at), '\n'));
 }
 
 const std::string kHelo = slurp(source_path("configs/aircraft/helo_10t.toml"));
@@ -48,7 +53,8 @@ const std::string kFrigate = source_path("configs/ships/frigate_3200t.toml");
 // A short fixed-ship case on `aircraft` (a path).
 std::string short_case(const std::string& aircraft, const std::string& extra = "") {
   return "[case]\nname = \"bounds\"\naircraft = \"" + aircraft + "\"\nship = \"" + kFrigate +
-         "\"\nduration_s = 1.0\nramp_s = 0.0\noutput_rate_hz = 10.0\n[motion]\nkind = \"fixed\"\n" + extra;
+         "\"\nduration_s = 1.0\nramp_s = 0.0\noutput_rate_hz = 10.0\n[motion]\nkind = \"fixed\"\n" +
+         extra;
 }
 
 struct Timed {
@@ -58,10 +64,10 @@ struct Timed {
 // Runs dicamp under `timeout` so that a regression hangs for 60 s, not for ever (exit 124).
 Timed timed(const std::string& args, const std::string& workdir = DICAMP_TEST_TMP) {
   static int counter = 0;
-  const std::string base = std::string(DICAMP_TEST_TMP) + "/bounds_" + std::to_string(::getpid()) + "_" +
-                           std::to_string(counter++);
-  const std::string cmd = "cd '" + workdir + "' && timeout 60 '" + std::string(DICAMP_EXE) + "' " + args +
-                          " >'" + base + ".out' 2>'" + base + ".err'";
+  const std::string base = std::string(DICAMP_TEST_TMP) + "/bounds_" + std::to_string(::getpid()) +
+                           "_" + std::to_string(counter++);
+  const std::string cmd = "cd '" + workdir + "' && timeout 60 '" + std::string(DICAMP_EXE) + "' " +
+                          args + " >'" + base + ".out' 2>'" + base + ".err'";
   const auto t0 = std::chrono::steady_clock::now();
   const int status = std::system(cmd.c_str());
   Timed t;
@@ -87,18 +93,20 @@ TEST(InputBounds, HangInputsOfTheIssueAreRejectedAtOnce) {
   const std::vector<Input> inputs = {
       {"aircraft damping 1e308", "coefficient = 20000.0", "coefficient = 1e308", false,
        "station[0].oleo.compression_damping[0].coefficient"},
-      {"tire stiffness 9.2e18", "k1_n_m = 5.0e5", "k1_n_m = 9.2e18", false, "station[0].tire.stiffness_stage[0].k1_n_m"},
-      {"probe stiffness 9.2e18", "vertical_stiffness_n_m = 5.0e6", "vertical_stiffness_n_m = 9.2e18", false,
-       "probe.vertical_stiffness_n_m"},
-      {"tire damping 1e308", "vertical_damping_n_s_m = 1500.0", "vertical_damping_n_s_m = 1e308", false,
-       "station[0].tire.vertical_damping_n_s_m"},
+      {"tire stiffness 9.2e18", "k1_n_m = 5.0e5", "k1_n_m = 9.2e18", false,
+       "station[0].tire.stiffness_stage[0].k1_n_m"},
+      {"probe stiffness 9.2e18", "vertical_stiffness_n_m = 5.0e6",
+       "vertical_stiffness_n_m = 9.2e18", false, "probe.vertical_stiffness_n_m"},
+      {"tire damping 1e308", "vertical_damping_n_s_m = 1500.0", "vertical_damping_n_s_m = 1e308",
+       false, "station[0].tire.vertical_damping_n_s_m"},
       {"duration_s 1e308", "duration_s = 1.0", "duration_s = 1e308", true, "case.duration_s"},
       {"ramp_s 1e308", "ramp_s = 0.0", "ramp_s = 1e308", true, "case.ramp_s"},
   };
   for (const Input& in : inputs) {
     const std::string air = dir + "/aircraft.toml", cas = dir + "/case.toml";
     const std::string air_text = in.in_case ? kHelo : replaced(kHelo, in.from, in.to);
-    const std::string case_text = in.in_case ? replaced(short_case(air), in.from, in.to) : short_case(air);
+    const std::string case_text =
+        in.in_case ? replaced(short_case(air), in.from, in.to) : short_case(air);
     write_text(air, air_text);
     write_text(cas, case_text);
     const std::string file = in.in_case ? cas : air;
@@ -107,7 +115,8 @@ TEST(InputBounds, HangInputsOfTheIssueAreRejectedAtOnce) {
       const Timed t = timed(std::string(cmd) + " '" + cas + "'");
       EXPECT_EQ(t.r.exit_code, 2) << in.what << " (" << cmd << "): " << t.r.err;
       EXPECT_LT(t.s, 5.0) << in.what << " (" << cmd << ")";
-      EXPECT_TRUE(contains(t.r.err, file + ":" + std::to_string(line) + ": " + in.key)) << in.what << ": " << t.r.err;
+      EXPECT_TRUE(contains(t.r.err, file + ":" + std::to_string(line) + ": " + in.key))
+          << in.what << ": " << t.r.err;
     }
   }
 }
@@ -115,9 +124,10 @@ TEST(InputBounds, HangInputsOfTheIssueAreRejectedAtOnce) {
 // quasistatic held the whole series in memory: a 1e6 s case at 1 kHz is 1e9 samples.
 TEST(InputBounds, QuasistaticSeriesTooLongIsBadInput) {
   const std::string dir = scratch_dir("bounds_qs_long");
-  write_text(dir + "/case.toml", replaced(replaced(short_case(source_path("configs/aircraft/helo_10t.toml")),
-                                                   "duration_s = 1.0", "duration_s = 1e6"),
-                                          "output_rate_hz = 10.0", "output_rate_hz = 1000.0"));
+  write_text(dir + "/case.toml",
+             replaced(replaced(short_case(source_path("configs/aircraft/helo_10t.toml")),
+                               "duration_s = 1.0", "duration_s = 1e6"),
+                      "output_rate_hz = 10.0", "output_rate_hz = 1000.0"));
   const Timed t = timed("quasistatic case.toml", dir);
   EXPECT_EQ(t.r.exit_code, 2) << t.r.err;
   EXPECT_TRUE(contains(t.r.err, "case.toml: case.duration_s = ")) << t.r.err;
@@ -128,7 +138,8 @@ TEST(InputBounds, QuasistaticSeriesTooLongIsBadInput) {
 // ---- plan time: a bad number or name said once, nothing written ------------------------------
 
 std::string campaign_on(const std::string& aircraft, const std::string& extra = "") {
-  return replaced(tiny_campaign("bounds", 2, 1, 1.0, extra), source_path("configs/aircraft/helo_10t.toml"), aircraft);
+  return replaced(tiny_campaign("bounds", 2, 1, 1.0, extra),
+                  source_path("configs/aircraft/helo_10t.toml"), aircraft);
 }
 
 TEST(InputBounds, BadAircraftValueIsOneErrorAtPlanTimeAndNothingIsWritten) {
@@ -136,7 +147,9 @@ TEST(InputBounds, BadAircraftValueIsOneErrorAtPlanTimeAndNothingIsWritten) {
   const std::string air_text = replaced(kHelo, "mass_kg = 10000.0", "mass_kg = 1e308");
   write_text(dir + "/aircraft.toml", air_text);
   write_text(dir + "/c.toml", campaign_on(dir + "/aircraft.toml"));
-  const std::string where = dir + "/aircraft.toml:" + std::to_string(line_of(air_text, "mass_kg = 1e308")) + ": aircraft.mass_kg";
+  const std::string where =
+      dir + "/aircraft.toml:" + std::to_string(line_of(air_text, "mass_kg = 1e308")) +
+      ": aircraft.mass_kg";
   const CliResult plan = run_dicamp("plan c.toml --no-calibrate", dir);
   EXPECT_EQ(plan.exit_code, 2) << plan.err;
   EXPECT_TRUE(contains(plan.err, where + " = 1e+308: must be in [1, 1e+05]")) << plan.err;
@@ -151,10 +164,16 @@ TEST(InputBounds, OverriddenValuesAreCheckedAgainstTheCampaignLine) {
   const std::string dir = scratch_dir("bounds_override");
   const std::string helo = source_path("configs/aircraft/helo_10t.toml");
   for (const auto& [extra, key] : std::vector<std::pair<std::string, std::string>>{
-           {"[[axis]]\nname = \"len\"\nkey = \"case.duration_s\"\nvalues = [1.0, 1e308]\np = [0.5, 0.5]\n", "values[1]"},
-           {"[[axis]]\nname = \"mass\"\nkey = \"aircraft_file.station[0].oleo.precharge_pressure_pa\"\n"
-            "values = [1.9e6, inf]\np = [0.5, 0.5]\n", "values[1]"},
-           {"[[axis]]\nname = \"nm\"\nkey = \"aircraft_file.aircraft.name\"\nvalues = [\"a/b\"]\np = [1.0]\n", "values[0]"}}) {
+           {"[[axis]]\nname = \"len\"\nkey = \"case.duration_s\"\nvalues = [1.0, 1e308]\np = [0.5, "
+            "0.5]\n",
+            "values[1]"},
+           {"[[axis]]\nname = \"mass\"\nkey = "
+            "\"aircraft_file.station[0].oleo.precharge_pressure_pa\"\n"
+            "values = [1.9e6, inf]\np = [0.5, 0.5]\n",
+            "values[1]"},
+           {"[[axis]]\nname = \"nm\"\nkey = \"aircraft_file.aircraft.name\"\nvalues = [\"a/b\"]\np "
+            "= [1.0]\n",
+            "values[0]"}}) {
     const std::string text = campaign_on(helo, extra);
     write_text(dir + "/c.toml", text);
     const CliResult r = run_dicamp("plan c.toml --no-calibrate", dir);
@@ -172,22 +191,29 @@ TEST(InputBounds, NamesWithNulSlashOrOver64CharactersAreBadInput) {
   for (const Bad& b : std::vector<Bad>{
            {"name = \"helo_10t\"", "name = \"helo\\u0000\"", "aircraft.name", "control characters"},
            {"name = \"nose\"", "name = \"no/se\"", "station[0].name", "'/'"},
-           {"name = \"tail_bumper\"", "name = \"" + std::string(65, 't') + "\"", "point[4].name", "at most 64"}}) {
+           {"name = \"tail_bumper\"", "name = \"" + std::string(65, 't') + "\"", "point[4].name",
+            "at most 64"}}) {
     const std::string air_text = replaced(kHelo, b.from, b.to);
     write_text(dir + "/aircraft.toml", air_text);
     write_text(dir + "/c.toml", campaign_on(dir + "/aircraft.toml"));
     const CliResult r = run_dicamp("plan c.toml --no-calibrate", dir);
     EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_TRUE(contains(r.err, "aircraft.toml:" + std::to_string(line_of(air_text, b.to)) + ": " + b.key)) << r.err;
+    EXPECT_TRUE(
+        contains(r.err, "aircraft.toml:" + std::to_string(line_of(air_text, b.to)) + ": " + b.key))
+        << r.err;
     EXPECT_TRUE(contains(r.err, b.rule)) << r.err;
   }
   // The ship's name alike.
-  const std::string ship_text = replaced(slurp(kFrigate), "name = \"frigate_3200t\"", "name = \"f/g\"");
+  const std::string ship_text =
+      replaced(slurp(kFrigate), "name = \"frigate_3200t\"", "name = \"f/g\"");
   write_text(dir + "/ship.toml", ship_text);
-  write_text(dir + "/c.toml", replaced(campaign_on(source_path("configs/aircraft/helo_10t.toml")), kFrigate, dir + "/ship.toml"));
+  write_text(dir + "/c.toml", replaced(campaign_on(source_path("configs/aircraft/helo_10t.toml")),
+                                       kFrigate, dir + "/ship.toml"));
   const CliResult r = run_dicamp("plan c.toml --no-calibrate", dir);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "ship.toml:" + std::to_string(line_of(ship_text, "f/g")) + ": ship.name")) << r.err;
+  EXPECT_TRUE(
+      contains(r.err, "ship.toml:" + std::to_string(line_of(ship_text, "f/g")) + ": ship.name"))
+      << r.err;
 }
 
 // ---- usage ---------------------------------------------------------------------------------
@@ -195,8 +221,9 @@ TEST(InputBounds, NamesWithNulSlashOrOver64CharactersAreBadInput) {
 TEST(InputBounds, EmptyPathArgumentsAreUsageErrors) {
   const std::string dir = scratch_dir("bounds_empty");
   write_text(dir + "/c.toml", tiny_campaign("empty", 1, 1));
-  for (const char* args : {"run c.toml --out ''", "run c.toml -o ''", "plan c.toml --list '' --no-calibrate",
-                           "report out -o ''", "status ''", "simulate ''", "simulate c.toml --out ''"}) {
+  for (const char* args :
+       {"run c.toml --out ''", "run c.toml -o ''", "plan c.toml --list '' --no-calibrate",
+        "report out -o ''", "status ''", "simulate ''", "simulate c.toml --out ''"}) {
     const CliResult r = run_dicamp(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_TRUE(contains(r.err, "empty")) << args << ": " << r.err;
@@ -212,7 +239,9 @@ TEST(InputBounds, MissingReferencedFileNamesTheReferringLine) {
   write_text(dir + "/case.toml", short_case("nope.toml"));
   const CliResult r = run_dicamp("simulate case.toml", dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_TRUE(contains(r.err, "case.toml:3: case.aircraft = \"nope.toml\": no such file: " + dir + "/nope.toml")) << r.err;
+  EXPECT_TRUE(contains(
+      r.err, "case.toml:3: case.aircraft = \"nope.toml\": no such file: " + dir + "/nope.toml"))
+      << r.err;
 }
 
 TEST(InputBounds, QuasistaticGearLayoutErrorNamesTheAircraftFile) {
@@ -225,8 +254,10 @@ TEST(InputBounds, QuasistaticGearLayoutErrorNamesTheAircraftFile) {
   EXPECT_EQ(r.exit_code, 2);
   // At the line of the station that is off the centreline and not named main* (the mutation
   // study: a line was missing).
-  EXPECT_TRUE(contains(r.err, dir + "/aircraft.toml:" + std::to_string(line_of(air, "name = \"port\"")) +
-                                  ": station[1].name = \"port\": ")) << r.err;
+  EXPECT_TRUE(
+      contains(r.err, dir + "/aircraft.toml:" + std::to_string(line_of(air, "name = \"port\"")) +
+                          ": station[1].name = \"port\": "))
+      << r.err;
   EXPECT_TRUE(contains(r.err, "two main-gear stations")) << r.err;
 }
 
@@ -253,14 +284,22 @@ TEST(InputBounds, CaseReferenceToAMissingPartNamesTheOtherFile) {
   };
   const std::string helo = source_path("configs/aircraft/helo_10t.toml");
   for (const Ref& r : std::vector<Ref>{
-           {dir + "/noprobe.toml", kFrigate, "[securing]\nprobe = \"engaged\"\n", "securing.probe = \"engaged\"", dir + "/noprobe.toml"},
-           {helo, dir + "/ship.toml", "[operation]\nposition = \"dla\"\n", "operation.position = \"dla\"", dir + "/ship.toml"},
-           {helo, kFrigate, "[[clearance]]\nname = \"c\"\naircraft_point = \"tail_bumper\"\nship_object = \"nope\"\n",
+           {dir + "/noprobe.toml", kFrigate, "[securing]\nprobe = \"engaged\"\n",
+            "securing.probe = \"engaged\"", dir + "/noprobe.toml"},
+           {helo, dir + "/ship.toml", "[operation]\nposition = \"dla\"\n",
+            "operation.position = \"dla\"", dir + "/ship.toml"},
+           {helo, kFrigate,
+            "[[clearance]]\nname = \"c\"\naircraft_point = \"tail_bumper\"\nship_object = "
+            "\"nope\"\n",
             "clearance[0].ship_object = \"nope\"", kFrigate},
-           {helo, kFrigate, "[[clearance]]\nname = \"c\"\naircraft_point = \"nope\"\nship_object = \"deck_edge_aft\"\n",
+           {helo, kFrigate,
+            "[[clearance]]\nname = \"c\"\naircraft_point = \"nope\"\nship_object = "
+            "\"deck_edge_aft\"\n",
             "clearance[0].aircraft_point = \"nope\"", helo},
-           {helo, kFrigate, "[securing]\n[[securing.lashing]]\nname = \"l\"\naircraft_point = \"tail_bumper\"\n"
-            "deck_point = \"nope\"\nstiffness_n_m = 1e6\n", "securing.lashing[0].deck_point = \"nope\"", kFrigate}}) {
+           {helo, kFrigate,
+            "[securing]\n[[securing.lashing]]\nname = \"l\"\naircraft_point = \"tail_bumper\"\n"
+            "deck_point = \"nope\"\nstiffness_n_m = 1e6\n",
+            "securing.lashing[0].deck_point = \"nope\"", kFrigate}}) {
     const std::string text = replaced(short_case(r.aircraft, r.extra), kFrigate, r.ship);
     write_text(dir + "/case.toml", text);
     const std::string value = r.key.substr(r.key.find('"'));
@@ -268,7 +307,9 @@ TEST(InputBounds, CaseReferenceToAMissingPartNamesTheOtherFile) {
     for (const char* cmd : {"simulate", "quasistatic"}) {
       const CliResult res = run_dicamp(std::string(cmd) + " case.toml", dir);
       EXPECT_EQ(res.exit_code, 2) << r.key << ": " << res.err;
-      EXPECT_TRUE(contains(res.err, "error: case.toml:" + std::to_string(line) + ": " + r.key + ": ")) << res.err;
+      EXPECT_TRUE(
+          contains(res.err, "error: case.toml:" + std::to_string(line) + ": " + r.key + ": "))
+          << res.err;
       EXPECT_TRUE(contains(res.err, r.file)) << r.key << ": " << res.err;
     }
   }
@@ -281,13 +322,16 @@ TEST(InputBounds, OutputChannelsMatchingNothingNameTheCaseLine) {
   const std::string helo = source_path("configs/aircraft/helo_10t.toml");
   for (const auto& [extra, key] : std::vector<std::pair<std::string, std::string>>{
            {"[output]\nchannels = \"nope.*\"\n", "output.channels = \"nope.*\""},
-           {"[output]\nchannels = \"gear.*\"\npeak_window_s = 1.0\npeak_channels = \"nope\"\n", "output.peak_channels = \"nope\""}}) {
+           {"[output]\nchannels = \"gear.*\"\npeak_window_s = 1.0\npeak_channels = \"nope\"\n",
+            "output.peak_channels = \"nope\""}}) {
     const std::string text = short_case(helo, extra);
     write_text(dir + "/case.toml", text);
     const CliResult r = run_dicamp("simulate case.toml --out out.csv", dir);
     EXPECT_EQ(r.exit_code, 2) << r.err;
     const int line = line_of(text, key.substr(key.find('"')));
-    EXPECT_TRUE(contains(r.err, "error: case.toml:" + std::to_string(line) + ": " + key + ": no channel matches")) << r.err;
+    EXPECT_TRUE(contains(
+        r.err, "error: case.toml:" + std::to_string(line) + ": " + key + ": no channel matches"))
+        << r.err;
     EXPECT_FALSE(fs::exists(dir + "/out.csv"));
   }
   // The flag's pattern is the flag's error.
@@ -304,13 +348,16 @@ TEST(InputBounds, OutputChannelsMatchingNothingNameTheCaseLine) {
 TEST(InputBounds, AircraftThatCannotStandIsBadInput) {
   const std::string dir = scratch_dir("bounds_footprint");
   const std::string helo = source_path("configs/aircraft/helo_10t.toml");
-  for (const std::string attach : {"attach_m = [-1.1, 0.0, 0.80]", "attach_m = [-1.1, 1.55, 0.80]"}) {
+  for (const std::string attach :
+       {"attach_m = [-1.1, 0.0, 0.80]", "attach_m = [-1.1, 1.55, 0.80]"}) {
     const std::string air = replaced(kHelo, "attach_m = [-1.1, -1.55, 0.80]", attach);
     write_text(dir + "/aircraft.toml", air);
     write_text(dir + "/case.toml", short_case(dir + "/aircraft.toml"));
     write_text(dir + "/c.toml", campaign_on(dir + "/aircraft.toml"));
-    const std::string where = dir + "/aircraft.toml:" + std::to_string(line_of(air, attach)) + ": station[1].attach_m = ";
-    for (const char* cmd : {"simulate case.toml", "quasistatic case.toml", "plan c.toml --no-calibrate"}) {
+    const std::string where =
+        dir + "/aircraft.toml:" + std::to_string(line_of(air, attach)) + ": station[1].attach_m = ";
+    for (const char* cmd :
+         {"simulate case.toml", "quasistatic case.toml", "plan c.toml --no-calibrate"}) {
       const CliResult r = run_dicamp(cmd, dir);
       EXPECT_EQ(r.exit_code, 2) << attach << ", " << cmd << ": " << r.err;
       EXPECT_TRUE(contains(r.err, where)) << attach << ", " << cmd << ": " << r.err;
@@ -322,7 +369,9 @@ TEST(InputBounds, AircraftThatCannotStandIsBadInput) {
   write_text(dir + "/case.toml", text);
   const CliResult r = run_dicamp("simulate case.toml", dir);
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_TRUE(contains(r.err, "case.toml:" + std::to_string(line_of(text, "cg_offset_m")) + ": operation.cg_offset_m = ")) << r.err;
+  EXPECT_TRUE(contains(r.err, "case.toml:" + std::to_string(line_of(text, "cg_offset_m")) +
+                                  ": operation.cg_offset_m = "))
+      << r.err;
   EXPECT_TRUE(contains(r.err, "static turnover angle")) << r.err;
   // The reference aircraft stand.
   for (const char* a : {"configs/aircraft/helo_10t.toml", "configs/aircraft/uav_vtol_500kg.toml"}) {
@@ -339,17 +388,20 @@ TEST(InputBounds, RaoTableErrorsNameTheirLine) {
   const std::string dir = scratch_dir("bounds_rao");
   const std::string table = slurp(source_path("tests/fuzz/seeds/rao_csv/frigate_3200t.csv"));
   write_text(dir + "/ship.toml", replaced(slurp(kFrigate), "roll_damping_ratio = 0.08\n",
-                                         "roll_damping_ratio = 0.08\nrao_file = \"rao.csv\"\n"));
+                                          "roll_damping_ratio = 0.08\nrao_file = \"rao.csv\"\n"));
   const std::string helo = source_path("configs/aircraft/helo_10t.toml");
   write_text(dir + "/case.toml", replaced(short_case(helo), kFrigate, dir + "/ship.toml"));
   const std::string header = table.substr(0, table.find('\n', table.find("omega_rad_s")) + 1);
   for (const auto& [text, error] : std::vector<std::pair<std::string, std::string>>{
-           {replaced(table, "heave_amp_m_per_m", "heave_amp"), "rao.csv:2: missing column heave_amp_m_per_m"},
+           {replaced(table, "heave_amp_m_per_m", "heave_amp"),
+            "rao.csv:2: missing column heave_amp_m_per_m"},
            {header, "rao.csv:2: no data rows"},
            {"", "rao.csv:1: empty file (no header)"},
            {"# nothing\n\n", "rao.csv:2: no header (only comments and blank lines)"},
-           {replaced(table, "0.6,0,0,0.7353", "0.6,0,0,1e308"), "rao.csv:5: column 'surge_amp_m_per_m' = 1e+308: must be in [0, 100]"},
-           {replaced(table, "0.6,0,0,0.7353,6.0", "0.6,0,0,0.7353,1e308"), "rao.csv:5: column 'surge_phase_deg' = 1e+308: must be in [-3600, 3600]"}}) {
+           {replaced(table, "0.6,0,0,0.7353", "0.6,0,0,1e308"),
+            "rao.csv:5: column 'surge_amp_m_per_m' = 1e+308: must be in [0, 100]"},
+           {replaced(table, "0.6,0,0,0.7353,6.0", "0.6,0,0,0.7353,1e308"),
+            "rao.csv:5: column 'surge_phase_deg' = 1e+308: must be in [-3600, 3600]"}}) {
     write_text(dir + "/rao.csv", text);
     const CliResult r = run_dicamp("simulate case.toml", dir);
     EXPECT_EQ(r.exit_code, 2) << error << ": " << r.err;
@@ -360,11 +412,13 @@ TEST(InputBounds, RaoTableErrorsNameTheirLine) {
 // ---- time budget ---------------------------------------------------------------------------
 
 TEST(InputBounds, CaseOverItsTimeBudgetIsFailedWithTheReasonAndTheCampaignFinishes) {
-  for (const auto& [solver, termination, reason] : std::vector<std::tuple<std::string, std::string, std::string>>{
+  for (const auto& [solver, termination, reason] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
            {"max_wall_s = 0.001", "wall_time", "max_wall_s = 0.001 s"},
            {"max_steps = 20", "max_steps", "max_steps = 20 reached"}}) {
     const std::string dir = scratch_dir("bounds_budget_" + termination);
-    write_text(dir + "/c.toml", tiny_campaign("budget", 2, 1, 30.0, "[template.solver]\n" + solver + "\n"));
+    write_text(dir + "/c.toml",
+               tiny_campaign("budget", 2, 1, 30.0, "[template.solver]\n" + solver + "\n"));
     const Timed t = timed("run c.toml --out out -j 2", dir);
     EXPECT_EQ(t.r.exit_code, 1) << t.r.err;  // failed cases
     EXPECT_LT(t.s, 30.0);
@@ -386,8 +440,11 @@ TEST(InputBounds, ResultBuildErrorFailsTheCaseNotTheRun) {
   const std::string dir = scratch_dir("bounds_write");
   // A derived channel named "." makes /turning_points/. which HDF5 refuses: the result cannot be
   // built, which is no disk problem.
-  write_text(dir + "/c.toml", tiny_campaign("write", 2, 1, 1.0,
-                                            "[[campaign.derived]]\nname = \".\"\nterms = { \"gear.nose.oleo.force\" = 1.0 }\n"));
+  write_text(
+      dir + "/c.toml",
+      tiny_campaign(
+          "write", 2, 1, 1.0,
+          "[[campaign.derived]]\nname = \".\"\nterms = { \"gear.nose.oleo.force\" = 1.0 }\n"));
   const CliResult r = run_dicamp("run c.toml --out out -j 1", dir);
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_FALSE(contains(r.err, "stopped:")) << r.err;  // not the disk-error stop
@@ -395,7 +452,8 @@ TEST(InputBounds, ResultBuildErrorFailsTheCaseNotTheRun) {
   CampaignStore store(dir + "/out", StoreAccess::read_only);
   EXPECT_EQ(store.counts().failed, 2);
   EXPECT_EQ(store.counts().pending, 0);
-  EXPECT_TRUE(result_files(dir + "/out").empty());  // no result file (an empty cases/ab/ may remain)
+  EXPECT_TRUE(
+      result_files(dir + "/out").empty());  // no result file (an empty cases/ab/ may remain)
   // A second run has nothing left to do: the campaign is finished.
   const CliResult again = run_dicamp("run c.toml --out out -j 1", dir);
   EXPECT_TRUE(contains(again.out, "0 to run now")) << again.out;
@@ -409,7 +467,8 @@ int ran_count(const std::string& out) {
 }
 
 void remove_store(const std::string& out) {
-  for (const char* f : {"campaign.sqlite", "campaign.sqlite-wal", "campaign.sqlite-shm"}) fs::remove(out + "/" + f);
+  for (const char* f : {"campaign.sqlite", "campaign.sqlite-wal", "campaign.sqlite-shm"})
+    fs::remove(out + "/" + f);
 }
 
 TEST(InputBounds, LostStoreIsRebuiltFromTheResultFiles) {
@@ -428,20 +487,25 @@ TEST(InputBounds, LostStoreIsRebuiltFromTheResultFiles) {
   EXPECT_EQ(second.exit_code, 0) << second.err;
   EXPECT_EQ(ran_count(second.out), 0) << second.out;
   EXPECT_TRUE(contains(second.out, "3 result files not in the store adopted")) << second.out;
-  for (const auto& f : files) EXPECT_EQ(dicamp::campaign::file_checksum(dir + "/out/cases/" + f), sums[f]) << f;
+  for (const auto& f : files)
+    EXPECT_EQ(dicamp::campaign::file_checksum(dir + "/out/cases/" + f), sums[f]) << f;
   {
     CampaignStore store(dir + "/out", StoreAccess::read_only);
     EXPECT_EQ(store.counts().done, 3);
   }
 
   // A truncated file and a file of another case under its name: only those two run again.
-  fs::resize_file(dir + "/out/cases/" + files[0], fs::file_size(dir + "/out/cases/" + files[0]) / 2);
-  fs::copy_file(dir + "/out/cases/" + files[2], dir + "/out/cases/" + files[1], fs::copy_options::overwrite_existing);
+  fs::resize_file(dir + "/out/cases/" + files[0],
+                  fs::file_size(dir + "/out/cases/" + files[0]) / 2);
+  fs::copy_file(dir + "/out/cases/" + files[2], dir + "/out/cases/" + files[1],
+                fs::copy_options::overwrite_existing);
   remove_store(dir + "/out");
   const CliResult third = run_dicamp("run c.toml --out out -j 2", dir);
   EXPECT_EQ(third.exit_code, 0) << third.err;
   EXPECT_EQ(ran_count(third.out), 2) << third.out;
-  EXPECT_TRUE(contains(third.out, "cases/" + files[1] + " not adopted: written for another case id")) << third.out;
+  EXPECT_TRUE(
+      contains(third.out, "cases/" + files[1] + " not adopted: written for another case id"))
+      << third.out;
   EXPECT_TRUE(contains(third.out, "cases/" + files[0] + " not adopted: ")) << third.out;
   EXPECT_TRUE(contains(third.out, "bytes after the seal, which records")) << third.out;
   EXPECT_TRUE(contains(third.out, "(truncated or extended); the case runs again")) << third.out;
@@ -465,9 +529,11 @@ CliResult rerun_after_changing_the_termination(const std::string& name, bool res
   bytes[at + 8] = 'x';
   if (reseal) {
     std::uint64_t h = 0xcbf29ce484222325ULL;
-    for (std::size_t i = 512; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
+    for (std::size_t i = 512; i < bytes.size(); ++i)
+      h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
     char seal[512] = {};
-    std::snprintf(seal, sizeof seal, "dicamp-seal 1 fnv1a64:%016llx bytes:%llu\n", static_cast<unsigned long long>(h),
+    std::snprintf(seal, sizeof seal, "dicamp-seal 1 fnv1a64:%016llx bytes:%llu\n",
+                  static_cast<unsigned long long>(h),
                   static_cast<unsigned long long>(bytes.size() - 512));
     bytes.replace(0, 512, seal, 512);
   }
@@ -481,7 +547,8 @@ TEST(InputBounds, DamagedResultValuesAreNotAdopted) {
   const CliResult r = rerun_after_changing_the_termination("flip", false);
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(ran_count(r.out), 1) << r.out;
-  EXPECT_TRUE(contains(r.out, "not adopted: its bytes fail the seal's checksum (damaged)")) << r.out;
+  EXPECT_TRUE(contains(r.out, "not adopted: its bytes fail the seal's checksum (damaged)"))
+      << r.out;
 }
 
 // Beneath the seal, the content digest: the same damage under a valid seal is still not adopted.

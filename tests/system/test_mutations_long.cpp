@@ -28,8 +28,8 @@
 // sets the mutations per file (default 100: 1,800 runs; 30 under AddressSanitizer),
 // DICAMP_MUTATION_ONLY=<s> keeps only the source files whose name contains s, and
 // DICAMP_MUTATION_EXE=<path> runs the study on another dicamp (an older build, for a before/after).
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -96,7 +96,8 @@ CmdRun run_cli(const std::vector<std::string>& args, const std::string& scratch)
     }
     if (::chdir(scratch.c_str()) != 0) _exit(126);
     const char* exe = std::getenv("DICAMP_MUTATION_EXE");
-    std::vector<std::string> all{"timeout", "-k", "5", std::to_string(kTimeoutS), exe && *exe ? exe : DICAMP_EXE};
+    std::vector<std::string> all{"timeout", "-k", "5", std::to_string(kTimeoutS),
+                                 exe && *exe ? exe : DICAMP_EXE};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (auto& a : all) argv.push_back(a.data());
@@ -109,7 +110,8 @@ CmdRun run_cli(const std::vector<std::string>& args, const std::string& scratch)
   // 125-127: `timeout` could not start dicamp (say, while a build relinks it): no outcome of
   // dicamp's, so try again a few times.
   static thread_local int retries = 0;
-  if (WIFEXITED(r.status) && WEXITSTATUS(r.status) >= 125 && WEXITSTATUS(r.status) <= 127 && retries < 5) {
+  if (WIFEXITED(r.status) && WEXITSTATUS(r.status) >= 125 && WEXITSTATUS(r.status) <= 127 &&
+      retries < 5) {
     ++retries;
     ::sleep(2);
     CmdRun again = run_cli(args, scratch);
@@ -144,7 +146,8 @@ std::vector<Span> lines_of(const std::string& t) {
 
 std::string trimmed(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return std::string(s);
 }
 
@@ -166,7 +169,9 @@ struct Token {
 };
 
 bool number_start(const std::string& t, std::size_t i, std::size_t end) {
-  const auto digit = [&](std::size_t k) { return k < end && std::isdigit(static_cast<unsigned char>(t[k])); };
+  const auto digit = [&](std::size_t k) {
+    return k < end && std::isdigit(static_cast<unsigned char>(t[k]));
+  };
   const bool starts = digit(i) || ((t[i] == '-' || t[i] == '+') && digit(i + 1));
   if (!starts || i == 0) return starts;
   const char p = t[i - 1];
@@ -202,8 +207,9 @@ std::vector<Token> toml_tokens(const std::string& t) {
         ++i;
       } else if (number_start(t, i, l.end)) {
         std::size_t j = i + 1;
-        while (j < l.end && (std::isalnum(static_cast<unsigned char>(t[j])) || t[j] == '.' || t[j] == '_' ||
-                             ((t[j] == '-' || t[j] == '+') && (t[j - 1] == 'e' || t[j - 1] == 'E'))))
+        while (j < l.end &&
+               (std::isalnum(static_cast<unsigned char>(t[j])) || t[j] == '.' || t[j] == '_' ||
+                ((t[j] == '-' || t[j] == '+') && (t[j - 1] == 'e' || t[j - 1] == 'E'))))
           ++j;
         out.push_back({Tok::number, i, j - i, l.line});
         i = j;
@@ -216,15 +222,33 @@ std::vector<Token> toml_tokens(const std::string& t) {
 }
 
 enum class Kind {
-  delete_line, number_to_string, string_to_number, array_to_scalar, nan, inf, neg_inf, big, neg_big,
-  zero, negated, duplicate_line, truncate, garbage, bom, crlf, nul_in_name, slash_in_name, long_string
+  delete_line,
+  number_to_string,
+  string_to_number,
+  array_to_scalar,
+  nan,
+  inf,
+  neg_inf,
+  big,
+  neg_big,
+  zero,
+  negated,
+  duplicate_line,
+  truncate,
+  garbage,
+  bom,
+  crlf,
+  nul_in_name,
+  slash_in_name,
+  long_string
 };
 constexpr int kKinds = 19;
 const char* kind_name(Kind k) {
-  static const char* names[kKinds] = {"delete line", "number->string", "string->number", "array->scalar", "nan",
-                                      "inf", "-inf", "1e308", "-1e308", "0", "negated", "duplicate line",
-                                      "truncate", "garbage", "BOM", "CRLF", "NUL in name", "'/' in name",
-                                      "long string"};
+  static const char* names[kKinds] = {
+      "delete line", "number->string", "string->number", "array->scalar", "nan",
+      "inf",         "-inf",           "1e308",          "-1e308",        "0",
+      "negated",     "duplicate line", "truncate",       "garbage",       "BOM",
+      "CRLF",        "NUL in name",    "'/' in name",    "long string"};
   return names[static_cast<int>(k)];
 }
 
@@ -249,7 +273,8 @@ std::string excerpt(std::string s, std::size_t n = 60) {
 std::string place(const std::string& t, int line) {
   const auto ls = lines_of(t);
   const Span& l = ls.at(static_cast<std::size_t>(line - 1));
-  return "line " + std::to_string(line) + " `" + excerpt(trimmed(std::string_view(t).substr(l.begin, l.end - l.begin))) + "`";
+  return "line " + std::to_string(line) + " `" +
+         excerpt(trimmed(std::string_view(t).substr(l.begin, l.end - l.begin))) + "`";
 }
 
 // Byte-level mutations common to both formats; nullopt when `k` is not one of them.
@@ -282,7 +307,8 @@ std::optional<Mutation> byte_mutation(Kind k, const std::string& t, Rng& rng) {
       m.text = o;
       return m;
     }
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -347,8 +373,8 @@ std::optional<Mutation> toml_mutation(Kind k, const std::string& t, Rng& rng) {
     case Kind::neg_big:
     case Kind::zero: {
       if (!(num = pick(numbers))) return std::nullopt;
-      static const std::map<Kind, std::string> v = {{Kind::nan, "nan"},     {Kind::inf, "inf"},
-                                                    {Kind::neg_inf, "-inf"}, {Kind::big, "1e308"},
+      static const std::map<Kind, std::string> v = {{Kind::nan, "nan"},        {Kind::inf, "inf"},
+                                                    {Kind::neg_inf, "-inf"},   {Kind::big, "1e308"},
                                                     {Kind::neg_big, "-1e308"}, {Kind::zero, "0"}};
       return replace(*num, v.at(k));
     }
@@ -380,7 +406,8 @@ std::optional<Mutation> toml_mutation(Kind k, const std::string& t, Rng& rng) {
       if (!s) return std::nullopt;
       return replace(*s, "\"" + std::string(100000, 'x') + "\"");
     }
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -419,7 +446,9 @@ std::optional<Mutation> csv_mutation(Kind k, const std::string& t, Rng& rng) {
     return f[rng.below(f.size())];
   };
   auto replace = [&](const Field& f, const std::string& with) -> std::optional<Mutation> {
-    Mutation m{k, t, std::string(kind_name(k)) + " at " + place(t, f.line) + " field `" + excerpt(t.substr(f.pos, f.len), 20) + "`"};
+    Mutation m{k, t,
+               std::string(kind_name(k)) + " at " + place(t, f.line) + " field `" +
+                   excerpt(t.substr(f.pos, f.len), 20) + "`"};
     m.text.replace(f.pos, f.len, with);
     return m;
   };
@@ -444,13 +473,19 @@ std::optional<Mutation> csv_mutation(Kind k, const std::string& t, Rng& rng) {
     case Kind::array_to_scalar: {  // a row cut to its first field
       if (data.empty()) return std::nullopt;
       const auto f = fields(data[rng.below(data.size())]);
-      Mutation m{k, t, std::string(kind_name(k)) + " (row cut to one field) " + place(t, f[0].line)};
+      Mutation m{k, t,
+                 std::string(kind_name(k)) + " (row cut to one field) " + place(t, f[0].line)};
       m.text.erase(f[0].pos + f[0].len, f.back().pos + f.back().len - f[0].pos - f[0].len);
       return m;
     }
-    case Kind::nan: case Kind::inf: case Kind::neg_inf: case Kind::big: case Kind::neg_big: case Kind::zero: {
-      static const std::map<Kind, std::string> v = {{Kind::nan, "nan"},     {Kind::inf, "inf"},
-                                                    {Kind::neg_inf, "-inf"}, {Kind::big, "1e308"},
+    case Kind::nan:
+    case Kind::inf:
+    case Kind::neg_inf:
+    case Kind::big:
+    case Kind::neg_big:
+    case Kind::zero: {
+      static const std::map<Kind, std::string> v = {{Kind::nan, "nan"},        {Kind::inf, "inf"},
+                                                    {Kind::neg_inf, "-inf"},   {Kind::big, "1e308"},
                                                     {Kind::neg_big, "-1e308"}, {Kind::zero, "0"}};
       if (auto f = any_field(data)) return replace(*f, v.at(k));
       return std::nullopt;
@@ -466,14 +501,16 @@ std::optional<Mutation> csv_mutation(Kind k, const std::string& t, Rng& rng) {
     case Kind::slash_in_name:
       if (auto f = any_field({rows[0]})) {
         std::string s = t.substr(f->pos, f->len);
-        s.insert(rng.below(s.size() + 1), k == Kind::nul_in_name ? std::string(1, '\0') : std::string("/"));
+        s.insert(rng.below(s.size() + 1),
+                 k == Kind::nul_in_name ? std::string(1, '\0') : std::string("/"));
         return replace(*f, s);
       }
       return std::nullopt;
     case Kind::long_string:  // a 100,000-digit number
       if (auto f = any_field(data)) return replace(*f, "1" + std::string(100000, '0'));
       return std::nullopt;
-    default: return std::nullopt;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -485,10 +522,10 @@ struct Command {
 };
 
 struct Source {
-  std::string label;   // e.g. aircraft/helo_10t.toml
+  std::string label;  // e.g. aircraft/helo_10t.toml
   bool csv = false;
-  std::string text;    // unmutated
-  std::string path;    // where the mutated text is written
+  std::string text;                    // unmutated
+  std::string path;                    // where the mutated text is written
   std::vector<std::string> referrers;  // files in the set-up that refer to `path`
   std::vector<Command> commands;
 };
@@ -505,7 +542,8 @@ std::string set_key(std::string t, const std::string& key, const std::string& va
 std::string in_quotes(const std::string& s) { return "\"" + s + "\""; }
 
 // A case file of the configs, 2 s after a 1 s ramp, on the given aircraft and ship.
-std::string short_case(const std::string& rel, const std::string& aircraft, const std::string& ship) {
+std::string short_case(const std::string& rel, const std::string& aircraft,
+                       const std::string& ship) {
   std::string t = read_config(rel);
   t = set_key(t, "aircraft", in_quotes(aircraft));
   t = set_key(t, "ship", in_quotes(ship));
@@ -525,7 +563,8 @@ const std::string kFrigate = source_path("configs/ships/frigate_3200t.toml");
 
 Command plan_cmd(const std::string& campaign) {
   return {"plan", [campaign](const std::string& out) {
-            return std::vector<std::string>{"plan", campaign, "--no-calibrate", "--list", out + "/cases.csv"};
+            return std::vector<std::string>{"plan", campaign, "--no-calibrate", "--list",
+                                            out + "/cases.csv"};
           }};
 }
 Command simulate_cmd(const std::string& cas) {
@@ -561,11 +600,14 @@ std::vector<Source> sources(const std::string& dir, const std::string& finished_
     const std::string d = folder(s.label);
     s.path = d + "/" + fs::path(rel).filename().string();
     // The case of the configs that flies this aircraft (the probe case for the helicopter).
-    const std::string cas_rel = rel.find("uav") != std::string::npos ? "configs/cases/uav_grid_ss4.toml" : "configs/cases/ss5_probe.toml";
+    const std::string cas_rel = rel.find("uav") != std::string::npos
+                                    ? "configs/cases/uav_grid_ss4.toml"
+                                    : "configs/cases/ss5_probe.toml";
     write_text(d + "/case.toml", short_case(cas_rel, s.path, kFrigate));
     write_text(d + "/campaign.toml", quickstart_on(s.path, kFrigate));
     s.referrers = {d + "/case.toml", d + "/campaign.toml"};
-    s.commands = {plan_cmd(d + "/campaign.toml"), simulate_cmd(d + "/case.toml"), quasistatic_cmd(d + "/case.toml")};
+    s.commands = {plan_cmd(d + "/campaign.toml"), simulate_cmd(d + "/case.toml"),
+                  quasistatic_cmd(d + "/case.toml")};
     out.push_back(s);
   }
   for (const std::string& rel : sorted("configs/ships")) {
@@ -577,13 +619,16 @@ std::vector<Source> sources(const std::string& dir, const std::string& finished_
     write_text(d + "/case.toml", short_case("configs/cases/ss5_probe.toml", kHelo, s.path));
     write_text(d + "/campaign.toml", quickstart_on(kHelo, s.path));
     s.referrers = {d + "/case.toml", d + "/campaign.toml"};
-    s.commands = {plan_cmd(d + "/campaign.toml"), simulate_cmd(d + "/case.toml"), quasistatic_cmd(d + "/case.toml")};
+    s.commands = {plan_cmd(d + "/campaign.toml"), simulate_cmd(d + "/case.toml"),
+                  quasistatic_cmd(d + "/case.toml")};
     out.push_back(s);
   }
   for (const std::string& rel : sorted("configs/cases")) {
     Source s;
     s.label = rel.substr(8);
-    const std::string air = rel.find("uav") != std::string::npos ? source_path("configs/aircraft/uav_vtol_500kg.toml") : kHelo;
+    const std::string air = rel.find("uav") != std::string::npos
+                                ? source_path("configs/aircraft/uav_vtol_500kg.toml")
+                                : kHelo;
     s.text = short_case(rel, air, kFrigate);
     const std::string d = folder(s.label);
     s.path = d + "/" + fs::path(rel).filename().string();
@@ -597,7 +642,8 @@ std::vector<Source> sources(const std::string& dir, const std::string& finished_
     const std::string d = folder(s.label);
     s.path = d + "/post_quickstart.toml";
     s.commands = {{"post", [finished_campaign, p = s.path](const std::string& o) {
-                     return std::vector<std::string>{"post", finished_campaign, "--config", p, "--out", o};
+                     return std::vector<std::string>{"post", finished_campaign, "--config",
+                                                     p,      "--out",           o};
                    }}};
     out.push_back(s);
   }
@@ -613,7 +659,8 @@ std::vector<Source> sources(const std::string& dir, const std::string& finished_
     EXPECT_NE(ship.find(at), std::string::npos);
     ship.replace(ship.find(at), at.size(), at + "rao_file = " + in_quotes(s.path) + "\n");
     write_text(d + "/ship.toml", ship);
-    write_text(d + "/case.toml", short_case("configs/cases/ss5_probe.toml", kHelo, d + "/ship.toml"));
+    write_text(d + "/case.toml",
+               short_case("configs/cases/ss5_probe.toml", kHelo, d + "/ship.toml"));
     write_text(d + "/campaign.toml", quickstart_on(kHelo, d + "/ship.toml"));
     s.referrers = {d + "/ship.toml", d + "/case.toml", d + "/campaign.toml"};
     s.commands = {plan_cmd(d + "/campaign.toml"), simulate_cmd(d + "/case.toml")};
@@ -643,7 +690,8 @@ bool starts_with_line(const std::string& msg, const std::string& file) {
 std::vector<std::string> files_in(const std::string& dir) {
   std::vector<std::string> v;
   std::error_code ec;
-  for (const auto& e : fs::recursive_directory_iterator(dir, ec)) v.push_back(fs::relative(e.path(), dir).string());
+  for (const auto& e : fs::recursive_directory_iterator(dir, ec))
+    v.push_back(fs::relative(e.path(), dir).string());
   return v;
 }
 
@@ -652,7 +700,8 @@ std::string unclean_because(const CmdRun& r, const Source& s, const std::string&
   if (WIFSIGNALED(r.status)) return "crash (signal " + std::to_string(WTERMSIG(r.status)) + ")";
   const int code = WEXITSTATUS(r.status);
   if (code == 124) return "hang (over " + std::to_string(kTimeoutS) + " s)";
-  if (code >= 128) return "crash (exit " + std::to_string(code) + ", signal " + std::to_string(code - 128) + ")";
+  if (code >= 128)
+    return "crash (exit " + std::to_string(code) + ", signal " + std::to_string(code - 128) + ")";
   if (code == 0) return "";
   if (code != 2) return "exit " + std::to_string(code);
   const std::string msg = message(r.err);
@@ -660,7 +709,8 @@ std::string unclean_because(const CmdRun& r, const Source& s, const std::string&
   for (const std::string& ref : s.referrers)
     if (starts_with_line(msg, ref) && msg.find(s.path) != std::string::npos) located = true;
   if (!located) return "exit 2 without " + fs::path(s.path).filename().string() + ":<line>:";
-  if (const auto written = files_in(out); !written.empty()) return "exit 2 but wrote " + written.front();
+  if (const auto written = files_in(out); !written.empty())
+    return "exit 2 but wrote " + written.front();
   return "";
 }
 
@@ -682,13 +732,15 @@ TEST(MutationsLong, EveryMutationOfEveryInputIsCleanlyRejectedOrHarmless) {
   if (const char* s = std::getenv("DICAMP_MUTATION_SEED")) seed = std::strtoull(s, nullptr, 10);
   int per_file = kSanitized ? 30 : 100;
   if (const char* n = std::getenv("DICAMP_MUTATIONS")) per_file = std::atoi(n);
-  std::cout << "mutation seed " << seed << " (DICAMP_MUTATION_SEED=" << seed << " replays it), " << per_file
-            << " mutations per file\n";
+  std::cout << "mutation seed " << seed << " (DICAMP_MUTATION_SEED=" << seed << " replays it), "
+            << per_file << " mutations per file\n";
   RecordProperty("mutation_seed", std::to_string(seed));
 
   // The finished campaign post reads: configs/quickstart.toml run once, then copied.
   const auto t_qs = Clock::now();
-  const CmdRun qs = run_cli({"run", source_path("configs/quickstart.toml"), "--out", dir + "/quickstart_run", "-j", "1"}, dir);
+  const CmdRun qs = run_cli(
+      {"run", source_path("configs/quickstart.toml"), "--out", dir + "/quickstart_run", "-j", "1"},
+      dir);
   ASSERT_TRUE(WIFEXITED(qs.status) && WEXITSTATUS(qs.status) == 0) << qs.out << qs.err;
   fs::copy(dir + "/quickstart_run", dir + "/quickstart", fs::copy_options::recursive);
   std::cout << "quick-start campaign for post: "
@@ -751,7 +803,8 @@ TEST(MutationsLong, EveryMutationOfEveryInputIsCleanlyRejectedOrHarmless) {
           ++bk.first;
           if (WEXITSTATUS(r.status) == 0) {
             ++tally.exit0;
-            if (m->kind == Kind::big || m->kind == Kind::neg_big) tally.accepted_extremes.push_back(m->what + " (" + c.name + ")");
+            if (m->kind == Kind::big || m->kind == Kind::neg_big)
+              tally.accepted_extremes.push_back(m->what + " (" + c.name + ")");
           }
         } else {
           tally.bad.push_back({m->what, c.name, why, excerpt(message(r.err), 240)});
@@ -767,18 +820,22 @@ TEST(MutationsLong, EveryMutationOfEveryInputIsCleanlyRejectedOrHarmless) {
   for (const Source& s : all) {
     const Tally& t = tallies[s.label];
     char row[160];
-    std::snprintf(row, sizeof row, "%-32s %5d  %5d  %6d  %7zu\n", s.label.c_str(), t.total, t.clean, t.exit0, t.bad.size());
+    std::snprintf(row, sizeof row, "%-32s %5d  %5d  %6d  %7zu\n", s.label.c_str(), t.total, t.clean,
+                  t.exit0, t.bad.size());
     table << row;
     total += t.total;
     clean += t.clean;
   }
   table << "\nper mutation kind (clean / runs):\n";
-  for (const auto& [k, v] : by_kind) table << "  " << k << ": " << v.first << " / " << v.second << "\n";
+  for (const auto& [k, v] : by_kind)
+    table << "  " << k << ": " << v.first << " / " << v.second << "\n";
   for (const Source& s : all) {
     const Tally& t = tallies[s.label];
-    for (const std::string& a : t.accepted_extremes) table << "accepted (exit 0): " << s.label << ": " << a << "\n";
+    for (const std::string& a : t.accepted_extremes)
+      table << "accepted (exit 0): " << s.label << ": " << a << "\n";
     for (const Unclean& u : t.bad)
-      table << "UNCLEAN " << s.label << ": " << u.mutation << ", " << u.command << ": " << u.why << "\n    " << u.msg << "\n";
+      table << "UNCLEAN " << s.label << ": " << u.mutation << ", " << u.command << ": " << u.why
+            << "\n    " << u.msg << "\n";
   }
   table << "slowest run: " << slowest << " s (" << slowest_what << ")\n";
   table << "mutation study: " << clean << " / " << total << " clean ("

@@ -4,11 +4,10 @@
 // in result files, files truncated and deleted, post killed at every step of writing its set,
 // a read-only bind mount, and the ten post.toml mistakes that used to crash or overwrite.
 #include <gtest/gtest.h>
-
 #include <sched.h>
-#include <unistd.h>
 #include <sys/mount.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
@@ -32,7 +31,8 @@ namespace {
 // The records are cut from 30 s to 8 s: these tests are about post, and they run under the
 // sanitizers too.
 std::string copy_configs(const std::string& dir) {
-  fs::copy(std::string(DICAMP_SOURCE_DIR) + "/configs", dir + "/configs", fs::copy_options::recursive);
+  fs::copy(std::string(DICAMP_SOURCE_DIR) + "/configs", dir + "/configs",
+           fs::copy_options::recursive);
   const std::string qs = dir + "/configs/quickstart.toml";
   std::string text = slurp(qs);
   const auto pos = text.find("duration_s = 30.0");
@@ -120,7 +120,8 @@ struct Fault {
 std::vector<Fault> damaged_bytes() {
   return {
       {"dataset byte", [](const std::string& f) { flip_byte(f, offset_of(f, "[case]") + 2); }},
-      {"attribute byte", [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
+      {"attribute byte",
+       [](const std::string& f) { flip_byte(f, offset_of(f, fs::path(f).stem().string()) + 3); }},
       {"superblock byte", [](const std::string& f) { flip_byte(f, offset_of(f, "\x89HDF") + 9); }},
       {"seal byte", [](const std::string& f) { flip_byte(f, offset_of(f, "fnv1a64:") + 8); }},
       {"truncated", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) / 2); }},
@@ -129,8 +130,8 @@ std::vector<Fault> damaged_bytes() {
 
 // `fault` applied to one result of a copy `out` of `ref`; post on it names that case, exits 1
 // and leaves its post/ as it was. Returns the case id.
-std::string expect_post_names_the_damage(const std::string& ref, const std::string& out, const Fault& fault,
-                                         const std::string& post_toml) {
+std::string expect_post_names_the_damage(const std::string& ref, const std::string& out,
+                                         const Fault& fault, const std::string& post_toml) {
   fs::copy(ref, out, fs::copy_options::recursive);
   const std::string victim = first_result(out);
   const std::string id = fs::path(victim).stem().string();
@@ -147,9 +148,10 @@ std::string expect_post_names_the_damage(const std::string& ref, const std::stri
 }  // namespace
 
 // One byte flipped in a dataset (the stored case text), in an attribute (the case id's value),
-// in the superblock, in the seal (h5_io.hpp); the file truncated; the file deleted: post and report name the case and
-// the reason and exit 1, writing nothing; with --allow-missing they use the rest and state the
-// excluded share. The untouched folder's tables are never silently replaced by other ones.
+// in the superblock, in the seal (h5_io.hpp); the file truncated; the file deleted: post and report
+// name the case and the reason and exit 1, writing nothing; with --allow-missing they use the rest
+// and state the excluded share. The untouched folder's tables are never silently replaced by other
+// ones.
 TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
   const std::string root = scratch_dir("post_damaged");
   const std::string cfg = copy_configs(root);
@@ -164,7 +166,8 @@ TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
     SCOPED_TRACE(fault.name);
     const std::string out = root + "/f" + std::to_string(n++);
     const std::string id = expect_post_names_the_damage(root + "/ref", out, fault, post_toml);
-    const auto rep = run_dicamp("report '" + out + "' -o '" + out + "/r.html' --config '" + post_toml + "'");
+    const auto rep =
+        run_dicamp("report '" + out + "' -o '" + out + "/r.html' --config '" + post_toml + "'");
     EXPECT_EQ(rep.exit_code, 1) << rep.out << rep.err;
     EXPECT_NE(rep.err.find(id), std::string::npos) << rep.err;
     EXPECT_FALSE(fs::exists(out + "/r.html"));
@@ -174,8 +177,10 @@ TEST(PostReliability, DamagedResultsAreNamedNeverUsed) {
     EXPECT_NE(a.err.find(id), std::string::npos) << a.err;
     EXPECT_NE(a.err.find("weight share"), std::string::npos) << a.err;
     EXPECT_NE(slurp(out + "/post/MANIFEST").find("cases_excluded = 1"), std::string::npos);
-    EXPECT_NE(tables(out + "/post"), ref_tables) << "one case fewer must change the tables (and say so)";
-    const auto ar = run_dicamp("report '" + out + "' -o '" + out + "/r.html' --config '" + post_toml + "' --allow-missing");
+    EXPECT_NE(tables(out + "/post"), ref_tables)
+        << "one case fewer must change the tables (and say so)";
+    const auto ar = run_dicamp("report '" + out + "' -o '" + out + "/r.html' --config '" +
+                               post_toml + "' --allow-missing");
     EXPECT_EQ(ar.exit_code, 0) << ar.err;
     EXPECT_NE(slurp(out + "/r.html").find("Damaged or missing results"), std::string::npos);
   }
@@ -196,7 +201,8 @@ TEST(PostReliability, DamagedResultsWithoutAStoreAreNamedNeverRead) {
   ASSERT_EQ(run_dicamp("post '" + root + "/ref' --config '" + post_toml + "'").exit_code, 0);
   const auto ref_tables = tables(root + "/ref/post");
   std::vector<Fault> faults = damaged_bytes();
-  faults.push_back({"last byte dropped", [](const std::string& f) { fs::resize_file(f, fs::file_size(f) - 1); }});
+  faults.push_back({"last byte dropped",
+                    [](const std::string& f) { fs::resize_file(f, fs::file_size(f) - 1); }});
   int n = 0;
   for (const Fault& fault : faults) {
     SCOPED_TRACE(fault.name);
@@ -205,8 +211,10 @@ TEST(PostReliability, DamagedResultsWithoutAStoreAreNamedNeverRead) {
     const auto a = run_dicamp("post '" + out + "' --config '" + post_toml + "' --allow-missing");
     EXPECT_EQ(a.exit_code, 0) << a.out << a.err;
     EXPECT_NE(a.err.find("weight share unknown"), std::string::npos) << a.err;
-    EXPECT_NE(slurp(out + "/post/MANIFEST").find("weight_read_share = \"unknown\""), std::string::npos);
-    EXPECT_NE(tables(out + "/post"), ref_tables) << "one case fewer must change the tables (and say so)";
+    EXPECT_NE(slurp(out + "/post/MANIFEST").find("weight_read_share = \"unknown\""),
+              std::string::npos);
+    EXPECT_NE(tables(out + "/post"), ref_tables)
+        << "one case fewer must change the tables (and say so)";
   }
 }
 
@@ -271,11 +279,12 @@ TEST(PostReliability, ResultsNoLongerInTheCampaignAreIgnoredAndCounted) {
   edited.replace(ppos, probs.size(), "p = [1.0]");
   edited.replace(vpos, values.size(), values.substr(0, values.find(',')) + "]");
   write_text(cfg + "/quickstart.toml", edited);
-  const auto p = run_dicamp("post '" + root + "/out' --config '" + cfg + "/post_quickstart.toml' --campaign '" + cfg +
-                            "/quickstart.toml'");
+  const auto p = run_dicamp("post '" + root + "/out' --config '" + cfg +
+                            "/post_quickstart.toml' --campaign '" + cfg + "/quickstart.toml'");
   ASSERT_EQ(p.exit_code, 0) << p.out << p.err;
   EXPECT_NE(p.out.find("24 results no longer in the campaign ignored"), std::string::npos) << p.out;
-  EXPECT_NE(slurp(root + "/out/post/MANIFEST").find("results_not_in_campaign = 24"), std::string::npos);
+  EXPECT_NE(slurp(root + "/out/post/MANIFEST").find("results_not_in_campaign = 24"),
+            std::string::npos);
 }
 
 // post killed (SIGKILL, injected through DICAMP_POST_KILL_AT) at every step of writing its set,
@@ -299,9 +308,10 @@ static void expect_old_or_new_set_after_kills(bool two_steps) {
   int kills = 0;
   for (int at = 1; at < 100; ++at) {
     const std::string cmd = "cd '" + std::string(DICAMP_TEST_TMP) + "' && " +
-                            (two_steps ? "DICAMP_POST_NO_EXCHANGE=1 " : "") + "DICAMP_POST_KILL_AT=" + std::to_string(at) +
-                            " '" + std::string(DICAMP_EXE) + "' post '" + root + "/out' --config '" + new_toml +
-                            "' >/dev/null 2>&1";
+                            (two_steps ? "DICAMP_POST_NO_EXCHANGE=1 " : "") +
+                            "DICAMP_POST_KILL_AT=" + std::to_string(at) + " '" +
+                            std::string(DICAMP_EXE) + "' post '" + root + "/out' --config '" +
+                            new_toml + "' >/dev/null 2>&1";
     // Restore the old set first, then kill the new post at step `at`.
     fs::remove_all(root + "/out/post");
     fs::create_directories(root + "/out/post");
@@ -309,7 +319,8 @@ static void expect_old_or_new_set_after_kills(bool two_steps) {
       std::ofstream(root + "/out/post/" + name, std::ios::binary) << bytes;
     }
     const int status = std::system(cmd.c_str());
-    const bool killed = WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + 9);
+    const bool killed =
+        WIFSIGNALED(status) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + 9);
     const auto now = snapshot(root + "/out/post");
     if (now != old_set && !(two_steps && now.empty())) {
       EXPECT_EQ(tables(root + "/out/post"), new_tables) << "kill at step " << at << ": a mixture";
@@ -327,7 +338,9 @@ static void expect_old_or_new_set_after_kills(bool two_steps) {
     EXPECT_EQ(e.path().filename().string().rfind(".post-", 0), std::string::npos) << e.path();
 }
 
-TEST(PostReliability, KilledPostLeavesTheOldOrTheNewSet) { expect_old_or_new_set_after_kills(false); }
+TEST(PostReliability, KilledPostLeavesTheOldOrTheNewSet) {
+  expect_old_or_new_set_after_kills(false);
+}
 
 TEST(PostReliability, KilledPostWithoutRenameExchangeLeavesTheOldTheNewOrNoSet) {
   expect_old_or_new_set_after_kills(true);
@@ -343,22 +356,32 @@ TEST(PostReliability, ReadOnlyCampaignFolder) {
   const std::string out = root + "/out";
   const auto before = snapshot(out);
   const std::string script =
-      "set -e; mount --bind '" + out + "' '" + out + "'; mount -o remount,bind,ro '" + out + "'; "
-      "touch '" + out + "/probe' 2>/dev/null && exit 77; "
-      "'" + std::string(DICAMP_EXE) + "' status '" + out + "' > '" + root + "/status.txt'; "
-      "'" + std::string(DICAMP_EXE) + "' post '" + out + "' --config '" + cfg + "/post_quickstart.toml' --out '" + root +
-      "/elsewhere' > '" + root + "/post.txt'; "
-      "'" + std::string(DICAMP_EXE) + "' report '" + out + "' --config '" + cfg + "/post_quickstart.toml' -o '" + root +
-      "/report.html' > '" + root + "/report.txt'";
-  const std::string cmd = "unshare -m sh -c \"" + std::regex_replace(script, std::regex("\""), "\\\"") + "\" 2>'" +
-                          root + "/err.txt'";
+      "set -e; mount --bind '" + out + "' '" + out + "'; mount -o remount,bind,ro '" + out +
+      "'; "
+      "touch '" +
+      out +
+      "/probe' 2>/dev/null && exit 77; "
+      "'" +
+      std::string(DICAMP_EXE) + "' status '" + out + "' > '" + root +
+      "/status.txt'; "
+      "'" +
+      std::string(DICAMP_EXE) + "' post '" + out + "' --config '" + cfg +
+      "/post_quickstart.toml' --out '" + root + "/elsewhere' > '" + root +
+      "/post.txt'; "
+      "'" +
+      std::string(DICAMP_EXE) + "' report '" + out + "' --config '" + cfg +
+      "/post_quickstart.toml' -o '" + root + "/report.html' > '" + root + "/report.txt'";
+  const std::string cmd = "unshare -m sh -c \"" +
+                          std::regex_replace(script, std::regex("\""), "\\\"") + "\" 2>'" + root +
+                          "/err.txt'";
   const int status = std::system(cmd.c_str());
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   if (code != 0 && (slurp(root + "/err.txt").find("mount") != std::string::npos ||
                     slurp(root + "/err.txt").find("unshare") != std::string::npos || code == 77))
     GTEST_SKIP() << "no read-only bind mount here: " << slurp(root + "/err.txt");
   ASSERT_EQ(code, 0) << slurp(root + "/err.txt");
-  EXPECT_NE(slurp(root + "/status.txt").find("48 done"), std::string::npos) << slurp(root + "/status.txt");
+  EXPECT_NE(slurp(root + "/status.txt").find("48 done"), std::string::npos)
+      << slurp(root + "/status.txt");
   EXPECT_TRUE(fs::exists(root + "/elsewhere/post/damage.csv"));
   EXPECT_TRUE(fs::exists(root + "/report.html"));
   EXPECT_EQ(snapshot(out), before) << "nothing may be written inside a read-only campaign folder";
@@ -373,15 +396,20 @@ TEST(PostReliability, PostTomlMistakesAreBadInput) {
   const std::string cfg = copy_configs(root);
   copy_of_quickstart_run(root + "/out");
   const std::string base = slurp(cfg + "/post_quickstart.toml");
-  const std::string polar = "\n[[polar]]\nname = \"twin\"\nchannel = \"gear.main_left.oleo.force\"\n";
+  const std::string polar =
+      "\n[[polar]]\nname = \"twin\"\nchannel = \"gear.main_left.oleo.force\"\n";
   const std::string envelope = "\n[[envelope]]\nname = \"twin_env\"\nevent = \"first_slide\"\n";
-  const std::string spectrum = "\n[[spectrum]]\nchannel = \"gear.main_left.oleo.force\"\n"
-                               "range_bins = { lo = 0.0, hi = 1.0e5, n = 10 }\nmean_bins = { lo = 0.0, hi = 1.0e5, n = 10 }\n";
+  const std::string spectrum =
+      "\n[[spectrum]]\nchannel = \"gear.main_left.oleo.force\"\n"
+      "range_bins = { lo = 0.0, hi = 1.0e5, n = 10 }\nmean_bins = { lo = 0.0, hi = 1.0e5, n = 10 "
+      "}\n";
   auto polar_named = [](const std::string& name) {
     return "\n[[polar]]\nname = \"" + name + "\"\nchannel = \"gear.main_left.oleo.force\"\n";
   };
   auto polar_step = [](const std::string& step) {
-    return "\n[[polar]]\nname = \"fine\"\nchannel = \"gear.main_left.oleo.force\"\nheading_step_deg = " + step + "\n";
+    return "\n[[polar]]\nname = \"fine\"\nchannel = "
+           "\"gear.main_left.oleo.force\"\nheading_step_deg = " +
+           step + "\n";
   };
   struct Mistake {
     std::string name, extra, key;
@@ -396,8 +424,10 @@ TEST(PostReliability, PostTomlMistakesAreBadInput) {
       {"a 300-character name", polar_named(std::string(300, 'x')), "polar[2].name"},
       {"heading step 1e-5", polar_step("1e-5"), "polar[2].heading_step_deg"},
       {"heading step 1e-300", polar_step("1e-300"), "polar[2].heading_step_deg"},
-      {"1e10 cells", "\n[[spectrum]]\nchannel = \"other\"\nrange_bins = { lo = 0.0, hi = 1.0, n = 100000 }\n"
-                     "mean_bins = { lo = 0.0, hi = 1.0, n = 100000 }\n", "range_bins"},
+      {"1e10 cells",
+       "\n[[spectrum]]\nchannel = \"other\"\nrange_bins = { lo = 0.0, hi = 1.0, n = 100000 }\n"
+       "mean_bins = { lo = 0.0, hi = 1.0, n = 100000 }\n",
+       "range_bins"},
   };
   const auto before = snapshot(root + "/out");
   int n = 0;

@@ -19,13 +19,15 @@ std::size_t count(const std::string& text, const std::string& what) {
 }
 
 TEST(ReportBrowser, ChromiumRendersTheSelfContainedReport) {
-  if (std::system("command -v chromium >/dev/null 2>&1") != 0) GTEST_SKIP() << "chromium not installed (scripts/setup --browser)";
+  if (std::system("command -v chromium >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "chromium not installed (scripts/setup --browser)";
   const std::string dir = scratch_dir("report_browser");
   int k = 0;
   for (const char* ss : {"3", "5"})
     for (double h : {0.0, 60.0, 120.0, 180.0}) {
       SyntheticCase c;
-      c.id = std::string("c").append(std::to_string(k++));  // append: GCC 12 -Wrestrict false positive
+      c.id =
+          std::string("c").append(std::to_string(k++));  // append: GCC 12 -Wrestrict false positive
       c.sea_state = ss;
       c.heading_deg = h;
       c.speed_kn = 10.0;
@@ -43,12 +45,16 @@ TEST(ReportBrowser, ChromiumRendersTheSelfContainedReport) {
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);  // nothing fetched from outside
   EXPECT_EQ(html.find("<script"), std::string::npos);
 
-  const std::string flags = "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-                            "--disable-component-update --disable-sync --no-first-run --window-size=1200,3000 "
-                            "--user-data-dir=";
+  const std::string flags =
+      "chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+      "--disable-component-update --disable-sync --no-first-run --window-size=1200,3000 "
+      "--user-data-dir=";
   const std::string flags_all = std::string(flags).append("'").append(dir).append("/chrome' ");
   const std::string url = "file://" + std::filesystem::absolute(dir + "/report.html").string();
-  ASSERT_EQ(std::system((flags_all + "--dump-dom '" + url + "' >'" + dir + "/dom.html' 2>/dev/null").c_str()), 0);
+  ASSERT_EQ(
+      std::system(
+          (flags_all + "--dump-dom '" + url + "' >'" + dir + "/dom.html' 2>/dev/null").c_str()),
+      0);
   const std::string dom = slurp(dir + "/dom.html");
   // matrix, exceedance, damage bars, polar, SHOL x 2 sea states.
   EXPECT_GE(count(dom, "<svg"), 6u) << dom.substr(0, 400);
@@ -56,7 +62,10 @@ TEST(ReportBrowser, ChromiumRendersTheSelfContainedReport) {
   EXPECT_GE(count(dom, "class=\"forbidden\""), 2u);  // 60 and 300 deg in each sea state
   EXPECT_GE(count(dom, "class=\"allowed\""), 2u);
   EXPECT_NE(dom.find("Fatigue damage and life per hotspot"), std::string::npos);
-  ASSERT_EQ(std::system((flags_all + "--screenshot='" + dir + "/report.png' '" + url + "' >/dev/null 2>&1").c_str()), 0);
+  ASSERT_EQ(std::system(
+                (flags_all + "--screenshot='" + dir + "/report.png' '" + url + "' >/dev/null 2>&1")
+                    .c_str()),
+            0);
   EXPECT_GT(std::filesystem::file_size(dir + "/report.png"), 20000u);
 }
 

@@ -3,9 +3,8 @@
 // on rank 0), a file whose time changed read whole; `--verify` reads every one. A damage that
 // keeps size and time (bit rot, or a tool that restores the time) is then still named by post,
 // which checks every result it reads by checksum, and `dicamp run --verify` recomputes it.
-#include <gtest/gtest.h>
-
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <filesystem>

@@ -2,7 +2,6 @@
 // (host, PID, start, command) and touches nothing; the first finishes as if alone (every case
 // once, results equal to a run on its own). Both orders of --jobs.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -26,7 +25,8 @@ namespace {
 bool wait_for_running(const std::string& out, pid_t pid) {
   for (int i = 0; i < 600; ++i) {
     const std::string lock = slurp(dicamp::campaign::FolderLock::lock_path(out));
-    if (lock.find("pid=" + std::to_string(pid)) != std::string::npos && fs::exists(out + "/campaign.sqlite"))
+    if (lock.find("pid=" + std::to_string(pid)) != std::string::npos &&
+        fs::exists(out + "/campaign.sqlite"))
       return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
@@ -49,7 +49,8 @@ TEST(RunLock, SecondRunOnOneFolderIsRefusedNamingTheFirst) {
   const auto alone = run_dicamp("run '" + base + "/c.toml' --out '" + base + "/alone' --jobs 2");
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   for (const auto& [first_jobs, second_jobs] : {std::pair{2, 1}, std::pair{1, 2}}) {
-    SCOPED_TRACE(testing::Message() << "first --jobs " << first_jobs << ", second --jobs " << second_jobs);
+    SCOPED_TRACE(testing::Message()
+                 << "first --jobs " << first_jobs << ", second --jobs " << second_jobs);
     const std::string dir = scratch_dir("run_lock_" + std::to_string(first_jobs));
     write_text(dir + "/c.toml", slurp(base + "/c.toml"));
     const std::string out = dir + "/out";
@@ -57,11 +58,13 @@ TEST(RunLock, SecondRunOnOneFolderIsRefusedNamingTheFirst) {
     if (first == 0) {
       const std::string j = std::to_string(first_jobs);
       const std::string c = dir + "/c.toml";
-      ::execl(DICAMP_EXE, DICAMP_EXE, "run", c.c_str(), "--out", out.c_str(), "--jobs", j.c_str(), static_cast<char*>(nullptr));
+      ::execl(DICAMP_EXE, DICAMP_EXE, "run", c.c_str(), "--out", out.c_str(), "--jobs", j.c_str(),
+              static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ASSERT_TRUE(wait_for_running(out, first)) << "the first run did not start";
-    const auto second = run_dicamp("run '" + dir + "/c.toml' --out '" + out + "' --jobs " + std::to_string(second_jobs));
+    const auto second = run_dicamp("run '" + dir + "/c.toml' --out '" + out + "' --jobs " +
+                                   std::to_string(second_jobs));
     EXPECT_EQ(second.exit_code, 2) << second.out << second.err;
     EXPECT_NE(second.err.find("in use by host "), std::string::npos) << second.err;
     EXPECT_NE(second.err.find("PID " + std::to_string(first)), std::string::npos) << second.err;

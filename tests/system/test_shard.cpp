@@ -29,7 +29,8 @@ std::map<std::string, std::string> tables(const std::string& post_dir) {
 }
 
 constexpr const char* kPost =
-    "[[spectrum]]\nchannel = \"gear.nose.oleo.force\"\nrange_bins = { lo = 0.0, hi = 80.0e3, n = 20 }\n"
+    "[[spectrum]]\nchannel = \"gear.nose.oleo.force\"\nrange_bins = { lo = 0.0, hi = 80.0e3, n = "
+    "20 }\n"
     "mean_bins = { lo = 0.0, hi = 100.0e3, n = 20 }\n"
     "[[polar]]\nchannel = \"gear.nose.oleo.force\"\n";
 
@@ -43,14 +44,18 @@ TEST(Shard, ShardsPartitionTheCampaignAndPostReadsThemTogether) {
   std::set<std::string> seen;
   std::size_t total = 0;
   for (int i = 0; i < 3; ++i) {
-    const auto r = run_dicamp("run c.toml --out s" + std::to_string(i) + " -j 2 --shard " + std::to_string(i) + "/3", dir);
+    const auto r = run_dicamp(
+        "run c.toml --out s" + std::to_string(i) + " -j 2 --shard " + std::to_string(i) + "/3",
+        dir);
     ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
     for (const auto& f : result_files(dir + "/s" + std::to_string(i))) {
       EXPECT_TRUE(seen.insert(f).second) << f << " in two shards";
       ++total;
     }
     // Resuming a shard runs nothing: the partition does not move.
-    const auto again = run_dicamp("run c.toml --out s" + std::to_string(i) + " -j 2 --shard " + std::to_string(i) + "/3", dir);
+    const auto again = run_dicamp(
+        "run c.toml --out s" + std::to_string(i) + " -j 2 --shard " + std::to_string(i) + "/3",
+        dir);
     EXPECT_NE(again.out.find("ran 0 cases"), std::string::npos) << again.out;
   }
   EXPECT_EQ(total, 12u);
@@ -79,7 +84,8 @@ TEST(Shard, MixedShardsAreRefusedByName) {
   EXPECT_NE(other.err.find("holds shard 0/2, not shard 1/2"), std::string::npos) << other.err;
   const auto whole = run_dicamp("run c.toml --out s0 -j 1", dir);
   EXPECT_EQ(whole.exit_code, 2);
-  EXPECT_NE(whole.err.find("holds shard 0/2, not the whole campaign"), std::string::npos) << whole.err;
+  EXPECT_NE(whole.err.find("holds shard 0/2, not the whole campaign"), std::string::npos)
+      << whole.err;
   // One folder twice; a whole run beside one of its shards.
   const auto twice = run_dicamp("post s0 s0 --config post.toml --out p1", dir);
   EXPECT_EQ(twice.exit_code, 2);

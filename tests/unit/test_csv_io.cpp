@@ -132,7 +132,8 @@ TEST(CsvRead, MissingAndEmptyFiles) {
   const std::string empty = write_text("empty.csv", "");
   EXPECT_EQ(error_of(empty), empty + ":1: empty file (no header)");
   const std::string only_comments = write_text("comments.csv", "# nothing\n\n  \n#x\n");
-  EXPECT_EQ(error_of(only_comments), only_comments + ":4: no header (only comments and blank lines)");
+  EXPECT_EQ(error_of(only_comments),
+            only_comments + ":4: no header (only comments and blank lines)");
 }
 
 TEST(CsvRead, BadHeaders) {

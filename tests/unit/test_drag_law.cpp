@@ -16,7 +16,7 @@ namespace {
 
 AircraftModel reference() {
   return *dicamp::campaign::load_aircraft_config(std::string(DICAMP_SOURCE_DIR) +
-                                                "/configs/aircraft/helo_10t.toml");
+                                                 "/configs/aircraft/helo_10t.toml");
 }
 
 }  // namespace

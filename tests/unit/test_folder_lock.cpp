@@ -1,7 +1,6 @@
 // The output folder's lock (campaign/io/folder_lock.hpp): a second holder is refused naming the
 // first; the lock of a process that died is taken over; released locks can be taken again.
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 

@@ -1,7 +1,5 @@
 #include <gtest/gtest.h>
 
-#include "tests/support/input_error.hpp"
-
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +12,7 @@
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/io/h5_io.hpp"
 #include "core/error.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace fs = std::filesystem;
 using dicamp::RunError;
@@ -295,12 +294,14 @@ TEST(H5Io, EveryFileIsSealedAndAnyDamageIsFoundBeforeHdf5ReadsIt) {
   }
   ASSERT_GT(bytes.size(), 512u);
   std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (std::size_t i = 512; i < bytes.size(); ++i) h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
+  for (std::size_t i = 512; i < bytes.size(); ++i)
+    h = (h ^ static_cast<unsigned char>(bytes[i])) * 0x100000001b3ULL;
   char line[128];
-  std::snprintf(line, sizeof line, "dicamp-seal 1 fnv1a64:%016llx bytes:%zu\n", static_cast<unsigned long long>(h),
-                bytes.size() - 512);
+  std::snprintf(line, sizeof line, "dicamp-seal 1 fnv1a64:%016llx bytes:%zu\n",
+                static_cast<unsigned long long>(h), bytes.size() - 512);
   EXPECT_EQ(std::string(bytes.data(), std::strlen(line)), line);
-  EXPECT_EQ(bytes.compare(512, 4, "\x89HDF"), 0) << "the superblock follows the 512-byte user block";
+  EXPECT_EQ(bytes.compare(512, 4, "\x89HDF"), 0)
+      << "the superblock follows the 512-byte user block";
   EXPECT_EQ(h5_seal_problem(path), "");
   EXPECT_EQ(H5Reader(path, H5Open::sealed).read_doubles("/g/x").size(), 3u);
 
@@ -321,7 +322,8 @@ TEST(H5Io, EveryFileIsSealedAndAnyDamageIsFoundBeforeHdf5ReadsIt) {
   std::string b = bytes;
   b[std::strlen(line) + 5] = 'x';  // inside the user block, after the line
   write_bytes(b);
-  EXPECT_TRUE(contains(h5_seal_problem(damaged), "after the seal line")) << h5_seal_problem(damaged);
+  EXPECT_TRUE(contains(h5_seal_problem(damaged), "after the seal line"))
+      << h5_seal_problem(damaged);
   write_bytes(bytes.substr(0, bytes.size() - 1));
   EXPECT_TRUE(contains(h5_seal_problem(damaged), "truncated or extended"));
   write_bytes(bytes.substr(0, 100));

@@ -28,7 +28,9 @@ std::shared_ptr<HarmonicSource> wild_motion() {
 TEST(Kinematics, DeckPointDerivativesMatchFiniteDifferences) {
   auto src = wild_motion();
   const Vec3 r_S(-45.0, 6.0, -5.0);
-  auto at = [&](double t) { return point_kinematics(ship_kinematics(src->evaluate_exact(t)), r_S); };
+  auto at = [&](double t) {
+    return point_kinematics(ship_kinematics(src->evaluate_exact(t)), r_S);
+  };
   const double h = 1e-4;
   for (double t : {0.0, 3.7, 12.2, 40.05}) {
     const PointKinematics c = at(t), m = at(t - h), p = at(t + h);
@@ -56,7 +58,8 @@ TEST(Kinematics, AngularVelocityMatchesRotationDerivative) {
     EXPECT_NEAR(W(0, 2), k.w_S.y(), 1e-8);
     EXPECT_NEAR(W(1, 0), k.w_S.z(), 1e-8);
     const Vec3 dw_fd = (ship_kinematics(src->evaluate_exact(t + h)).w_S -
-                        ship_kinematics(src->evaluate_exact(t - h)).w_S) / (2 * h);
+                        ship_kinematics(src->evaluate_exact(t - h)).w_S) /
+                       (2 * h);
     EXPECT_LT((dw_fd - k.dw_S).norm(), 1e-6 * k.dw_S.norm());
   }
 }

@@ -23,8 +23,9 @@ namespace {
 // Numeric keys that are dimensionless by name (a ratio, an exponent, a count, a seed, a shape
 // factor); every other number must carry its unit as suffix (choices and flags have none).
 const std::set<std::string> kDimensionless{
-    "exponent", "rolling_resistance",
-    "gamma", "sigma_a", "sigma_b", "spreading_s", "components", "rel_tol", "max_steps", "seed", "thrust_fraction"};
+    "exponent",       "rolling_resistance", "gamma",   "sigma_a",   "sigma_b",
+    "spreading_s",    "components",         "rel_tol", "max_steps", "seed",
+    "thrust_fraction"};
 // A ratio, a coefficient or an exponent is dimensionless by its name's last word.
 bool dimensionless_by_name(const std::string& key) {
   for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
@@ -51,7 +52,8 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
                 kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
         << where << ": no unit suffix and not dimensionless by name";
     EXPECT_FALSE(unit_named && kDimensionless.count(r.key)) << where << ": listed dimensionless";
-    EXPECT_TRUE(r.required || !r.default_text.empty()) << where << ": neither required nor a default";
+    EXPECT_TRUE(r.required || !r.default_text.empty())
+        << where << ": neither required nor a default";
     if (r.kind == ParamKind::number || r.kind == ParamKind::integer) {
       EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
     }
@@ -125,7 +127,8 @@ TEST(ParamDescriptions, ValidateAppliesTheDescribedRules) {
   ASSERT_EQ(core::validate(good), std::nullopt);
   int checked = 0;
   for (const ParamRow& r : described_parameters()) {
-    if (r.table != "[station.oleo]" || r.kind != ParamKind::number || r.condition == "spring = \"linear\"")
+    if (r.table != "[station.oleo]" || r.kind != ParamKind::number ||
+        r.condition == "spring = \"linear\"")
       continue;
     core::OleoParams p = good;
     Setter set{r.key, *r.rule.outside_value()};

@@ -63,7 +63,8 @@ MotionSample heel(double roll_rad, double pitch_rad = 0.0) {
   return m;
 }
 
-QuasiStaticSample at(const QuasiStaticParams& p, const MotionSample& m, QuasiStaticOperation op = {}) {
+QuasiStaticSample at(const QuasiStaticParams& p, const MotionSample& m,
+                     QuasiStaticOperation op = {}) {
   return quasistatic_sample(p, footprint_geometry(p), op, m);
 }
 
@@ -184,7 +185,7 @@ TEST(QuasiStaticWind, Eq6AndTheSiForm) {
   const auto s = at(p, heel(0.0), wind(30.0, 90.0));
   EXPECT_NEAR(s.wind_D.y(), -1458.90, 0.01);
   EXPECT_NEAR(s.wind_D.x(), 0.0, 1e-9);
-  EXPECT_NEAR(s.fmg_right_wind_n, -810.500, 1e-3);  // eq 7
+  EXPECT_NEAR(s.fmg_right_wind_n, -810.500, 1e-3);                        // eq 7
   EXPECT_NEAR(s.roll_wind_rad, std::atan(-810.500 / (1e5 * 1.8)), 1e-8);  // eq 8
   // From the bow the lateral force vanishes; the frontal area (extension) pushes aft.
   p.frontal_area_m2 = 4.0;
@@ -207,9 +208,9 @@ TEST(QuasiStaticWind, ConstantMatchesTheImperialFormula) {
 TEST(QuasiStaticRoll, HandComputedIncrementalRoll) {
   const auto s = at(tricycle(), heel(deg2rad(10.0)));
   EXPECT_NEAR(s.body_D.y(), 3405.81, 0.01);
-  EXPECT_NEAR(s.fmg_right_inertia_n, 1513.695, 1e-3);  // eq 9
+  EXPECT_NEAR(s.fmg_right_inertia_n, 1513.695, 1e-3);        // eq 9
   EXPECT_NEAR(rad2deg(s.roll_inertia_rad), 0.481813, 1e-6);  // eq 11
-  EXPECT_NEAR(s.roll_total_rad, s.roll_inertia_rad, 0.0);  // eq 12, no wind
+  EXPECT_NEAR(s.roll_total_rad, s.roll_inertia_rad, 0.0);    // eq 12, no wind
   // Eq 5: in level axes a static heel leaves only the weight, vertical.
   EXPECT_NEAR(s.level.y(), 0.0, 1e-9);
   EXPECT_NEAR(s.level.z(), 2000.0 * kGravity, 1e-9);
@@ -271,10 +272,13 @@ TEST(QuasiStaticValidation, ErrorsNameTheField) {
   EXPECT_EQ(msg(p), "contacts: at least 3 contact points are required (got 2)");
   p = tricycle();
   p.contacts[0].r_D = {-1.0, 0.0};  // nose moved behind the CG
-  EXPECT_NE(msg(p).find("contacts: the CG's foot point is not inside the footprint"), std::string::npos) << msg(p);
+  EXPECT_NE(msg(p).find("contacts: the CG's foot point is not inside the footprint"),
+            std::string::npos)
+      << msg(p);
   p = tricycle();
   std::swap(p.main_left_D, p.main_right_D);
-  EXPECT_NE(msg(p).find("main_right_D.y = -1.8: must be > main_left_D.y"), std::string::npos) << msg(p);
+  EXPECT_NE(msg(p).find("main_right_D.y = -1.8: must be > main_left_D.y"), std::string::npos)
+      << msg(p);
   p = tricycle();
   p.lateral_area_m2 = -2.0;
   EXPECT_EQ(msg(p), "lateral_area_m2 = -2: must be >= 0");
@@ -285,7 +289,7 @@ TEST(QuasiStaticValidation, ErrorsNameTheField) {
 
 TEST(QuasiStaticParamsFromModel, ReferenceHelicopter) {
   const auto model = dicamp::campaign::load_aircraft_config(std::string(DICAMP_SOURCE_DIR) +
-                                                           "/configs/aircraft/helo_10t.toml");
+                                                            "/configs/aircraft/helo_10t.toml");
   QuasiStaticAero aero;
   aero.lateral_area_m2 = 30.0;
   const QuasiStaticParams p = quasistatic_params(*model, aero, 0.8);
@@ -297,8 +301,8 @@ TEST(QuasiStaticParamsFromModel, ReferenceHelicopter) {
   EXPECT_LT(p.cg_height_m, 1.9);
   EXPECT_EQ(p.cp_height_m, p.cg_height_m);
   const FootprintGeometry g = footprint_geometry(p);
-  EXPECT_NEAR(g.track_m, 3.1, 0.02);    // mains at y = +-1.55 (small static attitude)
-  EXPECT_NEAR(g.pbd_m, 1.1, 0.05);      // mains 1.1 m behind the CG
+  EXPECT_NEAR(g.track_m, 3.1, 0.02);  // mains at y = +-1.55 (small static attitude)
+  EXPECT_NEAR(g.pbd_m, 1.1, 0.05);    // mains 1.1 m behind the CG
   EXPECT_NEAR(g.tor_rad, g.tol_rad, 1e-6);
   // Oleo in series with the tire, whose stiffness at ~35 mm is 9e5 + 3 * 1.5e8 * 0.035^2
   // = 1.45e6 N/m: the series value lies below that.

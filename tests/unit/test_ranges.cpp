@@ -14,13 +14,13 @@
 #include <vector>
 
 #include "campaign/config/aircraft_config.hpp"
-#include "campaign/plan/campaign_plan.hpp"
 #include "campaign/config/case_config.hpp"
-#include "campaign/io/motion_io.hpp"
-#include "campaign/post/post.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/ship_config.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/motion_io.hpp"
+#include "campaign/plan/campaign_plan.hpp"
+#include "campaign/post/post.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -43,7 +43,8 @@ void write_lines(const std::string& path, const std::vector<std::string>& lines)
 }
 
 bool is_number_char(char c) {
-  return (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E' || c == '_';
+  return (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E' ||
+         c == '_';
 }
 
 // One number in a file: line (0-based), key, and the [begin, end) columns of its text.
@@ -67,11 +68,14 @@ std::vector<NumberSite> numbers_in(const std::vector<std::string>& lines) {
     const std::size_t value_end = std::min(l.find('#', eq), l.size());
     std::size_t p = eq + 1;
     while (p < value_end && (l[p] == ' ' || l[p] == '[')) ++p;
-    if (p >= value_end || !(std::isdigit(static_cast<unsigned char>(l[p])) || l[p] == '-' || l[p] == '+' || l[p] == '.'))
+    if (p >= value_end || !(std::isdigit(static_cast<unsigned char>(l[p])) || l[p] == '-' ||
+                            l[p] == '+' || l[p] == '.'))
       continue;
     // Every number of the value (one, or the elements of an array).
     while (p < value_end) {
-      while (p < value_end && !(std::isdigit(static_cast<unsigned char>(l[p])) || l[p] == '-' || l[p] == '+' || l[p] == '.')) ++p;
+      while (p < value_end && !(std::isdigit(static_cast<unsigned char>(l[p])) || l[p] == '-' ||
+                                l[p] == '+' || l[p] == '.'))
+        ++p;
       if (p >= value_end) break;
       std::size_t q = p;
       while (q < value_end && is_number_char(l[q])) ++q;
@@ -86,9 +90,11 @@ struct Mutation {
   const char* text;
   const char* what;
 };
-constexpr Mutation kMutations[] = {
-    {"-1e308", "below every lower bound"}, {"1e308", "above every upper bound"},
-    {"nan", "NaN"}, {"inf", "+inf"}, {"-inf", "-inf"}};
+constexpr Mutation kMutations[] = {{"-1e308", "below every lower bound"},
+                                   {"1e308", "above every upper bound"},
+                                   {"nan", "NaN"},
+                                   {"inf", "+inf"},
+                                   {"-inf", "-inf"}};
 
 // Loads every mutation of every number of `source` (written to `dir`) with `load`, and checks the
 // error; `prepare` may rewrite lines of the copy first (absolute paths in case files).
@@ -171,7 +177,8 @@ TEST(PhysicalRanges, EveryNumberOfTheCaseFilesIsBounded) {
         }
       }
     };
-    check_every_number(f, "case", [](const std::string& p) { (void)load_case_file(p); }, absolute);
+    check_every_number(
+        f, "case", [](const std::string& p) { (void)load_case_file(p); }, absolute);
   }
 }
 
@@ -181,7 +188,8 @@ void link_configs(const std::string& dir) {
   fs::create_directories(dir);
   for (const char* sub : {"aircraft", "ships", "cases", "rao"}) {
     const fs::path from = fs::path(kRoot) / "configs" / sub;
-    if (fs::exists(from) && !fs::exists(fs::path(dir) / sub)) fs::create_directory_symlink(from, fs::path(dir) / sub);
+    if (fs::exists(from) && !fs::exists(fs::path(dir) / sub))
+      fs::create_directory_symlink(from, fs::path(dir) / sub);
   }
 }
 
@@ -198,7 +206,8 @@ TEST(PhysicalRanges, EveryNumberOfTheCampaignFilesIsBounded) {
 // Post files: S-N curves, hotspot factors, worst-case count, bins.
 TEST(PhysicalRanges, EveryNumberOfThePostFilesIsBounded) {
   for (const char* name : {"post_quickstart.toml", "post_probe_fatigue.toml"})
-    check_every_number(kRoot + "/configs/" + name, "post", [](const std::string& p) { (void)read_post_config(p); });
+    check_every_number(kRoot + "/configs/" + name, "post",
+                       [](const std::string& p) { (void)read_post_config(p); });
 }
 
 // RAO tables (CSV): every field of every row of the seed table, -1e308 and 1e308 (NaN and inf
@@ -216,14 +225,16 @@ TEST(PhysicalRanges, EveryNumberOfTheRaoTableIsBounded) {
   std::size_t header = 0;
   while (base[header].empty() || base[header][0] == '#') ++header;
   std::vector<std::string> columns;
-  for (std::stringstream h(base[header]); h.good();) columns.emplace_back(), std::getline(h, columns.back(), ',');
+  for (std::stringstream h(base[header]); h.good();)
+    columns.emplace_back(), std::getline(h, columns.back(), ',');
   int checked = 0;
   for (std::size_t i = header + 1; i < base.size(); ++i) {
     for (std::size_t c = 0; c < columns.size(); ++c) {
       for (const char* v : {"-1e308", "1e308"}) {
         std::vector<std::string> lines = base;
         std::vector<std::string> fields;
-        for (std::stringstream r(lines[i]); r.good();) fields.emplace_back(), std::getline(r, fields.back(), ',');
+        for (std::stringstream r(lines[i]); r.good();)
+          fields.emplace_back(), std::getline(r, fields.back(), ',');
         fields.at(c) = v;
         lines[i].clear();
         for (std::size_t k = 0; k < fields.size(); ++k) lines[i] += (k ? "," : "") + fields[k];
@@ -237,7 +248,8 @@ TEST(PhysicalRanges, EveryNumberOfTheRaoTableIsBounded) {
         }
         EXPECT_FALSE(message.empty()) << what << ": accepted";
         if (message.empty()) continue;
-        const std::string at = path + ":" + std::to_string(i + 1) + ": column '" + columns[c] + "' = ";
+        const std::string at =
+            path + ":" + std::to_string(i + 1) + ": column '" + columns[c] + "' = ";
         EXPECT_EQ(message.rfind(at, 0), 0u) << what << ": " << message;
         ++checked;
       }

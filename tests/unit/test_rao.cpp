@@ -14,7 +14,9 @@ using namespace dicamp::core;
 TEST(Encounter, HandValuesHeadBeamFollowing) {
   // omega = 0.6 rad/s; we = w + w^2 U cos(h)/g with g = 9.80665, U in m/s (15 kn = 7.7167 m/s).
   const double w = 0.6;
-  struct Row { double kn, head, beam, follow; };
+  struct Row {
+    double kn, head, beam, follow;
+  };
   const Row rows[] = {{0, 0.6, 0.6, 0.6},
                       {15, 0.8832771639652685, 0.6, 0.3167228360347315},
                       {30, 1.166554327930537, 0.6, 0.03344567206946303}};
@@ -39,7 +41,8 @@ RaoTable small_table() {
   for (std::size_t ih = 0; ih < 3; ++ih)
     for (std::size_t iw = 0; iw < 3; ++iw)
       for (int d = 0; d < 6; ++d)
-        t.at(0, ih, iw, d) = std::polar(0.1 + 0.05 * d + 0.2 * iw + 0.1 * ih, 0.3 * d - 0.7 * iw + ih);
+        t.at(0, ih, iw, d) =
+            std::polar(0.1 + 0.05 * d + 0.2 * iw + 0.1 * ih, 0.3 * d - 0.7 * iw + ih);
   return t;
 }
 
@@ -51,8 +54,8 @@ TEST(Rao, RegularWaveGivesRaoTimesAmplitudeAndTablePhase) {
   const double a = 1.7, eps = 0.4, u = knots2ms(15);
   const double heading = deg2rad(90);
   const WaveComponent wave{0.6, encounter_frequency(0.6, u, heading), a, eps, heading};
-  const auto h = ship_response({wave}, [&](double w, double hd, double s) {
-    return interpolate(tab, w, hd, s); }, u);
+  const auto h = ship_response(
+      {wave}, [&](double w, double hd, double s) { return interpolate(tab, w, hd, s); }, u);
   const HarmonicSource src(h, 0.005);
   MotionEvaluator table_eval(std::make_shared<HarmonicSource>(h, 0.005));
   for (double t : {0.0, 1.3, 17.25, 503.9}) {
@@ -74,8 +77,8 @@ TEST(Rao, InterpolationIsExactAtNodesAndBlendsAmplitudeBetween) {
   for (int d = 0; d < 6; ++d) EXPECT_NEAR(std::abs(at_node[d] - tab.at(0, 2, 2, d)), 0.0, 1e-14);
   const Rao6 mid = interpolate(tab, 0.45, 0.0, 0.0);
   for (int d = 0; d < 6; ++d)
-    EXPECT_NEAR(std::abs(mid[d]), 0.5 * (std::abs(tab.at(0, 0, 0, d)) + std::abs(tab.at(0, 0, 1, d))),
-                1e-14);
+    EXPECT_NEAR(std::abs(mid[d]),
+                0.5 * (std::abs(tab.at(0, 0, 0, d)) + std::abs(tab.at(0, 0, 1, d))), 1e-14);
 }
 
 TEST(Rao, PortStarboardSymmetry60vs300) {

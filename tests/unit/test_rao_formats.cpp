@@ -13,13 +13,13 @@
 #include <string>
 #include <vector>
 
-#include "campaign/io/motion_io.hpp"
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/config/ship_config.hpp"
+#include "campaign/io/motion_io.hpp"
 #include "core/error.hpp"
-#include "tests/support/input_error.hpp"
 #include "core/rao.hpp"
 #include "core/types.hpp"
+#include "tests/support/input_error.hpp"
 
 namespace fs = std::filesystem;
 using dicamp::InputError;
@@ -82,8 +82,8 @@ void expect_same_raos(const core::RaoTable& ref, const core::RaoTable& got) {
       const core::Rao6 b = core::interpolate(got, w, h, 0.0);
       for (int d = 0; d < 6; ++d)
         EXPECT_LE(std::abs(a[d] - b[d]), 1e-9 * std::abs(a[d]))
-            << core::kDofNames[d] << " at omega " << w << ", heading " << core::rad2deg(h)
-            << ": " << a[d] << " vs " << b[d];
+            << core::kDofNames[d] << " at omega " << w << ", heading " << core::rad2deg(h) << ": "
+            << a[d] << " vs " << b[d];
     }
   }
 }
@@ -191,8 +191,9 @@ TEST(RaoFormats, WamitBadFilesNameFileAndLine) {
     l.pop_back();  // truncated at a line end: the last heading misses its yaw line
     const int group_start = static_cast<int>(lines.size()) - 5;
     cases.push_back({"short.4", joined(l),
-                     "short.4:" + std::to_string(group_start) + ": PER = 5 s, BETA = 30 deg has "
-                     "no line for mode(s) 6"});
+                     "short.4:" + std::to_string(group_start) +
+                         ": PER = 5 s, BETA = 30 deg has "
+                         "no line for mode(s) 6"});
   }
   {
     auto l = lines;
@@ -244,7 +245,9 @@ TEST(RaoFormats, CapytaineTruncatedFileIsAnInputError) {
     EXPECT_EQ(msg.rfind(path + ":", 0), 0u) << msg;
   }
   const std::string text = write_text("text.nc", "netcdf x { }\n");
-  EXPECT_NE(input_error([&] { read_capytaine_netcdf(text, {"RAO", 0.0}); }).find("not a netCDF-4"),
+  EXPECT_NE(input_error([&] {
+              read_capytaine_netcdf(text, {"RAO", 0.0});
+            }).find("not a netCDF-4"),
             std::string::npos);
 }
 
@@ -263,16 +266,17 @@ TEST(RaoFormats, ShipFileTakesWamitAndCapytaineTables) {
     return p.string();
   };
   const core::RaoTable csv = read_rao_csv(data + "hand_example.csv");
-  for (const auto& [name, extra] :
-       std::vector<std::pair<std::string, std::string>>{
+  for (const auto& [name, extra] : std::vector<std::pair<std::string, std::string>>{
            {"wamit", "rao_file = \"" + data + "hand_example.4\"\nrao_length_m = 100.0"},
            {"capytaine", "rao_file = \"" + data + "hand_example.nc\""}}) {
     const ShipConfig s = load_ship_config(ship_with(name, extra));
     ASSERT_TRUE(s.rao) << name;
     for (double w : csv.omega)
       for (double h : csv.heading) {
-        const core::Rao6 a = core::interpolate(csv, w, h, 0.0), b = core::interpolate(*s.rao, w, h, 0.0);
-        for (int d = 0; d < 6; ++d) EXPECT_NEAR(std::abs(a[d] - b[d]), 0.0, 1e-9 * (std::abs(a[d]) + 1e-12)) << name;
+        const core::Rao6 a = core::interpolate(csv, w, h, 0.0),
+                         b = core::interpolate(*s.rao, w, h, 0.0);
+        for (int d = 0; d < 6; ++d)
+          EXPECT_NEAR(std::abs(a[d] - b[d]), 0.0, 1e-9 * (std::abs(a[d]) + 1e-12)) << name;
       }
   }
   const std::string bad = ship_with("no_ulen", "rao_file = \"" + data + "hand_example.4\"");

@@ -1,4 +1,5 @@
-// Securing devices, drag and rotor force laws (core/probe.hpp, core/lashing.hpp, core/aero.hpp, core/rotor.hpp) against hand values.
+// Securing devices, drag and rotor force laws (core/probe.hpp, core/lashing.hpp, core/aero.hpp,
+// core/rotor.hpp) against hand values.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,7 +82,8 @@ TEST(Rotor, MinimumCollectiveForceSaturatesAtTheConfiguredFraction) {
   EXPECT_NEAR(rotor_force(r, s, w, Vec3(-18, 0, 5), 0.0).z(), 0.3 * w, 1e-9);
   // Below the reference speed the force scales with V^2 (here |V|^2 = 106 m^2/s^2; the angle of
   // attack atan(5/9) still saturates).
-  EXPECT_NEAR(rotor_force(r, s, w, Vec3(-9, 0, -5), 0.0).z(), -0.3 * 106.0 / (18.0 * 18.0) * w, 1e-9);
+  EXPECT_NEAR(rotor_force(r, s, w, Vec3(-9, 0, -5), 0.0).z(), -0.3 * 106.0 / (18.0 * 18.0) * w,
+              1e-9);
   s.mode = RotorMode::stopped;
   EXPECT_EQ(rotor_force(r, s, w, Vec3(-18, 0, -5), 0.0).norm(), 0.0);
 }

@@ -9,8 +9,8 @@ using namespace dicamp;
 
 TEST(SolverAllocations, NoHeapAllocationPerStep) {
   for (const bool massless : {false, true}) {
-    campaign::CaseSpec spec =
-        campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) + "/configs/cases/ss5_unsecured.toml");
+    campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) +
+                                                       "/configs/cases/ss5_unsecured.toml");
     spec.sim.ramp_s = 2.0;
     spec.sim.massless_stations = massless;
     auto count = [&](double duration, std::int64_t& steps) {
@@ -28,7 +28,7 @@ TEST(SolverAllocations, NoHeapAllocationPerStep) {
     ASSERT_GT(s2, s1 + 5000) << "massless " << massless;
     // The same fixed set-up (stats vectors, solver buffers, motion window) and nothing per step;
     // events may add a few strings, so allow a handful, far below one per step.
-    EXPECT_LE(std::abs(a2 - a1), 8) << a1 << " vs " << a2 << " allocations for " << s1 << " vs " << s2
-                                    << " steps, massless " << massless;
+    EXPECT_LE(std::abs(a2 - a1), 8) << a1 << " vs " << a2 << " allocations for " << s1 << " vs "
+                                    << s2 << " steps, massless " << massless;
   }
 }

@@ -48,7 +48,10 @@ TEST(Spectrum, PeakLiesAtTpWithinResolution) {
     const double dw = 1e-4;
     double best = 0, w_best = 0;
     for (double w = dw; w < 5.0; w += dw) {
-      if (s.density(w) > best) { best = s.density(w); w_best = w; }
+      if (s.density(w) > best) {
+        best = s.density(w);
+        w_best = w;
+      }
     }
     EXPECT_NEAR(w_best, kTwoPi / p.tp_s, dw);
   }

@@ -58,19 +58,22 @@ TEST(TireHorizontal, SticksElasticallySlidesOnTheFrictionCircleAndIsZeroInTheAir
   p.lateral_damping_n_s_m = 0.0;
   const DeckFriction deck{0.8, 0.7, 0.02, 0.005};
   // Sticking, small force: df/dt = -K u in wheel axes.
-  auto t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(100, -50), Vec2(0.01, 0.02), 1e4);
+  auto t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(100, -50),
+                           Vec2(0.01, 0.02), 1e4);
   EXPECT_NEAR(t.f_rate.x(), -4e5 * 0.01, 1e-9);
   EXPECT_NEAR(t.f_rate.y(), -3e5 * 0.02, 1e-9);
   EXPECT_FALSE(t.sliding);
   // On the circle (|f| = mu Fz), pushed outward: the outward rate vanishes (it slides), the
   // tangential part remains.
   const double fz = 1e4, lim = 0.7 * fz;  // dynamic mu at 1 m/s slip
-  t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(-lim, 0.0), Vec2(1.0, 0.0), fz);
+  t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(-lim, 0.0), Vec2(1.0, 0.0),
+                      fz);
   EXPECT_NEAR(t.f_rate.x(), 0.0, 1e-6 * lim);
   EXPECT_TRUE(t.sliding);
   EXPECT_NEAR(t.force.norm(), lim, 1e-9);
   // Beyond a shrinking circle: relaxes back onto it.
-  t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(-2 * lim, 0.0), Vec2::Zero(), fz);
+  t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(-2 * lim, 0.0), Vec2::Zero(),
+                      fz);
   EXPECT_GT(t.f_rate.x(), 0.0);
   // Airborne: no force at all, deformation released.
   t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, Vec2(300, 200), Vec2(1, 1), 0.0);
@@ -83,11 +86,13 @@ TEST(TireHorizontal, BrakesOffRollsFreelyAndFreeCastorHoldsNothing) {
   p.rolling_resistance = 0.02;
   const DeckFriction deck{0.8, 0.7, 0.02, 0.005};
   // Brakes off: no longitudinal stiffness, rolling resistance opposes rolling.
-  auto t = tire_horizontal(p, deck, WheelMode::free_rolling, kAlongX, 0.0, Vec2::Zero(), Vec2(1.0, 0.0), 1e4);
+  auto t = tire_horizontal(p, deck, WheelMode::free_rolling, kAlongX, 0.0, Vec2::Zero(),
+                           Vec2(1.0, 0.0), 1e4);
   EXPECT_EQ(t.f_rate.x(), 0.0);
   EXPECT_NEAR(t.force.x(), -0.02 * 1e4 * std::tanh(1.0 / 0.05), 1e-9);
   // Free castor: neither direction stiff.
-  t = tire_horizontal(p, deck, WheelMode::free_castor, kAlongX, 0.0, Vec2::Zero(), Vec2(0.0, 1.0), 1e4);
+  t = tire_horizontal(p, deck, WheelMode::free_castor, kAlongX, 0.0, Vec2::Zero(), Vec2(0.0, 1.0),
+                      1e4);
   EXPECT_EQ(t.f_rate.norm(), 0.0);
 }
 
@@ -108,10 +113,12 @@ TEST(TireHorizontal, AnisotropicElementIsConservativeWhileTheWheelYaws) {
   };
   const double e0 = energy(f, psi);
   for (int i = 0; i < 10000; ++i) {  // RK2 (midpoint) over 0.1 s
-    const auto a = tire_horizontal(p, deck, WheelMode::braked, Vec2(std::cos(psi), std::sin(psi)), rate, f, Vec2::Zero(), 1e5);
+    const auto a = tire_horizontal(p, deck, WheelMode::braked, Vec2(std::cos(psi), std::sin(psi)),
+                                   rate, f, Vec2::Zero(), 1e5);
     const Vec2 fm = f + 0.5 * dt * a.f_rate;
     const double pm = psi + 0.5 * dt * rate;
-    const auto b = tire_horizontal(p, deck, WheelMode::braked, Vec2(std::cos(pm), std::sin(pm)), rate, fm, Vec2::Zero(), 1e5);
+    const auto b = tire_horizontal(p, deck, WheelMode::braked, Vec2(std::cos(pm), std::sin(pm)),
+                                   rate, fm, Vec2::Zero(), 1e5);
     work += b.yaw_moment * rate * dt;
     f += dt * b.f_rate;
     psi += dt * rate;

@@ -187,8 +187,9 @@ y_m = 2
   EXPECT_EQ(input_error([&] { root.required_table("hull").required_double("beam_m"); }),
             path + ":3: hull.beam_m: missing required key");
   EXPECT_EQ(input_error([&] { root.table_array("gear")[1].required_double("x_m"); }),
-            path + ":8: gear[1].x_m: missing required key (found unknown key 'y_m' at line 9: "
-                   "misspelt?)");
+            path +
+                ":8: gear[1].x_m: missing required key (found unknown key 'y_m' at line 9: "
+                "misspelt?)");
   EXPECT_EQ(input_error([&] { root.required_int64("seed"); }),
             path + ":1: seed: missing required key");
   EXPECT_EQ(input_error([&] { root.required_table("ship"); }),

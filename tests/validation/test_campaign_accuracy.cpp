@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "campaign/plan/campaign_plan.hpp"
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/plan/campaign_plan.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/sample_cases.hpp"
 
@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 using namespace dicamp;
 
 TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPercent) {
-  const auto plan = campaign::plan_campaign(std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml",
-                                            {.validate = false});
+  const auto plan = campaign::plan_campaign(
+      std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml", {.validate = false});
   const char* channels[] = {"probe.radial", "probe.vertical", "gear.nose.oleo.force",
                             "gear.main_left.oleo.force", "gear.main_right.oleo.force"};
   double worst = 0.0;
@@ -47,8 +47,9 @@ TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPe
     for (std::size_t i = 0; i < std::size(channels); ++i) {
       const double rel = std::abs(peaks[0][i] / peaks[1][i] - 1.0);
       worst = std::max(worst, rel);
-      EXPECT_LT(rel, 0.005) << c.id << " (" << c.phases << ") " << channels[i] << ": " << peaks[0][i]
-                            << " N vs " << peaks[1][i] << " N at half the tolerances";
+      EXPECT_LT(rel, 0.005) << c.id << " (" << c.phases << ") " << channels[i] << ": "
+                            << peaks[0][i] << " N vs " << peaks[1][i]
+                            << " N at half the tolerances";
     }
   }
   std::printf("largest peak-load change at half the tolerances: %.3f%%\n", 100.0 * worst);

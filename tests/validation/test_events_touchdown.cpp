@@ -6,9 +6,9 @@
 
 #include <cmath>
 
-#include "tests/support/reference_aircraft.hpp"
 #include "campaign/config/aircraft_config.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/reference_aircraft.hpp"
 #include "tests/support/sample_rows.hpp"
 
 using namespace dicamp::core;
@@ -43,7 +43,8 @@ TEST(EventsTouchdown, MainsFirstLandingIsNoPitchback) {
   ASSERT_GE(nose, 0);
   bool mains_first = false, nose_landed = false;
   for (const auto& r : rows.rows) {
-    mains_first = mains_first || (r[static_cast<std::size_t>(main)] > 0 && r[static_cast<std::size_t>(nose)] == 0);
+    mains_first = mains_first ||
+                  (r[static_cast<std::size_t>(main)] > 0 && r[static_cast<std::size_t>(nose)] == 0);
     nose_landed = nose_landed || r[static_cast<std::size_t>(nose)] > 0;
   }
   ASSERT_TRUE(mains_first) << "the case must touch down on its mains first";

@@ -24,7 +24,9 @@ namespace {
 
 const std::string kRoot = DICAMP_SOURCE_DIR;
 
-AircraftModel reference_aircraft() { return *load_aircraft_config(kRoot + "/configs/aircraft/helo_10t.toml"); }
+AircraftModel reference_aircraft() {
+  return *load_aircraft_config(kRoot + "/configs/aircraft/helo_10t.toml");
+}
 
 // Records chosen channels of every output sample.
 class Recorder : public ChannelSink {
@@ -39,7 +41,8 @@ class Recorder : public ChannelSink {
   }
   void on_sample(double t, std::span<const double> v) override {
     time.push_back(t);
-    for (std::size_t k = 0; k < idx_.size(); ++k) data[k].push_back(v[static_cast<std::size_t>(idx_[k])]);
+    for (std::size_t k = 0; k < idx_.size(); ++k)
+      data[k].push_back(v[static_cast<std::size_t>(idx_[k])]);
   }
   std::vector<double> time;
   std::vector<std::vector<double>> data;
@@ -186,18 +189,23 @@ TEST(StaticEquilibrium, TireLoadsCarryTheWeightAndSplitAsStatics) {
   // CG, offset from the state's reference point so that the whole CG is the aircraft origin;
   // unsprung masses at their axles).
   const Mat3 R = ev.R_EA;
-  Vec3 cg = model->sprung_mass() * (x.segment<3>(state_index::kPosition) + R * sim.context().sprung_cg_A);
+  Vec3 cg =
+      model->sprung_mass() * (x.segment<3>(state_index::kPosition) + R * sim.context().sprung_cg_A);
   for (std::size_t i = 0; i < model->stations.size(); ++i)
     cg += model->stations[i].unsprung_mass_kg *
           (x.segment<3>(state_index::kPosition) +
-           R * station_geometry(model->stations[i], x[state_index::kStation + static_cast<int>(i)]).axle_A);
+           R * station_geometry(model->stations[i], x[state_index::kStation + static_cast<int>(i)])
+                   .axle_A);
   cg /= model->mass_kg;
   Mat3 A;
   Vec3 b(weight, weight * cg.x(), weight * cg.y());
-  for (int i = 0; i < 3; ++i) A.col(i) << 1.0, contact[static_cast<std::size_t>(i)].x(), contact[static_cast<std::size_t>(i)].y();
+  for (int i = 0; i < 3; ++i)
+    A.col(i) << 1.0, contact[static_cast<std::size_t>(i)].x(),
+        contact[static_cast<std::size_t>(i)].y();
   const Vec3 expected = A.colPivHouseholderQr().solve(b);
   for (int i = 0; i < 3; ++i)  // issue tolerance 0.1%
-    EXPECT_NEAR(load[static_cast<std::size_t>(i)], expected[i], 1e-3 * expected[i]) << model->stations[static_cast<std::size_t>(i)].name;
+    EXPECT_NEAR(load[static_cast<std::size_t>(i)], expected[i], 1e-3 * expected[i])
+        << model->stations[static_cast<std::size_t>(i)].name;
 }
 
 TEST(EnergyConservation, UndampedModelOnFixedDeckDriftsLessThan1e5) {
@@ -271,7 +279,8 @@ TEST(Sliding, TiltingDeckWithBrakesOnSlidesAtTanTiltEqualsMu) {
     if (e.name == "first_slide") slide = &e;
   ASSERT_NE(slide, nullptr) << dicamp::core::termination_name(s.integration.termination);
   const double tilt_deg = 0.1 * slide->t;
-  std::printf("slide onset at %.2f deg tilt (atan mu = %.2f deg)\n", tilt_deg, rad2deg(std::atan(0.5)));
+  std::printf("slide onset at %.2f deg tilt (atan mu = %.2f deg)\n", tilt_deg,
+              rad2deg(std::atan(0.5)));
   // Issue tolerance 0.5 deg. Detection lag: after onset the aircraft accelerates at
   // g (sin - mu cos), growing from zero as the tilt passes atan(mu) at 0.1 deg/s.
   EXPECT_NEAR(tilt_deg, rad2deg(std::atan(0.5)), 0.5);
@@ -292,8 +301,9 @@ TEST(Bounce, AirborneForcesAreExactlyZeroAndTouchdownIsClean) {
     auto* sim = new Simulation(model, o, nullptr);
     State x = sim->initial_state();
     x[state_index::kPosition + 2] -= 0.5;  // 0.5 m above the resting position
-    out = new Recorder(sim->channels(), {"tire.main_left.fz", "tire.main_left.fx", "tire.main_left.fy",
-                                         "tire.main_left.deflection", "aircraft.z_rel_m"});
+    out = new Recorder(sim->channels(),
+                       {"tire.main_left.fz", "tire.main_left.fx", "tire.main_left.fy",
+                        "tire.main_left.deflection", "aircraft.z_rel_m"});
     const auto s = sim->run_from(x, out);
     EXPECT_EQ(s.integration.termination, Termination::completed);
     delete sim;
@@ -312,7 +322,8 @@ TEST(Bounce, AirborneForcesAreExactlyZeroAndTouchdownIsClean) {
   const double v_impact = std::sqrt(2 * kGravity * 0.5) * 1.2;  // bound with margin
   const double k_max = tire_vertical_stiffness(tp, tp.max_deflection_m);
   // Physical bound on the force rise per sample: spring k v dt plus the damping ramp-in.
-  const double max_rise = dt * (k_max * v_impact + tp.vertical_damping_n_s_m * v_impact * 1.5 * v_impact / tp.damping_ramp_m);
+  const double max_rise = dt * (k_max * v_impact + tp.vertical_damping_n_s_m * v_impact * 1.5 *
+                                                       v_impact / tp.damping_ramp_m);
   for (std::size_t i = 0; i < fz.size(); ++i) {
     if (defl[i] <= 0) {
       EXPECT_EQ(fz[i], 0.0);
@@ -330,8 +341,12 @@ TEST(Bounce, AirborneForcesAreExactlyZeroAndTouchdownIsClean) {
   }
   first_done = in_first_impact = false;
   for (std::size_t i = 0; i < b->data[0].size(); ++i) {
-    if (b->data[3][i] <= 0) { if (in_first_impact) first_done = true; }
-    else if (!first_done) { in_first_impact = true; first_peak_fine = std::max(first_peak_fine, b->data[0][i]); }
+    if (b->data[3][i] <= 0) {
+      if (in_first_impact) first_done = true;
+    } else if (!first_done) {
+      in_first_impact = true;
+      first_peak_fine = std::max(first_peak_fine, b->data[0][i]);
+    }
   }
   EXPECT_GE(liftoffs, 1) << "the case must bounce";
   // No numerical spike: the impact peak is converged in the tolerance (0.5%).
@@ -369,8 +384,9 @@ TEST(Convergence, HalvingToleranceChangesPeakLoadsByLessThanHalfPercent) {
     const auto s = sim.run();
     EXPECT_EQ(s.integration.termination, Termination::completed);
     std::vector<double> p;
-    for (const char* c : {"gear.nose.oleo.force", "gear.main_left.oleo.force", "gear.main_right.oleo.force",
-                          "tire.nose_port.fz", "tire.main_left.fz", "tire.main_right.fz"})
+    for (const char* c :
+         {"gear.nose.oleo.force", "gear.main_left.oleo.force", "gear.main_right.oleo.force",
+          "tire.nose_port.fz", "tire.main_left.fz", "tire.main_right.fz"})
       p.push_back(s.stats[static_cast<std::size_t>(sim.channels().find(c))].max);
     return p;
   };
@@ -389,7 +405,7 @@ TEST(TrailingArm, DropEnergyBalanceAndStaticsThroughTheArmKinematics) {
   s.attach_A = Vec3(0.3, 0.0, 0.6);  // pivot forward of the CG line, arm trailing aft
   s.arm_length_m = 0.6;
   s.arm_angle_extended_rad = deg2rad(35.0);
-  s.stroke_per_rad_m = 0.55;         // 0.4 m of stroke over ~0.73 rad
+  s.stroke_per_rad_m = 0.55;  // 0.4 m of stroke over ~0.73 rad
   // The arc moves the contact point ~0.1 m along the deck: rolling resistance would dissipate
   // ~1% of the drop energy there, so it is switched off for the balance.
   s.tire.rolling_resistance = 0.0;
@@ -410,7 +426,8 @@ TEST(TrailingArm, DropEnergyBalanceAndStaticsThroughTheArmKinematics) {
   const auto& st = rec.data[0];
   const auto& f = rec.data[1];
   const auto& z = rec.data[2];
-  const std::size_t ip = static_cast<std::size_t>(std::max_element(st.begin(), st.end()) - st.begin());
+  const std::size_t ip =
+      static_cast<std::size_t>(std::max_element(st.begin(), st.end()) - st.begin());
   double absorbed = 0;
   for (std::size_t i = 1; i <= ip; ++i) absorbed += 0.5 * (f[i] + f[i - 1]) * (st[i] - st[i - 1]);
   const double mb = model->sprung_mass();

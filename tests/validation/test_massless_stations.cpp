@@ -47,7 +47,8 @@ TEST(MasslessStations, StaticTireLoadsCarryTheWeight) {
   core::evaluate_dynamics(pc.simulation->context(), ws, 0.0, s.final_state, dx, &ev);
   double total = 0;
   for (std::size_t i = 0; i < spec.aircraft->stations.size(); ++i)
-    for (int j = 0; j < spec.aircraft->stations[i].wheels; ++j) total += ev.stations[i].wheels[j].fz;
+    for (int j = 0; j < spec.aircraft->stations[i].wheels; ++j)
+      total += ev.stations[i].wheels[j].fz;
   EXPECT_NEAR(total, w, 1e-6 * w);  // as the unsprung-mass model: 1e-6 of the weight at rest
 }
 
@@ -66,7 +67,8 @@ TEST(MasslessStations, StaticEquilibriumIsAtRest) {
     auto pc = campaign::prepare_case(spec);
     core::DynamicsContext ctx = pc.simulation->context();
     const core::State x = core::static_equilibrium(ctx, pc.simulation->options().placement);
-    ctx.probe.anchor_S = core::probe_tip_S(ctx, 0.0, x);  // claw closed at the resting pose: pulls the preload
+    ctx.probe.anchor_S =
+        core::probe_tip_S(ctx, 0.0, x);  // claw closed at the resting pose: pulls the preload
     core::State dx;
     core::DynamicsWorkspace ws = pc.simulation->workspace();
     core::evaluate_dynamics(ctx, ws, 0.0, x, dx);
@@ -74,7 +76,8 @@ TEST(MasslessStations, StaticEquilibriumIsAtRest) {
     // for the unsprung-mass model, the statics' residual). The misplaced unsprung weight gave
     // 1.1e-3 g. Vertical only: the tire force states start at zero, so the few newtons of oleo
     // force that the resting pitch tilts into the deck plane are not yet balanced.
-    EXPECT_LT(std::abs(dx[core::state_index::kVelocity + 2]), 1e-4 * core::kGravity) << "massless " << massless;
+    EXPECT_LT(std::abs(dx[core::state_index::kVelocity + 2]), 1e-4 * core::kGravity)
+        << "massless " << massless;
   }
 }
 
@@ -96,10 +99,11 @@ TEST(MasslessStations, ConvergedAndCloseToTheUnsprungMassModel) {
   const auto [a, steps_a] = run(true, 1e-6);
   const auto [b, steps_b] = run(true, 5e-7);
   const auto [m, steps_m] = run(false, 1e-6);
-  const char* names[] = {"probe.radial", "probe.vertical", "oleo main_left", "oleo main_right", "oleo nose"};
+  const char* names[] = {"probe.radial", "probe.vertical", "oleo main_left", "oleo main_right",
+                         "oleo nose"};
   for (std::size_t i = 0; i < a.size(); ++i) {
-    std::printf("%-16s peak massless %10.1f N, unsprung mass %10.1f N (%+.1f%%)\n", names[i], a[i], m[i],
-                100.0 * (a[i] / m[i] - 1.0));
+    std::printf("%-16s peak massless %10.1f N, unsprung mass %10.1f N (%+.1f%%)\n", names[i], a[i],
+                m[i], 100.0 * (a[i] / m[i] - 1.0));
     // Halving the tolerance: < 0.5% (the convergence criterion).
     EXPECT_NEAR(a[i], b[i], 0.005 * std::abs(b[i])) << i;
     // Against the unsprung-mass model: 1.5%. The unsprung masses are 1.9% of the aircraft and
@@ -108,7 +112,8 @@ TEST(MasslessStations, ConvergedAndCloseToTheUnsprungMassModel) {
     // few per cent; measured after the statics fix: within 0.6% on every load.
     EXPECT_NEAR(a[i], m[i], 0.015 * std::abs(m[i])) << names[i];
   }
-  EXPECT_LT(steps_a * 5, steps_m) << "the force-element stations must remove the stiff unsprung modes";
+  EXPECT_LT(steps_a * 5, steps_m)
+      << "the force-element stations must remove the stiff unsprung modes";
 }
 
 // A released direction (brakes off) relaxes its force state with release_s; as an eigenvalue of
@@ -125,13 +130,15 @@ TEST(MasslessStations, BrakesOffStepsAreNotBoundByTheTireRelease) {
     auto pc = campaign::prepare_case(spec);
     const auto s = pc.simulation->run();
     EXPECT_TRUE(s.completed()) << s.integration.reason;
-    return std::make_pair(s.integration.steps_accepted, peak(*pc.simulation, s, "gear.main_left.oleo.force"));
+    return std::make_pair(s.integration.steps_accepted,
+                          peak(*pc.simulation, s, "gear.main_left.oleo.force"));
   };
   const auto [on_steps, on_peak] = run(true, 0.05);
   const auto [off_steps, off_peak] = run(false, 0.05);
   const auto [off_fast_steps, off_fast_peak] = run(false, 0.005);
-  std::printf("steps: brakes on %lld, off %lld (release 5 ms: %lld)\n", static_cast<long long>(on_steps),
-              static_cast<long long>(off_steps), static_cast<long long>(off_fast_steps));
+  std::printf("steps: brakes on %lld, off %lld (release 5 ms: %lld)\n",
+              static_cast<long long>(on_steps), static_cast<long long>(off_steps),
+              static_cast<long long>(off_fast_steps));
   EXPECT_LT(off_steps, 1.3 * on_steps);
   EXPECT_NEAR(off_peak, off_fast_peak, 0.002 * off_fast_peak);
 }

@@ -54,7 +54,10 @@ std::vector<Row> read_rows(const std::string& file) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (cols.empty()) { cols = cells; continue; }
+    if (cols.empty()) {
+      cols = cells;
+      continue;
+    }
     Row r{std::stod(cells[0]), std::stod(cells[1]), std::stod(cells[2]), {}};
     for (std::size_t i = 3; i < cells.size() && i < cols.size(); ++i)
       if (!cells[i].empty() && cells[i].find_first_not_of("0123456789.-+eE") == std::string::npos)
@@ -66,7 +69,9 @@ std::vector<Row> read_rows(const std::string& file) {
 
 // Largest amplitude difference over the frequencies of one (speed, heading) curve, relative to
 // the reference curve's peak: a shape-and-level error that is not dominated by tiny values.
-struct CurveError { double max_rel = 0, ref_peak = 0; };
+struct CurveError {
+  double max_rel = 0, ref_peak = 0;
+};
 
 }  // namespace
 
@@ -87,7 +92,9 @@ TEST(PublishedRao, S175HeaveAndPitchAgainstStripTheory) {
   ASSERT_FALSE(validate(h).has_value()) << *validate(h);
   const auto rows = read_rows("s175_veres_rao.csv");
   ASSERT_GT(rows.size(), 3000u);
-  struct Curve { std::vector<double> w, heave, pitch; };
+  struct Curve {
+    std::vector<double> w, heave, pitch;
+  };
   std::map<std::pair<double, double>, Curve> curves;
   for (const auto& r : rows) {
     auto& c = curves[{r.speed_kn, r.heading_deg}];
@@ -117,8 +124,9 @@ TEST(PublishedRao, S175HeaveAndPitchAgainstStripTheory) {
             m0[3] += c.pitch[j] * c.pitch[j] * s;
           }
         const double heave = std::sqrt(m0[0] / m0[1]), pitch = std::sqrt(m0[2] / m0[3]);
-        std::printf("S-175 %2.0f kn %3.0f deg Tp %2.0f s: significant heave model/VERES %.2f, pitch %.2f\n", kn, hd,
-                    tp, heave, hd == 90 ? 0.0 : pitch);
+        std::printf(
+            "S-175 %2.0f kn %3.0f deg Tp %2.0f s: significant heave model/VERES %.2f, pitch %.2f\n",
+            kn, hd, tp, heave, hd == 90 ? 0.0 : pitch);
         worst_heave = std::max(worst_heave, std::abs(heave - 1));
         heave_ok += std::abs(heave - 1) <= 0.30;
         if (tp >= 12) worst_long = std::max(worst_long, std::abs(heave - 1));
@@ -131,9 +139,10 @@ TEST(PublishedRao, S175HeaveAndPitchAgainstStripTheory) {
         ++n;
       }
     }
-  std::printf("S-175 vs VERES over %d sea states: significant heave within %.0f %%, pitch within %.0f %%; "
-              "Tp >= 12 s within %.0f %%; within 30 %%: heave %d/%d, pitch %d/%d\n",
-              n, 100 * worst_heave, 100 * worst_pitch, 100 * worst_long, heave_ok, n, pitch_ok, n_pitch);
+  std::printf(
+      "S-175 vs VERES over %d sea states: significant heave within %.0f %%, pitch within %.0f %%; "
+      "Tp >= 12 s within %.0f %%; within 30 %%: heave %d/%d, pitch %d/%d\n",
+      n, 100 * worst_heave, 100 * worst_pitch, 100 * worst_long, heave_ok, n, pitch_ok, n_pitch);
   EXPECT_LT(worst_long, 0.30);
   EXPECT_GE(heave_ok, 0.8 * n);
   EXPECT_GE(pitch_ok, 0.8 * n_pitch);
@@ -160,10 +169,11 @@ TEST(PublishedRao, S175RollAgainstModelTests) {
     if (meas < 0.1) continue;  // near-zero markers: a ratio means nothing
     const double k = r.omega * r.omega / kGravity;
     const double model =
-        std::abs(parametric_rao(h, r.omega, deg2rad(r.heading_deg), knots2ms(r.speed_kn))[kRoll]) / k;
+        std::abs(parametric_rao(h, r.omega, deg2rad(r.heading_deg), knots2ms(r.speed_kn))[kRoll]) /
+        k;
     const bool long_wave = r.omega <= 0.54;
-    std::printf("S-175 roll %3.0f deg, omega %.3f (%.1f L): model %.2f, %s %.2f per wave slope\n", r.heading_deg,
-                r.omega, kTwoPi / k / h.length_m, model, "measured", meas);
+    std::printf("S-175 roll %3.0f deg, omega %.3f (%.1f L): model %.2f, %s %.2f per wave slope\n",
+                r.heading_deg, r.omega, kTwoPi / k / h.length_m, model, "measured", meas);
     EXPECT_LT(model / meas, 1.5) << r.heading_deg << " " << r.omega;
     if (long_wave) {
       EXPECT_GT(model / meas, 0.2) << r.heading_deg << " " << r.omega;

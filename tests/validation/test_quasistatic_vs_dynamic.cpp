@@ -38,7 +38,8 @@ struct DeckCase {
 
 DeckCase beam_seas(double hs, double tp, DeckFriction friction, double duration) {
   DeckCase s;
-  s.model = std::make_shared<AircraftModel>(*dicamp::campaign::load_aircraft_config(kRoot + "/configs/aircraft/helo_10t.toml"));
+  s.model = std::make_shared<AircraftModel>(
+      *dicamp::campaign::load_aircraft_config(kRoot + "/configs/aircraft/helo_10t.toml"));
   s.ship = dicamp::campaign::load_ship_config(kRoot + "/configs/ships/frigate_3200t.toml");
   dicamp::campaign::MotionSpec spec;
   spec.seaway.spectrum = {SpectrumKind::bretschneider, hs, tp};
@@ -79,14 +80,18 @@ TEST(QuasiStaticVsDynamic, TurnoverMarginsAgreeInSeaState3) {
   std::vector<double> t;
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < rec.times.size(); ++i)
-    if (rec.times[i] >= s.sim.ramp_s) { t.push_back(rec.times[i]); rows.push_back(i); }
+    if (rec.times[i] >= s.sim.ramp_s) {
+      t.push_back(rec.times[i]);
+      rows.push_back(i);
+    }
   const QuasiStaticSeries qs = qs_series(s, t);
   const QuasiStaticParams p = qs_params(s);
   const FootprintGeometry g = footprint_geometry(p);
   // Wheel normal loads in the same order as the quasi-static contacts (station, wheel).
   std::vector<std::size_t> fz;
   for (const auto& c : sim.channels().all())
-    if (c.name.rfind("tire.", 0) == 0 && c.name.size() > 3 && c.name.substr(c.name.size() - 3) == ".fz")
+    if (c.name.rfind("tire.", 0) == 0 && c.name.size() > 3 &&
+        c.name.substr(c.name.size() - 3) == ".fz")
       fz.push_back(static_cast<std::size_t>(sim.channels().find(c.name)));
   ASSERT_EQ(fz.size(), p.contacts.size());
   double dyn_min = 1e9, qs_min = 1e9;
@@ -108,8 +113,9 @@ TEST(QuasiStaticVsDynamic, TurnoverMarginsAgreeInSeaState3) {
     dyn_min = std::min(dyn_min, margin);
     qs_min = std::min(qs_min, qs.turnover_margin_rad[k]);
   }
-  std::printf("SS3 beam seas: min turnover margin quasi-static %.3f deg, dynamic %.3f deg (TOR %.3f deg)\n",
-              rad2deg(qs_min), rad2deg(dyn_min), rad2deg(g.tor_rad));
+  std::printf(
+      "SS3 beam seas: min turnover margin quasi-static %.3f deg, dynamic %.3f deg (TOR %.3f deg)\n",
+      rad2deg(qs_min), rad2deg(dyn_min), rad2deg(g.tor_rad));
   // Issue tolerance 10%. The gap comes from the dynamic aircraft rocking on its gear (its own roll
   // acceleration shifts the centre of pressure) and from the footprint the quasi-static check
   // holds rigid; in SS3 both are small next to the ~35 deg turnover angle.
@@ -146,5 +152,6 @@ TEST(QuasiStaticVsDynamic, SlideAppearsWhereTheSlideMarginCrossesZero) {
   // slides a little earlier: the aircraft rocking on its gear raises the lateral-to-normal load
   // ratio at the tires above the rigid quasi-static value, tire compliance lets the footprint
   // creep, and once a tire slips it holds only mu_dynamic.
-  EXPECT_LE(std::abs(hs_dyn - hs_qs), 0.5 + 1e-9) << "quasi-static " << hs_qs << " m, dynamic " << hs_dyn << " m";
+  EXPECT_LE(std::abs(hs_dyn - hs_qs), 0.5 + 1e-9)
+      << "quasi-static " << hs_qs << " m, dynamic " << hs_dyn << " m";
 }

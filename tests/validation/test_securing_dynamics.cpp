@@ -8,10 +8,10 @@
 
 #include <cmath>
 
-#include "tests/support/reference_aircraft.hpp"
 #include "campaign/config/aircraft_config.hpp"
 #include "campaign/config/ship_config.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/reference_aircraft.hpp"
 #include "tests/support/sample_rows.hpp"
 
 using namespace dicamp::core;
@@ -69,7 +69,8 @@ TEST(Probe, RestraintOnHeeledTrimmedDeckMatchesStatics) {
 TEST(Lashings, PretensionHeldAtRestAndSlackCarriesNothingUntilTakenUp) {
   auto model = reference();
   SimulationOptions o = still_deck();
-  const auto ship = dicamp::campaign::load_ship_config(std::string(DICAMP_SOURCE_DIR) + "/configs/ships/frigate_3200t.toml");
+  const auto ship = dicamp::campaign::load_ship_config(std::string(DICAMP_SOURCE_DIR) +
+                                                       "/configs/ships/frigate_3200t.toml");
   auto deck_point = [&](const std::string& n) {
     for (const auto& [name, p] : ship.points)
       if (name == n) return p;
@@ -80,7 +81,8 @@ TEST(Lashings, PretensionHeldAtRestAndSlackCarriesNothingUntilTakenUp) {
       if (p.name == n) return p.position;
     return Vec3(Vec3::Zero());
   };
-  const char* pairs[4][2] = {{"fl", "fwd_left"}, {"fr", "fwd_right"}, {"al", "aft_left"}, {"ar", "aft_right"}};
+  const char* pairs[4][2] = {
+      {"fl", "fwd_left"}, {"fr", "fwd_right"}, {"al", "aft_left"}, {"ar", "aft_right"}};
   for (auto& pr : pairs) {
     LashingParams l;
     l.name = pr[0];
@@ -104,9 +106,11 @@ TEST(Lashings, PretensionHeldAtRestAndSlackCarriesNothingUntilTakenUp) {
       // The components are the tension along the lashing, split into radial and vertical.
       const auto& row = rec.rows.back();
       const auto at = [&](const char* a) {
-        return row[static_cast<std::size_t>(sim.channels().find(std::string("lashing.") + n + "." + a))];
+        return row[static_cast<std::size_t>(
+            sim.channels().find(std::string("lashing.") + n + "." + a))];
       };
-      EXPECT_NEAR(std::hypot(at("radial"), at("vertical")), at("tension"), 1e-6 * at("tension")) << n;
+      EXPECT_NEAR(std::hypot(at("radial"), at("vertical")), at("tension"), 1e-6 * at("tension"))
+          << n;
       EXPECT_GT(at("vertical"), 0.0) << n;  // deck eyes below the airframe eyes: holds it down
     }
   }
@@ -129,8 +133,10 @@ TEST(Lashings, PretensionHeldAtRestAndSlackCarriesNothingUntilTakenUp) {
   ASSERT_TRUE(s.completed()) << s.integration.reason;
   int engaged = 0;
   for (const char* n : {"fl", "fr", "al", "ar"}) {
-    const std::size_t ct = static_cast<std::size_t>(sim.channels().find(std::string("lashing.") + n + ".tension"));
-    const std::size_t cl = static_cast<std::size_t>(sim.channels().find(std::string("lashing.") + n + ".length"));
+    const std::size_t ct =
+        static_cast<std::size_t>(sim.channels().find(std::string("lashing.") + n + ".tension"));
+    const std::size_t cl =
+        static_cast<std::size_t>(sim.channels().find(std::string("lashing.") + n + ".length"));
     const double initial = rec.rows.front()[cl];
     bool taut = false;
     for (const auto& row : rec.rows) {

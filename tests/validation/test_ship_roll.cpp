@@ -93,7 +93,8 @@ TEST(ParametricRoll, HullFormHasTheStatedCoefficients) {
   EXPECT_NEAR(area / h.beam_m, cwp, 1e-3);
   EXPECT_NEAR(volume / (h.beam_m * h.draught_m), h.block_coefficient, 2e-3);
   const double cm = 1.006 - 0.0056 * std::pow(h.block_coefficient, -3.56);
-  EXPECT_NEAR(hull_section(h, 0.0).beam_m * hull_section(h, 0.0).draught_m, cm * h.beam_m * h.draught_m, 1e-9);
+  EXPECT_NEAR(hull_section(h, 0.0).beam_m * hull_section(h, 0.0).draught_m,
+              cm * h.beam_m * h.draught_m, 1e-9);
 }
 
 // The Froude-Krylov moment on the hull's strips about G by direct quadrature of the incident
@@ -130,7 +131,8 @@ TEST(ParametricRoll, EffectiveSlopeEqualsPressureQuadrature) {
       }
       // In long waves m tends to -q V GM (V summed over the same strips).
       const double quadrature = -m / (q * v * h.gm_m);
-      EXPECT_NEAR(roll_effective_slope(h, w, deg2rad(hdeg)), quadrature, 1e-5 * std::abs(quadrature) + 1e-7)
+      EXPECT_NEAR(roll_effective_slope(h, w, deg2rad(hdeg)), quadrature,
+                  1e-5 * std::abs(quadrature) + 1e-7)
           << hdeg << " deg, " << w << " rad/s";
     }
 }
@@ -149,7 +151,8 @@ TEST(ParametricRoll, FreeDecayGivesStatedPeriodAndDamping) {
     const double damping = o.viscous_damping + roll_radiation_damping(h, wn);
     const double zeta = roll_damping_ratio_at(h, wn, u);
     // Hand value of the stated period: 2 pi sqrt(1.2 (0.38 B)^2 / (g GM)).
-    const double tn_hand = kTwoPi * std::sqrt(1.2 * std::pow(0.38 * h.beam_m, 2) / (kGravity * h.gm_m));
+    const double tn_hand =
+        kTwoPi * std::sqrt(1.2 * std::pow(0.38 * h.beam_m, 2) / (kGravity * h.gm_m));
     EXPECT_NEAR(tn, tn_hand, 1e-9 * tn_hand);
     double p = deg2rad(10.0), v = 0.0, t = 0.0;
     const double dt = tn / 2000.0;
@@ -166,7 +169,9 @@ TEST(ParametricRoll, FreeDecayGivesStatedPeriodAndDamping) {
       if (p > 0 && pn <= 0) crossings.push_back(t + dt * p / (p - pn));
       if (prev_v > 0 && vn <= 0 && pn > 0) peaks.push_back(pn);
       prev_v = vn;
-      p = pn; v = vn; t += dt;
+      p = pn;
+      v = vn;
+      t += dt;
     }
     ASSERT_GE(crossings.size(), 4u);
     const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
@@ -188,7 +193,10 @@ TEST(ParametricRoll, BeamSeaResonanceAtNaturalFrequency) {
   for (double w = 0.3; w < 1.0; w += 1e-4) {
     const double k = w * w / kGravity;
     const double a = std::abs(parametric_rao(h, w, deg2rad(90), 0.0)[kRoll]) / k;
-    if (a > best) { best = a; best_w = w; }
+    if (a > best) {
+      best = a;
+      best_w = w;
+    }
   }
   EXPECT_NEAR(best_w, wn, 0.02 * wn);
   const double zeta = roll_damping_ratio_at(h, wn, 0.0);
@@ -271,10 +279,12 @@ TEST(ParametricRoll, QuadraticDampingLinearisedSpectrally) {
   const HullParams lin = linearise_roll_damping(h, waves, 0.0);
   double var = 0;
   for (const auto& c : waves) {
-    const double a = std::abs(parametric_rao(lin, c.omega, c.heading_rad, 0.0)[kRoll]) * c.amplitude * c.omega_e;
+    const double a =
+        std::abs(parametric_rao(lin, c.omega, c.heading_rad, 0.0)[kRoll]) * c.amplitude * c.omega_e;
     var += 0.5 * a * a;
   }
-  EXPECT_NEAR(lin.roll_linearised_damping, std::sqrt(8 / kPi) * h.roll_quadratic_damping * std::sqrt(var),
+  EXPECT_NEAR(lin.roll_linearised_damping,
+              std::sqrt(8 / kPi) * h.roll_quadratic_damping * std::sqrt(var),
               1e-6 * lin.roll_linearised_damping);
   EXPECT_GT(lin.roll_linearised_damping, 0.0);
   const double w4 = kTwoPi / roll_natural_period(h);

@@ -12,9 +12,9 @@
 
 #include <cmath>
 
-#include "tests/support/reference_aircraft.hpp"
 #include "campaign/config/aircraft_config.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/reference_aircraft.hpp"
 #include "tests/support/sample_rows.hpp"
 
 using namespace dicamp::core;
@@ -30,7 +30,7 @@ SimulationOptions on_flight_deck() {
   o.ramp_s = 0;
   o.duration_s = 10;
   o.output_rate_hz = 20;
-  o.deck.z_S = -5.5;       // the frigate's flight deck, 42 m aft of the reference point: a 3 deg
+  o.deck.z_S = -5.5;        // the frigate's flight deck, 42 m aft of the reference point: a 3 deg
   o.placement.x_S = -42.0;  // trim puts it 2.2 m above its level height
   o.deck.friction = deck_friction(DeckSurface::dry);
   return o;
@@ -61,7 +61,8 @@ TEST(StaticHeel, ProbeCarriesTheDeckPlaneWeightAndTheReactionIsMinusMg) {
   dicamp::test::SampleRows rows;
   const auto s = sim.run(&rows);
   ASSERT_TRUE(s.completed()) << s.integration.reason;
-  for (const auto& e : s.events) ADD_FAILURE() << "event " << e.name << " at " << e.t << ": " << e.detail;
+  for (const auto& e : s.events)
+    ADD_FAILURE() << "event " << e.name << " at " << e.t << ": " << e.detail;
 
   const double m = model->mass_kg;
   const Vec3 weight_S = m * gravity_by_hand();
@@ -76,9 +77,11 @@ TEST(StaticHeel, ProbeCarriesTheDeckPlaneWeightAndTheReactionIsMinusMg) {
   // 1% of that load, at every output sample: the start is at rest, so nothing moves the load.
   const Vec2 expected = -weight_S.head<2>();
   for (std::size_t k = 0; k < rows.rows.size(); ++k) {
-    const Vec2 probe(rows.rows[k][static_cast<std::size_t>(fx)], rows.rows[k][static_cast<std::size_t>(fy)]);
+    const Vec2 probe(rows.rows[k][static_cast<std::size_t>(fx)],
+                     rows.rows[k][static_cast<std::size_t>(fy)]);
     ASSERT_NEAR((probe - expected).norm(), 0.0, 0.01 * expected.norm())
-        << "t = " << rows.times[k] << ": probe " << probe.transpose() << ", by hand " << expected.transpose();
+        << "t = " << rows.times[k] << ": probe " << probe.transpose() << ", by hand "
+        << expected.transpose();
   }
   // Total reaction (tires + probe, ship axes) = -m g_S at rest. Tolerance 1e-4 m g (10 N): the
   // residual acceleration of the settled state is set by the integrator tolerance (rel 1e-6 on
@@ -86,12 +89,14 @@ TEST(StaticHeel, ProbeCarriesTheDeckPlaneWeightAndTheReactionIsMinusMg) {
   // the oleo friction that holds tiny residual offsets of ~1 mm/s rate); 1e-4 m g is 100x the
   // measured residual and 100x below the 1% the probe check uses.
   const std::size_t last = rows.rows.size() - 1;
-  const Vec3 reaction(rows.rows[last][static_cast<std::size_t>(rx)], rows.rows[last][static_cast<std::size_t>(rx + 1)],
+  const Vec3 reaction(rows.rows[last][static_cast<std::size_t>(rx)],
+                      rows.rows[last][static_cast<std::size_t>(rx + 1)],
                       rows.rows[last][static_cast<std::size_t>(rx + 2)]);
   EXPECT_NEAR((reaction + weight_S).norm(), 0.0, 1e-4 * m * kGravity)
       << "reaction " << reaction.transpose() << ", -m g_S " << (-weight_S).transpose();
   // And it stays where it was put: no slide, no rocking.
-  EXPECT_LT(s.stats[static_cast<std::size_t>(sim.channels().find("aircraft.slide_distance"))].max, 1e-3);
+  EXPECT_LT(s.stats[static_cast<std::size_t>(sim.channels().find("aircraft.slide_distance"))].max,
+            1e-3);
 }
 
 TEST(StaticHeel, UnsecuredOnADryDeckStaysAtItsSettledTireLoads) {
@@ -110,11 +115,14 @@ TEST(StaticHeel, UnsecuredOnADryDeckStaysAtItsSettledTireLoads) {
     const double peak = s.stats[static_cast<std::size_t>(c)].max;
     total0 += settled;
     EXPECT_GT(settled, 1000.0) << sim.channels()[c].name;
-    EXPECT_LT(peak, 1.05 * settled) << sim.channels()[c].name << ": settled " << settled << ", peak " << peak;
+    EXPECT_LT(peak, 1.05 * settled)
+        << sim.channels()[c].name << ": settled " << settled << ", peak " << peak;
   }
   // The normal share of the weight (by hand: m g cos(roll) cos(pitch)) is on the tires (0.1%:
   // the deck-plane friction forces act at the contact points, so the normal loads sum exactly).
   EXPECT_NEAR(total0, model->mass_kg * gravity_by_hand().z(), 1e-3 * model->mass_kg * kGravity);
-  EXPECT_LT(s.stats[static_cast<std::size_t>(sim.channels().find("aircraft.slide_distance"))].max, 1e-3);
-  for (const auto& e : s.events) ADD_FAILURE() << "event " << e.name << " at " << e.t << ": " << e.detail;
+  EXPECT_LT(s.stats[static_cast<std::size_t>(sim.channels().find("aircraft.slide_distance"))].max,
+            1e-3);
+  for (const auto& e : s.events)
+    ADD_FAILURE() << "event " << e.name << " at " << e.t << ": " << e.detail;
 }

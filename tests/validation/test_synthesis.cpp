@@ -19,7 +19,8 @@ namespace {
 
 std::vector<double> wave_record(const SeawayParams& p, double duration, double dt) {
   const auto waves = discretize_seaway(p);
-  const auto h = ship_response(waves, [](double, double, double) { return Rao6{}; }, p.speed_m_s);
+  const auto h = ship_response(
+      waves, [](double, double, double) { return Rao6{}; }, p.speed_m_s);
   MotionEvaluator ev(std::make_shared<HarmonicSource>(h));
   std::vector<double> x;
   for (double t = 0; t < duration; t += dt) x.push_back(ev(t).wave);
@@ -52,7 +53,10 @@ TEST(Synthesis, TenThousandSecondRecordHasHsAndDoesNotRepeat) {
       double s = 0;
       for (std::size_t i = 0; i + lag < n; ++i) s += x[i] * x[i + lag];
       const double rho = s / (n - lag) / (sd * sd);
-      if (std::abs(rho) > worst) { worst = std::abs(rho); worst_lag = lag * dt; }
+      if (std::abs(rho) > worst) {
+        worst = std::abs(rho);
+        worst_lag = lag * dt;
+      }
     }
     EXPECT_LT(worst, 0.25) << "seed " << seed << " at lag " << worst_lag << " s";
   }
@@ -127,7 +131,8 @@ TEST(Synthesis, TableEvaluatorMatchesDirectSum) {
     p.spectrum = {SpectrumKind::bretschneider, 3.25, 9.7};
     p.heading_rad = deg2rad(hdeg);
     p.speed_m_s = knots2ms(30);
-    const auto h = ship_response(discretize_seaway(p),
+    const auto h = ship_response(
+        discretize_seaway(p),
         [&](double w, double hd, double s) { return parametric_rao(hull, w, hd, s); }, p.speed_m_s);
     auto src = std::make_shared<HarmonicSource>(h);
     MotionEvaluator ev(src);
@@ -142,7 +147,8 @@ TEST(Synthesis, TableEvaluatorMatchesDirectSum) {
         const double sd = std::sqrt(m.m0[1 + d]);
         const double sdd = std::sqrt(m.m2[1 + d]);
         if (sd < 1e-9) continue;
-        worst = std::max({worst, std::abs(a.q[d] - b.q[d]) / sd, std::abs(a.qd[d] - b.qd[d]) / sdd});
+        worst =
+            std::max({worst, std::abs(a.q[d] - b.q[d]) / sd, std::abs(a.qd[d] - b.qd[d]) / sdd});
         // Acceleration relative to the std of acceleration (~ m4): use max component scale.
         double acc_scale = 0;
         for (const auto& c : h) acc_scale += 0.5 * std::norm(c.amp[1 + d]) * std::pow(c.omega_e, 4);
@@ -163,7 +169,8 @@ TEST(Synthesis, Heading60And300AreMirrorImages) {
     p.spectrum = {SpectrumKind::bretschneider, 3.25, 9.7};
     p.heading_rad = deg2rad(hdeg);
     p.speed_m_s = knots2ms(15);
-    const auto h = ship_response(discretize_seaway(p),
+    const auto h = ship_response(
+        discretize_seaway(p),
         [&](double w, double hd, double s) { return parametric_rao(hull, w, hd, s); }, p.speed_m_s);
     return HarmonicSource(h);
   };

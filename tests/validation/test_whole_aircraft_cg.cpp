@@ -10,10 +10,10 @@
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "tests/support/reference_aircraft.hpp"
 #include "campaign/config/aircraft_config.hpp"
 #include "core/quasistatic.hpp"
 #include "core/simulation.hpp"
+#include "tests/support/reference_aircraft.hpp"
 
 using namespace dicamp::core;
 
@@ -22,7 +22,7 @@ namespace {
 std::shared_ptr<AircraftModel> reference() { return dicamp::test::reference_helicopter(); }
 
 struct StationResult {
-  std::vector<double> load;  // per station: sum of its tires' fz (N)
+  std::vector<double> load;   // per station: sum of its tires' fz (N)
   std::vector<Vec2> contact;  // per station: centroid of its contact points from the CG's foot (m)
 };
 
@@ -62,7 +62,8 @@ StationResult dynamic_loads(bool massless) {
 // whole CG's foot point (3 equations, 3 station loads).
 std::vector<double> lever_rule(double weight, const std::vector<Vec2>& r) {
   Eigen::Matrix3d A;
-  for (int i = 0; i < 3; ++i) A.col(i) << 1.0, r[static_cast<std::size_t>(i)].x(), r[static_cast<std::size_t>(i)].y();
+  for (int i = 0; i < 3; ++i)
+    A.col(i) << 1.0, r[static_cast<std::size_t>(i)].x(), r[static_cast<std::size_t>(i)].y();
   const Eigen::Vector3d N = A.fullPivLu().solve(Eigen::Vector3d(weight, 0.0, 0.0));
   return {N[0], N[1], N[2]};
 }
@@ -77,7 +78,8 @@ TEST(WholeAircraftCg, TheWeightActsAtTheAircraftOrigin) {
     ctx.massless_stations = massless;
     prepare_context(ctx);
     Vec3 moment = model->sprung_mass() * ctx.sprung_cg_A;
-    for (const auto& st : model->stations) moment += st.unsprung_mass_kg * station_geometry(st, 0.0).axle_A;
+    for (const auto& st : model->stations)
+      moment += st.unsprung_mass_kg * station_geometry(st, 0.0).axle_A;
     EXPECT_LT(moment.norm() / model->mass_kg, 1e-12) << "massless " << massless;
   }
 }
@@ -96,7 +98,8 @@ TEST(WholeAircraftCg, StaticStationLoadsAgreeBetweenModelsAndWithTheLeverRule) {
     const std::vector<double> hand = lever_rule(W, d.contact);
     double total = 0.0;
     for (std::size_t i = 0; i < 3; ++i) {
-      const std::string what = model->stations[i].name + (massless ? " (massless)" : " (unsprung_mass)");
+      const std::string what =
+          model->stations[i].name + (massless ? " (massless)" : " (unsprung_mass)");
       EXPECT_NEAR(d.load[i], hand[i], 1e-3 * hand[i]) << what << ": dynamic vs lever rule";
       EXPECT_NEAR(quasi[i], hand[i], 1e-3 * hand[i]) << what << ": quasi-static vs lever rule";
       EXPECT_NEAR(d.load[i], quasi[i], 1e-3 * quasi[i]) << what << ": dynamic vs quasi-static";
