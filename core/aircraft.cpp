@@ -6,6 +6,60 @@
 
 namespace dicamp::core {
 
+namespace {
+
+// Station i's own rules (its wheels, masses, geometry, strut and tire), or nullopt.
+std::optional<std::string> station_problem(const AircraftModel& m, std::size_t i) {
+  std::ostringstream os;
+  const StationParams& s = m.stations[i];
+  auto at = [&](const std::string& field) {
+    os << "stations[" << i << "] (" << s.name << ")." << field;
+  };
+  auto fail = [&](const std::string& field, const std::string& rest) {
+    at(field);
+    os << rest;
+    return os.str();
+  };
+  if (s.wheels < 1 || s.wheels > kMaxWheelsPerStation)
+    return fail("wheels", " = " + std::to_string(s.wheels) + ": must be 1 or 2");
+  if (s.wheels == 2 && !(s.wheel_spacing_m > 0)) {
+    at("wheel_spacing_m");
+    os << " = " << s.wheel_spacing_m << ": must be > 0 for twin wheels";
+    return os.str();
+  }
+  if (!(s.unsprung_mass_kg > 0)) {
+    at("unsprung_mass_kg");
+    os << " = " << s.unsprung_mass_kg << ": must be > 0";
+    return os.str();
+  }
+  if (s.kind == StationKind::cantilever) {
+    if (std::abs(s.axis_A.norm() - 1.0) > 1e-6) return fail("axis", ": must be a unit vector");
+    if (!(s.extended_length_m > s.oleo.stroke_max_m)) {
+      at("extended_length_m");
+      os << " = " << s.extended_length_m << ": must exceed the oleo's full stroke";
+      return os.str();
+    }
+  } else {
+    if (!(s.arm_length_m > 0)) {
+      at("arm_length_m");
+      os << " = " << s.arm_length_m << ": must be > 0";
+      return os.str();
+    }
+    if (!(s.stroke_per_rad_m > 0)) {
+      at("stroke_per_rad_m");
+      os << " = " << s.stroke_per_rad_m << ": must be > 0";
+      return os.str();
+    }
+  }
+  if (auto e = validate(s.oleo)) return fail("oleo.", *e);
+  if (auto e = validate(s.tire)) return fail("tire.", *e);
+  for (std::size_t j = 0; j < i; ++j)
+    if (m.stations[j].name == s.name) return fail("name", ": duplicate station name");
+  return std::nullopt;
+}
+
+}  // namespace
+
 std::optional<std::string> validate(const AircraftModel& m) {
   std::ostringstream os;
   if (!(m.mass_kg > 0)) {
@@ -21,28 +75,13 @@ std::optional<std::string> validate(const AircraftModel& m) {
     return os.str();
   }
   Eigen::SelfAdjointEigenSolver<Mat3> eig(m.inertia_A);
-  if (!(eig.eigenvalues().minCoeff() > 0) || !(m.inertia_A - m.inertia_A.transpose()).isZero(1e-9)) {
+  if (!(eig.eigenvalues().minCoeff() > 0) ||
+      !(m.inertia_A - m.inertia_A.transpose()).isZero(1e-9)) {
     os << "inertia: must be symmetric positive definite";
     return os.str();
   }
-  for (std::size_t i = 0; i < m.stations.size(); ++i) {
-    const StationParams& s = m.stations[i];
-    auto at = [&](const std::string& field) { os << "stations[" << i << "] (" << s.name << ")." << field; };
-    if (s.wheels < 1 || s.wheels > kMaxWheelsPerStation) { at("wheels"); os << " = " << s.wheels << ": must be 1 or 2"; return os.str(); }
-    if (s.wheels == 2 && !(s.wheel_spacing_m > 0)) { at("wheel_spacing_m"); os << " = " << s.wheel_spacing_m << ": must be > 0 for twin wheels"; return os.str(); }
-    if (!(s.unsprung_mass_kg > 0)) { at("unsprung_mass_kg"); os << " = " << s.unsprung_mass_kg << ": must be > 0"; return os.str(); }
-    if (s.kind == StationKind::cantilever) {
-      if (std::abs(s.axis_A.norm() - 1.0) > 1e-6) { at("axis"); os << ": must be a unit vector"; return os.str(); }
-      if (!(s.extended_length_m > s.oleo.stroke_max_m)) { at("extended_length_m"); os << " = " << s.extended_length_m << ": must exceed the oleo's full stroke"; return os.str(); }
-    } else {
-      if (!(s.arm_length_m > 0)) { at("arm_length_m"); os << " = " << s.arm_length_m << ": must be > 0"; return os.str(); }
-      if (!(s.stroke_per_rad_m > 0)) { at("stroke_per_rad_m"); os << " = " << s.stroke_per_rad_m << ": must be > 0"; return os.str(); }
-    }
-    if (auto e = validate(s.oleo)) { at("oleo."); os << *e; return os.str(); }
-    if (auto e = validate(s.tire)) { at("tire."); os << *e; return os.str(); }
-    for (std::size_t j = 0; j < i; ++j)
-      if (m.stations[j].name == s.name) { at("name"); os << ": duplicate station name"; return os.str(); }
-  }
+  for (std::size_t i = 0; i < m.stations.size(); ++i)
+    if (auto e = station_problem(m, i)) return e;
   return std::nullopt;
 }
 
@@ -61,7 +100,7 @@ StationGeometry station_geometry(const StationParams& s, double q) {
   const double beta = s.arm_angle_extended_rad - q;
   const double l = s.arm_length_m;
   g.axle_A = s.attach_A + l * Vec3(sigma * std::cos(beta), 0.0, std::sin(beta));
-  g.J_A = l * Vec3(sigma * std::sin(beta), 0.0, -std::cos(beta));   // d(axle)/dq = -d/dbeta
+  g.J_A = l * Vec3(sigma * std::sin(beta), 0.0, -std::cos(beta));  // d(axle)/dq = -d/dbeta
   g.dJ_A = -l * Vec3(sigma * std::cos(beta), 0.0, std::sin(beta));
   g.stroke = s.stroke_per_rad_m * q;
   g.dstroke_dq = s.stroke_per_rad_m;
