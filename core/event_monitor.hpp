@@ -47,7 +47,7 @@ class EventMonitor {
     if (stop_reason.empty() && roll > 60.0)
       stop_reason = "blow-up: relative roll " + number_text(roll) + " deg > 60 deg";
     wheel_events(t, values, summary);
-    const auto [nose_up, others_down] = nose_and_others(values);
+    const auto [nose_up, others_down] = nose_and_others();
     if (t < in_.stats_from - 1e-12) return;
     const int nc = in_.channels->size();
     for (int c = 0; c < nc; ++c)
@@ -114,7 +114,7 @@ class EventMonitor {
 
   // Pitchback = the nose gear LIFTS OFF with the others on the deck: in a landing the nose is
   // still in the air at the first main-wheel contact, which is no pitchback.
-  std::pair<bool, bool> nose_and_others(std::span<const double>) {
+  std::pair<bool, bool> nose_and_others() {
     bool nose_up = in_.nose_station >= 0, others_down = false;
     const auto& stations = in_.model->stations;
     for (std::size_t i = 0, w = 0; i < stations.size(); ++i)

@@ -19,12 +19,7 @@
 namespace dicamp::campaign {
 
 // "heading-deg" (without the dashes Program_options adds).
-inline std::string flag_name(const core::Param& p) {
-  std::string f(p.key);
-  for (char& c : f)
-    if (c == '_') c = '-';
-  return f;
-}
+inline std::string flag_name(const core::Param& p) { return option_of_key(p.key); }
 
 inline std::string flag_help(const core::Param& p, const std::string& default_text) {
   std::string h(p.doc);

@@ -200,6 +200,17 @@ bool find_aircraft_point(const AircraftModel& m, const std::string& name, Vec3& 
   return false;
 }
 
+// The `aircraft_point` key of a lashing or clearance: a [[point]] of the aircraft file, a gear
+// axle or the probe, or an error at that key.
+Vec3 required_aircraft_point(const TomlTableReader& t, const CaseSpec& c) {
+  const std::string name = t.required_string("aircraft_point");
+  Vec3 p;
+  if (!find_aircraft_point(*c.aircraft, name, p))
+    t.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file +
+                                 " (or gear:<station>, probe)");
+  return p;
+}
+
 // Configuration keys that change the aircraft for this case: weight and CG, servicing, swivel.
 void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
   if (op.has("mass_kg")) {
@@ -258,10 +269,7 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
   for (const auto& l : t.table_array("lashing")) {
     LashingParams lp;
     lp.name = l.required_name("name");
-    const std::string ap = l.required_string("aircraft_point");
-    if (!find_aircraft_point(*c.aircraft, ap, lp.aircraft_A))
-      l.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file +
-                                   " (or gear:<station>, probe)");
+    lp.aircraft_A = required_aircraft_point(l, c);
     if (l.has("deck_point")) {
       const std::string dp = l.required_string("deck_point");
       bool found = false;
@@ -318,7 +326,6 @@ void read_case_table(const TomlTableReader& root, const ResolvedFiles& resolved,
     c.ship_file = cs.existing_file("ship");
     c.ship = load_ship_config(c.ship_file);
   }
-  c.sim.integrator.max_steps = kDefaultMaxSteps;  // [solver] max_steps may change it
   TomlParams case_params(cs);
   describe_case_table(case_params, c);
   cs.finish();
@@ -396,10 +403,7 @@ void read_clearances(const TomlTableReader& root, CaseSpec& c) {
   for (const auto& cl : root.table_array("clearance")) {
     ClearancePair cp;
     cp.name = cl.required_name("name");
-    const std::string ap = cl.required_string("aircraft_point");
-    if (!find_aircraft_point(*c.aircraft, ap, cp.aircraft_A))
-      cl.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file +
-                                    " (or gear:<station>, probe)");
+    cp.aircraft_A = required_aircraft_point(cl, c);
     const std::string obj = cl.required_string("ship_object");
     bool found = false;
     for (const auto& ob : c.ship.objects)

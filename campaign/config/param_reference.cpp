@@ -145,11 +145,17 @@ std::string unit_of_key(const std::string& key) {
   return "";
 }
 
+std::string option_of_key(std::string_view key) {
+  std::string f(key);
+  for (char& c : f)
+    if (c == '_') c = '-';
+  return f;
+}
+
 std::string flag_of_key(const std::string& key) {
   std::string f;
   f.reserve(key.size() + 2);
-  f.append("--");
-  for (const char c : key) f.push_back(c == '_' ? '-' : c);
+  f.append("--").append(option_of_key(key));
   return f;
 }
 

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/param.hpp"
@@ -42,7 +43,9 @@ std::string unit_of_key(const std::string& key);
 // docs/config-reference.md, generated: one table per described file table.
 std::string config_reference_markdown();
 
-// "--heading-deg" for "heading_deg": a described parameter's CLI flag.
+// "--heading-deg" for "heading_deg": a described parameter's CLI flag; option_of_key gives it
+// without the dashes (as Boost.Program_options names options).
 std::string flag_of_key(const std::string& key);
+std::string option_of_key(std::string_view key);
 
 }  // namespace dicamp::campaign
