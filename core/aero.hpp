@@ -1,6 +1,8 @@
 // Fuselage aerodynamic drag ([DYNAFACE] "Aerodynamics").
 #pragma once
 
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::core {
@@ -11,6 +13,26 @@ struct AeroParams {
   double cd_frontal = 1.0, cd_side = 1.0, cd_plan = 1.0;
   Vec3 center_of_pressure_A = Vec3::Zero();
 };
+
+// The aircraft file's [aero] table (core/param.hpp): equivalent flat-plate areas per axis.
+template <class V>
+void describe(V& v, AeroParams& p) {
+  namespace rg = ranges;
+  v.number(
+      {"frontal_area_m2", "area seen by a wind along the aircraft's x", rg::area_m2(), kRequired},
+      p.frontal_area_m2);
+  v.number({"side_area_m2", "area seen by a wind along the aircraft's y", rg::area_m2(), kRequired},
+           p.side_area_m2);
+  v.number({"plan_area_m2", "area seen by a flow along the aircraft's z", rg::area_m2()},
+           p.plan_area_m2);
+  v.number({"cd_frontal", "drag coefficient of the frontal area", rg::drag_coefficient()},
+           p.cd_frontal);
+  v.number({"cd_side", "drag coefficient of the side area", rg::drag_coefficient()}, p.cd_side);
+  v.number({"cd_plan", "drag coefficient of the plan area", rg::drag_coefficient()}, p.cd_plan);
+  v.numbers({"center_of_pressure_m", "where the drag acts, aircraft axes from the CG",
+             rg::aircraft_coordinate_m(), kRequired},
+            coordinates(p.center_of_pressure_A));
+}
 
 // Drag force (aircraft axes) for the air velocity relative to the aircraft (aircraft axes):
 // each equivalent area sees the dynamic pressure of the velocity component normal to it,

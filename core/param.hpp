@@ -13,6 +13,12 @@
 //   v.integer(const Param&, Int&)             an integer (int, std::int64_t, std::uint64_t)
 //   v.choice(const Param&, E&, names)         one of a NameTable's spellings
 //   v.flag(const Param&, bool&)
+//   v.numbers(const Param&, std::span<double>) a fixed-size array ("[x, y, z]"), the rule and
+//                                             the unit on each element
+//   v.name(const Param&, std::string&)        a string that becomes a name (a station, a
+//                                             channel: core/name_table's characters)
+//   v.text(const Param&, std::string&)        any other string (a reference to a named thing
+//                                             of another file, a channel pattern)
 //   v.when(bool active, std::string_view condition, F describe_more)
 //                                             fields that apply only under `condition`
 //                                             ("spring = \"gas\""): readers enter when active,
@@ -25,6 +31,7 @@
 
 #include <cmath>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -83,12 +90,18 @@ inline double from_si(KeyUnit u, double v) {
 
 inline constexpr bool kRequired = true;
 
+// A point's three coordinates as the span v.numbers() takes.
+inline std::span<double> coordinates(Vec3& v) { return {v.data(), 3}; }
+
 struct Param {
   std::string_view key;   // as written, unit suffix included
   std::string_view doc;   // one line: what it is and why it matters
   Rule rule{};            // on the value as written
   bool required = false;  // else the struct's initialiser is the default
   KeyUnit unit = KeyUnit::si;
+  // A default that depends on other inputs ("the aircraft file's mass_kg"): the reader sets
+  // the field to it before reading, the reference prints this text instead of the initialiser.
+  std::string_view default_doc{};
 };
 
 // A rule that involves several fields, named at the one field the user must change (so a
@@ -117,6 +130,11 @@ class RuleCheck {
     check(p, static_cast<double>(x));
   }
   void flag(const Param&, const bool&) {}
+  void numbers(const Param& p, std::span<double> x) {
+    for (const double v : x) check(p, from_si(p.unit, v));
+  }
+  void name(const Param&, const std::string&) {}
+  void text(const Param&, const std::string&) {}
   template <class E, class Names>
   void choice(const Param&, const E&, const Names&) {}
   template <class F>

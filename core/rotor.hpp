@@ -1,6 +1,8 @@
 // Rotor force at minimum collective ([DYNAFACE] "Aerodynamics").
 #pragma once
 
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::core {
@@ -8,10 +10,28 @@ namespace dicamp::core {
 struct RotorParams {
   bool fitted = false;
   Vec3 hub_A = Vec3::Zero();
-  double max_force_fraction = 0.3;         // of weight, at minimum collective (Dynaface: ~30%)
-  double reference_wind_speed_m_s = 18.0;  // apparent wind at which the full fraction develops
-  double aoa_saturation_rad = 0.17;        // disc angle of attack giving the full fraction
+  double max_force_fraction = 0.3;  // of weight, at minimum collective (Dynaface: ~30%)
+  double reference_wind_speed_m_s = knots2ms(35.0);  // apparent wind giving the full fraction
+  double aoa_saturation_rad = deg2rad(10.0);         // disc angle of attack giving it
 };
+
+// The aircraft file's [rotor] table (core/param.hpp); the table's presence fits the rotor.
+template <class V>
+void describe(V& v, RotorParams& p) {
+  namespace rg = ranges;
+  v.numbers(
+      {"hub_m", "rotor hub, aircraft axes from the CG", rg::aircraft_coordinate_m(), kRequired},
+      coordinates(p.hub_A));
+  v.number({"max_force_fraction", "largest rotor force / weight at minimum collective",
+            Rule::range(0.0, 1.0)},
+           p.max_force_fraction);
+  v.number({"reference_wind_speed_kn", "apparent wind at which the full force fraction develops",
+            rg::wind_speed_kn(), false, KeyUnit::kn},
+           p.reference_wind_speed_m_s);
+  v.number({"aoa_saturation_deg", "disc angle of attack at which the full fraction develops",
+            Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}, false, KeyUnit::deg},
+           p.aoa_saturation_rad);
+}
 
 enum class RotorMode { stopped, descent, turning };
 

@@ -5,8 +5,11 @@
 // exit 2: "--heading-deg 400: must be in [-360, 360]".
 #pragma once
 
+#include <algorithm>
 #include <boost/program_options.hpp>
 #include <cstdint>
+#include <cstdlib>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -43,6 +46,18 @@ class FlagOptions {
   }
   void flag(const core::Param& p, bool& x) {
     add(p, boost::program_options::value<bool>(), x ? "true" : "false");
+  }
+  void numbers(const core::Param& p, std::span<double> x) {
+    std::string d;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      d += (i ? "," : "") + core::number_text(core::from_si(p.unit, x[i]));
+    add(p, boost::program_options::value<std::string>(), d);
+  }
+  void name(const core::Param& p, std::string& x) {
+    add(p, boost::program_options::value<std::string>(), x);
+  }
+  void text(const core::Param& p, std::string& x) {
+    add(p, boost::program_options::value<std::string>(), x);
   }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) {
@@ -85,6 +100,33 @@ class FlagValues {
   void flag(const core::Param& p, bool& x) const {
     const std::string f = flag_name(p);
     if (vm_.count(f)) x = vm_[f].as<bool>();
+  }
+  // "--tip-m 1.2,0,0.5": comma-separated, as many as the parameter has.
+  void numbers(const core::Param& p, std::span<double> x) const {
+    const std::string f = flag_name(p);
+    if (!vm_.count(f)) return;
+    const std::string v = vm_[f].as<std::string>();
+    std::size_t at = 0, i = 0;
+    for (; i < x.size() && at <= v.size(); ++i) {
+      const std::size_t end = std::min(v.find(',', at), v.size());
+      const std::string item = v.substr(at, end - at);
+      char* stop = nullptr;
+      const double d = std::strtod(item.c_str(), &stop);
+      if (item.empty() || *stop != '\0')
+        throw InputError("--" + f + " " + v + ": expected " + std::to_string(x.size()) +
+                         " comma-separated numbers");
+      check(p, f, d);
+      x[i] = core::to_si(p.unit, d);
+      at = end + 1;
+    }
+    if (i != x.size() || at <= v.size())
+      throw InputError("--" + f + " " + v + ": expected " + std::to_string(x.size()) +
+                       " comma-separated numbers");
+  }
+  void name(const core::Param& p, std::string& x) const { text(p, x); }
+  void text(const core::Param& p, std::string& x) const {
+    const std::string f = flag_name(p);
+    if (vm_.count(f)) x = vm_[f].as<std::string>();
   }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) const {

@@ -16,14 +16,6 @@ namespace dicamp::campaign {
 namespace {
 
 using core::Vec3;
-namespace rg = ranges;
-
-// A point in aircraft axes from the CG (metres), within the aircraft's size.
-Vec3 vec3(const TomlTableReader& t, std::string_view key,
-          const Rule& rule = rg::aircraft_coordinate_m()) {
-  const auto v = t.double_array(key, 3, rule);
-  return Vec3(v[0], v[1], v[2]);
-}
 
 core::OleoDampingCurve read_damping(const TomlTableReader& t, std::string_view key) {
   core::OleoDampingCurve c;
@@ -160,18 +152,11 @@ namespace {
 // [aircraft] and its [aircraft.inertia].
 void read_aircraft_table(const TomlTableReader& root, core::AircraftModel& m) {
   const TomlTableReader a = root.required_table("aircraft");
-  m.name = a.required_name("name");
-  m.mass_kg = a.required_double("mass_kg", rg::mass_kg());
+  read_described(a, m);
   const TomlTableReader in = a.required_table("inertia");
-  const double ixx = in.required_double("ixx_kg_m2", rg::inertia_kg_m2());
-  const double iyy = in.required_double("iyy_kg_m2", rg::inertia_kg_m2());
-  const double izz = in.required_double("izz_kg_m2", rg::inertia_kg_m2());
-  // Products of inertia as integrals (ixz = int x z dm); the tensor holds their negatives.
-  const Rule product = rg::product_of_inertia_kg_m2();
-  const double ixy = in.optional_double("ixy_kg_m2", 0.0, product),
-               ixz = in.optional_double("ixz_kg_m2", 0.0, product),
-               iyz = in.optional_double("iyz_kg_m2", 0.0, product);
-  m.inertia_A << ixx, -ixy, -ixz, -ixy, iyy, -iyz, -ixz, -iyz, izz;
+  core::InertiaParams inertia;
+  read_described(in, inertia);
+  m.inertia_A = core::inertia_tensor(inertia);
   in.finish();
   a.finish();
 }
@@ -180,30 +165,13 @@ void read_aircraft_table(const TomlTableReader& root, core::AircraftModel& m) {
 core::StationParams read_station(const TomlTableReader& s,
                                  const std::vector<core::StationParams>& before) {
   core::StationParams st;
-  st.name = s.required_name("name");
-  st.kind = s.optional_enum("kind", core::StationKind::cantilever, core::kStationKindNames);
-  st.attach_A = vec3(s, "attach_m");
-  st.unsprung_mass_kg = s.required_double("unsprung_mass_kg", rg::unsprung_mass_kg());
+  read_described(s, st);
   if (st.kind == core::StationKind::cantilever) {
-    const Vec3 axis = s.has("axis") ? vec3(s, "axis", rg::direction_component()) : Vec3::UnitZ();
-    if (!(axis.norm() > 0)) s.fail("axis", "must not be zero");
-    st.axis_A = axis.normalized();
-    st.extended_length_m = s.required_double("extended_length_m", rg::gear_length_m());
-  } else {
-    st.arm_length_m = s.required_double("arm_length_m", rg::gear_length_m());
-    st.arm_angle_extended_rad =
-        core::deg2rad(s.required_double("arm_angle_extended_deg", Rule::range(-80, 80)));
-    st.arm_leading = s.optional_bool("arm_leading", false);
-    st.stroke_per_rad_m = s.required_double("stroke_per_rad_m", rg::stroke_per_rad_m());
+    if (!(st.axis_A.norm() > 0)) s.fail("axis", "must not be zero");
+    st.axis_A.normalize();
   }
-  st.wheels = static_cast<int>(s.optional_int64("wheels", 1, Rule::range(1, 2)));
-  st.wheel_spacing_m = s.optional_double("wheel_spacing_m", 0.0, rg::gear_length_or_zero_m());
   if (st.wheels == 2 && !(st.wheel_spacing_m > 0))
     s.fail("wheel_spacing_m", "must be > 0 for twin wheels");
-  st.brakes = s.optional_bool("brakes", false);
-  st.swivel = s.optional_enum("swivel", core::Swivel::fixed, core::kSwivelNames);
-  st.swivel_angle_rad =
-      core::deg2rad(s.optional_double("swivel_angle_deg", 0.0, Rule::range(-180, 180)));
   st.oleo = read_oleo(s.required_table("oleo"));
   st.tire = read_tire(s.required_table("tire"));
   for (const auto& prev : before)
@@ -214,56 +182,21 @@ core::StationParams read_station(const TomlTableReader& s,
   return st;
 }
 
-void read_probe(const TomlTableReader& pr, core::ProbeParams& p) {
-  p.fitted = true;
-  p.tip_A = vec3(pr, "tip_m");
-  p.vertical_stiffness_n_m = pr.required_double("vertical_stiffness_n_m", rg::stiffness_n_m());
-  p.radial_stiffness_n_m = pr.required_double("radial_stiffness_n_m", rg::stiffness_n_m());
-  p.vertical_damping_n_s_m = pr.optional_double("vertical_damping_n_s_m", 0.0, rg::damping_n_s_m());
-  p.radial_damping_n_s_m = pr.optional_double("radial_damping_n_s_m", 0.0, rg::damping_n_s_m());
-  pr.finish();
-}
-
-void read_aero(const TomlTableReader& ae, core::AeroParams& aero) {
-  aero.frontal_area_m2 = ae.required_double("frontal_area_m2", rg::area_m2());
-  aero.side_area_m2 = ae.required_double("side_area_m2", rg::area_m2());
-  aero.plan_area_m2 = ae.optional_double("plan_area_m2", 0.0, rg::area_m2());
-  aero.cd_frontal = ae.optional_double("cd_frontal", 1.0, rg::drag_coefficient());
-  aero.cd_side = ae.optional_double("cd_side", 1.0, rg::drag_coefficient());
-  aero.cd_plan = ae.optional_double("cd_plan", 1.0, rg::drag_coefficient());
-  aero.center_of_pressure_A = vec3(ae, "center_of_pressure_m");
-  ae.finish();
-}
-
-void read_rotor(const TomlTableReader& ro, core::RotorParams& r) {
-  r.fitted = true;
-  r.hub_A = vec3(ro, "hub_m");
-  r.max_force_fraction = ro.optional_double("max_force_fraction", 0.3, Rule::range(0.0, 1.0));
-  r.reference_wind_speed_m_s =
-      core::knots2ms(ro.optional_double("reference_wind_speed_kn", 35.0, rg::wind_speed_kn()));
-  r.aoa_saturation_rad = core::deg2rad(ro.optional_double(
-      "aoa_saturation_deg", 10.0, Rule{.min = 0.0, .max = 45.0, .min_exclusive = true}));
-  ro.finish();
-}
-
-void read_limits(const TomlTableReader& li, core::AircraftLimits& l) {
-  l.roll_rel_deg = li.optional_double("roll_rel_deg", 0.0, rg::attitude_limit_deg());
-  l.pitch_rel_deg = li.optional_double("pitch_rel_deg", 0.0, rg::attitude_limit_deg());
-  l.oleo_force_n = li.optional_double("oleo_force_n", 0.0, rg::force_or_zero_n());
-  l.tire_fz_n = li.optional_double("tire_fz_n", 0.0, rg::force_or_zero_n());
-  l.tire_lateral_deflection_m =
-      li.optional_double("tire_lateral_deflection_m", 0.0, rg::gear_length_or_zero_m());
-  l.probe_radial_n = li.optional_double("probe_radial_n", 0.0, rg::force_or_zero_n());
-  l.probe_vertical_n = li.optional_double("probe_vertical_n", 0.0, rg::force_or_zero_n());
-  l.lashing_n = li.optional_double("lashing_n", 0.0, rg::force_or_zero_n());
-  l.turnover_roll_deg =
-      li.optional_double("turnover_roll_deg", 10.0, Rule::range_above(0.0, 180.0));
-  li.finish();
+// [probe], [aero], [rotor], [limits]: one described table each; a present [probe] or [rotor]
+// fits it.
+template <class P>
+void read_optional(const TomlTableReader& root, std::string_view key, P& p) {
+  if (const auto t = root.optional_table(key)) {
+    read_described(*t, p);
+    if constexpr (requires { p.fitted; }) p.fitted = true;
+    t->finish();
+  }
 }
 
 void read_points(const TomlTableReader& root, core::AircraftModel& m) {
   for (const auto& pt : root.table_array("point")) {
-    core::NamedPoint np{pt.required_name("name"), vec3(pt, "position_m")};
+    core::NamedPoint np;
+    read_described(pt, np);
     for (const auto& prev : m.points)
       if (prev.name == np.name) pt.fail("name", "\"" + np.name + "\": duplicate point name");
     pt.finish();
@@ -282,10 +215,10 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
     root.fail("station", "at most 3 suspension stations");
   for (const auto& s : stations) m.stations.push_back(read_station(s, m.stations));
   if (auto p = footprint_problem(m)) stations[p->station].fail("attach_m", p->message);
-  if (const auto pr = root.optional_table("probe")) read_probe(*pr, m.probe);
-  if (const auto ae = root.optional_table("aero")) read_aero(*ae, m.aero);
-  if (const auto ro = root.optional_table("rotor")) read_rotor(*ro, m.rotor);
-  if (const auto li = root.optional_table("limits")) read_limits(*li, m.limits);
+  read_optional(root, "probe", m.probe);
+  read_optional(root, "aero", m.aero);
+  read_optional(root, "rotor", m.rotor);
+  read_optional(root, "limits", m.limits);
   read_points(root, m);
   if (auto e = core::validate(m)) root.fail("aircraft", *e);
   return m;

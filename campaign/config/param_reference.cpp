@@ -1,10 +1,14 @@
 #include "campaign/config/param_reference.hpp"
 
 #include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <span>
 #include <string_view>
 #include <utility>
 
 #include "campaign/config/case_config.hpp"
+#include "core/aircraft.hpp"
 #include "core/name_table.hpp"
 #include "core/oleo.hpp"
 #include "core/rao.hpp"
@@ -25,8 +29,16 @@ class RowCollector {
       : rows_(rows), table_(std::move(table)) {}
 
   void number(const core::Param& p, double& x) {
-    add(p, ParamKind::number, core::number_text(core::from_si(p.unit, x)), "");
+    add(p, ParamKind::number, default_number(p.unit, x), "");
   }
+  void numbers(const core::Param& p, std::span<double> x) {
+    std::string d = "[";
+    for (std::size_t i = 0; i < x.size(); ++i) d += (i ? ", " : "") + default_number(p.unit, x[i]);
+    add(p, ParamKind::numbers, d + "]", "");
+    rows_.back().count = static_cast<int>(x.size());
+  }
+  void name(const core::Param& p, std::string& x) { add(p, ParamKind::name, quoted(x), ""); }
+  void text(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
   template <class Int>
   void integer(const core::Param& p, Int& x) {
     add(p, ParamKind::integer, std::to_string(x), "");
@@ -34,9 +46,7 @@ class RowCollector {
   void flag(const core::Param& p, bool& x) { add(p, ParamKind::flag, x ? "true" : "false", ""); }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) {
-    std::string quoted(1, '"');  // (built stepwise: GCC 12 warns falsely on "\"" + s + "\"")
-    quoted.append(core::name_of(names, x)).push_back('"');
-    add(p, ParamKind::choice, std::move(quoted), core::joined_names(names));
+    add(p, ParamKind::choice, quoted(core::name_of(names, x)), core::joined_names(names));
   }
   template <class F>
   void when(bool, std::string_view condition, F&& more) {
@@ -47,13 +57,30 @@ class RowCollector {
   }
 
  private:
+  static std::string quoted(std::string_view s) {
+    std::string q(1, '"');  // (built stepwise: GCC 12 warns falsely on "\"" + s + "\"")
+    q.append(s).push_back('"');
+    return q;
+  }
+  // A default as written: a value converted from SI back to degrees or knots is printed to 12
+  // digits, so that 10 deg reads "10" and not the 10.000000000000002 of the round trip.
+  static std::string default_number(core::KeyUnit unit, double si) {
+    const double v = core::from_si(unit, si);
+    if (unit == core::KeyUnit::si) return core::number_text(v);
+    char b[32];
+    std::snprintf(b, sizeof b, "%.12g", v);
+    return core::number_text(std::strtod(b, nullptr));
+  }
   void add(const core::Param& p, ParamKind kind, std::string default_text, std::string choices) {
     ParamRow r = table_;
     r.key = std::string(p.key);
     r.kind = kind;
     r.unit = unit_of_key(r.key);
     r.required = p.required;
-    r.default_text = p.required ? "" : std::move(default_text);
+    r.default_from_context = !p.required && !p.default_doc.empty();
+    r.default_text = p.required               ? ""
+                     : r.default_from_context ? std::string(p.default_doc)
+                                              : std::move(default_text);
     r.rule = p.rule;
     r.choices = std::move(choices);
     r.condition = condition_;
@@ -91,6 +118,12 @@ std::vector<ParamRow> described_parameters() {
   std::vector<ParamRow> rows;
   const auto any = [](auto& v, auto& s) { describe(v, s); };
   // The aircraft file: every [[station]]'s strut and tire (station[0] in the generated tests).
+  collect<core::AircraftModel>(rows, table("aircraft", "[aircraft]", "", "aircraft_file.aircraft."),
+                               any);
+  collect<core::InertiaParams>(
+      rows, table("aircraft", "[aircraft.inertia]", "", "aircraft_file.aircraft.inertia."), any);
+  collect<core::StationParams>(
+      rows, table("aircraft", "[[station]]", "1 to 3", "aircraft_file.station[0]."), any);
   collect<core::OleoParams>(
       rows, table("aircraft", "[station.oleo]", "", "aircraft_file.station[0].oleo."), any);
   collect<core::OleoStiffnessStage>(rows,
@@ -114,6 +147,17 @@ std::vector<ParamRow> described_parameters() {
       table("aircraft", "[[station.tire.stiffness_stage]]", "1 to 4, the first at 0",
             "aircraft_file.station[0].tire.stiffness_stage[0]."),
       any);
+  collect<core::ProbeParams>(
+      rows, table("aircraft", "[probe]", "optional: fits a probe", "aircraft_file.probe."), any);
+  collect<core::AeroParams>(
+      rows, table("aircraft", "[aero]", "optional: no wind load without", "aircraft_file.aero."),
+      any);
+  collect<core::RotorParams>(
+      rows, table("aircraft", "[rotor]", "optional: fits a rotor", "aircraft_file.rotor."), any);
+  collect<core::AircraftLimits>(
+      rows, table("aircraft", "[limits]", "optional", "aircraft_file.limits."), any);
+  collect<core::NamedPoint>(
+      rows, table("aircraft", "[[point]]", "any number", "aircraft_file.point[0]."), any);
   // The ship file.
   collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
   // The case file (and a campaign's [template.*] tables).
@@ -178,6 +222,10 @@ std::string config_reference_markdown() {
             "\n\n| key | unit | default | rule | description |\n| --- | --- | --- | --- | --- |\n";
     }
     std::string rule = r.kind == ParamKind::choice ? "one of " + r.choices : r.rule.describe();
+    if (r.kind == ParamKind::numbers)
+      rule = std::to_string(r.count) + " numbers" +
+             (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
+    if (r.kind == ParamKind::name) rule = "a name";
     std::string doc;
     for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
     if (!r.condition.empty()) doc += " (when " + r.condition + ")";

@@ -13,7 +13,7 @@
 
 namespace dicamp::campaign {
 
-enum class ParamKind { number, integer, choice, flag };
+enum class ParamKind { number, integer, choice, flag, numbers, name, text };
 
 struct ParamRow {
   std::string file;   // "aircraft", "case", "ship"
@@ -23,10 +23,12 @@ struct ParamRow {
   ParamKind kind = ParamKind::number;
   std::string unit;  // of the key as written: "m", "N/m", "deg", "" when dimensionless
   bool required = false;
-  std::string default_text;  // "" when required
-  core::Rule rule;           // on the value as written
-  std::string choices;       // "gas, linear" for a choice
-  std::string condition;     // "" or the key's own condition ("spring = \"gas\"")
+  std::string default_text;           // "" when required
+  bool default_from_context = false;  // default_text says where it comes from (Param::default_doc)
+  int count = 1;                      // numbers: how many ("[x, y, z]": 3)
+  core::Rule rule;                    // on the value as written
+  std::string choices;                // "gas, linear" for a choice
+  std::string condition;              // "" or the key's own condition ("spring = \"gas\"")
   std::string doc;
   // Where a generated test puts a value: the dotted key of a campaign override
   // ("aircraft_file.station[0].oleo.stroke_max_m", "motion.heading_deg"), and the

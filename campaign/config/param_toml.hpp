@@ -9,6 +9,8 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
+#include <string>
 #include <string_view>
 #include <type_traits>
 
@@ -32,6 +34,17 @@ class TomlParams {
   }
   void flag(const core::Param& p, bool& x) const {
     if (p.required || t_.has(p.key)) x = t_.required_bool(p.key);
+  }
+  void numbers(const core::Param& p, std::span<double> x) const {
+    if (!p.required && !t_.has(p.key)) return;
+    const auto v = t_.double_array(p.key, x.size(), p.rule);
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = core::to_si(p.unit, v[i]);
+  }
+  void name(const core::Param& p, std::string& x) const {
+    if (p.required || t_.has(p.key)) x = t_.required_name(p.key);
+  }
+  void text(const core::Param& p, std::string& x) const {
+    if (p.required || t_.has(p.key)) x = t_.required_string(p.key);
   }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) const {

@@ -1,5 +1,6 @@
 // Checking a covering set of planned cases through the case reader, with its messages mapped
 // back to the campaign file's line and key (a level, a phase or the template).
+#include <algorithm>
 #include <cctype>
 
 #include "campaign/config/case_config.hpp"
@@ -52,8 +53,20 @@ std::string Planner::map_error(const std::string& msg, const std::string& vpath,
   const std::size_t colon = msg.find(": ", pos);
   if (end == std::string::npos || (colon != std::string::npos && colon < end)) end = colon;
   if (end == std::string::npos) end = msg.size();
-  const std::string key = msg.substr(pos, end - pos);
-  const std::string rest = msg.substr(end);
+  std::string key = msg.substr(pos, end - pos);
+  std::string rest = msg.substr(end);
+  // One element of an array the override set ("attach_m[0] = 150"): the override's line, with
+  // the element named after the level ("axis[0].values[0][0] = 150").
+  if (!origins.count(prefix + key) && key.ends_with(']')) {
+    const std::size_t open = key.rfind('[');
+    const bool index = open != std::string::npos && open + 2 < key.size() &&
+                       std::all_of(key.begin() + static_cast<long>(open) + 1, key.end() - 1,
+                                   [](unsigned char ch) { return std::isdigit(ch); });
+    if (index && origins.count(prefix + key.substr(0, open))) {
+      rest = key.substr(open) + rest;
+      key.resize(open);
+    }
+  }
   Origin o;
   if (auto it = origins.find(prefix + key); it != origins.end())
     o = it->second;

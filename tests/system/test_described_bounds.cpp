@@ -45,18 +45,30 @@ std::string joined(const std::vector<std::string>& lines) {
 
 bool is_header(const std::string& l) { return !l.empty() && l[0] == '['; }
 
-// A value as a TOML literal: integers for integer keys, shortest round-trip otherwise.
-std::string literal(const ParamRow& r, double v) {
-  if (r.kind == ParamKind::integer) return std::to_string(static_cast<std::int64_t>(v));
-  return core::number_text(v);
-}
-
 // A value the rule allows (for the required siblings of a table the test has to create).
 double inside_value(const core::Rule& rule) {
   if (rule.min && rule.max) return 0.5 * (*rule.min + *rule.max);
   if (rule.min) return *rule.min + 1.0;
   if (rule.max) return *rule.max - 1.0;
   return 1.0;
+}
+
+// A value as a TOML literal: integers for integer keys, shortest round-trip otherwise; an
+// array's first element carries v, the others a value its rule allows; a name is "x".
+std::string literal(const ParamRow& r, double v) {
+  if (r.kind == ParamKind::integer) return std::to_string(static_cast<std::int64_t>(v));
+  if (r.kind == ParamKind::name || r.kind == ParamKind::text) return "\"x\"";
+  if (r.kind == ParamKind::numbers) {
+    std::string a = "[" + core::number_text(v);
+    for (int i = 1; i < r.count; ++i) a += ", " + core::number_text(inside_value(r.rule));
+    return a + "]";
+  }
+  return core::number_text(v);
+}
+
+// The key as an error names the bad value: an array's first element ("tip_m[0]").
+std::string bad_key(const ParamRow& r) {
+  return r.kind == ParamKind::numbers ? r.key + "[0]" : r.key;
 }
 
 struct Placed {
@@ -123,9 +135,12 @@ std::string parent_of(const ParamRow& r) {
 std::vector<ParamRow> bounded_rows() {
   std::vector<ParamRow> out;
   for (const ParamRow& r : campaign::described_parameters()) {
-    if (r.kind != ParamKind::number && r.kind != ParamKind::integer) continue;
+    if (r.kind != ParamKind::number && r.kind != ParamKind::integer && r.kind != ParamKind::numbers)
+      continue;
     if (!r.rule.outside_value()) continue;
     if (r.condition == "spring = \"linear\"") continue;
+    // The reference aircraft's stations are cantilevers (no arm keys to break in its file).
+    if (r.condition.rfind("kind = \"trailing_arm\"", 0) == 0) continue;
     out.push_back(r);
   }
   return out;
@@ -167,7 +182,7 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
     EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
         << where << " (line " << p.line << ")\n"
         << res.err;
-    EXPECT_NE(res.err.find(r.key + " = "), std::string::npos) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(bad_key(r) + " = "), std::string::npos) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(expected_rule(r)), std::string::npos) << where << "\n" << res.err;
     ++checked;
   }
@@ -206,7 +221,10 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
     const auto res = run_dicamp("plan '" + d + "/c.toml'");
     const std::string where = r.override_key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
-    EXPECT_NE(res.err.find(d + "/c.toml:" + std::to_string(values_line) + ": axis[0].values[0] = "),
+    // An array's bad element is named after the level: axis[0].values[0][0] = ...
+    const std::string element = r.kind == ParamKind::numbers ? "[0]" : "";
+    EXPECT_NE(res.err.find(d + "/c.toml:" + std::to_string(values_line) + ": axis[0].values[0]" +
+                           element + " = "),
               std::string::npos)
         << where << "\n"
         << res.err;

@@ -22,10 +22,23 @@ namespace {
 
 // Numeric keys that are dimensionless by name (a ratio, an exponent, a count, a seed, a shape
 // factor); every other number must carry its unit as suffix (choices and flags have none).
-const std::set<std::string> kDimensionless{
-    "exponent",       "rolling_resistance", "gamma",   "sigma_a",   "sigma_b",
-    "spreading_s",    "components",         "rel_tol", "max_steps", "seed",
-    "thrust_fraction"};
+const std::set<std::string> kDimensionless{"exponent",
+                                           "rolling_resistance",
+                                           "gamma",
+                                           "sigma_a",
+                                           "sigma_b",
+                                           "spreading_s",
+                                           "components",
+                                           "rel_tol",
+                                           "max_steps",
+                                           "seed",
+                                           "thrust_fraction",
+                                           "axis",  // a direction, normalised
+                                           "max_force_fraction",
+                                           "cd_frontal",
+                                           "cd_side",
+                                           "cd_plan",
+                                           "wheels"};
 // A ratio, a coefficient or an exponent is dimensionless by its name's last word.
 bool dimensionless_by_name(const std::string& key) {
   for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
@@ -47,14 +60,16 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_FALSE(r.key.empty()) << where;
     EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
     const bool unit_named = !unit_of_key(r.key).empty();
-    const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag;
+    const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag ||
+                               r.kind == ParamKind::name || r.kind == ParamKind::text;
     EXPECT_TRUE(unit_named || unitless_kind || dimensionless_by_name(r.key) ||
                 kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
         << where << ": no unit suffix and not dimensionless by name";
     EXPECT_FALSE(unit_named && kDimensionless.count(r.key)) << where << ": listed dimensionless";
     EXPECT_TRUE(r.required || !r.default_text.empty())
         << where << ": neither required nor a default";
-    if (r.kind == ParamKind::number || r.kind == ParamKind::integer) {
+    if (r.kind == ParamKind::number || r.kind == ParamKind::integer ||
+        r.kind == ParamKind::numbers) {
       EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
     }
     if (r.kind == ParamKind::choice) {
@@ -69,7 +84,9 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
 // A default must satisfy its own rule (a default outside it could never be written in a file).
 TEST(ParamDescriptions, EveryDefaultSatisfiesItsRule) {
   for (const ParamRow& r : described_parameters()) {
-    if (r.required || (r.kind != ParamKind::number && r.kind != ParamKind::integer)) continue;
+    if (r.required || r.default_from_context ||
+        (r.kind != ParamKind::number && r.kind != ParamKind::integer))
+      continue;
     const double v = std::stod(r.default_text);
     EXPECT_TRUE(r.rule.allows(v)) << r.table << " " << r.key << " = " << r.default_text << ": "
                                   << r.rule.describe();
@@ -114,6 +131,9 @@ struct Setter {
   template <class Int>
   void integer(const core::Param&, Int&) const {}
   void flag(const core::Param&, bool&) const {}
+  void numbers(const core::Param&, std::span<double>) const {}
+  void name(const core::Param&, std::string&) const {}
+  void text(const core::Param&, std::string&) const {}
   template <class E, class N>
   void choice(const core::Param&, E&, const N&) const {}
   template <class F>

@@ -73,6 +73,7 @@ TEST(Aero, FlatPlateDrag) {
 TEST(Rotor, MinimumCollectiveForceSaturatesAtTheConfiguredFraction) {
   RotorParams r;
   r.fitted = true;
+  r.reference_wind_speed_m_s = 18.0;  // a round speed (the default is the files' 35 kn)
   RotorSetup s;
   s.mode = RotorMode::turning;
   const double w = 1e5;
