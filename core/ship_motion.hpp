@@ -63,6 +63,14 @@ class HarmonicSource final : public MotionSource {
   std::array<std::vector<double>, kMotionChannels> re_, im_;
 };
 
+// A measured 6-DOF record as read from its file (campaign/io/motion_io.hpp): times strictly
+// increasing, at least two of them, the channels sampled at those times.
+struct MeasuredMotion {
+  std::vector<double> t;
+  std::array<std::vector<double>, 6> dofs;  // SI: m, rad
+  std::vector<double> wave;                 // empty when absent
+};
+
 // A measured 6-DOF record (times strictly increasing): natural cubic spline per channel (C2),
 // tabulated at the record's median sample interval. Queries outside the record hold its ends.
 class SampledSource final : public MotionSource {

@@ -239,7 +239,7 @@ MotionSeries sample_motion(const po::variables_map& vm, const CaseSpec& spec, do
   MotionSeries m{std::vector<double>(n), std::vector<core::MotionSample>(n, spec.fixed_pose)};
   for (std::size_t i = 0; i < n; ++i) m.t[i] = static_cast<double>(i) / rate;
   if (!spec.fixed_ship) {
-    const BuiltMotion built = build_motion(spec.motion, spec.ship);
+    const core::BuiltMotion built = build_motion(spec.motion, spec.ship);
     core::MotionEvaluator eval(built.source);
     for (std::size_t i = 0; i < n; ++i) m.motion[i] = eval(m.t[i]);
   }

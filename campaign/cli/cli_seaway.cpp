@@ -156,8 +156,8 @@ void check_output_flags(const po::variables_map& vm) {
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
 }
 
-ShipConfig ship_from_flags(const po::variables_map& vm) {
-  ShipConfig ship =
+ShipModel ship_from_flags(const po::variables_map& vm) {
+  ShipModel ship =
       load_ship_config(vm.count("ship") ? vm["ship"].as<std::string>() : default_ship_file());
   if (vm.count("rao")) {
     ship.rao_file = vm["rao"].as<std::string>();
@@ -267,7 +267,7 @@ SampleGrid sample_grid(const po::variables_map& vm, const MotionSpec& spec,
 }
 
 // The record's attributes and (empty) columns: time, wave, the six DOFs, then the deck point's.
-Record record_layout(const MotionSpec& spec, const ShipConfig& ship, bool with_point) {
+Record record_layout(const MotionSpec& spec, const ShipModel& ship, bool with_point) {
   const SeawayParams& sw = spec.seaway;
   Record rec;
   rec.attributes = {{"dicamp_version", DICAMP_VERSION},
@@ -378,7 +378,7 @@ int cmd_seaway(const std::vector<std::string>& args) {
   }
   reject_empty_values(opts, vm);
   check_output_flags(vm);
-  const ShipConfig ship = ship_from_flags(vm);
+  const ShipModel ship = ship_from_flags(vm);
   const MotionSpec spec = motion_from_flags(vm);
   const EnergyIndexParams lpd = lpd_from_flags(vm);
   const std::optional<Vec3> point = point_from_flags(vm);

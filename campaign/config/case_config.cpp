@@ -4,8 +4,10 @@
 #include <cstdio>
 
 #include "campaign/config/aircraft_config.hpp"
+#include "campaign/config/motion_setup.hpp"
 #include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
 #include "core/validation.hpp"
@@ -33,7 +35,7 @@ constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindName
 // The smallest node interval a case may set (0 = automatic), for the same reason.
 constexpr double kMinNodeInterval = 1e-5;
 
-void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipConfig&) {
+void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
   const auto table = builtin_sea_states();
   const bool named = m.has("sea_state");
   if (named) {  // the table's Hs and Tp, which hs_m / tp_s below may still override

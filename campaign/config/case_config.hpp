@@ -12,10 +12,9 @@
 #include <memory>
 #include <string>
 
-#include "campaign/config/motion_setup.hpp"
-#include "campaign/config/ship_config.hpp"
 #include "core/aircraft.hpp"
 #include "core/physical_ranges.hpp"
+#include "core/ship_model.hpp"
 #include "core/simulation.hpp"
 
 namespace dicamp::campaign {
@@ -27,8 +26,8 @@ struct CaseSpec {
   std::string name;
   std::string aircraft_file, ship_file;
   std::shared_ptr<const core::AircraftModel> aircraft;
-  ShipConfig ship;
-  MotionSpec motion;
+  core::ShipModel ship;
+  core::MotionSpec motion;
   bool fixed_ship = false;
   core::MotionSample fixed_pose;  // kind = "fixed": static heel and trim
   core::SimulationOptions sim;
@@ -99,7 +98,7 @@ CaseSpec load_case_file(const std::string& path);
 
 // The motion source and the configured Simulation for a case.
 struct PreparedCase {
-  BuiltMotion motion;
+  core::BuiltMotion motion;
   std::unique_ptr<core::Simulation> simulation;
 };
 PreparedCase prepare_case(const CaseSpec& spec);

@@ -15,13 +15,13 @@ namespace dicamp::campaign {
 
 namespace rg = ranges;
 
-ShipConfig load_ship_config(const std::string& path) {
+core::ShipModel load_ship_config(const std::string& path) {
   return load_ship_config_text(read_input_file(path), path);
 }
 
 namespace {
 
-void read_hull(const TomlTableReader& hull, ShipConfig& s) {
+void read_hull(const TomlTableReader& hull, core::ShipModel& s) {
   auto& h = s.hull;
   read_described(hull, h);
   if (hull.has("rao_file")) {
@@ -51,7 +51,7 @@ void read_hull(const TomlTableReader& hull, ShipConfig& s) {
   hull.finish();
 }
 
-void read_deck_points(const TomlTableReader& deck, ShipConfig& s) {
+void read_deck_points(const TomlTableReader& deck, core::ShipModel& s) {
   for (const auto& pt : deck.table_array("point")) {
     const auto v = pt.double_array("position_m", 3, rg::ship_coordinate_m());
     std::string name = pt.required_name("name");
@@ -61,7 +61,7 @@ void read_deck_points(const TomlTableReader& deck, ShipConfig& s) {
     pt.finish();
   }
   for (const auto& ob : deck.table_array("object")) {
-    ShipConfig::Object o;
+    core::ShipModel::Object o;
     o.name = ob.required_name("name");
     const auto a = ob.double_array("a_m", 3, rg::ship_coordinate_m());
     o.a = core::Vec3(a[0], a[1], a[2]);
@@ -75,7 +75,7 @@ void read_deck_points(const TomlTableReader& deck, ShipConfig& s) {
   }
 }
 
-void read_deck(const TomlTableReader& deck, ShipConfig& s) {
+void read_deck(const TomlTableReader& deck, core::ShipModel& s) {
   const auto p = deck.double_array("landing_spot_m", 3, rg::ship_coordinate_m());
   s.landing_spot_S = core::Vec3(p[0], p[1], p[2]);
   if (const auto pos = deck.optional_table("positions")) {
@@ -92,11 +92,11 @@ void read_deck(const TomlTableReader& deck, ShipConfig& s) {
 
 }  // namespace
 
-ShipConfig load_ship_config_text(const std::string& text, const std::string& path) {
+core::ShipModel load_ship_config_text(const std::string& text, const std::string& path) {
   const TomlDocument doc = TomlDocument::parse_string(text, path);
   TomlTableReader root = doc.root();
-  ShipConfig s;
-  s.path = path;
+  core::ShipModel s;
+  s.source_path = path;
   {
     TomlTableReader ship = root.required_table("ship");
     s.name = ship.required_name("name");
@@ -107,15 +107,6 @@ ShipConfig load_ship_config_text(const std::string& text, const std::string& pat
   if (auto deck = root.optional_table("deck")) read_deck(*deck, s);
   root.finish();
   return s;
-}
-
-core::RaoFunction rao_function(const ShipConfig& ship) {
-  if (ship.rao) {
-    auto tab = ship.rao;
-    return [tab](double w, double h, double u) { return core::interpolate(*tab, w, h, u); };
-  }
-  const core::HullParams hull = ship.hull;
-  return [hull](double w, double h, double u) { return core::parametric_rao(hull, w, h, u); };
 }
 
 std::vector<core::SeaState> read_sea_state_table(const TomlTableReader& root,

@@ -181,7 +181,7 @@ core::RaoTable read_rao_csv(const std::string& path) {
   return tab;
 }
 
-MeasuredMotion read_motion_csv(const std::string& path) {
+core::MeasuredMotion read_motion_csv(const std::string& path) {
   const CsvTable t = read_numeric_csv(path);
   const UnitColumn time = find_with_unit(t, "time", {{"s", 1.0}}, true);
   std::array<UnitColumn, 6> cols;
@@ -192,7 +192,7 @@ MeasuredMotion read_motion_csv(const std::string& path) {
   }
   const UnitColumn wave = find_with_unit(t, "wave", {{"m", 1.0}}, false);
   if (t.rows.size() < 4) fail_header(t, "a motion record needs at least 4 rows");
-  MeasuredMotion m;
+  core::MeasuredMotion m;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     const auto& row = t.rows[r];
     if (!m.t.empty() && !(row[time.index] > m.t.back()))

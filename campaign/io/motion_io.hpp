@@ -2,11 +2,10 @@
 // header), turned into core structs in SI units.
 #pragma once
 
-#include <array>
 #include <string>
-#include <vector>
 
 #include "core/rao.hpp"
+#include "core/ship_motion.hpp"
 
 namespace dicamp::campaign {
 
@@ -20,12 +19,7 @@ core::RaoTable read_rao_csv(const std::string& path);
 
 // Measured motion CSV: time_s, surge_m, sway_m, heave_m, roll_<deg|rad>, pitch_<deg|rad>,
 // yaw_<deg|rad>, optional wave_m; other columns are ignored (so `dicamp seaway` output reads back).
-// Times strictly increasing.
-struct MeasuredMotion {
-  std::vector<double> t;
-  std::array<std::vector<double>, 6> dofs;  // SI: m, rad
-  std::vector<double> wave;                 // empty when absent
-};
-MeasuredMotion read_motion_csv(const std::string& path);
+// Times strictly increasing, at least 4 rows.
+core::MeasuredMotion read_motion_csv(const std::string& path);
 
 }  // namespace dicamp::campaign

@@ -189,7 +189,7 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
       break;
     }
     case Target::ship: {
-      const ShipConfig ship = load_ship_config(path);
+      const core::ShipModel ship = load_ship_config(path);
       (void)rao_function(ship)(0.5, 1.0, 2.0);
       break;
     }
@@ -202,7 +202,7 @@ inline void load(Target t, const Workspace& ws, const std::string& path) {
       break;
     }
     case Target::motion_csv: {
-      MeasuredMotion m = read_motion_csv(path);  // then as build_motion() and the evaluator
+      core::MeasuredMotion m = read_motion_csv(path);  // then as build_motion() and the evaluator
       auto src = std::make_shared<core::SampledSource>(std::move(m.t), std::move(m.dofs),
                                                        std::move(m.wave));
       core::MotionEvaluator ev(src);

@@ -269,7 +269,7 @@ TEST(RaoFormats, ShipFileTakesWamitAndCapytaineTables) {
   for (const auto& [name, extra] : std::vector<std::pair<std::string, std::string>>{
            {"wamit", "rao_file = \"" + data + "hand_example.4\"\nrao_length_m = 100.0"},
            {"capytaine", "rao_file = \"" + data + "hand_example.nc\""}}) {
-    const ShipConfig s = load_ship_config(ship_with(name, extra));
+    const core::ShipModel s = load_ship_config(ship_with(name, extra));
     ASSERT_TRUE(s.rao) << name;
     for (double w : csv.omega)
       for (double h : csv.heading) {

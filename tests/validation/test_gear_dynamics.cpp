@@ -13,8 +13,8 @@
 #include <numeric>
 
 #include "campaign/config/aircraft_config.hpp"
-#include "campaign/config/motion_setup.hpp"
 #include "campaign/config/ship_config.hpp"
+#include "core/ship_model.hpp"
 #include "core/simulation.hpp"
 
 using namespace dicamp::core;
@@ -367,11 +367,11 @@ TEST(Bounce, AirborneForcesAreExactlyZeroAndTouchdownIsClean) {
 TEST(Convergence, HalvingToleranceChangesPeakLoadsByLessThanHalfPercent) {
   auto model = std::make_shared<AircraftModel>(reference_aircraft());
   const auto ship = dicamp::campaign::load_ship_config(kRoot + "/configs/ships/frigate_3200t.toml");
-  dicamp::campaign::MotionSpec spec;
+  MotionSpec spec;
   spec.seaway.spectrum = {SpectrumKind::bretschneider, 3.25, 9.7};
   spec.seaway.heading_rad = deg2rad(120);
   spec.seaway.speed_m_s = knots2ms(15);
-  const auto motion = dicamp::campaign::build_motion(spec, ship);
+  const auto motion = build_ship_motion(spec, ship);
   auto peaks = [&](double rtol) {
     SimulationOptions o;
     o.duration_s = 60;

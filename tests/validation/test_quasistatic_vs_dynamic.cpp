@@ -15,9 +15,9 @@
 #include <cstdio>
 
 #include "campaign/config/aircraft_config.hpp"
-#include "campaign/config/motion_setup.hpp"
 #include "campaign/config/ship_config.hpp"
 #include "core/quasistatic.hpp"
+#include "core/ship_model.hpp"
 #include "core/simulation.hpp"
 #include "tests/support/sample_rows.hpp"
 
@@ -31,9 +31,9 @@ using Rows = dicamp::test::SampleRows;
 
 struct DeckCase {
   std::shared_ptr<AircraftModel> model;
-  dicamp::campaign::ShipConfig ship;
+  ShipModel ship;
   SimulationOptions sim;
-  dicamp::campaign::BuiltMotion motion;
+  BuiltMotion motion;
 };
 
 DeckCase beam_seas(double hs, double tp, DeckFriction friction, double duration) {
@@ -41,11 +41,11 @@ DeckCase beam_seas(double hs, double tp, DeckFriction friction, double duration)
   s.model = std::make_shared<AircraftModel>(
       *dicamp::campaign::load_aircraft_config(kRoot + "/configs/aircraft/helo_10t.toml"));
   s.ship = dicamp::campaign::load_ship_config(kRoot + "/configs/ships/frigate_3200t.toml");
-  dicamp::campaign::MotionSpec spec;
+  MotionSpec spec;
   spec.seaway.spectrum = {SpectrumKind::bretschneider, hs, tp};
   spec.seaway.heading_rad = deg2rad(90);
   spec.seaway.seed = 3;
-  s.motion = dicamp::campaign::build_motion(spec, s.ship);
+  s.motion = build_ship_motion(spec, s.ship);
   s.sim.duration_s = duration;
   s.sim.ramp_s = 20;
   s.sim.deck.z_S = s.ship.landing_spot_S.z();
