@@ -104,6 +104,22 @@ struct Sinusoid {
 };
 std::vector<Harmonic> sinusoidal_motion(const std::array<Sinusoid, 6>& dofs);
 
+// A [motion.<dof>] table of kind = "sinusoidal" (core/param.hpp): surge, sway and heave take
+// their amplitude in metres, roll, pitch and yaw in degrees.
+template <class V>
+void describe_sinusoid(V& v, Sinusoid& s, bool rotation) {
+  namespace rg = ranges;
+  if (rotation)
+    v.number({"amplitude_deg", "roll, pitch or yaw amplitude", rg::motion_amplitude_deg(),
+              kRequired, KeyUnit::deg},
+             s.amplitude);
+  else
+    v.number({"amplitude_m", "surge, sway or heave amplitude", rg::motion_amplitude_m(), kRequired},
+             s.amplitude);
+  v.number({"period_s", "period of the sinusoid", rg::motion_period_s(), kRequired}, s.period_s);
+  v.number({"phase_deg", "phase at t = 0", rg::phase_deg(), false, KeyUnit::deg}, s.phase_rad);
+}
+
 // Spectral statistics of a harmonic set: per channel m0 and m2 (in encounter frequency).
 struct ChannelMoments {
   std::array<double, kMotionChannels> m0{}, m2{};

@@ -18,10 +18,6 @@ namespace {
 using namespace dicamp::core;
 namespace rg = dicamp::campaign::ranges;
 
-enum class OnOff { on, off };
-constexpr std::array<std::pair<std::string_view, OnOff>, 2> kOnOffNames{
-    {{"on", OnOff::on}, {"off", OnOff::off}}};
-
 constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindNames{
     {{"seaway", MotionKind::seaway},
      {"measured", MotionKind::measured},
@@ -104,12 +100,8 @@ void read_motion(const TomlTableReader& m, CaseSpec& c) {
       for (int d = 0; d < 6; ++d) {
         const auto t = m.optional_table(kDofNames[d]);
         if (!t) continue;
-        auto& s = c.motion.sinusoids[static_cast<std::size_t>(d)];
-        s.amplitude =
-            d < 3 ? t->required_double("amplitude_m", rg::motion_amplitude_m())
-                  : deg2rad(t->required_double("amplitude_deg", rg::motion_amplitude_deg()));
-        s.period_s = t->required_double("period_s", rg::motion_period_s());
-        s.phase_rad = deg2rad(t->optional_double("phase_deg", 0.0, rg::phase_deg()));
+        TomlParams in(*t);
+        describe_sinusoid(in, c.motion.sinusoids[static_cast<std::size_t>(d)], d >= 3);
         t->finish();
       }
       break;
@@ -166,22 +158,6 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
   s.finish();
 }
 
-constexpr std::array<std::pair<std::string_view, RotorMode>, 3> kRotorModeNames{
-    {{"stopped", RotorMode::stopped},
-     {"turning", RotorMode::turning},
-     {"descent", RotorMode::descent}}};
-
-enum class SwivelSetting { as_fitted, aligned, misaligned };
-constexpr std::array<std::pair<std::string_view, SwivelSetting>, 3> kSwivelSettingNames{
-    {{"as_fitted", SwivelSetting::as_fitted},
-     {"aligned", SwivelSetting::aligned},
-     {"misaligned", SwivelSetting::misaligned}}};
-
-constexpr std::array<std::pair<std::string_view, LashingMode>, 3> kLashingModeNames{
-    {{"slack", LashingMode::slack},
-     {"pretensioned", LashingMode::pretensioned},
-     {"active", LashingMode::active}}};
-
 bool find_aircraft_point(const AircraftModel& m, const std::string& name, Vec3& out) {
   for (const auto& p : m.points)
     if (p.name == name) {
@@ -202,10 +178,9 @@ bool find_aircraft_point(const AircraftModel& m, const std::string& name, Vec3& 
   return false;
 }
 
-// The `aircraft_point` key of a lashing or clearance: a [[point]] of the aircraft file, a gear
+// The `aircraft_point` of a lashing or clearance: a [[point]] of the aircraft file, a gear
 // axle or the probe, or an error at that key.
-Vec3 required_aircraft_point(const TomlTableReader& t, const CaseSpec& c) {
-  const std::string name = t.required_string("aircraft_point");
+Vec3 required_aircraft_point(const TomlTableReader& t, const std::string& name, const CaseSpec& c) {
   Vec3 p;
   if (!find_aircraft_point(*c.aircraft, name, p))
     t.fail("aircraft_point", "no such [[point]] in the aircraft file " + c.aircraft_file +
@@ -215,40 +190,31 @@ Vec3 required_aircraft_point(const TomlTableReader& t, const CaseSpec& c) {
 
 // Configuration keys that change the aircraft for this case: weight and CG, servicing, swivel.
 void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
-  if (op.has("mass_kg")) {
-    const double m = op.required_double("mass_kg", rg::mass_kg());
-    a.inertia_A *= m / a.mass_kg;  // same radii of gyration
-    a.mass_kg = m;
-  }
-  if (op.has("cg_offset_m")) {
-    // Moving the CG by d moves every point's position relative to it by -d.
-    const auto d = op.double_array("cg_offset_m", 3, rg::cg_offset_m());
-    const Vec3 off(d[0], d[1], d[2]);
-    for (auto& s : a.stations) s.attach_A -= off;
-    a.probe.tip_A -= off;
-    a.rotor.hub_A -= off;
-    a.aero.center_of_pressure_A -= off;
-    for (auto& p : a.points) p.position -= off;
-  }
-  const double tire = op.optional_double("tire_servicing", 1.0, Rule::range(0.5, 1.5));
-  const double oleo = op.optional_double("oleo_servicing", 1.0, Rule::range(0.5, 1.5));
+  OperationAircraft set;
+  set.mass_kg = a.mass_kg;
+  read_described(op, set);
+  a.inertia_A *= set.mass_kg / a.mass_kg;  // same radii of gyration (x 1 when not set)
+  a.mass_kg = set.mass_kg;
+  // Moving the CG by d moves every point's position relative to it by -d.
+  const Vec3 off = set.cg_offset;
+  for (auto& s : a.stations) s.attach_A -= off;
+  a.probe.tip_A -= off;
+  a.rotor.hub_A -= off;
+  a.aero.center_of_pressure_A -= off;
+  for (auto& p : a.points) p.position -= off;
   for (auto& s : a.stations) {
     for (int k = 0; k < s.tire.stage_count; ++k) {
       auto& st = s.tire.stages[static_cast<std::size_t>(k)];
-      st.k1 *= tire;
-      st.k2 *= tire;
-      st.k3 *= tire;
+      st.k1 *= set.tire_servicing;
+      st.k2 *= set.tire_servicing;
+      st.k3 *= set.tire_servicing;
     }
-    s.oleo.precharge_pressure_pa *= oleo;  // under/over-serviced pre-charge
+    s.oleo.precharge_pressure_pa *= set.oleo_servicing;  // under/over-serviced pre-charge
   }
-  const SwivelSetting sw =
-      op.optional_enum("swivel", SwivelSetting::as_fitted, kSwivelSettingNames);
-  const double angle =
-      deg2rad(op.optional_double("swivel_angle_deg", 90.0, Rule::range(-180.0, 180.0)));
   for (auto& s : a.stations) {
-    if (s.swivel != Swivel::free_castor || sw == SwivelSetting::as_fitted) continue;
+    if (s.swivel != Swivel::free_castor || set.swivel == SwivelSetting::as_fitted) continue;
     s.swivel = Swivel::locked;
-    s.swivel_angle_rad = sw == SwivelSetting::aligned ? 0.0 : angle;
+    s.swivel_angle_rad = set.swivel == SwivelSetting::aligned ? 0.0 : set.swivel_angle_rad;
   }
   if (auto e = validate(a)) op.fail("mass_kg", *e);
   // A CG moved out of the gear's footprint: the aircraft could not stand.
@@ -256,44 +222,35 @@ void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
     if (auto p = footprint_problem(a)) op.fail("cg_offset_m", p->message);
 }
 
+// A lashing's deck end: a named deck point of the ship file, or coordinates.
+Vec3 lashing_deck_end(const TomlTableReader& l, const LashingEnds& ends, const CaseSpec& c) {
+  if (ends.deck_point.empty()) return ends.deck_m;
+  for (const auto& [n, p] : c.ship.points)
+    if (n == ends.deck_point) return p;
+  l.fail("deck_point", "no such [[deck.point]] in the ship file " + c.ship_file);
+}
+
 void read_securing(const TomlTableReader& t, CaseSpec& c) {
   auto& o = c.sim;
-  if (t.has("probe")) {
-    const std::string state = t.required_string("probe");
-    if (state != "engaged" && state != "free")
-      t.fail("probe", "\"" + state + "\": unknown value (valid values are engaged, free)");
-    o.probe.engaged = state == "engaged";
-    if (o.probe.engaged && !c.aircraft->probe.fitted)
-      t.fail("probe", "the aircraft file " + c.aircraft_file + " has no [probe]");
-  }
-  o.probe.preload_n = t.optional_double("probe_preload_n", 0.0, rg::force_or_zero_n());
-  o.probe.traverse_speed_m_s = t.optional_double("traverse_speed_m_s", 0.0, Rule::range(-2.0, 2.0));
+  SecuringSettings set;
+  set.probe = o.probe.engaged ? ProbeHold::engaged : ProbeHold::free;
+  set.engagement = o.probe;
+  read_described(t, set);
+  o.probe = set.engagement;
+  o.probe.engaged = set.probe == ProbeHold::engaged;
+  if (o.probe.engaged && !c.aircraft->probe.fitted)
+    t.fail("probe", "the aircraft file " + c.aircraft_file + " has no [probe]");
   for (const auto& l : t.table_array("lashing")) {
     LashingParams lp;
-    lp.name = l.required_name("name");
-    lp.aircraft_A = required_aircraft_point(l, c);
-    if (l.has("deck_point")) {
-      const std::string dp = l.required_string("deck_point");
-      bool found = false;
-      for (const auto& [n, p] : c.ship.points)
-        if (n == dp) {
-          lp.deck_S = p;
-          found = true;
-        }
-      if (!found) l.fail("deck_point", "no such [[deck.point]] in the ship file " + c.ship_file);
-    } else {
-      const auto v = l.double_array("deck_m", 3, rg::ship_coordinate_m());
-      lp.deck_S = Vec3(v[0], v[1], v[2]);
-    }
-    lp.mode = l.optional_enum("mode", LashingMode::slack, kLashingModeNames);
-    lp.stiffness_n_m = l.required_double("stiffness_n_m", rg::stiffness_n_m());
-    lp.damping_n_s_m = l.optional_double("damping_n_s_m", 0.0, rg::damping_n_s_m());
-    lp.slack_m = l.optional_double("slack_m", 0.0, rg::slack_m());
-    lp.pretension_n = l.optional_double("pretension_n", 0.0, rg::force_or_zero_n());
+    read_described(l, lp);
+    LashingEnds ends;
+    read_described(l, ends);
+    lp.aircraft_A = required_aircraft_point(l, ends.aircraft_point, c);
+    lp.deck_S = lashing_deck_end(l, ends, c);
     if (lp.mode != LashingMode::slack && !(lp.pretension_n > 0))
       l.fail("pretension_n", "must be > 0 for a pretensioned or active lashing");
     if (lp.mode != LashingMode::slack && lp.slack_m > 0)
-      l.fail("slack_m", "contradicts mode = \"" + std::string(l.optional_string("mode", "")) +
+      l.fail("slack_m", "contradicts mode = \"" + std::string(name_of(kLashingModeNames, lp.mode)) +
                             "\" (a pretensioned lashing has no slack)");
     for (const auto& prev : o.lashings)
       if (prev.name == lp.name) l.fail("name", "\"" + lp.name + "\": duplicate lashing name");
@@ -350,37 +307,36 @@ double sea_state_wind_kn(const TomlTableReader& root) {
 void read_operation(const TomlTableReader& op, CaseSpec& c, AircraftModel& aircraft) {
   auto& o = c.sim;
   read_operation_aircraft(op, aircraft);
-  o.rotor.mode = op.optional_enum("rotor", RotorMode::stopped, kRotorModeNames);
+  OperationDeck deck;
+  deck.position_m = {o.placement.x_S, o.placement.y_S};
+  // The surface's coefficients are the defaults of mu_static and mu_dynamic: read it first.
+  deck.surface = op.optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames);
+  const DeckFriction surface = deck_friction(deck.surface);
+  deck.friction = surface;
+  read_described(op, deck);
+  if (!op.has("mu_dynamic"))
+    deck.friction.mu_dynamic = std::min(surface.mu_dynamic, deck.friction.mu_static);
+  o.rotor.mode = deck.rotor;
   if (o.rotor.mode != RotorMode::stopped && !aircraft.rotor.fitted)
     op.fail("rotor", "the aircraft file " + c.aircraft_file + " has no [rotor]");
   TomlParams operation_params(op);
   describe_operation(operation_params, o);
-  if (op.has("position")) {
-    const std::string name = op.required_string("position");
+  if (!deck.position.empty()) {  // position_m, when given too, wins
     bool found = false;
     for (const auto& [n, xy] : c.ship.positions)
-      if (n == name) {
-        o.placement.x_S = xy.x();
-        o.placement.y_S = xy.y();
+      if (n == deck.position) {
+        if (!op.has("position_m")) deck.position_m = {xy.x(), xy.y()};
         found = true;
       }
     if (!found)
       op.fail("position", "no such position in [deck.positions] of the ship file " + c.ship_file);
   }
-  o.brakes_on = op.optional_enum("brakes", OnOff::on, kOnOffNames) == OnOff::on;
-  o.deck.friction = deck_friction(op.optional_enum("surface", DeckSurface::dry, kDeckSurfaceNames));
-  o.deck.friction.mu_static = op.optional_double(
-      "mu_static", o.deck.friction.mu_static, Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
-  o.deck.friction.mu_dynamic = op.optional_double(
-      "mu_dynamic", std::min(o.deck.friction.mu_dynamic, o.deck.friction.mu_static),
-      Rule{.min = 0.0, .max = 3.0, .min_exclusive = true});
+  o.placement.x_S = deck.position_m[0];
+  o.placement.y_S = deck.position_m[1];
+  o.brakes_on = deck.brakes == OnOff::on;
+  o.deck.friction = deck.friction;
   if (o.deck.friction.mu_dynamic > o.deck.friction.mu_static)
     op.fail("mu_dynamic", "must not exceed mu_static");
-  if (op.has("position_m")) {
-    const auto p = op.double_array("position_m", 2, rg::ship_coordinate_m());
-    o.placement.x_S = p[0];
-    o.placement.y_S = p[1];
-  }
   op.finish();
 }
 
@@ -391,25 +347,27 @@ void read_wind(const TomlTableReader& root, CaseSpec& c, double wind_default_kn)
       c.fixed_ship || c.motion.kind != MotionKind::seaway ? 0.0 : c.motion.seaway.heading_rad;
   o.wind.speed_m_s = knots2ms(wind_default_kn);
   o.wind.from_rad = wave_heading;
-  if (const auto w = root.optional_table("wind")) {
-    o.wind.speed_m_s =
-        knots2ms(w->optional_double("speed_kn", wind_default_kn, Rule::range(0.0, 150.0)));
+  if (const auto t = root.optional_table("wind")) {
+    WindSettings w;
+    w.speed_m_s = o.wind.speed_m_s;
+    read_described(*t, w);
+    t->finish();
+    o.wind.speed_m_s = w.speed_m_s;
     // Direction relative to the waves (developing seas: aligned; the probe study adds +-30 deg).
-    o.wind.from_rad =
-        wave_heading + deg2rad(w->optional_double("offset_deg", 0.0, Rule::range(-180.0, 180.0)));
-    w->finish();
+    o.wind.from_rad = wave_heading + w.offset_rad;
   }
 }
 
 void read_clearances(const TomlTableReader& root, CaseSpec& c) {
   for (const auto& cl : root.table_array("clearance")) {
+    ClearanceSpec spec;
+    read_described(cl, spec);
     ClearancePair cp;
-    cp.name = cl.required_name("name");
-    cp.aircraft_A = required_aircraft_point(cl, c);
-    const std::string obj = cl.required_string("ship_object");
+    cp.name = spec.name;
+    cp.aircraft_A = required_aircraft_point(cl, spec.aircraft_point, c);
     bool found = false;
     for (const auto& ob : c.ship.objects)
-      if (ob.name == obj) {
+      if (ob.name == spec.ship_object) {
         cp.object_a_S = ob.a;
         cp.object_b_S = ob.b;
         found = true;
@@ -421,9 +379,8 @@ void read_clearances(const TomlTableReader& root, CaseSpec& c) {
 }
 
 void read_output(const TomlTableReader& out, CaseSpec& c) {
-  c.channels = out.optional_string("channels", "*");
-  c.peak_window_s = out.optional_double("peak_window_s", 0.0, rg::peak_window_s());
-  c.peak_channels = out.optional_string("peak_channels", "");
+  TomlParams params(out);
+  describe_output(params, c);
   // Which channels exist is known once the model is built: the CLI names these lines then.
   auto where = [&](const char* key) {
     return out.has(key)

@@ -169,6 +169,17 @@ std::vector<ParamRow> described_parameters() {
                     [](auto& v, auto& s) { describe_case_table(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[operation]", "", "operation."),
                                    [](auto& v, auto& s) { describe_operation(v, s); });
+  collect<OperationAircraft>(rows, table("case", "[operation]", "", "operation."), any);
+  collect<OperationDeck>(rows, table("case", "[operation]", "", "operation."), any);
+  collect<WindSettings>(rows, table("case", "[wind]", "optional", "wind."), any);
+  collect<SecuringSettings>(rows, table("case", "[securing]", "optional", "securing."), any);
+  collect<core::LashingParams>(
+      rows, table("case", "[[securing.lashing]]", "0 to 8", "securing.lashing[0]."), any);
+  collect<LashingEnds>(
+      rows, table("case", "[[securing.lashing]]", "0 to 8", "securing.lashing[0]."), any);
+  collect<ClearanceSpec>(rows, table("case", "[[clearance]]", "any number", "clearance[0]."), any);
+  collect<CaseSpec>(rows, table("case", "[output]", "optional", "output."),
+                    [](auto& v, auto& s) { describe_output(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[solver]", "", "solver."),
                                    [](auto& v, auto& s) { core::describe_solver(v, s); });
   return rows;

@@ -198,6 +198,8 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
     // the aircraft file); the file test above covers the others.
     if (r.file == "aircraft" && aircraft_text.find("\n" + r.table + "\n") == std::string::npos)
       continue;
+    // Nor does it create an array of tables ([[securing.lashing]]) the case template lacks.
+    if (r.file == "case" && r.table.rfind("[[", 0) == 0) continue;
     // A campaign derives case seeds: a level setting one is refused before its value is read.
     if (r.override_key == "case.seed") continue;
     const std::string value = literal(r, *r.rule.outside_value());

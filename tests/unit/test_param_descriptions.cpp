@@ -22,7 +22,11 @@ namespace {
 
 // Numeric keys that are dimensionless by name (a ratio, an exponent, a count, a seed, a shape
 // factor); every other number must carry its unit as suffix (choices and flags have none).
-const std::set<std::string> kDimensionless{"exponent",
+const std::set<std::string> kDimensionless{"tire_servicing",  // factors and coefficients
+                                           "oleo_servicing",
+                                           "mu_static",
+                                           "mu_dynamic",
+                                           "exponent",
                                            "rolling_resistance",
                                            "gamma",
                                            "sigma_a",
