@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/number_text.hpp"
+
 namespace dicamp::core {
 
 namespace {
@@ -24,30 +26,30 @@ std::optional<std::string> station_problem(const AircraftModel& m, std::size_t i
     return fail("wheels", " = " + std::to_string(s.wheels) + ": must be 1 or 2");
   if (s.wheels == 2 && !(s.wheel_spacing_m > 0)) {
     at("wheel_spacing_m");
-    os << " = " << s.wheel_spacing_m << ": must be > 0 for twin wheels";
+    os << " = " << number_text(s.wheel_spacing_m) << ": must be > 0 for twin wheels";
     return os.str();
   }
   if (!(s.unsprung_mass_kg > 0)) {
     at("unsprung_mass_kg");
-    os << " = " << s.unsprung_mass_kg << ": must be > 0";
+    os << " = " << number_text(s.unsprung_mass_kg) << ": must be > 0";
     return os.str();
   }
   if (s.kind == StationKind::cantilever) {
     if (std::abs(s.axis_A.norm() - 1.0) > 1e-6) return fail("axis", ": must be a unit vector");
     if (!(s.extended_length_m > s.oleo.stroke_max_m)) {
       at("extended_length_m");
-      os << " = " << s.extended_length_m << ": must exceed the oleo's full stroke";
+      os << " = " << number_text(s.extended_length_m) << ": must exceed the oleo's full stroke";
       return os.str();
     }
   } else {
     if (!(s.arm_length_m > 0)) {
       at("arm_length_m");
-      os << " = " << s.arm_length_m << ": must be > 0";
+      os << " = " << number_text(s.arm_length_m) << ": must be > 0";
       return os.str();
     }
     if (!(s.stroke_per_rad_m > 0)) {
       at("stroke_per_rad_m");
-      os << " = " << s.stroke_per_rad_m << ": must be > 0";
+      os << " = " << number_text(s.stroke_per_rad_m) << ": must be > 0";
       return os.str();
     }
   }
@@ -63,7 +65,7 @@ std::optional<std::string> station_problem(const AircraftModel& m, std::size_t i
 std::optional<std::string> validate(const AircraftModel& m) {
   std::ostringstream os;
   if (!(m.mass_kg > 0)) {
-    os << "mass_kg = " << m.mass_kg << ": must be > 0";
+    os << "mass_kg = " << number_text(m.mass_kg) << ": must be > 0";
     return os.str();
   }
   if (m.stations.empty() || m.stations.size() > kMaxStations) {
@@ -71,7 +73,8 @@ std::optional<std::string> validate(const AircraftModel& m) {
     return os.str();
   }
   if (!(m.sprung_mass() > 0.5 * m.mass_kg)) {
-    os << "unsprung masses (" << m.unsprung_mass() << " kg) must be less than half of mass_kg";
+    os << "unsprung masses (" << significant_text(m.unsprung_mass(), 6)
+       << " kg) must be less than half of mass_kg";
     return os.str();
   }
   Eigen::SelfAdjointEigenSolver<Mat3> eig(m.inertia_A);

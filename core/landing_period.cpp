@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/number_text.hpp"
+
 namespace dicamp::core {
 namespace {
 
@@ -29,15 +31,15 @@ void accumulate_term(std::span<const double> x, std::span<const double> xd, doub
 std::optional<std::string> validate(const EnergyIndexParams& p) {
   std::ostringstream os;
   if (!(p.roll_limit_rad > 0))
-    os << "roll_limit = " << p.roll_limit_rad << ": must be > 0";
+    os << "roll_limit = " << number_text(p.roll_limit_rad) << ": must be > 0";
   else if (!(p.pitch_limit_rad > 0))
-    os << "pitch_limit = " << p.pitch_limit_rad << ": must be > 0";
+    os << "pitch_limit = " << number_text(p.pitch_limit_rad) << ": must be > 0";
   else if (!(p.heave_rate_limit_m_s > 0))
-    os << "heave_rate_limit_m_s = " << p.heave_rate_limit_m_s << ": must be > 0";
+    os << "heave_rate_limit_m_s = " << number_text(p.heave_rate_limit_m_s) << ": must be > 0";
   else if (!(p.threshold > 0))
-    os << "threshold = " << p.threshold << ": must be > 0";
+    os << "threshold = " << number_text(p.threshold) << ": must be > 0";
   else if (!(p.min_window_s > 0))
-    os << "min_window_s = " << p.min_window_s << ": must be > 0";
+    os << "min_window_s = " << number_text(p.min_window_s) << ": must be > 0";
   else
     return std::nullopt;
   return os.str();

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/number_text.hpp"
 #include "core/seaway.hpp"
 #include "core/types.hpp"
 
@@ -104,13 +105,15 @@ std::optional<std::string> validate(const RaoTable& t) {
   if (t.omega.empty() || t.heading.empty() || t.speed.empty()) {
     os << "RAO table needs at least one frequency, heading and speed";
   } else if (auto i = increasing(t.omega)) {
-    os << "omega_rad_s[" << i << "] = " << t.omega[i] << ": frequencies must increase";
+    os << "omega_rad_s[" << i << "] = " << number_text(t.omega[i]) << ": frequencies must increase";
   } else if (auto i2 = increasing(t.heading)) {
-    os << "heading_deg[" << i2 << "] = " << rad2deg(t.heading[i2]) << ": headings must increase";
+    os << "heading_deg[" << i2 << "] = " << significant_text(rad2deg(t.heading[i2]), 6)
+       << ": headings must increase";
   } else if (auto i3 = increasing(t.speed)) {
-    os << "speed_kn[" << i3 << "] = " << ms2knots(t.speed[i3]) << ": speeds must increase";
+    os << "speed_kn[" << i3 << "] = " << significant_text(ms2knots(t.speed[i3]), 6)
+       << ": speeds must increase";
   } else if (t.omega.front() <= 0.0) {
-    os << "omega_rad_s = " << t.omega.front() << ": frequencies must be > 0";
+    os << "omega_rad_s = " << number_text(t.omega.front()) << ": frequencies must be > 0";
   } else if (t.values.size() != t.omega.size() * t.heading.size() * t.speed.size() * 6) {
     os << "RAO table is not a full grid of frequency x heading x speed";
   } else {
@@ -174,34 +177,37 @@ std::optional<std::string> validate(const HullParams& h) {
   const double kappa = h.roll_aft_beam_ratio > 0 ? h.roll_aft_beam_ratio : cwp;
   const double b1 = std::max(kappa / (1.0 - std::max(cwp - kappa, 0.0)), 1.0 / 6.0) * h.beam_m;
   if (!(h.length_m > 0))
-    os << "length_m = " << h.length_m << ": must be > 0";
+    os << "length_m = " << number_text(h.length_m) << ": must be > 0";
   else if (!(h.beam_m > 0))
-    os << "beam_m = " << h.beam_m << ": must be > 0";
+    os << "beam_m = " << number_text(h.beam_m) << ": must be > 0";
   else if (!(h.draught_m > 0))
-    os << "draught_m = " << h.draught_m << ": must be > 0";
+    os << "draught_m = " << number_text(h.draught_m) << ": must be > 0";
   else if (!(h.block_coefficient > 0.3 && h.block_coefficient <= 1.0))
-    os << "block_coefficient = " << h.block_coefficient << ": must be in (0.3, 1]";
+    os << "block_coefficient = " << number_text(h.block_coefficient) << ": must be in (0.3, 1]";
   else if (!(cwp >= h.block_coefficient && cwp <= 1.0))
-    os << "waterplane_coefficient = " << cwp << ": must be in [block_coefficient, 1]";
+    os << "waterplane_coefficient = " << significant_text(cwp, 6)
+       << ": must be in [block_coefficient, 1]";
   else if (!(h.gm_m > 0))
-    os << "gm_m = " << h.gm_m << ": must be > 0 (stable ship)";
+    os << "gm_m = " << number_text(h.gm_m) << ": must be > 0 (stable ship)";
   else if (!(h.roll_damping_ratio >= 0 && h.roll_damping_ratio < 1))
-    os << "roll_damping_ratio = " << h.roll_damping_ratio << ": must be in [0, 1)";
+    os << "roll_damping_ratio = " << number_text(h.roll_damping_ratio) << ": must be in [0, 1)";
   else if (!(h.roll_period_s >= 0))
-    os << "roll_period_s = " << h.roll_period_s << ": must be >= 0";
+    os << "roll_period_s = " << number_text(h.roll_period_s) << ": must be >= 0";
   else if (!(h.roll_gyradius_m >= 0 && h.roll_gyradius_m <= h.beam_m))
-    os << "roll_gyradius_m = " << h.roll_gyradius_m << ": must be in [0, beam_m]";
+    os << "roll_gyradius_m = " << number_text(h.roll_gyradius_m) << ": must be in [0, beam_m]";
   else if (!(h.roll_added_inertia_ratio >= 0 && h.roll_added_inertia_ratio <= 1))
-    os << "roll_added_inertia_ratio = " << h.roll_added_inertia_ratio << ": must be in [0, 1]";
+    os << "roll_added_inertia_ratio = " << number_text(h.roll_added_inertia_ratio)
+       << ": must be in [0, 1]";
   else if (!(h.roll_quadratic_damping >= 0 && std::isfinite(h.roll_quadratic_damping)))
-    os << "roll_quadratic_damping = " << h.roll_quadratic_damping << ": must be >= 0";
+    os << "roll_quadratic_damping = " << number_text(h.roll_quadratic_damping) << ": must be >= 0";
   else if (!(kappa > 0 && kappa <= cwp))
-    os << "roll_aft_beam_ratio = " << kappa << ": must be in (0, waterplane_coefficient]";
+    os << "roll_aft_beam_ratio = " << significant_text(kappa, 6)
+       << ": must be in (0, waterplane_coefficient]";
   else if (!(h.beam_m / h.draught_m >= 0.99 && h.beam_m / h.draught_m <= 6.0))
-    os << "beam_m / draught_m = " << h.beam_m / h.draught_m
+    os << "beam_m / draught_m = " << significant_text(h.beam_m / h.draught_m, 6)
        << ": Jensen's roll damping fit needs 0.99 <= B/T <= 6";
   else if (!(b1 / h.draught_m >= 0.99 && b1 / h.draught_m <= 6.0))
-    os << "aft beam / draught_m = " << b1 / h.draught_m
+    os << "aft beam / draught_m = " << significant_text(b1 / h.draught_m, 6)
        << ": Jensen's roll damping fit needs 0.99 <= B1/T <= 6 (adjust roll_aft_beam_ratio)";
   else
     return std::nullopt;

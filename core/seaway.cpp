@@ -5,6 +5,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "core/number_text.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::core {
@@ -60,19 +61,21 @@ std::optional<std::string> validate(const SeawayParams& p) {
   if (p.components < 1 || p.components > 100000)
     os << "components = " << p.components << ": must be in [1, 100000]";
   else if (!(p.speed_m_s >= 0.0))
-    os << "speed = " << p.speed_m_s << ": must be >= 0";
+    os << "speed = " << number_text(p.speed_m_s) << ": must be >= 0";
   else if (!(p.spreading_s >= 0.0))
-    os << "spreading_s = " << p.spreading_s << ": must be >= 0";
+    os << "spreading_s = " << number_text(p.spreading_s) << ": must be >= 0";
   else if (p.omega_min < 0.0 || p.omega_max < 0.0 ||
            (p.omega_max > 0.0 && p.omega_min >= p.omega_max))
-    os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be 0 <= min < max";
+    os << "omega range [" << number_text(p.omega_min) << ", " << number_text(p.omega_max)
+       << "]: must be 0 <= min < max";
   else if (p.omega_min > kMaxWaveOmega || p.omega_max > kMaxWaveOmega)
-    os << "omega range [" << p.omega_min << ", " << p.omega_max << "]: must be <= " << kMaxWaveOmega
-       << " rad/s";
+    os << "omega range [" << number_text(p.omega_min) << ", " << number_text(p.omega_max)
+       << "]: must be <= " << number_text(kMaxWaveOmega) << " rad/s";
   else if (const double hi =
                p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999);
            !(hi <= kMaxWaveOmega))
-    os << "the spectrum's 99.9 % energy frequency is " << hi << " rad/s, above " << kMaxWaveOmega
+    os << "the spectrum's 99.9 % energy frequency is " << significant_text(hi, 6)
+       << " rad/s, above " << number_text(kMaxWaveOmega)
        << " rad/s: not a ship-motion sea (or set omega_max)";
   else
     return std::nullopt;

@@ -37,21 +37,21 @@ std::optional<std::string> validate(const SimulationOptions& o) {
   std::ostringstream os;
   if (auto e = validate(o.integrator)) return "integrator." + *e;
   if (!(o.duration_s > 0))
-    os << "duration_s = " << o.duration_s << ": must be > 0";
+    os << "duration_s = " << number_text(o.duration_s) << ": must be > 0";
   else if (!(o.output_rate_hz > 0))
-    os << "output_rate_hz = " << o.output_rate_hz << ": must be > 0";
+    os << "output_rate_hz = " << number_text(o.output_rate_hz) << ": must be > 0";
   else if (!(o.ramp_s >= 0))
-    os << "ramp_s = " << o.ramp_s << ": must be >= 0";
+    os << "ramp_s = " << number_text(o.ramp_s) << ": must be >= 0";
   else if (!(o.max_wall_s > 0))
-    os << "max_wall_s = " << o.max_wall_s << ": must be > 0";
+    os << "max_wall_s = " << number_text(o.max_wall_s) << ": must be > 0";
   else if (auto e2 = validate(o.deck.friction))
     return "deck." + *e2;
   else if (o.lashings.size() > static_cast<std::size_t>(kMaxLashings))
     os << "lashings: at most " << kMaxLashings;
   else if (!(o.initial_height_m >= 0))
-    os << "initial_height_m = " << o.initial_height_m << ": must be >= 0";
+    os << "initial_height_m = " << number_text(o.initial_height_m) << ": must be >= 0";
   else if (o.rotor.mode == RotorMode::descent && !(o.rotor.decay_time_s > 0))
-    os << "rotor.decay_time_s = " << o.rotor.decay_time_s << ": must be > 0";
+    os << "rotor.decay_time_s = " << number_text(o.rotor.decay_time_s) << ": must be > 0";
   else
     return std::nullopt;
   return os.str();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/number_text.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::core {
@@ -23,13 +24,14 @@ double integrate_shape(const auto& f, double omega_p) {
 std::optional<std::string> validate(const SpectrumParams& p) {
   std::ostringstream os;
   if (!(p.hs_m > 0.0))
-    os << "hs_m = " << p.hs_m << ": must be > 0";
+    os << "hs_m = " << number_text(p.hs_m) << ": must be > 0";
   else if (!(p.tp_s > 0.0))
-    os << "tp_s = " << p.tp_s << ": must be > 0";
+    os << "tp_s = " << number_text(p.tp_s) << ": must be > 0";
   else if (p.kind == SpectrumKind::jonswap && !(p.gamma >= 1.0 && p.gamma <= 20.0))
-    os << "gamma = " << p.gamma << ": must be in [1, 20]";
+    os << "gamma = " << number_text(p.gamma) << ": must be in [1, 20]";
   else if (p.kind == SpectrumKind::jonswap && !(p.sigma_a > 0.0 && p.sigma_b > 0.0))
-    os << "sigma_a/sigma_b = " << p.sigma_a << "/" << p.sigma_b << ": must be > 0";
+    os << "sigma_a/sigma_b = " << number_text(p.sigma_a) << "/" << number_text(p.sigma_b)
+       << ": must be > 0";
   else
     return std::nullopt;
   return os.str();

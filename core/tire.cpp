@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/number_text.hpp"
+
 namespace dicamp::core {
 namespace {
 
@@ -26,30 +28,32 @@ double smoothstep(double x) {
 std::optional<std::string> validate(const TireParams& p) {
   std::ostringstream os;
   if (!(p.radius_m > 0))
-    os << "radius_m = " << p.radius_m << ": must be > 0";
+    os << "radius_m = " << number_text(p.radius_m) << ": must be > 0";
   else if (p.stage_count < 1 || p.stage_count > 4)
     os << "stages: " << p.stage_count << " given, 1 to 4 allowed";
   else if (p.stages[0].start_m != 0.0)
-    os << "stages[0].start_m = " << p.stages[0].start_m << ": must be 0";
+    os << "stages[0].start_m = " << number_text(p.stages[0].start_m) << ": must be 0";
   else if (!(p.vertical_damping_n_s_m >= 0))
-    os << "vertical_damping_n_s_m = " << p.vertical_damping_n_s_m << ": must be >= 0";
+    os << "vertical_damping_n_s_m = " << number_text(p.vertical_damping_n_s_m) << ": must be >= 0";
   else if (!(p.damping_ramp_m > 0))
-    os << "damping_ramp_m = " << p.damping_ramp_m << ": must be > 0";
+    os << "damping_ramp_m = " << number_text(p.damping_ramp_m) << ": must be > 0";
   else if (!(p.longitudinal_stiffness_n_m >= 0))
-    os << "longitudinal_stiffness_n_m = " << p.longitudinal_stiffness_n_m << ": must be >= 0";
+    os << "longitudinal_stiffness_n_m = " << number_text(p.longitudinal_stiffness_n_m)
+       << ": must be >= 0";
   else if (!(p.lateral_stiffness_n_m >= 0))
-    os << "lateral_stiffness_n_m = " << p.lateral_stiffness_n_m << ": must be >= 0";
+    os << "lateral_stiffness_n_m = " << number_text(p.lateral_stiffness_n_m) << ": must be >= 0";
   else if (!(p.longitudinal_damping_n_s_m >= 0 && p.lateral_damping_n_s_m >= 0))
     os << "horizontal damping: must be >= 0";
   else if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 1))
-    os << "rolling_resistance = " << p.rolling_resistance << ": must be in [0, 1)";
+    os << "rolling_resistance = " << number_text(p.rolling_resistance) << ": must be in [0, 1)";
   else if (!(p.max_deflection_m > 0 && p.max_deflection_m < p.radius_m))
-    os << "max_deflection_m = " << p.max_deflection_m << ": must be in (0, radius_m)";
+    os << "max_deflection_m = " << number_text(p.max_deflection_m) << ": must be in (0, radius_m)";
   else {
     for (int i = 0; i < p.stage_count; ++i) {
       const TireStage& s = p.stages[i];
       if (i > 0 && !(s.start_m > p.stages[i - 1].start_m)) {
-        os << "stages[" << i << "].start_m = " << s.start_m << ": stage starts must increase";
+        os << "stages[" << i << "].start_m = " << number_text(s.start_m)
+           << ": stage starts must increase";
         return os.str();
       }
       // Stiffness must stay positive over the stage (checked at its ends and a few points).
@@ -57,9 +61,9 @@ std::optional<std::string> validate(const TireParams& p) {
                                                : std::max(p.max_deflection_m - s.start_m, 1e-3);
       for (int k = 0; k <= 8; ++k) {
         if (!(stage_stiffness(s, end * k / 8.0) > 0)) {
-          os << "stages[" << i
-             << "]: stiffness k1 + 2 k2 d + 3 k3 d^2 = " << stage_stiffness(s, end * k / 8.0)
-             << " at d = " << end * k / 8.0 << ": must be > 0";
+          os << "stages[" << i << "]: stiffness k1 + 2 k2 d + 3 k3 d^2 = "
+             << significant_text(stage_stiffness(s, end * k / 8.0), 6)
+             << " at d = " << significant_text(end * k / 8.0, 6) << ": must be > 0";
           return os.str();
         }
       }
@@ -140,9 +144,9 @@ DeckFriction deck_friction(DeckSurface s) {
 std::optional<std::string> validate(const DeckFriction& f) {
   std::ostringstream os;
   if (!(f.mu_static > 0 && f.mu_static < 3))
-    os << "mu_static = " << f.mu_static << ": must be in (0, 3)";
+    os << "mu_static = " << number_text(f.mu_static) << ": must be in (0, 3)";
   else if (!(f.mu_dynamic > 0 && f.mu_dynamic <= f.mu_static))
-    os << "mu_dynamic = " << f.mu_dynamic << ": must be in (0, mu_static]";
+    os << "mu_dynamic = " << number_text(f.mu_dynamic) << ": must be in (0, mu_static]";
   else if (!(f.stribeck_velocity_m_s > 0))
     os << "stribeck_velocity_m_s: must be > 0";
   else if (!(f.relaxation_s > 0))

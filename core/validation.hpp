@@ -1,22 +1,16 @@
 // Building blocks for validate(): every message names the field, its value and the rule it broke
 // ("stroke_max_m = -0.1: must be > 0", STYLE.md 8). The value is printed in shortest round-trip
-// form, so the user sees exactly what was rejected.
+// form (core/number_text.hpp), so the user sees exactly what was rejected.
 #pragma once
 
-#include <array>
-#include <charconv>
 #include <cmath>
 #include <optional>
 #include <string>
 #include <string_view>
 
-namespace dicamp::core {
+#include "core/number_text.hpp"
 
-inline std::string number_text(double value) {
-  std::array<char, 32> buffer{};
-  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  return std::string(buffer.data(), result.ptr);
-}
+namespace dicamp::core {
 
 inline std::string field_message(std::string_view field, double value, std::string_view rule) {
   return std::string(field) + " = " + number_text(value) + ": " + std::string(rule);

@@ -2,21 +2,17 @@
 
 #include <array>
 #include <charconv>
+#include <cmath>
 
 namespace dicamp::postproc {
 
+// The convention of core/number_text.hpp (std::to_chars' shortest round trip, "nan" for every
+// NaN); written out here because postproc is independent of core (README "Layout").
 std::string number_text(double value) {
+  if (std::isnan(value)) return "nan";
   std::array<char, 32> buffer{};
   const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  std::string text(buffer.data(), result.ptr);
-  // "3e+08" -> "3e8": the exponent without '+' and leading zeros still reads back exactly.
-  const auto e = text.find('e');
-  if (e == std::string::npos) return text;
-  std::size_t digits = e + 1;
-  if (digits < text.size() && text[digits] == '+') text.erase(digits, 1);
-  if (digits < text.size() && text[digits] == '-') ++digits;
-  while (digits + 1 < text.size() && text[digits] == '0') text.erase(digits, 1);
-  return text;
+  return std::string(buffer.data(), result.ptr);
 }
 
 std::string field_name(std::string_view prefix, std::string_view field) {

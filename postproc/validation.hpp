@@ -9,7 +9,8 @@
 namespace dicamp::postproc {
 
 // Shortest text that reads back to the same double, so the user sees exactly the rejected value
-// ("3e8", "0.1", "-1").
+// ("3e+08", "0.1", "-1"): core::number_text's convention (core/number_text.hpp), which postproc
+// may not include.
 std::string number_text(double value);
 
 // "prefix.field" (or "field" when prefix is empty).

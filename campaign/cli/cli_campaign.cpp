@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 #include "campaign/cli/cli.hpp"
@@ -18,6 +17,7 @@
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/run/campaign_run.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace po = boost::program_options;
 namespace fs = std::filesystem;
@@ -32,21 +32,29 @@ std::string csv_field(const std::string& s) {
   return o + "\"";
 }
 
+// Numbers with 17 significant digits (the listing's format so far; it reads back exactly).
+// Fields are appended one by one: "," + text trips GCC 12's false -Wrestrict.
 std::string cases_csv(const CampaignPlan& plan) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "id,wave_seed,phases,combinations";
-  for (const auto& a : plan.axes) os << "," << csv_field(a.name);
-  os << ",weight,cycles_per_year,cycles_design_life,exposure_h_per_year,duration_s,ramp_s\n";
+  std::string s = "id,wave_seed,phases,combinations";
+  const auto field = [&s](const std::string& text) { s.append(1, ',').append(text); };
+  const auto number = [&field](double v) { field(core::significant_text(v, 17)); };
+  for (const auto& a : plan.axes) field(csv_field(a.name));
+  s += ",weight,cycles_per_year,cycles_design_life,exposure_h_per_year,duration_s,ramp_s\n";
   for (const auto& c : plan.cases) {
-    os << c.id << "," << c.wave_seed << "," << csv_field(c.phases) << "," << c.combinations;
-    for (const auto& l : c.levels) os << "," << csv_field(l);
-    os << "," << c.weight << "," << c.weight * plan.cycles_per_year << ","
-       << c.weight * plan.design_life_cycles << ","
-       << c.exposure_s_per_cycle * plan.cycles_per_year / 3600.0 << "," << c.duration_s << ","
-       << c.ramp_s << "\n";
+    s += c.id;
+    field(std::to_string(c.wave_seed));
+    field(csv_field(c.phases));
+    field(std::to_string(c.combinations));
+    for (const auto& l : c.levels) field(csv_field(l));
+    number(c.weight);
+    number(c.weight * plan.cycles_per_year);
+    number(c.weight * plan.design_life_cycles);
+    number(c.exposure_s_per_cycle * plan.cycles_per_year / 3600.0);
+    number(c.duration_s);
+    number(c.ramp_s);
+    s += '\n';
   }
-  return os.str();
+  return s;
 }
 
 // Real-time factor of the campaign's first case over a short stretch (at most 20 s simulated).
@@ -65,16 +73,10 @@ double calibrate(const CampaignPlan& plan, double& simulated) {
 }
 
 std::string duration_text(double s) {
-  char buf[64];
-  if (s < 120)
-    std::snprintf(buf, sizeof buf, "%.1f s", s);
-  else if (s < 7200)
-    std::snprintf(buf, sizeof buf, "%.1f min", s / 60);
-  else if (s < 172800)
-    std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
-  else
-    std::snprintf(buf, sizeof buf, "%.1f days", s / 86400);
-  return buf;
+  if (s < 120) return core::fixed_text(s, 1) + " s";
+  if (s < 7200) return core::fixed_text(s / 60, 1) + " min";
+  if (s < 172800) return core::fixed_text(s / 3600, 1) + " h";
+  return core::fixed_text(s / 86400, 1) + " days";
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "core/kinematics.hpp"
 #include "core/landing_period.hpp"
 #include "core/name_table.hpp"
+#include "core/number_text.hpp"
 
 namespace po = boost::program_options;
 using namespace dicamp::core;
@@ -60,7 +61,7 @@ std::string default_ship_file() {
 
 void require_positive(const po::variables_map& vm, const std::string& flag) {
   if (vm.count(flag) && !(vm[flag].as<double>() > 0))
-    bad_flag(flag, std::to_string(vm[flag].as<double>()), "must be > 0");
+    bad_flag(flag, core::number_text(vm[flag].as<double>()), "must be > 0");
 }
 
 Sinusoid parse_sinusoid(const std::string& text, int& dof) {
@@ -259,9 +260,9 @@ SampleGrid sample_grid(const po::variables_map& vm, const MotionSpec& spec,
   g.dt = 1.0 / vm["rate"].as<double>();
   g.t0 = spec.kind == MotionKind::measured ? motion.source->t_begin() : 0.0;
   if (spec.kind == MotionKind::measured && g.t0 + g.duration > motion.source->t_end() + 1e-9)
-    bad_flag("duration", std::to_string(g.duration),
-             "longer than the measured record (" + std::to_string(motion.source->t_end() - g.t0) +
-                 " s)");
+    bad_flag("duration", core::number_text(g.duration),
+             "longer than the measured record (" +
+                 core::number_text(motion.source->t_end() - g.t0) + " s)");
   g.n = static_cast<std::size_t>(std::floor(g.duration / g.dt + 1e-9)) + 1;
   return g;
 }
@@ -276,11 +277,13 @@ Record record_layout(const MotionSpec& spec, const ShipConfig& ship, bool with_p
                                : spec.kind == MotionKind::measured ? "measured"
                                                                    : "sinusoidal"}};
   if (spec.kind == MotionKind::seaway) {
-    std::ostringstream os;
-    os << "hs_m=" << sw.spectrum.hs_m << " tp_s=" << sw.spectrum.tp_s
-       << " heading_deg=" << rad2deg(sw.heading_rad) << " speed_kn=" << ms2knots(sw.speed_m_s)
-       << " components=" << sw.components << " seed=" << sw.seed;
-    rec.attributes.emplace_back("seaway", os.str());
+    // Six significant digits: the records written so far carry them (a label, not data).
+    const auto num = [](double v) { return core::significant_text(v, 6); };
+    rec.attributes.emplace_back(
+        "seaway", "hs_m=" + num(sw.spectrum.hs_m) + " tp_s=" + num(sw.spectrum.tp_s) +
+                      " heading_deg=" + num(rad2deg(sw.heading_rad)) + " speed_kn=" +
+                      num(ms2knots(sw.speed_m_s)) + " components=" + std::to_string(sw.components) +
+                      " seed=" + std::to_string(sw.seed));
   }
   rec.add("time_s", "s");
   rec.add("wave_m", "m");

@@ -7,6 +7,7 @@
 #include "campaign/config/case_config.hpp"
 #include "campaign/io/record_output.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace po = boost::program_options;
 
@@ -63,7 +64,7 @@ po::options_description simulate_options() {
 void apply_flags(const po::variables_map& vm, CaseSpec& spec) {
   if (vm.count("duration")) {
     const double d = vm["duration"].as<double>();
-    if (!(d > 0)) throw InputError("--duration " + std::to_string(d) + ": must be > 0");
+    if (!(d > 0)) throw InputError("--duration " + core::number_text(d) + ": must be > 0");
     spec.sim.duration_s = d;
   }
   if (vm.count("channels")) spec.channels = vm["channels"].as<std::string>();
@@ -71,7 +72,7 @@ void apply_flags(const po::variables_map& vm, CaseSpec& spec) {
   if (vm.count("peak-channel")) spec.peak_channels = vm["peak-channel"].as<std::string>();
   if (spec.peak_window_s < 0) throw InputError("--peak-window: must be >= 0");
   if (spec.peak_window_s > 0 && spec.peak_channels.empty())
-    throw InputError("--peak-window " + std::to_string(spec.peak_window_s) +
+    throw InputError("--peak-window " + core::number_text(spec.peak_window_s) +
                      ": needs --peak-channel");
 }
 
@@ -110,10 +111,11 @@ Record peak_windows(const Record& rec, const CaseSpec& spec, const core::Simulat
   for (std::size_t w = 0; w < peaks.size(); ++w) {
     const auto& st = s.stats[static_cast<std::size_t>(peaks[w])];
     const double t_peak = std::abs(st.max) >= std::abs(st.min) ? st.t_max : st.t_min;
+    // Six decimals (std::to_string's, which these records were written with): a label.
     windows.attributes.emplace_back("window_" + std::to_string(w),
-                                    reg[peaks[w]].name + " peak " + std::to_string(st.peak()) +
+                                    reg[peaks[w]].name + " peak " + core::fixed_text(st.peak(), 6) +
                                         " " + reg[peaks[w]].unit +
-                                        " at t = " + std::to_string(t_peak) + " s");
+                                        " at t = " + core::fixed_text(t_peak, 6) + " s");
     const auto& time = rec.columns[0];
     for (std::size_t i = 0; i < time.size(); ++i) {
       if (std::abs(time[i] - t_peak) > 0.5 * spec.peak_window_s) continue;

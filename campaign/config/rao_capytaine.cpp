@@ -13,7 +13,6 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -23,6 +22,7 @@
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/io/h5_id.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::campaign {
@@ -349,7 +349,7 @@ core::RaoTable read_capytaine_netcdf(const std::string& path, const CapytaineOpt
   std::vector<std::size_t> omega_file_index;
   for (std::size_t i = 0; i < omega.size(); ++i) {
     if (omega[i] < 0 || std::isnan(omega[i]))
-      nc.fail("omega", "value " + std::to_string(omega[i]) + ": frequencies must be >= 0");
+      nc.fail("omega", "value " + core::number_text(omega[i]) + ": frequencies must be >= 0");
     if (omega[i] == 0.0 || std::isinf(omega[i])) continue;
     omegas.push_back(omega[i]);
     omega_file_index.push_back(i);
@@ -360,10 +360,9 @@ core::RaoTable read_capytaine_netcdf(const std::string& path, const CapytaineOpt
   const Axis w = sorted_axis(omegas), h = sorted_axis(headings);
   if (first_duplicate(w)) nc.fail("omega", "repeated frequency");
   if (const auto dup = first_duplicate(h)) {
-    std::ostringstream os;
-    os << "values " << beta[dup->first] << " and " << beta[dup->second]
-       << " rad are the same wave heading";
-    nc.fail("wave_direction", os.str());
+    nc.fail("wave_direction", "values " + core::number_text(beta[dup->first]) + " and " +
+                                  core::number_text(beta[dup->second]) +
+                                  " rad are the same wave heading");
   }
 
   core::RaoTable t = empty_table(w, h, opt.speed_kn);

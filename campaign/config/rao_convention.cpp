@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <sstream>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 // Sources for the conventions converted here (checked 2026, through the project's search tool):
 // - Capytaine docs, docs/user_manual/conventions.rst ("Conventions and differences to other
@@ -101,9 +101,8 @@ void check_valid(const core::RaoTable& t, const std::string& path) {
 
 void check_speed(double speed_kn, const std::string& path) {
   if (!(speed_kn >= 0.0) || !std::isfinite(speed_kn)) {
-    std::ostringstream os;
-    os << path << ": speed_kn = " << speed_kn << ": must be a finite value >= 0";
-    throw InputError(os.str());
+    throw InputError(path + ": speed_kn = " + core::number_text(speed_kn) +
+                     ": must be a finite value >= 0");
   }
 }
 

@@ -9,7 +9,6 @@
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <string_view>
 #include <type_traits>
 #include <utility>
@@ -19,6 +18,7 @@
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::campaign {
@@ -83,10 +83,11 @@ void check_polar_matches(const std::string& path, int line, double mod, double p
                          core::Complex value) {
   const core::Complex polar = std::polar(mod, core::deg2rad(pha_deg));
   if (std::abs(polar - value) <= 1e-2 * std::max(mod, std::abs(value)) + 1e-12) return;
-  std::ostringstream os;
-  os << "Mod = " << mod << ", Pha = " << pha_deg << " deg disagree with Re = " << value.real()
-     << ", Im = " << value.imag() << ": not a WAMIT .4 line (PER BETA I Mod Pha Re Im)";
-  fail_line(path, line, os.str());
+  fail_line(path, line,
+            "Mod = " + core::number_text(mod) + ", Pha = " + core::number_text(pha_deg) +
+                " deg disagree with Re = " + core::number_text(value.real()) +
+                ", Im = " + core::number_text(value.imag()) +
+                ": not a WAMIT .4 line (PER BETA I Mod Pha Re Im)");
 }
 
 std::optional<WamitRecord> parse_wamit_line(const std::string& path, int line,
@@ -145,10 +146,10 @@ std::map<WamitKey, WamitGroup> group_wamit(const std::string& path,
     if (g.first_line == 0) g.first_line = r.line;
     auto& slot = g.modes[r.mode - 1];
     if (slot) {
-      std::ostringstream os;
-      os << "mode " << r.mode << " appears twice for PER = " << r.period << " s, BETA = " << r.beta
-         << " deg";
-      fail_line(path, r.line, os.str());
+      fail_line(path, r.line,
+                "mode " + std::to_string(r.mode) +
+                    " appears twice for PER = " + core::number_text(r.period) +
+                    " s, BETA = " + core::number_text(r.beta) + " deg");
     }
     slot = r.value;
   }
@@ -163,20 +164,19 @@ void check_wamit_grid(const std::string& path, const std::map<WamitKey, WamitGro
       period_line[key.first] = g.first_line;
   for (double per : periods) {
     for (double beta : betas) {
-      std::ostringstream os;
+      const std::string at =
+          "PER = " + core::number_text(per) + " s, BETA = " + core::number_text(beta) + " deg";
       const auto it = groups.find({per, beta});
-      if (it == groups.end()) {
-        os << "no lines for PER = " << per << " s, BETA = " << beta
-           << " deg: the file must be a full grid of periods x headings";
-        fail_line(path, period_line[per], os.str());
-      }
+      if (it == groups.end())
+        fail_line(path, period_line[per],
+                  "no lines for " + at + ": the file must be a full grid of periods x headings");
       std::string missing;
       for (int d = 0; d < 6; ++d)
         if (!it->second.modes[d]) missing += (missing.empty() ? "" : ", ") + std::to_string(d + 1);
       if (missing.empty()) continue;
-      os << "PER = " << per << " s, BETA = " << beta << " deg has no line for mode(s) " << missing
-         << ": all six rigid-body modes are needed (fixed modes or a truncated file?)";
-      fail_line(path, it->second.first_line, os.str());
+      fail_line(path, it->second.first_line,
+                at + " has no line for mode(s) " + missing +
+                    ": all six rigid-body modes are needed (fixed modes or a truncated file?)");
     }
   }
 }
@@ -185,10 +185,9 @@ void check_wamit_grid(const std::string& path, const std::map<WamitKey, WamitGro
 
 core::RaoTable read_wamit_rao4(const std::string& path, const WamitOptions& opt) {
   if (!(opt.ulen_m > 0.0) || !std::isfinite(opt.ulen_m)) {
-    std::ostringstream os;
-    os << path << ": ULEN = " << opt.ulen_m
-       << " m: give WAMIT's length scale (> 0) used for the run; rotations are stored per A/ULEN";
-    throw InputError(os.str());
+    throw InputError(
+        path + ": ULEN = " + core::number_text(opt.ulen_m) +
+        " m: give WAMIT's length scale (> 0) used for the run; rotations are stored per A/ULEN");
   }
   check_speed(opt.speed_kn, path);
   const auto records = read_wamit_records(path);
@@ -207,10 +206,9 @@ core::RaoTable read_wamit_rao4(const std::string& path, const WamitOptions& opt)
   for (double beta : betas) headings.push_back(core::deg2rad(dicamp_heading_deg(beta)));
   const Axis w = sorted_axis(omegas), h = sorted_axis(headings);
   if (const auto dup = first_duplicate(h)) {
-    std::ostringstream os;
-    os << "BETA = " << betas[dup->first] << " and " << betas[dup->second]
-       << " deg are the same wave heading";
-    fail_line(path, groups.at({periods.front(), betas[dup->second]}).first_line, os.str());
+    fail_line(path, groups.at({periods.front(), betas[dup->second]}).first_line,
+              "BETA = " + core::number_text(betas[dup->first]) + " and " +
+                  core::number_text(betas[dup->second]) + " deg are the same wave heading");
   }
 
   core::RaoTable t = empty_table(w, h, opt.speed_kn);

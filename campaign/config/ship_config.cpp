@@ -1,7 +1,6 @@
 #include "campaign/config/ship_config.hpp"
 
 #include <cmath>
-#include <sstream>
 
 #include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
@@ -10,6 +9,7 @@
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/io/motion_io.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 
@@ -41,11 +41,12 @@ void read_hull(const TomlTableReader& hull, ShipConfig& s) {
     const double from_hull =
         core::kSeawaterDensity * h.length_m * h.beam_m * h.draught_m * h.block_coefficient;
     if (std::abs(from_hull / s.displacement_kg - 1.0) > 0.05) {
-      std::ostringstream os;
-      os << "= " << h.block_coefficient << ": rho L B T Cb = " << from_hull / 1000.0
-         << " t differs from ship.displacement_t = " << s.displacement_kg / 1000.0
-         << " t by more than 5%";
-      hull.fail("block_coefficient", os.str());
+      // The masses are derived: six significant digits say all a 5% check needs.
+      hull.fail("block_coefficient",
+                "= " + core::number_text(h.block_coefficient) +
+                    ": rho L B T Cb = " + core::significant_text(from_hull / 1000.0, 6) +
+                    " t differs from ship.displacement_t = " +
+                    core::significant_text(s.displacement_kg / 1000.0, 6) + " t by more than 5%");
     }
   }
   hull.finish();

@@ -1,7 +1,6 @@
 // The toml++ plumbing of the TOML reader: parsing a document, rendering values and keys for
 // messages, and the per-table state the TomlTableReader methods (toml_reader.cpp) work on.
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -9,20 +8,13 @@
 #include "campaign/config/toml_state.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 
 using detail::TomlTableState;
 
 namespace {
-
-std::string format_number(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, res.ptr);
-}
 
 std::string toml_quoted(std::string_view s) {
   std::string out = "\"";
@@ -65,7 +57,7 @@ std::string render(const toml::node& node) {
   } else if (const auto* i = node.as_integer()) {
     out = std::to_string(i->get());
   } else if (const auto* f = node.as_floating_point()) {
-    out = format_number(f->get());
+    out = core::number_text(f->get());
   } else if (const auto* b = node.as_boolean()) {
     out = b->get() ? "true" : "false";
   } else if (const auto* a = node.as_array()) {

@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 namespace {
@@ -58,11 +59,7 @@ std::string where(const std::string& path, int line) {
   return path + ":" + std::to_string(line) + ": ";
 }
 
-void append_double(std::string& out, double v) {
-  char buf[32];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
-}
+void append_double(std::string& out, double v) { out += core::number_text(v); }
 
 void check_csv_text(const std::string& path, std::string_view what, std::string_view text,
                     bool allow_comma) {
@@ -197,7 +194,7 @@ void CsvWriter::row(std::span<const double> values) {
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (!std::isfinite(values[i]))
       throw RunError(path() + ": row " + std::to_string(rows_ + 1) + " column '" + columns_[i] +
-                     "' is not finite (" + std::to_string(values[i]) + ")");
+                     "' is not finite (" + core::number_text(values[i]) + ")");
   }
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i) buffer_ += ',';

@@ -9,6 +9,7 @@
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/io/csv_io.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/types.hpp"
 
 namespace dicamp::campaign {
@@ -16,10 +17,9 @@ namespace {
 
 [[noreturn]] void fail_row(const CsvTable& t, std::size_t row, std::string_view column,
                            double value, std::string_view rule) {
-  std::ostringstream os;
-  os << t.path << ":" << t.row_line[row] << ": column '" << column << "' = " << value << ": "
-     << rule;
-  throw InputError(os.str());
+  throw InputError(t.path + ":" + std::to_string(t.row_line[row]) + ": column '" +
+                   std::string(column) + "' = " + core::number_text(value) + ": " +
+                   std::string(rule));
 }
 
 // Errors of the table as a whole name its header line.
@@ -144,11 +144,12 @@ core::RaoTable fill_rao_table(const CsvTable& t, const RaoColumns& c, const RaoG
       const auto it = groups.find({tab.speed[is], tab.heading[ih]});
       const std::size_t last_row = t.rows.size() - 1;
       if (it == groups.end()) {
-        std::ostringstream os;
-        os << t.path << ":" << t.row_line[last_row] << ": no rows for speed "
-           << core::ms2knots(tab.speed[is]) << " kn, heading " << core::rad2deg(tab.heading[ih])
-           << " deg: the table must be a full grid of speed x heading x omega";
-        throw InputError(os.str());
+        // Converted back from SI: six significant digits give the user's value back.
+        throw InputError(
+            t.path + ":" + std::to_string(t.row_line[last_row]) + ": no rows for speed " +
+            core::significant_text(core::ms2knots(tab.speed[is]), 6) + " kn, heading " +
+            core::significant_text(core::rad2deg(tab.heading[ih]), 6) +
+            " deg: the table must be a full grid of speed x heading x omega");
       }
       const auto& rows = it->second;
       for (std::size_t k = 0; k < std::max(rows.size(), tab.omega.size()); ++k) {
@@ -211,10 +212,9 @@ MeasuredMotion read_motion_csv(const std::string& path) {
   constexpr double kMaxSteps = 4503599627370496.0;  // 2^52
   for (const std::size_t r : {std::size_t{0}, m.t.size() - 1}) {
     if (std::abs(m.t[r]) / h <= kMaxSteps) continue;
-    std::ostringstream os;
-    os << "more than 2^52 median time steps (" << h
-       << " s) from t = 0: the motion evaluator cannot index it (times in seconds?)";
-    fail_row(t, r, time.name, m.t[r], os.str());
+    fail_row(t, r, time.name, m.t[r],
+             "more than 2^52 median time steps (" + core::significant_text(h, 6) +
+                 " s) from t = 0: the motion evaluator cannot index it (times in seconds?)");
   }
   return m;
 }

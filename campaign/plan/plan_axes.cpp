@@ -6,6 +6,7 @@
 
 #include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign::plan_detail {
 
@@ -44,7 +45,8 @@ Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
     const int line = has_values ? (fold.empty() ? t.line_of("p") : t.line_of("values"))
                                 : level_tables.back().line_of("p");
     throw InputError(path_ + ":" + std::to_string(line) + ": " + last + ": probabilities of axis " +
-                     ax.name + " sum to " + fmt_number(sum) + ", must sum to 1 (within 1e-9)");
+                     ax.name + " sum to " + core::number_text(sum) +
+                     ", must sum to 1 (within 1e-9)");
   }
   // when = { phase = ["recovery_1", ...], sea_state = "5" }: conditions on the phase and on
   // earlier axes (their level names); the axis applies only when all hold.
@@ -69,7 +71,7 @@ void Planner::read_value_levels(const TomlTableReader& t, const toml::table& rt,
     const toml::node& v = *vals->get(k);
     Level lv;
     lv.name = v.is_string() ? v.value<std::string>().value_or("")
-                            : fmt_number(v.value<double>().value_or(0.0));
+                            : core::number_text(v.value<double>().value_or(0.0));
     lv.p = p[k];
     lv.overrides.push_back(make_override(path_, key,
                                          t.dotted("values") + "[" + std::to_string(k) + "]",
@@ -169,7 +171,7 @@ Condition Planner::read_condition(const std::string& ref, const toml::node& node
   if (wanted.empty()) fail_at(path_, o, "empty condition (the axis could never apply)");
   for (const toml::node* e : wanted) {
     const std::string want = e->is_string() ? e->value<std::string>().value_or("")
-                                            : fmt_number(e->value<double>().value_or(NAN));
+                                            : core::number_text(e->value<double>().value_or(NAN));
     auto li = std::find(names.begin(), names.end(), want);
     if (li == names.end()) {
       std::string valid;

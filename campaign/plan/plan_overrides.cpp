@@ -18,12 +18,6 @@ std::string hex16(std::uint64_t v) {
   return buf;
 }
 
-std::string fmt_number(double v) {
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string serialize(const toml::table& t) {
   std::ostringstream os;
   os << toml::toml_formatter(t, toml::format_flags::none);

@@ -21,7 +21,6 @@ inline constexpr std::string_view kAircraftPlaceholder = "@dicamp:resolved-aircr
 inline constexpr std::string_view kShipPlaceholder = "@dicamp:resolved-ship@";
 
 std::string hex16(std::uint64_t v);
-std::string fmt_number(double v);
 std::string serialize(const toml::table& t);
 std::string toml_string_literal(std::string_view s);
 int line_of(const toml::node& n, int fallback);

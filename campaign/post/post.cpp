@@ -14,6 +14,7 @@
 #include "campaign/io/result_schema.hpp"
 #include "campaign/post/post_cases.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -299,12 +300,10 @@ void design_life_totals(const PostConfig& cfg, const FatigueSums& sums, PostResu
 
 std::string envelope_what(const PostEnvelope& pe) {
   if (!pe.event.empty()) return "no " + pe.event + " event";
-  char b[64];
-  std::snprintf(b, sizeof b, " <= %g", pe.allowable);
   return std::string(pe.statistic == PeakStatistic::peak  ? "peak"
                      : pe.statistic == PeakStatistic::max ? "max"
                                                           : "min") +
-         " " + pe.channel + b;
+         " " + pe.channel + " <= " + core::significant_text(pe.allowable, 6);
 }
 
 // Polars and envelopes, grouped by sea state.
@@ -396,12 +395,11 @@ std::string excluded_summary(const PostResult& r) {
   if (r.excluded.empty()) return "";
   double w = 0.0;
   for (const auto& e : r.excluded) w += e.weight;
-  char share[96];
-  if (std::isnan(w))  // a folder without a store: the weights are in the files that cannot be read
-    std::snprintf(share, sizeof share, "unknown: no store to plan the weights from");
-  else
-    std::snprintf(share, sizeof share, "%.6g %%",
-                  r.weight_total > 0 ? 100.0 * w / r.weight_total : 0.0);
+  // A folder without a store: the weights are in the files that cannot be read.
+  const std::string share =
+      std::isnan(w)
+          ? std::string("unknown: no store to plan the weights from")
+          : core::significant_text(r.weight_total > 0 ? 100.0 * w / r.weight_total : 0.0, 6) + " %";
   std::string s = "post: " + std::to_string(r.excluded.size()) + " of " +
                   std::to_string(r.cases_total) + " results damaged or missing (weight share " +
                   share + "), not used:";

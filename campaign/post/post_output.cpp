@@ -16,6 +16,7 @@
 #include "campaign/post/post_h5.hpp"
 #include "campaign/post/svg_plot.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/simulation.hpp"
 
 namespace fs = std::filesystem;
@@ -25,13 +26,8 @@ namespace {
 
 using namespace dicamp::postproc;
 
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.10g", v);
-  return b;
-}
+// Ten significant digits: the post tables are read by people and spreadsheets, not read back.
+std::string num(double v) { return core::significant_text(v, 10); }
 
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;

@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "core/number_text.hpp"
+
 namespace dicamp::campaign::svg {
 namespace {
 
@@ -14,16 +16,9 @@ constexpr double kL = 90, kR = 20, kT = 40, kB = 60;  // plot margins
 const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                 "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
-std::string px(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", v);
-  return b;
-}
+// Labels: four significant digits are what a chart can show. Coordinates: hundredths of a pixel.
+std::string num(double v) { return core::significant_text(v, 4); }
+std::string px(double v) { return core::fixed_text(v, 2); }
 
 std::string open_svg(double w, double h, const std::string& title) {
   return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + px(w) + "\" height=\"" + px(h) +

@@ -1,11 +1,11 @@
 #include "campaign/run/case_record.hpp"
 
-#include <cstdio>
 #include <optional>
 
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign::run_detail {
 namespace {
@@ -13,17 +13,10 @@ namespace {
 using result_schema::CaseParameter;
 using result_schema::ResultCase;
 
-std::string format_hs(double hs) {
-  char b[32];
-  std::snprintf(b, sizeof b, "Hs %.2f m", hs);
-  return b;
-}
+std::string format_hs(double hs) { return "Hs " + core::fixed_text(hs, 2) + " m"; }
 
-std::string format_number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
-}
+// 17 significant digits, not the shortest text: the case records written so far hold these.
+std::string format_number(double v) { return core::significant_text(v, 17); }
 
 // The sea state a case is grouped by in post's polars and envelopes, its heading and ship speed.
 void operating_point(const TomlTableReader& root, ResultCase& rc) {

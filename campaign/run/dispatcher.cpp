@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "campaign/run/result_writer.hpp"
+#include "core/number_text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -71,12 +72,9 @@ void Dispatcher::commit(bool force) {
 
 std::string Dispatcher::rate_text() const {
   const double s = std::chrono::duration<double>(last_in_ - first_out_).count();
-  char buf[160];
-  std::snprintf(
-      buf, sizeof buf,
-      "%zu cases handed out, the last reported %.2f s after the first went out (%.0f cases/s)",
-      next_, s, s > 0 ? static_cast<double>(next_) / s : 0.0);
-  return buf;
+  return std::to_string(next_) + " cases handed out, the last reported " + core::fixed_text(s, 2) +
+         " s after the first went out (" +
+         core::fixed_text(s > 0 ? static_cast<double>(next_) / s : 0.0, 0) + " cases/s)";
 }
 
 void dispatch(Dispatcher& d, const CampaignPlan& plan, const std::string& out, int jobs,

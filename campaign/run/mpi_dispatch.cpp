@@ -15,6 +15,7 @@
 #include "campaign/run/dispatcher.hpp"
 #include "campaign/run/run_session.hpp"
 #include "campaign/run/store_recovery.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 
@@ -64,10 +65,9 @@ std::string no_tabs(std::string s) {
 std::string report_line(const Report& r) {
   switch (r.kind) {
     case Report::finished: {
-      char wall[32];
-      std::snprintf(wall, sizeof wall, "%.17g", r.o.wall_s);
       return "D\t" + r.id + "\t" + (r.o.ok ? "1" : "0") + "\t" + no_tabs(r.o.termination) + "\t" +
-             wall + "\t" + r.o.result_file + "\t" + r.o.checksum + "\t" + no_tabs(r.o.error);
+             core::number_text(r.o.wall_s) + "\t" + r.o.result_file + "\t" + r.o.checksum + "\t" +
+             no_tabs(r.o.error);
     }
     case Report::cancelled:
       return "C\t" + r.id;

@@ -3,6 +3,9 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <string>
+
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign::run_detail {
 
@@ -27,11 +30,12 @@ void Progress::print() {
   const std::int64_t d = done_ + failed_;
   const double rate = el > 0 ? static_cast<double>(d) / el : 0.0;
   const std::int64_t left = total_ - base_ - d;
-  char eta[32] = "?";
-  if (rate > 0) std::snprintf(eta, sizeof eta, "%.0f s", static_cast<double>(left) / rate);
-  std::fprintf(stderr, "%s%lld/%lld done, %lld failed, %.2f cases/s, ETA %s%s", tty_ ? "\r" : "",
+  const std::string eta =
+      rate > 0 ? core::fixed_text(static_cast<double>(left) / rate, 0) + " s" : std::string("?");
+  std::fprintf(stderr, "%s%lld/%lld done, %lld failed, %s cases/s, ETA %s%s", tty_ ? "\r" : "",
                static_cast<long long>(base_ + done_), static_cast<long long>(total_),
-               static_cast<long long>(failed_.load()), rate, eta, tty_ ? "   " : "\n");
+               static_cast<long long>(failed_.load()), core::fixed_text(rate, 2).c_str(),
+               eta.c_str(), tty_ ? "   " : "\n");
   std::fflush(stderr);
 }
 

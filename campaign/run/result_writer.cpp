@@ -13,6 +13,7 @@
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/run/campaign_run.hpp"
 #include "campaign/run/case_record.hpp"
+#include "core/number_text.hpp"
 
 namespace fs = std::filesystem;
 
@@ -74,11 +75,8 @@ std::string result_path(const std::string& out, const std::string& id) {
 
 namespace {
 
-std::string format_factor(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+// 17 significant digits, not the shortest text: the result files written so far hold these.
+std::string format_factor(double v) { return core::significant_text(v, 17); }
 
 std::string host_name() {
   char host[256] = {};

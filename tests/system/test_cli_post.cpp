@@ -166,7 +166,7 @@ TEST(CliPost, BadConfigExitsTwoWithFileLineAndKey) {
       "[[sn_curve]]\nname = \"t\"\nform = \"table\"\nstress_pa = [300.0e6, 300.0e6]\ncycles = "
       "[1.0e4, 1.0e6]\n"
       "[[polar]]\nchannel = \"load\"\n";
-  expect_bad(sn, dir, "bad.toml:4: sn_curve[0].stress_pa[1] = 3e8: stresses must decrease");
+  expect_bad(sn, dir, "bad.toml:4: sn_curve[0].stress_pa[1] = 3e+08: stresses must decrease");
   expect_bad(text +
                  "[[hotspot]]\nname = \"x\"\nchannel = \"load\"\nsn_curve = \"steel\"\nmean_stress "
                  "= { rule = \"sodberg\" }\n",

@@ -322,7 +322,7 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
   EXPECT_FALSE(pp::validate(t));
   t.stress_pa = {5e8, 2e8, 3e8};
   EXPECT_EQ(pp::validate(t).value_or(""),
-            "sn.stress_pa[2] = 3e8: stresses must decrease with cycles");
+            "sn.stress_pa[2] = 3e+08: stresses must decrease with cycles");
   t.stress_pa = {5e8, 4e8, 4e8};
   EXPECT_EQ(pp::validate(t).value_or(""),
             "sn.stress_pa[2] = 4e8: stresses must decrease with cycles");

@@ -1,0 +1,31 @@
+// The one way a double becomes text, in three named styles. Every message, name, table and
+// attribute that prints a number uses one of them (postproc, which may not include core, has
+// the same number_text in postproc/validation.hpp).
+//
+// The default is number_text: the shortest text that reads back to the same double
+// (std::to_chars), e.g. "0.1", "-1", "3e+08", "1e-05", "inf". It is what a user sees in an
+// error ("stroke_max_m = -0.1: must be > 0") and what the data that is read back is written
+// with (CSV, axis level names). The exponent keeps std::to_chars' "e+08" spelling: the level
+// names and CSV columns written so far use it, and they are data (post tables, case records).
+//
+// The two other styles exist only where a fixed look is the point, never to round-trip:
+//   significant_text(v, n): n significant digits, printf's %.<n>g ("0.3333", "1e+05"): human
+//     tables and chart labels, and the %.17g texts already stored in result files;
+//   fixed_text(v, n): n decimals, printf's %.<n>f ("12.50"): SVG coordinates and durations.
+// NaN prints as "nan" in every style (its sign means nothing); infinities as "inf", "-inf".
+// All three are locale-independent (std::to_chars), unlike printf and iostreams.
+#pragma once
+
+#include <string>
+
+namespace dicamp::core {
+
+std::string number_text(double value);
+
+// `digits` in [1, 17] (more adds nothing a double holds).
+std::string significant_text(double value, int digits);
+
+// `decimals` in [0, 17].
+std::string fixed_text(double value, int decimals);
+
+}  // namespace dicamp::core
