@@ -325,7 +325,7 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
             "sn.stress_pa[2] = 3e+08: stresses must decrease with cycles");
   t.stress_pa = {5e8, 4e8, 4e8};
   EXPECT_EQ(pp::validate(t).value_or(""),
-            "sn.stress_pa[2] = 4e8: stresses must decrease with cycles");
+            "sn.stress_pa[2] = 4e+08: stresses must decrease with cycles");
   t.stress_pa = {5e8, 4e8, 3e8};
   t.cycles = {1e3, 1e4, 1e4};
   EXPECT_EQ(pp::validate(t).value_or(""), "sn.cycles[2] = 10000: cycles must increase");
@@ -351,7 +351,7 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
             "sn.knee_cycles: 0 values for 2 slopes: there must be one knee fewer than slopes");
   b.knee_cycles = {1e5};
   EXPECT_EQ(pp::validate(b).value_or(""),
-            "sn.knee_cycles[0] = 1e5: knees must increase and lie beyond sn.cycles = 1e6");
+            "sn.knee_cycles[0] = 1e+05: knees must increase and lie beyond sn.cycles = 1e+06");
   b.knee_cycles = {1e7};
   b.tail = {pp::SnTail::endurance_limit, 0.0, 0.0};
   EXPECT_EQ(pp::validate(b).value_or(""),
@@ -365,7 +365,7 @@ TEST(Validate, SnCurvesRejectBadPointsSlopesAndTails) {
   c.cycles.push_back(2e7);  // on the curve it would be 1.6e7
   c.slopes.push_back(4.0);
   EXPECT_EQ(pp::validate(c).value_or(""),
-            "sn.cycles[1] = 2e7: not on the segment above it (1.6e7 expected)");
+            "sn.cycles[1] = 2e+07: not on the segment above it (1.6e+07 expected)");
 }
 
 TEST(Validate, ModifiersAndMeanStress) {
