@@ -3,6 +3,7 @@
 #include "campaign/config/toml_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "campaign/config/toml_state.hpp"
@@ -197,6 +198,37 @@ std::size_t TomlTableReader::enum_index(std::string_view key,
 }
 
 bool TomlTableReader::has(std::string_view key) const { return lookup(*state_, key) != nullptr; }
+
+namespace {
+
+bool finite_number(const toml::node& n) {
+  if (n.is_integer()) return true;
+  const auto* f = n.as_floating_point();
+  return f != nullptr && std::isfinite(f->get());
+}
+
+// The empty array reads as numbers (double_array), not as tables or strings: one answer each.
+TomlKind array_kind(const toml::array& a) {
+  const auto all = [&a](auto&& holds) { return std::all_of(a.begin(), a.end(), holds); };
+  if (all([](const toml::node& n) { return finite_number(n); })) return TomlKind::number_array;
+  if (a.is_array_of_tables()) return TomlKind::table_array;
+  if (all([](const toml::node& n) { return n.is_string(); })) return TomlKind::string_array;
+  return TomlKind::other;
+}
+
+}  // namespace
+
+TomlKind TomlTableReader::kind(std::string_view key) const {
+  const toml::node* node = lookup(*state_, key);
+  if (node == nullptr) return TomlKind::absent;
+  if (node->is_integer()) return TomlKind::integer;
+  if (node->is_floating_point()) return finite_number(*node) ? TomlKind::number : TomlKind::other;
+  if (node->is_boolean()) return TomlKind::boolean;
+  if (node->is_string()) return TomlKind::string;
+  if (node->is_table()) return TomlKind::table;
+  if (const auto* a = node->as_array()) return array_kind(*a);
+  return TomlKind::other;
+}
 
 int TomlTableReader::line_of(std::string_view key) const {
   const toml::node* node = state_->table->get(key);

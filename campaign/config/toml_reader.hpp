@@ -51,6 +51,26 @@ struct TomlTableState;
 
 class TomlTableReader;
 
+// Which read of TomlTableReader accepts a key's value (TomlTableReader::kind):
+//   integer: required_int64 (and required_double); number: required_double (a finite float);
+//   boolean: required_bool; string: required_string; table: optional_table;
+//   table_array: table_array (a non-empty array of tables);
+//   number_array: double_array (finite numbers; the empty array too);
+//   string_array: string_array (a non-empty array of strings);
+//   other: none of them (dates and times, NaN and inf, mixed or nested arrays).
+enum class TomlKind {
+  absent,
+  integer,
+  number,
+  boolean,
+  string,
+  table,
+  table_array,
+  number_array,
+  string_array,
+  other
+};
+
 class TomlDocument {
  public:
   // InputError "no such file: path", or "path:line:col: <toml++ description>" on bad syntax.
@@ -137,8 +157,9 @@ class TomlTableReader {
   // `terms = { "probe.radial" = 2.0e3 }`). Does not mark them as valid: read them.
   std::vector<std::string> keys() const;
 
-  bool has(std::string_view key) const;     // also marks the key as valid
-  int line_of(std::string_view key) const;  // line of the value, or of the table if absent
+  bool has(std::string_view key) const;       // also marks the key as valid
+  TomlKind kind(std::string_view key) const;  // as has(), marks the key as valid
+  int line_of(std::string_view key) const;    // line of the value, or of the table if absent
 
   // Raises a key-level InputError in the common format: "file:line: dotted = value: rule"
   // (value shown when the key is present), for checks the loader does itself.

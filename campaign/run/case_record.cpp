@@ -32,18 +32,6 @@ void operating_point(const TomlTableReader& root, ResultCase& rc) {
   if (rc.sea_state.empty()) rc.sea_state.assign(1, '-');
 }
 
-// The reader has no type query: a key's type is the first read that accepts it (the resolved
-// case was read in full before it ran, so every key holds a valid value of some type).
-template <class Read>
-bool attempt(Read&& read) {
-  try {
-    read();
-    return true;
-  } catch (const InputError&) {
-    return false;
-  }
-}
-
 template <class T, class Format>
 std::string array_text(const std::vector<T>& v, Format&& format) {
   std::string s = "[";
@@ -51,46 +39,55 @@ std::string array_text(const std::vector<T>& v, Format&& format) {
   return s + "]";
 }
 
-// The value of `key` as a parameter; false for a value of no known type (a mixed array).
+// The value of `key` as a parameter; false for a value no reader accepts (a mixed array).
 bool read_value(const TomlTableReader& t, const std::string& key, CaseParameter& p) {
-  if (attempt([&] { p.integer_value = t.required_int64(key); }))
-    p.kind = CaseParameter::integer;
-  else if (attempt([&] { p.number_value = t.required_double(key); }))
-    p.kind = CaseParameter::number;
-  else if (attempt([&] { p.integer_value = t.required_bool(key) ? 1 : 0; }))
-    p.kind = CaseParameter::integer;
-  else if (attempt([&] { p.text_value = t.required_string(key); }))
-    p.kind = CaseParameter::text;
-  else if (attempt([&] { p.text_value = array_text(t.double_array(key), format_number); }))
-    p.kind = CaseParameter::text;
-  else if (attempt([&] {
-             p.text_value = array_text(t.string_array(key),
-                                       [](const std::string& s) { return "\"" + s + "\""; });
-           }))
-    p.kind = CaseParameter::text;
-  else
-    return false;
-  return true;
+  switch (t.kind(key)) {
+    case TomlKind::integer:
+      p.kind = CaseParameter::integer;
+      p.integer_value = t.required_int64(key);
+      return true;
+    case TomlKind::number:
+      p.kind = CaseParameter::number;
+      p.number_value = t.required_double(key);
+      return true;
+    case TomlKind::boolean:
+      p.kind = CaseParameter::integer;
+      p.integer_value = t.required_bool(key) ? 1 : 0;
+      return true;
+    case TomlKind::string:
+      p.kind = CaseParameter::text;
+      p.text_value = t.required_string(key);
+      return true;
+    case TomlKind::number_array:
+      p.kind = CaseParameter::text;
+      p.text_value = array_text(t.double_array(key), format_number);
+      return true;
+    case TomlKind::string_array:
+      p.kind = CaseParameter::text;
+      p.text_value =
+          array_text(t.string_array(key), [](const std::string& s) { return "\"" + s + "\""; });
+      return true;
+    default:
+      return false;
+  }
 }
 
 // Every key of `t` and its sub-tables, by dotted key, in file order.
 void flatten(const TomlTableReader& t, const std::string& prefix, std::vector<CaseParameter>& out) {
   for (const std::string& key : t.keys()) {
     const std::string name = prefix.empty() ? key : prefix + "." + key;
-    std::optional<TomlTableReader> sub;
-    if (attempt([&] { sub = t.optional_table(key); }) && sub) {
-      flatten(*sub, name, out);
-      continue;
-    }
-    std::vector<TomlTableReader> rows;
-    if (attempt([&] { rows = t.table_array(key); }) && !rows.empty()) {
+    const TomlKind kind = t.kind(key);
+    if (kind == TomlKind::table) {
+      flatten(t.required_table(key), name, out);
+    } else if (kind == TomlKind::table_array) {
+      const std::vector<TomlTableReader> rows = t.table_array(key);
       for (std::size_t i = 0; i < rows.size(); ++i)
         flatten(rows[i], name + "[" + std::to_string(i) + "]", out);
-      continue;
+    } else {
+      CaseParameter p;
+      p.key = name;
+      if (read_value(t, key, p)) out.push_back(std::move(p));
     }
-    CaseParameter p;
-    p.key = name;
-    if (read_value(t, key, p)) out.push_back(std::move(p));
   }
 }
 

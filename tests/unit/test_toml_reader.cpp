@@ -308,3 +308,41 @@ TEST(TomlReader, PathsAndInMemoryDocuments) {
   const auto bare = TomlDocument::parse_string("p = \"x.csv\"\n", "case.toml").root();
   EXPECT_EQ(bare.path_relative_to_file("p"), "x.csv");
 }
+
+TEST(TomlReader, KindNamesTheReadThatAcceptsEachValue) {
+  const TomlDocument doc = TomlDocument::parse_string(R"(i = 3
+x = 2.5
+big = inf
+b = false
+s = "dry"
+t = { a = 1 }
+rows = [{ a = 1 }, { a = 2 }]
+xs = [1, 2.5]
+empty = []
+names = ["a", "b"]
+mixed = [1, "a"]
+nested = [[1]]
+bad = [1.0, nan]
+day = 2026-12-17
+)",
+                                                      "kinds.toml");
+  const TomlTableReader t = doc.root();
+  EXPECT_EQ(t.kind("i"), TomlKind::integer);
+  EXPECT_EQ(t.kind("x"), TomlKind::number);
+  EXPECT_EQ(t.kind("big"), TomlKind::other);  // required_double rejects inf
+  EXPECT_EQ(t.kind("b"), TomlKind::boolean);
+  EXPECT_EQ(t.kind("s"), TomlKind::string);
+  EXPECT_EQ(t.kind("t"), TomlKind::table);
+  EXPECT_EQ(t.kind("rows"), TomlKind::table_array);
+  EXPECT_EQ(t.kind("xs"), TomlKind::number_array);
+  EXPECT_EQ(t.kind("empty"), TomlKind::number_array);
+  EXPECT_EQ(t.kind("names"), TomlKind::string_array);
+  EXPECT_EQ(t.kind("mixed"), TomlKind::other);
+  EXPECT_EQ(t.kind("nested"), TomlKind::other);
+  EXPECT_EQ(t.kind("bad"), TomlKind::other);
+  EXPECT_EQ(t.kind("day"), TomlKind::other);
+  EXPECT_EQ(t.kind("nope"), TomlKind::absent);
+  EXPECT_EQ(t.double_array("xs"), (std::vector<double>{1.0, 2.5}));
+  for (const TomlTableReader& row : t.table_array("rows")) EXPECT_GT(row.required_int64("a"), 0);
+  t.finish();  // kind() marked every present key as valid
+}
