@@ -1,6 +1,7 @@
 // The one way a double becomes text, in three named styles. Every message, name, table and
 // attribute that prints a number uses one of them (postproc, which may not include core, has
-// the same number_text in postproc/validation.hpp).
+// the same number_text in postproc/validation.hpp; the CLI's column-aligned console tables keep
+// printf, whose field widths are the point there).
 //
 // The default is number_text: the shortest text that reads back to the same double
 // (std::to_chars), e.g. "0.1", "-1", "3e+08", "1e-05", "inf". It is what a user sees in an
