@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <vector>
 
 #include "campaign/config/param_toml.hpp"
@@ -11,6 +10,7 @@
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 namespace {
@@ -133,18 +133,19 @@ std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m) 
   const double angle = core::rad2deg(std::atan2(worst, height));
   if (worst > 0 && angle >= min_angle) return std::nullopt;
   const std::size_t s1 = hull[a].station, s2 = hull[(a + 1) % hull.size()].station;
-  std::ostringstream os;
-  os << "the CG is ";
+  // Computed distances and angles: 6 digits, as a human reads them.
+  const auto num = [](double v) { return core::significant_text(v, 6); };
+  std::string text = "the CG is ";
   if (worst > 0)
-    os << std::abs(worst) << " m inside";
+    text += num(std::abs(worst)) + " m inside";
   else
-    os << (worst < 0 ? "outside" : "on the edge of") << " the footprint of the wheels, "
-       << std::abs(worst) << " m beyond";
-  os << " the line through the wheels of stations " << name(std::min(s1, s2)) << " and "
-     << name(std::max(s1, s2)) << " (seen from above), " << height
-     << " m above them: a static turnover angle of " << angle << " deg (at least " << min_angle
-     << " deg: the aircraft could not stand on a ship's deck)";
-  return FootprintProblem{std::max(s1, s2), os.str()};
+    text += std::string(worst < 0 ? "outside" : "on the edge of") +
+            " the footprint of the wheels, " + num(std::abs(worst)) + " m beyond";
+  text += " the line through the wheels of stations " + name(std::min(s1, s2)) + " and " +
+          name(std::max(s1, s2)) + " (seen from above), " + num(height) +
+          " m above them: a static turnover angle of " + num(angle) + " deg (at least " +
+          num(min_angle) + " deg: the aircraft could not stand on a ship's deck)";
+  return FootprintProblem{std::max(s1, s2), text};
 }
 
 namespace {

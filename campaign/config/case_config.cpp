@@ -1,7 +1,6 @@
 #include "campaign/config/case_config.hpp"
 
 #include <cmath>
-#include <cstdio>
 
 #include "campaign/config/aircraft_config.hpp"
 #include "campaign/config/motion_setup.hpp"
@@ -10,6 +9,7 @@
 #include "campaign/config/ship_config.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 #include "core/validation.hpp"
 
 namespace dicamp::campaign {
@@ -66,9 +66,7 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
                         : m.has("tz_s") ? "tz_s"
                         : m.has("tp_s") ? "tp_s"
                                         : "wind_speed_kn";
-      char text[32];
-      std::snprintf(text, sizeof text, "%.3g", hi);
-      m.fail(key, std::string("the spectrum's 99.9 % energy frequency is ") + text +
+      m.fail(key, "the spectrum's 99.9 % energy frequency is " + significant_text(hi, 3) +
                       " rad/s, above " + number_text(kMaxWaveOmega) +
                       " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
     }

@@ -1,7 +1,6 @@
 #include "campaign/config/param_reference.hpp"
 
 #include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <span>
 #include <string_view>
@@ -10,6 +9,7 @@
 #include "campaign/config/case_config.hpp"
 #include "core/aircraft.hpp"
 #include "core/name_table.hpp"
+#include "core/number_text.hpp"
 #include "core/oleo.hpp"
 #include "core/rao.hpp"
 #include "core/seaway.hpp"
@@ -67,9 +67,7 @@ class RowCollector {
   static std::string default_number(core::KeyUnit unit, double si) {
     const double v = core::from_si(unit, si);
     if (unit == core::KeyUnit::si) return core::number_text(v);
-    char b[32];
-    std::snprintf(b, sizeof b, "%.12g", v);
-    return core::number_text(std::strtod(b, nullptr));
+    return core::number_text(std::strtod(core::significant_text(v, 12).c_str(), nullptr));
   }
   void add(const core::Param& p, ParamKind kind, std::string default_text, std::string choices) {
     ParamRow r = table_;
