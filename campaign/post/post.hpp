@@ -37,7 +37,8 @@ struct PostHotspot {
   double pa_per_unit =
       1.0;  // sigma = pa_per_unit * value + offset_pa (1, 0 for a derived Pa channel)
   double offset_pa = 0.0;
-  std::size_t sn = 0;  // index into PostConfig::sn_curves
+  std::string sn_curve;  // its name, as written
+  std::size_t sn = 0;    // index into PostConfig::sn_curves
   postproc::MeanStressCorrection mean_stress;
   std::optional<postproc::DamageEquivalentParams> del;  // of the channel's ranges
   std::string where;

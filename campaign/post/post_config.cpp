@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <utility>
 
+#include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/io/csv_io.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/post/post_params.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
@@ -18,24 +20,6 @@ namespace {
 
 using namespace dicamp::postproc;
 
-constexpr std::array kResidualNames{
-    std::pair<std::string_view, ResidualMode>{"half_cycles", ResidualMode::half_cycles},
-    std::pair<std::string_view, ResidualMode>{"repeat", ResidualMode::repeat}};
-constexpr std::array kRuleNames{
-    std::pair<std::string_view, MeanStressRule>{"none", MeanStressRule::none},
-    std::pair<std::string_view, MeanStressRule>{"soderberg", MeanStressRule::soderberg},
-    std::pair<std::string_view, MeanStressRule>{"goodman", MeanStressRule::goodman},
-    std::pair<std::string_view, MeanStressRule>{"gerber", MeanStressRule::gerber}};
-constexpr std::array kCompressiveNames{
-    std::pair<std::string_view, CompressiveMean>{"ignore", CompressiveMean::ignore},
-    std::pair<std::string_view, CompressiveMean>{"apply", CompressiveMean::apply}};
-constexpr std::array kTailNames{
-    std::pair<std::string_view, SnTail>{"extrapolate", SnTail::extrapolate},
-    std::pair<std::string_view, SnTail>{"endurance_limit", SnTail::endurance_limit},
-    std::pair<std::string_view, SnTail>{"cutoff", SnTail::cutoff}};
-constexpr std::array kJoinNames{
-    std::pair<std::string_view, LifeReductionJoin>{"fade", LifeReductionJoin::fade},
-    std::pair<std::string_view, LifeReductionJoin>{"step", LifeReductionJoin::step}};
 constexpr std::array kStatisticNames{
     std::pair<std::string_view, PeakStatistic>{"peak", PeakStatistic::peak},
     std::pair<std::string_view, PeakStatistic>{"max", PeakStatistic::max},
@@ -62,21 +46,16 @@ std::string where(const TomlTableReader& t, std::string_view key) {
   return t.file() + ":" + std::to_string(t.line_of(key)) + ": " + t.dotted(key);
 }
 
-// Bounds that keep a post.toml's memory and output count finite and stated (README
-// "Post-processing"): a matrix of at most kMaxMatrixCells cells (8 MB of doubles; a spectrum
-// holds up to six: range-mean and from-to, per year and per design life, and a case's copy),
-// headings every 0.5 deg at the finest.
-constexpr std::int64_t kMaxBins = 10000;
+// A matrix of at most kMaxMatrixCells cells (8 MB of doubles; a spectrum holds up to six:
+// range-mean and from-to, per year and per design life, and a case's copy); the bins' and the
+// headings' own bounds are in their descriptions (post_params.hpp).
 constexpr std::int64_t kMaxMatrixCells = 1000000;
-constexpr double kMinHeadingStepDeg = 0.5;
 constexpr std::size_t kMaxNameLength = 64;
 
 BinSpec read_bins(const TomlTableReader& parent, std::string_view key) {
   const TomlTableReader b = parent.required_table(key);
   BinSpec s;
-  s.lo = b.required_double("lo", ranges::channel_value());
-  s.hi = b.required_double("hi", ranges::channel_value());
-  s.n = static_cast<int>(b.required_int64("n", Rule::range(1, kMaxBins)));
+  read_described(b, s);
   if (!(s.hi > s.lo)) b.fail("hi", "must be > lo");
   return s;
 }
@@ -132,8 +111,7 @@ void check_unique(const TomlTableReader& t, std::string_view key, const std::vec
 
 HeadingGrid read_headings(const TomlTableReader& t) {
   HeadingGrid g;
-  g.step_deg = t.optional_double("heading_step_deg", 15.0, Rule::range(kMinHeadingStepDeg, 180.0));
-  g.mirror = t.optional_bool("mirror", true);
+  read_described(t, g);
   if (auto e = validate(g, t.dotted("heading_step_deg")))
     t.fail("heading_step_deg", "must divide 360");
   return g;
@@ -144,14 +122,10 @@ PostSnCurve read_sn(const TomlTableReader& t) {
   c.name = t.required_string("name");
   const std::string form = t.required_string("form");
   SnTailParams tail;
-  tail.kind = t.optional_enum("tail", SnTail::extrapolate, kTailNames);
-  tail.endurance_stress_pa =
-      t.optional_double("endurance_stress_pa", 0.0, ranges::stress_or_zero_pa());
-  tail.cutoff_cycles = t.optional_double("cutoff_cycles", 0.0, ranges::sn_cycles_or_zero());
+  read_described(t, tail);
   if (form == "basquin") {
     BasquinParams p;
-    p.stress_pa = t.required_double("stress_pa", ranges::stress_pa());
-    p.cycles = t.required_double("cycles", ranges::sn_cycles());
+    read_described(t, p);
     p.slopes = t.double_array("slopes", 0, ranges::sn_slope());
     p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles", 0, ranges::sn_cycles())
                                          : std::vector<double>{};
@@ -181,30 +155,19 @@ PostSnCurve read_sn(const TomlTableReader& t) {
     t.fail("form", "unknown value (valid values are basquin, table)");
   }
   if (const auto m = t.optional_table("modifiers")) {
-    SnModifiers& d = c.modifiers;
-    d.surface = m->optional_double("surface", 1.0, ranges::fatigue_factor());
-    d.size = m->optional_double("size", 1.0, ranges::fatigue_factor());
-    d.impact = m->optional_double("impact", 1.0, ranges::fatigue_factor());
-    d.reliability = m->optional_double("reliability", 1.0, ranges::fatigue_factor());
-    d.temperature = m->optional_double("temperature", 1.0, ranges::fatigue_factor());
-    d.corrosion = m->optional_double("corrosion", 1.0, ranges::fatigue_factor());
-    d.flaw = m->optional_double("flaw", 1.0, ranges::fatigue_factor());
-    d.life_reduction = m->optional_double("life_reduction", 1.0, ranges::fatigue_factor());
-    d.life_reduction_below_cycles =
-        m->optional_double("life_reduction_below_cycles", 1e4, ranges::sn_cycles());
-    d.join = m->optional_enum("join", LifeReductionJoin::fade, kJoinNames);
-    check(*m, validate(d, m->prefix()));
+    read_described(*m, c.modifiers);
+    check(*m, validate(c.modifiers, m->prefix()));
   }
   return c;
 }
 
 void read_post_table(const TomlTableReader& p, PostConfig& cfg) {
-  cfg.residual = p.optional_enum("residual", ResidualMode::half_cycles, kResidualNames);
-  if (p.has("cycles_per_year"))
-    cfg.cycles_per_year = p.required_double("cycles_per_year", ranges::cycles_per_year());
-  if (p.has("design_life_cycles"))
-    cfg.design_life_cycles = p.required_double("design_life_cycles", ranges::design_life_cycles());
-  cfg.worst_cases = static_cast<int>(p.optional_int64("worst_cases", 10, Rule::range(0, 10000)));
+  PostTableParams k;
+  read_described(p, k);
+  cfg.residual = k.residual;
+  if (p.has("cycles_per_year")) cfg.cycles_per_year = k.cycles_per_year;
+  if (p.has("design_life_cycles")) cfg.design_life_cycles = k.design_life_cycles;
+  cfg.worst_cases = k.worst_cases;
 }
 
 PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
@@ -226,34 +189,25 @@ PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
 
 PostHotspot read_hotspot(const TomlTableReader& t, const PostConfig& cfg) {
   PostHotspot h;
-  h.name = t.required_string("name");
+  read_described(t, h);
   check_output_name(t, "name", h.name);
   check_unique(t, "name", cfg.hotspots, h.name, "hotspot");
-  h.channel = t.required_string("channel");
   h.where = where(t, "channel");
-  h.pa_per_unit = t.optional_double("pa_per_unit", 1.0, ranges::stress_factor());
-  h.offset_pa = t.optional_double("offset_pa", 0.0, ranges::stress_offset_pa());
   if (h.pa_per_unit == 0.0) t.fail("pa_per_unit", "must not be 0");
-  const std::string sn = t.required_string("sn_curve");
   bool found = false;
   for (std::size_t k = 0; k < cfg.sn_curves.size(); ++k)
-    if (cfg.sn_curves[k].name == sn) h.sn = k, found = true;
+    if (cfg.sn_curves[k].name == h.sn_curve) h.sn = k, found = true;
   if (!found) {
     std::string names;
     for (const auto& c : cfg.sn_curves) names += (names.empty() ? "" : ", ") + c.name;
     t.fail("sn_curve", "unknown S-N curve (defined: " + (names.empty() ? "none" : names) + ")");
   }
   const TomlTableReader m = t.required_table("mean_stress");
-  h.mean_stress.rule = m.required_enum("rule", kRuleNames);
-  h.mean_stress.yield_pa = m.optional_double("yield_pa", 0.0, ranges::stress_or_zero_pa());
-  h.mean_stress.ultimate_pa = m.optional_double("ultimate_pa", 0.0, ranges::stress_or_zero_pa());
-  h.mean_stress.compressive =
-      m.optional_enum("compressive", CompressiveMean::ignore, kCompressiveNames);
+  read_described(m, h.mean_stress);
   check(m, validate(h.mean_stress, m.prefix()));
   if (const auto d = t.optional_table("del")) {
     DamageEquivalentParams p;
-    p.slope = d->required_double("slope", ranges::sn_slope());
-    p.reference_cycles = d->required_double("reference_cycles", ranges::sn_cycles());
+    read_described(*d, p);
     h.del = p;
   }
   return h;
@@ -287,9 +241,7 @@ PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
     e.allowable = t.required_double("allowable", ranges::channel_value());
   }
   e.headings = read_headings(t);
-  e.speeds.min_kn = t.optional_double("speed_min_kn", 0.0, Rule::range(-100.0, 100.0));
-  e.speeds.step_kn = t.optional_double("speed_step_kn", 5.0, Rule::range(0.01, 100.0));
-  e.speeds.n = static_cast<int>(t.optional_int64("speed_count", 7, Rule::range(1, 1000)));
+  read_described(t, e.speeds);
   return e;
 }
 

@@ -1,0 +1,193 @@
+// The post file's parameter descriptions (core/param.hpp): the keys of post.toml's tables, read
+// by campaign/config/param_toml.hpp and listed in docs/config-reference.md.
+//
+// They live here and not beside their structs: postproc/ is a library of its own, independent
+// of core (README "Layout"), so postproc's structs (BinSpec, SnModifiers, ...) are described by
+// free functions in campaign, which depends on both. Keys that are not 1:1 with a field (the
+// S-N curve's form and its arrays, a polar's or an envelope's channel and statistic, the event
+// of an envelope) are read by hand in post_config.cpp, as before.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "campaign/post/post.hpp"
+#include "core/name_table.hpp"
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
+
+namespace dicamp::campaign {
+
+// Bounds that keep a post.toml's memory and output count finite and stated (README
+// "Post-processing"): bins of at most kMaxBins (a matrix is limited in post_config.cpp),
+// headings every 0.5 deg at the finest.
+inline constexpr std::int64_t kMaxBins = 10000;
+inline constexpr double kMinHeadingStepDeg = 0.5;
+
+inline constexpr core::NameTable<postproc::ResidualMode, 2> kResidualNames{
+    {{"half_cycles", postproc::ResidualMode::half_cycles},
+     {"repeat", postproc::ResidualMode::repeat}}};
+inline constexpr core::NameTable<postproc::MeanStressRule, 4> kMeanStressRuleNames{
+    {{"none", postproc::MeanStressRule::none},
+     {"soderberg", postproc::MeanStressRule::soderberg},
+     {"goodman", postproc::MeanStressRule::goodman},
+     {"gerber", postproc::MeanStressRule::gerber}}};
+inline constexpr core::NameTable<postproc::CompressiveMean, 2> kCompressiveNames{
+    {{"ignore", postproc::CompressiveMean::ignore}, {"apply", postproc::CompressiveMean::apply}}};
+inline constexpr core::NameTable<postproc::SnTail, 3> kSnTailNames{
+    {{"extrapolate", postproc::SnTail::extrapolate},
+     {"endurance_limit", postproc::SnTail::endurance_limit},
+     {"cutoff", postproc::SnTail::cutoff}}};
+inline constexpr core::NameTable<postproc::LifeReductionJoin, 2> kJoinNames{
+    {{"fade", postproc::LifeReductionJoin::fade}, {"step", postproc::LifeReductionJoin::step}}};
+
+// [post]: the campaign's exposure, overridden when given (an optional in PostConfig, hence this
+// plain struct: the reader copies a value only when its key is present).
+struct PostTableParams {
+  postproc::ResidualMode residual = postproc::ResidualMode::half_cycles;
+  double cycles_per_year = 0.0;
+  double design_life_cycles = 0.0;
+  int worst_cases = 10;
+};
+
+template <class V>
+void describe(V& v, PostTableParams& p) {
+  namespace rg = core::ranges;
+  v.choice({"residual", "what rainflow does with the residual of each record"}, p.residual,
+           kResidualNames);
+  v.number({"cycles_per_year", "embarked on-deck cycles a year", rg::cycles_per_year(), false,
+            core::KeyUnit::si, "the campaign's cycles_per_year"},
+           p.cycles_per_year);
+  v.number({"design_life_cycles", "on-deck cycles over the design life", rg::design_life_cycles(),
+            false, core::KeyUnit::si, "the campaign's design_life_cycles"},
+           p.design_life_cycles);
+  v.integer({"worst_cases", "cases listed by design-life damage in the worst-case table",
+             core::Rule::range(0, 10000)},
+            p.worst_cases);
+}
+
+// A [[spectrum]]'s range_bins, mean_bins and from_to_bins: n bins over [lo, hi] in the
+// channel's unit. hi > lo is checked by the reader.
+template <class V>
+void describe(V& v, postproc::BinSpec& b) {
+  namespace rg = core::ranges;
+  v.number({"lo", "lower edge of the first bin, in the channel's unit", rg::channel_value(),
+            core::kRequired},
+           b.lo);
+  v.number({"hi", "upper edge of the last bin, in the channel's unit (> lo)", rg::channel_value(),
+            core::kRequired},
+           b.hi);
+  v.integer({"n", "number of bins", core::Rule::range(1, kMaxBins), core::kRequired}, b.n);
+}
+
+// A [[sn_curve]]'s tail beyond its last point (read for either form).
+template <class V>
+void describe(V& v, postproc::SnTailParams& t) {
+  namespace rg = core::ranges;
+  v.choice({"tail", "the curve beyond its last point"}, t.kind, kSnTailNames);
+  v.number({"endurance_stress_pa", "tail = \"endurance_limit\": infinite life below this stress",
+            rg::stress_or_zero_pa()},
+           t.endurance_stress_pa);
+  v.number({"cutoff_cycles", "tail = \"cutoff\": no damage beyond this many cycles",
+            rg::sn_cycles_or_zero()},
+           t.cutoff_cycles);
+}
+
+// form = "basquin": the anchor point of the first segment (its slopes and knee_cycles are
+// arrays of any length, read by hand).
+template <class V>
+void describe(V& v, postproc::BasquinParams& p) {
+  namespace rg = core::ranges;
+  v.number(
+      {"stress_pa", "stress S_0 of a point of the first segment", rg::stress_pa(), core::kRequired},
+      p.stress_pa);
+  v.number({"cycles", "cycles N_0 at stress_pa", rg::sn_cycles(), core::kRequired}, p.cycles);
+}
+
+// [sn_curve.modifiers]: strength factors (S-N stresses times their product) and the life
+// reduction below life_reduction_below_cycles.
+template <class V>
+void describe(V& v, postproc::SnModifiers& m) {
+  namespace rg = core::ranges;
+  v.number({"surface", "surface finish factor", rg::fatigue_factor()}, m.surface);
+  v.number({"size", "size factor", rg::fatigue_factor()}, m.size);
+  v.number({"impact", "impact factor", rg::fatigue_factor()}, m.impact);
+  v.number({"reliability", "reliability factor", rg::fatigue_factor()}, m.reliability);
+  v.number({"temperature", "temperature factor", rg::fatigue_factor()}, m.temperature);
+  v.number({"corrosion", "corrosion factor", rg::fatigue_factor()}, m.corrosion);
+  v.number({"flaw", "initial-flaw (flaw tolerance) factor", rg::fatigue_factor()}, m.flaw);
+  v.number({"life_reduction", "factor f >= 1 dividing the life at low cycle counts",
+            rg::fatigue_factor()},
+           m.life_reduction);
+  v.number({"life_reduction_below_cycles", "life_reduction applies below this many cycles",
+            rg::sn_cycles()},
+           m.life_reduction_below_cycles);
+  v.choice({"join", "how the life reduction ends at life_reduction_below_cycles"}, m.join,
+           kJoinNames);
+}
+
+// A [[hotspot]]'s own keys: sigma = pa_per_unit * value + offset_pa. The name's characters, its
+// uniqueness, pa_per_unit != 0 and the S-N curve's existence are checked by the reader.
+template <class V>
+void describe(V& v, PostHotspot& h) {
+  namespace rg = core::ranges;
+  v.text({"name",
+          "names the hotspot's output files (letters, digits, '_', '-', '.')",
+          {},
+          core::kRequired},
+         h.name);
+  v.text({"channel", "the stored channel whose cycles load this hotspot", {}, core::kRequired},
+         h.channel);
+  v.number({"pa_per_unit", "stress per channel unit, Pa per the channel's unit (not 0)",
+            rg::stress_factor()},
+           h.pa_per_unit);
+  v.number({"offset_pa", "stress at a channel value of 0", rg::stress_offset_pa()}, h.offset_pa);
+  v.text({"sn_curve", "the name of a [[sn_curve]]", {}, core::kRequired}, h.sn_curve);
+}
+
+// [hotspot.mean_stress].
+template <class V>
+void describe(V& v, postproc::MeanStressCorrection& c) {
+  namespace rg = core::ranges;
+  v.choice({"rule", "mean-stress correction of each cycle", {}, core::kRequired}, c.rule,
+           kMeanStressRuleNames);
+  v.number({"yield_pa", "yield strength, needed by soderberg", rg::stress_or_zero_pa()},
+           c.yield_pa);
+  v.number(
+      {"ultimate_pa", "ultimate strength, needed by goodman and gerber", rg::stress_or_zero_pa()},
+      c.ultimate_pa);
+  v.choice({"compressive", "whether a compressive mean is corrected too"}, c.compressive,
+           kCompressiveNames);
+}
+
+// [hotspot.del]: a damage-equivalent range of the channel over the design life.
+template <class V>
+void describe(V& v, postproc::DamageEquivalentParams& p) {
+  namespace rg = core::ranges;
+  v.number({"slope", "S-N slope m of the equivalence", rg::sn_slope(), core::kRequired}, p.slope);
+  v.number({"reference_cycles", "cycles N_ref the equivalent range is stated at", rg::sn_cycles(),
+            core::kRequired},
+           p.reference_cycles);
+}
+
+// The heading grid of a [[polar]] or an [[envelope]] (the step must divide 360: the reader).
+// Degrees as written (no conversion): the grid is compared with headings in degrees.
+template <class V>
+void describe(V& v, postproc::HeadingGrid& g) {
+  v.number({"heading_step_deg", "heading bin width (must divide 360)",
+            core::Rule::range(kMinHeadingStepDeg, 180.0)},
+           g.step_deg);
+  v.flag({"mirror", "fold port and starboard headings together"}, g.mirror);
+}
+
+// The speed grid of an [[envelope]], in knots as written.
+template <class V>
+void describe(V& v, postproc::SpeedGrid& g) {
+  v.number({"speed_min_kn", "first ship speed of the grid", core::Rule::range(-100.0, 100.0)},
+           g.min_kn);
+  v.number({"speed_step_kn", "ship speed step of the grid", core::Rule::range(0.01, 100.0)},
+           g.step_kn);
+  v.integer({"speed_count", "number of ship speeds", core::Rule::range(1, 1000)}, g.n);
+}
+
+}  // namespace dicamp::campaign
