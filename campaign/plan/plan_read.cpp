@@ -2,8 +2,10 @@
 // it names, and its phases (the axes: plan_axes.cpp).
 #include <filesystem>
 
+#include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/io/atomic_file.hpp"
+#include "campaign/plan/campaign_params.hpp"
 #include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 
@@ -32,16 +34,17 @@ std::vector<Override> Planner::read_overrides(const toml::table* t, const std::s
 
 void Planner::read_header(const TomlTableReader& root) {
   const TomlTableReader c = root.required_table("campaign");
-  plan_.name = c.required_name("name");  // cases are "<name>/<id>": no '/', at most 64 characters
-  plan_.seed = static_cast<std::uint64_t>(c.optional_int64("seed", 1, Rule::non_negative()));
-  plan_.cycles_per_year = c.optional_double("cycles_per_year", 480.0, ranges::cycles_per_year());
-  plan_.design_life_cycles =
-      c.optional_double("design_life_cycles", 12000.0, ranges::design_life_cycles());
-  plan_.fatigue_channels = c.optional_string("fatigue_channels", "");
-  plan_.fatigue_gate = c.optional_double("fatigue_gate", 0.0, ranges::channel_magnitude());
-  plan_.timeseries_channels = c.optional_string("timeseries_channels", "");
-  plan_.peak_window_s = c.optional_double("peak_window_s", 0.0, ranges::duration_or_zero_s());
-  plan_.peak_channels = c.optional_string("peak_channels", "");
+  CampaignHeader h;
+  read_described(c, h);  // cases are "<name>/<id>": a name, no '/', at most 64 characters
+  plan_.name = h.name;
+  plan_.seed = h.seed;
+  plan_.cycles_per_year = h.cycles_per_year;
+  plan_.design_life_cycles = h.design_life_cycles;
+  plan_.fatigue_channels = h.fatigue_channels;
+  plan_.fatigue_gate = h.fatigue_gate;
+  plan_.timeseries_channels = h.timeseries_channels;
+  plan_.peak_window_s = h.peak_window_s;
+  plan_.peak_channels = h.peak_channels;
   if (plan_.peak_window_s > 0 && plan_.peak_channels.empty())
     c.fail("peak_channels",
            "missing: peak_window_s needs the channels whose peaks the windows frame");
