@@ -8,6 +8,8 @@
 #include <utility>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/plan/campaign_params.hpp"
+#include "campaign/post/post_params.hpp"
 #include "core/aircraft.hpp"
 #include "core/name_table.hpp"
 #include "core/oleo.hpp"
@@ -112,6 +114,39 @@ ParamRow table(std::string file, std::string name, std::string where, std::strin
   return r;
 }
 
+// The post file (campaign/post/post_params.hpp). A campaign cannot override its keys:
+// override_key only names the key ("post.hotspot[0].pa_per_unit").
+void add_post_file_rows(std::vector<ParamRow>& rows) {
+  const auto any = [](auto& v, auto& s) { describe(v, s); };
+  collect<PostTableParams>(rows, table("post", "[post]", "optional", "post.post."), any);
+  collect<postproc::BinSpec>(
+      rows,
+      table("post", "[spectrum.range_bins]", "also mean_bins; from_to_bins optional",
+            "post.spectrum[0].range_bins."),
+      any);
+  collect<postproc::SnTailParams>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
+                                  any);
+  collect<postproc::BasquinParams>(
+      rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
+      [](auto& v, auto& s) { v.when(true, "form = \"basquin\"", [&] { describe(v, s); }); });
+  collect<postproc::SnModifiers>(
+      rows, table("post", "[sn_curve.modifiers]", "optional", "post.sn_curve[0].modifiers."), any);
+  collect<PostHotspot>(rows, table("post", "[[hotspot]]", "", "post.hotspot[0]."), any);
+  collect<postproc::MeanStressCorrection>(
+      rows, table("post", "[hotspot.mean_stress]", "", "post.hotspot[0].mean_stress."), any);
+  collect<postproc::DamageEquivalentParams>(
+      rows, table("post", "[hotspot.del]", "optional", "post.hotspot[0].del."), any);
+  collect<postproc::HeadingGrid>(rows, table("post", "[[polar]]", "", "post.polar[0]."), any);
+  collect<postproc::HeadingGrid>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
+  collect<postproc::SpeedGrid>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
+}
+
+// The campaign file's [campaign] (campaign/plan/campaign_params.hpp): not overridable either.
+void add_campaign_file_rows(std::vector<ParamRow>& rows) {
+  collect<CampaignHeader>(rows, table("campaign", "[campaign]", "", "campaign.campaign."),
+                          [](auto& v, auto& s) { describe(v, s); });
+}
+
 }  // namespace
 
 std::vector<ParamRow> described_parameters() {
@@ -171,6 +206,8 @@ std::vector<ParamRow> described_parameters() {
                                    [](auto& v, auto& s) { describe_operation(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[solver]", "", "solver."),
                                    [](auto& v, auto& s) { core::describe_solver(v, s); });
+  add_post_file_rows(rows);
+  add_campaign_file_rows(rows);
   return rows;
 }
 

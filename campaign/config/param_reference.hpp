@@ -1,8 +1,8 @@
-// Every described parameter (core/param.hpp) of the aircraft, ship and case files as rows: the
-// generated configuration reference (docs/config-reference.md, `dicamp config-reference`) and
-// the tests that walk every parameter and generate bad values for each rule
-// (tests/unit/test_param_descriptions.cpp, tests/system/test_described_bounds.cpp) read them.
-// A table described in core joins by one line in param_reference.cpp's table list.
+// Every described parameter (core/param.hpp) of the aircraft, ship, case and post files as
+// rows: the generated configuration reference (docs/config-reference.md, `dicamp
+// config-reference`) and the tests that walk every parameter and generate bad values for each
+// rule (tests/unit/test_param_descriptions.cpp, tests/system/test_described_bounds.cpp) read
+// them. A table described in core joins by one line in param_reference.cpp's table list.
 #pragma once
 
 #include <string>
@@ -16,7 +16,7 @@ namespace dicamp::campaign {
 enum class ParamKind { number, integer, choice, flag, numbers, name, text };
 
 struct ParamRow {
-  std::string file;   // "aircraft", "case", "ship"
+  std::string file;   // "aircraft", "case", "ship", "post"
   std::string table;  // as written in the file: "[station.oleo]", "[motion]"
   std::string where;  // "" or the condition under which the table applies (kind = "seaway")
   std::string key;

@@ -2,7 +2,7 @@
 // a value outside it, put where a user puts it, is refused with exit 2 naming the file, line
 // and key (or the flag). The cases are generated from the descriptions, not written by hand, so
 // a parameter described tomorrow is tested tomorrow:
-//   - in a case, aircraft or ship file, at the line where the value is written;
+//   - in a case, aircraft, ship, post or campaign file, at the line where the value is written;
 //   - as a campaign override (an axis setting the key), at the campaign line of the value;
 //   - as a `dicamp seaway` flag, for the parameters that are flags.
 // The out-of-range value is Rule::outside_value() (past a bound by the bound's own size, so no
@@ -148,6 +148,63 @@ std::vector<ParamRow> bounded_rows() {
 
 std::string expected_rule(const ParamRow& r) { return r.rule.describe(); }
 
+// The post and campaign files' keys are read from those files only: no campaign override or
+// flag sets them.
+bool overridable(const ParamRow& r) { return r.file != "post" && r.file != "campaign"; }
+
+// A campaign file for the [campaign] rows (`dicamp plan` reads its header first).
+std::string campaign_text() {
+  return "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
+         "[template.case]\naircraft = \"" +
+         kAircraft + "\"\nship = \"" + kShip +
+         "\"\nduration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n";
+}
+
+// A post file with every described table written as a header table (so that place() finds
+// each), valid as it stands. `dicamp post` reads it before it looks at the results folder.
+const char* const kPostText = R"([post]
+worst_cases = 10
+
+[[spectrum]]
+channel = "probe.radial"
+[spectrum.range_bins]
+lo = 0.0
+hi = 1.0e5
+n = 10
+[spectrum.mean_bins]
+lo = 0.0
+hi = 1.0e5
+n = 10
+
+[[sn_curve]]
+name = "s"
+form = "basquin"
+stress_pa = 7.0e8
+cycles = 1.0e4
+slopes = [6.0]
+[sn_curve.modifiers]
+surface = 0.8
+
+[[hotspot]]
+name = "h"
+channel = "probe.radial"
+sn_curve = "s"
+[hotspot.mean_stress]
+rule = "goodman"
+ultimate_pa = 1.0e9
+[hotspot.del]
+slope = 6.0
+reference_cycles = 1.0e7
+
+[[polar]]
+channel = "probe.radial"
+
+[[envelope]]
+name = "e"
+channel = "probe.radial"
+allowable = 1.0e5
+)";
+
 TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
   const auto all = campaign::described_parameters();
   const auto rows = bounded_rows();
@@ -166,6 +223,14 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       write_text(aircraft, p.text);
       write_text(d + "/case.toml", case_text(aircraft));
       file = aircraft;
+    } else if (r.file == "post") {
+      file = d + "/post.toml";
+      p = place(kPostText, r, value, all, "");
+      write_text(file, p.text);
+    } else if (r.file == "campaign") {
+      file = d + "/campaign.toml";
+      p = place(campaign_text(), r, value, all, "");
+      write_text(file, p.text);
     } else if (r.file == "ship") {
       file = d + "/ship.toml";
       p = place(slurp(kShip), r, value, all, "");
@@ -176,7 +241,10 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       write_text(d + "/case.toml", p.text);
       file = d + "/case.toml";
     }
-    const auto res = run_dicamp("simulate '" + d + "/case.toml' --duration 1");
+    const auto res =
+        r.file == "post"       ? run_dicamp("post '" + d + "/no_results' --config '" + file + "'")
+        : r.file == "campaign" ? run_dicamp("plan '" + file + "'")
+                               : run_dicamp("simulate '" + d + "/case.toml' --duration 1");
     const std::string where = r.table + " " + r.key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
@@ -194,6 +262,7 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
   const std::string aircraft_text = slurp(kAircraft);
   int checked = 0;
   for (const ParamRow& r : bounded_rows()) {
+    if (!overridable(r)) continue;
     // An override sets a key of a table the file has (the planner does not create tables of
     // the aircraft file); the file test above covers the others.
     if (r.file == "aircraft" && aircraft_text.find("\n" + r.table + "\n") == std::string::npos)
@@ -237,7 +306,7 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
 TEST(DescribedBounds, EveryRangeIsRefusedAsACommandLineFlag) {
   int checked = 0;
   for (const ParamRow& r : bounded_rows()) {
-    if (r.cli_command.empty()) continue;
+    if (r.cli_command.empty() || !overridable(r)) continue;
     const std::string value = literal(r, *r.rule.outside_value());
     const std::string flag = campaign::flag_of_key(r.key);
     ASSERT_EQ(r.cli_command, "seaway");

@@ -39,6 +39,26 @@ const std::set<std::string> kDimensionless{"exponent",
                                            "cd_side",
                                            "cd_plan",
                                            "wheels"};
+// The post and campaign files': counts (of bins, cases, speeds, cycles), S-N slopes and
+// strength factors.
+const std::set<std::string> kPostDimensionless{"n",
+                                               "worst_cases",
+                                               "speed_count",
+                                               "cycles",
+                                               "cutoff_cycles",
+                                               "reference_cycles",
+                                               "life_reduction_below_cycles",
+                                               "cycles_per_year",
+                                               "design_life_cycles",
+                                               "slope",
+                                               "surface",
+                                               "size",
+                                               "impact",
+                                               "reliability",
+                                               "temperature",
+                                               "corrosion",
+                                               "flaw",
+                                               "life_reduction"};
 // A ratio, a coefficient or an exponent is dimensionless by its name's last word.
 bool dimensionless_by_name(const std::string& key) {
   for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
@@ -49,6 +69,10 @@ bool dimensionless_by_name(const std::string& key) {
 const std::set<std::string> kUnitInDoc{
     "coefficient",  // N / (m/s)^exponent
     "abs_tol",      // of each state in its own unit (m, rad, m/s, ...)
+    "lo",           // a post file's bin edges: in the channel's unit
+    "hi",
+    "pa_per_unit",   // Pa per the channel's unit
+    "fatigue_gate",  // a campaign's: in each fatigue channel's unit
 };
 
 TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
@@ -63,9 +87,11 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag ||
                                r.kind == ParamKind::name || r.kind == ParamKind::text;
     EXPECT_TRUE(unit_named || unitless_kind || dimensionless_by_name(r.key) ||
-                kDimensionless.count(r.key) || kUnitInDoc.count(r.key))
+                kDimensionless.count(r.key) || kPostDimensionless.count(r.key) ||
+                kUnitInDoc.count(r.key))
         << where << ": no unit suffix and not dimensionless by name";
-    EXPECT_FALSE(unit_named && kDimensionless.count(r.key)) << where << ": listed dimensionless";
+    EXPECT_FALSE(unit_named && (kDimensionless.count(r.key) || kPostDimensionless.count(r.key)))
+        << where << ": listed dimensionless";
     EXPECT_TRUE(r.required || !r.default_text.empty())
         << where << ": neither required nor a default";
     if (r.kind == ParamKind::number || r.kind == ParamKind::integer ||
