@@ -189,9 +189,12 @@ PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
 
 PostHotspot read_hotspot(const TomlTableReader& t, const PostConfig& cfg) {
   PostHotspot h;
-  read_described(t, h);
+  // The name's own checks come before the other keys' rules, as before the description (it
+  // reads the name again, to the same value).
+  h.name = t.required_string("name");
   check_output_name(t, "name", h.name);
   check_unique(t, "name", cfg.hotspots, h.name, "hotspot");
+  read_described(t, h);
   h.where = where(t, "channel");
   if (h.pa_per_unit == 0.0) t.fail("pa_per_unit", "must not be 0");
   bool found = false;
