@@ -67,6 +67,8 @@
 
 #include "core/aircraft.hpp"
 #include "core/dynamics.hpp"
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
 #include "core/ship_motion.hpp"
 #include "core/types.hpp"
 
@@ -137,6 +139,54 @@ struct QuasiStaticAero {
   double drag_coefficient = 1.0;      // lateral (and frontal unless given below)
   std::optional<double> frontal_drag_coefficient;
 };
+
+// The wind over the deck and the wind areas as `dicamp quasistatic` takes them (its flags;
+// README "Quasi-static DI check"), before they become a QuasiStaticOperation and a
+// QuasiStaticAero. Kept in the units of the keys, kn and deg (KeyUnit::si: no conversion),
+// because the command prints and records them as given and converts them once. The defaults
+// depend on the case and its aircraft file (default_doc); cp_height_m and drag_coefficient given
+// as flags replace what the aircraft file implies (the CG-height rule, cd_side and cd_frontal).
+struct QuasiStaticWindInputs {
+  double wind_speed_kn = 0.0;
+  double wind_dir_deg = 0.0;
+  double lateral_area_m2 = 0.0;
+  double frontal_area_m2 = 0.0;
+  double cp_height_m = 0.0;
+  double drag_coefficient = 1.0;
+};
+
+template <class V>
+void describe(V& v, QuasiStaticWindInputs& w) {
+  namespace rg = ranges;
+  Rule calm_or_wind = rg::wind_speed_kn();  // 0 allowed: no wind
+  calm_or_wind.min_exclusive = false;
+  v.number({"wind_speed_kn", "wind over the deck, relative to the ship", calm_or_wind, false,
+            KeyUnit::si,
+            "the case's apparent wind: its [wind] true wind (the sea state's by default) plus "
+            "the ship's speed"},
+           w.wind_speed_kn);
+  v.number({"wind_dir_deg", "direction the wind blows from, relative to the bow, + to starboard",
+            Rule::range(-360.0, 360.0), false, KeyUnit::si, "that of the case's apparent wind"},
+           w.wind_dir_deg);
+  v.number({"lateral_area_m2", "aircraft side area (required > 0 with wind)", rg::area_m2(), false,
+            KeyUnit::si, "the aircraft file's [aero] side_area_m2, else 0"},
+           w.lateral_area_m2);
+  v.number(
+      {"frontal_area_m2", "aircraft frontal area (0: lateral wind only, as the paper)",
+       rg::area_m2(), false, KeyUnit::si, "the aircraft file's [aero] frontal_area_m2, else 0"},
+      w.frontal_area_m2);
+  v.number({"cp_height_m", "centre of pressure above the deck", rg::height_m(), false, KeyUnit::si,
+            "the CG height less the z of the aircraft file's [aero] center_of_pressure_m, else "
+            "the CG height"},
+           w.cp_height_m);
+  v.number({"drag_coefficient",
+            "Cd of both areas (0.1034 reproduces the paper's eq 6); drag law 0.5 rho Cd_i A_i "
+            "V_i|V_i| per axis, the dynamic model's",
+            rg::drag_coefficient(), false, KeyUnit::si,
+            "the aircraft file's [aero] cd_side for the side area and cd_frontal for the frontal "
+            "area, else 1.0"},
+           w.drag_coefficient);
+}
 
 // Quasi-static parameters of an aircraft model, from the dynamic model's static equilibrium on a
 // level deck (static_equilibrium: oleo strokes, tire deflections and the attitude they give):

@@ -6,7 +6,9 @@
 #include <iostream>
 
 #include "campaign/cli/cli.hpp"
+#include "campaign/cli/param_flags.hpp"
 #include "campaign/config/case_config.hpp"
+#include "campaign/config/case_overrides.hpp"
 #include "campaign/config/motion_setup.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/io/record_output.hpp"
@@ -56,18 +58,6 @@ std::string gear_layout_error(const CaseSpec& spec, const std::string& what) {
 }
 
 using core::rad2deg;
-
-double flag_value(const po::variables_map& vm, const std::string& flag, double fallback,
-                  bool positive, double max = 1e300) {
-  if (!vm.count(flag)) return fallback;
-  const double v = vm[flag].as<double>();
-  const bool ok = std::isfinite(v) && (positive ? v > 0 : v >= 0) && v <= max;
-  if (!ok)
-    throw InputError("--" + flag + " " + core::number_text(v) + ": must be " +
-                     (positive ? "> 0" : ">= 0") +
-                     (max < 1e300 ? " and <= " + core::number_text(max) : ""));
-  return v;
-}
 
 Record margins_record(const core::QuasiStaticSeries& r,
                       const std::vector<core::MotionSample>& motion) {
@@ -123,37 +113,20 @@ po::options_description quasistatic_options() {
       "extension of the ship): turnover, pitchback and slide margins over the case's ship motion,\n"
       "sampled at its output_rate_hz from t = 0 (no ramp: there is no transient to suppress).\n"
       "Margins <= 0 mean turnover / pitchback / slide (README \"Quasi-static DI check\").\n\n"
-      "usage: dicamp quasistatic case.toml [--duration s] [--out margins.csv|.h5]\n"
+      "usage: dicamp quasistatic case.toml [--duration-s s] [--out margins.csv|.h5]\n"
       "                          [--wind-speed-kn V --wind-dir-deg D --lateral-area-m2 A]\n\n"
       "options");
   opts.add_options()("help,h", "this help")("case", po::value<std::string>(), "case file (TOML)")(
-      "duration", po::value<double>(), "override [case] duration_s (s)")(
-      "out", po::value<std::string>(), "margins time series, .csv or .h5")(
-      "wind-speed-kn", po::value<double>(),
-      "wind over the deck (kn, relative to the ship; default "
-      "the case's apparent wind: its [wind] true wind, the "
-      "sea state's by default, plus the ship's speed)")(
-      "wind-dir-deg", po::value<double>(),
-      "direction the wind blows from, relative to the bow, "
-      "+ to starboard (deg; default that of the case's "
-      "apparent wind)")("lateral-area-m2", po::value<double>(),
-                        "aircraft side area (m^2; default the aircraft "
-                        "file's [aero] side_area_m2, else 0; required > 0 "
-                        "with wind)")("frontal-area-m2", po::value<double>(),
-                                      "aircraft frontal area (m^2; default the aircraft "
-                                      "file's [aero] frontal_area_m2, else 0: lateral "
-                                      "wind only, as the paper)")(
-      "cp-height-m", po::value<double>(),
-      "centre of pressure above the deck (m; default the CG "
-      "height less the z of the aircraft file's [aero] "
-      "center_of_pressure_m, else the CG height)")(
-      "drag-coefficient", po::value<double>(),
-      "Cd of both areas (default the aircraft file's "
-      "[aero] cd_side for the side area and cd_frontal "
-      "for the frontal area, else 1.0; 0.1034 "
-      "reproduces the paper's eq 6). Drag law: "
-      "0.5 rho Cd_i A_i V_i|V_i| per axis, the dynamic "
-      "model's");
+      "out", po::value<std::string>(), "margins time series, .csv or .h5");
+  // Their descriptions (campaign/config/case_overrides.hpp, core/quasistatic.hpp) with the
+  // rules of the case and aircraft files.
+  po::options_description check_opts("over the case and its aircraft file");
+  FlagOptions flag_options(check_opts);
+  double duration_s = 0.0;
+  describe_duration_override(flag_options, duration_s);
+  core::QuasiStaticWindInputs wind;
+  describe(flag_options, wind);
+  opts.add(check_opts);
   return opts;
 }
 
@@ -176,23 +149,23 @@ WindSetup wind_from_flags(const po::variables_map& vm, const CaseSpec& spec) {
     return core::Vec3(-spec.sim.wind.speed_m_s * c - spec.sim.ship_speed_m_s,
                       -spec.sim.wind.speed_m_s * s, 0.0);
   }();
-  const double apparent_kn = core::ms2knots(std::hypot(air.x(), air.y()));
-  const double apparent_from_deg = core::rad2deg(std::atan2(-air.y(), -air.x()));
-  w.wind_kn = flag_value(vm, "wind-speed-kn", apparent_kn, false, 200.0);
-  if (vm.count("wind-dir-deg")) {
-    const double d = vm["wind-dir-deg"].as<double>();
-    if (!(std::abs(d) <= 360.0))
-      throw InputError("--wind-dir-deg " + core::number_text(d) + ": must be in [-360, 360]");
-  }
-  w.wind_dir_deg = vm.count("wind-dir-deg") ? vm["wind-dir-deg"].as<double>() : apparent_from_deg;
   const core::AeroParams& fuselage = spec.aircraft->aero;
-  aero.lateral_area_m2 = flag_value(vm, "lateral-area-m2", fuselage.side_area_m2, false);
-  aero.frontal_area_m2 = flag_value(vm, "frontal-area-m2", fuselage.frontal_area_m2, false);
-  if (vm.count("cp-height-m")) aero.cp_height_m = flag_value(vm, "cp-height-m", 0.0, false);
-  // The dynamic model's coefficients per area unless one is given for both.
   w.has_aero = fuselage.side_area_m2 > 0 || fuselage.frontal_area_m2 > 0;
-  aero.drag_coefficient =
-      flag_value(vm, "drag-coefficient", w.has_aero ? fuselage.cd_side : 1.0, false, 5.0);
+  core::QuasiStaticWindInputs in;
+  in.wind_speed_kn = core::ms2knots(std::hypot(air.x(), air.y()));
+  in.wind_dir_deg = core::rad2deg(std::atan2(-air.y(), -air.x()));
+  in.lateral_area_m2 = fuselage.side_area_m2;
+  in.frontal_area_m2 = fuselage.frontal_area_m2;
+  in.drag_coefficient = w.has_aero ? fuselage.cd_side : 1.0;
+  const FlagValues flags(vm);
+  describe(flags, in);
+  w.wind_kn = in.wind_speed_kn;
+  w.wind_dir_deg = in.wind_dir_deg;
+  aero.lateral_area_m2 = in.lateral_area_m2;
+  aero.frontal_area_m2 = in.frontal_area_m2;
+  if (vm.count("cp-height-m")) aero.cp_height_m = in.cp_height_m;
+  // The dynamic model's coefficients per area unless one is given for both.
+  aero.drag_coefficient = in.drag_coefficient;
   aero.frontal_drag_coefficient =
       vm.count("drag-coefficient") || !w.has_aero ? aero.drag_coefficient : fuselage.cd_frontal;
   if (w.wind_kn > 0 && !(aero.lateral_area_m2 > 0))
@@ -231,8 +204,8 @@ MotionSeries sample_motion(const po::variables_map& vm, const CaseSpec& spec, do
   constexpr double kMaxSamples = 1e7;
   if (!(duration * rate <= kMaxSamples))
     throw InputError(
-        std::string(vm.count("duration") ? "--duration" : spec.path + ": case.duration_s") + " = " +
-        core::number_text(duration) + " s at output_rate_hz = " + core::number_text(rate) +
+        std::string(vm.count("duration-s") ? "--duration-s" : spec.path + ": case.duration_s") +
+        " = " + core::number_text(duration) + " s at output_rate_hz = " + core::number_text(rate) +
         ": more than " + core::number_text(kMaxSamples) +
         " quasi-static samples (shorten it or lower the rate)");
   const auto n = static_cast<std::size_t>(std::llround(duration * rate)) + 1;
@@ -315,7 +288,9 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
 
   CaseSpec spec = load_case_file(vm["case"].as<std::string>());
-  const double duration = flag_value(vm, "duration", spec.sim.duration_s, true);
+  double duration = spec.sim.duration_s;
+  const FlagValues flags(vm);
+  describe_duration_override(flags, duration);
   const WindSetup wind = wind_from_flags(vm, spec);
   const core::QuasiStaticParams params = checked_params(vm, spec, wind);
   core::QuasiStaticOperation op;

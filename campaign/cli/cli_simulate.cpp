@@ -4,9 +4,12 @@
 #include <iostream>
 
 #include "campaign/cli/cli.hpp"
+#include "campaign/cli/param_flags.hpp"
 #include "campaign/config/case_config.hpp"
+#include "campaign/config/case_overrides.hpp"
 #include "campaign/io/record_output.hpp"
 #include "core/error.hpp"
+#include "core/validation.hpp"
 
 namespace po = boost::program_options;
 
@@ -41,37 +44,33 @@ po::options_description simulate_options() {
   po::options_description opts(
       "dicamp simulate: run one case (aircraft on the moving deck) and print peaks, events and\n"
       "run time; optionally write the selected channels' time series.\n\n"
-      "usage: dicamp simulate case.toml [--duration s] [--channels pattern] [--out "
+      "usage: dicamp simulate case.toml [--duration-s s] [--channels pattern] [--out "
       "case.h5|.csv]\n\n"
       "options");
   opts.add_options()("help,h", "this help")("case", po::value<std::string>(), "case file (TOML)")(
-      "duration", po::value<double>(), "override [case] duration_s (s, after the ramp-in)")(
-      "channels", po::value<std::string>(),
-      "channels to write and print, comma-separated globs "
-      "(e.g. 'gear.*.oleo.force,tire.*.fz'); default [output] channels")(
       "out", po::value<std::string>(), "time series output, .csv or .h5")(
-      "peak-window", po::value<double>(),
-      "keep only this many seconds around the peak of each "
-      "--peak-channel (e.g. 40); default [output] peak_window_s")(
-      "peak-channel", po::value<std::string>(),
-      "channels whose peaks the windows frame (globs); "
-      "default [output] peak_channels")("list-channels", "print the available channels and exit");
+      "list-channels", "print the available channels and exit");
+  // The case file's values the flags override: their descriptions (campaign/config/
+  // case_overrides.hpp), with the file's rules.
+  po::options_description case_opts("over the case file");
+  SimulateOverrides defaults;
+  FlagOptions flag_options(case_opts);
+  describe_simulate_overrides(flag_options, defaults);
+  opts.add(case_opts);
   return opts;
 }
 
 // The flags over the case file's [case] duration and [output] keys.
 void apply_flags(const po::variables_map& vm, CaseSpec& spec) {
-  if (vm.count("duration")) {
-    const double d = vm["duration"].as<double>();
-    if (!(d > 0)) throw InputError("--duration " + std::to_string(d) + ": must be > 0");
-    spec.sim.duration_s = d;
-  }
-  if (vm.count("channels")) spec.channels = vm["channels"].as<std::string>();
-  if (vm.count("peak-window")) spec.peak_window_s = vm["peak-window"].as<double>();
-  if (vm.count("peak-channel")) spec.peak_channels = vm["peak-channel"].as<std::string>();
-  if (spec.peak_window_s < 0) throw InputError("--peak-window: must be >= 0");
+  SimulateOverrides o{spec.sim.duration_s, spec.channels, spec.peak_window_s, spec.peak_channels};
+  const FlagValues flags(vm);
+  describe_simulate_overrides(flags, o);
+  spec.sim.duration_s = o.duration_s;
+  spec.channels = o.channels;
+  spec.peak_window_s = o.peak_window_s;
+  spec.peak_channels = o.peak_channel;
   if (spec.peak_window_s > 0 && spec.peak_channels.empty())
-    throw InputError("--peak-window " + std::to_string(spec.peak_window_s) +
+    throw InputError("--peak-window-s " + core::number_text(spec.peak_window_s) +
                      ": needs --peak-channel");
 }
 

@@ -73,7 +73,9 @@ class FlagOptions {
   void add(const core::Param& p, const boost::program_options::value_semantic* v,
            const std::string& default_text) {
     const std::string name = flag_name(p);
-    opts_.add_options()(name.c_str(), v, flag_help(p, default_text).c_str());
+    // A default that depends on other inputs ("the case file's duration_s") is said as such.
+    const std::string shown = p.default_doc.empty() ? default_text : std::string(p.default_doc);
+    opts_.add_options()(name.c_str(), v, flag_help(p, shown).c_str());
   }
   boost::program_options::options_description& opts_;
 };

@@ -56,8 +56,8 @@ TEST(CliQuasistatic, SeaState3CaseWritesTheMarginSeries) {
     EXPECT_GT(row[static_cast<std::size_t>(sl)], 0.3);
     EXPECT_LT(row[static_cast<std::size_t>(w)], 0.0);
   }
-  const auto h =
-      run_dicamp("quasistatic " + write_case(d, kSeaState3) + " --duration 2 --out " + d + "/m.h5");
+  const auto h = run_dicamp("quasistatic " + write_case(d, kSeaState3) + " --duration-s 2 --out " +
+                            d + "/m.h5");
   ASSERT_EQ(h.exit_code, 0) << h.err;
   EXPECT_TRUE(std::filesystem::exists(d + "/m.h5"));
 }
@@ -84,11 +84,11 @@ TEST(CliQuasistaticBadInput, WindWithoutAreaAndBadFlags) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--wind-speed-kn 30: needs --lateral-area-m2"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(d + "/m.csv"));
-  const auto n = run_dicamp("quasistatic " + c + " --duration -1");
+  const auto n = run_dicamp("quasistatic " + c + " --duration-s -1");
   EXPECT_EQ(n.exit_code, 2);
-  EXPECT_NE(n.err.find("--duration -1: must be > 0"), std::string::npos) << n.err;
+  EXPECT_NE(n.err.find("--duration-s -1: must be in (0, 1e+06]"), std::string::npos) << n.err;
   const auto a = run_dicamp("quasistatic " + c + " --wind-speed-kn 30 --lateral-area-m2 -4");
   EXPECT_EQ(a.exit_code, 2);
-  EXPECT_NE(a.err.find("--lateral-area-m2 -4: must be >= 0"), std::string::npos) << a.err;
+  EXPECT_NE(a.err.find("--lateral-area-m2 -4: must be in [0, 10000]"), std::string::npos) << a.err;
   EXPECT_EQ(run_dicamp("quasistatic").exit_code, 2);
 }

@@ -171,7 +171,7 @@ TEST(CliSimulate, PeakWindowKeepsTheFortySecondsAroundThePeak) {
   text.replace(text.find("duration_s = 5.0"), 16, "duration_s = 60.0");
   write_text(c, text);
   const auto r = run_dicamp("simulate " + c +
-                            " --channels 'tire.*.fz' --peak-window 10 "
+                            " --channels 'tire.*.fz' --peak-window-s 10 "
                             "--peak-channel tire.main_left.fz --out " +
                             d + "/w.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -185,6 +185,6 @@ TEST(CliSimulate, PeakWindowKeepsTheFortySecondsAroundThePeak) {
   const auto full = run_dicamp("simulate " + c + " --channels 'tire.main_left.fz'");
   EXPECT_NE(full.out.find(std::to_string(static_cast<long>(peak)).substr(0, 4)), std::string::npos)
       << full.out;
-  const auto bad = run_dicamp("simulate " + c + " --peak-window 10");
+  const auto bad = run_dicamp("simulate " + c + " --peak-window-s 10");
   EXPECT_EQ(bad.exit_code, 2);
 }
