@@ -8,9 +8,11 @@
 #include <utility>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/config/case_overrides.hpp"
 #include "core/aircraft.hpp"
 #include "core/name_table.hpp"
 #include "core/oleo.hpp"
+#include "core/quasistatic.hpp"
 #include "core/rao.hpp"
 #include "core/seaway.hpp"
 #include "core/simulation.hpp"
@@ -174,6 +176,20 @@ std::vector<ParamRow> described_parameters() {
   return rows;
 }
 
+std::vector<ParamRow> described_flags() {
+  std::vector<ParamRow> rows;
+  const auto flags = [](std::string command) {
+    return table("command line", "dicamp " + command, "", "", command);
+  };
+  collect<SimulateOverrides>(rows, flags("simulate"),
+                             [](auto& v, auto& s) { describe_simulate_overrides(v, s); });
+  collect<double>(rows, flags("quasistatic"),
+                  [](auto& v, auto& d) { describe_duration_override(v, d); });
+  collect<core::QuasiStaticWindInputs>(rows, flags("quasistatic"),
+                                       [](auto& v, auto& s) { describe(v, s); });
+  return rows;
+}
+
 std::string unit_of_key(const std::string& key) {
   // Keys whose last word is a name, not a unit (the cos-2s exponent is "s").
   if (key == "spreading_s") return "";
@@ -203,6 +219,45 @@ std::string flag_of_key(const std::string& key) {
   return f;
 }
 
+namespace {
+
+// One row of a reference table: the key (or flag) cell, then unit, default, rule, description.
+std::string markdown_row(const ParamRow& r, const std::string& first_cell, bool with_flag) {
+  std::string rule = r.kind == ParamKind::choice ? "one of " + r.choices : r.rule.describe();
+  if (r.kind == ParamKind::numbers)
+    rule = std::to_string(r.count) + " numbers" +
+           (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
+  if (r.kind == ParamKind::name) rule = "a name";
+  std::string doc;
+  for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
+  if (!r.condition.empty()) doc += " (when " + r.condition + ")";
+  if (with_flag && !r.cli_command.empty())
+    doc += "; `dicamp " + r.cli_command + " " + flag_of_key(r.key) + "`";
+  return "| `" + first_cell + "` | " + (r.unit.empty() ? "-" : r.unit) + " | " +
+         (r.required ? "required" : r.default_text) + " | " + rule + " | " + doc + " |\n";
+}
+
+// The flags of the commands that run a case file, one table per command.
+std::string flags_markdown() {
+  std::string md =
+      "\n## Command-line flags over a case file\n\n"
+      "The flags of `dicamp simulate` and `dicamp quasistatic` that replace a value the case "
+      "(or its aircraft) file gives, with the file's rules (exit 2, `--flag value: rule`).\n";
+  std::string current;
+  for (const ParamRow& r : described_flags()) {
+    if (r.table != current) {
+      current = r.table;
+      md += "\n### `" + r.table +
+            "`\n\n| flag | unit | default | rule | description |\n"
+            "| --- | --- | --- | --- | --- |\n";
+    }
+    md += markdown_row(r, flag_of_key(r.key), false);
+  }
+  return md;
+}
+
+}  // namespace
+
 std::string config_reference_markdown() {
   std::string md =
       "# Configuration reference\n\n"
@@ -221,20 +276,9 @@ std::string config_reference_markdown() {
       md += "\n## " + heading +
             "\n\n| key | unit | default | rule | description |\n| --- | --- | --- | --- | --- |\n";
     }
-    std::string rule = r.kind == ParamKind::choice ? "one of " + r.choices : r.rule.describe();
-    if (r.kind == ParamKind::numbers)
-      rule = std::to_string(r.count) + " numbers" +
-             (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
-    if (r.kind == ParamKind::name) rule = "a name";
-    std::string doc;
-    for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
-    if (!r.condition.empty()) doc += " (when " + r.condition + ")";
-    if (!r.cli_command.empty())
-      doc += "; `dicamp " + r.cli_command + " " + flag_of_key(r.key) + "`";
-    md += "| `" + r.key + "` | " + (r.unit.empty() ? "-" : r.unit) + " | " +
-          (r.required ? "required" : r.default_text) + " | " + rule + " | " + doc + " |\n";
+    md += markdown_row(r, r.key, true);
   }
-  return md;
+  return md + flags_markdown();
 }
 
 }  // namespace dicamp::campaign

@@ -39,6 +39,11 @@ struct ParamRow {
 
 std::vector<ParamRow> described_parameters();
 
+// The flag-only parameters of the commands that run a case file (`dicamp simulate`,
+// `dicamp quasistatic`: campaign/config/case_overrides.hpp, core/quasistatic.hpp): file
+// "command line", table "dicamp <command>", cli_command the command.
+std::vector<ParamRow> described_flags();
+
 // The unit a key's suffix names ("_n_s_m" -> "N s/m"), "" when it names none.
 std::string unit_of_key(const std::string& key);
 

@@ -4,7 +4,8 @@
 // a parameter described tomorrow is tested tomorrow:
 //   - in a case, aircraft or ship file, at the line where the value is written;
 //   - as a campaign override (an axis setting the key), at the campaign line of the value;
-//   - as a `dicamp seaway` flag, for the parameters that are flags.
+//   - as a flag of the command that takes it (`dicamp seaway`, and the flags of `dicamp
+//     simulate` and `dicamp quasistatic` over a case file, listed by described_flags()).
 // The out-of-range value is Rule::outside_value() (past a bound by the bound's own size, so no
 // rounding brings it back in).
 #include <gtest/gtest.h>
@@ -132,9 +133,9 @@ std::string parent_of(const ParamRow& r) {
 // The rows a generated test can reach: a range to break, and no condition the reference files
 // do not meet (the reference strut is a gas spring; the linear spring's key is checked by
 // tests/unit/test_param_descriptions.cpp through validate()).
-std::vector<ParamRow> bounded_rows() {
+std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
   std::vector<ParamRow> out;
-  for (const ParamRow& r : campaign::described_parameters()) {
+  for (const ParamRow& r : rows) {
     if (r.kind != ParamKind::number && r.kind != ParamKind::integer && r.kind != ParamKind::numbers)
       continue;
     if (!r.rule.outside_value()) continue;
@@ -145,6 +146,8 @@ std::vector<ParamRow> bounded_rows() {
   }
   return out;
 }
+
+std::vector<ParamRow> bounded_rows() { return bounded_rows(campaign::described_parameters()); }
 
 std::string expected_rule(const ParamRow& r) { return r.rule.describe(); }
 
@@ -176,7 +179,7 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       write_text(d + "/case.toml", p.text);
       file = d + "/case.toml";
     }
-    const auto res = run_dicamp("simulate '" + d + "/case.toml' --duration 1");
+    const auto res = run_dicamp("simulate '" + d + "/case.toml' --duration-s 1");
     const std::string where = r.table + " " + r.key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
@@ -234,21 +237,36 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
   EXPECT_GT(checked, 30);
 }
 
+// The command line that gives `flag value` to the row's command: the seaway flags on a sea
+// state, the flags over a case file on the reference case (--list-channels: a value wrongly let
+// through lists the channels instead of running the case).
+std::string flag_command(const ParamRow& r, const std::string& flag, const std::string& value) {
+  if (r.cli_command == "seaway") return "seaway --sea-state 5 " + flag + " " + value + " --stats";
+  if (r.cli_command == "simulate")
+    return "simulate '" + kCase + "' " + flag + " " + value + " --list-channels";
+  EXPECT_EQ(r.cli_command, "quasistatic") << flag;
+  return "quasistatic '" + kCase + "' " + flag + " " + value;
+}
+
 TEST(DescribedBounds, EveryRangeIsRefusedAsACommandLineFlag) {
-  int checked = 0;
-  for (const ParamRow& r : bounded_rows()) {
+  std::vector<ParamRow> rows = bounded_rows();
+  const std::vector<ParamRow> flags = bounded_rows(campaign::described_flags());
+  rows.insert(rows.end(), flags.begin(), flags.end());
+  int checked = 0, over_a_case = 0;
+  for (const ParamRow& r : rows) {
     if (r.cli_command.empty()) continue;
     const std::string value = literal(r, *r.rule.outside_value());
     const std::string flag = campaign::flag_of_key(r.key);
-    ASSERT_EQ(r.cli_command, "seaway");
-    const auto res = run_dicamp("seaway --sea-state 5 " + flag + " " + value + " --stats");
-    EXPECT_EQ(res.exit_code, 2) << flag << " " << value << "\n" << res.err;
+    const auto res = run_dicamp(flag_command(r, flag, value));
+    EXPECT_EQ(res.exit_code, 2) << r.cli_command << " " << flag << " " << value << "\n" << res.err;
     EXPECT_NE(res.err.find(flag + " " + value + ": " + expected_rule(r)), std::string::npos)
-        << flag << " " << value << "\n"
+        << r.cli_command << " " << flag << " " << value << "\n"
         << res.err;
     ++checked;
+    if (r.cli_command != "seaway") ++over_a_case;
   }
   EXPECT_GE(checked, 10);
+  EXPECT_GE(over_a_case, 8);  // simulate: duration, peak window; quasistatic: 7
 }
 
 }  // namespace

@@ -52,7 +52,10 @@ const std::set<std::string> kUnitInDoc{
 };
 
 TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
-  const auto rows = described_parameters();
+  auto rows = described_parameters();
+  const auto flags = described_flags();  // the flags over a case file, alike
+  EXPECT_GE(flags.size(), 11u);
+  rows.insert(rows.end(), flags.begin(), flags.end());
   ASSERT_GT(rows.size(), 50u);
   std::set<std::string> seen;
   for (const ParamRow& r : rows) {
