@@ -121,9 +121,9 @@ po::options_description seaway_options() {
       "measured", po::value<std::string>(), "use a measured motion CSV instead of synthesis")(
       "sinusoid", po::value<std::vector<std::string>>(),
       "DOF:AMPLITUDE:PERIOD_S:PHASE_DEG "
-      "(repeatable) instead of synthesis")("duration", po::value<double>()->default_value(600.0),
+      "(repeatable) instead of synthesis")("duration-s", po::value<double>()->default_value(600.0),
                                            "record length (s)")(
-      "rate", po::value<double>()->default_value(20.0), "output sample rate (Hz)")(
+      "rate-hz", po::value<double>()->default_value(20.0), "output sample rate (Hz)")(
       "point", po::value<std::string>(),
       "deck point x,y,z (m, ship axes from the reference point): "
       "adds its position, velocity and acceleration")("out", po::value<std::string>(),
@@ -152,7 +152,7 @@ po::options_description seaway_options() {
 void check_output_flags(const po::variables_map& vm) {
   if (!vm.count("out") && !vm.count("stats"))
     throw InputError("--out or --stats is required (see `dicamp seaway --help`)");
-  for (const char* f : {"tz-s", "t1-s", "duration", "rate", "wind-speed-kn"})
+  for (const char* f : {"tz-s", "t1-s", "duration-s", "rate-hz", "wind-speed-kn"})
     require_positive(vm, f);
   if (vm.count("out")) (void)record_format_for(vm["out"].as<std::string>(), "--out");
 }
@@ -256,11 +256,11 @@ struct SampleGrid {
 SampleGrid sample_grid(const po::variables_map& vm, const MotionSpec& spec,
                        const BuiltMotion& motion) {
   SampleGrid g;
-  g.duration = vm["duration"].as<double>();
-  g.dt = 1.0 / vm["rate"].as<double>();
+  g.duration = vm["duration-s"].as<double>();
+  g.dt = 1.0 / vm["rate-hz"].as<double>();
   g.t0 = spec.kind == MotionKind::measured ? motion.source->t_begin() : 0.0;
   if (spec.kind == MotionKind::measured && g.t0 + g.duration > motion.source->t_end() + 1e-9)
-    bad_flag("duration", core::number_text(g.duration),
+    bad_flag("duration-s", core::number_text(g.duration),
              "longer than the measured record (" +
                  core::number_text(motion.source->t_end() - g.t0) + " s)");
   g.n = static_cast<std::size_t>(std::floor(g.duration / g.dt + 1e-9)) + 1;

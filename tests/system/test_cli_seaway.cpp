@@ -51,8 +51,8 @@ TEST(CliBasics, VersionHelpAndUnknownSubcommand) {
 TEST(CliSeaway, WritesCsvWithUnitsAndDeckPoint) {
   const std::string d = scratch_dir("seaway_csv");
   const auto r = run_dicamp(
-      "seaway --sea-state 5 --heading-deg 120 --speed-kn 15 --duration 60 "
-      "--rate 20 --seed 1 --point -42,0,-5.5 --out " +
+      "seaway --sea-state 5 --heading-deg 120 --speed-kn 15 --duration-s 60 "
+      "--rate-hz 20 --seed 1 --point -42,0,-5.5 --out " +
       d + "/m.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = dicamp::campaign::read_numeric_csv(d + "/m.csv");
@@ -65,7 +65,8 @@ TEST(CliSeaway, WritesCsvWithUnitsAndDeckPoint) {
 
 TEST(CliSeaway, WritesHdf5WithUnitAttributes) {
   const std::string d = scratch_dir("seaway_h5");
-  const auto r = run_dicamp("seaway --sea-state 4 --duration 30 --rate 10 --out " + d + "/m.h5");
+  const auto r =
+      run_dicamp("seaway --sea-state 4 --duration-s 30 --rate-hz 10 --out " + d + "/m.h5");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   dicamp::campaign::H5Reader h5(d + "/m.h5");
   EXPECT_EQ(h5.read_doubles("/record/heave_m").size(), 301u);
@@ -74,7 +75,7 @@ TEST(CliSeaway, WritesHdf5WithUnitAttributes) {
 
 TEST(CliSeaway, SameSeedGivesIdenticalFilesDifferentSeedDoesNot) {
   const std::string d = scratch_dir("seaway_seed");
-  const std::string common = "seaway --sea-state 5 --heading-deg 30 --duration 100 --rate 5 ";
+  const std::string common = "seaway --sea-state 5 --heading-deg 30 --duration-s 100 --rate-hz 5 ";
   ASSERT_EQ(run_dicamp(common + "--seed 7 --out " + d + "/a.csv").exit_code, 0);
   ASSERT_EQ(run_dicamp(common + "--seed 7 --out " + d + "/b.csv").exit_code, 0);
   ASSERT_EQ(run_dicamp(common + "--seed 8 --out " + d + "/c.csv").exit_code, 0);
@@ -84,7 +85,7 @@ TEST(CliSeaway, SameSeedGivesIdenticalFilesDifferentSeedDoesNot) {
 
 TEST(CliSeaway, StatsPrintSpectralAndSampledSideBySide) {
   const auto r =
-      run_dicamp("seaway --sea-state 5 --heading-deg 90 --duration 3600 --rate 4 --stats");
+      run_dicamp("seaway --sea-state 5 --heading-deg 90 --duration-s 3600 --rate-hz 4 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* s : {"spectral", "sampled", "Hs at reference point", "Tz encountered",
                         "roll significant amplitude", "quiescent windows"})
@@ -93,11 +94,11 @@ TEST(CliSeaway, StatsPrintSpectralAndSampledSideBySide) {
 
 TEST(CliSeaway, MeasuredRecordReadsBackOwnOutput) {
   const std::string d = scratch_dir("seaway_measured");
-  ASSERT_EQ(
-      run_dicamp("seaway --sea-state 5 --duration 100 --rate 10 --out " + d + "/m.csv").exit_code,
-      0);
-  const auto r =
-      run_dicamp("seaway --measured " + d + "/m.csv --duration 50 --rate 10 --out " + d + "/r.csv");
+  ASSERT_EQ(run_dicamp("seaway --sea-state 5 --duration-s 100 --rate-hz 10 --out " + d + "/m.csv")
+                .exit_code,
+            0);
+  const auto r = run_dicamp("seaway --measured " + d +
+                            "/m.csv --duration-s 50 --rate-hz 10 --out " + d + "/r.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto a = dicamp::campaign::read_numeric_csv(d + "/m.csv");
   const auto b = dicamp::campaign::read_numeric_csv(d + "/r.csv");
@@ -109,8 +110,8 @@ TEST(CliSeaway, MeasuredRecordReadsBackOwnOutput) {
 TEST(CliSeaway, SinusoidalMotion) {
   const std::string d = scratch_dir("seaway_sin");
   const auto r = run_dicamp(
-      "seaway --sinusoid roll:5:10:0 --sinusoid heave:1:8:90 --duration 20 "
-      "--rate 4 --out " +
+      "seaway --sinusoid roll:5:10:0 --sinusoid heave:1:8:90 --duration-s 20 "
+      "--rate-hz 4 --out " +
       d + "/s.csv");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto t = dicamp::campaign::read_numeric_csv(d + "/s.csv");
@@ -163,7 +164,7 @@ TEST(CliSeawayBadInput, RaoFrequenciesNotIncreasing) {
 TEST(CliSeawayBadInput, GoodRaoTableIsUsed) {
   const std::string d = scratch_dir("good_rao");
   write_text(d + "/rao.csv", rao_csv(true));
-  const auto r = run_dicamp("seaway --sea-state 3 --rao " + d + "/rao.csv --duration 10 --out " +
+  const auto r = run_dicamp("seaway --sea-state 3 --rao " + d + "/rao.csv --duration-s 10 --out " +
                             d + "/m.csv");
   EXPECT_EQ(r.exit_code, 0) << r.err;
 }
@@ -248,7 +249,7 @@ TEST(CliSeaway, UserSeaStateTable) {
              "[[sea_state]]\nname = \"6\"\nhs_m = 5.0\ntp_s = 12.4\nwind_speed_kn = 50\n");
   const auto r = run_dicamp("seaway --sea-state-table " + d +
                             "/ss.toml --sea-state 6 "
-                            "--duration 3600 --rate 2 --stats");
+                            "--duration-s 3600 --rate-hz 2 --stats");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Hs at reference point (m)                4.99"), std::string::npos)
       << r.out;
