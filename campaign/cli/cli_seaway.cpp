@@ -39,20 +39,6 @@ E parse_enum(const std::string& flag, const std::string& value, const NameTable<
   bad_flag(flag, value, "unknown value (valid values are " + joined_names(names) + ")");
 }
 
-std::vector<double> parse_list(const std::string& flag, const std::string& text, char sep) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, sep)) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v))
-      bad_flag(flag, text, "'" + item + "' is not a number");
-    out.push_back(v);
-  }
-  return out;
-}
-
 std::string default_ship_file() {
   const std::string rel = "configs/ships/frigate_3200t.toml";
   if (std::filesystem::exists(rel)) return rel;
@@ -74,7 +60,7 @@ Sinusoid parse_sinusoid(const std::string& text, int& dof) {
     bad_flag("sinusoid", text,
              "expected DOF:AMPLITUDE:PERIOD_S:PHASE_DEG with DOF one of surge, "
              "sway, heave, roll, pitch, yaw (amplitude in m or deg)");
-  const auto v = parse_list("sinusoid", text.substr(colon + 1), ':');
+  const auto v = parse_number_list("sinusoid", text.substr(colon + 1), ':');
   if (v.size() != 3 || !(v[1] > 0))
     bad_flag("sinusoid", text, "needs AMPLITUDE:PERIOD_S>0:PHASE_DEG");
   return {dof >= 3 ? deg2rad(v[0]) : v[0], v[1], deg2rad(v[2])};
@@ -239,7 +225,7 @@ EnergyIndexParams lpd_from_flags(const po::variables_map& vm) {
 
 std::optional<Vec3> point_from_flags(const po::variables_map& vm) {
   if (!vm.count("point")) return std::nullopt;
-  const auto v = parse_list("point", vm["point"].as<std::string>(), ',');
+  const auto v = parse_number_list("point", vm["point"].as<std::string>(), ',');
   if (v.size() != 3) bad_flag("point", vm["point"].as<std::string>(), "expected x,y,z in metres");
   return Vec3(v[0], v[1], v[2]);
 }

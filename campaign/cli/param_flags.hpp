@@ -5,13 +5,15 @@
 // exit 2: "--heading-deg 400: must be in [-360, 360]".
 #pragma once
 
-#include <algorithm>
 #include <boost/program_options.hpp>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <span>
+#include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "campaign/config/param_reference.hpp"
 #include "core/error.hpp"
@@ -20,6 +22,22 @@
 #include "core/validation.hpp"
 
 namespace dicamp::campaign {
+
+// "x,y,z" as numbers, or exit 2 naming the flag and the item: "--point 1,a: 'a' is not a number".
+inline std::vector<double> parse_number_list(const std::string& flag, const std::string& text,
+                                             char sep) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, sep)) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || *end != '\0' || !std::isfinite(v))
+      throw InputError("--" + flag + " " + text + ": '" + item + "' is not a number");
+    out.push_back(v);
+  }
+  return out;
+}
 
 // "heading-deg" (without the dashes Program_options adds).
 inline std::string flag_name(const core::Param& p) { return option_of_key(p.key); }
@@ -108,22 +126,14 @@ class FlagValues {
     const std::string f = flag_name(p);
     if (!vm_.count(f)) return;
     const std::string v = vm_[f].as<std::string>();
-    std::size_t at = 0, i = 0;
-    for (; i < x.size() && at <= v.size(); ++i) {
-      const std::size_t end = std::min(v.find(',', at), v.size());
-      const std::string item = v.substr(at, end - at);
-      char* stop = nullptr;
-      const double d = std::strtod(item.c_str(), &stop);
-      if (item.empty() || *stop != '\0')
-        throw InputError("--" + f + " " + v + ": expected " + std::to_string(x.size()) +
-                         " comma-separated numbers");
-      check(p, f, d);
-      x[i] = core::to_si(p.unit, d);
-      at = end + 1;
-    }
-    if (i != x.size() || at <= v.size())
+    const std::vector<double> d = parse_number_list(f, v, ',');
+    if (d.size() != x.size())
       throw InputError("--" + f + " " + v + ": expected " + std::to_string(x.size()) +
                        " comma-separated numbers");
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      check(p, f, d[i]);
+      x[i] = core::to_si(p.unit, d[i]);
+    }
   }
   void name(const core::Param& p, std::string& x) const { text(p, x); }
   void text(const core::Param& p, std::string& x) const {
