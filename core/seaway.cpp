@@ -57,6 +57,12 @@ EnergyTable energy_table(const WaveSpectrum& s, double lo, double hi) {
 
 std::optional<std::string> validate(const SeawayParams& p) {
   if (auto e = validate(p.spectrum)) return e;
+  return validate(p,
+                  p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999));
+}
+
+std::optional<std::string> validate(const SeawayParams& p, double upper_energy_omega) {
+  if (auto e = validate(p.spectrum)) return e;
   std::ostringstream os;
   if (p.components < 1 || p.components > 100000)
     os << "components = " << p.components << ": must be in [1, 100000]";
@@ -71,8 +77,7 @@ std::optional<std::string> validate(const SeawayParams& p) {
   else if (p.omega_min > kMaxWaveOmega || p.omega_max > kMaxWaveOmega)
     os << "omega range [" << number_text(p.omega_min) << ", " << number_text(p.omega_max)
        << "]: must be <= " << number_text(kMaxWaveOmega) << " rad/s";
-  else if (const double hi =
-               p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999);
+  else if (const double hi = p.omega_max > 0 ? p.omega_max : upper_energy_omega;
            !(hi <= kMaxWaveOmega))
     os << "the spectrum's 99.9 % energy frequency is " << significant_text(hi, 6)
        << " rad/s, above " << number_text(kMaxWaveOmega)

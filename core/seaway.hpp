@@ -51,6 +51,9 @@ inline constexpr double kMaxWaveOmega = 30.0;
 // Also bounds the frequency range: omega_min/max <= kMaxWaveOmega, and with omega_max = 0 the
 // spectrum's own 99.9 % energy frequency.
 std::optional<std::string> validate(const SeawayParams& p);
+// The same given the spectrum's 99.9 % energy frequency already found (a reader that checks it
+// at its own key, once per spectrum: the quantile costs ~2 ms, a campaign reads every case).
+std::optional<std::string> validate(const SeawayParams& p, double upper_energy_omega);
 
 // Described keys (core/param.hpp) besides the spectrum's (describe(v, p.spectrum), read first
 // by the readers). The seed is the case's (derived from the campaign seed), not a [motion] key.

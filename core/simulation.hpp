@@ -40,7 +40,10 @@ struct ClearancePair {
 //   3: parametric roll excited at the wave frequency (strip Froude-Krylov), waterplane-shaped
 //      heave/pitch averaging, whole-aircraft CG at the origin, one drag law, statics on the
 //      heeled deck, pitchback only after nose contact.
-inline constexpr int kModelRevision = 3;
+//   4: a campaign case's id (and so its wave seed) hashes its parameters as read, defaults
+//      included, not its TOML text: every campaign's ids and random phases change (a case
+//      file's own results do not), and cases that differed only in spelling are one case.
+inline constexpr int kModelRevision = 4;
 
 // Time budget of a case (README "Time budget"): a case ends with Termination::wall_time after
 // this much wall-clock time (settling included), and with Termination::max_steps after this

@@ -225,13 +225,15 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
   return m;
 }
 
-std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path) {
-  return load_aircraft_config_text(read_input_file(path), path);
+std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path,
+                                                                LogTarget log) {
+  return load_aircraft_config_text(read_input_file(path), path, std::move(log));
 }
 
 std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(const std::string& text,
-                                                                     const std::string& path) {
-  const TomlDocument doc = TomlDocument::parse_string(text, path);
+                                                                     const std::string& path,
+                                                                     LogTarget log) {
+  const TomlDocument doc = TomlDocument::parse_string(text, path, std::move(log));
   const TomlTableReader root = doc.root();
   auto m = std::make_shared<core::AircraftModel>(read_aircraft(root));
   root.finish();

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "campaign/config/parameter_log.hpp"
 #include "core/aircraft.hpp"
 
 namespace dicamp::campaign {
@@ -25,9 +26,12 @@ struct FootprintProblem {
   std::string message;
 };
 std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m);
-std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path);
+// `log`: where the values read go (a case's parameter log, parameter_log.hpp), if anywhere.
+std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path,
+                                                                LogTarget log = {});
 // The same from text already in memory (a campaign's resolved file); `path` names it in errors.
 std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(const std::string& text,
-                                                                     const std::string& path);
+                                                                     const std::string& path,
+                                                                     LogTarget log = {});
 
 }  // namespace dicamp::campaign

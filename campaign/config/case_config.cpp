@@ -1,6 +1,9 @@
 #include "campaign/config/case_config.hpp"
 
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 #include "campaign/config/aircraft_config.hpp"
 #include "campaign/config/motion_setup.hpp"
@@ -8,6 +11,7 @@
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/ship_config.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
 #include "core/validation.hpp"
@@ -30,6 +34,24 @@ constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindName
 // name the key; validate(SeawayParams) holds it for every caller.
 // The smallest node interval a case may set (0 = automatic), for the same reason.
 constexpr double kMinNodeInterval = 1e-5;
+
+// The spectrum's 99.9 % energy frequency, remembered per spectrum: the planner reads every case
+// of a campaign, thousands over a handful of sea states, and the quantile costs ~2 ms.
+double upper_energy_frequency(const SpectrumParams& p) {
+  using Key = std::tuple<int, double, double, double, double, double>;
+  static std::mutex mutex;
+  static std::map<Key, double> known;
+  const Key key{static_cast<int>(p.kind), p.hs_m, p.tp_s, p.gamma, p.sigma_a, p.sigma_b};
+  {
+    const std::lock_guard lock(mutex);
+    if (const auto it = known.find(key); it != known.end()) return it->second;
+  }
+  const double hi = WaveSpectrum(p).energy_quantile(0.999);
+  const std::lock_guard lock(mutex);
+  if (known.size() > 4096) known.clear();  // bounded: a campaign sweeping Hs finely
+  known.emplace(key, hi);
+  return hi;
+}
 
 void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
   const auto table = builtin_sea_states();
@@ -60,7 +82,7 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
         knots2ms(m.required_double("wind_speed_kn", rg::wind_speed_kn())));
   read_described(m, sw);
   if (!(sw.omega_max > 0)) {  // the spectrum's own upper frequency, as discretize_seaway() takes it
-    const double hi = WaveSpectrum(sw.spectrum).energy_quantile(0.999);
+    const double hi = upper_energy_frequency(sw.spectrum);
     if (!(hi <= kMaxWaveOmega)) {
       const char* key = m.has("t1_s")   ? "t1_s"
                         : m.has("tz_s") ? "tz_s"
@@ -71,7 +93,8 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
                       " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
     }
   }
-  if (auto e = validate(sw)) m.fail("heading_deg", *e);
+  if (auto e = validate(sw, sw.omega_max > 0 ? sw.omega_max : upper_energy_frequency(sw.spectrum)))
+    m.fail("heading_deg", *e);
 }
 
 void read_motion(const TomlTableReader& m, CaseSpec& c) {
@@ -260,6 +283,44 @@ void read_securing(const TomlTableReader& t, CaseSpec& c) {
   t.finish();
 }
 
+// The case's parameter log for the aircraft or ship file it reads, their keys under `prefix`
+// (the campaign's override prefixes: "aircraft_file.station[0].x_m").
+LogTarget log_under(const TomlTableReader& t, const char* prefix) {
+  return {t.log_target().log, t.log_target().prefix + prefix};
+}
+
+std::shared_ptr<const AircraftModel> read_aircraft_text(const TomlTableReader& cs,
+                                                        const std::string& text,
+                                                        const std::string& path,
+                                                        CaseFileCache* cache) {
+  LogTarget target = log_under(cs, "aircraft_file.");
+  if (!cache) return load_aircraft_config_text(text, path, std::move(target));
+  const std::string key = path + '\0' + text;
+  auto it = cache->aircraft.find(key);
+  if (it == cache->aircraft.end()) {
+    CaseFileCache::Aircraft a;
+    a.model = load_aircraft_config_text(text, path, {&a.log, target.prefix});
+    it = cache->aircraft.emplace(key, std::move(a)).first;
+  }
+  if (target.log) target.log->merge(it->second.log);
+  return it->second.model;
+}
+
+ShipModel read_ship_text(const TomlTableReader& cs, const std::string& text,
+                         const std::string& path, CaseFileCache* cache) {
+  LogTarget target = log_under(cs, "ship_file.");
+  if (!cache) return load_ship_config_text(text, path, std::move(target));
+  const std::string key = path + '\0' + text;
+  auto it = cache->ship.find(key);
+  if (it == cache->ship.end()) {
+    CaseFileCache::Ship s;
+    s.model = load_ship_config_text(text, path, {&s.log, target.prefix});
+    it = cache->ship.emplace(key, std::move(s)).first;
+  }
+  if (target.log) target.log->merge(it->second.log);
+  return it->second.model;
+}
+
 // [case]: the name, the aircraft and ship files (or their texts already read) and the
 // described [case] keys.
 void read_case_table(const TomlTableReader& root, const ResolvedFiles& resolved, CaseSpec& c) {
@@ -270,18 +331,19 @@ void read_case_table(const TomlTableReader& root, const ResolvedFiles& resolved,
   if (resolved.aircraft) {
     (void)cs.required_string("aircraft");
     c.aircraft_file = resolved.aircraft_path;
-    c.aircraft = load_aircraft_config_text(*resolved.aircraft, resolved.aircraft_path);
+    c.aircraft = read_aircraft_text(cs, *resolved.aircraft, c.aircraft_file, resolved.cache);
   } else {
     c.aircraft_file = cs.existing_file("aircraft");
-    c.aircraft = load_aircraft_config(c.aircraft_file);
+    c.aircraft =
+        read_aircraft_text(cs, read_input_file(c.aircraft_file), c.aircraft_file, resolved.cache);
   }
   if (resolved.ship) {
     (void)cs.required_string("ship");
     c.ship_file = resolved.ship_path;
-    c.ship = load_ship_config_text(*resolved.ship, resolved.ship_path);
+    c.ship = read_ship_text(cs, *resolved.ship, c.ship_file, resolved.cache);
   } else {
     c.ship_file = cs.existing_file("ship");
-    c.ship = load_ship_config(c.ship_file);
+    c.ship = read_ship_text(cs, read_input_file(c.ship_file), c.ship_file, resolved.cache);
   }
   TomlParams case_params(cs);
   describe_case_table(case_params, c);

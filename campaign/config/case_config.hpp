@@ -10,11 +10,13 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
 
+#include "campaign/config/parameter_log.hpp"
 #include "core/aircraft.hpp"
 #include "core/physical_ranges.hpp"
 #include "core/ship_model.hpp"
@@ -42,6 +44,9 @@ struct CaseSpec {
   // "file:line: output.channels" (and peak_channels) where the case file sets them, "" if not:
   // a pattern that matches no channel of the model is said at that line.
   std::string channels_where, peak_channels_where;
+  // Every value read, defaults included (parameter_log.hpp), where the reader kept a log (a
+  // campaign's case: /case/parameters).
+  ParameterLog parameters;
 };
 
 // Described keys (core/param.hpp) of the [case] table besides name, aircraft and ship.
@@ -250,11 +255,29 @@ void describe_output(V& v, CaseSpec& c) {
 // they stand for the files the [case] aircraft/ship keys name (the keys are read, their values
 // not opened). `*_path` names the text in errors and is where its relative paths start from
 // (beside the file it was resolved from).
+struct CaseFileCache;
 struct ResolvedFiles {
   const std::string* aircraft = nullptr;
   std::string aircraft_path;
   const std::string* ship = nullptr;
   std::string ship_path;
+  CaseFileCache* cache = nullptr;  // optional: files read once for many cases
+};
+
+// The aircraft and ship files a reader of many cases reads once (the planner reads a campaign's
+// thousands of cases over a handful of files), by path and text; their values re-enter each
+// case's parameter log. Not thread-safe: one per reader.
+struct CaseFileCache {
+  struct Aircraft {
+    std::shared_ptr<const core::AircraftModel> model;
+    ParameterLog log;
+  };
+  struct Ship {
+    core::ShipModel model;
+    ParameterLog log;
+  };
+  std::map<std::string, Aircraft, std::less<>> aircraft;  // by path + '\0' + text
+  std::map<std::string, Ship, std::less<>> ship;
 };
 
 CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved = {});

@@ -1,7 +1,8 @@
 // Reads described parameters (core/param.hpp) from one TOML table: the visitor that makes a
 // description the file format. Every key is checked by the reader (strict keys, the rule of its
 // description, file:line of the offending key); an absent optional key keeps the struct's
-// initialiser, which is the documented default.
+// initialiser, which is the documented default, and that default enters the document's
+// parameter log (parameter_log.hpp) like a value read.
 //
 //   core::OleoParams o;
 //   TomlParams in(table);
@@ -16,6 +17,7 @@
 
 #include "campaign/config/toml_reader.hpp"
 #include "core/name_table.hpp"
+#include "core/number_text.hpp"
 #include "core/param.hpp"
 
 namespace dicamp::campaign {
@@ -25,30 +27,56 @@ class TomlParams {
   explicit TomlParams(const TomlTableReader& table) : t_(table) {}
 
   void number(const core::Param& p, double& x) const {
-    if (p.required || t_.has(p.key)) x = core::to_si(p.unit, t_.required_double(p.key, p.rule));
+    if (p.required || t_.has(p.key))
+      x = core::to_si(p.unit, t_.required_double(p.key, p.rule));
+    else
+      log_default(p, {LoggedValue::number, 0, core::from_si(p.unit, x), {}});
   }
   template <class Int>
   requires std::is_integral_v<Int>
   void integer(const core::Param& p, Int& x) const {
-    if (p.required || t_.has(p.key)) x = static_cast<Int>(t_.required_int64(p.key, p.rule));
+    if (p.required || t_.has(p.key))
+      x = static_cast<Int>(t_.required_int64(p.key, p.rule));
+    else
+      log_default(p, {LoggedValue::integer, static_cast<std::int64_t>(x), 0.0, {}});
   }
   void flag(const core::Param& p, bool& x) const {
-    if (p.required || t_.has(p.key)) x = t_.required_bool(p.key);
+    if (p.required || t_.has(p.key))
+      x = t_.required_bool(p.key);
+    else
+      log_default(p, {LoggedValue::integer, x ? 1 : 0, 0.0, {}});
   }
   void numbers(const core::Param& p, std::span<double> x) const {
-    if (!p.required && !t_.has(p.key)) return;
+    if (!p.required && !t_.has(p.key)) {
+      std::string text = "[";
+      for (std::size_t i = 0; i < x.size(); ++i)
+        text += (i ? ", " : "") + core::number_text(core::from_si(p.unit, x[i]));
+      log_default(p, {LoggedValue::literal, 0, 0.0, text + "]"});
+      return;
+    }
     const auto v = t_.double_array(p.key, x.size(), p.rule);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = core::to_si(p.unit, v[i]);
   }
   void name(const core::Param& p, std::string& x) const {
-    if (p.required || t_.has(p.key)) x = t_.required_name(p.key);
+    if (p.required || t_.has(p.key))
+      x = t_.required_name(p.key);
+    else
+      log_default(p, {LoggedValue::string, 0, 0.0, x});
   }
   void text(const core::Param& p, std::string& x) const {
-    if (p.required || t_.has(p.key)) x = t_.required_string(p.key);
+    if (p.required || t_.has(p.key))
+      x = t_.required_string(p.key);
+    else
+      log_default(p, {LoggedValue::string, 0, 0.0, x});
   }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) const {
-    if (p.required || t_.has(p.key)) x = t_.required_enum(p.key, names);
+    if (p.required || t_.has(p.key)) {
+      x = t_.required_enum(p.key, names);
+      return;
+    }
+    for (const auto& [spelling, value] : names)
+      if (value == x) log_default(p, {LoggedValue::string, 0, 0.0, std::string(spelling)});
   }
   template <class F>
   void when(bool active, std::string_view /*condition*/, F&& describe_more) {
@@ -58,6 +86,10 @@ class TomlParams {
   const TomlTableReader& table() const { return t_; }
 
  private:
+  void log_default(const core::Param& p, LoggedValue v) const {
+    if (t_.log_target().log) t_.log_value(p.key, std::move(v));
+  }
+
   const TomlTableReader& t_;
 };
 

@@ -15,8 +15,8 @@ namespace dicamp::campaign {
 
 namespace rg = ranges;
 
-core::ShipModel load_ship_config(const std::string& path) {
-  return load_ship_config_text(read_input_file(path), path);
+core::ShipModel load_ship_config(const std::string& path, LogTarget log) {
+  return load_ship_config_text(read_input_file(path), path, std::move(log));
 }
 
 namespace {
@@ -93,8 +93,9 @@ void read_deck(const TomlTableReader& deck, core::ShipModel& s) {
 
 }  // namespace
 
-core::ShipModel load_ship_config_text(const std::string& text, const std::string& path) {
-  const TomlDocument doc = TomlDocument::parse_string(text, path);
+core::ShipModel load_ship_config_text(const std::string& text, const std::string& path,
+                                      LogTarget log) {
+  const TomlDocument doc = TomlDocument::parse_string(text, path, std::move(log));
   TomlTableReader root = doc.root();
   core::ShipModel s;
   s.source_path = path;

@@ -219,8 +219,14 @@ std::string name_problem(std::string_view s, std::size_t max_length, bool allow_
 // ---- TomlDocument ----------------------------------------------------------------------------
 
 TomlDocument TomlDocument::parse_string(std::string_view text, const std::string& path) {
+  return parse_string(text, path, {});
+}
+
+TomlDocument TomlDocument::parse_string(std::string_view text, const std::string& path,
+                                        LogTarget target) {
   auto doc = std::make_shared<detail::TomlDoc>();
   doc->path = path;
+  doc->log = std::move(target);
   try {
     doc->root = toml::parse(text, std::string_view(path));
   } catch (const toml::parse_error& e) {

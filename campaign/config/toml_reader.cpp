@@ -5,13 +5,50 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <mutex>
 
 #include "campaign/config/toml_state.hpp"
+#include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 
 using namespace detail;
+
+namespace {
+
+// A read file enters a case's parameters by its content (parameter_log.hpp). A campaign reads
+// the same RAO table for each of its thousands of cases: it is checksummed once per process
+// while its size and modification time stay the same.
+std::string cached_file_checksum(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string key = fs::absolute(path, ec).lexically_normal().string();
+  const auto size = fs::file_size(path, ec);
+  const auto mtime =
+      static_cast<long long>(fs::last_write_time(path, ec).time_since_epoch().count());
+  struct Entry {
+    std::uintmax_t size;
+    long long mtime;
+    std::string checksum;
+  };
+  static std::mutex mutex;
+  static std::map<std::string, Entry> cache;
+  {
+    const std::lock_guard lock(mutex);
+    if (const auto it = cache.find(key);
+        it != cache.end() && it->second.size == size && it->second.mtime == mtime)
+      return it->second.checksum;
+  }
+  std::string sum = file_checksum(path);
+  const std::lock_guard lock(mutex);
+  cache.insert_or_assign(key, Entry{size, mtime, sum});
+  return sum;
+}
+
+}  // namespace
 
 // ---- TomlTableReader -------------------------------------------------------------------------
 
@@ -26,47 +63,63 @@ int TomlTableReader::line() const { return state_->line; }
 double TomlTableReader::required_double(std::string_view key, const Rule& rule) const {
   const toml::node* node = lookup(*state_, key);
   if (node == nullptr) fail_missing(*state_, key);
-  return number_of(*state_, dotted(key), *node, rule);
+  const double x = number_of(*state_, dotted(key), *node, rule);
+  log_number(key, x);
+  return x;
 }
 
 double TomlTableReader::optional_double(std::string_view key, double fallback,
                                         const Rule& rule) const {
   const toml::node* node = lookup(*state_, key);
-  return node == nullptr ? fallback : number_of(*state_, dotted(key), *node, rule);
+  const double x = node == nullptr ? fallback : number_of(*state_, dotted(key), *node, rule);
+  log_number(key, x);
+  return x;
 }
 
 std::int64_t TomlTableReader::required_int64(std::string_view key, const Rule& rule) const {
   const toml::node* node = lookup(*state_, key);
   if (node == nullptr) fail_missing(*state_, key);
-  return integer_of(*state_, dotted(key), *node, rule);
+  const std::int64_t x = integer_of(*state_, dotted(key), *node, rule);
+  log_integer(key, x);
+  return x;
 }
 
 std::int64_t TomlTableReader::optional_int64(std::string_view key, std::int64_t fallback,
                                              const Rule& rule) const {
   const toml::node* node = lookup(*state_, key);
-  return node == nullptr ? fallback : integer_of(*state_, dotted(key), *node, rule);
+  const std::int64_t x = node == nullptr ? fallback : integer_of(*state_, dotted(key), *node, rule);
+  log_integer(key, x);
+  return x;
 }
 
 bool TomlTableReader::required_bool(std::string_view key) const {
   const toml::node* node = lookup(*state_, key);
   if (node == nullptr) fail_missing(*state_, key);
-  return bool_of(*state_, dotted(key), *node);
+  const bool x = bool_of(*state_, dotted(key), *node);
+  log_integer(key, x ? 1 : 0);
+  return x;
 }
 
 bool TomlTableReader::optional_bool(std::string_view key, bool fallback) const {
   const toml::node* node = lookup(*state_, key);
-  return node == nullptr ? fallback : bool_of(*state_, dotted(key), *node);
+  const bool x = node == nullptr ? fallback : bool_of(*state_, dotted(key), *node);
+  log_integer(key, x ? 1 : 0);
+  return x;
 }
 
 std::string TomlTableReader::required_string(std::string_view key) const {
   const toml::node* node = lookup(*state_, key);
   if (node == nullptr) fail_missing(*state_, key);
-  return string_of(*state_, dotted(key), *node);
+  std::string x = string_of(*state_, dotted(key), *node);
+  log_quoted(key, x);
+  return x;
 }
 
 std::string TomlTableReader::optional_string(std::string_view key, std::string fallback) const {
   const toml::node* node = lookup(*state_, key);
-  return node == nullptr ? std::move(fallback) : string_of(*state_, dotted(key), *node);
+  std::string x = node == nullptr ? std::move(fallback) : string_of(*state_, dotted(key), *node);
+  log_quoted(key, x);
+  return x;
 }
 
 std::vector<double> TomlTableReader::double_array(std::string_view key, std::size_t expected_size,
@@ -84,6 +137,12 @@ std::vector<double> TomlTableReader::double_array(std::string_view key, std::siz
   out.reserve(array->size());
   for (std::size_t i = 0; i < array->size(); ++i)
     out.push_back(number_of(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), rule));
+  if (state_->doc->log.log) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < out.size(); ++i)
+      text += (i ? ", " : "") + core::number_text(out[i]);
+    log_literal(key, text + "]");
+  }
   return out;
 }
 
@@ -100,6 +159,11 @@ std::vector<std::string> TomlTableReader::string_array(std::string_view key) con
       fail_value(*state_, name + "[" + std::to_string(i) + "]", *array->get(i),
                  "expected a string");
     out.push_back(str->get());
+  }
+  if (state_->doc->log.log) {
+    std::string text = "[";
+    for (std::size_t i = 0; i < out.size(); ++i) text += (i ? ", " : "") + quoted_text(out[i]);
+    log_literal(key, text + "]");
   }
   return out;
 }
@@ -167,6 +231,7 @@ std::string TomlTableReader::existing_file(std::string_view key) const {
   if (!std::filesystem::exists(st))
     fail(key, "no such file: " + std::filesystem::absolute(path, ec).lexically_normal().string());
   if (std::filesystem::is_directory(st)) fail(key, path + ": is a directory, not a file");
+  if (state_->doc->log.log) log_literal(key, cached_file_checksum(path));
   return path;
 }
 
@@ -193,7 +258,10 @@ std::size_t TomlTableReader::enum_index(std::string_view key,
   const auto* str = node->as_string();
   if (str == nullptr) fail_value(*state_, dotted(key), *node, "expected a string (" + valid + ")");
   for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == str->get()) return i;
+    if (names[i] == str->get()) {
+      log_quoted(key, names[i]);
+      return i;
+    }
   fail_value(*state_, dotted(key), *node, "unknown value (" + valid + ")");
 }
 
@@ -279,6 +347,37 @@ void TomlTableReader::finish() const {
   std::stable_sort(children.begin(), children.end(),
                    [](const auto& a, const auto& b) { return a->line < b->line; });
   for (const auto& child : children) TomlTableReader(child).finish();
+}
+
+}  // namespace dicamp::campaign
+
+namespace dicamp::campaign {
+
+const LogTarget& TomlTableReader::log_target() const { return state_->doc->log; }
+
+void TomlTableReader::log_value(std::string_view key, LoggedValue v) const {
+  const LogTarget& t = state_->doc->log;
+  if (t.log) t.log->add(t.prefix + dotted(key), std::move(v));
+}
+
+void TomlTableReader::log_literal(std::string_view key, std::string_view s) const {
+  if (!state_->doc->log.log) return;
+  log_value(key, {LoggedValue::literal, 0, 0.0, std::string(s)});
+}
+
+void TomlTableReader::log_quoted(std::string_view key, std::string_view s) const {
+  if (!state_->doc->log.log) return;
+  log_value(key, {LoggedValue::string, 0, 0.0, std::string(s)});
+}
+
+void TomlTableReader::log_number(std::string_view key, double x) const {
+  if (!state_->doc->log.log) return;
+  log_value(key, {LoggedValue::number, 0, x, {}});
+}
+
+void TomlTableReader::log_integer(std::string_view key, std::int64_t x) const {
+  if (!state_->doc->log.log) return;
+  log_value(key, {LoggedValue::integer, x, 0.0, {}});
 }
 
 }  // namespace dicamp::campaign

@@ -28,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "campaign/config/parameter_log.hpp"
 #include "core/param.hpp"
 
 namespace dicamp::campaign {
@@ -77,6 +78,10 @@ class TomlDocument {
   static TomlDocument parse_file(const std::string& path);
   // The same for text in memory; `path` is used in messages and for relative paths.
   static TomlDocument parse_string(std::string_view text, const std::string& path);
+  // The same, with every value its readers return (defaults of absent keys included) recorded
+  // in `target` under its dotted key (parameter_log.hpp).
+  static TomlDocument parse_string(std::string_view text, const std::string& path,
+                                   LogTarget target);
 
   const std::string& path() const;
   // The root table. Every call returns a handle on the same reader state.
@@ -150,7 +155,10 @@ class TomlTableReader {
   template <class E, std::size_t K>
   E optional_enum(std::string_view key, E fallback,
                   const std::array<std::pair<std::string_view, E>, K>& names) const {
-    return has(key) ? required_enum(key, names) : fallback;
+    if (has(key)) return required_enum(key, names);
+    for (const auto& [name, v] : names)
+      if (v == fallback) log_quoted(key, name);
+    return fallback;
   }
 
   // The keys present in this table, in file order (for tables whose keys are data, such as
@@ -165,6 +173,12 @@ class TomlTableReader {
   // (value shown when the key is present), for checks the loader does itself.
   [[noreturn]] void fail(std::string_view key, std::string_view rule) const;
 
+  // The document's parameter log, if it keeps one (a reader passes it on to the files it reads).
+  const LogTarget& log_target() const;
+  // Records a value under this table's dotted key, for a value a loader derives itself (a
+  // file's content checksum); no-op without a log.
+  void log_value(std::string_view key, LoggedValue v) const;
+
   // Throws InputError for the first key (by line) never asked about, listing the valid keys
   // and any further unknown keys; then finish()es every table handed out by this reader.
   void finish() const;
@@ -173,6 +187,10 @@ class TomlTableReader {
   friend class TomlDocument;
   explicit TomlTableReader(std::shared_ptr<detail::TomlTableState> state);
   std::size_t enum_index(std::string_view key, std::span<const std::string_view> names) const;
+  void log_literal(std::string_view key, std::string_view s) const;
+  void log_quoted(std::string_view key, std::string_view s) const;
+  void log_number(std::string_view key, double x) const;
+  void log_integer(std::string_view key, std::int64_t x) const;
 
   std::shared_ptr<detail::TomlTableState> state_;
 };

@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "campaign/config/parameter_log.hpp"
 #include "campaign/config/toml_reader.hpp"
 
 namespace dicamp::campaign::detail {
@@ -30,6 +31,7 @@ namespace dicamp::campaign::detail {
 struct TomlDoc {
   std::string path;
   toml::table root;
+  LogTarget log;  // where the values read go (none: log.log == nullptr)
 };
 
 struct TomlTableState {

@@ -169,9 +169,10 @@ inline constexpr Attr kCaseSpeed{"/case", "speed_kn", "kn"};
 // not apply); absent when the campaign has no axes.
 inline constexpr Object kCaseAxis{"/case/axis", ""};
 inline constexpr Object kCaseLevel{"/case/level", ""};
-// The resolved case: one attribute per key of the resolved case file, named by its dotted key
-// ("motion.heading_deg", "gear.stations[1].x_m"): integers int64, numbers float64, booleans
-// int64 0/1, strings text, arrays text ("[1, 2, 3]").
+// The resolved case (its canonical dump, campaign/config/parameter_log.hpp): one attribute per
+// parameter its reader read, defaults included, named by its dotted key ("motion.heading_deg",
+// "aircraft_file.station[1].x_m"): integers int64, numbers float64, booleans int64 0/1, strings
+// text, arrays text ("[1, 2, 3]"), read files their content checksum.
 inline constexpr Object kCaseParameters{"/case/parameters", ""};
 
 // One resolved parameter of a case.

@@ -65,11 +65,28 @@ ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c) 
 }
 
 CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c) {
-  const TomlDocument doc = TomlDocument::parse_string(c.case_text, plan.case_virtual_path);
+  ParameterLog log;
+  const TomlDocument doc =
+      TomlDocument::parse_string(c.case_text, plan.case_virtual_path, LogTarget{&log, {}});
   const TomlTableReader root = doc.root();
   CaseSpec spec = read_case(root, resolved_files_of(plan, c));
   root.finish();
+  // The planner's id is the parameters it read; read again here they must give it back, or a
+  // file the case reads (an RAO table, a measured record) changed since the campaign was planned.
+  if (const std::string id = plan_detail::hex16(case_identity(log, plan.seed)); id != c.id)
+    throw InputError(plan.path + ": case " + c.id +
+                     ": its input files changed since the campaign "
+                     "was planned (its parameters now hash to " +
+                     id + "); run the campaign again");
+  spec.parameters = std::move(log);
   return spec;
+}
+
+std::uint64_t case_identity(ParameterLog log, std::uint64_t campaign_seed) {
+  for (const char* key : {"case.name", "case.seed", "case.aircraft", "case.ship"}) log.erase(key);
+  return fnv1a64("seed=" + std::to_string(campaign_seed) +
+                     "\nmodel_revision=" + std::to_string(core::kModelRevision) + "\n",
+                 fnv1a64(log.canonical_text()));
 }
 
 std::uint64_t derive_wave_seed(std::uint64_t campaign_seed, std::uint64_t id) {

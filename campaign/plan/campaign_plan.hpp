@@ -4,8 +4,9 @@
 // operating phases with their time per cycle. plan_campaign() expands it into the distinct
 // resolved cases, each with a weight, an exposure, a stable id and a wave seed.
 //
-// Identity: a case's id is the FNV-1a 64 hash of its resolved parameters (case template after
-// overrides, the resolved aircraft and ship files' contents) and the campaign seed; its wave seed
+// Identity: a case's id is the FNV-1a 64 hash of its resolved parameters as the case reader
+// reads them (config/parameter_log.hpp: every value, defaults included, the aircraft and ship
+// files' values, read files by content), the campaign seed and the model revision; its wave seed
 // is derived from the campaign seed and the id only, so results never depend on the order in
 // which cases are planned or run. Combinations that resolve to the same parameters are one case
 // whose weight is the sum of theirs.
@@ -112,8 +113,9 @@ Shard parse_shard(const std::string& spec);
 CampaignPlan shard_of(const CampaignPlan& plan, const Shard& shard);
 
 struct PlanOptions {
-  // Resolve a covering set of cases through the case reader (every phase and level at least
-  // once) so that bad values are reported against the campaign file's line and key.
+  // Also read the template's own values where every phase or level replaces them (a bad value
+  // there reaches no case, but is still bad input, named at the template's line). Every
+  // combination is read in any case: its id is its parameters as read.
   bool validate = true;
 };
 
@@ -128,6 +130,11 @@ ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c);
 // The case of `c` read from memory (read_case on its text and resolved files), with every
 // key checked (finish()). InputError names the case's file and line.
 CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c);
+
+// A case's id (README "Case identity") from its parameters as read: the canonical dump
+// (parameter_log.hpp) less the case's name, wave seed and file names, hashed with the campaign
+// seed and the model revision.
+std::uint64_t case_identity(ParameterLog log, std::uint64_t campaign_seed);
 
 // Wave seed of a case: splitmix64 of the campaign seed and the id (<= 2^62, as case seeds are
 // non-negative TOML integers).

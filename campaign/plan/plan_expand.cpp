@@ -56,7 +56,7 @@ void Planner::expand(std::size_t axis, std::vector<int>& chosen, double p, std::
   for (std::size_t l = 0; l < ax.levels.size(); ++l) {
     if (ax.levels[l].p == 0.0) continue;  // never occurs: no case
     chosen[axis] = static_cast<int>(l);
-    plan_.axes[axis].active++;
+    if (!covering_pass_) plan_.axes[axis].active++;
     expand(axis + 1, chosen, p * ax.levels[l].p, phase);
   }
   chosen[axis] = -1;
@@ -83,19 +83,6 @@ Combination Planner::combine(const std::vector<int>& chosen, std::size_t phase) 
   return k;
 }
 
-// The case's id: its [case] with the aircraft and ship files replaced by their checksums and
-// without its name, hashed with the campaign seed and the model revision. Leaves k.cas so.
-std::uint64_t Planner::case_id(Combination& k, const std::string& air_text,
-                               const std::string& ship_text) const {
-  toml::table& c = *k.cas["case"].as_table();
-  c.insert_or_assign("aircraft", k.air ? bytes_checksum(air_text) : base_aircraft_hash_);
-  c.insert_or_assign("ship", k.ship ? bytes_checksum(ship_text) : base_ship_hash_);
-  c.erase("name");
-  return fnv1a64("seed=" + std::to_string(plan_.seed) +
-                     "\nmodel_revision=" + std::to_string(core::kModelRevision) + "\n",
-                 fnv1a64(serialize(k.cas)));
-}
-
 // Adds a combination to the case of the same id if there is one already.
 bool Planner::merge_into_known(const std::string& id_hex, double weight,
                                const std::string& phase_name) {
@@ -110,7 +97,32 @@ bool Planner::merge_into_known(const std::string& id_hex, double weight,
   return true;
 }
 
+// The first pass reads a covering set only (the first combination of every phase and of every
+// level), so that a bad value in a level is named at once, not after the thousands of
+// combinations the full pass reads before it reaches that level.
+bool Planner::first_of_a_level(const std::vector<int>& chosen, std::size_t phase) {
+  bool fresh = !phase_read_[phase];
+  phase_read_[phase] = true;
+  for (std::size_t a = 0; a < axes_.size(); ++a) {
+    if (chosen[a] < 0) continue;
+    auto&& read = level_read_[a][static_cast<std::size_t>(chosen[a])];
+    if (!read) fresh = true;
+    read = true;
+  }
+  return fresh;
+}
+
 void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phase) {
+  if (covering_pass_) {
+    if (!first_of_a_level(chosen, phase)) return;
+    Combination k = combine(chosen, phase);
+    toml::table& c = *k.cas["case"].as_table();
+    if (k.air) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
+    if (k.ship) c.insert_or_assign("ship", std::string(kShipPlaceholder));
+    read_combination(serialize(k.cas), k.air ? serialize(*k.air) : std::string(),
+                     k.ship ? serialize(*k.ship) : std::string(), k.origins);
+    return;
+  }
   Combination k = combine(chosen, phase);
   const std::string air_text = k.air ? serialize(*k.air) : std::string();
   const std::string ship_text = k.ship ? serialize(*k.ship) : std::string();
@@ -119,7 +131,16 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   const toml::node* original_ship = c.get("ship");
   const std::string air_rel = original_air->value<std::string>().value_or("");
   const std::string ship_rel = original_ship->value<std::string>().value_or("");
-  const std::uint64_t id = case_id(k, air_text, ship_text);
+  c.insert_or_assign("aircraft", k.air ? std::string(kAircraftPlaceholder) : air_rel);
+  c.insert_or_assign("ship", k.ship ? std::string(kShipPlaceholder) : ship_rel);
+  // Every combination is read (its errors named at the campaign's lines): the id is its
+  // parameters as read, not its text.
+  ParameterLog log;
+  read_combination(serialize(k.cas), air_text, ship_text, k.origins, &log);
+  // The aircraft and ship files' values are in it under their override prefixes, read files by
+  // content; the case's name and wave seed derive from the id, its files' names are not
+  // parameters (case_identity leaves them out).
+  const std::uint64_t id = case_identity(std::move(log), plan_.seed);
   const std::string id_hex = hex16(id);
   const std::uint64_t wave_seed = derive_wave_seed(plan_.seed, id);
   const Phase& ph = phases_[phase];
@@ -131,8 +152,6 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
 
   c.insert_or_assign("name", plan_.name + "/" + id_hex);
   c.insert_or_assign("seed", static_cast<std::int64_t>(wave_seed));
-  c.insert_or_assign("aircraft", k.air ? std::string(kAircraftPlaceholder) : air_rel);
-  c.insert_or_assign("ship", k.ship ? std::string(kShipPlaceholder) : ship_rel);
   PlannedCase pc;
   pc.id = id_hex;
   pc.wave_seed = wave_seed;
@@ -153,28 +172,12 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   };
   if (k.air) pc.aircraft_text = intern(air_text);
   if (k.ship) pc.ship_text = intern(ship_text);
-  validate_covering(pc, k, chosen, phase, air_text, ship_text);
-  by_id_.emplace(id_hex, plan_.cases.size());
-  plan_.cases.push_back(std::move(pc));
-}
-
-// Validate a covering set: the first case of every phase and of every level.
-void Planner::validate_covering(const PlannedCase& pc, const Combination& k,
-                                const std::vector<int>& chosen, std::size_t phase,
-                                const std::string& air_text, const std::string& ship_text) {
-  bool fresh = !phase_validated_[phase];
-  for (std::size_t a = 0; a < axes_.size(); ++a)
-    if (chosen[a] >= 0 && !level_validated_[a][static_cast<std::size_t>(chosen[a])]) fresh = true;
-  if (options_.validate && fresh) {
-    validate_case(pc.case_text, air_text, ship_text, k.origins);
-    phase_validated_[phase] = true;
-    for (std::size_t a = 0; a < axes_.size(); ++a)
-      if (chosen[a] >= 0) level_validated_[a][static_cast<std::size_t>(chosen[a])] = true;
-  }
   if (options_.validate && !template_checked_) {
     validate_template_values(k.applied, air_text, ship_text);
     template_checked_ = true;
   }
+  by_id_.emplace(id_hex, plan_.cases.size());
+  plan_.cases.push_back(std::move(pc));
 }
 
 // The plan's phases (with their time shares) and axes as read; returns the total phase time.
@@ -194,9 +197,9 @@ double Planner::summarise_phases_and_axes() {
     }
     pa.when = ax.when_text;
     plan_.axes.push_back(std::move(pa));
-    level_validated_.emplace_back(ax.levels.size(), false);
+    level_read_.emplace_back(ax.levels.size(), false);
   }
-  phase_validated_.assign(phases_.size(), false);
+  phase_read_.assign(phases_.size(), false);
   return total_time;
 }
 
@@ -231,7 +234,10 @@ CampaignPlan Planner::run() {
   const double total_time = summarise_phases_and_axes();
   check_combination_count();
   std::vector<int> chosen(axes_.size(), -1);
-  for (std::size_t ph = 0; ph < phases_.size(); ++ph) expand(0, chosen, 1.0, ph);
+  for (const bool covering : {true, false}) {
+    covering_pass_ = covering;
+    for (std::size_t ph = 0; ph < phases_.size(); ++ph) expand(0, chosen, 1.0, ph);
+  }
   for (auto& c : plan_.cases) {
     c.weight /= total_time;  // (product of p) x time share
   }

@@ -1,4 +1,4 @@
-// Checking a covering set of planned cases through the case reader, with its messages mapped
+// Reading every planned combination through the case reader, with its messages mapped
 // back to the campaign file's line and key (a level, a phase or the template).
 #include <algorithm>
 #include <cctype>
@@ -9,8 +9,8 @@
 
 namespace dicamp::campaign::plan_detail {
 
-// A template value that every phase or level replaces reaches no case, so the covering set
-// never reads it; it is still a number in the file, and a wrong one (NaN, 1e308) is bad input.
+// A template value that every phase or level replaces reaches no case, so no combination
+// reads it; it is still a number in the file, and a wrong one (NaN, 1e308) is bad input.
 // The first case is read again with the template's own values where it has them (the
 // overrides only where it has none): an error names the template's line.
 void Planner::validate_template_values(const std::vector<const Override*>& applied,
@@ -36,7 +36,7 @@ void Planner::validate_template_values(const std::vector<const Override*>& appli
   c.insert_or_assign("seed", static_cast<std::int64_t>(1));
   if (!air_text.empty()) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
   if (!ship_text.empty()) c.insert_or_assign("ship", std::string(kShipPlaceholder));
-  validate_case(serialize(cas), air_text, ship_text, origins);
+  read_combination(serialize(cas), air_text, ship_text, origins);
 }
 
 // Rewrites "<vpath>:<line>: <key> = v: rule" from the case reader into the campaign file's
@@ -77,15 +77,17 @@ std::string Planner::map_error(const std::string& msg, const std::string& vpath,
   return path_ + ":" + std::to_string(o.line) + ": " + o.display + rest;
 }
 
-void Planner::validate_case(const std::string& case_text, const std::string& air_text,
-                            const std::string& ship_text,
-                            const std::map<std::string, Origin>& origins) {
+void Planner::read_combination(const std::string& case_text, const std::string& air_text,
+                               const std::string& ship_text,
+                               const std::map<std::string, Origin>& origins, ParameterLog* log) {
   ResolvedFiles resolved;
+  resolved.cache = &file_cache_;
   if (!air_text.empty())
     resolved.aircraft = &air_text, resolved.aircraft_path = plan_.aircraft_virtual_path;
   if (!ship_text.empty()) resolved.ship = &ship_text, resolved.ship_path = plan_.ship_virtual_path;
   try {
-    const TomlDocument doc = TomlDocument::parse_string(case_text, plan_.case_virtual_path);
+    const TomlDocument doc =
+        TomlDocument::parse_string(case_text, plan_.case_virtual_path, LogTarget{log, {}});
     const TomlTableReader root = doc.root();
     const CaseSpec spec = read_case(root, resolved);
     root.finish();

@@ -1,7 +1,7 @@
 // The planner behind plan_campaign (campaign_plan.hpp): reads a campaign file into phases and
 // axes (plan_read.cpp, plan_axes.cpp), expands their combinations into resolved cases
-// (plan_expand.cpp) and checks a covering set of them through the case reader, its errors
-// mapped to the campaign file's lines (plan_validate.cpp). Internal to campaign/plan.
+// (plan_expand.cpp), reading each through the case reader (its id is the parameters read),
+// its errors mapped to the campaign file's lines (plan_validate.cpp). Internal to campaign/plan.
 #pragma once
 
 #include <cstddef>
@@ -91,16 +91,15 @@ class Planner {
   void expand(std::size_t axis, std::vector<int>& chosen, double p, std::size_t phase);
   bool count(std::size_t axis, std::vector<int>& chosen, std::size_t phase, std::size_t& n) const;
   void resolve(const std::vector<int>& chosen, double p, std::size_t phase);
+  bool first_of_a_level(const std::vector<int>& chosen, std::size_t phase);
   Combination combine(const std::vector<int>& chosen, std::size_t phase) const;
-  std::uint64_t case_id(Combination& k, const std::string& air_text,
-                        const std::string& ship_text) const;
   bool merge_into_known(const std::string& id_hex, double weight, const std::string& phase_name);
-  void validate_covering(const PlannedCase& pc, const Combination& k,
-                         const std::vector<int>& chosen, std::size_t phase,
-                         const std::string& air_text, const std::string& ship_text);
   // plan_validate.cpp
-  void validate_case(const std::string& case_text, const std::string& air_text,
-                     const std::string& ship_text, const std::map<std::string, Origin>& origins);
+  // Reads a combination's case (its values into `log` if given); InputError at the campaign
+  // file's line and key that set the bad value.
+  void read_combination(const std::string& case_text, const std::string& air_text,
+                        const std::string& ship_text, const std::map<std::string, Origin>& origins,
+                        ParameterLog* log = nullptr);
   void check_derived_channels(const CaseSpec& spec);
   std::string map_error(const std::string& msg, const std::string& vpath, const std::string& prefix,
                         const std::map<std::string, Origin>& origins) const;
@@ -120,8 +119,10 @@ class Planner {
   std::vector<Axis> axes_;
   std::unordered_map<std::string, std::size_t> by_id_;
   std::unordered_map<std::string, int> file_index_;
-  std::vector<std::vector<bool>> level_validated_;
-  std::vector<bool> phase_validated_;
+  CaseFileCache file_cache_;
+  bool covering_pass_ = false;
+  std::vector<std::vector<bool>> level_read_;
+  std::vector<bool> phase_read_;
   bool derived_checked_ = false;
   bool template_checked_ = false;
 };

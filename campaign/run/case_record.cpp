@@ -2,6 +2,7 @@
 
 #include <optional>
 
+#include "campaign/config/case_config.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "core/error.hpp"
@@ -14,9 +15,6 @@ using result_schema::CaseParameter;
 using result_schema::ResultCase;
 
 std::string format_hs(double hs) { return "Hs " + core::fixed_text(hs, 2) + " m"; }
-
-// 17 significant digits, not the shortest text: the case records written so far hold these.
-std::string format_number(double v) { return core::significant_text(v, 17); }
 
 // The sea state a case is grouped by in post's polars and envelopes, its heading and ship speed.
 void operating_point(const TomlTableReader& root, ResultCase& rc) {
@@ -32,68 +30,36 @@ void operating_point(const TomlTableReader& root, ResultCase& rc) {
   if (rc.sea_state.empty()) rc.sea_state.assign(1, '-');
 }
 
-template <class T, class Format>
-std::string array_text(const std::vector<T>& v, Format&& format) {
-  std::string s = "[";
-  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + format(v[i]);
-  return s + "]";
-}
-
-// The value of `key` as a parameter; false for a value no reader accepts (a mixed array).
-bool read_value(const TomlTableReader& t, const std::string& key, CaseParameter& p) {
-  switch (t.kind(key)) {
-    case TomlKind::integer:
-      p.kind = CaseParameter::integer;
-      p.integer_value = t.required_int64(key);
-      return true;
-    case TomlKind::number:
-      p.kind = CaseParameter::number;
-      p.number_value = t.required_double(key);
-      return true;
-    case TomlKind::boolean:
-      p.kind = CaseParameter::integer;
-      p.integer_value = t.required_bool(key) ? 1 : 0;
-      return true;
-    case TomlKind::string:
-      p.kind = CaseParameter::text;
-      p.text_value = t.required_string(key);
-      return true;
-    case TomlKind::number_array:
-      p.kind = CaseParameter::text;
-      p.text_value = array_text(t.double_array(key), format_number);
-      return true;
-    case TomlKind::string_array:
-      p.kind = CaseParameter::text;
-      p.text_value =
-          array_text(t.string_array(key), [](const std::string& s) { return "\"" + s + "\""; });
-      return true;
-    default:
-      return false;
-  }
-}
-
-// Every key of `t` and its sub-tables, by dotted key, in file order.
-void flatten(const TomlTableReader& t, const std::string& prefix, std::vector<CaseParameter>& out) {
-  for (const std::string& key : t.keys()) {
-    const std::string name = prefix.empty() ? key : prefix + "." + key;
-    const TomlKind kind = t.kind(key);
-    if (kind == TomlKind::table) {
-      flatten(t.required_table(key), name, out);
-    } else if (kind == TomlKind::table_array) {
-      const std::vector<TomlTableReader> rows = t.table_array(key);
-      for (std::size_t i = 0; i < rows.size(); ++i)
-        flatten(rows[i], name + "[" + std::to_string(i) + "]", out);
-    } else {
-      CaseParameter p;
-      p.key = name;
-      if (read_value(t, key, p)) out.push_back(std::move(p));
+// The case's parameters as its reader read them (defaults included), by dotted key.
+std::vector<CaseParameter> parameters_of(const ParameterLog& log) {
+  std::vector<CaseParameter> out;
+  out.reserve(log.entries().size());
+  for (const auto& [key, v] : log.entries()) {
+    CaseParameter p;
+    p.key = key;
+    switch (v.kind) {
+      case LoggedValue::integer:
+        p.kind = CaseParameter::integer;
+        p.integer_value = v.integer_value;
+        break;
+      case LoggedValue::number:
+        p.kind = CaseParameter::number;
+        p.number_value = v.number_value;
+        break;
+      case LoggedValue::string:
+      case LoggedValue::literal:
+        p.kind = CaseParameter::text;
+        p.text_value = v.text_value;
+        break;
     }
+    out.push_back(std::move(p));
   }
+  return out;
 }
 
 }  // namespace
 
-ResultCase case_record(const CampaignPlan& plan, const PlannedCase& c) {
+ResultCase case_record(const CampaignPlan& plan, const PlannedCase& c, const CaseSpec& spec) {
   ResultCase rc;
   rc.id = c.id;
   rc.wave_seed = c.wave_seed;
@@ -105,7 +71,7 @@ ResultCase case_record(const CampaignPlan& plan, const PlannedCase& c) {
   const TomlDocument doc = TomlDocument::parse_string(c.case_text, plan.case_virtual_path);
   const TomlTableReader root = doc.root();
   operating_point(root, rc);
-  flatten(root, "", rc.parameters);
+  rc.parameters = parameters_of(spec.parameters);
   return rc;
 }
 

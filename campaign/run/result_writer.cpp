@@ -373,7 +373,7 @@ void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c
                   const CaseSpec& spec, core::Simulation& sim, const core::SimulationSummary& s,
                   ResultSink& sink, double wall_s) {
   DigestWriter h5(file);
-  const ResultCase record = case_record(plan, c);
+  const ResultCase record = case_record(plan, c, spec);
   const ResultContext x{plan, c, spec, sim.channels(), s, sink, record};
   write_identity(h5, x);
   write_summary(h5, x);

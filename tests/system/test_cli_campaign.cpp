@@ -82,15 +82,24 @@ TEST(CliCampaign, PlanReportsCountsWeightsAndWritesTheCaseTable) {
 TEST(CliCampaign, ResultsAreIdenticalForOneAndTwoThreads) {
   const std::string dir = scratch_dir("campaign_determinism");
   const std::string campaign = short_quickstart(dir);
+  // The 2 s ramp-in of the shortened campaign can tip an unbraked aircraft over in a case or
+  // two (which ones depends on the wave seeds): failed cases are results too (exit 1), and
+  // they must be the same ones on one thread and on two.
   const auto a = run_dicamp("run '" + campaign + "' --out '" + dir + "/j1' --jobs 1");
-  ASSERT_EQ(a.exit_code, 0) << a.out << a.err;
+  ASSERT_TRUE(a.exit_code == 0 || a.exit_code == 1) << a.out << a.err;
   const auto b = run_dicamp("run '" + campaign + "' --out '" + dir + "/j2' --jobs 2");
-  ASSERT_EQ(b.exit_code, 0) << b.out << b.err;
+  ASSERT_EQ(b.exit_code, a.exit_code) << b.out << b.err;
   EXPECT_EQ(ran_count(a.out), 48);
   expect_same_results(dir + "/j1", dir + "/j2");
-  const auto s = run_dicamp("status '" + dir + "/j2'");
-  EXPECT_EQ(s.exit_code, 0);
-  EXPECT_NE(s.out.find("48 done, 0 failed"), std::string::npos) << s.out;
+  const auto s1 = run_dicamp("status '" + dir + "/j1'");
+  const auto s2 = run_dicamp("status '" + dir + "/j2'");
+  EXPECT_EQ(s2.exit_code, s1.exit_code);  // 1 where some failed
+  const std::regex counts("([0-9]+) done, ([0-9]+) failed");
+  std::smatch m1, m2;
+  ASSERT_TRUE(std::regex_search(s1.out, m1, counts)) << s1.out;
+  ASSERT_TRUE(std::regex_search(s2.out, m2, counts)) << s2.out;
+  EXPECT_EQ(m1.str(0), m2.str(0));
+  EXPECT_EQ(std::stoi(m2[1]) + std::stoi(m2[2]), 48) << s2.out;
 }
 
 TEST(CliCampaign, KilledThreeTimesAndResumedEqualsAnUninterruptedRun) {
