@@ -66,6 +66,13 @@ target_include_directories(dicamp_postproc PUBLIC ${CMAKE_SOURCE_DIR})
 # campaign/{config,io,plan,run,post}: the subfolders are the architecture (README "Layout").
 file(GLOB_RECURSE DICAMP_CAMPAIGN_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/campaign/*.cpp)
 list(FILTER DICAMP_CAMPAIGN_SOURCES EXCLUDE REGEX ".*/campaign/cli/.*")
+# configs/sn_curves.toml (the S-N curve library, campaign/post/sn_library.cpp) is compiled in,
+# so that the binary needs no data folder; editing it re-runs the configure step.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/configs/sn_curves.toml)
+file(READ ${CMAKE_SOURCE_DIR}/configs/sn_curves.toml DICAMP_SN_CURVES_TOML)
+configure_file(${CMAKE_SOURCE_DIR}/campaign/post/sn_library_text.cpp.in
+               ${CMAKE_BINARY_DIR}/generated/sn_library_text.cpp @ONLY)
+list(APPEND DICAMP_CAMPAIGN_SOURCES ${CMAKE_BINARY_DIR}/generated/sn_library_text.cpp)
 add_library(dicamp_campaign STATIC ${DICAMP_CAMPAIGN_SOURCES})
 add_library(dicamp::campaign ALIAS dicamp_campaign)
 target_include_directories(dicamp_campaign PUBLIC ${CMAKE_SOURCE_DIR})

@@ -144,6 +144,12 @@ std::optional<std::string> validate(const MeanStressCorrection& c, std::string_v
     return field_error(field_name(prefix, "ultimate_pa"), c.ultimate_pa,
                        c.rule == MeanStressRule::goodman ? "must be > 0 for the Goodman rule"
                                                          : "must be > 0 for the Gerber rule");
+  if (c.rule == MeanStressRule::morrow && !positive(c.true_fracture_pa))
+    return field_error(field_name(prefix, "true_fracture_pa"), c.true_fracture_pa,
+                       "must be > 0 for the Morrow rule");
+  if (c.rule == MeanStressRule::walker && !(c.walker_exponent > 0.0 && c.walker_exponent <= 1.0))
+    return field_error(field_name(prefix, "walker_exponent"), c.walker_exponent,
+                       "must be in (0, 1] for the Walker rule");
   return std::nullopt;
 }
 
@@ -151,7 +157,15 @@ EquivalentAmplitude equivalent_amplitude(const MeanStressCorrection& c, double a
                                          double mean_pa) {
   if (c.rule == MeanStressRule::none || (mean_pa < 0.0 && c.compressive == CompressiveMean::ignore))
     return {amplitude_pa, false};
+  if (c.rule == MeanStressRule::swt || c.rule == MeanStressRule::walker) {
+    const double max_pa = mean_pa + amplitude_pa;
+    if (!(max_pa > 0.0)) return {0.0, false};
+    if (c.rule == MeanStressRule::swt) return {std::sqrt(max_pa * amplitude_pa), false};
+    return {std::pow(max_pa, 1.0 - c.walker_exponent) * std::pow(amplitude_pa, c.walker_exponent),
+            false};
+  }
   double denominator = 1.0;
+  if (c.rule == MeanStressRule::morrow) denominator = 1.0 - mean_pa / c.true_fracture_pa;
   if (c.rule == MeanStressRule::soderberg) denominator = 1.0 - mean_pa / c.yield_pa;
   if (c.rule == MeanStressRule::goodman) denominator = 1.0 - mean_pa / c.ultimate_pa;
   if (c.rule == MeanStressRule::gerber) {

@@ -60,6 +60,11 @@ enum class MeanStressRule {
   soderberg,  // sigma_e = sigma_a / (1 - sigma_m / sigma_y), the paper's eq. 7
   goodman,    // sigma_e = sigma_a / (1 - sigma_m / sigma_u)
   gerber,     // sigma_e = sigma_a / (1 - (sigma_m / sigma_u)^2)
+  // [DOWLING09]: sigma_max = sigma_m + sigma_a; at sigma_max <= 0 the cycle does no damage
+  // (the parameter is 0: Dowling's "infinite life" for a fully compressive cycle).
+  morrow,  // sigma_e = sigma_a / (1 - sigma_m / sigma_f'), sigma_f' the true fracture strength
+  swt,     // Smith-Watson-Topper: sigma_e = sqrt(sigma_max sigma_a)
+  walker,  // sigma_e = sigma_max^(1 - gamma) sigma_a^gamma (gamma = 0.5 is SWT)
 };
 
 // Compressive means (sigma_m < 0): `ignore` (default) uses sigma_e = sigma_a, the common
@@ -73,6 +78,10 @@ struct MeanStressCorrection {
   double yield_pa = 0.0;     // sigma_y, needed by Soderberg
   double ultimate_pa = 0.0;  // sigma_u, needed by Goodman and Gerber
   CompressiveMean compressive = CompressiveMean::ignore;
+  double true_fracture_pa = 0.0;  // sigma_f', needed by Morrow
+  // Walker's material exponent, in (0, 1]: ~0.5 for many steels, lower for higher strength
+  // ([DOWLING09] fits gamma = 0.8818 - 0.0002 sigma_u/MPa for steels).
+  double walker_exponent = 0.5;
 };
 
 std::optional<std::string> validate(const MeanStressCorrection& c,

@@ -182,6 +182,12 @@ std::vector<Cycle> RainflowCounter::close_repeating_residual() const {
   return cycles;
 }
 
+std::vector<Cycle> RainflowCounter::close_residual() const {
+  std::vector<double> residual(head_);
+  residual.insert(residual.end(), stack_.begin(), stack_.begin() + static_cast<long>(size_));
+  return residue_cycles(residual, mode_);
+}
+
 RainflowStream::RainflowStream(const RainflowOptions& options)
     : extractor_(options.gate), counter_(options.residual) {}
 

@@ -40,7 +40,16 @@ enum class ResidualMode {
   // |value|, count full cycles only). The result is full cycles only, and it equals
   // count(block twice) - count(block once) with half_cycles, counts merged per (from, to).
   repeat,
+  // rfcnt's further residue methods [RFCNT] (postproc/rainflow_methods.hpp: count_residue):
+  discard,          // the residue is not counted
+  full_cycles,      // every residual range is one full cycle
+  clormann_seeger,  // HCM's memory rule on the residue [CLORMANN85]; the rest uncounted
+  din45667,         // range pairs of the residue's rising and falling ranges [DIN45667]
 };
+
+// The cycles a mode other than half_cycles and repeat makes of a residue (its turning points
+// in order): count_residue of rainflow_methods.hpp without indices.
+std::vector<Cycle> residue_cycles(std::span<const double> residue, ResidualMode mode);
 
 struct RainflowOptions {
   // Hysteresis gate, in signal units (>= 0). A reversal is accepted only when the signal
@@ -161,12 +170,14 @@ class RainflowCounter {
   void grow();
   // Repeat mode: the full cycles that close when head_ + stack repeats.
   std::vector<Cycle> close_repeating_residual() const;
+  // The other modes: head_ + stack as the mode says.
+  std::vector<Cycle> close_residual() const;
 
   ResidualMode mode_;
   bool periodic_ = false;
   std::vector<double> stack_;  // storage; the live part is [0, size_)
   std::size_t size_ = 0;
-  std::vector<double> head_;  // repeat mode: leading points discarded by step 5
+  std::vector<double> head_;  // modes but half_cycles: leading points discarded by step 5
 };
 
 // Extractor and counter chained: samples in, cycles out.
@@ -242,7 +253,8 @@ void RainflowCounter::start_point_rule(Sink& sink) {
     sink(make_cycle(s[0], s[1], 0.5));
   } else if (head_.size() >= 2 && head_[head_.size() - 2] == s[0]) {
     // The kept head would read a, b, a: (b, a) is enclosed by the ranges on both sides, so
-    // it is a full cycle of the repeated history whatever comes later. Closing it now keeps
+    // it is a full cycle of the repeated history whatever comes later, and the four-point
+    // method closes it too (so the residue is the four-point residue). Closing it now keeps
     // the head strictly diverging, hence bounded (a constant-amplitude record would
     // otherwise keep every point).
     sink(make_cycle(head_.back(), s[0], 1.0));
@@ -303,8 +315,10 @@ void RainflowCounter::finish(Sink&& sink) {
   if (mode_ == ResidualMode::half_cycles) {
     // Step 6: each range not yet counted is one half cycle.
     for (std::size_t i = 0; i + 1 < size_; ++i) sink(make_cycle(stack_[i], stack_[i + 1], 0.5));
-  } else {
+  } else if (mode_ == ResidualMode::repeat) {
     for (const Cycle& c : close_repeating_residual()) sink(c);
+  } else {
+    for (const Cycle& c : close_residual()) sink(c);
   }
   reset();
 }

@@ -129,6 +129,9 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
   collect<postproc::BasquinParams>(
       rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
       [](auto& v, auto& s) { v.when(true, "form = \"basquin\"", [&] { describe(v, s); }); });
+  collect<LibrarySnParams>(
+      rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
+      [](auto& v, auto& s) { v.when(true, "form = \"library\"", [&] { describe(v, s); }); });
   collect<postproc::SnModifiers>(
       rows, table("post", "[sn_curve.modifiers]", "optional", "post.sn_curve[0].modifiers."), any);
   collect<PostHotspot>(rows, table("post", "[[hotspot]]", "", "post.hotspot[0]."), any);

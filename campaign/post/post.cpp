@@ -67,6 +67,8 @@ struct FatigueSums {
   std::vector<CycleMatrix> case_rm, case_ft;  // per spectrum, one case's counts
   std::vector<FatigueModel> models;           // per hotspot
   std::vector<double> del_sum;                // per hotspot
+  // Per hotspot with miner = "consistent": the campaign's weighted spectrum.
+  std::vector<std::optional<ConsistentMinerSpectrum>> consistent;
 };
 
 // Checks the channels against the first case's stored channels.
@@ -142,6 +144,9 @@ FatigueSums start_sums(const PostConfig& cfg, PostResult& res) {
   for (const auto& h : cfg.hotspots) {
     sums.models.push_back(
         {h.mean_stress, cfg.sn_curves[h.sn].curve, cfg.sn_curves[h.sn].modifiers});
+    sums.consistent.emplace_back();
+    if (h.miner == MinerRule::consistent)
+      sums.consistent.back().emplace(sums.models.back(), h.consistent);
     HotspotResult hr;
     hr.name = h.name;
     hr.channel = h.channel;
@@ -172,6 +177,37 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
   c.speed_kn = rc.speed_kn;
   if (r.exists(kEventName.path)) c.events = r.read_strings(kEventName.path);
   return c;
+}
+
+// One pass of post.toml's counting (method, residue) over a stored channel's turning points.
+template <class Sink>
+void count_points(const H5Reader& r, const std::string& path, const PostConfig& cfg, Sink& sink) {
+  if (cfg.method == CountingMethod::astm) {
+    RainflowCounter counter(cfg.residual);
+    r.read_doubles_blocked(path, kReadBlock,
+                           [&](std::span<const double> block) { counter.push(block, sink); });
+    counter.finish(sink);
+  } else {
+    // The stored points are turning points (the case run's gate); the gate-0 pass only
+    // guarantees the counter strict reversals.
+    MethodCounter counter(cfg.method, cfg.residual);
+    IndexedTurningPoints reversals(0.0);
+    std::vector<IndexedPoint> points;
+    const IndexedSink cycles = [&](const IndexedCycle& ic) { sink(ic.cycle); };
+    auto count = [&] {
+      for (const IndexedPoint& p : points) counter.push(p, cycles);
+      points.clear();
+    };
+    std::size_t index = 0;
+    r.read_doubles_blocked(path, kReadBlock, [&](std::span<const double> block) {
+      reversals.push(block, index, points);
+      index += block.size();
+      count();
+    });
+    reversals.finish(points);
+    count();
+    counter.finish(cycles);
+  }
 }
 
 // One streaming rainflow pass over a stored channel of a case, shared by its consumers
@@ -205,6 +241,8 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
   auto flush = [&](std::size_t j) {
     const DamageResult d = miner_damage(buffers[j], sums.models[use.second[j]]);
     add_scaled(case_damage[j], d, 1.0);
+    if (auto& spectrum = sums.consistent[use.second[j]])
+      for (const StressCycle& sc : buffers[j]) spectrum->add(sc, c.repeats_per_year);
     buffers[j].clear();
   };
   auto sink = [&](const Cycle& cy) {
@@ -217,10 +255,7 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
       if (buffers[j].size() == kCycleBlock) flush(j);
     }
   };
-  RainflowCounter counter(cfg.residual);
-  r.read_doubles_blocked(path, kReadBlock,
-                         [&](std::span<const double> block) { counter.push(block, sink); });
-  counter.finish(sink);
+  count_points(r, path, cfg, sink);
   for (std::size_t j = 0; j < use.second.size(); ++j) flush(j);
 
   const double w_year = c.repeats_per_year;
@@ -288,6 +323,7 @@ void design_life_totals(const PostConfig& cfg, const FatigueSums& sums, PostResu
   }
   for (std::size_t h = 0; h < res.hotspots.size(); ++h) {
     HotspotResult& hr = res.hotspots[h];
+    if (const auto& spectrum = sums.consistent[h]) hr.year.damage = spectrum->result().damage;
     add_scaled(hr.life, hr.year, res.design_life_years);
     hr.life_years = fatigue_life(res.design_life_years, hr.life);
     hr.life_cycles = fatigue_life(res.design_life_cycles, hr.life);

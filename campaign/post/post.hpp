@@ -12,7 +12,9 @@
 #include "postproc/cycle_matrix.hpp"
 #include "postproc/envelope.hpp"
 #include "postproc/fatigue.hpp"
+#include "postproc/miner_consistent.hpp"
 #include "postproc/rainflow.hpp"
+#include "postproc/rainflow_methods.hpp"
 
 namespace dicamp::campaign {
 
@@ -41,6 +43,10 @@ struct PostHotspot {
   std::size_t sn = 0;    // index into PostConfig::sn_curves
   postproc::MeanStressCorrection mean_stress;
   std::optional<postproc::DamageEquivalentParams> del;  // of the channel's ranges
+  // consistent: Haibach's rule over the campaign's whole weighted spectrum (the per-case
+  // damages of cases.csv stay original Miner: the consistent rule is not a sum over cases).
+  postproc::MinerRule miner = postproc::MinerRule::original;
+  postproc::ConsistentMinerParams consistent;
   std::string where;
 };
 
@@ -70,6 +76,7 @@ struct PostConfig {
   std::string path;
   std::string text;
   postproc::ResidualMode residual = postproc::ResidualMode::half_cycles;
+  postproc::CountingMethod method = postproc::CountingMethod::astm;
   std::optional<double> cycles_per_year;     // override of the campaign's embarked cycles/year
   std::optional<double> design_life_cycles;  // override of the campaign's design-life cycles
   int worst_cases = 10;

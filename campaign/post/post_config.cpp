@@ -13,6 +13,7 @@
 #include "campaign/io/csv_io.hpp"
 #include "campaign/post/post.hpp"
 #include "campaign/post/post_params.hpp"
+#include "campaign/post/sn_library.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign {
@@ -117,6 +118,31 @@ HeadingGrid read_headings(const TomlTableReader& t) {
   return g;
 }
 
+// The library entry of `name`, or the failure at `key` listing the valid names.
+const SnLibraryEntry& library_entry(const TomlTableReader& t, std::string_view key,
+                                    const std::string& name) {
+  const SnLibraryEntry* e = find_library_curve(name);
+  if (e == nullptr) {
+    const std::string prefix = name.substr(0, name.find(':') + 1);
+    t.fail(key, "\"" + name + "\": no such library curve (" + prefix +
+                    " has: " + library_names(prefix) + ")");
+  }
+  return *e;
+}
+
+SnCurve read_library_sn(const TomlTableReader& t) {
+  LibrarySnParams p;
+  read_described(t, p);
+  if (!is_library_name(p.curve))
+    t.fail("curve", "\"" + p.curve + "\": a library name starts with DNV-RP-C203: or EN1993-1-9:");
+  const SnLibraryEntry& e = library_entry(t, "curve", p.curve);
+  if (e.detail_category && p.thickness_m > 0.0)
+    t.fail("thickness_m",
+           "EN 1993-1-9 curves have no general thickness effect here: give modifiers.size "
+           "(the detail's k_s)");
+  return make_library_curve(e, 1e3 * p.thickness_m);  // the standard's t in mm
+}
+
 PostSnCurve read_sn(const TomlTableReader& t) {
   PostSnCurve c;
   c.name = t.required_string("name");
@@ -151,8 +177,10 @@ PostSnCurve read_sn(const TomlTableReader& t) {
       check(t, validate(p, t.prefix()));
     }
     c.curve = make_sn_curve(p);
+  } else if (form == "library") {
+    c.curve = read_library_sn(t);
   } else {
-    t.fail("form", "unknown value (valid values are basquin, table)");
+    t.fail("form", "unknown value (valid values are basquin, table, library)");
   }
   if (const auto m = t.optional_table("modifiers")) {
     read_described(*m, c.modifiers);
@@ -165,6 +193,7 @@ void read_post_table(const TomlTableReader& p, PostConfig& cfg) {
   PostTableParams k;
   read_described(p, k);
   cfg.residual = k.residual;
+  cfg.method = k.method;
   if (p.has("cycles_per_year")) cfg.cycles_per_year = k.cycles_per_year;
   if (p.has("design_life_cycles")) cfg.design_life_cycles = k.design_life_cycles;
   cfg.worst_cases = k.worst_cases;
@@ -187,7 +216,7 @@ PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
   return s;
 }
 
-PostHotspot read_hotspot(const TomlTableReader& t, const PostConfig& cfg) {
+PostHotspot read_hotspot(const TomlTableReader& t, PostConfig& cfg) {
   PostHotspot h;
   // The name's own checks come before the other keys' rules, as before the description (it
   // reads the name again, to the same value).
@@ -200,6 +229,15 @@ PostHotspot read_hotspot(const TomlTableReader& t, const PostConfig& cfg) {
   bool found = false;
   for (std::size_t k = 0; k < cfg.sn_curves.size(); ++k)
     if (cfg.sn_curves[k].name == h.sn_curve) h.sn = k, found = true;
+  if (!found && is_library_name(h.sn_curve)) {
+    // A library curve named directly: added once, under its name, without modifiers.
+    PostSnCurve c;
+    c.name = h.sn_curve;
+    c.curve = make_library_curve(library_entry(t, "sn_curve", h.sn_curve));
+    h.sn = cfg.sn_curves.size();
+    cfg.sn_curves.push_back(std::move(c));
+    found = true;
+  }
   if (!found) {
     std::string names;
     for (const auto& c : cfg.sn_curves) names += (names.empty() ? "" : ", ") + c.name;

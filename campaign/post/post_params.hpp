@@ -24,20 +24,33 @@ namespace dicamp::campaign {
 inline constexpr std::int64_t kMaxBins = 10000;
 inline constexpr double kMinHeadingStepDeg = 0.5;
 
-inline constexpr core::NameTable<postproc::ResidualMode, 2> kResidualNames{
+inline constexpr core::NameTable<postproc::ResidualMode, 6> kResidualNames{
     {{"half_cycles", postproc::ResidualMode::half_cycles},
-     {"repeat", postproc::ResidualMode::repeat}}};
-inline constexpr core::NameTable<postproc::MeanStressRule, 4> kMeanStressRuleNames{
+     {"repeat", postproc::ResidualMode::repeat},
+     {"discard", postproc::ResidualMode::discard},
+     {"full_cycles", postproc::ResidualMode::full_cycles},
+     {"clormann_seeger", postproc::ResidualMode::clormann_seeger},
+     {"din45667", postproc::ResidualMode::din45667}}};
+inline constexpr core::NameTable<postproc::CountingMethod, 3> kMethodNames{
+    {{"astm", postproc::CountingMethod::astm},
+     {"four_point", postproc::CountingMethod::four_point},
+     {"hcm", postproc::CountingMethod::hcm}}};
+inline constexpr core::NameTable<postproc::MeanStressRule, 7> kMeanStressRuleNames{
     {{"none", postproc::MeanStressRule::none},
      {"soderberg", postproc::MeanStressRule::soderberg},
      {"goodman", postproc::MeanStressRule::goodman},
-     {"gerber", postproc::MeanStressRule::gerber}}};
+     {"gerber", postproc::MeanStressRule::gerber},
+     {"morrow", postproc::MeanStressRule::morrow},
+     {"swt", postproc::MeanStressRule::swt},
+     {"walker", postproc::MeanStressRule::walker}}};
 inline constexpr core::NameTable<postproc::CompressiveMean, 2> kCompressiveNames{
     {{"ignore", postproc::CompressiveMean::ignore}, {"apply", postproc::CompressiveMean::apply}}};
 inline constexpr core::NameTable<postproc::SnTail, 3> kSnTailNames{
     {{"extrapolate", postproc::SnTail::extrapolate},
      {"endurance_limit", postproc::SnTail::endurance_limit},
      {"cutoff", postproc::SnTail::cutoff}}};
+inline constexpr core::NameTable<postproc::MinerRule, 2> kMinerNames{
+    {{"original", postproc::MinerRule::original}, {"consistent", postproc::MinerRule::consistent}}};
 inline constexpr core::NameTable<postproc::LifeReductionJoin, 2> kJoinNames{
     {{"fade", postproc::LifeReductionJoin::fade}, {"step", postproc::LifeReductionJoin::step}}};
 
@@ -45,6 +58,7 @@ inline constexpr core::NameTable<postproc::LifeReductionJoin, 2> kJoinNames{
 // plain struct: the reader copies a value only when its key is present).
 struct PostTableParams {
   postproc::ResidualMode residual = postproc::ResidualMode::half_cycles;
+  postproc::CountingMethod method = postproc::CountingMethod::astm;
   double cycles_per_year = 0.0;
   double design_life_cycles = 0.0;
   int worst_cases = 10;
@@ -55,6 +69,10 @@ void describe(V& v, PostTableParams& p) {
   namespace rg = core::ranges;
   v.choice({"residual", "what rainflow does with the residual of each record"}, p.residual,
            kResidualNames);
+  v.choice({"method",
+            "rainflow counting: astm (E1049 5.4.4), four_point (DIN 45667), hcm (Clormann-Seeger, "
+            "from the signal's zero)"},
+           p.method, kMethodNames);
   v.number({"cycles_per_year", "embarked on-deck cycles a year", rg::cycles_per_year(), false,
             core::KeyUnit::si, "the campaign's cycles_per_year"},
            p.cycles_per_year);
@@ -104,6 +122,28 @@ void describe(V& v, postproc::BasquinParams& p) {
   v.number({"cycles", "cycles N_0 at stress_pa", rg::sn_cycles(), core::kRequired}, p.cycles);
 }
 
+// form = "library": a standard curve by name (campaign/post/sn_library.hpp) and the detail's
+// thickness for its thickness effect.
+struct LibrarySnParams {
+  std::string curve;
+  double thickness_m = 0.0;
+};
+
+template <class V>
+void describe(V& v, LibrarySnParams& p) {
+  v.text({"curve",
+          "a library curve: \"DNV-RP-C203:<curve>:air|seawater_cp|free_corrosion\" or "
+          "\"EN1993-1-9:<category>[:shear]\" (configs/sn_curves.toml)",
+          {},
+          core::kRequired},
+         p.curve);
+  v.number({"thickness_m",
+            "plate thickness t of the detail (DNV-RP-C203 2.4.3: stresses times (t/t_ref)^k "
+            "above t_ref; 0 = at or below t_ref)",
+            core::Rule::range(0.0, 1.0)},
+           p.thickness_m);
+}
+
 // [sn_curve.modifiers]: strength factors (S-N stresses times their product) and the life
 // reduction below life_reduction_below_cycles.
 template <class V>
@@ -142,7 +182,20 @@ void describe(V& v, PostHotspot& h) {
             rg::stress_factor()},
            h.pa_per_unit);
   v.number({"offset_pa", "stress at a channel value of 0", rg::stress_offset_pa()}, h.offset_pa);
-  v.text({"sn_curve", "the name of a [[sn_curve]]", {}, core::kRequired}, h.sn_curve);
+  v.text({"sn_curve",
+          "the name of a [[sn_curve]], or of a library curve (\"DNV-RP-C203:D:air\", "
+          "\"EN1993-1-9:71\": configs/sn_curves.toml)",
+          {},
+          core::kRequired},
+         h.sn_curve);
+  v.choice({"miner",
+            "original (no damage below the endurance limit) or consistent (Haibach: the limit "
+            "falls with damage, over the campaign's whole spectrum)"},
+           h.miner, kMinerNames);
+  v.number({"miner_depression_exponent",
+            "miner = \"consistent\": q of S_D(D) = S_D (1 - D)^(1/q); 0 = last S-N slope - 1",
+            core::Rule::range(0.0, 100.0)},
+           h.consistent.depression_exponent);
 }
 
 // [hotspot.mean_stress].
@@ -158,6 +211,12 @@ void describe(V& v, postproc::MeanStressCorrection& c) {
       c.ultimate_pa);
   v.choice({"compressive", "whether a compressive mean is corrected too"}, c.compressive,
            kCompressiveNames);
+  v.number({"true_fracture_pa", "true fracture strength sigma_f', needed by morrow",
+            rg::stress_or_zero_pa()},
+           c.true_fracture_pa);
+  v.number({"walker_exponent", "Walker's exponent gamma, used by walker (0.5 = swt)",
+            core::Rule::range_above(0.0, 1.0)},
+           c.walker_exponent);
 }
 
 // [hotspot.del]: a damage-equivalent range of the channel over the design life.
