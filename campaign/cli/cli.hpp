@@ -36,7 +36,7 @@ int cmd_quasistatic(const std::vector<std::string>& args);
 int cmd_plan(const std::vector<std::string>& args);  // cli_campaign.cpp
 int cmd_run(const std::vector<std::string>& args);
 int cmd_status(const std::vector<std::string>& args);
-int cmd_rainflow(const std::vector<std::string>& args);  // cli_post.cpp
+int cmd_rainflow(const std::vector<std::string>& args);  // cli_rainflow.cpp
 int cmd_post(const std::vector<std::string>& args);
 int cmd_report(const std::vector<std::string>& args);
 int cmd_config_reference(const std::vector<std::string>& args);  // cli.cpp

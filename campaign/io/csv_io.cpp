@@ -1,8 +1,12 @@
 #include "campaign/io/csv_io.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <memory>
 #include <system_error>
 #include <unordered_set>
 
@@ -59,6 +63,44 @@ std::string where(const std::string& path, int line) {
   return path + ":" + std::to_string(line) + ": ";
 }
 
+// The header's rules: named, unique columns, not all numbers.
+std::vector<std::string> parse_header(const std::vector<std::string_view>& fields,
+                                      const std::string& path, int line_no) {
+  std::unordered_set<std::string_view> seen;
+  bool all_numeric = true;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (fields[i].empty())
+      throw InputError(where(path, line_no) + "header column " + std::to_string(i + 1) +
+                       " has no name");
+    if (!seen.insert(fields[i]).second)
+      throw InputError(where(path, line_no) + "duplicate column '" + std::string(fields[i]) + "'");
+    double ignored;
+    if (parse_double(fields[i], ignored) != NumberStatus::ok) all_numeric = false;
+  }
+  if (all_numeric)
+    throw InputError(where(path, line_no) + "expected a header naming the columns, found numbers");
+  return {fields.begin(), fields.end()};
+}
+
+// A row's rules: as many fields as the header, each a finite number.
+void parse_row(const std::vector<std::string_view>& fields, const std::vector<std::string>& header,
+               const std::string& path, int line_no, std::vector<double>& values) {
+  if (fields.size() != header.size())
+    throw InputError(where(path, line_no) + std::to_string(fields.size()) +
+                     (fields.size() == 1 ? " field" : " fields") + ", header has " +
+                     std::to_string(header.size()));
+  values.resize(fields.size());
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    const NumberStatus status = parse_double(fields[i], values[i]);
+    if (status == NumberStatus::ok) continue;
+    const char* rule = status == NumberStatus::not_finite     ? "not a finite number"
+                       : status == NumberStatus::out_of_range ? "out of range for a double"
+                                                              : "not a number";
+    throw InputError(where(path, line_no) + "column '" + header[i] + "' = '" + shown(fields[i]) +
+                     "': " + rule);
+  }
+}
+
 void append_double(std::string& out, double v) { out += core::number_text(v); }
 
 void check_csv_text(const std::string& path, std::string_view what, std::string_view text,
@@ -98,41 +140,12 @@ CsvTable read_numeric_csv(const std::string& path) {
 
     const auto fields = split_commas(body);
     if (!have_header) {
-      std::unordered_set<std::string_view> seen;
-      bool all_numeric = true;
-      for (std::size_t i = 0; i < fields.size(); ++i) {
-        if (fields[i].empty())
-          throw InputError(where(path, line_no) + "header column " + std::to_string(i + 1) +
-                           " has no name");
-        if (!seen.insert(fields[i]).second)
-          throw InputError(where(path, line_no) + "duplicate column '" + std::string(fields[i]) +
-                           "'");
-        double ignored;
-        if (parse_double(fields[i], ignored) != NumberStatus::ok) all_numeric = false;
-      }
-      if (all_numeric)
-        throw InputError(where(path, line_no) +
-                         "expected a header naming the columns, found numbers");
-      table.header.assign(fields.begin(), fields.end());
+      table.header = parse_header(fields, path, line_no);
       table.header_line = line_no;
       have_header = true;
       continue;
     }
-
-    if (fields.size() != table.header.size())
-      throw InputError(where(path, line_no) + std::to_string(fields.size()) +
-                       (fields.size() == 1 ? " field" : " fields") + ", header has " +
-                       std::to_string(table.header.size()));
-    values.resize(fields.size());
-    for (std::size_t i = 0; i < fields.size(); ++i) {
-      const NumberStatus status = parse_double(fields[i], values[i]);
-      if (status == NumberStatus::ok) continue;
-      const char* rule = status == NumberStatus::not_finite     ? "not a finite number"
-                         : status == NumberStatus::out_of_range ? "out of range for a double"
-                                                                : "not a number";
-      throw InputError(where(path, line_no) + "column '" + table.header[i] + "' = '" +
-                       shown(fields[i]) + "': " + rule);
-    }
+    parse_row(fields, table.header, path, line_no, values);
     table.rows.push_back(values);
     table.row_line.push_back(line_no);
   }
@@ -142,6 +155,62 @@ CsvTable read_numeric_csv(const std::string& path) {
         where(path, std::max(line_no, 1)) +
         (line_no == 0 ? "empty file (no header)" : "no header (only comments and blank lines)"));
   return table;
+}
+
+std::size_t read_csv_column_blocked(const std::string& path,
+                                    const std::function<int(const std::vector<std::string>&)>& pick,
+                                    std::size_t block,
+                                    const std::function<void(std::span<const double>)>& on_block) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) throw InputError(path + ": cannot open: " + std::strerror(errno));
+  const std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, &std::fclose);
+  std::vector<char> chunk(std::size_t{1} << 20);
+  std::string carry;  // a line cut by the chunk boundary
+  std::vector<std::string> header;
+  std::vector<double> values, out;
+  int line_no = 0, column = -1;
+  std::size_t rows = 0;
+  bool first = true;
+  auto line = [&](std::string_view l) {
+    ++line_no;
+    if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
+    const std::string_view body = trim(l);
+    if (body.empty() || body.front() == '#') return;
+    const auto fields = split_commas(body);
+    if (header.empty()) {
+      header = parse_header(fields, path, line_no);
+      column = pick(header);
+      return;
+    }
+    parse_row(fields, header, path, line_no, values);
+    out.push_back(values[static_cast<std::size_t>(column)]);
+    ++rows;
+    if (out.size() == block) on_block(out), out.clear();
+  };
+  for (std::size_t n; (n = std::fread(chunk.data(), 1, chunk.size(), f)) > 0;) {
+    std::string_view rest(chunk.data(), n);
+    if (first && rest.substr(0, 3) == "\xEF\xBB\xBF") rest.remove_prefix(3);
+    first = false;
+    for (std::size_t nl; (nl = rest.find('\n')) != std::string_view::npos;) {
+      if (carry.empty()) {
+        line(rest.substr(0, nl));
+      } else {
+        carry.append(rest.substr(0, nl));
+        line(carry);
+        carry.clear();
+      }
+      rest.remove_prefix(nl + 1);
+    }
+    carry.append(rest);
+  }
+  if (std::ferror(f)) throw InputError(path + ": read error");
+  if (!carry.empty()) line(carry);
+  if (header.empty())
+    throw InputError(where(path, std::max(line_no, 1)) + (line_no == 0 ? "empty file (no header)"
+                                                                       : "no header (only comments "
+                                                                         "and blank lines)"));
+  if (!out.empty()) on_block(out);
+  return rows;
 }
 
 CsvWriter::CsvWriter(const std::string& path, std::vector<std::string> columns,

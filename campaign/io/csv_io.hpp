@@ -7,6 +7,7 @@
 // leading '+'; no NaN, inf, hex floats, thousands separators or trailing text). No quoting.
 #pragma once
 
+#include <functional>
 #include <initializer_list>
 #include <span>
 #include <string>
@@ -32,6 +33,15 @@ struct CsvTable {
 // "p:9: 5 fields, header has 14", "p:17: column 'heave_m' = 'abc': not a number",
 // "p:17: column 'heave_m' = 'nan': not a finite number", "p:3: duplicate column 'x'", ...
 CsvTable read_numeric_csv(const std::string& path);
+
+// One column of a numeric CSV, streamed in blocks of at most `block` values (memory: one block
+// and one line, whatever the file's length), with read_numeric_csv's rules and messages for
+// every line. `pick` gets the header and returns the column's index (or throws).
+// Returns the number of rows.
+std::size_t read_csv_column_blocked(const std::string& path,
+                                    const std::function<int(const std::vector<std::string>&)>& pick,
+                                    std::size_t block,
+                                    const std::function<void(std::span<const double>)>& on_block);
 
 // Writes a numeric CSV through an AtomicFile: nothing appears at `path` until commit().
 // Values are written in the shortest form that reads back to the identical double

@@ -13,12 +13,22 @@
 // gate:0 is the default extraction (every strict reversal; a stateless test per sample),
 // gate:1 uses a small hysteresis gate (gate_for below; the general state machine).
 #include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
+#include <filesystem>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "campaign/io/h5_io.hpp"
+#include "campaign/io/rainflow_io.hpp"
 #include "postproc/cycle_matrix.hpp"
 #include "postproc/rainflow.hpp"
 
@@ -147,8 +157,150 @@ void kinds(benchmark::internal::Benchmark* b) {
   for (int k : {kWhite, kWalk, kNarrowband}) b->Arg(k);
 }
 
+// ---- end to end and the table writer (issue 16) ---------------------------------------------
+//
+// BM_CliMatrixHdf5/samples:N writes a white-noise record of N samples (the generator above,
+// kind white) to an HDF5 file once, then per iteration
+//   - counts it in the library (extractor + ASTM counter into the 64 x 64 matrix, the chunks
+//     regenerated outside the timed part): lib_samples_per_s;
+//   - runs `dicamp rainflow rec.h5 --column x --matrix m.csv --range-bins .. --mean-bins ..` as a
+//     child process: cli_samples_per_s (wall), cli_cpu_s (user + system of the child) and
+//     cli_peak_rss_mb (the child's own ru_maxrss from wait4);
+//   - cli_over_lib = cli_samples_per_s / lib_samples_per_s (target >= 0.7), load1 the load
+//     average at the end (the machine is shared: compare figures of one run only).
+// BM_CycleTableWriter: the per-cycle CSV (range, mean, count, from, to) of a 1e7-sample
+// white-noise history written by campaign::CycleTableWriter: items_per_second = cycles/s.
+
+std::string bench_dir() {
+  const auto d = std::filesystem::temp_directory_path() / "dicamp_bench_rainflow";
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+std::string write_record(std::size_t samples) {
+  const std::string path = bench_dir() + "/white_" + std::to_string(samples) + ".h5";
+  if (std::filesystem::exists(path)) return path;
+  HistoryGenerator gen(kWhite);
+  std::vector<double> x(samples);
+  gen.fill(x);
+  dicamp::campaign::H5Writer w(path + ".tmp");
+  w.write("/record/x", x);
+  w.close();
+  std::filesystem::rename(path + ".tmp", path);
+  return path;
+}
+
+double library_seconds(std::size_t samples) {
+  HistoryGenerator gen(kWhite);
+  std::vector<double> chunk(kChunk);
+  auto matrix = pp::make_range_mean_matrix(range_bins(kWhite), mean_bins(kWhite));
+  pp::CycleMatrixSink sink(matrix);
+  pp::RainflowStream stream;
+  double seconds = 0.0;
+  for (std::size_t done = 0; done < samples; done += kChunk) {
+    chunk.resize(std::min(kChunk, samples - done));
+    gen.fill(chunk);
+    const auto t0 = std::chrono::steady_clock::now();
+    stream.push(std::span<const double>(chunk), sink);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  stream.finish(sink);
+  benchmark::DoNotOptimize(matrix.counts.data());
+  return seconds;
+}
+
+// One child process (posix_spawn, no shell, stdout to /dev/null): its wall time, and from
+// wait4 its own CPU time and peak RSS (a fork of this process would count the parent's pages).
+struct ChildRun {
+  double wall_s = 0.0, cpu_s = 0.0, peak_rss_mb = 0.0;
+  bool ok = false;
+};
+
+ChildRun run_child(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  ChildRun r;
+  const auto t0 = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) == 0) {
+    int status = 0;
+    rusage u{};
+    wait4(pid, &status, 0, &u);
+    r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.cpu_s = static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+              1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+    r.peak_rss_mb = static_cast<double>(u.ru_maxrss) / 1024.0;
+    r.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  }
+  posix_spawn_file_actions_destroy(&actions);
+  return r;
+}
+
+void BM_CliMatrixHdf5(benchmark::State& state) {
+  const auto samples = static_cast<std::size_t>(state.range(0));
+  const std::string record = write_record(samples);
+  const std::vector<std::string> cmd{DICAMP_EXE,
+                                     "rainflow",
+                                     record,
+                                     "--column",
+                                     "x",
+                                     "--matrix",
+                                     bench_dir() + "/m.csv",
+                                     "--range-bins",
+                                     "0:2:64",
+                                     "--mean-bins",
+                                     "-1:1:64"};
+  double lib = 0.0, cli = 0.0, cpu = 0.0, rss = 0.0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    lib += library_seconds(samples);
+    state.ResumeTiming();
+    const ChildRun r = run_child(cmd);
+    if (!r.ok) state.SkipWithError("dicamp rainflow failed");
+    cli += r.wall_s, cpu += r.cpu_s, rss = std::max(rss, r.peak_rss_mb);
+  }
+  const double n = static_cast<double>(state.iterations());
+  double load[1] = {0.0};
+  getloadavg(load, 1);
+  state.SetItemsProcessed(static_cast<std::int64_t>(n * static_cast<double>(samples)));
+  state.counters["lib_samples_per_s"] = n * static_cast<double>(samples) / lib;
+  state.counters["cli_samples_per_s"] = n * static_cast<double>(samples) / cli;
+  state.counters["cli_over_lib"] = lib / cli;
+  state.counters["cli_cpu_s"] = cpu / n;
+  state.counters["cli_peak_rss_mb"] = rss;
+  state.counters["load1"] = load[0];
+}
+
+void BM_CycleTableWriter(benchmark::State& state) {
+  HistoryGenerator gen(kWhite);
+  std::vector<double> x(10'000'000);
+  gen.fill(x);
+  const std::vector<pp::Cycle> cycles = pp::rainflow(x);
+  const std::string path = bench_dir() + "/cycles.csv";
+  for (auto _ : state) {
+    dicamp::campaign::CycleTableWriter w(path, false);
+    for (const pp::Cycle& c : cycles) w.add(c);
+    w.commit();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * cycles.size()));
+  state.counters["bytes_per_cycle"] =
+      static_cast<double>(std::filesystem::file_size(path)) / static_cast<double>(cycles.size());
+}
+
 }  // namespace
 
+BENCHMARK(BM_CliMatrixHdf5)
+    ->ArgName("samples")
+    ->Arg(10'000'000)
+    ->Arg(100'000'000)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+BENCHMARK(BM_CycleTableWriter)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RainflowIntoMatrix)
     ->Apply(kinds_and_gates)
     ->Iterations(2)

@@ -213,3 +213,51 @@ TEST(CsvWrite, RejectsBadRowsAndNames) {
   EXPECT_THROW(CsvWriter(path, {"a", "b"}, {"m"}), RunError);
   EXPECT_THROW(CsvWriter(scratch_dir() + "/no/dir/x.csv", {"a"}), RunError);
 }
+
+namespace {
+
+// One column through the streaming reader, in blocks of `block`; its error message, if any.
+std::vector<double> streamed(const std::string& path, const std::string& column, std::size_t block,
+                             std::string* error = nullptr) {
+  std::vector<double> out;
+  const auto pick = [&](const std::vector<std::string>& header) {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == column) return static_cast<int>(i);
+    throw InputError("no column " + column);
+  };
+  try {
+    read_csv_column_blocked(path, pick, block, [&](std::span<const double> b) {
+      EXPECT_LE(b.size(), block);
+      out.insert(out.end(), b.begin(), b.end());
+    });
+  } catch (const InputError& e) {
+    if (error == nullptr) throw;
+    *error = e.what();
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(CsvStream, SameValuesAndMessagesAsTheWholeFileReader) {
+  // BOM, comments, blank lines, CRLF, no final newline; lines longer than nothing special.
+  std::string text = "\xEF\xBB\xBF# comment\n\ntime_s, load_n\r\n";
+  for (int i = 0; i < 3000; ++i) text += std::to_string(i) + "," + std::to_string(0.5 * i) + "\r\n";
+  text += "# trailing comment\n3000,7";
+  const std::string path = write_text("stream.csv", text);
+  const CsvTable t = read_numeric_csv(path);
+  std::vector<double> want;
+  for (const auto& row : t.rows) want.push_back(row[1]);
+  for (std::size_t block : {1u, 7u, 1000u, 100000u})
+    EXPECT_EQ(streamed(path, "load_n", block), want);
+  // A line longer than the reader's 1 MiB chunk (a long comment) is carried across chunks.
+  const std::string long_path =
+      write_text("stream_long.csv", "# " + std::string(3u << 20, 'x') + "\na,b\n1,2\n3,4\n");
+  EXPECT_EQ(streamed(long_path, "b", 10), (std::vector<double>{2, 4}));
+  for (const char* bad : {"a,b\n1,2\n3,x\n", "a,b\n1,2\n3\n", "", "# only\n", "1,2\n"}) {
+    const std::string p = write_text("stream_bad.csv", bad);
+    std::string error;
+    streamed(p, "b", 4, &error);
+    EXPECT_EQ(error, error_of(p)) << bad;
+  }
+}

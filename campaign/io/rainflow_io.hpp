@@ -1,0 +1,57 @@
+// `dicamp rainflow`'s streaming parts: the signal read in blocks (HDF5 dataset or CSV column,
+// memory independent of the record length) and the per-cycle table written with a buffered
+// formatter (std::to_chars into one 1 MiB buffer: the same text as CsvWriter, without its
+// per-row checks).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <span>
+#include <string>
+
+#include "campaign/io/atomic_file.hpp"
+#include "postproc/rainflow.hpp"
+
+namespace dicamp::campaign {
+
+// Samples of `column` (a /record or /timeseries dataset of an .h5 file, or a CSV column) in
+// blocks of at most `block`; returns the number of samples. InputError naming what the file has
+// when the column is missing.
+std::size_t read_signal_blocked(const std::string& file, const std::string& column,
+                                std::size_t block,
+                                const std::function<void(std::span<const double>)>& on_block);
+
+// range, mean, count, from, to[, from_index, to_index] per cycle, committed atomically.
+class CycleTableWriter {
+ public:
+  CycleTableWriter(const std::string& path, bool with_index);
+  void add(const postproc::Cycle& c) {
+    if (end_ - pos_ < kRowMax) flush();
+    put(c.range), put(c.mean);
+    // Counts are 1 or 0.5 (std::to_chars' text for them, without the call).
+    if (c.count == 1.0) {
+      *pos_++ = '1', *pos_++ = ',';
+    } else if (c.count == 0.5) {
+      *pos_++ = '0', *pos_++ = '.', *pos_++ = '5', *pos_++ = ',';
+    } else {
+      put(c.count);
+    }
+    put(c.from), put(c.to, '\n');
+    ++rows_;
+  }
+  void add(const postproc::Cycle& c, std::size_t from_index, std::size_t to_index);
+  void commit();
+  std::size_t rows() const { return rows_; }
+
+ private:
+  static constexpr std::ptrdiff_t kRowMax = 7 * 32;
+  void put(double v, char end = ',');
+  void flush();
+
+  AtomicFile file_;
+  std::string buffer_;
+  char *pos_, *end_;
+  std::size_t rows_ = 0;
+};
+
+}  // namespace dicamp::campaign
