@@ -142,6 +142,9 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
     if (r.condition == "spring = \"linear\"") continue;
     // The reference aircraft's stations are cantilevers (no arm keys to break in its file).
     if (r.condition.rfind("kind = \"trailing_arm\"", 0) == 0) continue;
+    // The reference post file's curve is a Basquin one (thickness_m of form = "library": its
+    // range is checked at its line by tests/unit/test_sn_library.cpp).
+    if (r.condition == "form = \"library\"") continue;
     out.push_back(r);
   }
   return out;

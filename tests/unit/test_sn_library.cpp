@@ -255,4 +255,19 @@ TEST(SnLibrary, PostTomlRejectsUnknownLibraryNamesListingTheValidOnes) {
                  "thickness_m = 0.04\n" +
                      hotspot("w"));
   EXPECT_THROW((void)cp::read_post_config(ec3), dicamp::InputError);
+  // thickness_m's range, at its line (the generated bounds test reaches Basquin curves only).
+  const std::string thick =
+      write_post("sn_lib_bad_range.toml",
+                 "[[sn_curve]]\nname = \"w\"\nform = \"library\"\ncurve = \"DNV-RP-C203:D:air\"\n"
+                 "thickness_m = 2.0\n" +
+                     hotspot("w"));
+  try {
+    (void)cp::read_post_config(thick);
+    FAIL() << "accepted thickness_m = 2";
+  } catch (const dicamp::InputError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find(thick + ":5: sn_curve[0].thickness_m = 2: must be in [0, 1]"),
+        std::string::npos)
+        << e.what();
+  }
 }
