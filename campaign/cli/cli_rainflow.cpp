@@ -173,7 +173,7 @@ Summary count_pass(const Args& a, const Outputs& o) {
       take(c, s, o);
       if (o.table) o.table->add(c);
     };
-    s.samples = read_signal_blocked(a.file, a.column, kBlock, [&](std::span<const double> b) {
+    s.samples = read_signal_prefetched(a.file, a.column, kBlock, [&](std::span<const double> b) {
       if (o.span) span_of(b, s);
       stream.push(b, sink);
     });
@@ -193,7 +193,7 @@ Summary count_pass(const Args& a, const Outputs& o) {
     for (const IndexedPoint& p : points) counter.push(p, sink);
     points.clear();
   };
-  s.samples = read_signal_blocked(a.file, a.column, kBlock, [&](std::span<const double> b) {
+  s.samples = read_signal_prefetched(a.file, a.column, kBlock, [&](std::span<const double> b) {
     if (o.span) span_of(b, s);
     tp.push(b, s.samples, points);
     s.samples += b.size();
@@ -283,7 +283,11 @@ int cmd_rainflow(const std::vector<std::string>& args) {
   if (!a.range_bins || !a.mean_bins) {
     Outputs first;
     first.span = true;
-    s = count_pass(Args{a.file, a.column, "", "", a.counting}, first);
+    Args counting_only;  // no outputs: the same cycles, for their largest range
+    counting_only.file = a.file;
+    counting_only.column = a.column;
+    counting_only.counting = a.counting;
+    s = count_pass(counting_only, first);
   }
   const BinSpec rb = a.range_bins.value_or(BinSpec{0.0, s.rmax > 0 ? s.rmax : 1.0, 20});
   const BinSpec mb = a.mean_bins.value_or(BinSpec{s.lo, s.hi > s.lo ? s.hi : s.lo + 1.0, 20});

@@ -1,7 +1,13 @@
 #include "campaign/io/rainflow_io.hpp"
 
 #include <charconv>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <filesystem>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
 
 #include "campaign/io/csv_io.hpp"
 #include "campaign/io/h5_io.hpp"
@@ -43,6 +49,120 @@ std::size_t read_signal_blocked(const std::string& file, const std::string& colu
                      " (columns: " + joined(header) + ")");
   };
   return read_csv_column_blocked(file, pick, block, on_block);
+}
+
+namespace {
+
+// Blocks handed from the reader thread to the consumer through a bounded set of buffers.
+class BlockQueue {
+ public:
+  explicit BlockQueue(std::size_t depth) : free_(depth + 1) {}
+  // Reader side: a free buffer to fill (false: the consumer stopped), then publish it.
+  bool acquire(std::vector<double>& buffer) {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [&] { return stop_ || !free_.empty(); });
+    if (stop_) return false;
+    buffer = std::move(free_.back());
+    free_.pop_back();
+    return true;
+  }
+  void publish(std::vector<double>&& buffer) {
+    const std::lock_guard lock(mutex_);
+    full_.push_back(std::move(buffer));
+    changed_.notify_all();
+  }
+  void close(std::exception_ptr error) {
+    const std::lock_guard lock(mutex_);
+    done_ = true;
+    error_ = error;
+    changed_.notify_all();
+  }
+  // Consumer side: the next block in `out` (its previous one goes back), false at the end.
+  bool take(std::vector<double>& out) {
+    std::unique_lock lock(mutex_);
+    if (out.capacity() > 0) free_.push_back(std::move(out));
+    changed_.notify_all();
+    changed_.wait(lock, [&] { return done_ || !full_.empty(); });
+    if (full_.empty()) return false;
+    out = std::move(full_.front());
+    full_.pop_front();
+    return true;
+  }
+  void stop() {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+    changed_.notify_all();
+  }
+  std::exception_ptr error() {
+    const std::lock_guard lock(mutex_);
+    return error_;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::vector<std::vector<double>> free_;
+  std::deque<std::vector<double>> full_;
+  bool done_ = false, stop_ = false;
+  std::exception_ptr error_;
+};
+
+struct Stopped {};  // the consumer gave up: the reader unwinds quietly
+
+// The reader thread's work: HDF5 slices straight into the queue's buffers, CSV blocks copied.
+std::size_t produce(const std::string& file, const std::string& column, std::size_t block,
+                    BlockQueue& queue) {
+  std::vector<double> buffer;
+  if (std::filesystem::path(file).extension() == ".h5") {
+    H5Reader r(file);
+    std::string path;
+    for (const std::string g : {"/record/", "/timeseries/"})
+      if (path.empty() && r.exists(g + column)) path = g + column;
+    if (path.empty()) return read_h5_blocked(file, column, block, {});  // throws the message
+    const std::size_t n = r.dataset_size(path);
+    for (std::size_t offset = 0; offset < n; offset += block) {
+      if (!queue.acquire(buffer)) throw Stopped{};
+      r.read_doubles_slice(path, offset, std::min(block, n - offset), buffer);
+      queue.publish(std::move(buffer));
+    }
+    return n;
+  }
+  return read_signal_blocked(file, column, block, [&](std::span<const double> b) {
+    if (!queue.acquire(buffer)) throw Stopped{};
+    buffer.assign(b.begin(), b.end());
+    queue.publish(std::move(buffer));
+  });
+}
+
+}  // namespace
+
+std::size_t read_signal_prefetched(const std::string& file, const std::string& column,
+                                   std::size_t block,
+                                   const std::function<void(std::span<const double>)>& on_block,
+                                   std::size_t depth) {
+  BlockQueue queue(depth);
+  std::size_t samples = 0;
+  std::thread reader([&] {
+    std::exception_ptr error;
+    try {
+      samples = produce(file, column, block, queue);
+    } catch (const Stopped&) {
+    } catch (...) {
+      error = std::current_exception();
+    }
+    queue.close(error);
+  });
+  std::vector<double> current;
+  try {
+    while (queue.take(current)) on_block(current);
+  } catch (...) {
+    queue.stop();
+    reader.join();
+    throw;
+  }
+  reader.join();
+  if (const auto error = queue.error()) std::rethrow_exception(error);
+  return samples;
 }
 
 CycleTableWriter::CycleTableWriter(const std::string& path, bool with_index)

@@ -21,6 +21,14 @@ std::size_t read_signal_blocked(const std::string& file, const std::string& colu
                                 std::size_t block,
                                 const std::function<void(std::span<const double>)>& on_block);
 
+// read_signal_blocked on a reader thread, `depth` blocks ahead of the caller's on_block (run on
+// the calling thread): reading (HDF5, CSV parsing) overlaps the counting. Memory: depth + 1
+// blocks. The reader's exceptions are rethrown here.
+std::size_t read_signal_prefetched(const std::string& file, const std::string& column,
+                                   std::size_t block,
+                                   const std::function<void(std::span<const double>)>& on_block,
+                                   std::size_t depth = 2);
+
 // range, mean, count, from, to[, from_index, to_index] per cycle, committed atomically.
 class CycleTableWriter {
  public:
