@@ -17,7 +17,8 @@
 //   (5, -4): full ranges 3, 7, 9.
 // Slow references (written here, literal): ASTM 5.4.4 with vector erase; four-point by global
 // search for any closable quadruple until none is left (the closed set does not depend on the
-// order for distinct values); HCM by the FORTRAN flow with its 1-based IZ/IR counters.
+// order for distinct values); HCM by the FORTRAN flow with its 1-based IZ/IR counters; the
+// residue modes by plain loops (DIN 45667 by repeated selection of the largest unused ranges).
 // Tolerance: exact (same doubles, same operations).
 #include <gtest/gtest.h>
 
@@ -230,9 +231,54 @@ std::vector<Key> ref_hcm(const std::vector<double>& points, std::vector<double>&
   return out;
 }
 
+// The residue modes written again, plainly (repeat: the fast ASTM counter's own 5.4.5 closure
+// is its independent check, FourPointEqualsAstmWithHalfCyclesAndRepeat).
+std::vector<Key> ref_residue(std::vector<double> r, ResidualMode mode) {
+  std::vector<Key> out;
+  const double n = mode == ResidualMode::full_cycles ? 1.0 : 0.5;
+  if (mode == ResidualMode::half_cycles || mode == ResidualMode::full_cycles)
+    for (std::size_t i = 0; i + 1 < r.size(); ++i) out.emplace_back(r[i], r[i + 1], n);
+  if (mode == ResidualMode::clormann_seeger) {
+    std::size_t i = 0;
+    while (i + 3 < r.size()) {
+      const double b = r[i + 1], c = r[i + 2], d = r[i + 3];
+      if (b * c < 0 && std::abs(d) >= std::abs(b) && std::abs(b) >= std::abs(c)) {
+        out.emplace_back(b, c, 1.0);
+        r.erase(r.begin() + static_cast<long>(i) + 1, r.begin() + static_cast<long>(i) + 3);
+      } else {
+        ++i;
+      }
+    }
+  }
+  if (mode == ResidualMode::din45667) {
+    // Repeatedly the largest unused rising and falling ranges (the earliest among equals).
+    std::vector<bool> used(r.size(), false);
+    const auto largest = [&](bool rising) {
+      long best = -1;
+      for (std::size_t k = 0; k + 1 < r.size(); ++k)
+        if (!used[k] && (r[k + 1] > r[k]) == rising &&
+            (best < 0 || std::abs(r[k + 1] - r[k]) > std::abs(r[best + 1] - r[best])))
+          best = static_cast<long>(k);
+      return best;
+    };
+    for (long up = largest(true), down = largest(false); up >= 0 && down >= 0;
+         up = largest(true), down = largest(false)) {
+      used[up] = used[down] = true;
+      const double su = r[up + 1] - r[up], sd = r[down] - r[down + 1];
+      const long k = su < sd ? up : sd < su ? down : std::min(up, down);
+      out.emplace_back(r[k], r[k + 1], 1.0);
+    }
+  }
+  return out;
+}
+
 std::vector<Key> with_residue(std::vector<Key> closed, const std::vector<double>& r,
                               ResidualMode mode) {
-  for (const auto& c : pp::residue_cycles(r, mode)) closed.emplace_back(c.from, c.to, c.count);
+  if (mode == ResidualMode::repeat) {
+    for (const auto& c : pp::residue_cycles(r, mode)) closed.emplace_back(c.from, c.to, c.count);
+  } else {
+    for (const auto& k : ref_residue(r, mode)) closed.push_back(k);
+  }
   return sorted(closed);
 }
 
