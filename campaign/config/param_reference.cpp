@@ -8,6 +8,8 @@
 
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/case_overrides.hpp"
+#include "campaign/config/rao_formats.hpp"
+#include "campaign/config/ship_config.hpp"
 #include "campaign/plan/campaign_params.hpp"
 #include "campaign/post/post_params.hpp"
 #include "core/aircraft.hpp"
@@ -114,6 +116,21 @@ ParamRow table(std::string file, std::string name, std::string where, std::strin
   return r;
 }
 
+// The ship file (campaign/config/ship_config.hpp, core/rao.hpp).
+void add_ship_file_rows(std::vector<ParamRow>& rows) {
+  const auto any = [](auto& v, auto& s) { describe(v, s); };
+  collect<ShipHeader>(rows, table("ship", "[ship]", "", "ship_file.ship."), any);
+  collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
+  collect<RaoFileOptions>(
+      rows, table("ship", "[hull]", "beside rao_file (a measured RAO table)", "ship_file.hull."),
+      any);
+  collect<DeckSpot>(rows, table("ship", "[deck]", "optional", "ship_file.deck."), any);
+  collect<DeckPoint>(
+      rows, table("ship", "[[deck.point]]", "any number", "ship_file.deck.point[0]."), any);
+  collect<DeckObject>(
+      rows, table("ship", "[[deck.object]]", "any number", "ship_file.deck.object[0]."), any);
+}
+
 // The post file (campaign/post/post_params.hpp). A campaign cannot override its keys:
 // override_key only names the key ("post.hotspot[0].pa_per_unit").
 void add_post_file_rows(std::vector<ParamRow>& rows) {
@@ -196,8 +213,7 @@ std::vector<ParamRow> described_parameters() {
       rows, table("aircraft", "[limits]", "optional", "aircraft_file.limits."), any);
   collect<core::NamedPoint>(
       rows, table("aircraft", "[[point]]", "any number", "aircraft_file.point[0]."), any);
-  // The ship file.
-  collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
+  add_ship_file_rows(rows);
   // The case file (and a campaign's [template.*] tables).
   collect<core::SpectrumParams>(
       rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);

@@ -59,6 +59,19 @@ struct RaoFileOptions {
   std::string capytaine_variable = "RAO";  // for .nc files
 };
 
+// Described keys (core/param.hpp) beside a [hull] table's rao_file. The speed stays in knots
+// here: it selects a level of the file, which is tabulated in knots.
+template <class V>
+void describe(V& v, RaoFileOptions& o) {
+  v.number({"rao_length_m", "WAMIT .4 files: the ULEN their RAOs are made dimensionless with",
+            core::Rule::range(0.0, 1e4)},
+           o.wamit_ulen_m);
+  v.number({"rao_speed_kn", "WAMIT .4 / Capytaine .nc: the ship speed of the file's RAOs",
+            core::Rule::range(0.0, 60.0)},
+           o.speed_kn);
+  v.text({"rao_variable", "Capytaine .nc: the variable holding the RAOs"}, o.capytaine_variable);
+}
+
 // .csv -> read_rao_csv (campaign/io/motion_io.hpp), .4 -> read_wamit_rao4, .nc ->
 // read_capytaine_netcdf. Any other extension is an InputError listing the valid ones.
 core::RaoTable read_rao_file(const std::string& path, const RaoFileOptions& opt);

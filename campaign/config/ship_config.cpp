@@ -24,12 +24,12 @@ namespace {
 void read_hull(const TomlTableReader& hull, core::ShipModel& s) {
   auto& h = s.hull;
   read_described(hull, h);
+  // rao_file is read by hand: a path from the file's folder that must exist, logged by its
+  // content (toml_reader.hpp existing_file); the options beside it are described.
   if (hull.has("rao_file")) {
     s.rao_file = hull.existing_file("rao_file");
     RaoFileOptions opt;
-    opt.wamit_ulen_m = hull.optional_double("rao_length_m", 0.0, Rule::range(0.0, 1e4));
-    opt.speed_kn = hull.optional_double("rao_speed_kn", 0.0, Rule::range(0.0, 60.0));
-    opt.capytaine_variable = hull.optional_string("rao_variable", "RAO");
+    read_described(hull, opt);
     s.rao = std::make_shared<core::RaoTable>(read_rao_file(s.rao_file, opt));
   }
   if (auto e = core::validate(h)) {
@@ -54,31 +54,29 @@ void read_hull(const TomlTableReader& hull, core::ShipModel& s) {
 
 void read_deck_points(const TomlTableReader& deck, core::ShipModel& s) {
   for (const auto& pt : deck.table_array("point")) {
-    const auto v = pt.double_array("position_m", 3, rg::ship_coordinate_m());
-    std::string name = pt.required_name("name");
+    DeckPoint p;
+    read_described(pt, p);
     for (const auto& prev : s.points)
-      if (prev.first == name) pt.fail("name", "\"" + name + "\": duplicate deck point name");
-    s.points.emplace_back(std::move(name), core::Vec3(v[0], v[1], v[2]));
+      if (prev.first == p.name) pt.fail("name", "\"" + p.name + "\": duplicate deck point name");
+    s.points.emplace_back(std::move(p.name), p.position);
     pt.finish();
   }
   for (const auto& ob : deck.table_array("object")) {
-    core::ShipModel::Object o;
-    o.name = ob.required_name("name");
-    const auto a = ob.double_array("a_m", 3, rg::ship_coordinate_m());
-    o.a = core::Vec3(a[0], a[1], a[2]);
-    o.b = o.a;
-    if (ob.has("b_m")) {
-      const auto b = ob.double_array("b_m", 3, rg::ship_coordinate_m());
-      o.b = core::Vec3(b[0], b[1], b[2]);
-    }
+    DeckObject d;
+    // b_m defaults to a_m (a point object): the default is set from a_m before b_m is read.
+    TomlParams in(ob);
+    in.numbers({"a_m", "", rg::ship_coordinate_m(), core::kRequired}, core::coordinates(d.a));
+    d.b = d.a;
+    describe(in, d);
     ob.finish();
-    s.objects.push_back(o);
+    s.objects.push_back({std::move(d.name), d.a, d.b});
   }
 }
 
 void read_deck(const TomlTableReader& deck, core::ShipModel& s) {
-  const auto p = deck.double_array("landing_spot_m", 3, rg::ship_coordinate_m());
-  s.landing_spot_S = core::Vec3(p[0], p[1], p[2]);
+  DeckSpot spot;
+  read_described(deck, spot);
+  s.landing_spot_S = spot.landing_spot;
   if (const auto pos = deck.optional_table("positions")) {
     for (const char* name : {"dla", "traverse", "hangar", "launch", "recovery"}) {
       if (!pos->has(name)) continue;
@@ -101,8 +99,10 @@ core::ShipModel load_ship_config_text(const std::string& text, const std::string
   s.source_path = path;
   {
     TomlTableReader ship = root.required_table("ship");
-    s.name = ship.required_name("name");
-    s.displacement_kg = 1000.0 * ship.optional_double("displacement_t", 0.0, rg::displacement_t());
+    ShipHeader h;
+    read_described(ship, h);
+    s.name = std::move(h.name);
+    s.displacement_kg = 1000.0 * h.displacement_t;
     ship.finish();
   }
   read_hull(root.required_table("hull"), s);

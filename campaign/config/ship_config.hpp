@@ -6,12 +6,66 @@
 #include <vector>
 
 #include "campaign/config/parameter_log.hpp"
+#include "core/param.hpp"
+#include "core/physical_ranges.hpp"
 #include "core/sea_state.hpp"
 #include "core/ship_model.hpp"
 
 namespace dicamp::campaign {
 
 class TomlTableReader;
+
+// Described keys (core/param.hpp) of the ship file's tables other than [hull] (core's
+// HullParams) and the RAO-file keys beside it (rao_formats.hpp).
+struct ShipHeader {  // [ship]
+  std::string name;
+  double displacement_t = 0.0;
+};
+template <class V>
+void describe(V& v, ShipHeader& s) {
+  v.name({"name", "the ship's name in results and reports", {}, core::kRequired}, s.name);
+  v.number({"displacement_t", "displacement (0: not given; else Cb is checked against it)",
+            core::ranges::displacement_t()},
+           s.displacement_t);
+}
+
+struct DeckSpot {  // [deck]
+  core::Vec3 landing_spot = core::Vec3::Zero();
+};
+template <class V>
+void describe(V& v, DeckSpot& d) {
+  v.numbers({"landing_spot_m", "the landing spot's centre in ship axes (z: the deck's height)",
+             core::ranges::ship_coordinate_m(), core::kRequired},
+            core::coordinates(d.landing_spot));
+}
+
+struct DeckPoint {  // [[deck.point]]
+  std::string name;
+  core::Vec3 position = core::Vec3::Zero();
+};
+template <class V>
+void describe(V& v, DeckPoint& p) {
+  v.name(
+      {"name", "what a case's deck_point calls it (a lashing eye, the RSD)", {}, core::kRequired},
+      p.name);
+  v.numbers({"position_m", "ship axes", core::ranges::ship_coordinate_m(), core::kRequired},
+            core::coordinates(p.position));
+}
+
+struct DeckObject {  // [[deck.object]]
+  std::string name;
+  core::Vec3 a = core::Vec3::Zero(), b = core::Vec3::Zero();
+};
+template <class V>
+void describe(V& v, DeckObject& o) {
+  v.name({"name", "what a case's [[clearance]] object calls it", {}, core::kRequired}, o.name);
+  v.numbers({"a_m", "one end of the object's segment, ship axes", core::ranges::ship_coordinate_m(),
+             core::kRequired},
+            core::coordinates(o.a));
+  v.numbers({"b_m", "the other end (a point object without it)", core::ranges::ship_coordinate_m(),
+             false, core::KeyUnit::si, "a_m"},
+            core::coordinates(o.b));
+}
 
 // `log`: where the values read go (a case's parameter log, parameter_log.hpp), if anywhere.
 core::ShipModel load_ship_config(const std::string& path, LogTarget log = {});

@@ -145,6 +145,9 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
     // The reference post file's curve is a Basquin one (thickness_m of form = "library": its
     // range is checked at its line by tests/unit/test_sn_library.cpp).
     if (r.condition == "form = \"library\"") continue;
+    // The reference frigate is parametric: no rao_file for the keys beside it (their ranges are
+    // checked at their line by tests/unit/test_rao_formats.cpp).
+    if (r.table == "[hull]" && r.key.rfind("rao_", 0) == 0) continue;
     out.push_back(r);
   }
   return out;

@@ -287,3 +287,32 @@ TEST(RaoFormats, ShipFileTakesWamitAndCapytaineTables) {
     EXPECT_NE(std::string(e.what()).find("ULEN"), std::string::npos) << e.what();
   }
 }
+
+// The keys beside rao_file come from their descriptions (RaoFileOptions), so the generated
+// bounds tests would reach them, but the reference frigate has no rao_file for them to sit
+// beside: their ranges are checked here, at the key's line of a ship file that has one.
+TEST(RaoFormats, RaoFileOptionsOutOfRangeAreNamedAtTheirLine) {
+  const fs::path dir = fs::path(DICAMP_TEST_TMP) / "rao_formats_options";
+  fs::create_directories(dir);
+  const std::string data = std::string(DICAMP_SOURCE_DIR) + "/tests/data/rao_formats/";
+  for (const auto& [line, rule] : std::vector<std::pair<std::string, std::string>>{
+           {"rao_length_m = 15000", "must be in [0, 10000]"},
+           {"rao_speed_kn = -1", "must be in [0, 60]"}}) {
+    const fs::path p = dir / "ship.toml";
+    std::ofstream(p) << "[ship]\nname = \"t\"\n[hull]\nlength_m = 109.0\nbeam_m = 14.8\n"
+                        "draught_m = 4.1\nblock_coefficient = 0.472\ngm_m = 1.1\n"
+                        "rao_file = \""
+                     << data << "hand_example.4\"\n"
+                     << line << "\n";
+    try {
+      load_ship_config(p.string());
+      FAIL() << line << " accepted";
+    } catch (const InputError& e) {
+      const std::string key = line.substr(0, line.find(' '));
+      EXPECT_NE(std::string(e.what()).find(p.string() + ":10: hull." + key + " = "),
+                std::string::npos)
+          << e.what();
+      EXPECT_NE(std::string(e.what()).find(rule), std::string::npos) << e.what();
+    }
+  }
+}
