@@ -116,4 +116,43 @@ OperatingEnvelope operating_envelope(std::span<const LimitRecord> records,
   return env;
 }
 
+MarginEnvelope margin_envelope(std::span<const MarginRecord> records, const HeadingGrid& headings,
+                               const SpeedGrid& speeds) {
+  MarginEnvelope env;
+  env.headings = headings;
+  env.speeds = speeds;
+  env.n_headings = heading_count(headings);
+  env.worst.assign(static_cast<std::size_t>(env.n_headings) * static_cast<std::size_t>(speeds.n),
+                   std::numeric_limits<double>::quiet_NaN());
+  for (const MarginRecord& r : records) {
+    const int s = speed_index(speeds, r.speed_kn);
+    if (s < 0 || !std::isfinite(r.heading_deg)) {
+      ++env.ignored;
+      continue;
+    }
+    const double m = std::isnan(r.margin) ? -std::numeric_limits<double>::infinity() : r.margin;
+    const HeadingCells cells = heading_cells(headings, r.heading_deg);
+    for (int h : {cells.first, cells.second}) {
+      double& cell = env.worst[static_cast<std::size_t>(h) * static_cast<std::size_t>(speeds.n) +
+                               static_cast<std::size_t>(s)];
+      if (std::isnan(cell) || m < cell) cell = m;
+    }
+  }
+  return env;
+}
+
+OperatingEnvelope verdicts_of(const MarginEnvelope& m) {
+  OperatingEnvelope env;
+  env.headings = m.headings;
+  env.speeds = m.speeds;
+  env.n_headings = m.n_headings;
+  env.ignored = m.ignored;
+  env.cells.reserve(m.worst.size());
+  for (double w : m.worst)
+    env.cells.push_back(std::isnan(w) ? Verdict::unknown
+                        : w >= 0.0    ? Verdict::allowed
+                                      : Verdict::forbidden);
+  return env;
+}
+
 }  // namespace dicamp::postproc

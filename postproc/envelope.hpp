@@ -99,4 +99,37 @@ struct OperatingEnvelope {
 OperatingEnvelope operating_envelope(std::span<const LimitRecord> records,
                                      const HeadingGrid& headings, const SpeedGrid& speeds);
 
+// ---- margin envelope -------------------------------------------------------------------------
+//
+// The same grids (heading and speed, or relative wind direction and speed) holding the worst
+// margin of the cases in each cell instead of a verdict: margin = allowable - value, so >= 0 is
+// within the limit, exactly where operating_envelope says allowed.
+
+struct MarginRecord {
+  double heading_deg = 0.0;
+  double speed_kn = 0.0;
+  double margin = 0.0;  // NaN (a case without a result) counts as -infinity: never allowed
+};
+
+struct MarginEnvelope {
+  HeadingGrid headings;
+  SpeedGrid speeds;
+  int n_headings = 0;
+  std::vector<double> worst;  // [heading * speeds.n + speed]; NaN where no case fell
+  std::size_t ignored = 0;    // records off the speed grid or with a non-finite heading
+
+  double at(int heading, int speed) const {
+    return worst[static_cast<std::size_t>(heading) * static_cast<std::size_t>(speeds.n) +
+                 static_cast<std::size_t>(speed)];
+  }
+};
+
+// The smallest margin per cell (with mirroring, as operating_envelope). The grids must be valid.
+MarginEnvelope margin_envelope(std::span<const MarginRecord> records, const HeadingGrid& headings,
+                               const SpeedGrid& speeds);
+
+// The verdicts of a margin envelope: allowed where the worst margin is >= 0, forbidden where it
+// is below, unknown where no case fell (identical to operating_envelope over limit_record).
+OperatingEnvelope verdicts_of(const MarginEnvelope& m);
+
 }  // namespace dicamp::postproc
