@@ -11,6 +11,7 @@
 #include "campaign/plan/campaign_params.hpp"
 #include "campaign/post/post_params.hpp"
 #include "core/aircraft.hpp"
+#include "core/deck_limits.hpp"
 #include "core/name_table.hpp"
 #include "core/number_text.hpp"
 #include "core/oleo.hpp"
@@ -137,8 +138,7 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
   collect<postproc::DamageEquivalentParams>(
       rows, table("post", "[hotspot.del]", "optional", "post.hotspot[0].del."), any);
   collect<postproc::HeadingGrid>(rows, table("post", "[[polar]]", "", "post.polar[0]."), any);
-  collect<postproc::HeadingGrid>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
-  collect<postproc::SpeedGrid>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
+  collect<EnvelopeGridKeys>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
 }
 
 // The campaign file's [campaign] (campaign/plan/campaign_params.hpp): not overridable either.
@@ -233,6 +233,8 @@ std::vector<ParamRow> described_flags() {
                   [](auto& v, auto& d) { describe_duration_override(v, d); });
   collect<core::QuasiStaticWindInputs>(rows, flags("quasistatic"),
                                        [](auto& v, auto& s) { describe(v, s); });
+  collect<core::DeckLimitInputs>(rows, flags("quasistatic"),
+                                 [](auto& v, auto& s) { describe(v, s); });
   return rows;
 }
 

@@ -48,6 +48,10 @@ void write_result_case(H5Writer& h5, const ResultCase& c) {
   set(h5, kCaseSeaState, c.sea_state);
   set(h5, kCaseHeading, c.heading_deg);
   set(h5, kCaseSpeed, c.speed_kn);
+  if (c.true_wind_speed_kn && c.true_wind_from_deg) {
+    set(h5, kCaseTrueWindSpeed, *c.true_wind_speed_kn);
+    set(h5, kCaseTrueWindFrom, *c.true_wind_from_deg);
+  }
   if (!c.levels.empty()) {
     std::vector<std::string> axes, levels;
     for (const auto& [axis, level] : c.levels) {
@@ -75,6 +79,11 @@ ResultCase read_result_case(const H5Reader& h5) {
   c.sea_state = text(kCaseSeaState);
   c.heading_deg = number(kCaseHeading);
   c.speed_kn = number(kCaseSpeed);
+  if (h5.has_attr(kCaseTrueWindSpeed.object, kCaseTrueWindSpeed.name) &&
+      h5.has_attr(kCaseTrueWindFrom.object, kCaseTrueWindFrom.name)) {
+    c.true_wind_speed_kn = number(kCaseTrueWindSpeed);
+    c.true_wind_from_deg = number(kCaseTrueWindFrom);
+  }
   if (h5.exists(kCaseAxis.path)) {
     const std::vector<std::string> axes = h5.read_strings(kCaseAxis.path),
                                    levels = h5.read_strings(kCaseLevel.path);

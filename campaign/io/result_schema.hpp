@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -165,6 +166,12 @@ inline constexpr Attr kCasePhases{"/case", "phases", ""};
 inline constexpr Attr kCaseSeaState{"/case", "sea_state", ""};
 inline constexpr Attr kCaseHeading{"/case", "heading_deg", "deg"};
 inline constexpr Attr kCaseSpeed{"/case", "speed_kn", "kn"};
+// The case's true wind as the solver used it: speed and the direction it blows from, relative
+// to the bow (+ from starboard; the [wind] offset added to the waves' heading). Post's
+// wind-over-deck envelopes form the relative wind from these and speed_kn. Absent in results
+// written before them.
+inline constexpr Attr kCaseTrueWindSpeed{"/case", "true_wind_speed_kn", "kn"};
+inline constexpr Attr kCaseTrueWindFrom{"/case", "true_wind_from_deg", "deg"};
 // The factor levels, one entry per campaign axis in the campaign's order ("-": the axis does
 // not apply); absent when the campaign has no axes.
 inline constexpr Object kCaseAxis{"/case/axis", ""};
@@ -192,6 +199,7 @@ struct ResultCase {
   std::vector<std::pair<std::string, std::string>> levels;  // (axis, level), campaign order
   std::string sea_state = "-";
   double heading_deg = 0.0, speed_kn = 0.0;
+  std::optional<double> true_wind_speed_kn, true_wind_from_deg;  // both or neither
   std::vector<CaseParameter> parameters;  // written; read_result_case leaves it empty
 
   // "axis=level,axis=level" (the root attribute `levels`, and post's tables).

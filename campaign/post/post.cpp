@@ -15,6 +15,7 @@
 #include "campaign/post/post_cases.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
+#include "postproc/wind_over_deck.hpp"
 
 namespace fs = std::filesystem;
 
@@ -170,6 +171,12 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
   c.sea_state = rc.sea_state;
   c.heading_deg = rc.heading_deg;
   c.speed_kn = rc.speed_kn;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  c.true_wind_kn = rc.true_wind_speed_kn.value_or(nan);
+  c.true_wind_from_deg = rc.true_wind_from_deg.value_or(nan);
+  const RelativeWind rw = relative_wind(c.true_wind_kn, c.true_wind_from_deg, c.speed_kn);
+  c.relative_wind_kn = rw.speed;
+  c.relative_wind_from_deg = std::isnan(c.true_wind_kn) ? nan : rw.from_deg;
   if (r.exists(kEventName.path)) c.events = r.read_strings(kEventName.path);
   return c;
 }
@@ -241,7 +248,7 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
 
 // Envelopes and polars: the case's summary statistics and events (and, from the first case,
 // the polars' units).
-CaseEnvelopeData envelope_data(const H5Reader& r, const PostConfig& cfg, const CaseFacts& c,
+CaseEnvelopeData envelope_data(const H5Reader& r, const PostConfig& cfg, CaseFacts& c,
                                PostResult& res) {
   CaseEnvelopeData ed;
   if (cfg.polars.empty() && cfg.envelopes.empty()) return ed;
@@ -254,6 +261,8 @@ CaseEnvelopeData envelope_data(const H5Reader& r, const PostConfig& cfg, const C
     return statistic(st, static_cast<std::size_t>(it - names.begin()), peak, mx, mn);
   };
   for (const auto& p : cfg.polars) ed.polar_value.push_back(value_of(p.channel, p.statistic));
+  c.ship_roll_peak_deg = value_of("ship.roll_deg", PeakStatistic::peak);
+  c.ship_pitch_peak_deg = value_of("ship.pitch_deg", PeakStatistic::peak);
   for (const auto& e : cfg.envelopes) {
     ed.limit_value.push_back(e.channel.empty() ? 0.0 : value_of(e.channel, e.statistic));
     ed.event_seen.push_back(!e.event.empty() &&
@@ -306,6 +315,51 @@ std::string envelope_what(const PostEnvelope& pe) {
          " " + pe.channel + " <= " + core::significant_text(pe.allowable, 6);
 }
 
+// Where a case falls on an envelope's grid: (heading, ship speed) or (relative wind direction,
+// relative wind speed). A wind-over-deck envelope needs the case's true wind.
+std::pair<double, double> envelope_point(const PostEnvelope& pe, const CaseFacts& c) {
+  if (pe.axes == EnvelopeAxes::heading_speed) return {c.heading_deg, c.speed_kn};
+  if (std::isnan(c.true_wind_kn) || std::isnan(c.true_wind_from_deg))
+    throw RunError(c.file +
+                   ": /case has no true_wind_speed_kn (a result of a dicamp before "
+                   "wind-over-deck envelopes), needed by " +
+                   pe.where + ": run the campaign again into a new folder");
+  return {c.relative_wind_from_deg, c.relative_wind_kn};
+}
+
+// The unit of a summary channel, from the first case's /summary/unit ("" if it has none).
+std::string channel_unit(const std::string& channel, const PostResult& res) {
+  if (res.cases.empty()) return "";
+  const H5Reader r(res.cases.front().file);
+  if (!r.exists(kSummaryUnit.path)) return "";
+  const auto names = r.read_strings(kSummaryChannel.path),
+             units = r.read_strings(kSummaryUnit.path);
+  const auto it = std::find(names.begin(), names.end(), channel);
+  return it == names.end() || units.size() != names.size()
+             ? ""
+             : units[static_cast<std::size_t>(it - names.begin())];
+}
+
+// The deck-motion limits an envelope states, and per sea state its cases' largest ship roll
+// and pitch peaks (NaN where the cases store no ship motion).
+void deck_limits_beside(const PostEnvelope& pe, const PostResult& res, EnvelopeResult& er) {
+  er.deck_limits_file = pe.deck_limits;
+  er.deck_limits = pe.deck_limit_rows;
+  const auto larger = [](double a, double b) {
+    return std::isnan(a) ? b : std::isnan(b) ? a : std::max(a, b);
+  };
+  for (const std::string& g : er.groups) {
+    double roll = std::numeric_limits<double>::quiet_NaN(), pitch = roll;
+    for (const CaseFacts& c : res.cases) {
+      if (c.sea_state != g) continue;
+      roll = larger(roll, c.ship_roll_peak_deg);
+      pitch = larger(pitch, c.ship_pitch_peak_deg);
+    }
+    er.roll_peak_deg.push_back(roll);
+    er.pitch_peak_deg.push_back(pitch);
+  }
+}
+
 // Polars and envelopes, grouped by sea state.
 void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeData>& env_data,
                           PostResult& res) {
@@ -329,20 +383,26 @@ void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeD
     EnvelopeResult er;
     er.name = pe.name;
     er.what = envelope_what(pe);
+    er.unit = pe.channel.empty() ? "" : channel_unit(pe.channel, res);
+    er.axes = pe.axes;
     er.groups = groups;
     for (std::size_t g = 0; g < groups.size(); ++g) {
       std::vector<LimitRecord> recs;
+      std::vector<MarginRecord> margins;
       for (std::size_t i = 0; i < res.cases.size(); ++i) {
         if (res.cases[i].sea_state != groups[g]) continue;
-        const auto& c = res.cases[i];
-        if (!pe.event.empty())
-          recs.push_back({c.heading_deg, c.speed_kn, !env_data[i].event_seen[e]});
-        else
-          recs.push_back(
-              limit_record(c.heading_deg, c.speed_kn, env_data[i].limit_value[e], pe.allowable));
+        const auto [x, v] = envelope_point(pe, res.cases[i]);
+        if (!pe.event.empty()) {
+          recs.push_back({x, v, !env_data[i].event_seen[e]});
+          continue;
+        }
+        recs.push_back(limit_record(x, v, env_data[i].limit_value[e], pe.allowable));
+        margins.push_back({x, v, pe.allowable - env_data[i].limit_value[e]});
       }
       er.per_group.push_back(operating_envelope(recs, pe.headings, pe.speeds));
+      if (pe.margin) er.margins.push_back(margin_envelope(margins, pe.headings, pe.speeds));
     }
+    if (!pe.deck_limits.empty()) deck_limits_beside(pe, res, er);
     res.envelopes.push_back(std::move(er));
   }
 }

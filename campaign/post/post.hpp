@@ -53,6 +53,32 @@ struct PostPolar {
   std::string where;
 };
 
+// What an envelope's grid is over: the case's heading and ship speed (the default), or the
+// relative wind over the deck, direction and speed (postproc/wind_over_deck.hpp), from the
+// case's true wind and ship speed.
+enum class EnvelopeAxes { heading_speed, wind_over_deck };
+
+// The static deck-motion limits a `dicamp quasistatic --limits` deck_limits.csv gives for one
+// relative wind speed: on each ray the smallest governing limit over the wind directions (deg;
+// 90 where no mode reaches zero below it) and its mode.
+struct DeckLimitRow {
+  double wind_kn = 0.0;
+  double limit_deg[4] = {0, 0, 0, 0};  // roll_stbd, roll_port, pitch_up, pitch_down
+  std::string mode[4];
+};
+
+// Reads such a file; InputError "<file>:<line>: ..." for a file that is not one.
+std::vector<DeckLimitRow> read_deck_limits(const std::string& file);
+
+// The grid and display of an [[envelope]] (described in post_params.hpp). For wind_over_deck
+// `headings` holds the relative wind directions and `speeds` the relative wind speeds.
+struct EnvelopeForm {
+  EnvelopeAxes axes = EnvelopeAxes::heading_speed;
+  bool margin = false;  // also the worst margin (allowable - value) per cell, a channel limit's
+  postproc::HeadingGrid headings;
+  postproc::SpeedGrid speeds;
+};
+
 // A limit judged per case: an event occurred (first_slide, turnover, liftoff...), or a channel
 // statistic above an allowable value.
 struct PostEnvelope {
@@ -61,9 +87,13 @@ struct PostEnvelope {
   std::string channel;  // otherwise: forbidden when statistic(channel) > allowable
   PeakStatistic statistic = PeakStatistic::peak;
   double allowable = 0.0;
+  EnvelopeAxes axes = EnvelopeAxes::heading_speed;
+  bool margin = false;
   postproc::HeadingGrid headings;
   postproc::SpeedGrid speeds;
-  std::string where;
+  std::string deck_limits;  // wind_over_deck: a `dicamp quasistatic --limits` deck_limits.csv
+  std::vector<DeckLimitRow> deck_limit_rows;  // read from it
+  std::string where, deck_limits_where;
 };
 
 struct PostConfig {
@@ -103,6 +133,13 @@ struct HotspotResult {
 struct CaseFacts {
   std::string id, file, levels, phases, sea_state;
   double weight = 0.0, heading_deg = 0.0, speed_kn = 0.0;
+  // The true wind (/case; NaN in results written before it) and the relative wind over the
+  // deck it gives with speed_kn (from 0 = on the bow, + from starboard).
+  double true_wind_kn = 0.0, true_wind_from_deg = 0.0;
+  double relative_wind_kn = 0.0, relative_wind_from_deg = 0.0;
+  // Peak |ship roll| and |ship pitch| of the case (/summary ship.roll_deg, ship.pitch_deg; NaN
+  // without them), set when an envelope states deck-motion limits.
+  double ship_roll_peak_deg = 0.0, ship_pitch_peak_deg = 0.0;
   double repeats_per_year = 0.0;    // how often its record repeats in a year of service
   std::vector<double> damage_life;  // per hotspot, design-life damage of this case
   std::vector<std::string> events;
@@ -115,9 +152,15 @@ struct PolarResult {
 };
 
 struct EnvelopeResult {
-  std::string name, what;
+  std::string name, what, unit;  // unit: of the channel (its margins), "" for an event
+  EnvelopeAxes axes = EnvelopeAxes::heading_speed;
   std::vector<std::string> groups;
   std::vector<postproc::OperatingEnvelope> per_group;
+  std::vector<postproc::MarginEnvelope> margins;  // per group, when the envelope asks for them
+  std::string deck_limits_file;
+  std::vector<DeckLimitRow> deck_limits;  // from the envelope's deck_limits file
+  // Per group: the largest ship roll and pitch peaks of its cases (deg), beside the limits.
+  std::vector<double> roll_peak_deg, pitch_peak_deg;
 };
 
 struct FailedCase {

@@ -243,8 +243,27 @@ PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
     e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
     e.allowable = t.required_double("allowable", ranges::channel_value());
   }
-  e.headings = read_headings(t);
-  read_described(t, e.speeds);
+  EnvelopeGridKeys k;
+  read_described(t, k);
+  e.axes = k.form.axes;
+  e.margin = k.form.margin;
+  const bool wind = e.axes == EnvelopeAxes::wind_over_deck;
+  e.headings = wind ? k.wind_dirs : k.form.headings;
+  e.headings.mirror = k.form.headings.mirror;
+  e.speeds = wind ? k.wind_speeds : k.form.speeds;
+  const char* step_key = wind ? "wind_dir_step_deg" : "heading_step_deg";
+  if (validate(e.headings, t.dotted(step_key))) t.fail(step_key, "must divide 360");
+  if (wind && t.has("deck_limits")) {
+    e.deck_limits = t.path_relative_to_file("deck_limits");
+    e.deck_limits_where = where(t, "deck_limits");
+    try {
+      e.deck_limit_rows = read_deck_limits(e.deck_limits);
+    } catch (const InputError& x) {
+      t.fail("deck_limits", x.what());
+    }
+  }
+  if (e.margin && !e.event.empty())
+    t.fail("margin", "an event has no margin: give a channel and its allowable");
   return e;
 }
 

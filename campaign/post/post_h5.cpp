@@ -117,14 +117,24 @@ void h5_polars_and_envelopes(H5Writer& h5, const PostResult& r) {
     std::vector<std::int64_t> verdict;
     for (const auto& env : e.per_group)
       for (Verdict v : env.cells) verdict.push_back(static_cast<std::int64_t>(v));
-    h5.write(g + "/heading_deg", hdg);
-    h5.write(g + "/speed_kn", spd);
+    const bool wind = e.axes == EnvelopeAxes::wind_over_deck;
+    h5.write(g + (wind ? "/wind_dir_deg" : "/heading_deg"), hdg);
+    h5.write(g + (wind ? "/wind_speed_kn" : "/speed_kn"), spd);
     h5.write_strings(g + "/sea_state", e.groups);
     h5.write(g + "/verdict", std::span<const std::int64_t>(verdict),
              {e.groups.size(), static_cast<std::size_t>(env0.n_headings),
               static_cast<std::size_t>(env0.speeds.n)});
     h5.set_attr(g + "/verdict", "meaning", "0 unknown (no case), 1 allowed, 2 forbidden");
     h5.set_attr(g, "limit", e.what);
+    if (wind) h5.set_attr(g, "axes", "wind_over_deck");
+    if (!e.margins.empty()) {
+      std::vector<double> worst;
+      for (const auto& m : e.margins) worst.insert(worst.end(), m.worst.begin(), m.worst.end());
+      h5.write(g + "/worst_margin", worst,
+               {e.groups.size(), static_cast<std::size_t>(env0.n_headings),
+                static_cast<std::size_t>(env0.speeds.n)});
+      h5.set_attr(g + "/worst_margin", "unit", e.unit);
+    }
   }
 }
 

@@ -13,7 +13,9 @@
 
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/post/post_envelope_output.hpp"
 #include "campaign/post/post_h5.hpp"
+#include "campaign/post/post_table.hpp"
 #include "campaign/post/svg_plot.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
@@ -22,55 +24,19 @@
 namespace fs = std::filesystem;
 
 namespace dicamp::campaign {
-namespace {
 
-using namespace dicamp::postproc;
-
-// Ten significant digits: the post tables are read by people and spreadsheets, not read back.
-std::string num(double v) { return core::significant_text(v, 10); }
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string o = "\"";
-  for (char c : s) o += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return o + "\"";
-}
-
-// A CSV table of text and numbers (RFC 4180 quoting), written atomically.
-struct Table {
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
-  std::string csv() const {
-    std::string s;
-    for (std::size_t i = 0; i < header.size(); ++i)
-      s.append(i ? "," : "").append(csv_field(header[i]));
-    s += "\n";
-    for (const auto& r : rows) {
-      for (std::size_t i = 0; i < r.size(); ++i) s.append(i ? "," : "").append(csv_field(r[i]));
-      s += "\n";
-    }
-    return s;
-  }
-  std::string html(std::size_t max_rows = 1000) const {
-    std::string s = "<table><tr>";
-    for (const auto& h : header) s += "<th>" + svg::escape(h) + "</th>";
-    s += "</tr>\n";
-    for (std::size_t k = 0; k < rows.size() && k < max_rows; ++k) {
-      s += "<tr>";
-      for (const auto& c : rows[k]) s += "<td>" + svg::escape(c) + "</td>";
-      s += "</tr>\n";
-    }
-    return s + "</table>\n";
-  }
-};
-
-std::string safe(const std::string& name) {
+std::string post_detail::safe(const std::string& name) {
   std::string o;
   for (char c : name)
     o +=
         (std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-') ? c : '_';
   return o;
 }
+
+namespace {
+
+using namespace dicamp::postproc;
+using namespace post_detail;
 
 Table hotspot_table(const PostResult& r) {
   Table t{{"hotspot", "channel", "damage_design_life", "damage_per_year", "life_years",
@@ -152,27 +118,6 @@ Table polar_table(const PolarResult& p) {
   return t;
 }
 
-const char* verdict_name(Verdict v) {
-  return v == Verdict::allowed ? "allowed" : v == Verdict::forbidden ? "forbidden" : "unknown";
-}
-
-Table envelope_table(const EnvelopeResult& e) {
-  Table t{{"sea_state", "heading_deg", "speed_kn", "verdict"}, {}};
-  for (std::size_t g = 0; g < e.groups.size(); ++g) {
-    const auto& env = e.per_group[g];
-    for (int h = 0; h < env.n_headings; ++h)
-      for (int v = 0; v < env.speeds.n; ++v)
-        t.rows.push_back({e.groups[g], num(grid_heading_deg(env.headings, h)),
-                          num(env.speeds.min_kn + v * env.speeds.step_kn),
-                          verdict_name(env.at(h, v))});
-  }
-  return t;
-}
-
-struct Figure {
-  std::string file, caption, svg;
-};
-
 std::vector<Figure> figures(const PostResult& r) {
   std::vector<Figure> f;
   for (const auto& s : r.spectra) {
@@ -214,11 +159,7 @@ std::vector<Figure> figures(const PostResult& r) {
                  svg::polar_chart(ser, "Peak " + p.channel + " vs heading", p.unit)});
   }
   for (const auto& e : r.envelopes)
-    for (std::size_t g = 0; g < e.groups.size(); ++g)
-      f.push_back(
-          {"shol_" + safe(e.name) + "_" + safe(e.groups[g]) + ".svg",
-           "Operating envelope '" + e.name + "' (" + e.what + "), sea state " + e.groups[g],
-           svg::shol_chart(e.per_group[g], e.name + ": " + e.what + ", SS " + e.groups[g])});
+    for (auto& fig : envelope_figures(e)) f.push_back(std::move(fig));
   return f;
 }
 
@@ -436,6 +377,7 @@ std::string render_report(const PostResult& r, const PostConfig& cfg) {
   h += "<h2>Plots</h2>\n";
   for (const auto& f : figures(r))
     h += "<figure>" + f.svg + "<figcaption>" + svg::escape(f.caption) + "</figcaption></figure>\n";
+  for (const auto& e : r.envelopes) h += deck_limits_html(e);
   if (!r.failed.empty()) {
     Table ft{{"case_id", "termination", "error"}, {}};
     for (const auto& f : r.failed) ft.rows.push_back({f.id, f.termination, f.error});

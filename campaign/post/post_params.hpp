@@ -190,4 +190,58 @@ void describe(V& v, postproc::SpeedGrid& g) {
   v.integer({"speed_count", "number of ship speeds", core::Rule::range(1, 1000)}, g.n);
 }
 
+inline constexpr core::NameTable<EnvelopeAxes, 2> kEnvelopeAxesNames{
+    {{"heading_speed", EnvelopeAxes::heading_speed},
+     {"wind_over_deck", EnvelopeAxes::wind_over_deck}}};
+
+// An [[envelope]]'s grid: heading x ship speed (the keys of HeadingGrid and SpeedGrid above), or
+// relative wind direction x relative wind speed over the deck (SHOL wind specifications). The
+// wind grid's defaults: every 15 deg, 0-50 kn in 5 kn steps.
+struct EnvelopeGridKeys {
+  EnvelopeForm form;
+  std::string deck_limits;
+  postproc::HeadingGrid wind_dirs;
+  postproc::SpeedGrid wind_speeds{0.0, 5.0, 11};
+};
+
+template <class V>
+void describe(V& v, EnvelopeGridKeys& k) {
+  EnvelopeForm& f = k.form;
+  v.choice({"axes",
+            "the grid: the case's heading and ship speed, or the relative wind over the deck "
+            "(direction from the bow, + from starboard, and speed) from its true wind and ship "
+            "speed"},
+           f.axes, kEnvelopeAxesNames);
+  v.flag({"margin",
+          "also chart the worst margin allowable - value per cell (a channel limit only), with "
+          "the limit contour"},
+         f.margin);
+  v.flag({"mirror", "fold port and starboard headings (or wind directions) together"},
+         f.headings.mirror);
+  v.when(f.axes == EnvelopeAxes::heading_speed, "axes = \"heading_speed\"", [&] {
+    v.number({"heading_step_deg", "heading bin width (must divide 360)",
+              core::Rule::range(kMinHeadingStepDeg, 180.0)},
+             f.headings.step_deg);
+    describe(v, f.speeds);
+  });
+  v.when(f.axes == EnvelopeAxes::wind_over_deck, "axes = \"wind_over_deck\"", [&] {
+    v.number({"wind_dir_step_deg", "relative wind direction bin width (must divide 360)",
+              core::Rule::range(kMinHeadingStepDeg, 180.0)},
+             k.wind_dirs.step_deg);
+    v.number({"wind_speed_min_kn", "first relative wind speed of the grid",
+              core::Rule::range(0.0, 200.0)},
+             k.wind_speeds.min_kn);
+    v.number({"wind_speed_step_kn", "relative wind speed step of the grid",
+              core::Rule::range(0.01, 100.0)},
+             k.wind_speeds.step_kn);
+    v.integer({"wind_speed_count", "number of relative wind speeds", core::Rule::range(1, 1000)},
+              k.wind_speeds.n);
+    v.text({"deck_limits",
+            "a deck_limits.csv of `dicamp quasistatic --limits` (relative to this file): the "
+            "report states its static deck-motion limits beside the charts, with the sea "
+            "states' ship roll and pitch peaks"},
+           k.deck_limits);
+  });
+}
+
 }  // namespace dicamp::campaign

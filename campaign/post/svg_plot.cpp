@@ -6,42 +6,18 @@
 #include <limits>
 #include <numbers>
 
+#include "campaign/post/svg_detail.hpp"
 #include "core/number_text.hpp"
 
 namespace dicamp::campaign::svg {
 namespace {
 
+using namespace detail;
+
 constexpr double kW = 640, kH = 420;                  // canvas
 constexpr double kL = 90, kR = 20, kT = 40, kB = 60;  // plot margins
 const char* const kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                 "#8c564b", "#e377c2", "#17becf", "#7f7f7f", "#bcbd22"};
-
-// Labels: four significant digits are what a chart can show. Coordinates: hundredths of a pixel.
-std::string num(double v) { return core::significant_text(v, 4); }
-std::string px(double v) { return core::fixed_text(v, 2); }
-
-std::string open_svg(double w, double h, const std::string& title) {
-  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + px(w) + "\" height=\"" + px(h) +
-         "\" viewBox=\"0 0 " + px(w) + " " + px(h) +
-         "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" "
-         "fill=\"white\"/>\n"
-         "<text x=\"" +
-         px(w / 2) + "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" + escape(title) +
-         "</text>\n";
-}
-
-std::string text(double x, double y, const std::string& s, const char* anchor = "middle",
-                 double rotate = 0) {
-  std::string t = "<text x=\"" + px(x) + "\" y=\"" + px(y) + "\" text-anchor=\"" + anchor + "\"";
-  if (rotate != 0) t += " transform=\"rotate(" + px(rotate) + " " + px(x) + " " + px(y) + ")\"";
-  return t + ">" + escape(s) + "</text>\n";
-}
-
-std::string line(double x1, double y1, double x2, double y2, const char* stroke = "#000",
-                 double width = 1) {
-  return "<line x1=\"" + px(x1) + "\" y1=\"" + px(y1) + "\" x2=\"" + px(x2) + "\" y2=\"" + px(y2) +
-         "\" stroke=\"" + stroke + "\" stroke-width=\"" + px(width) + "\"/>\n";
-}
 
 // A linear or log axis mapping data to pixels.
 struct Scale {
@@ -256,11 +232,6 @@ std::string bar_chart(const std::vector<std::string>& labels, const std::vector<
 }
 
 namespace {
-constexpr double kCx = 260, kCy = 270, kRad = 200;
-std::pair<double, double> polar_xy(double heading_deg, double r) {
-  const double a = heading_deg * std::numbers::pi / 180.0;
-  return {kCx + r * std::sin(a), kCy - r * std::cos(a)};
-}
 std::string polar_grid(double outer, const std::string& unit) {
   std::string s;
   for (int k = 1; k <= 4; ++k) {
@@ -323,53 +294,6 @@ std::string polar_chart(const std::vector<Series>& series, const std::string& ti
          colour + "\"/>" + text(520, 66 + 18 * k, sr.label, "start");
   }
   s += text(kCx, 530, "heading (deg, 0 = head seas, 90 = waves from starboard)");
-  return s + "</svg>\n";
-}
-
-std::string shol_chart(const postproc::OperatingEnvelope& env, const std::string& title) {
-  std::string s = open_svg(640, 540, title);
-  const int nh = env.n_headings, ns = env.speeds.n;
-  const double step = env.headings.step_deg;
-  const double r0 = kRad * 0.12;  // hole in the middle
-  for (int h = 0; h < nh; ++h)
-    for (int v = 0; v < ns; ++v) {
-      const postproc::Verdict vd = env.at(h, v);
-      const char* fill = vd == postproc::Verdict::allowed     ? "#4caf50"
-                         : vd == postproc::Verdict::forbidden ? "#e53935"
-                                                              : "#e0e0e0";
-      const char* cls = vd == postproc::Verdict::allowed     ? "allowed"
-                        : vd == postproc::Verdict::forbidden ? "forbidden"
-                                                             : "unknown";
-      const double a0 = postproc::grid_heading_deg(env.headings, h) - step / 2, a1 = a0 + step;
-      const double ri = r0 + (kRad - r0) * v / ns, ro = r0 + (kRad - r0) * (v + 1) / ns;
-      const auto [x0, y0] = polar_xy(a0, ri);
-      const auto [x1, y1] = polar_xy(a0, ro);
-      const auto [x2, y2] = polar_xy(a1, ro);
-      const auto [x3, y3] = polar_xy(a1, ri);
-      s += "<path class=\"" + std::string(cls) + "\" d=\"M" + px(x0) + " " + px(y0) + " L" +
-           px(x1) + " " + px(y1) + " A" + px(ro) + " " + px(ro) + " 0 0 1 " + px(x2) + " " +
-           px(y2) + " L" + px(x3) + " " + px(y3) + " A" + px(ri) + " " + px(ri) + " 0 0 0 " +
-           px(x0) + " " + px(y0) + " Z\" fill=\"" + fill +
-           "\" stroke=\"white\" stroke-width=\"0.5\"><title>" +
-           num(postproc::grid_heading_deg(env.headings, h)) + " deg, " +
-           num(env.speeds.min_kn + v * env.speeds.step_kn) + " kn: " + cls + "</title></path>\n";
-    }
-  for (int h = 0; h < 360; h += 30) {
-    const auto [tx, ty] = polar_xy(h, kRad + 16);
-    s += text(tx, ty + 4, std::to_string(h));
-  }
-  for (int v = 0; v <= ns; v += std::max(1, ns / 4)) {
-    const double r = r0 + (kRad - r0) * v / ns;
-    s += text(kCx + 3, kCy - r - 2, num(env.speeds.min_kn + (v - 0.5) * env.speeds.step_kn) + " kn",
-              "start");
-  }
-  s += "<rect x=\"500\" y=\"60\" width=\"14\" height=\"14\" fill=\"#4caf50\"/>" +
-       text(520, 72, "allowed", "start");
-  s += "<rect x=\"500\" y=\"80\" width=\"14\" height=\"14\" fill=\"#e53935\"/>" +
-       text(520, 92, "forbidden", "start");
-  s += "<rect x=\"500\" y=\"100\" width=\"14\" height=\"14\" fill=\"#e0e0e0\"/>" +
-       text(520, 112, "no case", "start");
-  s += text(kCx, 530, "heading (deg) around, ship speed (kn) outwards");
   return s + "</svg>\n";
 }
 

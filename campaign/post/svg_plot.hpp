@@ -34,9 +34,16 @@ std::string bar_chart(const std::vector<std::string>& labels, const std::vector<
 // NaN values break the curve.
 std::string polar_chart(const std::vector<Series>& series, const std::string& title,
                         const std::string& unit);
-// SHOL-style polar envelope: ring sectors per (heading, speed) cell, green allowed, red
-// forbidden, grey unknown; speed increases outwards.
-std::string shol_chart(const postproc::OperatingEnvelope& env, const std::string& title);
+// SHOL-style polar envelope (svg_shol.cpp): ring sectors per (heading, speed) cell, green
+// allowed, red forbidden, grey unknown; speed increases outwards. The same chart over relative
+// wind direction and speed is the classic SHOL chart. axis_note: the line under the chart.
+std::string shol_chart(
+    const postproc::OperatingEnvelope& env, const std::string& title,
+    const std::string& axis_note = "heading (deg) around, ship speed (kn) outwards");
+// The worst margin per cell, red below 0 through white to green above, grey where no case fell,
+// with the limit contour (margin 0) drawn between cells on either side of it.
+std::string margin_chart(const postproc::MarginEnvelope& env, const std::string& title,
+                         const std::string& unit, const std::string& axis_note);
 
 std::string escape(const std::string& text);  // XML text escaping
 

@@ -373,7 +373,9 @@ void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c
                   const CaseSpec& spec, core::Simulation& sim, const core::SimulationSummary& s,
                   ResultSink& sink, double wall_s) {
   DigestWriter h5(file);
-  const ResultCase record = case_record(plan, c);
+  ResultCase record = case_record(plan, c);
+  record.true_wind_speed_kn = core::ms2knots(spec.sim.wind.speed_m_s);
+  record.true_wind_from_deg = core::rad2deg(spec.sim.wind.from_rad);
   const ResultContext x{plan, c, spec, sim.channels(), s, sink, record};
   write_identity(h5, x);
   write_summary(h5, x);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ struct SyntheticCase {
   double weight = 1.0;
   std::string sea_state = "5";
   double heading_deg = 0.0, speed_kn = 0.0;
+  // The true wind /case records (speed, from relative to the bow); absent when not given.
+  std::optional<double> true_wind_kn, true_wind_from_deg;
+  // Peaks of /summary ship.roll_deg and ship.pitch_deg; the channels are absent when not given.
+  std::optional<double> ship_roll_peak_deg, ship_pitch_peak_deg;
   double record_s = 100.0;             // t_end - from_t_s
   std::vector<double> turning_points;  // stored as /turning_points/load [N]
   double peak_load = 0.0;              // /summary peak and max of "load"
@@ -52,12 +57,23 @@ inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c)
   rc.sea_state = c.sea_state;
   rc.heading_deg = c.heading_deg;
   rc.speed_kn = c.speed_kn;
+  rc.true_wind_speed_kn = c.true_wind_kn;
+  rc.true_wind_from_deg = c.true_wind_from_deg;
   campaign::result_schema::write_result_case(h5, rc);
-  h5.write_strings("/summary/channel", {"load", "aircraft.slide_distance"});
-  h5.write_strings("/summary/unit", {"N", "m"});
-  h5.write("/summary/min", std::vector<double>{-c.peak_load, 0.0});
-  h5.write("/summary/max", std::vector<double>{c.peak_load, c.slide});
-  h5.write("/summary/peak", std::vector<double>{c.peak_load, c.slide});
+  std::vector<std::string> channels{"load", "aircraft.slide_distance"}, units{"N", "m"};
+  std::vector<double> mn{-c.peak_load, 0.0}, mx{c.peak_load, c.slide}, pk{c.peak_load, c.slide};
+  if (c.ship_roll_peak_deg && c.ship_pitch_peak_deg) {
+    channels.insert(channels.end(), {"ship.roll_deg", "ship.pitch_deg"});
+    units.insert(units.end(), {"deg", "deg"});
+    mn.insert(mn.end(), {-*c.ship_roll_peak_deg, -*c.ship_pitch_peak_deg});
+    mx.insert(mx.end(), {*c.ship_roll_peak_deg, *c.ship_pitch_peak_deg});
+    pk.insert(pk.end(), {*c.ship_roll_peak_deg, *c.ship_pitch_peak_deg});
+  }
+  h5.write_strings("/summary/channel", channels);
+  h5.write_strings("/summary/unit", units);
+  h5.write("/summary/min", mn);
+  h5.write("/summary/max", mx);
+  h5.write("/summary/peak", pk);
   h5.write("/summary/t_end", std::vector<double>{10.0 + c.record_s});
   h5.create_group("/events");
   h5.set_attr("/events", "count", c.events.size());

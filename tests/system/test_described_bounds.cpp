@@ -142,6 +142,9 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
     if (r.condition == "spring = \"linear\"") continue;
     // The reference aircraft's stations are cantilevers (no arm keys to break in its file).
     if (r.condition.rfind("kind = \"trailing_arm\"", 0) == 0) continue;
+    // kPostText's [[envelope]] is over heading and speed: the wind grid's keys are checked at
+    // their lines by tests/system/test_cli_shol.cpp.
+    if (r.condition == "axes = \"wind_over_deck\"") continue;
     out.push_back(r);
   }
   return out;

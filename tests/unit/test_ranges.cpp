@@ -196,7 +196,7 @@ void link_configs(const std::string& dir) {
 // Campaign files: [campaign] exposure and seed, limits, derived channels, phase times, axis
 // values and probabilities, and the case template (through the case reader).
 TEST(PhysicalRanges, EveryNumberOfTheCampaignFilesIsBounded) {
-  for (const char* name : {"quickstart.toml", "probe_fatigue.toml"}) {
+  for (const char* name : {"quickstart.toml", "probe_fatigue.toml", "shol_wind.toml"}) {
     const std::string f = kRoot + "/configs/" + name;
     link_configs(std::string(DICAMP_TEST_TMP) + "/ranges_campaign");
     check_every_number(f, "campaign", [](const std::string& p) { (void)plan_campaign(p); });
@@ -205,7 +205,8 @@ TEST(PhysicalRanges, EveryNumberOfTheCampaignFilesIsBounded) {
 
 // Post files: S-N curves, hotspot factors, worst-case count, bins.
 TEST(PhysicalRanges, EveryNumberOfThePostFilesIsBounded) {
-  for (const char* name : {"post_quickstart.toml", "post_probe_fatigue.toml"})
+  for (const char* name :
+       {"post_quickstart.toml", "post_probe_fatigue.toml", "post_shol_wind.toml"})
     check_every_number(kRoot + "/configs/" + name, "post",
                        [](const std::string& p) { (void)read_post_config(p); });
 }

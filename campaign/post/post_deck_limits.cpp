@@ -1,0 +1,84 @@
+// The deck-motion limits an envelope states in the report: a `dicamp quasistatic --limits`
+// deck_limits.csv (campaign/cli/cli_deck_limits.cpp) read back and summarised per wind speed.
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include "campaign/io/atomic_file.hpp"
+#include "campaign/post/post.hpp"
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+constexpr const char* kRays[4] = {"roll_stbd", "roll_port", "pitch_up", "pitch_down"};
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+  if (!line.empty() && line.back() == ',') f.emplace_back();
+  return f;
+}
+
+// A limit cell: a number, or empty where no mode reaches zero below 90 deg.
+double limit_value(const std::string& text, const std::string& where) {
+  if (text.empty()) return 90.0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (*end != '\0' || !(v >= 0.0 && v <= 90.0))
+    throw InputError(where + ": '" + text + "' is not a limit in [0, 90] deg");
+  return v;
+}
+
+}  // namespace
+
+std::vector<DeckLimitRow> read_deck_limits(const std::string& file) {
+  std::stringstream in(read_input_file(file));
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file + ":1: empty file");
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+      throw InputError(file + ":1: no column " + name +
+                       " (not a deck_limits.csv of `dicamp quasistatic --limits`)");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t speed = column("wind_speed_kn");
+  std::size_t limit[4], mode[4];
+  for (int r = 0; r < 4; ++r) {
+    limit[r] = column(std::string(kRays[r]) + "_deg");
+    mode[r] = column(std::string(kRays[r]) + "_mode");
+  }
+  std::map<double, DeckLimitRow> rows;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const std::string where = file + ":" + std::to_string(n);
+    const std::vector<std::string> f = split(line);
+    if (f.size() != header.size())
+      throw InputError(where + ": " + std::to_string(f.size()) + " fields, the header has " +
+                       std::to_string(header.size()));
+    char* end = nullptr;
+    const double kn = std::strtod(f[speed].c_str(), &end);
+    if (f[speed].empty() || *end != '\0' || !(kn >= 0.0 && kn <= 1000.0))
+      throw InputError(where + ": wind_speed_kn '" + f[speed] + "' is not a wind speed");
+    auto [it, fresh] = rows.try_emplace(kn);
+    DeckLimitRow& row = it->second;
+    for (int r = 0; r < 4; ++r) {
+      const double v = limit_value(f[limit[r]], where);
+      if (fresh || v < row.limit_deg[r]) {
+        row.limit_deg[r] = v;
+        row.mode[r] = f[mode[r]];
+      }
+    }
+    row.wind_kn = kn;
+  }
+  if (rows.empty()) throw InputError(file + ":2: no rows");
+  std::vector<DeckLimitRow> out;
+  for (auto& [kn, row] : rows) out.push_back(std::move(row));
+  return out;
+}
+
+}  // namespace dicamp::campaign
