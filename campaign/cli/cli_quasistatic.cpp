@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "campaign/cli/cli.hpp"
+#include "campaign/cli/cli_deck_limits.hpp"
 #include "campaign/cli/param_flags.hpp"
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/case_overrides.hpp"
@@ -113,11 +114,17 @@ po::options_description quasistatic_options() {
       "extension of the ship): turnover, pitchback and slide margins over the case's ship motion,\n"
       "sampled at its output_rate_hz from t = 0 (no ramp: there is no transient to suppress).\n"
       "Margins <= 0 mean turnover / pitchback / slide (README \"Quasi-static DI check\").\n\n"
+      "With --limits DIR also the static deck-motion limits (roll, pitch and their combined\n"
+      "boundary at which turnover, pitchback or slide begins) over a grid of relative winds:\n"
+      "DIR/deck_limits.csv, DIR/deck_boundary.csv, DIR/deck_limits.svg.\n\n"
       "usage: dicamp quasistatic case.toml [--duration-s s] [--out margins.csv|.h5]\n"
-      "                          [--wind-speed-kn V --wind-dir-deg D --lateral-area-m2 A]\n\n"
+      "                          [--wind-speed-kn V --wind-dir-deg D --lateral-area-m2 A]\n"
+      "                          [--limits DIR [--limits-wind-max-kn V] [--limits-wind-step-kn S]\n"
+      "                           [--limits-dir-step-deg D] [--limits-rays N]]\n\n"
       "options");
   opts.add_options()("help,h", "this help")("case", po::value<std::string>(), "case file (TOML)")(
-      "out", po::value<std::string>(), "margins time series, .csv or .h5");
+      "out", po::value<std::string>(), "margins time series, .csv or .h5")(
+      "limits", po::value<std::string>(), "folder for the static deck-motion limits");
   // Their descriptions (campaign/config/case_overrides.hpp, core/quasistatic.hpp) with the
   // rules of the case and aircraft files.
   po::options_description check_opts("over the case and its aircraft file");
@@ -126,6 +133,8 @@ po::options_description quasistatic_options() {
   describe_duration_override(flag_options, duration_s);
   core::QuasiStaticWindInputs wind;
   describe(flag_options, wind);
+  core::DeckLimitInputs limits;
+  describe(flag_options, limits);
   opts.add(check_opts);
   return opts;
 }
@@ -291,6 +300,8 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
   double duration = spec.sim.duration_s;
   const FlagValues flags(vm);
   describe_duration_override(flags, duration);
+  core::DeckLimitInputs limits;
+  describe(flags, limits);
   const WindSetup wind = wind_from_flags(vm, spec);
   const core::QuasiStaticParams params = checked_params(vm, spec, wind);
   core::QuasiStaticOperation op;
@@ -305,6 +316,8 @@ int cmd_quasistatic(const std::vector<std::string>& args) {
   print_summary(spec, params, op, wind, g, r, m.t.size(), duration);
   if (vm.count("out"))
     write_margins(vm["out"].as<std::string>(), spec, params, wind, g, r, m.motion);
+  if (vm.count("limits"))
+    write_deck_limits(vm["limits"].as<std::string>(), spec, params, op, limits);
   return kExitOk;
 }
 
