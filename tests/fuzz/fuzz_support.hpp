@@ -92,7 +92,7 @@ inline const TargetInfo& info(Target t) {
 inline std::vector<std::string> extra_seeds(Target t) {
   switch (t) {
     case Target::campaign:
-      return {"configs/quickstart.toml", "configs/probe_fatigue.toml",
+      return {"configs/quickstart.toml", "configs/probe_fatigue.toml", "configs/shol_wind.toml",
               "tests/system/data/bad_campaigns"};
     case Target::aircraft:
       return {"configs/aircraft"};
@@ -101,7 +101,8 @@ inline std::vector<std::string> extra_seeds(Target t) {
     case Target::ship:
       return {"configs/ships"};
     case Target::post_toml:
-      return {"configs/post_quickstart.toml", "configs/post_probe_fatigue.toml"};
+      return {"configs/post_quickstart.toml", "configs/post_probe_fatigue.toml",
+              "configs/post_shol_wind.toml"};
     default:
       return {};
   }

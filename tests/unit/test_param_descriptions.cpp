@@ -42,12 +42,14 @@ const std::set<std::string> kDimensionless{"tire_servicing",  // factors and coe
                                            "cd_frontal",
                                            "cd_side",
                                            "cd_plan",
-                                           "wheels"};
+                                           "wheels",
+                                           "limits_rays"};  // a count of rays
 // The post and campaign files': counts (of bins, cases, speeds, cycles), S-N slopes and
 // strength factors.
 const std::set<std::string> kPostDimensionless{"n",
                                                "worst_cases",
                                                "speed_count",
+                                               "wind_speed_count",
                                                "cycles",
                                                "cutoff_cycles",
                                                "reference_cycles",
