@@ -13,6 +13,7 @@
 #include "campaign/io/h5_io.hpp"
 #include "campaign/io/result_schema.hpp"
 #include "campaign/post/post_cases.hpp"
+#include "campaign/post/post_groups.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
 #include "postproc/wind_over_deck.hpp"
@@ -340,9 +341,10 @@ std::string channel_unit(const std::string& channel, const PostResult& res) {
              : units[static_cast<std::size_t>(it - names.begin())];
 }
 
-// The deck-motion limits an envelope states, and per sea state its cases' largest ship roll
-// and pitch peaks (NaN where the cases store no ship motion).
-void deck_limits_beside(const PostEnvelope& pe, const PostResult& res, EnvelopeResult& er) {
+// The deck-motion limits an envelope states, and per chart (sea state and configuration) its
+// cases' largest ship roll and pitch peaks (NaN where the cases store no ship motion).
+void deck_limits_beside(const PostEnvelope& pe, const PostResult& res,
+                        const std::vector<std::string>& labels, EnvelopeResult& er) {
   er.deck_limits_file = pe.deck_limits;
   er.deck_limits = pe.deck_limit_rows;
   const auto larger = [](double a, double b) {
@@ -350,8 +352,9 @@ void deck_limits_beside(const PostEnvelope& pe, const PostResult& res, EnvelopeR
   };
   for (const std::string& g : er.groups) {
     double roll = std::numeric_limits<double>::quiet_NaN(), pitch = roll;
-    for (const CaseFacts& c : res.cases) {
-      if (c.sea_state != g) continue;
+    for (std::size_t i = 0; i < res.cases.size(); ++i) {
+      if (labels[i] != g) continue;
+      const CaseFacts& c = res.cases[i];
       roll = larger(roll, c.ship_roll_peak_deg);
       pitch = larger(pitch, c.ship_pitch_peak_deg);
     }
@@ -385,12 +388,14 @@ void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeD
     er.what = envelope_what(pe);
     er.unit = pe.channel.empty() ? "" : channel_unit(pe.channel, res);
     er.axes = pe.axes;
-    er.groups = groups;
-    for (std::size_t g = 0; g < groups.size(); ++g) {
+    const std::vector<std::string> labels = envelope_group_labels(pe, res.cases);
+    const std::set<std::string> label_set(labels.begin(), labels.end());
+    er.groups.assign(label_set.begin(), label_set.end());
+    for (std::size_t g = 0; g < er.groups.size(); ++g) {
       std::vector<LimitRecord> recs;
       std::vector<MarginRecord> margins;
       for (std::size_t i = 0; i < res.cases.size(); ++i) {
-        if (res.cases[i].sea_state != groups[g]) continue;
+        if (labels[i] != er.groups[g]) continue;
         const auto [x, v] = envelope_point(pe, res.cases[i]);
         if (!pe.event.empty()) {
           recs.push_back({x, v, !env_data[i].event_seen[e]});
@@ -402,7 +407,7 @@ void polars_and_envelopes(const PostConfig& cfg, const std::vector<CaseEnvelopeD
       er.per_group.push_back(operating_envelope(recs, pe.headings, pe.speeds));
       if (pe.margin) er.margins.push_back(margin_envelope(margins, pe.headings, pe.speeds));
     }
-    if (!pe.deck_limits.empty()) deck_limits_beside(pe, res, er);
+    if (!pe.deck_limits.empty()) deck_limits_beside(pe, res, labels, er);
     res.envelopes.push_back(std::move(er));
   }
 }

@@ -93,7 +93,8 @@ struct PostEnvelope {
   postproc::SpeedGrid speeds;
   std::string deck_limits;  // wind_over_deck: a `dicamp quasistatic --limits` deck_limits.csv
   std::vector<DeckLimitRow> deck_limit_rows;  // read from it
-  std::string where, deck_limits_where;
+  std::vector<std::string> group_by;  // campaign axes (or "phase"): one chart per their levels
+  std::string where, deck_limits_where, group_by_where;
 };
 
 struct PostConfig {

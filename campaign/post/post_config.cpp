@@ -12,6 +12,7 @@
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/io/csv_io.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/post/post_groups.hpp"
 #include "campaign/post/post_params.hpp"
 #include "core/error.hpp"
 
@@ -253,6 +254,15 @@ PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
   e.speeds = wind ? k.wind_speeds : k.form.speeds;
   const char* step_key = wind ? "wind_dir_step_deg" : "heading_step_deg";
   if (validate(e.headings, t.dotted(step_key))) t.fail(step_key, "must divide 360");
+  if (!k.group_by.empty()) {
+    e.group_by = split_group_by(k.group_by);
+    e.group_by_where = where(t, "group_by");
+    for (std::size_t i = 0; i < e.group_by.size(); ++i)
+      if (e.group_by[i].empty() ||
+          std::find(e.group_by.begin(), e.group_by.begin() + static_cast<long>(i), e.group_by[i]) !=
+              e.group_by.begin() + static_cast<long>(i))
+        t.fail("group_by", "an empty or repeated axis name");
+  }
   if (wind && t.has("deck_limits")) {
     e.deck_limits = t.path_relative_to_file("deck_limits");
     e.deck_limits_where = where(t, "deck_limits");

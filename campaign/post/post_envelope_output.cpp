@@ -75,7 +75,7 @@ std::string deck_limits_html(const EnvelopeResult& e) {
   const DeckLimitRow& calm = e.deck_limits.front();
   const double roll_limit = std::min(calm.limit_deg[0], calm.limit_deg[1]),
                pitch_limit = std::min(calm.limit_deg[2], calm.limit_deg[3]);
-  Table dyn{{"sea state", "largest ship roll peak (deg)", "share of the roll limit",
+  Table dyn{{"sea state (configuration)", "largest ship roll peak (deg)", "share of the roll limit",
              "largest ship pitch peak (deg)", "share of the pitch limit"},
             {}};
   for (std::size_t g = 0; g < e.groups.size(); ++g)

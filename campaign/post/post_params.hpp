@@ -199,6 +199,7 @@ inline constexpr core::NameTable<EnvelopeAxes, 2> kEnvelopeAxesNames{
 // wind grid's defaults: every 15 deg, 0-50 kn in 5 kn steps.
 struct EnvelopeGridKeys {
   EnvelopeForm form;
+  std::string group_by;
   std::string deck_limits;
   postproc::HeadingGrid wind_dirs;
   postproc::SpeedGrid wind_speeds{0.0, 5.0, 11};
@@ -218,6 +219,10 @@ void describe(V& v, EnvelopeGridKeys& k) {
          f.margin);
   v.flag({"mirror", "fold port and starboard headings (or wind directions) together"},
          f.headings.mirror);
+  v.text({"group_by",
+          "campaign axes (comma-separated; \"phase\" for the phase) whose levels, with the sea "
+          "state, each get their own chart: one per sea state and aircraft configuration"},
+         k.group_by);
   v.when(f.axes == EnvelopeAxes::heading_speed, "axes = \"heading_speed\"", [&] {
     v.number({"heading_step_deg", "heading bin width (must divide 360)",
               core::Rule::range(kMinHeadingStepDeg, 180.0)},

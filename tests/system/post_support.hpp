@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "campaign/io/h5_io.hpp"
@@ -21,7 +22,8 @@ struct SyntheticCase {
   std::optional<double> true_wind_kn, true_wind_from_deg;
   // Peaks of /summary ship.roll_deg and ship.pitch_deg; the channels are absent when not given.
   std::optional<double> ship_roll_peak_deg, ship_pitch_peak_deg;
-  double record_s = 100.0;             // t_end - from_t_s
+  std::vector<std::pair<std::string, std::string>> more_levels;  // after sea_state
+  double record_s = 100.0;                                       // t_end - from_t_s
   std::vector<double> turning_points;  // stored as /turning_points/load [N]
   double peak_load = 0.0;              // /summary peak and max of "load"
   double slide = 0.0;                  // /summary peak of aircraft.slide_distance
@@ -54,6 +56,7 @@ inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c)
   rc.exposure_s_per_cycle = c.weight * 600.0;
   rc.phases = "all";
   rc.levels = {{"sea_state", c.sea_state}};
+  rc.levels.insert(rc.levels.end(), c.more_levels.begin(), c.more_levels.end());
   rc.sea_state = c.sea_state;
   rc.heading_deg = c.heading_deg;
   rc.speed_kn = c.speed_kn;

@@ -170,6 +170,42 @@ TEST(CliShol, FoldedHeadingsMirrorPortAndStarboard) {
   EXPECT_EQ(forbidden, 4);
 }
 
+TEST(CliShol, GroupByGivesOneChartPerSeaStateAndConfiguration) {
+  // The same wind cell (20 kn from 90 deg) in two securing configurations: free slides, harpoon
+  // does not; grouped by the securing axis the two get their own charts.
+  const std::string dir = scratch_dir("shol_group");
+  for (const char* config : {"free", "harpoon"}) {
+    SyntheticCase c;
+    c.id = std::string("g_").append(config);
+    c.true_wind_kn = 20.0;
+    c.true_wind_from_deg = 90.0;
+    c.more_levels = {{"securing", config}};
+    c.turning_points = {0.0, 1.0, 0.0};
+    if (std::string(config) == "free") c.events = {"first_slide"};
+    write_synthetic_case(dir, c);
+  }
+  run_post(dir,
+           "[[envelope]]\nname = \"g\"\naxes = \"wind_over_deck\"\nevent = \"first_slide\"\n"
+           "group_by = \"securing\"\nwind_dir_step_deg = 30.0\nwind_speed_step_kn = 10.0\n"
+           "wind_speed_count = 5\n");
+  const H5Reader r(dir + "/post/post.h5");
+  EXPECT_EQ(r.read_strings("/envelopes/g/sea_state"),
+            (std::vector<std::string>{"5, securing=free", "5, securing=harpoon"}));
+  const auto v = r.read_int64s("/envelopes/g/verdict");
+  EXPECT_EQ(v[cell(0, 90, 20)], 2);
+  EXPECT_EQ(v[cell(1, 90, 20)], 1);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/post/shol_g_5__securing_harpoon.svg"));
+  // An axis no case has is named at its line.
+  write_text(dir + "/bad.toml",
+             "[[envelope]]\nname = \"g\"\naxes = \"wind_over_deck\"\nevent = \"first_slide\"\n"
+             "group_by = \"securing,rotor\"\n");
+  const auto bad = run_dicamp("post '" + dir + "' --config '" + dir + "/bad.toml'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find(dir + "/bad.toml:5: envelope[0].group_by = \"rotor\": no campaign axis"),
+            std::string::npos)
+      << bad.err;
+}
+
 TEST(CliShol, BadEnvelopeSpecsExitTwoWithFileLineAndKey) {
   const std::string dir = scratch_dir("shol_bad");
   write_wind_cases(dir, {{"a", "5", 10, 10, 0, 10, false}});
