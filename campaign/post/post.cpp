@@ -347,6 +347,7 @@ void deck_limits_beside(const PostEnvelope& pe, const PostResult& res,
                         const std::vector<std::string>& labels, EnvelopeResult& er) {
   er.deck_limits_file = pe.deck_limits;
   er.deck_limits = pe.deck_limit_rows;
+  er.calm_boundary = pe.calm_boundary;
   const auto larger = [](double a, double b) {
     return std::isnan(a) ? b : std::isnan(b) ? a : std::max(a, b);
   };

@@ -70,6 +70,14 @@ struct DeckLimitRow {
 // Reads such a file; InputError "<file>:<line>: ..." for a file that is not one.
 std::vector<DeckLimitRow> read_deck_limits(const std::string& file);
 
+// The calm combined roll-pitch boundary (deg, closed) of the deck_boundary.csv that
+// `dicamp quasistatic --limits` writes beside deck_limits.csv: its rows of the smallest wind
+// speed. Empty when there is no such file; InputError for one that is not one.
+struct DeckBoundaryPoint {
+  double roll_deg = 0.0, pitch_deg = 0.0;
+};
+std::vector<DeckBoundaryPoint> read_calm_deck_boundary(const std::string& file);
+
 // The grid and display of an [[envelope]] (described in post_params.hpp). For wind_over_deck
 // `headings` holds the relative wind directions and `speeds` the relative wind speeds.
 struct EnvelopeForm {
@@ -92,7 +100,8 @@ struct PostEnvelope {
   postproc::HeadingGrid headings;
   postproc::SpeedGrid speeds;
   std::string deck_limits;  // wind_over_deck: a `dicamp quasistatic --limits` deck_limits.csv
-  std::vector<DeckLimitRow> deck_limit_rows;  // read from it
+  std::vector<DeckLimitRow> deck_limit_rows;     // read from it
+  std::vector<DeckBoundaryPoint> calm_boundary;  // from deck_boundary.csv beside it
   std::vector<std::string> group_by;  // campaign axes (or "phase"): one chart per their levels
   std::string where, deck_limits_where, group_by_where;
 };
@@ -160,6 +169,7 @@ struct EnvelopeResult {
   std::vector<postproc::MarginEnvelope> margins;  // per group, when the envelope asks for them
   std::string deck_limits_file;
   std::vector<DeckLimitRow> deck_limits;  // from the envelope's deck_limits file
+  std::vector<DeckBoundaryPoint> calm_boundary;
   // Per group: the largest ship roll and pitch peaks of its cases (deg), beside the limits.
   std::vector<double> roll_peak_deg, pitch_peak_deg;
 };

@@ -268,6 +268,8 @@ PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
     e.deck_limits_where = where(t, "deck_limits");
     try {
       e.deck_limit_rows = read_deck_limits(e.deck_limits);
+      const std::string dir = e.deck_limits.substr(0, e.deck_limits.find_last_of('/') + 1);
+      e.calm_boundary = read_calm_deck_boundary(dir + "deck_boundary.csv");
     } catch (const InputError& x) {
       t.fail("deck_limits", x.what());
     }

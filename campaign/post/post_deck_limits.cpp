@@ -1,7 +1,9 @@
 // The deck-motion limits an envelope states in the report: a `dicamp quasistatic --limits`
 // deck_limits.csv (campaign/cli/cli_deck_limits.cpp) read back and summarised per wind speed.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <sstream>
 
@@ -78,6 +80,46 @@ std::vector<DeckLimitRow> read_deck_limits(const std::string& file) {
   if (rows.empty()) throw InputError(file + ":2: no rows");
   std::vector<DeckLimitRow> out;
   for (auto& [kn, row] : rows) out.push_back(std::move(row));
+  return out;
+}
+
+std::vector<DeckBoundaryPoint> read_calm_deck_boundary(const std::string& file) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) return {};
+  std::stringstream in(read_input_file(file));
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(file + ":1: empty file");
+  const std::vector<std::string> header = split(line);
+  auto column = [&](const std::string& name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+      throw InputError(file + ":1: no column " + name +
+                       " (not a deck_boundary.csv of `dicamp quasistatic --limits`)");
+    return static_cast<std::size_t>(it - header.begin());
+  };
+  const std::size_t speed = column("wind_speed_kn"), roll = column("roll_deg"),
+                    pitch = column("pitch_deg");
+  std::vector<DeckBoundaryPoint> out;
+  double calm = 0.0;
+  for (int n = 2; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const std::vector<std::string> f = split(line);
+    const std::string where = file + ":" + std::to_string(n);
+    if (f.size() != header.size())
+      throw InputError(where + ": " + std::to_string(f.size()) + " fields, the header has " +
+                       std::to_string(header.size()));
+    double v[3];
+    for (int k = 0; k < 3; ++k) {
+      const std::string& text = f[k == 0 ? speed : k == 1 ? roll : pitch];
+      char* end = nullptr;
+      v[k] = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !(std::abs(v[k]) <= 1000.0))
+        throw InputError(where + ": '" + text + "' is not a number of the boundary");
+    }
+    if (out.empty() || v[0] < calm) out.clear(), calm = v[0];
+    if (v[0] == calm) out.push_back({v[1], v[2]});
+  }
+  if (!out.empty()) out.push_back(out.front());  // closed
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "campaign/post/post_envelope_output.hpp"
 
+#include <cmath>
+
 namespace dicamp::campaign::post_detail {
 namespace {
 
@@ -14,6 +16,26 @@ bool wind(const EnvelopeResult& e) { return e.axes == EnvelopeAxes::wind_over_de
 std::string axis_note(const EnvelopeResult& e) {
   return wind(e) ? "relative wind from (deg, 0 = bow, 90 = starboard) around, speed (kn) out"
                  : "heading (deg) around, ship speed (kn) outwards";
+}
+
+// The calm static roll-pitch boundary with each chart's box of ship roll and pitch peaks
+// (+-roll x +-pitch): the dynamic results of the campaign against the static limits.
+Figure deck_motion_figure(const EnvelopeResult& e) {
+  svg::Series limit{"static limit, calm", {}, {}};
+  for (const DeckBoundaryPoint& p : e.calm_boundary)
+    limit.x.push_back(p.roll_deg), limit.y.push_back(p.pitch_deg);
+  std::vector<svg::Series> series{limit};
+  for (std::size_t g = 0; g < e.groups.size(); ++g) {
+    const double r = e.roll_peak_deg[g], p = e.pitch_peak_deg[g];
+    if (!std::isfinite(r) || !std::isfinite(p)) continue;
+    series.push_back({"SS " + e.groups[g] + " peaks", {r, -r, -r, r, r}, {p, p, -p, -p, p}});
+  }
+  return {
+      "deck_motion_" + safe(e.name) + ".svg",
+      "Static deck-motion limit (calm, quasi-static DI) of '" + e.name +
+          "' with each chart's box of ship roll and pitch peaks",
+      svg::line_chart(series, {"Deck motion against the static limit: " + e.name,
+                               "ship roll (deg, + starboard down)", "ship pitch (deg, + bow up)"})};
 }
 
 }  // namespace
@@ -57,6 +79,7 @@ std::vector<Figure> envelope_figures(const EnvelopeResult& e) {
                    svg::margin_chart(e.margins[g], e.name + ": worst margin, SS " + ss, e.unit,
                                      axis_note(e))});
   }
+  if (!e.calm_boundary.empty()) f.push_back(deck_motion_figure(e));
   return f;
 }
 

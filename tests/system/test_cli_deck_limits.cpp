@@ -119,6 +119,10 @@ TEST(CliDeckLimits, ReportStatesTheLimitsBesideTheShol) {
   EXPECT_NE(html.find("Deck-motion limits beside 'wod'"), std::string::npos);
   EXPECT_NE(html.find("<td>30.96 (slide)</td>"), std::string::npos);  // calm, wet deck
   EXPECT_NE(html.find("<td>5</td><td>6</td>"), std::string::npos);    // SS 5's roll peak
+  // The overlay: the calm boundary of deck_boundary.csv with the sea states' peak boxes.
+  const std::string overlay = slurp(d + "/post/deck_motion_wod.svg");
+  EXPECT_NE(overlay.find("static limit, calm"), std::string::npos);
+  EXPECT_NE(overlay.find("SS 5 peaks"), std::string::npos);
   // A missing limits file is a post.toml error at its line.
   write_text(d + "/bad.toml",
              "[[envelope]]\nname = \"w\"\naxes = \"wind_over_deck\"\n"
