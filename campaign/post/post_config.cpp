@@ -12,6 +12,7 @@
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/io/csv_io.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/post/post_groups.hpp"
 #include "campaign/post/post_params.hpp"
 #include "campaign/post/sn_library.hpp"
 #include "core/error.hpp"
@@ -281,8 +282,38 @@ PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
     e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
     e.allowable = t.required_double("allowable", ranges::channel_value());
   }
-  e.headings = read_headings(t);
-  read_described(t, e.speeds);
+  EnvelopeGridKeys k;
+  read_described(t, k);
+  e.axes = k.form.axes;
+  e.margin = k.form.margin;
+  const bool wind = e.axes == EnvelopeAxes::wind_over_deck;
+  e.headings = wind ? k.wind_dirs : k.form.headings;
+  e.headings.mirror = k.form.headings.mirror;
+  e.speeds = wind ? k.wind_speeds : k.form.speeds;
+  const char* step_key = wind ? "wind_dir_step_deg" : "heading_step_deg";
+  if (validate(e.headings, t.dotted(step_key))) t.fail(step_key, "must divide 360");
+  if (!k.group_by.empty()) {
+    e.group_by = split_group_by(k.group_by);
+    e.group_by_where = where(t, "group_by");
+    for (std::size_t i = 0; i < e.group_by.size(); ++i)
+      if (e.group_by[i].empty() ||
+          std::find(e.group_by.begin(), e.group_by.begin() + static_cast<long>(i), e.group_by[i]) !=
+              e.group_by.begin() + static_cast<long>(i))
+        t.fail("group_by", "an empty or repeated axis name");
+  }
+  if (wind && t.has("deck_limits")) {
+    e.deck_limits = t.path_relative_to_file("deck_limits");
+    e.deck_limits_where = where(t, "deck_limits");
+    try {
+      e.deck_limit_rows = read_deck_limits(e.deck_limits);
+      const std::string dir = e.deck_limits.substr(0, e.deck_limits.find_last_of('/') + 1);
+      e.calm_boundary = read_calm_deck_boundary(dir + "deck_boundary.csv");
+    } catch (const InputError& x) {
+      t.fail("deck_limits", x.what());
+    }
+  }
+  if (e.margin && !e.event.empty())
+    t.fail("margin", "an event has no margin: give a channel and its allowable");
   return e;
 }
 

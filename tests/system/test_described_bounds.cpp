@@ -148,6 +148,9 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
     // The reference frigate is parametric: no rao_file for the keys beside it (their ranges are
     // checked at their line by tests/unit/test_rao_formats.cpp).
     if (r.table == "[hull]" && r.key.rfind("rao_", 0) == 0) continue;
+    // kPostText's [[envelope]] is over heading and speed: the wind grid's keys are checked at
+    // their lines by tests/system/test_cli_shol.cpp.
+    if (r.condition == "axes = \"wind_over_deck\"") continue;
     out.push_back(r);
   }
   return out;
