@@ -157,6 +157,7 @@ struct CaseFacts {
   // Peak |ship roll| and |ship pitch| of the case (/summary ship.roll_deg, ship.pitch_deg; NaN
   // without them), set when an envelope states deck-motion limits.
   double ship_roll_peak_deg = 0.0, ship_pitch_peak_deg = 0.0;
+  double ship_roll_significant_deg = 0.0, ship_pitch_significant_deg = 0.0;  // 2 sigma
   double repeats_per_year = 0.0;    // how often its record repeats in a year of service
   std::vector<double> damage_life;  // per hotspot, design-life damage of this case
   std::vector<std::string> events;
@@ -179,6 +180,7 @@ struct EnvelopeResult {
   std::vector<DeckBoundaryPoint> calm_boundary;
   // Per group: the largest ship roll and pitch peaks of its cases (deg), beside the limits.
   std::vector<double> roll_peak_deg, pitch_peak_deg;
+  std::vector<double> roll_significant_deg, pitch_significant_deg;  // largest 2 sigma per group
 };
 
 struct FailedCase {

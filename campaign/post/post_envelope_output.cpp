@@ -98,21 +98,26 @@ std::string deck_limits_html(const EnvelopeResult& e) {
   const DeckLimitRow& calm = e.deck_limits.front();
   const double roll_limit = std::min(calm.limit_deg[0], calm.limit_deg[1]),
                pitch_limit = std::min(calm.limit_deg[2], calm.limit_deg[3]);
-  Table dyn{{"sea state (configuration)", "largest ship roll peak (deg)", "share of the roll limit",
-             "largest ship pitch peak (deg)", "share of the pitch limit"},
+  Table dyn{{"sea state (configuration)", "significant roll (deg)", "share of the roll limit",
+             "largest roll peak (deg)", "share", "significant pitch (deg)",
+             "share of the pitch limit", "largest pitch peak (deg)", "share"},
             {}};
   for (std::size_t g = 0; g < e.groups.size(); ++g)
-    dyn.rows.push_back({e.groups[g], num(e.roll_peak_deg[g]), num(e.roll_peak_deg[g] / roll_limit),
-                        num(e.pitch_peak_deg[g]), num(e.pitch_peak_deg[g] / pitch_limit)});
+    dyn.rows.push_back({e.groups[g], num(e.roll_significant_deg[g]),
+                        num(e.roll_significant_deg[g] / roll_limit), num(e.roll_peak_deg[g]),
+                        num(e.roll_peak_deg[g] / roll_limit), num(e.pitch_significant_deg[g]),
+                        num(e.pitch_significant_deg[g] / pitch_limit), num(e.pitch_peak_deg[g]),
+                        num(e.pitch_peak_deg[g] / pitch_limit)});
   return "<h3>Deck-motion limits beside '" + svg::escape(e.name) + "'</h3>\n<p>Static deck " +
          "angles at which turnover, pitchback or slide begins (quasi-static DI, [FERRIER12] eqs "
          "4-15; the smallest over the relative wind directions, with the mode), from " +
          svg::escape(e.deck_limits_file) + ":</p>\n" + lim.html() +
          "<p>The sea states' ship motion against the calm limits (" + num(roll_limit) +
          " deg roll, " + num(pitch_limit) +
-         " deg pitch): the largest peak |roll| and |pitch| over each sea state's cases (a "
-         "dynamic peak against a static limit: a share near 1 calls for the dynamic margins "
-         "above).</p>\n" +
+         " deg pitch): per sea state, the largest significant amplitude (2 sigma of a case's "
+         "record after the ramp-in, the mean of its highest third of amplitudes [LEWIS89]) and "
+         "the largest peak |roll| and |pitch| over its cases (a dynamic peak against a static "
+         "limit: a share near 1 calls for the dynamic margins above).</p>\n" +
          dyn.html();
 }
 

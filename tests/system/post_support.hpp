@@ -2,6 +2,7 @@
 // in the layout of campaign/run/result_writer.cpp (README "HDF5 layout"), no simulation.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -22,6 +23,8 @@ struct SyntheticCase {
   std::optional<double> true_wind_kn, true_wind_from_deg;
   // Peaks of /summary ship.roll_deg and ship.pitch_deg; the channels are absent when not given.
   std::optional<double> ship_roll_peak_deg, ship_pitch_peak_deg;
+  // /summary/std of the ship channels (written with the peaks; NaN: none, as before).
+  double ship_roll_std_deg = std::nan(""), ship_pitch_std_deg = std::nan("");
   std::vector<std::pair<std::string, std::string>> more_levels;  // after sea_state
   double record_s = 100.0;                                       // t_end - from_t_s
   std::vector<double> turning_points;  // stored as /turning_points/load [N]
@@ -71,6 +74,12 @@ inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c)
     mn.insert(mn.end(), {-*c.ship_roll_peak_deg, -*c.ship_pitch_peak_deg});
     mx.insert(mx.end(), {*c.ship_roll_peak_deg, *c.ship_pitch_peak_deg});
     pk.insert(pk.end(), {*c.ship_roll_peak_deg, *c.ship_pitch_peak_deg});
+  }
+  if (!std::isnan(c.ship_roll_std_deg)) {
+    std::vector<double> sd(channels.size(), 0.0);
+    sd[sd.size() - 2] = c.ship_roll_std_deg;
+    sd.back() = c.ship_pitch_std_deg;
+    h5.write("/summary/std", sd);
   }
   h5.write_strings("/summary/channel", channels);
   h5.write_strings("/summary/unit", units);

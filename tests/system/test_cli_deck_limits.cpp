@@ -103,6 +103,8 @@ TEST(CliDeckLimits, ReportStatesTheLimitsBesideTheShol) {
       c.peak_load = from == 60.0 ? 200.0 : 50.0;
       c.ship_roll_peak_deg = std::string(ss) == "5" ? 6.0 : 2.0;
       c.ship_pitch_peak_deg = 1.5;
+      c.ship_roll_std_deg = std::string(ss) == "5" ? 1.75 + from / 120.0 : 0.5;
+      c.ship_pitch_std_deg = 0.25;
       c.turning_points = {0.0, 1.0, 0.0};
       write_synthetic_case(d, c);
     }
@@ -118,7 +120,11 @@ TEST(CliDeckLimits, ReportStatesTheLimitsBesideTheShol) {
   const std::string html = slurp(d + "/report.html");
   EXPECT_NE(html.find("Deck-motion limits beside 'wod'"), std::string::npos);
   EXPECT_NE(html.find("<td>30.96 (slide)</td>"), std::string::npos);  // calm, wet deck
-  EXPECT_NE(html.find("<td>5</td><td>6</td>"), std::string::npos);    // SS 5's roll peak
+  // SS 5: significant roll 2 x the largest std (1.75 + 180/120 = 3.25 deg) = 6.5 deg, then the
+  // largest peak 6 deg; significant pitch 2 x 0.25 = 0.5 deg.
+  EXPECT_NE(html.find("<td>5</td><td>6.5</td>"), std::string::npos);
+  EXPECT_NE(html.find("</td><td>6</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td>0.5</td>"), std::string::npos);
   // The overlay: the calm boundary of deck_boundary.csv with the sea states' peak boxes.
   const std::string overlay = slurp(d + "/post/deck_motion_wod.svg");
   EXPECT_NE(overlay.find("static limit, calm"), std::string::npos);
