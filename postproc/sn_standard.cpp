@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kPaPerMPa = 1e6;
 
-bool positive(double v) { return v > 0.0 && std::isfinite(v); }
+bool positive_finite(double v) { return v > 0.0 && std::isfinite(v); }
 
 // log10 of the stress range where lines k - 1 and k cross.
 double log_knee_stress(const StandardSnCurve& c, std::size_t k) {
@@ -28,7 +28,7 @@ std::optional<std::string> validate(const StandardSnCurve& c, std::string_view p
   for (std::size_t k = 0; k < c.log_a.size(); ++k) {
     if (!std::isfinite(c.log_a[k]))
       return field_error(indexed_name(prefix, "log_a", k), c.log_a[k], "must be finite");
-    if (!positive(c.slopes[k]))
+    if (!positive_finite(c.slopes[k]))
       return field_error(indexed_name(prefix, "slopes", k), c.slopes[k], "must be > 0");
     // Increasing slopes make each later line flatter in S over N, so consecutive lines cross
     // once and the knees follow in order of cycles (checked next).
@@ -42,7 +42,7 @@ std::optional<std::string> validate(const StandardSnCurve& c, std::string_view p
   if (!(c.cutoff_cycles >= 0.0) || !std::isfinite(c.cutoff_cycles))
     return field_error(field_name(prefix, "cutoff_cycles"), c.cutoff_cycles,
                        "must be finite and >= 0");
-  if (!positive(c.reference_thickness_mm))
+  if (!positive_finite(c.reference_thickness_mm))
     return field_error(field_name(prefix, "reference_thickness_mm"), c.reference_thickness_mm,
                        "must be > 0");
   if (!(c.thickness_exponent >= 0.0) || !std::isfinite(c.thickness_exponent))
