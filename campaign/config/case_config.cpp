@@ -289,36 +289,36 @@ LogTarget log_under(const TomlTableReader& t, const char* prefix) {
   return {t.log_target().log, t.log_target().prefix + prefix};
 }
 
-std::shared_ptr<const AircraftModel> read_aircraft_text(const TomlTableReader& cs,
-                                                        const std::string& text,
-                                                        const std::string& path,
-                                                        CaseFileCache* cache) {
-  LogTarget target = log_under(cs, "aircraft_file.");
-  if (!cache) return load_aircraft_config_text(text, path, std::move(target));
+// An aircraft or ship file's model from its text (the cache's copy where the reader keeps one),
+// its values logged under `prefix`.
+template <class Model, class Load>
+Model read_file_text(const TomlTableReader& cs, const char* prefix, const std::string& text,
+                     const std::string& path, CaseFileCache::ByText<Model>* cache, Load load) {
+  LogTarget target = log_under(cs, prefix);
+  if (!cache) return load(text, path, std::move(target));
   const std::string key = path + '\0' + text;
-  auto it = cache->aircraft.find(key);
-  if (it == cache->aircraft.end()) {
-    CaseFileCache::Aircraft a;
-    a.model = load_aircraft_config_text(text, path, {&a.log, target.prefix});
-    it = cache->aircraft.emplace(key, std::move(a)).first;
+  auto it = cache->find(key);
+  if (it == cache->end()) {
+    CaseFileCache::Read<Model> read;
+    read.model = load(text, path, {&read.log, target.prefix});
+    it = cache->emplace(key, std::move(read)).first;
   }
   if (target.log) target.log->merge(it->second.log);
   return it->second.model;
 }
 
+std::shared_ptr<const AircraftModel> read_aircraft_text(const TomlTableReader& cs,
+                                                        const std::string& text,
+                                                        const std::string& path,
+                                                        CaseFileCache* cache) {
+  return read_file_text(cs, "aircraft_file.", text, path, cache ? &cache->aircraft : nullptr,
+                        load_aircraft_config_text);
+}
+
 ShipModel read_ship_text(const TomlTableReader& cs, const std::string& text,
                          const std::string& path, CaseFileCache* cache) {
-  LogTarget target = log_under(cs, "ship_file.");
-  if (!cache) return load_ship_config_text(text, path, std::move(target));
-  const std::string key = path + '\0' + text;
-  auto it = cache->ship.find(key);
-  if (it == cache->ship.end()) {
-    CaseFileCache::Ship s;
-    s.model = load_ship_config_text(text, path, {&s.log, target.prefix});
-    it = cache->ship.emplace(key, std::move(s)).first;
-  }
-  if (target.log) target.log->merge(it->second.log);
-  return it->second.model;
+  return read_file_text(cs, "ship_file.", text, path, cache ? &cache->ship : nullptr,
+                        load_ship_config_text);
 }
 
 // [case]: the name, the aircraft and ship files (or their texts already read) and the

@@ -268,16 +268,15 @@ struct ResolvedFiles {
 // thousands of cases over a handful of files), by path and text; their values re-enter each
 // case's parameter log. Not thread-safe: one per reader.
 struct CaseFileCache {
-  struct Aircraft {
-    std::shared_ptr<const core::AircraftModel> model;
+  template <class Model>
+  struct Read {
+    Model model;
     ParameterLog log;
   };
-  struct Ship {
-    core::ShipModel model;
-    ParameterLog log;
-  };
-  std::map<std::string, Aircraft, std::less<>> aircraft;  // by path + '\0' + text
-  std::map<std::string, Ship, std::less<>> ship;
+  template <class Model>
+  using ByText = std::map<std::string, Read<Model>, std::less<>>;  // by path + '\0' + text
+  ByText<std::shared_ptr<const core::AircraftModel>> aircraft;
+  ByText<core::ShipModel> ship;
 };
 
 CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved = {});

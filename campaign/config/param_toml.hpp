@@ -14,10 +14,10 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <vector>
 
 #include "campaign/config/toml_reader.hpp"
 #include "core/name_table.hpp"
-#include "core/number_text.hpp"
 #include "core/param.hpp"
 
 namespace dicamp::campaign {
@@ -48,10 +48,11 @@ class TomlParams {
   }
   void numbers(const core::Param& p, std::span<double> x) const {
     if (!p.required && !t_.has(p.key)) {
-      std::string text = "[";
-      for (std::size_t i = 0; i < x.size(); ++i)
-        text += (i ? ", " : "") + core::number_text(core::from_si(p.unit, x[i]));
-      log_default(p, {LoggedValue::literal, 0, 0.0, text + "]"});
+      if (t_.log_target().log) {
+        std::vector<double> as_written(x.begin(), x.end());
+        for (double& v : as_written) v = core::from_si(p.unit, v);
+        log_default(p, {LoggedValue::literal, 0, 0.0, number_list_text(as_written)});
+      }
       return;
     }
     const auto v = t_.double_array(p.key, x.size(), p.rule);

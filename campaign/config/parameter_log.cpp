@@ -22,6 +22,12 @@ std::string quoted_text(std::string_view s) {
   return out + "\"";
 }
 
+std::string number_list_text(std::span<const double> v) {
+  std::string text = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) text += (i ? ", " : "") + core::number_text(v[i]);
+  return text + "]";
+}
+
 std::string logged_text(const LoggedValue& v) {
   switch (v.kind) {
     case LoggedValue::integer:

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -54,5 +55,7 @@ struct LogTarget {
 // The canonical text of one value ("3.5", "42", "\"gas\"" quoted, "[1, 2]").
 std::string logged_text(const LoggedValue& v);
 std::string quoted_text(std::string_view s);
+// An array of numbers as the log holds it: "[1, 2.5]" in the shortest exact texts.
+std::string number_list_text(std::span<const double> v);
 
 }  // namespace dicamp::campaign

@@ -11,7 +11,6 @@
 #include "campaign/config/toml_state.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 
@@ -137,12 +136,7 @@ std::vector<double> TomlTableReader::double_array(std::string_view key, std::siz
   out.reserve(array->size());
   for (std::size_t i = 0; i < array->size(); ++i)
     out.push_back(number_of(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), rule));
-  if (state_->doc->log.log) {
-    std::string text = "[";
-    for (std::size_t i = 0; i < out.size(); ++i)
-      text += (i ? ", " : "") + core::number_text(out[i]);
-    log_literal(key, text + "]");
-  }
+  if (state_->doc->log.log) log_literal(key, number_list_text(out));
   return out;
 }
 

@@ -97,6 +97,14 @@ bool Planner::merge_into_known(const std::string& id_hex, double weight,
   return true;
 }
 
+// A combination whose levels changed the aircraft or ship file names the resolved text (read
+// from memory, ResolvedFiles) instead of the template's file.
+void name_resolved_files(Combination& k) {
+  toml::table& c = *k.cas["case"].as_table();
+  if (k.air) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
+  if (k.ship) c.insert_or_assign("ship", std::string(kShipPlaceholder));
+}
+
 // The first pass reads a covering set only (the first combination of every phase and of every
 // level), so that a bad value in a level is named at once, not after the thousands of
 // combinations the full pass reads before it reaches that level.
@@ -116,9 +124,7 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   if (covering_pass_) {
     if (!first_of_a_level(chosen, phase)) return;
     Combination k = combine(chosen, phase);
-    toml::table& c = *k.cas["case"].as_table();
-    if (k.air) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
-    if (k.ship) c.insert_or_assign("ship", std::string(kShipPlaceholder));
+    name_resolved_files(k);
     read_combination(serialize(k.cas), k.air ? serialize(*k.air) : std::string(),
                      k.ship ? serialize(*k.ship) : std::string(), k.origins);
     return;
@@ -126,13 +132,8 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   Combination k = combine(chosen, phase);
   const std::string air_text = k.air ? serialize(*k.air) : std::string();
   const std::string ship_text = k.ship ? serialize(*k.ship) : std::string();
+  name_resolved_files(k);
   toml::table& c = *k.cas["case"].as_table();
-  const toml::node* original_air = c.get("aircraft");
-  const toml::node* original_ship = c.get("ship");
-  const std::string air_rel = original_air->value<std::string>().value_or("");
-  const std::string ship_rel = original_ship->value<std::string>().value_or("");
-  c.insert_or_assign("aircraft", k.air ? std::string(kAircraftPlaceholder) : air_rel);
-  c.insert_or_assign("ship", k.ship ? std::string(kShipPlaceholder) : ship_rel);
   // Every combination is read (its errors named at the campaign's lines): the id is its
   // parameters as read, not its text.
   ParameterLog log;

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "campaign/config/parameter_log.hpp"
 #include "core/error.hpp"
 
 namespace dicamp::campaign::plan_detail {
@@ -22,15 +23,6 @@ std::string serialize(const toml::table& t) {
   std::ostringstream os;
   os << toml::toml_formatter(t, toml::format_flags::none);
   return os.str();
-}
-
-std::string toml_string_literal(std::string_view s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
 }
 
 int line_of(const toml::node& n, int fallback) {
@@ -80,7 +72,7 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
       return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
     });
     const std::string shown =
-        display_prefix + "." + (bare ? std::string(k.str()) : toml_string_literal(k.str()));
+        display_prefix + "." + (bare ? std::string(k.str()) : quoted_text(k.str()));
     if (const auto* sub = node.as_table())
       flatten(*sub, key, shown, out);
     else

@@ -22,7 +22,6 @@ inline constexpr std::string_view kShipPlaceholder = "@dicamp:resolved-ship@";
 
 std::string hex16(std::uint64_t v);
 std::string serialize(const toml::table& t);
-std::string toml_string_literal(std::string_view s);
 int line_of(const toml::node& n, int fallback);
 
 // Where an override comes from: the campaign file's line and the key as the user wrote it.

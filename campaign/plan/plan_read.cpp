@@ -125,7 +125,7 @@ void Planner::load_base_file(const char* key, toml::table& out, std::string& fil
     text = read_input_file(file);
   } catch (const InputError& e) {
     throw InputError(path_ + ":" + std::to_string(o.line) + ": " + o.display + " = " +
-                     toml_string_literal(rel) + ": " + e.what());
+                     quoted_text(rel) + ": " + e.what());
   }
   try {
     out = toml::parse(text, file);

@@ -34,34 +34,52 @@ double limit_value(const std::string& text, const std::string& where) {
   return v;
 }
 
-}  // namespace
+// A CSV file of `dicamp quasistatic --limits` as text: its header and its non-empty rows with
+// their line numbers, every row as wide as the header.
+struct TextCsv {
+  std::string file, what;  // what: "deck_limits.csv" for messages
+  std::vector<std::string> header;
+  std::vector<std::pair<int, std::vector<std::string>>> rows;
 
-std::vector<DeckLimitRow> read_deck_limits(const std::string& file) {
+  std::size_t column(const std::string& name) const {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end())
+      throw InputError(file + ":1: no column " + name + " (not a " + what +
+                       " of `dicamp quasistatic --limits`)");
+    return static_cast<std::size_t>(it - header.begin());
+  }
+};
+
+TextCsv read_text_csv(const std::string& file, const char* what) {
+  TextCsv t{file, what, {}, {}};
   std::stringstream in(read_input_file(file));
   std::string line;
   if (!std::getline(in, line)) throw InputError(file + ":1: empty file");
-  const std::vector<std::string> header = split(line);
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end())
-      throw InputError(file + ":1: no column " + name +
-                       " (not a deck_limits.csv of `dicamp quasistatic --limits`)");
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t speed = column("wind_speed_kn");
-  std::size_t limit[4], mode[4];
-  for (int r = 0; r < 4; ++r) {
-    limit[r] = column(std::string(kRays[r]) + "_deg");
-    mode[r] = column(std::string(kRays[r]) + "_mode");
-  }
-  std::map<double, DeckLimitRow> rows;
+  t.header = split(line);
   for (int n = 2; std::getline(in, line); ++n) {
     if (line.empty()) continue;
+    std::vector<std::string> f = split(line);
+    if (f.size() != t.header.size())
+      throw InputError(file + ":" + std::to_string(n) + ": " + std::to_string(f.size()) +
+                       " fields, the header has " + std::to_string(t.header.size()));
+    t.rows.emplace_back(n, std::move(f));
+  }
+  return t;
+}
+
+}  // namespace
+
+std::vector<DeckLimitRow> read_deck_limits(const std::string& file) {
+  const TextCsv csv = read_text_csv(file, "deck_limits.csv");
+  const std::size_t speed = csv.column("wind_speed_kn");
+  std::size_t limit[4], mode[4];
+  for (int r = 0; r < 4; ++r) {
+    limit[r] = csv.column(std::string(kRays[r]) + "_deg");
+    mode[r] = csv.column(std::string(kRays[r]) + "_mode");
+  }
+  std::map<double, DeckLimitRow> rows;
+  for (const auto& [n, f] : csv.rows) {
     const std::string where = file + ":" + std::to_string(n);
-    const std::vector<std::string> f = split(line);
-    if (f.size() != header.size())
-      throw InputError(where + ": " + std::to_string(f.size()) + " fields, the header has " +
-                       std::to_string(header.size()));
     char* end = nullptr;
     const double kn = std::strtod(f[speed].c_str(), &end);
     if (f[speed].empty() || *end != '\0' || !(kn >= 0.0 && kn <= 1000.0))
@@ -86,28 +104,13 @@ std::vector<DeckLimitRow> read_deck_limits(const std::string& file) {
 std::vector<DeckBoundaryPoint> read_calm_deck_boundary(const std::string& file) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec)) return {};
-  std::stringstream in(read_input_file(file));
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(file + ":1: empty file");
-  const std::vector<std::string> header = split(line);
-  auto column = [&](const std::string& name) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end())
-      throw InputError(file + ":1: no column " + name +
-                       " (not a deck_boundary.csv of `dicamp quasistatic --limits`)");
-    return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t speed = column("wind_speed_kn"), roll = column("roll_deg"),
-                    pitch = column("pitch_deg");
+  const TextCsv csv = read_text_csv(file, "deck_boundary.csv");
+  const std::size_t speed = csv.column("wind_speed_kn"), roll = csv.column("roll_deg"),
+                    pitch = csv.column("pitch_deg");
   std::vector<DeckBoundaryPoint> out;
   double calm = 0.0;
-  for (int n = 2; std::getline(in, line); ++n) {
-    if (line.empty()) continue;
-    const std::vector<std::string> f = split(line);
+  for (const auto& [n, f] : csv.rows) {
     const std::string where = file + ":" + std::to_string(n);
-    if (f.size() != header.size())
-      throw InputError(where + ": " + std::to_string(f.size()) + " fields, the header has " +
-                       std::to_string(header.size()));
     double v[3];
     for (int k = 0; k < 3; ++k) {
       const std::string& text = f[k == 0 ? speed : k == 1 ? roll : pitch];
