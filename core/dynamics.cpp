@@ -92,6 +92,7 @@ void prepare_context(DynamicsContext& ctx) {
   Mat3 I = m.inertia_A;
   if (ctx.massless_stations) {
     ctx.inertia_body_A = I;  // the unsprung inertia rides with the body: whole mass at the origin
+    ctx.inertia_body_inv_A = I.inverse();
     return;
   }
   auto parallel_axis = [](double mass, const Vec3& r) {
@@ -101,6 +102,7 @@ void prepare_context(DynamicsContext& ctx) {
     I -= parallel_axis(s.unsprung_mass_kg, station_geometry(s, 0.0).axle_A);
   I -= parallel_axis(m.sprung_mass(), ctx.sprung_cg_A);
   ctx.inertia_body_A = I;
+  ctx.inertia_body_inv_A = I.inverse();
 }
 
 MotionSample ship_motion_at(const DynamicsContext& ctx, double t) {
@@ -166,6 +168,28 @@ void add_rigid_body(const DynamicsContext& ctx, const BodyState& B, Mat9& M, Vec
   }
 }
 
+void record_station(const State& x, int i, const StationForces& s, Evaluation* eval) {
+  if (!eval) return;
+  StationState& ss = eval->stations[i];
+  ss.q = x[kStation + i];
+  ss.q_rate = s.q_rate;
+  ss.stroke = s.g.stroke;
+  ss.stroke_rate = s.g.dstroke_dq * s.q_rate;
+  ss.oleo = s.oleo;
+}
+
+// A force-element station's share of b (rows 0-5): the ground force and the unsprung weight at
+// the axle. It has no row of its own: its coordinate rate is the force balance's root.
+void add_force_element(const DynamicsContext& ctx, int i, const StationForces& s, const State& x,
+                       Vec9& b, State& dx, Evaluation* eval) {
+  const StationParams& st = ctx.model->stations[static_cast<std::size_t>(i)];
+  const Vec3 G = s.ground_force_E + st.unsprung_mass_kg * Vec3(0.0, 0.0, kGravity);
+  b.segment<3>(0) += G;
+  b.segment<3>(3) += s.r.cross(G) + s.ground_moment_E;
+  dx[kStation + i] = ctx.dofs.station[static_cast<std::size_t>(i)] ? s.q_rate : 0.0;
+  record_station(x, i, s, eval);
+}
+
 // Station i in M acc = b: its unsprung point mass at the axle (none for a force element, whose
 // row is an identity with zero acceleration), the ground force and unsprung weight on the body,
 // and its own row; a force element's coordinate rate is the force balance's root.
@@ -197,14 +221,7 @@ void add_station(const DynamicsContext& ctx, const BodyState& B, int i, const St
   b.segment<3>(3) += r.cross(G) + s.ground_moment_E - mu * r.cross(c);
   b[6 + i] = massless ? 0.0 : J.dot(G) - s.oleo.total * s.g.dstroke_dq - mu * J.dot(c);
   if (massless) dx[kStation + i] = ctx.dofs.station[static_cast<std::size_t>(i)] ? qdi : 0.0;
-  if (eval) {
-    StationState& ss = eval->stations[i];
-    ss.q = x[kStation + i];
-    ss.q_rate = qdi;
-    ss.stroke = s.g.stroke;
-    ss.stroke_rate = s.g.dstroke_dq * qdi;
-    ss.oleo = s.oleo;
-  }
+  record_station(x, i, s, eval);
 }
 
 // An external force on the sprung body at r_E from the reference point (earth axes).
@@ -298,12 +315,12 @@ void freeze_dofs(const DynamicsContext& ctx, int n_st, Mat9& M, Vec9& b) {
     if (i >= n_st || !ctx.dofs.station[i]) freeze(6 + i);
 }
 
-// Rates of the body states from the accelerations (a: CG, earth axes; alpha: angular, earth
+// Rates of the body states from the accelerations (a: CG, earth axes; alpha_A: angular, body
 // axes). q' = 1/2 q (x) (0, w_A), plus a gentle pull back onto |q| = 1 against integration drift.
-void body_rates(const BodyState& B, const State& x, const Vec3& a, const Vec3& alpha, State& dx) {
+void body_rates(const BodyState& B, const State& x, const Vec3& a, const Vec3& alpha_A, State& dx) {
   dx.segment<3>(kPosition) = B.v;
   dx.segment<3>(kVelocity) = a;
-  dx.segment<3>(kOmega) = B.R.transpose() * alpha;
+  dx.segment<3>(kOmega) = alpha_A;
   const double qw = x[kQuat], qx = x[kQuat + 1], qy = x[kQuat + 2], qz = x[kQuat + 3];
   const double pw = B.w_A.x(), pq = B.w_A.y(), pr = B.w_A.z();
   const double drift = 1.0 - (qw * qw + qx * qx + qy * qy + qz * qz);
@@ -323,39 +340,80 @@ void station_rates(const DynamicsContext& ctx, int n_st, const State& x, const V
   }
 }
 
+// The loads on the sprung body besides gravity and the stations.
+void add_external_loads(const DynamicsContext& ctx, const BodyState& B, double t, Vec9& b,
+                        Evaluation* eval) {
+  add_rotor(ctx, B, t, b, eval);
+  add_fuselage_drag(ctx, B, b, eval);
+  add_probe(ctx, B, t, b, eval);
+  add_lashings(ctx, B, b, eval);
+}
+
+void record_body(const BodyState& B, const Vec3& a, const Vec3& alpha_A, Evaluation* eval) {
+  if (!eval) return;
+  eval->ship = B.K;
+  eval->R_EA = B.R;
+  eval->accel_E = a;
+  eval->alpha_E = B.R * alpha_A;
+}
+
+// Force-element stations carry no inertia, so M is block diagonal (m I, I_E, identity rows for
+// the stations) and the accelerations follow from b without a factorisation: a = F / m and
+// I_A alpha_A = R^T moment, with I_A^-1 precomputed. A frozen rotation couples the rotation rows
+// (I_E is full), so that case takes the general solve.
+bool block_diagonal_mass(const DynamicsContext& ctx) {
+  const auto& r = ctx.dofs.rotation;
+  return ctx.massless_stations && r[0] && r[1] && r[2];
+}
+
+void evaluate_force_elements(const DynamicsContext& ctx, DynamicsWorkspace& ws, const BodyState& B,
+                             double t, const State& x, State& dx, Evaluation* eval) {
+  const AircraftModel& model = *ctx.model;
+  Vec9 b = Vec9::Zero();
+  const Vec3 W_s = model.sprung_mass() * Vec3(0.0, 0.0, kGravity);
+  // The gyroscopic moment w x I_E w, taken in body axes: R (w_A x I_A w_A).
+  b.segment<3>(0) = W_s;
+  b.segment<3>(3) =
+      (B.R * ctx.sprung_cg_A).cross(W_s) - B.R * B.w_A.cross(ctx.inertia_body_A * B.w_A);
+  const int n_st = static_cast<int>(model.stations.size());
+  for (int i = 0; i < n_st; ++i) {
+    RootWarmStart& warm = ws.station_rate[static_cast<std::size_t>(i)];
+    add_force_element(ctx, i, station_forces(ctx, warm, B, i, x, dx, eval), x, b, dx, eval);
+  }
+  add_external_loads(ctx, B, t, b, eval);
+  Vec3 a = b.head<3>() / model.mass_kg;
+  for (int k = 0; k < 3; ++k)
+    if (!ctx.dofs.translation[k]) a[k] = 0.0;
+  const Vec3 alpha_A = ctx.inertia_body_inv_A * (B.R.transpose() * b.segment<3>(3));
+  body_rates(B, x, a, alpha_A, dx);
+  record_body(B, a, alpha_A, eval);
+}
+
 }  // namespace
 
 // The body and the unsprung point masses are solved together: M acc = b, 9x9 (body 6, stations 3).
 void evaluate_dynamics(const DynamicsContext& ctx, DynamicsWorkspace& ws, double t, const State& x,
                        State& dx, Evaluation* eval) {
   const BodyState B = body_state(ctx, t, x);
+  dx.setZero();
+  if (block_diagonal_mass(ctx)) return evaluate_force_elements(ctx, ws, B, t, x, dx, eval);
   Mat9 M = Mat9::Zero();
   Vec9 b = Vec9::Zero();
   add_rigid_body(ctx, B, M, b);
-  dx.setZero();
   const int n_st = static_cast<int>(ctx.model->stations.size());
   for (int i = 0; i < n_st; ++i) {
     RootWarmStart& warm = ws.station_rate[static_cast<std::size_t>(i)];
     const StationForces s = station_forces(ctx, warm, B, i, x, dx, eval);
     add_station(ctx, B, i, s, x, M, b, dx, eval);
   }
-  // External loads on the sprung body.
-  add_rotor(ctx, B, t, b, eval);
-  add_fuselage_drag(ctx, B, b, eval);
-  add_probe(ctx, B, t, b, eval);
-  add_lashings(ctx, B, b, eval);
+  add_external_loads(ctx, B, t, b, eval);
   freeze_dofs(ctx, n_st, M, b);
 
   const Vec9 acc = solve_mass_matrix(M, b);
-  const Vec3 a = acc.segment<3>(0), alpha = acc.segment<3>(3);
-  body_rates(B, x, a, alpha, dx);
+  const Vec3 a = acc.segment<3>(0), alpha_A = B.R.transpose() * acc.segment<3>(3);
+  body_rates(B, x, a, alpha_A, dx);
   station_rates(ctx, n_st, x, acc, dx);
-  if (eval) {
-    eval->ship = B.K;
-    eval->R_EA = B.R;
-    eval->accel_E = a;
-    eval->alpha_E = alpha;
-  }
+  record_body(B, a, alpha_A, eval);
 }
 
 double rotor_thrust_fraction(const DynamicsContext& ctx, double t) {
@@ -390,58 +448,6 @@ bool any_wheel_in_contact(const DynamicsContext& ctx, double t, const State& x) 
     }
   }
   return false;
-}
-
-double mechanical_energy(const DynamicsContext& ctx, const State& x) {
-  const AircraftModel& model = *ctx.model;
-  const Vec3 p = x.segment<3>(kPosition), v = x.segment<3>(kVelocity), w_A = x.segment<3>(kOmega);
-  const Quat quat(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]);
-  const Mat3 R = quat.normalized().toRotationMatrix();
-  const Vec3 w = R * w_A;
-  const Vec3 c_E = R * ctx.sprung_cg_A;  // sprung CG from the reference point
-  double e = 0.5 * model.sprung_mass() * (v + w.cross(c_E)).squaredNorm() +
-             0.5 * w_A.dot(ctx.inertia_body_A * w_A) -
-             model.sprung_mass() * kGravity * (p + c_E).z();
-  const ShipKinematics K = ship_kinematics(ship_motion_at(ctx, 0.0));
-  for (std::size_t i = 0; i < model.stations.size(); ++i) {
-    const StationParams& st = model.stations[i];
-    const double qi = x[kStation + i], qdi = x[kStationRate + i];
-    const StationGeometry g = station_geometry(st, qi);
-    const Vec3 r = R * g.axle_A;
-    const Vec3 v_axle = v + w.cross(r) + R * g.J_A * qdi;
-    e += 0.5 * st.unsprung_mass_kg * v_axle.squaredNorm() -
-         st.unsprung_mass_kg * kGravity * (p + r).z();
-    // Oleo spring energy by Gauss-Legendre (8 points per 1 mm panel): exact to ~1e-12 for these
-    // smooth curves.
-    const double s = g.stroke;
-    const int panels = std::max(1, static_cast<int>(std::ceil(std::abs(s) / 1e-3)));
-    static const double gx[4] = {0.1834346424956498, 0.5255324099163290, 0.7966664774136267,
-                                 0.9602898564975363};
-    static const double gw[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
-                                 0.1012285362903763};
-    const double h = s / panels;
-    for (int k = 0; k < panels; ++k) {
-      const double mid = (k + 0.5) * h;
-      for (int j = 0; j < 4; ++j)
-        for (double sgn : {-1.0, 1.0})
-          e += 0.5 * h * gw[j] * oleo_spring_force(st.oleo, mid + sgn * 0.5 * h * gx[j]);
-    }
-    for (int j = 0; j < st.wheels; ++j) {
-      const int k = static_cast<int>(i) * kMaxWheelsPerStation + j;
-      const Vec3 off = R * wheel_offset_A(st, j);
-      const Vec3 r_S = K.R_ES.transpose() * (p + r + off - K.p_E);
-      e += tire_vertical_energy(st.tire, r_S.z() + st.tire.radius_m - ctx.deck.z_S);
-      // Horizontal elastic energy 1/2 f^T K^-1 f (wheel axes).
-      const Vec2 heading = wheel_heading(st, K.R_ES.transpose() * R.col(0));
-      const Vec2 f = x.segment<2>(kTire + 2 * k);
-      const double fx = heading.dot(f);
-      const double fy = heading.x() * f.y() - heading.y() * f.x();
-      const WheelMode mode = wheel_mode(ctx, st);
-      if (mode == WheelMode::braked) e += 0.5 * fx * fx / st.tire.longitudinal_stiffness_n_m;
-      if (mode != WheelMode::free_castor) e += 0.5 * fy * fy / st.tire.lateral_stiffness_n_m;
-    }
-  }
-  return e;
 }
 
 }  // namespace dicamp::core

@@ -57,8 +57,9 @@ struct DynamicsContext {
   bool brakes_on = true;
   MotionEvaluator* motion = nullptr;  // null: ship fixed at `fixed_ship`
   MotionSample fixed_ship;
-  double ramp_s = 0.0;                     // ship motion fades in over [0, ramp_s]
-  Mat3 inertia_body_A = Mat3::Identity();  // sprung-body inertia about its own CG (precomputed)
+  double ramp_s = 0.0;                         // ship motion fades in over [0, ramp_s]
+  Mat3 inertia_body_A = Mat3::Identity();      // sprung-body inertia about its own CG (precomputed)
+  Mat3 inertia_body_inv_A = Mat3::Identity();  // its inverse (precomputed)
   // Sprung-body CG, aircraft axes from the aircraft origin (the WHOLE aircraft's CG, unsprung
   // masses included, with the gear fully extended): -sum m_u r_axle / m_sprung (precomputed).
   Vec3 sprung_cg_A = Vec3::Zero();

@@ -32,7 +32,7 @@ HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_inte
     for (int c = 0; c < kMotionChannels; ++c)
       if (peak[c] > 0 && std::abs(h.amp[c]) * h.omega_e * h.omega_e >= 1e-3 * peak[c])
         we_max = std::max(we_max, std::abs(h.omega_e));
-  h_ = we_max > 0 ? std::min(0.1, 0.25 / we_max) : 0.1;
+  h_ = we_max > 0 ? std::min(0.1, 0.5 / we_max) : 0.1;
 }
 
 void HarmonicSource::fill_nodes(std::int64_t first, int count, MotionNode* out) const {

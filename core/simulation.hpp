@@ -43,7 +43,11 @@ struct ClearancePair {
 //   4: a campaign case's id (and so its wave seed) hashes its parameters as read, defaults
 //      included, not its TOML text: every campaign's ids and random phases change (a case
 //      file's own results do not), and cases that differed only in spelling are one case.
-inline constexpr int kModelRevision = 4;
+//   5: cheaper force-element stations (block-diagonal mass solve, force balance to 1e-6 of the
+//      oleo's spring force instead of 1e-9) and a ship-motion node every 0.5 / omega_max
+//      instead of 0.25: every result moves by round-off to ~1e-4 relative (below the campaign
+//      tolerance); the reference campaign runs at rel_tol 1e-3.
+inline constexpr int kModelRevision = 5;
 
 // Time budget of a case (README "Time budget"): a case ends with Termination::wall_time after
 // this much wall-clock time (settling included), and with Termination::max_steps after this

@@ -135,7 +135,10 @@ double force_element_rate(const StationParams& st, const StationForces& s,
     return s.J.dot(ground.force) + weight_q -
            oleo_at(st, s.g, spring_only, Jn, ground.force, qd).total * s.g.dstroke_dq;
   };
-  const double tol = 1e-9 * (std::abs(spring_only.spring) + 1.0);
+  // 1e-6 of the spring force (~0.03 N on a main gear): the root's error moves the peak loads by
+  // ~5e-5 relative, below the integration error at the campaign's rel_tol 1e-3 (~1e-4), and
+  // takes ~half the residuals of 1e-9.
+  const double tol = 1e-6 * (std::abs(spring_only.spring) + 1.0);
   return find_falling_root(residual, tol, warm);
 }
 

@@ -23,11 +23,13 @@ TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPe
       std::string(DICAMP_SOURCE_DIR) + "/configs/probe_fatigue.toml", {.validate = false});
   const char* channels[] = {"probe.radial", "probe.vertical", "gear.nose.oleo.force",
                             "gear.main_left.oleo.force", "gear.main_right.oleo.force"};
-  double worst = 0.0;
+  double worst = 0.0, worst_reference = 0.0;
   for (std::size_t k : dicamp::test::sample_indices(plan.cases.size(), 8, 2026)) {
     const auto& c = plan.cases[k];
     std::vector<std::vector<double>> peaks;
-    for (double scale : {1.0, 0.5}) {
+    // 1/100 of the tolerances is the reference: halving alone could hide a slowly converging
+    // error that both runs share.
+    for (double scale : {1.0, 0.5, 0.01}) {
       campaign::CaseSpec spec = campaign::read_planned_case(plan, c);
       // 300 s holds a few hundred wave encounters: enough for peaks well inside the distribution's
       // tail, short enough for the default tier.
@@ -46,11 +48,17 @@ TEST(CampaignAccuracy, ReferenceCampaignToleranceConvergesPeakLoadsWithinHalfAPe
     }
     for (std::size_t i = 0; i < std::size(channels); ++i) {
       const double rel = std::abs(peaks[0][i] / peaks[1][i] - 1.0);
+      const double to_reference = std::abs(peaks[0][i] / peaks[2][i] - 1.0);
       worst = std::max(worst, rel);
+      worst_reference = std::max(worst_reference, to_reference);
       EXPECT_LT(rel, 0.005) << c.id << " (" << c.phases << ") " << channels[i] << ": "
                             << peaks[0][i] << " N vs " << peaks[1][i]
                             << " N at half the tolerances";
+      EXPECT_LT(to_reference, 0.005)
+          << c.id << " (" << c.phases << ") " << channels[i] << ": " << peaks[0][i] << " N vs "
+          << peaks[2][i] << " N at 1/100 of the tolerances";
     }
   }
-  std::printf("largest peak-load change at half the tolerances: %.3f%%\n", 100.0 * worst);
+  std::printf("largest peak-load change at half the tolerances: %.3f%%, at 1/100: %.3f%%\n",
+              100.0 * worst, 100.0 * worst_reference);
 }
