@@ -57,26 +57,71 @@ std::string cases_csv(const CampaignPlan& plan) {
   return s;
 }
 
-// Real-time factor of the campaign's first case over a short stretch (at most 20 s simulated).
-double calibrate(const CampaignPlan& plan, double& simulated) {
-  const PlannedCase& c = plan.cases.front();
-  CaseSpec spec = read_planned_case(plan, c);
-  spec.sim.duration_s = std::min(spec.sim.duration_s, 20.0);
-  spec.sim.ramp_s = std::min(spec.sim.ramp_s, 5.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  PreparedCase pc = prepare_case(spec);
-  const auto s = pc.simulation->run(nullptr);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  simulated = spec.sim.duration_s + spec.sim.ramp_s;
-  (void)s;
-  return wall > 0 ? simulated / wall : 0.0;
-}
-
 std::string duration_text(double s) {
   if (s < 120) return core::fixed_text(s, 1) + " s";
   if (s < 7200) return core::fixed_text(s / 60, 1) + " min";
   if (s < 172800) return core::fixed_text(s / 3600, 1) + " h";
   return core::fixed_text(s / 86400, 1) + " days";
+}
+
+// The sample both `dicamp plan` and scripts/projection measure: shard 0 of about cases / 20, a
+// fixed random subset (by case id) of the campaign, the same on every machine.
+Shard calibration_shard(std::size_t cases) {
+  return {0, std::max<std::uint64_t>(1, (cases + 10) / 20)};
+}
+
+// CPU cost of a case: its set-up (reading, seaway, settle, ramp-in) and the run's CPU per
+// simulated second (solver and result sink), by the thread's CPU clock (a shared machine's load
+// leaves it alone), over the first cases of the calibration shard. Each runs twice, 1 s and 200 s
+// after its ramp-in (the longer one crosses ship-motion window refills, as a long record does): the
+// difference is the per-second cost, the rest the set-up.
+struct Calibration {
+  std::string shard;
+  int cases = 0;
+  double setup_cpu_s = 0.0, cpu_per_simulated_s = 0.0;
+};
+
+// CPU seconds of a case run for `duration_s` by the run's engine, and the simulated time.
+std::pair<double, double> case_cpu(const CampaignPlan& plan, const PlannedCase& c,
+                                   double duration_s) {
+  double simulated = 0.0;
+  const double cpu = case_cpu_seconds(plan, c, duration_s, simulated);
+  return {cpu, simulated};
+}
+
+Calibration calibrate(const CampaignPlan& plan) {
+  const Shard shard = calibration_shard(plan.cases.size());
+  const CampaignPlan sample = shard_of(plan, shard);
+  Calibration cal{shard.text()};
+  double setup = 0.0, per_s = 0.0;
+  for (const PlannedCase& c : sample.cases) {
+    if (cal.cases == 3) break;
+    const auto [cpu_short, sim_short] = case_cpu(plan, c, 1.0);
+    const auto [cpu_long, sim_long] = case_cpu(plan, c, 200.0);
+    const double rate = sim_long > sim_short ? (cpu_long - cpu_short) / (sim_long - sim_short)
+                                             : cpu_long / std::max(sim_long, 1e-9);
+    per_s += std::max(rate, 0.0);
+    setup += std::max(cpu_short - rate * sim_short, 0.0);
+    ++cal.cases;
+  }
+  if (cal.cases == 0) return cal;
+  cal.setup_cpu_s = setup / cal.cases;
+  cal.cpu_per_simulated_s = per_s / cal.cases;
+  return cal;
+}
+
+void print_estimate(const CampaignPlan& plan, int jobs) {
+  const Calibration cal = calibrate(plan);
+  if (cal.cases == 0 || !(cal.cpu_per_simulated_s > 0)) return;
+  const double cpu_s = static_cast<double>(plan.cases.size()) * cal.setup_cpu_s +
+                       cal.cpu_per_simulated_s * plan.simulated_s();
+  std::printf(
+      "calibration: %d cases of shard %s, CPU %.1f ms set-up per case and %.3g s per 1000 "
+      "simulated s (%.0fx real time per core)\n",
+      cal.cases, cal.shard.c_str(), 1e3 * cal.setup_cpu_s, 1e3 * cal.cpu_per_simulated_s,
+      1.0 / cal.cpu_per_simulated_s);
+  std::printf("estimated run time %.1f CPU hours: %s on %d free cores\n", cpu_s / 3600.0,
+              duration_text(cpu_s / jobs).c_str(), jobs);
 }
 
 }  // namespace
@@ -121,14 +166,7 @@ int cmd_plan(const std::vector<std::string>& args) {
   if (!vm.count("no-calibrate") && !plan.cases.empty()) {
     int jobs = vm["jobs"].as<int>();
     if (jobs <= 0) jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    double cal_s = 0.0;
-    const double rtf = calibrate(plan, cal_s);
-    if (rtf > 0)
-      std::printf(
-          "calibration: %.0f s of case %s at %.1fx real time; estimated run time %s on %d "
-          "threads\n",
-          cal_s, plan.cases.front().id.c_str(), rtf, duration_text(sim_s / rtf / jobs).c_str(),
-          jobs);
+    print_estimate(plan, jobs);
   }
   if (vm.count("list")) {
     write_file_atomically(vm["list"].as<std::string>(), cases_csv(plan));

@@ -43,6 +43,12 @@ class OutputError : public RunError {
 CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
                              const std::string& out_dir, const std::atomic<bool>* stop);
 
+// CPU seconds (this thread's clock) of case c through the run's engine, reading, set-up, solver
+// and result sink, without the result file, run for at most `duration_s` after its ramp-in; the
+// simulated time it covered goes to `simulated_s`. `dicamp plan`'s calibration.
+double case_cpu_seconds(const CampaignPlan& plan, const PlannedCase& c, double duration_s,
+                        double& simulated_s);
+
 struct RunOptions {
   std::string out_dir;
   int jobs = 0;  // 0: all cores

@@ -1,5 +1,6 @@
 // run_planned_case: one case from the plan in memory to its result file in place.
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <string_view>
@@ -149,6 +150,27 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
   }
   out.wall_s = seconds_since(t0);
   return out;
+}
+
+namespace {
+double thread_cpu_s() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+}  // namespace
+
+double case_cpu_seconds(const CampaignPlan& plan, const PlannedCase& c, double duration_s,
+                        double& simulated_s) {
+  const double cpu0 = thread_cpu_s();
+  CaseSpec spec = read_planned_case(plan, c);
+  spec.sim.duration_s = std::min(spec.sim.duration_s, duration_s);
+  PreparedCase pc = prepare_case(spec);
+  ResultSink sink = make_sink(plan, pc.simulation->channels(), spec, nullptr);
+  const core::SimulationSummary s = pc.simulation->run(&sink);
+  sink.finish();
+  simulated_s = s.simulated_s;
+  return thread_cpu_s() - cpu0;
 }
 
 }  // namespace dicamp::campaign

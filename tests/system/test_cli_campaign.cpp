@@ -79,6 +79,25 @@ TEST(CliCampaign, PlanReportsCountsWeightsAndWritesTheCaseTable) {
   EXPECT_NE(p.out.find("weight sum 1.0000000000"), std::string::npos) << p.out;
 }
 
+// The estimate comes from CPU time (not wall time) of the run's engine on a fixed random sample
+// of the campaign: shard 0 of cases / 20, the sample scripts/projection runs whole. Which cases
+// and how many are the same on every machine; the seconds are not, so only their form is held.
+TEST(CliCampaign, PlanEstimatesFromTheCpuTimeOfAFixedSample) {
+  const auto r = run_dicamp("plan '" + source_path("configs/quickstart.toml") + "' --jobs 2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      r.out, m,
+      std::regex("calibration: 3 cases of shard 0/2, CPU ([0-9.]+) ms set-up per case and "
+                 "([0-9.e+-]+) s per 1000 simulated s")))
+      << r.out;
+  EXPECT_GT(std::stod(m[1]), 0.0);
+  EXPECT_GT(std::stod(m[2]), 0.0);
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("estimated run time [0-9.]+ CPU hours: [0-9.]+ (s|min|h|days) on 2 free")))
+      << r.out;
+}
+
 TEST(CliCampaign, ResultsAreIdenticalForOneAndTwoThreads) {
   const std::string dir = scratch_dir("campaign_determinism");
   const std::string campaign = short_quickstart(dir);
