@@ -1,0 +1,62 @@
+// The confidence interval of a long-run rate from batch means, and the per-block damage sums a
+// record-length monitor feeds it (campaign/run/record_monitor.hpp). No I/O, no core.
+//
+// Batch means [LAWKELTON00 9.5.3]: a stationary record cut into k blocks long compared with its
+// correlation time gives k nearly independent, nearly normal block means; the mean rate then
+// lies within mean +- t_{k-1, (1+c)/2} s / sqrt(k) with confidence c (s the blocks' sample
+// standard deviation). Stopping when that half-width is a fraction g of the mean is the
+// sequential relative-precision procedure of [LAWKELTON00 9.4.2] (which stops at
+// g' = g / (1 + g) to bound the relative error of the mean by g).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <vector>
+
+#include "postproc/rainflow.hpp"
+
+namespace dicamp::postproc {
+
+// P(|T| <= t) for Student's t with `dof` >= 1 degrees of freedom: the closed forms for integer
+// dof of [ABRAMOWITZ64 26.7.3, 26.7.4] (exact, no series truncation). t < 0 counts as |t|.
+double student_t_central_probability(double t, int dof);
+
+// The t > 0 with P(|T| <= t) = confidence, for 0 < confidence < 1 and dof >= 1 (bisection on
+// the closed form to the last bit). Throws std::invalid_argument outside those.
+double student_t_two_sided_quantile(double confidence, int dof);
+
+struct BatchMeansInterval {
+  int batches = 0;
+  double mean = 0.0;
+  double std_dev = 0.0;     // sample standard deviation of the batch values (k - 1 divisor)
+  double half_width = 0.0;  // of the confidence interval of the mean
+  // half_width / mean; 0 when every batch is 0 (nothing to estimate), +inf for a mean <= 0
+  // with spread.
+  double relative_half_width() const;
+};
+
+// The interval from k >= 2 batch values at `confidence`; throws std::invalid_argument for
+// fewer batches or a confidence outside (0, 1).
+BatchMeansInterval batch_means(std::span<const double> batch_values, double confidence);
+
+// Damage-equivalent sums per block of a record: sum over rainflow cycles (ASTM E1049 5.4.4,
+// one count over the whole record) of count x range^m, a cycle put in the block in which it
+// closes (the leading half cycles of the start-point rule too; the residue at the record's
+// end in none). The blocks' sums add up to the record's sum less its residue, so their mean
+// over equal blocks is the record's damage rate per block for any S-N curve of slope m up to
+// the curve's constant and the blocks' unequal share of the few cycles that span them.
+class BlockDamage {
+ public:
+  explicit BlockDamage(double slope);
+  void push(double turning_point);
+  void end_block();  // the cycles closed since the last end_block() form one block
+  const std::vector<double>& blocks() const { return blocks_; }
+
+ private:
+  double slope_;
+  RainflowCounter counter_;
+  double current_ = 0.0;
+  std::vector<double> blocks_;
+};
+
+}  // namespace dicamp::postproc
