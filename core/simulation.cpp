@@ -375,8 +375,13 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   // tens of nanoseconds: the budget is overrun by well under a millisecond).
   bool out_of_time = over_budget();
   std::int64_t steps = 0;
+  bool sink_stopped = false;
   auto after_step = [&](double t, State& s) {
     if (!events.stop_reason.empty()) return StepAction::stop;
+    if (sink && sink->stop_requested()) {
+      sink_stopped = true;
+      return StepAction::stop;
+    }
     if ((++steps & 63) == 0 && over_budget()) out_of_time = true;
     if (out_of_time) return StepAction::stop;
     if (descent && ctx_.touchdown_time < 0.0 && any_wheel_in_contact(ctx_, t, s)) {
@@ -390,6 +395,11 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
                                     : solver.integrate(rhs, after_step, output, t0, t1, x,
                                                        1.0 / options_.output_rate_hz);
   finish_summary(summary, out_of_time, events.stop_reason, t0, t1);
+  if (sink_stopped && summary.integration.termination == Termination::stopped_by_model) {
+    summary.integration.termination = Termination::completed;  // the sink's record is complete
+    summary.integration.reason =
+        "record ended by the sink at t = " + number_text(summary.integration.t_end) + " s";
+  }
   summary.final_state = x;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return summary;

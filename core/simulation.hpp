@@ -133,6 +133,9 @@ class ChannelSink {
  public:
   virtual ~ChannelSink() = default;
   virtual void on_sample(double t, std::span<const double> values) = 0;
+  // Asked after every accepted step: true ends the run there as completed (the record is long
+  // enough: campaign.record_length), with the samples of that step already delivered.
+  virtual bool stop_requested() const { return false; }
 };
 
 class Simulation {
