@@ -11,6 +11,7 @@
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/config/ship_config.hpp"
 #include "campaign/plan/campaign_params.hpp"
+#include "campaign/plan/record_length.hpp"
 #include "campaign/post/post_params.hpp"
 #include "core/aircraft.hpp"
 #include "core/deck_limits.hpp"
@@ -165,6 +166,10 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
 void add_campaign_file_rows(std::vector<ParamRow>& rows) {
   collect<CampaignHeader>(rows, table("campaign", "[campaign]", "", "campaign.campaign."),
                           [](auto& v, auto& s) { describe(v, s); });
+  collect<RecordLength>(
+      rows,
+      table("campaign", "[campaign.record_length]", "optional", "campaign.campaign.record_length."),
+      [](auto& v, auto& s) { describe(v, s); });
 }
 
 }  // namespace

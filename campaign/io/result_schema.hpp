@@ -119,6 +119,9 @@ inline constexpr Object kTurningPoints{"/turning_points", ""};
 inline constexpr Attr kTpGate{"/turning_points", "gate", "channel"};
 inline constexpr Attr kTpSamples{"/turning_points", "samples", "count"};
 inline constexpr Attr kTpFromT{"/turning_points", "from_t_s", "s"};
+// A record ended by its convergence (campaign.record_length): where the counted record ends
+// (the integration's /summary/t_end may lie a step past it). Absent: it ends at t_end.
+inline constexpr Attr kTpToT{"/turning_points", "to_t_s", "s"};
 inline std::string turning_points(std::string_view channel) {
   return std::string(kTurningPoints.path) + "/" + std::string(channel);
 }
@@ -126,6 +129,23 @@ inline std::string turning_points(std::string_view channel) {
 inline constexpr const char* kUnitAttr = "unit";        // the channel's unit (text)
 inline constexpr const char* kDerivedAttr = "derived";  // derived channels: "a * x + b * y + c"
 inline constexpr const char* kGateAttr = "gate";  // derived channels: their gate (channel unit)
+
+// ---- /record_length: how a converged record length ended the record (absent for fixed)
+// ---------
+
+inline constexpr Object kRecordLength{"/record_length", ""};
+inline constexpr Attr kRlMode{"/record_length", "mode", ""};               // "converged"
+inline constexpr Attr kRlRecordS{"/record_length", "record_s", "s"};       // counted record length
+inline constexpr Attr kRlMaxS{"/record_length", "max_s", "s"};             // the case's duration_s
+inline constexpr Attr kRlConverged{"/record_length", "converged", "0/1"};  // 0: ran to max_s
+inline constexpr Attr kRlBlocks{"/record_length", "blocks", "count"};
+inline constexpr Attr kRlBlockS{"/record_length", "block_s", "s"};
+inline constexpr Attr kRlWorst{"/record_length", "worst_relative_half_width", "1"};
+inline constexpr Attr kRlWorstChannel{"/record_length", "worst_channel", ""};
+// Per judged block boundary (not in the content digest: how the record was judged, not results
+// beyond the attributes above): its record time and the widest relative half-width there.
+inline constexpr Object kRlJudgedAt{"/record_length/judged_at_s", "s"};
+inline constexpr Object kRlHistory{"/record_length/relative_half_width", "1"};
 
 // ---- /timeseries: the selected channels' records (or the windows around their peaks)
 // -------------

@@ -73,7 +73,9 @@ CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c) {
   root.finish();
   // The planner's id is the parameters it read; read again here they must give it back, or a
   // file the case reads (an RAO table, a measured record) changed since the campaign was planned.
-  if (const std::string id = plan_detail::hex16(case_identity(log, plan.seed)); id != c.id)
+  if (const std::string id = plan_detail::hex16(
+          case_identity(log, plan.seed, record_length_identity(plan.record_length)));
+      id != c.id)
     throw InputError(plan.path + ": case " + c.id +
                      ": its input files changed since the campaign "
                      "was planned (its parameters now hash to " +
@@ -82,10 +84,11 @@ CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c) {
   return spec;
 }
 
-std::uint64_t case_identity(ParameterLog log, std::uint64_t campaign_seed) {
+std::uint64_t case_identity(ParameterLog log, std::uint64_t campaign_seed,
+                            const std::string& record_length) {
   for (const char* key : {"case.name", "case.seed", "case.aircraft", "case.ship"}) log.erase(key);
-  return fnv1a64("seed=" + std::to_string(campaign_seed) +
-                     "\nmodel_revision=" + std::to_string(core::kModelRevision) + "\n",
+  return fnv1a64("seed=" + std::to_string(campaign_seed) + "\nmodel_revision=" +
+                     std::to_string(core::kModelRevision) + "\n" + record_length,
                  fnv1a64(log.canonical_text()));
 }
 

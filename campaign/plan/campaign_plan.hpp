@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/plan/record_length.hpp"
 
 namespace dicamp::campaign {
 
@@ -88,6 +89,8 @@ struct CampaignPlan {
   std::string peak_channels;
   std::vector<Limit> limits;
   std::vector<DerivedChannel> derived;
+  RecordLength record_length;       // [campaign.record_length]: fixed unless it says converged
+  std::string record_length_where;  // "campaign.toml:30: campaign.record_length.channels"
   std::vector<PlannedPhase> phases;
   std::vector<PlannedAxis> axes;
   std::size_t combinations = 0;
@@ -133,8 +136,10 @@ CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c);
 
 // A case's id (README "Case identity") from its parameters as read: the canonical dump
 // (parameter_log.hpp) less the case's name, wave seed and file names, hashed with the campaign
-// seed and the model revision.
-std::uint64_t case_identity(ParameterLog log, std::uint64_t campaign_seed);
+// seed and the model revision (and, for a converged record length, its settings:
+// record_length_identity).
+std::uint64_t case_identity(ParameterLog log, std::uint64_t campaign_seed,
+                            const std::string& record_length = "");
 
 // Wave seed of a case: splitmix64 of the campaign seed and the id (<= 2^62, as case seeds are
 // non-negative TOML integers).

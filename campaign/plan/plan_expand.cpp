@@ -141,9 +141,15 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   // The aircraft and ship files' values are in it under their override prefixes, read files by
   // content; the case's name and wave seed derive from the id, its files' names are not
   // parameters (case_identity leaves them out).
-  const std::uint64_t id = case_identity(std::move(log), plan_.seed);
+  // A converged record length gives the case another id but the wave seed of its fixed twin
+  // (the seed of the parameters alone): its record is a prefix of the fixed record.
+  const std::string record_length = record_length_identity(plan_.record_length);
+  const std::uint64_t physics_id = record_length.empty() ? case_identity(std::move(log), plan_.seed)
+                                                         : case_identity(log, plan_.seed);
+  const std::uint64_t id =
+      record_length.empty() ? physics_id : case_identity(std::move(log), plan_.seed, record_length);
   const std::string id_hex = hex16(id);
-  const std::uint64_t wave_seed = derive_wave_seed(plan_.seed, id);
+  const std::uint64_t wave_seed = derive_wave_seed(plan_.seed, physics_id);
   const Phase& ph = phases_[phase];
   const double weight = p * ph.time_s;  // normalised by the total phase time at the end
   plan_.phases[phase].p_sum += p;

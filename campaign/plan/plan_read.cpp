@@ -52,7 +52,18 @@ void Planner::read_header(const TomlTableReader& root) {
     c.fail("peak_window_s", "needs timeseries_channels (the channels stored in the windows)");
   read_limits(c);
   read_derived(c);
+  read_record_length(c);
   c.finish();
+}
+
+void Planner::read_record_length(const TomlTableReader& c) {
+  const std::optional<TomlTableReader> t = c.optional_table("record_length");
+  if (!t) return;
+  read_described(*t, plan_.record_length);
+  if (const std::string e = record_length_problem(plan_.record_length); !e.empty())
+    t->fail("min_s", e.substr(e.find(": ") + 2));
+  plan_.record_length_where =
+      t->file() + ":" + std::to_string(t->line_of("channels")) + ": " + t->dotted("channels");
 }
 
 void Planner::read_limits(const TomlTableReader& c) {

@@ -91,7 +91,8 @@ void Planner::read_combination(const std::string& case_text, const std::string& 
     const TomlTableReader root = doc.root();
     const CaseSpec spec = read_case(root, resolved);
     root.finish();
-    if (!plan_.derived.empty() && !derived_checked_) check_derived_channels(spec);
+    if ((!plan_.derived.empty() || plan_.record_length.converged()) && !derived_checked_)
+      check_derived_channels(spec);
   } catch (const InputError& e) {
     std::string m = map_error(e.what(), plan_.case_virtual_path, "", origins);
     if (resolved.aircraft)
@@ -101,8 +102,16 @@ void Planner::read_combination(const std::string& case_text, const std::string& 
   }
 }
 
-// The channel registry exists only once the model is built: the derived channels' terms are
-// checked once, against the first case read.
+namespace {
+std::string join_names(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& n : v) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+}  // namespace
+
+// The channel registry exists only once the model is built: the derived channels' terms (and
+// a converged record length's monitored channels) are checked once, against the first case read.
 void Planner::check_derived_channels(const CaseSpec& spec) {
   const PreparedCase pc = prepare_case(spec);
   const auto& reg = pc.simulation->channels();
@@ -114,6 +123,18 @@ void Planner::check_derived_channels(const CaseSpec& spec) {
       if (reg.find(ch) < 0)
         throw InputError(d.where + ".\"" + ch +
                          "\": unknown channel (`dicamp simulate CASE --list-channels` lists them)");
+  }
+  if (plan_.record_length.converged()) {
+    std::vector<std::string> stored;
+    if (!plan_.fatigue_channels.empty())
+      for (const int i : reg.select(plan_.fatigue_channels)) stored.push_back(reg[i].name);
+    for (const auto& d : plan_.derived) stored.push_back(d.name);
+    if (monitored_channels(plan_.record_length, stored).empty())
+      throw InputError(
+          plan_.record_length_where + " = " + quoted_text(plan_.record_length.channels) +
+          ": selects none of the stored fatigue and derived channels (" +
+          (stored.empty() ? std::string("none stored: set fatigue_channels") : join_names(stored)) +
+          ")");
   }
   derived_checked_ = true;
 }

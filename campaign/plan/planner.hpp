@@ -101,6 +101,7 @@ class Planner {
                         const std::string& ship_text, const std::map<std::string, Origin>& origins,
                         ParameterLog* log = nullptr);
   void check_derived_channels(const CaseSpec& spec);
+  void read_record_length(const TomlTableReader& c);
   std::string map_error(const std::string& msg, const std::string& vpath, const std::string& prefix,
                         const std::map<std::string, Origin>& origins) const;
   void validate_template_values(const std::vector<const Override*>& applied,

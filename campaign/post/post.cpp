@@ -152,8 +152,14 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
   c.levels = rc.levels_text();
   c.phases = rc.phases;
   const double exposure = res.weights_from_plan ? f.exposure_s_per_cycle : rc.exposure_s_per_cycle;
-  const double t_end = r.read_doubles(kTEnd.path).at(0);
-  const double from_t = r.exists(kTurningPoints.path) && r.has_attr(kTpFromT.object, kTpFromT.name)
+  // The counted record: from the ramp's end to t_end, or to where a converged record length
+  // ended it (to_t_s: the case's own length, not duration_s, so that a 3,000 s record's cycles
+  // stand for its exposure as a 10,000 s record's do).
+  const bool tp = r.exists(kTurningPoints.path);
+  const double t_end = tp && r.has_attr(kTpToT.object, kTpToT.name)
+                           ? r.attr_double(kTpToT.object, kTpToT.name)
+                           : r.read_doubles(kTEnd.path).at(0);
+  const double from_t = tp && r.has_attr(kTpFromT.object, kTpFromT.name)
                             ? r.attr_double(kTpFromT.object, kTpFromT.name)
                             : 0.0;
   const double record_s = t_end - from_t;

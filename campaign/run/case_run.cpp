@@ -45,10 +45,17 @@ ResultSink make_sink(const CampaignPlan& plan, const core::ChannelRegistry& reg,
     }
     derived.push_back(std::move(rd));
   }
-  return ResultSink(
+  ResultSink sink(
       plan.fatigue_channels.empty() ? std::vector<int>{} : reg.select(plan.fatigue_channels),
       plan.timeseries_channels.empty() ? std::vector<int>{} : reg.select(plan.timeseries_channels),
       std::move(derived), spec.sim.ramp_s, plan.fatigue_gate, stop);
+  if (plan.record_length.converged()) {
+    std::vector<std::string> names;
+    for (const int i : sink.fatigue_) names.push_back(reg[i].name);
+    for (const auto& d : sink.derived_) names.push_back(d.def->name);
+    sink.monitor(plan.record_length, names, spec.sim.output_rate_hz);
+  }
+  return sink;
 }
 
 // The result file's temporary beside its final place: OutputError when it cannot be made.

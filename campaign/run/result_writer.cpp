@@ -36,22 +36,36 @@ ResultSink::ResultSink(std::vector<int> fatigue, std::vector<int> series,
   for (const auto& d : derived_) extractors_.emplace_back(d.def->gate);
 }
 
+void ResultSink::monitor(const RecordLength& r, const std::vector<std::string>& names,
+                         double rate_hz) {
+  monitor_.emplace(r, names, rate_hz);
+}
+
 void ResultSink::on_sample(double t, std::span<const double> v) {
   if (stop_ && stop_->load(std::memory_order_relaxed)) throw CaseCancelled{};
+  if (record_ended_) return;
   ++samples_;
   if (t >= ramp_s_) {
     ++fatigue_samples_;
+    RecordMonitor* m = monitor_ ? &*monitor_ : nullptr;
     for (std::size_t k = 0; k < fatigue_.size(); ++k) {
       auto& out = tp_[k];
-      extractors_[k].push(v[static_cast<std::size_t>(fatigue_[k])],
-                          [&out](double p) { out.push_back(p); });
+      extractors_[k].push(v[static_cast<std::size_t>(fatigue_[k])], [&out, m, k](double p) {
+        out.push_back(p);
+        if (m) m->on_point(k, p);
+      });
     }
     for (std::size_t j = 0; j < derived_.size(); ++j) {
       double value = derived_[j].def->offset;
       for (const auto& [i, f] : derived_[j].terms) value += f * v[i];
-      auto& out = tp_[fatigue_.size() + j];
-      extractors_[fatigue_.size() + j].push(value, [&out](double p) { out.push_back(p); });
+      const std::size_t k = fatigue_.size() + j;
+      auto& out = tp_[k];
+      extractors_[k].push(value, [&out, m, k](double p) {
+        out.push_back(p);
+        if (m) m->on_point(k, p);
+      });
     }
+    if (m && m->on_sample(fatigue_samples_ - 1)) record_ended_ = true;
   }
   if (!series_.empty()) {
     times_.push_back(t);
@@ -259,6 +273,8 @@ void write_turning_points(DigestWriter& h5, const ResultContext& x) {
   h5.set_attr(kTpGate, x.plan.fatigue_gate);
   h5.set_attr(kTpSamples, sink.fatigue_samples_);
   h5.set_attr(kTpFromT, x.spec.sim.ramp_s);
+  if (sink.monitor_ && sink.record_ended_)
+    h5.set_attr(kTpToT, x.spec.sim.ramp_s + sink.monitor_->record_s());
   for (std::size_t k = 0; k < sink.fatigue_.size(); ++k) {
     const std::string p = turning_points(x.reg[sink.fatigue_[k]].name);
     h5.write(p, sink.tp_[k], {}, sink.tp_[k].size() > 4096 ? kCompressed : WriteOptions{});
@@ -331,6 +347,28 @@ void write_timeseries(DigestWriter& h5, const ResultContext& x) {
 }
 
 // Facts of this particular run (not part of the result: they differ between runs).
+// How a converged record length ended the record (nothing for a fixed one). Straight to the
+// file, not through the digest: /record_length is not among the digested groups.
+void write_record_length(H5Writer& h5, const ResultContext& x) {
+  if (!x.sink.monitor_) return;
+  const RecordMonitor& m = *x.sink.monitor_;
+  const RecordVerdict& v = m.verdict();
+  h5.create_group(kRecordLength.path);
+  h5.set_attr(kRlMode.object, kRlMode.name, "converged");
+  h5.set_attr(kRlRecordS.object, kRlRecordS.name,
+              x.sink.record_ended_ ? m.record_s() : x.s.simulated_s - x.spec.sim.ramp_s);
+  h5.set_attr(kRlMaxS.object, kRlMaxS.name, x.spec.sim.duration_s);
+  h5.set_attr(kRlConverged.object, kRlConverged.name, static_cast<std::int64_t>(v.converged));
+  h5.set_attr(kRlBlocks.object, kRlBlocks.name, static_cast<std::int64_t>(v.blocks));
+  h5.set_attr(kRlBlockS.object, kRlBlockS.name, m.settings().block_s);
+  h5.set_attr(kRlWorst.object, kRlWorst.name, v.worst_relative_half_width);
+  h5.set_attr(kRlWorstChannel.object, kRlWorstChannel.name, v.worst_channel);
+  if (!v.judged_at_s.empty()) {
+    h5.write(kRlJudgedAt.path, v.judged_at_s);
+    h5.write(kRlHistory.path, v.worst_history);
+  }
+}
+
 void write_run_facts(DigestWriter& h5, const CampaignPlan& plan, double wall_s) {
   h5.create_group(kRun.path);
   h5.set_attr(kWallS, wall_s);
@@ -383,6 +421,7 @@ void write_result(H5Writer& file, const CampaignPlan& plan, const PlannedCase& c
   write_limits(h5, x);
   write_turning_points(h5, x);
   write_timeseries(h5, x);
+  write_record_length(file, x);
   write_run_facts(h5, plan, wall_s);
   write_result_case(file, record);  // not through h5: the digest covers the results, not /case
   h5.set_attr(kContentDigest, digest_text(h5.digest()));

@@ -5,11 +5,13 @@
 
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "campaign/run/record_monitor.hpp"
 #include "core/simulation.hpp"
 #include "postproc/rainflow.hpp"
 
@@ -36,7 +38,13 @@ class ResultSink : public core::ChannelSink {
              double ramp_s, double gate, const std::atomic<bool>* stop);
   // Throws CaseCancelled when *stop becomes true.
   void on_sample(double t, std::span<const double> v) override;
+  // With a record monitor: true once the record has converged; the samples the integration's
+  // last step still gives are not part of the record (ignored).
+  bool stop_requested() const override { return record_ended_; }
   void finish();
+  // A converged record length (campaign.record_length): `names` the stored channels in this
+  // sink's order (fatigue, then derived).
+  void monitor(const RecordLength& r, const std::vector<std::string>& names, double rate_hz);
 
   std::vector<int> fatigue_, series_;
   std::vector<Derived> derived_;
@@ -47,6 +55,8 @@ class ResultSink : public core::ChannelSink {
   std::vector<double> times_;
   std::vector<std::vector<double>> series_values_;
   std::int64_t samples_ = 0, fatigue_samples_ = 0;
+  std::optional<RecordMonitor> monitor_;
+  bool record_ended_ = false;
 };
 
 // Fills the result file in memory (HDF5's core driver: nothing reaches the disk before
