@@ -186,9 +186,11 @@ void BM_RecordLengthSaving(benchmark::State& state) {
         pf.hotspots[k].name.c_str(), df, dc, 100.0 * rel);
   }
   const double mean_stop = stop_sum / static_cast<double>(mf.size());
+  const double run_tolerance = std::stod(env_or("DICAMP_RL_TOLERANCE", "0.1"));
   for (std::size_t k = 0; k < what_if.size(); ++k)
-    std::printf("tolerance %.2f would stop at %.0f s on average\n", what_if[k],
-                what_if_sum[k] / static_cast<double>(mf.size()));
+    if (what_if[k] >= run_tolerance)  // below it the judged history ends too soon to tell
+      std::printf("tolerance %.2f would stop at %.0f s on average\n", what_if[k],
+                  what_if_sum[k] / static_cast<double>(mf.size()));
   std::printf(
       "mean stop %.0f s of %.0f s: %.1f%% of simulated seconds saved; CPU %.0f s fixed, "
       "%.0f s converged; load %.1f -> %.1f\n",
