@@ -83,7 +83,7 @@ CampaignPlan sample_of(const CampaignPlan& plan, const std::set<std::uint64_t>& 
 
 double cpu_s() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
-std::map<std::uint64_t, const CaseFacts*> by_seed(const PostResult& r, const std::string& dir) {
+std::map<std::uint64_t, const CaseFacts*> by_seed(const PostResult& r) {
   std::map<std::uint64_t, const CaseFacts*> m;
   for (const auto& c : r.cases) {
     H5Reader h(c.file);
@@ -139,7 +139,7 @@ void BM_RecordLengthSaving(benchmark::State& state) {
     std::printf("single-slope hotspot %-14s sample damage fixed %.4e converged %.4e (%+.1f%%)\n",
                 sf.hotspots[k].name.c_str(), df, dc, df > 0 ? 100.0 * (dc - df) / df : 0.0);
   }
-  const auto mf = by_seed(pf, dir + "/fixed"), mc = by_seed(pc, dir + "/conv");
+  const auto mf = by_seed(pf), mc = by_seed(pc);
   std::printf("%-18s %-40s %9s %9s  %s\n", "case", "levels", "record_s", "converged",
               "damage conv/fixed per hotspot");
   double stop_sum = 0.0, max_s = 0.0;
