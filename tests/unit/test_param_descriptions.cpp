@@ -44,8 +44,8 @@ const std::set<std::string> kDimensionless{"tire_servicing",  // factors and coe
                                            "cd_plan",
                                            "wheels",
                                            "limits_rays"};  // a count of rays
-// The post and campaign files': counts (of bins, cases, speeds, cycles), S-N slopes and
-// strength factors.
+// The post and campaign files': counts (of bins, cases, speeds, cycles), S-N slopes, strength
+// factors and the record length's fractions (tolerance, confidence).
 const std::set<std::string> kPostDimensionless{"n",
                                                "worst_cases",
                                                "speed_count",
@@ -64,7 +64,10 @@ const std::set<std::string> kPostDimensionless{"n",
                                                "temperature",
                                                "corrosion",
                                                "flaw",
-                                               "life_reduction"};
+                                               "life_reduction",
+                                               "tolerance",
+                                               "confidence",
+                                               "sn_slope"};
 // A ratio, a coefficient or an exponent is dimensionless by its name's last word.
 bool dimensionless_by_name(const std::string& key) {
   for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
