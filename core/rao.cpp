@@ -269,32 +269,36 @@ double roll_radiation_damping(const HullParams& h, double omega_e) {
   return L * (delta * b0 + (1.0 - delta) * b1);
 }
 
-namespace {
-double strip_centre_of_gravity_depth(const HullParams& h);  // below, with the hull strips
-}  // namespace
-
 // Ikeda's lift component of roll damping at forward speed, as given by Himeno [HIMENO81] (his
 // eq. for B_L): (rho/2) L d U k_N l_o l_R [1 + 1.4 OG/l_R + 0.7 OG^2 / (l_o l_R)], with
 // k_N = 2 pi d / L (kappa = 0: midship coefficient below 0.92, slender naval hulls), l_o = 0.3 d,
 // l_R = 0.5 d and OG the depth of G below the waterline (negative above it). The bracket has
 // no real root, so the term is never negative.
 double roll_lift_damping(const HullParams& h, double speed_m_s) {
+  return roll_lift_damping(h, hull_strips(h), speed_m_s);
+}
+
+double roll_lift_damping(const HullParams& h, const HullStrips& strips, double speed_m_s) {
   if (!h.roll_lift_damping) return 0.0;
   const double d = h.draught_m, U = std::abs(speed_m_s);
   const double kn = kTwoPi * d / h.length_m;
   const double lo = 0.3 * d, lr = 0.5 * d;
-  const double og = strip_centre_of_gravity_depth(h);
+  const double og = strips.zg;
   return 0.5 * kSeawaterDensity * h.length_m * d * U * kn * lo * lr *
          (1.0 + 1.4 * og / lr + 0.7 * og * og / (lo * lr));
 }
 
 RollOscillator roll_oscillator(const HullParams& h, double speed_m_s) {
+  return roll_oscillator(h, hull_strips(h), speed_m_s);
+}
+
+RollOscillator roll_oscillator(const HullParams& h, const HullStrips& strips, double speed_m_s) {
   RollOscillator o;
   o.inertia = roll_inertia(h);
   o.stiffness = roll_stiffness(h);
   const double critical = 2.0 * std::sqrt(o.inertia * o.stiffness);
-  o.viscous_damping =
-      h.roll_damping_ratio * critical + roll_lift_damping(h, speed_m_s) + h.roll_linearised_damping;
+  o.viscous_damping = h.roll_damping_ratio * critical + roll_lift_damping(h, strips, speed_m_s) +
+                      h.roll_linearised_damping;
   return o;
 }
 
@@ -325,11 +329,6 @@ HullSection hull_section(const HullParams& h, double u) {
 
 namespace {
 
-// Strips of the parametric hull along its length (midpoint rule over u = 2x/L in [0, 1], the
-// hull being symmetric fore and aft): 48 strips resolve waves down to ~L/6 along the hull to
-// 1e-3 of the long-wave moment (checked against 480).
-constexpr int kRollStrips = 48;
-
 // The Froude-Krylov roll moment about G of one box section (beam b, draught d) per unit length
 // and wave amplitude, divided by rho g q (q = k |sin h| the transverse wave number): bottom
 // pressure (b^3/12) e^{-kd} m(qb/2), side pressure -b s(qb/2) Iz and the sway force's moment
@@ -343,10 +342,9 @@ double section_roll_moment(const HullSection& s, double k, double q, double zg) 
 
 // Depth of G below the waterline that gives the strip hull the ship's GM:
 // V GM = I_T - V OB + V z_G summed over the strips.
-double strip_centre_of_gravity_depth(const HullParams& h) {
+double strip_centre_of_gravity_depth(const HullStrips& strips, const HullParams& h) {
   double it = 0, vob = 0, v = 0;
-  for (int i = 0; i < kRollStrips; ++i) {
-    const HullSection s = hull_section(h, (i + 0.5) / kRollStrips);
+  for (const HullSection& s : strips.section) {
     it += s.beam_m * s.beam_m * s.beam_m / 12.0;
     vob += 0.5 * s.beam_m * s.draught_m * s.draught_m;
     v += s.beam_m * s.draught_m;
@@ -356,6 +354,14 @@ double strip_centre_of_gravity_depth(const HullParams& h) {
 
 }  // namespace
 
+HullStrips hull_strips(const HullParams& h) {
+  HullStrips strips;
+  for (int i = 0; i < kHullStrips; ++i)
+    strips.section[static_cast<std::size_t>(i)] = hull_section(h, (i + 0.5) / kHullStrips);
+  strips.zg = strip_centre_of_gravity_depth(strips, h);
+  return strips;
+}
+
 // Sectional (strip) Froude-Krylov integration over the parametric hull form: each strip's moment
 // at the wave's phase along the hull, cos(k cos(h) x) (the hull is symmetric fore and aft, so the
 // sine part cancels), summed and divided by its long-wave value V GM. Near the ends the strips
@@ -363,14 +369,19 @@ double strip_centre_of_gravity_depth(const HullParams& h) {
 // moment changes sign along the hull: in oblique waves about a ship length long the ends and
 // the middle then add instead of cancelling, which a single length factor cannot show.
 double roll_effective_slope(const HullParams& h, double omega, double heading_rad) {
+  return roll_effective_slope(h, hull_strips(h), omega, heading_rad);
+}
+
+double roll_effective_slope(const HullParams& h, const HullStrips& strips, double omega,
+                            double heading_rad) {
   const double k = wave_number(omega);
   const double q = k * std::abs(std::sin(heading_rad));
   const double kx = k * std::abs(std::cos(heading_rad)) * 0.5 * h.length_m;
-  const double zg = strip_centre_of_gravity_depth(h);
+  const double zg = strips.zg;
   double moment = 0, long_wave = 0;
-  for (int i = 0; i < kRollStrips; ++i) {
-    const double u = (i + 0.5) / kRollStrips;
-    const HullSection s = hull_section(h, u);
+  for (int i = 0; i < kHullStrips; ++i) {
+    const double u = (i + 0.5) / kHullStrips;
+    const HullSection& s = strips.section[static_cast<std::size_t>(i)];
     moment += section_roll_moment(s, k, q, zg) * std::cos(kx * u);
     long_wave += section_roll_moment(s, 0.0, 0.0, zg);
   }
@@ -386,12 +397,12 @@ namespace {
 struct WaterplaneAverages {
   double force = 1.0, moment = 1.0;
 };
-WaterplaneAverages waterplane_averages(const HullParams& h, double x) {
+WaterplaneAverages waterplane_averages(const HullStrips& strips, double x) {
   if (x < 1e-9) return {};
   double area = 0, force = 0, inertia = 0, moment = 0;
-  for (int i = 0; i < kRollStrips; ++i) {
-    const double u = (i + 0.5) / kRollStrips;
-    const double b = hull_section(h, u).beam_m;
+  for (int i = 0; i < kHullStrips; ++i) {
+    const double u = (i + 0.5) / kHullStrips;
+    const double b = strips.section[static_cast<std::size_t>(i)].beam_m;
     area += b;
     force += b * std::cos(x * u);
     inertia += b * u * u;
@@ -404,21 +415,27 @@ WaterplaneAverages waterplane_averages(const HullParams& h, double x) {
 // meets it), damping and response at the encounter frequency: the moment -i k sin(h) C r and
 // the response divided by C - (I + A) we^2 + i we B(we). With r -> 1 in long waves the roll
 // tends to the transverse wave slope -d(zeta)/dy times the dynamic amplification.
-Complex parametric_roll(const HullParams& h, double omega, double heading, double speed_m_s) {
+Complex parametric_roll(const HullParams& h, const HullStrips& strips, double omega, double heading,
+                        double speed_m_s) {
   const double sin_h = std::sin(heading);
   if (std::abs(sin_h) < 1e-12) return {0.0, 0.0};
   const double k = wave_number(omega);
   const double we = encounter_frequency(omega, speed_m_s, heading);
-  const RollOscillator o = roll_oscillator(h, speed_m_s);
+  const RollOscillator o = roll_oscillator(h, strips, speed_m_s);
   const double damping = o.viscous_damping + roll_radiation_damping(h, we);
   const Complex slope = -kI * k * sin_h;
   const Complex dynamic(o.stiffness - o.inertia * we * we, we * damping);
-  return slope * roll_effective_slope(h, omega, heading) * o.stiffness / dynamic;
+  return slope * roll_effective_slope(h, strips, omega, heading) * o.stiffness / dynamic;
 }
 
 }  // namespace
 
 Rao6 parametric_rao(const HullParams& h, double omega, double heading, double speed_m_s) {
+  return parametric_rao(h, hull_strips(h), omega, heading, speed_m_s);
+}
+
+Rao6 parametric_rao(const HullParams& h, const HullStrips& strips, double omega, double heading,
+                    double speed_m_s) {
   Rao6 out{};
   const double k = std::max(wave_number(omega), 1e-9);
   const double L = h.length_m, B = h.block_coefficient * h.beam_m, T = h.draught_m;
@@ -436,13 +453,13 @@ Rao6 parametric_rao(const HullParams& h, double omega, double heading, double sp
   const Complex f(1.0 - k * T, damp_exc);
   const Complex eta = 1.0 / Complex(1.0 - 2.0 * k * T * a2, damp_res);
   const double x = 0.5 * ke * L;
-  const WaterplaneAverages wp = waterplane_averages(h, x);
+  const WaterplaneAverages wp = waterplane_averages(strips, x);
   const Complex F = kappa * f * wp.force;
   const Complex G = kappa * f * ke * wp.moment;
 
   out[kHeave] = -F * eta;                    // z down: heave follows -zeta for long waves
   out[kPitch] = kI * sign(cos_h) * G * eta;  // pitch -> wave slope d(zeta)/dx = i k cos(h) zeta
-  out[kRoll] = parametric_roll(h, omega, heading, speed_m_s);
+  out[kRoll] = parametric_roll(h, strips, omega, heading, speed_m_s);
 
   // Water-particle horizontal displacement -i zeta along the propagation direction
   // (-cos h, -sin h), averaged over length and beam.
@@ -459,9 +476,10 @@ HullParams linearise_roll_damping(HullParams h, const std::vector<WaveComponent>
   if (!(h.roll_quadratic_damping > 0)) return h;
   const double gain = std::sqrt(8.0 / kPi) * h.roll_quadratic_damping;
   auto roll_rate_sigma = [&](const HullParams& hp) {
+    const HullStrips strips = hull_strips(hp);
     double var = 0.0;
     for (const auto& w : waves) {
-      const double amp = std::abs(parametric_roll(hp, w.omega, w.heading_rad, speed_m_s)) *
+      const double amp = std::abs(parametric_roll(hp, strips, w.omega, w.heading_rad, speed_m_s)) *
                          w.amplitude * w.omega_e;
       var += 0.5 * amp * amp;
     }

@@ -143,16 +143,33 @@ struct HullSection {
   double beam_m = 0.0, draught_m = 0.0;
 };
 HullSection hull_section(const HullParams& h, double u);
+// The hull form's strips along its length (midpoint rule over u = 2x/L in [0, 1], the hull being
+// symmetric fore and aft): 48 strips resolve waves down to ~L/6 along the hull to 1e-3 of the
+// long-wave moment (checked against 480). They depend on the hull alone: a record's RAOs find
+// them once (rao_function, core/ship_model.hpp) instead of 190 times per wave component; the
+// overloads taking them give the same bits as those that find them.
+inline constexpr int kHullStrips = 48;
+struct HullStrips {
+  std::array<HullSection, kHullStrips> section{};
+  double zg = 0.0;  // depth of G below the waterline that gives the strips the ship's GM
+};
+HullStrips hull_strips(const HullParams& h);
+RollOscillator roll_oscillator(const HullParams& h, const HullStrips& strips, double speed_m_s);
+double roll_lift_damping(const HullParams& h, const HullStrips& strips, double speed_m_s);
 // Roll exciting moment per unit wave amplitude divided by (C k sin(heading)): the effective
 // wave-slope factor (Froude-Krylov pressure on the strips of the hull form about G), -> 1 for
 // long waves.
 double roll_effective_slope(const HullParams& h, double omega, double heading_rad);
+double roll_effective_slope(const HullParams& h, const HullStrips& strips, double omega,
+                            double heading_rad);
 
 // Closed-form RAOs. Heave and pitch: Jensen, Mansour & Olsen [JENSEN04]. Roll: the oscillator
 // above, excited at the WAVE frequency by the Froude-Krylov moment and responding at the
 // ENCOUNTER frequency (README "Parametric roll"). Surge, sway, yaw: long-wave Froude-Krylov
 // (water-particle) estimates with length averaging.
 Rao6 parametric_rao(const HullParams& h, double omega, double heading_rad, double speed_m_s);
+Rao6 parametric_rao(const HullParams& h, const HullStrips& strips, double omega, double heading_rad,
+                    double speed_m_s);
 
 struct WaveComponent;
 // Statistical (Gaussian) linearisation of the quadratic roll damping for one sea state: iterates

@@ -87,10 +87,24 @@ std::optional<std::string> validate(const SeawayParams& p, double upper_energy_o
   return os.str();
 }
 
+EnergyBand energy_band(const SpectrumParams& s) {
+  const WaveSpectrum spectrum(s);
+  return {spectrum.energy_quantile(0.0005), spectrum.energy_quantile(0.999)};
+}
+
 std::vector<WaveComponent> discretize_seaway(const SeawayParams& p) {
+  // Only the quantiles the range needs.
   const WaveSpectrum spectrum(p.spectrum);
-  const double lo = p.omega_min > 0 ? p.omega_min : spectrum.energy_quantile(0.0005);
-  const double hi = p.omega_max > 0 ? p.omega_max : spectrum.energy_quantile(0.999);
+  EnergyBand band;
+  if (!(p.omega_min > 0)) band.lower = spectrum.energy_quantile(0.0005);
+  if (!(p.omega_max > 0)) band.upper = spectrum.energy_quantile(0.999);
+  return discretize_seaway(p, band);
+}
+
+std::vector<WaveComponent> discretize_seaway(const SeawayParams& p, const EnergyBand& band) {
+  const WaveSpectrum spectrum(p.spectrum);
+  const double lo = p.omega_min > 0 ? p.omega_min : band.lower;
+  const double hi = p.omega_max > 0 ? p.omega_max : band.upper;
   const EnergyTable table = energy_table(spectrum, lo, hi);
   const int n = p.components;
 

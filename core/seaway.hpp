@@ -86,6 +86,18 @@ struct WaveComponent {
 
 std::vector<WaveComponent> discretize_seaway(const SeawayParams& p);
 
+// The spectrum's energy quantiles that bound the components where omega_min / omega_max are 0:
+// 0.05 % and 99.9 % of its energy. Each costs ~2 ms (a bisection over Simpson integrals) and
+// depends on the spectrum alone, so a caller that makes many cases from a few spectra finds
+// them once (campaign/config/motion_setup.cpp) and hands them to the overload below, which
+// gives the same components bit for bit.
+struct EnergyBand {
+  double lower = 0.0;  // rad/s, 0.05 % energy quantile
+  double upper = 0.0;  // rad/s, 99.9 % energy quantile
+};
+EnergyBand energy_band(const SpectrumParams& s);
+std::vector<WaveComponent> discretize_seaway(const SeawayParams& p, const EnergyBand& band);
+
 // One harmonic of a motion record: complex amplitudes (phase included) of the wave elevation at
 // the reference point (channel 0) and the six DOFs (channels 1..6), time dependence e^{i we t}.
 inline constexpr int kMotionChannels = 7;

@@ -23,16 +23,21 @@ RaoFunction rao_function(const ShipModel& ship) {
     return [tab](double w, double h, double u) { return interpolate(*tab, w, h, u); };
   }
   const HullParams hull = ship.hull;
-  return [hull](double w, double h, double u) { return parametric_rao(hull, w, h, u); };
+  const HullStrips strips = hull_strips(hull);  // once, not per component
+  return [hull, strips](double w, double h, double u) {
+    return parametric_rao(hull, strips, w, h, u);
+  };
 }
 
 BuiltMotion build_ship_motion(const MotionSpec& spec, const ShipModel& ship,
-                              MeasuredMotion measured) {
+                              MeasuredMotion measured, const EnergyBand* band) {
   BuiltMotion m;
   switch (spec.kind) {
     case MotionKind::seaway: {
-      if (auto e = validate(spec.seaway)) throw InputError(*e);
-      const auto waves = discretize_seaway(spec.seaway);
+      if (auto e = band ? validate(spec.seaway, band->upper) : validate(spec.seaway))
+        throw InputError(*e);
+      const auto waves =
+          band ? discretize_seaway(spec.seaway, *band) : discretize_seaway(spec.seaway);
       m.harmonics =
           ship_response(waves, rao_function(sea_state_ship(ship, waves, spec.seaway.speed_m_s)),
                         spec.seaway.speed_m_s);

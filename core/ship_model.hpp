@@ -58,8 +58,9 @@ struct BuiltMotion {
 
 // The motion source of `spec`. kind == measured uses `measured`, the record read from
 // spec.measured_file (core opens no file); the other kinds ignore it. A seaway that fails
-// validate(SeawayParams) is an InputError.
+// validate(SeawayParams) is an InputError. `band`, when given, is energy_band() of the seaway's
+// spectrum, found once by a caller of many cases (the same record, without the ~4 ms search).
 BuiltMotion build_ship_motion(const MotionSpec& spec, const ShipModel& ship,
-                              MeasuredMotion measured = {});
+                              MeasuredMotion measured = {}, const EnergyBand* band = nullptr);
 
 }  // namespace dicamp::core

@@ -2,8 +2,6 @@
 
 #include <cmath>
 #include <map>
-#include <mutex>
-#include <tuple>
 
 #include "campaign/config/aircraft_config.hpp"
 #include "campaign/config/motion_setup.hpp"
@@ -37,21 +35,7 @@ constexpr double kMinNodeInterval = 1e-5;
 
 // The spectrum's 99.9 % energy frequency, remembered per spectrum: the planner reads every case
 // of a campaign, thousands over a handful of sea states, and the quantile costs ~2 ms.
-double upper_energy_frequency(const SpectrumParams& p) {
-  using Key = std::tuple<int, double, double, double, double, double>;
-  static std::mutex mutex;
-  static std::map<Key, double> known;
-  const Key key{static_cast<int>(p.kind), p.hs_m, p.tp_s, p.gamma, p.sigma_a, p.sigma_b};
-  {
-    const std::lock_guard lock(mutex);
-    if (const auto it = known.find(key); it != known.end()) return it->second;
-  }
-  const double hi = WaveSpectrum(p).energy_quantile(0.999);
-  const std::lock_guard lock(mutex);
-  if (known.size() > 4096) known.clear();  // bounded: a campaign sweeping Hs finely
-  known.emplace(key, hi);
-  return hi;
-}
+double upper_energy_frequency(const SpectrumParams& p) { return known_energy_band(p).upper; }
 
 void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
   const auto table = builtin_sea_states();
