@@ -182,18 +182,31 @@ bool Simulation::over_budget() {
   return std::chrono::duration<double>(now - budget_start_).count() > options_.max_wall_s;
 }
 
+void Simulation::use_settle_cache(std::shared_ptr<SettleCache> cache,
+                                  std::string configuration_key) {
+  settle_cache_ = std::move(cache);
+  configuration_key_ = std::move(configuration_key);
+}
+
 State Simulation::initial_state() {
   (void)over_budget();  // starts the clock
   ctx_.touchdown_time = -1.0;
-  // Statics on the deck at its t = 0 pose (heeled and trimmed for a fixed ship): normal loads,
-  // strokes and attitude, then the deck-plane shares of the weight (probe and tires).
-  State x = static_equilibrium(ctx_, options_.placement);
-  probe_inplane_S_ = inplane_loads(ctx_, x).probe_S;
-  resolve_securing(x);
-  bool pretensioned = model_->probe.fitted && ctx_.probe.engaged && ctx_.probe.preload_n != 0.0;
-  for (const auto& l : ctx_.lashings) pretensioned = pretensioned || l.mode != LashingMode::slack;
-  const bool heeled = gravity_S(ctx_).head<2>().norm() > 1e-9 * kGravity;
-  if (pretensioned || heeled) settle(x);
+  SettledStart start;
+  if (settle_cache_) {
+    const std::string key = settle_key();
+    if (auto known = settle_cache_->find(key)) {
+      start = std::move(*known);
+    } else {
+      start = settled_start();
+      if (!over_budget()) settle_cache_->insert(key, start);  // never a start cut short
+    }
+  } else {
+    start = settled_start();
+  }
+  ctx_.probe = start.probe;
+  ctx_.lashings = start.lashings;
+  probe_inplane_S_ = start.probe_inplane_S;
+  State x = start.x;
   if (options_.initial_height_m > 0.0) {
     // Landing: gear extended, tires unloaded, above the resting pose, sinking.
     x.segment<kMaxStations>(kStation).setZero();
@@ -204,7 +217,34 @@ State Simulation::initial_state() {
   return x;
 }
 
-void Simulation::settle(State& x) {
+std::string Simulation::settle_key() {
+  // What the settle reads besides the configuration: the air over the deck (the sea state's
+  // wind, the waves' heading, the ship's speed) and the ship at t = 0. The ramp-in makes that
+  // sample zero, but zeros with the seaway's signs (0 x q): they are kept, exact if stricter
+  // than the reference campaign needs (README "Benchmarks", bench_setup).
+  std::string key = configuration_key_;
+  key.push_back('\0');
+  const MotionSample m = ship_motion_at(ctx_, 0.0);
+  KeyWriter w(key);
+  w.add(ctx_.air_velocity_E).add(ctx_.ramp_s).add(m.wave).add(m.wave_rate);
+  w.add(m.q).add(m.qd).add(m.qdd);
+  return key;
+}
+
+SettledStart Simulation::settled_start() {
+  // Statics on the deck at its t = 0 pose (heeled and trimmed for a fixed ship): normal loads,
+  // strokes and attitude, then the deck-plane shares of the weight (probe and tires).
+  State x = static_equilibrium(ctx_, options_.placement);
+  probe_inplane_S_ = inplane_loads(ctx_, x).probe_S;
+  resolve_securing(x);
+  bool pretensioned = model_->probe.fitted && ctx_.probe.engaged && ctx_.probe.preload_n != 0.0;
+  for (const auto& l : ctx_.lashings) pretensioned = pretensioned || l.mode != LashingMode::slack;
+  const bool heeled = gravity_S(ctx_).head<2>().norm() > 1e-9 * kGravity;
+  if (pretensioned || heeled) settle(x);
+  return {x, ctx_.probe, ctx_.lashings, probe_inplane_S_};
+}
+
+bool Simulation::settle(State& x) {
   // Settle on the still deck (ship at rest in its t = 0 pose) and re-resolve: the pretensions
   // and the moments of the deck-plane loads (which the statics refer to the CG height) move the
   // equilibrium, which in turn changes the pretensions. Stiff lashings converge slowly (they
@@ -230,7 +270,7 @@ void Simulation::settle(State& x) {
       return out_of_time ? StepAction::stop : StepAction::proceed;
     };
     solver.integrate(rhs, budget, NoOutput{}, 0.0, 2.0, x, 0.0);
-    if (out_of_time) return;
+    if (out_of_time) return false;
     x.segment<3>(kVelocity).setZero();
     x.segment<3>(kOmega).setZero();
     x.segment<kMaxStations>(kStationRate).setZero();
@@ -244,6 +284,7 @@ void Simulation::settle(State& x) {
     resolve_securing(x);
     if (worst < 1e-5 && pass > 0) break;
   }
+  return true;
 }
 
 void Simulation::channel_values(double t, const State& x, std::span<double> out) {

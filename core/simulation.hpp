@@ -18,6 +18,7 @@
 #include "core/name_table.hpp"
 #include "core/param.hpp"
 #include "core/physical_ranges.hpp"
+#include "core/settle_cache.hpp"
 
 namespace dicamp::core {
 
@@ -150,6 +151,11 @@ class Simulation {
   // engaged probe with preload, or a heeled/trimmed deck) settled on the still deck with the
   // anchors and rest lengths re-resolved, so the pretensions hold at rest.
   State initial_state();
+  // Settle through `cache` (core/settle_cache.hpp): `configuration_key` must hold every input of
+  // the settle the simulation cannot see in its own options (the aircraft model's content, every
+  // option's value); the simulation appends the bits of the air velocity, the ramp and the
+  // ship's sample at t = 0 itself, so a case shares a start only where all of them agree.
+  void use_settle_cache(std::shared_ptr<SettleCache> cache, std::string configuration_key);
 
   // The wall-clock budget (max_wall_s) counts from the first of initial_state() / run_from().
   SimulationSummary run(ChannelSink* sink = nullptr) { return run_from(initial_state(), sink); }
@@ -161,7 +167,11 @@ class Simulation {
   void build_channels();
   void securing_channel_values(const Evaluation& ev, const State& x, std::span<double> out) const;
   void resolve_securing(const State& x);
-  void settle(State& x);
+  SettledStart settled_start();
+  std::string settle_key();
+  bool settle(State& x);  // false when the wall-clock budget ran out
+  std::shared_ptr<SettleCache> settle_cache_;
+  std::string configuration_key_;
   // Starts the budget clock if not started; true once max_wall_s has passed.
   bool over_budget();
   // Termination reason of a run stopped by the budget or by the model.

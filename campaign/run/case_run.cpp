@@ -10,6 +10,7 @@
 #include "campaign/run/campaign_run.hpp"
 #include "campaign/run/progress.hpp"
 #include "campaign/run/result_writer.hpp"
+#include "campaign/run/shared_settle.hpp"
 
 namespace fs = std::filesystem;
 
@@ -115,6 +116,7 @@ bool run_and_write(const CampaignPlan& plan, const PlannedCase& c, const std::st
     return false;
   }
   core::Simulation& sim = *pc.simulation;
+  share_settle(spec, sim);  // one settle per configuration in this process
   ResultSink sink = make_sink(plan, sim.channels(), spec, stop);
   const core::SimulationSummary s = sim.run(&sink);
   sink.finish();
