@@ -1,5 +1,6 @@
 // Campaign engine throughput and per-case overhead.
-//   bench_campaign --benchmark_filter=Throughput   cases/s with 1 and 2 threads (target >= 1.8x)
+//   bench_campaign --benchmark_filter=Throughput   cases/s with 1 and 2 threads (target >= 1.8x),
+//                                                  wall and CPU (getrusage) ms per case
 //   bench_campaign --benchmark_filter=Overhead     planning, store and HDF5 time per case
 //                                                  (target < 5 ms together)
 #include <benchmark/benchmark.h>
@@ -15,6 +16,7 @@
 #include "campaign/io/campaign_store.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/run/campaign_run.hpp"
+#include "tests/support/cpu_time.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::campaign;
@@ -61,15 +63,23 @@ void BM_Throughput(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
   const std::string dir = scratch("throughput");
   const CampaignPlan plan = plan_campaign(write_campaign(dir, 12, 12.0));  // 24 cases
+  double cpu = 0.0, wall = 0.0;
   for (auto _ : state) {
     fs::remove_all(dir + "/out");
     RunOptions o;
     o.out_dir = dir + "/out";
     o.jobs = jobs;
+    const double c0 = dicamp::test::process_cpu_s();
+    const auto t0 = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(run_campaign(plan, o));
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    cpu += dicamp::test::process_cpu_s() - c0;
   }
-  state.counters["cases_per_s"] = benchmark::Counter(
-      static_cast<double>(plan.cases.size()) * state.iterations(), benchmark::Counter::kIsRate);
+  const double cases = static_cast<double>(plan.cases.size()) * state.iterations();
+  state.counters["cases_per_s"] = benchmark::Counter(cases, benchmark::Counter::kIsRate);
+  // Per case: the run's wall time over its cases and the CPU time of all its threads.
+  state.counters["wall_ms_per_case"] = 1e3 * wall / cases;
+  state.counters["cpu_ms_per_case"] = 1e3 * cpu / cases;
   fs::remove_all(dir);
 }
 BENCHMARK(BM_Throughput)->Arg(1)->Arg(2)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
@@ -108,7 +118,7 @@ void BM_OverheadCaseFileAndSetup(benchmark::State& state) {
   const CampaignPlan plan = plan_campaign(write_campaign(dir, 2, 2.0), {.validate = false});
   const PlannedCase& c = plan.cases.front();
   fs::create_directories(dir + "/cases");
-  double sim_only = 0.0, setup = 0.0, full = 0.0;
+  double sim_only = 0.0, setup = 0.0, full = 0.0, full_cpu = 0.0;
   for (auto _ : state) {
     auto t0 = std::chrono::steady_clock::now();
     {
@@ -120,7 +130,9 @@ void BM_OverheadCaseFileAndSetup(benchmark::State& state) {
       sim_only += std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     }
     t0 = std::chrono::steady_clock::now();
+    const double c0 = dicamp::test::thread_cpu_s();
     benchmark::DoNotOptimize(run_planned_case(plan, c, dir, nullptr));
+    full_cpu += dicamp::test::thread_cpu_s() - c0;
     full += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   // overhead: what run_planned_case adds to reading, preparing (motion synthesis) and
@@ -129,6 +141,9 @@ void BM_OverheadCaseFileAndSetup(benchmark::State& state) {
       1e3 * (full - setup - sim_only) / static_cast<double>(state.iterations());
   state.counters["setup_ms"] = 1e3 * setup / static_cast<double>(state.iterations());
   state.counters["simulation_ms"] = 1e3 * sim_only / static_cast<double>(state.iterations());
+  // The whole run_planned_case, wall and CPU (this thread's: the case runs on it).
+  state.counters["case_ms"] = 1e3 * full / static_cast<double>(state.iterations());
+  state.counters["case_cpu_ms"] = 1e3 * full_cpu / static_cast<double>(state.iterations());
   fs::remove_all(dir);
 }
 BENCHMARK(BM_OverheadCaseFileAndSetup)->Iterations(20)->Unit(benchmark::kMillisecond);

@@ -8,7 +8,8 @@
 // case time), projected_h_ci95 (its 95% half-width from the sample's spread), rtf_per_core
 // (simulated seconds per case-second), bytes_per_case, projected_GB (all result files),
 // sample_wall_s (the sample's own wall time), projected_post_s (configs/post_probe_fatigue.toml
-// over the sample's results, scaled linearly to all cases: post reads every case once).
+// over the sample's results, scaled linearly to all cases: post reads every case once),
+// case_wall_s and case_cpu_s (a case's mean wall time and the run's CPU seconds per case).
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -23,6 +24,7 @@
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/post/post.hpp"
 #include "campaign/run/campaign_run.hpp"
+#include "tests/support/cpu_time.hpp"
 #include "tests/support/sample_cases.hpp"
 
 namespace fs = std::filesystem;
@@ -50,14 +52,16 @@ void BM_ReferenceCampaignProjection(benchmark::State& state) {
             [](const PlannedCase& a, const PlannedCase& b) { return a.id < b.id; });
   const std::string dir =
       (fs::temp_directory_path() / ("dicamp-projection-" + std::to_string(getpid()))).string();
-  double wall = 0.0;
+  double wall = 0.0, cpu = 0.0;
   for (auto _ : state) {
     fs::remove_all(dir);
     RunOptions o;
     o.out_dir = dir;
     o.jobs = jobs;
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = dicamp::test::process_cpu_s();
     if (run_campaign(sample, o) != 0) state.SkipWithError("a sampled case failed (see the store)");
+    cpu = dicamp::test::process_cpu_s() - c0;
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   // Per-case times from the store; the projection assumes the jobs stay busy (10,000 cases on
@@ -82,6 +86,10 @@ void BM_ReferenceCampaignProjection(benchmark::State& state) {
   state.counters["sample_cases"] = static_cast<double>(n);
   state.counters["jobs"] = jobs;
   state.counters["sample_wall_s"] = wall;
+  // Beside the mean case wall time (from the store), the CPU seconds per case of all the run's
+  // threads (getrusage): on a shared machine the wall time counts the other work too.
+  state.counters["case_wall_s"] = mean;
+  state.counters["case_cpu_s"] = cpu / static_cast<double>(n);
   state.counters["rtf_per_core"] = simulated / sum;
   state.counters["projected_h"] = mean * cases / jobs / 3600.0;
   state.counters["projected_h_ci95"] =
