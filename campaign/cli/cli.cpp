@@ -61,6 +61,10 @@ constexpr std::array kSubcommands{
                &cmd_post},
     Subcommand{"report", "one self-contained HTML report of a post-processed campaign",
                &cmd_report},
+    Subcommand{"compare",
+               "two post-processed campaigns side by side: damage ratios, polars, "
+               "envelope changes",
+               &cmd_compare},
     Subcommand{"config-reference",
                "print the configuration reference (every described key, unit, "
                "default, rule) as Markdown",

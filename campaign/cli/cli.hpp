@@ -39,6 +39,7 @@ int cmd_status(const std::vector<std::string>& args);
 int cmd_rainflow(const std::vector<std::string>& args);  // cli_rainflow.cpp
 int cmd_post(const std::vector<std::string>& args);
 int cmd_report(const std::vector<std::string>& args);
+int cmd_compare(const std::vector<std::string>& args);           // cli_compare.cpp
 int cmd_config_reference(const std::vector<std::string>& args);  // cli.cpp
 
 }  // namespace dicamp::campaign
