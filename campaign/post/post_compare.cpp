@@ -121,7 +121,7 @@ void compare_polars(const PostSummary& a, const PostSummary& b, Comparison& c) {
   }
 }
 
-const char* verdict_name(std::int64_t v) {
+const char* verdict_text(std::int64_t v) {
   return v == 1 ? "allowed" : v == 2 ? "forbidden" : "unknown";
 }
 
@@ -149,7 +149,7 @@ void compare_envelopes(const PostSummary& a, const PostSummary& b, Comparison& c
           const std::size_t k = (s * nh + h) * nv + v;
           if (ea.verdict.at(k) == eb->verdict.at(k)) continue;
           t.rows.push_back({ea.sea_state[s], num(ea.heading_deg[h]), num(ea.speed_kn[v]),
-                            verdict_name(ea.verdict[k]), verdict_name(eb->verdict[k])});
+                            verdict_text(ea.verdict[k]), verdict_text(eb->verdict[k])});
         }
     c.envelopes.emplace_back(ea.name, std::move(t));
   }
