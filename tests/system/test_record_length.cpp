@@ -114,6 +114,12 @@ void expect_prefix(const std::string& fixed_file, const std::string& conv_file) 
 // bit). The interval bounds each case's rate error at the stated confidence; the sample's cases
 // are seeded, so the test is deterministic.
 TEST(RecordLength, ReferenceSampleWithinToleranceOfFixedLength) {
+#if defined(__SANITIZE_ADDRESS__)
+  // An accuracy test of 16,000 simulated seconds: 6 s in Release, 125 s under ASan, which would
+  // take scripts/test past its budget. The Release tier runs it; the sanitizer tier keeps the
+  // other record-length tests, which take the same code paths on shorter records.
+  GTEST_SKIP() << "accuracy test: run in the Release tier";
+#endif
   const std::string dir = scratch_dir("record_length_reference");
   write_text(dir + "/fixed.toml", probe_sample(kDurationS, ""));
   write_text(dir + "/conv.toml", probe_sample(kDurationS, kConverged));
