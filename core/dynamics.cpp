@@ -391,7 +391,8 @@ void evaluate_force_elements(const DynamicsContext& ctx, DynamicsWorkspace& ws, 
 
 }  // namespace
 
-// The body and the unsprung point masses are solved together: M acc = b, 9x9 (body 6, stations 3).
+// The body and the unsprung point masses are solved together: M acc = b, 9x9 (body 6, stations
+// 3); force-element stations with free rotations skip the solve (evaluate_force_elements).
 void evaluate_dynamics(const DynamicsContext& ctx, DynamicsWorkspace& ws, double t, const State& x,
                        State& dx, Evaluation* eval) {
   const BodyState B = body_state(ctx, t, x);

@@ -94,16 +94,21 @@ Table damage_table(const PostSummary& a, const PostSummary& b, std::vector<std::
   return t;
 }
 
+// B's item of A's item's name, or null with a note that it is only in A.
+template <class Item>
+const Item* counterpart(const Item& in_a, const std::vector<Item>& b, const char* what,
+                        std::vector<std::string>& notes) {
+  for (const Item& x : b)
+    if (x.name == in_a.name) return &x;
+  notes.push_back(std::string(what) + " " + in_a.name + ": only in A");
+  return nullptr;
+}
+
 // Peaks per sea state and heading; the grids must agree (same sea states, same headings).
 void compare_polars(const PostSummary& a, const PostSummary& b, Comparison& c) {
   for (const auto& pa : a.polars) {
-    const PostSummary::Polar* pb = nullptr;
-    for (const auto& p : b.polars)
-      if (p.name == pa.name) pb = &p;
-    if (!pb) {
-      c.notes.push_back("polar " + pa.name + ": only in A");
-      continue;
-    }
+    const PostSummary::Polar* pb = counterpart(pa, b.polars, "polar", c.notes);
+    if (!pb) continue;
     if (pa.sea_state != pb->sea_state || pa.heading_deg != pb->heading_deg) {
       c.notes.push_back("polar " + pa.name +
                         ": sea states or headings differ between A and B: not compared");
@@ -128,13 +133,8 @@ const char* verdict_text(std::int64_t v) {
 // The cells whose verdict differs; the grids must agree.
 void compare_envelopes(const PostSummary& a, const PostSummary& b, Comparison& c) {
   for (const auto& ea : a.envelopes) {
-    const PostSummary::Envelope* eb = nullptr;
-    for (const auto& e : b.envelopes)
-      if (e.name == ea.name) eb = &e;
-    if (!eb) {
-      c.notes.push_back("envelope " + ea.name + ": only in A");
-      continue;
-    }
+    const PostSummary::Envelope* eb = counterpart(ea, b.envelopes, "envelope", c.notes);
+    if (!eb) continue;
     if (ea.sea_state != eb->sea_state || ea.heading_deg != eb->heading_deg ||
         ea.speed_kn != eb->speed_kn) {
       c.notes.push_back("envelope " + ea.name +
