@@ -94,7 +94,8 @@ Calibration calibrate(const CampaignPlan& plan) {
   const CampaignPlan sample = shard_of(plan, shard);
   Calibration cal{shard.text()};
   double setup = 0.0, per_s = 0.0;
-  for (const PlannedCase& c : sample.cases) {
+  // A small campaign's shard 0 can be empty (the partition is by hash): then its first cases.
+  for (const PlannedCase& c : sample.cases.empty() ? plan.cases : sample.cases) {
     if (cal.cases == 3) break;
     const auto [cpu_short, sim_short] = case_cpu(plan, c, 1.0);
     const auto [cpu_long, sim_long] = case_cpu(plan, c, 200.0);
