@@ -81,14 +81,6 @@ struct Calibration {
   double setup_cpu_s = 0.0, cpu_per_simulated_s = 0.0;
 };
 
-// CPU seconds of a case run for `duration_s` by the run's engine, and the simulated time.
-std::pair<double, double> case_cpu(const CampaignPlan& plan, const PlannedCase& c,
-                                   double duration_s) {
-  double simulated = 0.0;
-  const double cpu = case_cpu_seconds(plan, c, duration_s, simulated);
-  return {cpu, simulated};
-}
-
 Calibration calibrate(const CampaignPlan& plan) {
   const Shard shard = calibration_shard(plan.cases.size());
   const CampaignPlan sample = shard_of(plan, shard);
@@ -97,12 +89,14 @@ Calibration calibrate(const CampaignPlan& plan) {
   // A small campaign's shard 0 can be empty (the partition is by hash): then its first cases.
   for (const PlannedCase& c : sample.cases.empty() ? plan.cases : sample.cases) {
     if (cal.cases == 3) break;
-    const auto [cpu_short, sim_short] = case_cpu(plan, c, 1.0);
-    const auto [cpu_long, sim_long] = case_cpu(plan, c, 200.0);
-    const double rate = sim_long > sim_short ? (cpu_long - cpu_short) / (sim_long - sim_short)
-                                             : cpu_long / std::max(sim_long, 1e-9);
+    const CaseCpu brief = case_cpu_seconds(plan, c, 1.0);
+    const CaseCpu longer = case_cpu_seconds(plan, c, 200.0);
+    const double rate =
+        longer.simulated_s > brief.simulated_s
+            ? (longer.cpu_s - brief.cpu_s) / (longer.simulated_s - brief.simulated_s)
+            : longer.cpu_s / std::max(longer.simulated_s, 1e-9);
     per_s += std::max(rate, 0.0);
-    setup += std::max(cpu_short - rate * sim_short, 0.0);
+    setup += std::max(brief.cpu_s - rate * brief.simulated_s, 0.0);
     ++cal.cases;
   }
   if (cal.cases == 0) return cal;

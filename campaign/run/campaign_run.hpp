@@ -44,10 +44,12 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
                              const std::string& out_dir, const std::atomic<bool>* stop);
 
 // CPU seconds (this thread's clock) of case c through the run's engine, reading, set-up, solver
-// and result sink, without the result file, run for at most `duration_s` after its ramp-in; the
-// simulated time it covered goes to `simulated_s`. `dicamp plan`'s calibration.
-double case_cpu_seconds(const CampaignPlan& plan, const PlannedCase& c, double duration_s,
-                        double& simulated_s);
+// and result sink, without the result file, run for at most `duration_s` after its ramp-in, and
+// the simulated time it covered. `dicamp plan`'s calibration.
+struct CaseCpu {
+  double cpu_s = 0.0, simulated_s = 0.0;
+};
+CaseCpu case_cpu_seconds(const CampaignPlan& plan, const PlannedCase& c, double duration_s);
 
 struct RunOptions {
   std::string out_dir;

@@ -1,6 +1,5 @@
 // run_planned_case: one case from the plan in memory to its result file in place.
 #include <cstdlib>
-#include <ctime>
 #include <filesystem>
 #include <optional>
 #include <string_view>
@@ -21,6 +20,7 @@ namespace {
 using run_detail::Clock;
 using run_detail::ResultSink;
 using run_detail::seconds_since;
+using run_detail::thread_cpu_seconds;
 
 // The dispatch benchmark (tests/bench/bench_dispatch.cpp) measures rank 0 alone: with
 // DICAMP_NULL_CASES=1 nothing is computed and every case is recorded *failed* ("not
@@ -109,6 +109,13 @@ bool write_result_file(const CampaignPlan& plan, const PlannedCase& c, const std
   return true;
 }
 
+// The run with its samples going to the sink, and the sink's last block closed.
+core::SimulationSummary run_into(core::Simulation& sim, ResultSink& sink) {
+  core::SimulationSummary s = sim.run(&sink);
+  sink.finish();
+  return s;
+}
+
 // Runs the case and writes its result; false when it ended early (`out` says how).
 bool run_and_write(const CampaignPlan& plan, const PlannedCase& c, const std::string& out_dir,
                    const std::atomic<bool>* stop, Clock::time_point t0, CaseOutcome& out) {
@@ -126,8 +133,7 @@ bool run_and_write(const CampaignPlan& plan, const PlannedCase& c, const std::st
   core::Simulation& sim = *pc.simulation;
   share_settle(spec, sim);  // one settle per configuration in this process
   ResultSink sink = make_sink(plan, sim.channels(), spec, stop);
-  const core::SimulationSummary s = sim.run(&sink);
-  sink.finish();
+  const core::SimulationSummary s = run_into(sim, sink);
   out.termination = std::string(core::termination_name(s.integration.termination));
   out.ok = s.integration.termination == core::Termination::completed;
   if (!out.ok) out.error = s.integration.reason;
@@ -161,25 +167,14 @@ CaseOutcome run_planned_case(const CampaignPlan& plan, const PlannedCase& c,
   return out;
 }
 
-namespace {
-double thread_cpu_s() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-}  // namespace
-
-double case_cpu_seconds(const CampaignPlan& plan, const PlannedCase& c, double duration_s,
-                        double& simulated_s) {
-  const double cpu0 = thread_cpu_s();
+CaseCpu case_cpu_seconds(const CampaignPlan& plan, const PlannedCase& c, double duration_s) {
+  const double cpu0 = thread_cpu_seconds();
   CaseSpec spec = read_planned_case(plan, c);
   spec.sim.duration_s = std::min(spec.sim.duration_s, duration_s);
   PreparedCase pc = prepare_case(spec);
   ResultSink sink = make_sink(plan, pc.simulation->channels(), spec, nullptr);
-  const core::SimulationSummary s = pc.simulation->run(&sink);
-  sink.finish();
-  simulated_s = s.simulated_s;
-  return thread_cpu_s() - cpu0;
+  const core::SimulationSummary s = run_into(*pc.simulation, sink);
+  return {thread_cpu_seconds() - cpu0, s.simulated_s};
 }
 
 }  // namespace dicamp::campaign

@@ -8,7 +8,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 
 #include "campaign/io/folder_lock.hpp"
 #include "campaign/run/campaign_run.hpp"
@@ -251,15 +250,13 @@ int run_rank0(const CampaignPlan& plan, const RunOptions& options, int size, int
   FatalStop fatal;
   Dispatcher d(store, out, ids, fatal, progress);
   MpiRemotes remotes(size);
-  timespec cpu0{}, cpu1{};
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu0);
+  const double cpu0 = thread_cpu_seconds();
   dispatch(d, plan, out, jobs, &remotes);
-  ::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu1);
+  const double dispatch_cpu = thread_cpu_seconds() - cpu0;
   progress.stop();
   // Rank 0's own load: its main thread (store, MPI), apart from the case threads it also runs.
   std::printf("rank 0: %s; its dispatching thread used %.2f s of CPU\n", d.rate_text().c_str(),
-              static_cast<double>(cpu1.tv_sec - cpu0.tv_sec) +
-                  1e-9 * static_cast<double>(cpu1.tv_nsec - cpu0.tv_nsec));
+              dispatch_cpu);
   const bool stopped = g_stop.load();
   const StoreCounts after =
       close_run(store, run, fatal, progress, t0, " on " + std::to_string(size) + " ranks");
