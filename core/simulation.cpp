@@ -14,13 +14,21 @@ using namespace state_index;
 
 constexpr int kWheelChannels = detail::kEventWheelChannels;  // per wheel, as the events read them
 
-// Per-component absolute-tolerance scales: the error norm compares like with like (metres,
-// radians, newtons of tire force).
+// Per-component absolute-tolerance scales: abs_tol is a displacement (m), and each state's
+// scale is what moves a gear contact point by that much. Velocities: the error lasts about
+// 1/omega of the aircraft-on-gear mode (4-6 Hz, omega ~ 30 1/s), so 10 m/s per m is 3x inside
+// it; body rates the same over a 1 m lever (the gear arms are 1.5-5 m); attitude over a 10 m
+// lever; tire forces through 1e5 N/m, below the softest tire's 2.5e5 N/m (helo_10t). Before
+// revision 6 rates were held to 1e-7 rad/s and tire forces to 1e-3 N, so steps were set by
+// their zero crossings: 25% more steps, peaks no closer (tests/validation/
+// test_campaign_accuracy.cpp).
 State tolerance_scale() {
   State s = State::Ones();
-  s.segment<4>(kQuat).setConstant(0.1);  // rad-equivalent
-  s.segment<3>(kOmega).setConstant(0.1);
-  s.segment<2 * kMaxWheels>(kTire).setConstant(1e3);  // N
+  s.segment<4>(kQuat).setConstant(0.1);  // rad, over a 10 m lever
+  s.segment<3>(kVelocity).setConstant(10.0);
+  s.segment<3>(kOmega).setConstant(10.0);
+  s.segment<kMaxStations>(kStationRate).setConstant(10.0);
+  s.segment<2 * kMaxWheels>(kTire).setConstant(1e5);  // N
   return s;
 }
 

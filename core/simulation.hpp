@@ -47,8 +47,12 @@ struct ClearancePair {
 //   5: cheaper force-element stations (block-diagonal mass solve, force balance to 1e-6 of the
 //      oleo's spring force instead of 1e-9) and a ship-motion node every 0.5 / omega_max
 //      instead of 0.25: every result moves by round-off to ~1e-4 relative (below the campaign
-//      tolerance); the reference campaign runs at rel_tol 1e-3.
-inline constexpr int kModelRevision = 5;
+//      tolerance); the reference campaign runs at rel_tol 1e-4.
+//   6: the error norm's absolute scales in like units (velocities and body rates to 1e-5 m/s
+//      and rad/s instead of 1e-6 and 1e-7, tire forces to 0.1 N instead of 1e-3 N: 25% fewer
+//      steps), and a case-file table left out logs its defaults (as one spelt out at them
+//      does), so every campaign's ids and wave seeds change.
+inline constexpr int kModelRevision = 6;
 
 // Time budget of a case (README "Time budget"): a case ends with Termination::wall_time after
 // this much wall-clock time (settling included), and with Termination::max_steps after this

@@ -127,13 +127,13 @@ OleoForces oleo_at(const StationParams& st, const StationGeometry& g, const Oleo
 // compression rate: less tire, more oleo force), so the bracketed solver finds the unique root.
 double force_element_rate(const StationParams& st, const StationForces& s,
                           const OleoForces& spring_only, const Vec3& Jn, StationGround& ground,
-                          RootWarmStart& warm) {
+                          RootWarmStart& warm, OleoForces& last_oleo) {
   const Vec3 gz(0.0, 0.0, kGravity);
   const double weight_q = st.unsprung_mass_kg * s.J.dot(gz);
   auto residual = [&](double qd) {
     ground(qd);
-    return s.J.dot(ground.force) + weight_q -
-           oleo_at(st, s.g, spring_only, Jn, ground.force, qd).total * s.g.dstroke_dq;
+    last_oleo = oleo_at(st, s.g, spring_only, Jn, ground.force, qd);
+    return s.J.dot(ground.force) + weight_q - last_oleo.total * s.g.dstroke_dq;
   };
   // 1e-6 of the spring force (~0.03 N on a main gear): the root's error moves the peak loads by
   // ~5e-5 relative, below the integration error at the campaign's rel_tol 1e-3 (~1e-4), and
@@ -159,13 +159,17 @@ StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, co
   // The gas spring depends on the stroke only: once per station, not per residual.
   const OleoForces spring_only = oleo_spring_part(st.oleo, s.g.stroke);
   double qd = x[kStationRate + i];
+  // The residual's last oleo force is the one at the root when the root was its last trial (the
+  // usual case): the same inputs, so it is kept instead of computed again.
+  OleoForces last_oleo;
   if (ctx.massless_stations && ctx.dofs.station[static_cast<std::size_t>(i)])
-    qd = force_element_rate(st, s, spring_only, Jn, ground, warm);
-  if (!(ground.last_qd == qd)) ground(qd);
+    qd = force_element_rate(st, s, spring_only, Jn, ground, warm, last_oleo);
+  const bool reuse = ground.last_qd == qd;
+  if (!reuse) ground(qd);
   s.q_rate = qd;
   s.ground_force_E = ground.force;
   s.ground_moment_E = ground.moment;
-  s.oleo = oleo_at(st, s.g, spring_only, Jn, ground.force, qd);
+  s.oleo = reuse ? last_oleo : oleo_at(st, s.g, spring_only, Jn, ground.force, qd);
   return s;
 }
 

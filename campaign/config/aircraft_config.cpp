@@ -184,13 +184,19 @@ core::StationParams read_station(const TomlTableReader& s,
 }
 
 // [probe], [aero], [rotor], [limits]: one described table each; a present [probe] or [rotor]
-// fits it.
+// fits it, and [aero] or [limits] left out are their defaults, read (and logged) as such.
 template <class P>
 void read_optional(const TomlTableReader& root, std::string_view key, P& p) {
-  if (const auto t = root.optional_table(key)) {
-    read_described(*t, p);
-    if constexpr (requires { p.fitted; }) p.fitted = true;
-    t->finish();
+  if constexpr (requires { p.fitted; }) {
+    if (const auto t = root.optional_table(key)) {
+      read_described(*t, p);
+      p.fitted = true;
+      t->finish();
+    }
+  } else {
+    const TomlTableReader t = root.table_or_defaults(key);
+    read_described(t, p);
+    t.finish();
   }
 }
 

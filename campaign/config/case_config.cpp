@@ -391,15 +391,14 @@ void read_wind(const TomlTableReader& root, CaseSpec& c, double wind_default_kn)
       c.fixed_ship || c.motion.kind != MotionKind::seaway ? 0.0 : c.motion.seaway.heading_rad;
   o.wind.speed_m_s = knots2ms(wind_default_kn);
   o.wind.from_rad = wave_heading;
-  if (const auto t = root.optional_table("wind")) {
-    WindSettings w;
-    w.speed_m_s = o.wind.speed_m_s;
-    read_described(*t, w);
-    t->finish();
-    o.wind.speed_m_s = w.speed_m_s;
-    // Direction relative to the waves (developing seas: aligned; the probe study adds +-30 deg).
-    o.wind.from_rad = wave_heading + w.offset_rad;
-  }
+  const TomlTableReader t = root.table_or_defaults("wind");
+  WindSettings w;
+  w.speed_m_s = o.wind.speed_m_s;
+  read_described(t, w);
+  t.finish();
+  o.wind.speed_m_s = w.speed_m_s;
+  // Direction relative to the waves (developing seas: aligned; the probe study adds +-30 deg).
+  o.wind.from_rad = wave_heading + w.offset_rad;
 }
 
 void read_clearances(const TomlTableReader& root, CaseSpec& c) {
@@ -450,16 +449,16 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
   o.placement.y_S = c.ship.landing_spot_S.y();
   const double wind_default_kn = sea_state_wind_kn(root);
   AircraftModel aircraft = *c.aircraft;
-  if (const auto op = root.optional_table("operation")) read_operation(*op, c, aircraft);
+  read_operation(root.table_or_defaults("operation"), c, aircraft);
   c.aircraft = std::make_shared<AircraftModel>(std::move(aircraft));
   read_motion(root.required_table("motion"), c);
   if (!c.fixed_ship && c.motion.kind == MotionKind::seaway)
     o.ship_speed_m_s = c.motion.seaway.speed_m_s;
   read_wind(root, c, wind_default_kn);
-  if (const auto sec = root.optional_table("securing")) read_securing(*sec, c);
+  read_securing(root.table_or_defaults("securing"), c);
   read_clearances(root, c);
-  if (const auto s = root.optional_table("solver")) read_solver(*s, o, *c.aircraft);
-  if (const auto out = root.optional_table("output")) read_output(*out, c);
+  read_solver(root.table_or_defaults("solver"), o, *c.aircraft);
+  read_output(root.table_or_defaults("output"), c);
   if (auto e = validate(o)) root.fail("case", *e);
   return c;
 }

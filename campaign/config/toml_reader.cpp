@@ -185,6 +185,12 @@ std::optional<TomlTableReader> TomlTableReader::optional_table(std::string_view 
   return TomlTableReader(std::move(child));
 }
 
+TomlTableReader TomlTableReader::table_or_defaults(std::string_view key) const {
+  if (auto t = optional_table(key)) return std::move(*t);
+  static const toml::table kEmpty;
+  return TomlTableReader(child_state(*state_, kEmpty, dotted(key)));
+}
+
 TomlTableReader TomlTableReader::required_table(std::string_view key) const {
   auto table = optional_table(key);
   if (!table) fail_missing(*state_, key);

@@ -130,6 +130,10 @@ class TomlTableReader {
   // Array of strings; empty when the key is absent.
   std::vector<std::string> string_array(std::string_view key) const;
   std::optional<TomlTableReader> optional_table(std::string_view key) const;
+  // An optional table whose absence means "all defaults": the table, or an empty one under the
+  // same prefix, so that its readers log the defaults of an absent table as they would of a
+  // table spelt out at them (one case, one id: README "Case identity").
+  TomlTableReader table_or_defaults(std::string_view key) const;
   TomlTableReader required_table(std::string_view key) const;
   // Array of tables ([[key]] or an inline array of inline tables), prefixes "key[i]".
   // Absent key: empty vector.

@@ -6,10 +6,11 @@
 namespace dicamp::campaign {
 
 std::string record_length_problem(const RecordLength& r) {
-  if (r.min_s < 2.0 * r.block_s)
+  if (r.min_s < kMinBatches * r.block_s)
     return "min_s = " + core::number_text(r.min_s) +
-           ": must be >= 2 x block_s = " + core::number_text(2.0 * r.block_s) +
-           " (a confidence interval needs two blocks)";
+           ": must be >= " + core::number_text(kMinBatches) +
+           " x block_s = " + core::number_text(kMinBatches * r.block_s) +
+           " (batch means need ~10 batches for the interval to hold)";
   return "";
 }
 

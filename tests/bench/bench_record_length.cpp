@@ -62,7 +62,7 @@ std::string converged_campaign(const std::string& dir) {
     t.replace(t.find(q), q.size(), "\"" + kRoot + "/configs/" + f + "\"");
   }
   t += "\n[campaign.record_length]\nmode = \"converged\"\nblock_s = " +
-       env_or("DICAMP_RL_BLOCK_S", "500.0") + "\nmin_s = " + env_or("DICAMP_RL_MIN_S", "2000.0") +
+       env_or("DICAMP_RL_BLOCK_S", "500.0") + "\nmin_s = " + env_or("DICAMP_RL_MIN_S", "5000.0") +
        "\ntolerance = " + env_or("DICAMP_RL_TOLERANCE", "0.1") +
        "\nconfidence = " + env_or("DICAMP_RL_CONFIDENCE", "0.95") +
        "\nsn_slope = " + env_or("DICAMP_RL_SN_SLOPE", "6.0") + "\nchannels = \"" +

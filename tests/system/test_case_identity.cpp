@@ -65,14 +65,32 @@ TEST(CaseIdentity, SpellingDoesNotChangeTheIds) {
   const std::string base = tiny_campaign("spelling", 3, 2);
   std::string other = replaced(base, "ramp_s = 3.0", "ramp_s = 3   # seconds");
   other = replaced(other, "heading_deg = 0.0", "heading_deg = 0");
-  // binning's default. (A whole table spelt out at its defaults is not yet the same as leaving
-  // the table out: a reader logs only the tables that are there; README "Identity".)
+  // binning's default.
   other = replaced(other, "[template.wind]", "binning = \"equal_energy\"\n[template.wind]");
   write_text(dir + "/a.toml", base);
   write_text(dir + "/b.toml", other);
   const CampaignPlan a = plan_campaign(dir + "/a.toml");
   const CampaignPlan b = plan_campaign(dir + "/b.toml");
   ASSERT_EQ(a.cases.size(), 6u);
+  EXPECT_EQ(ids_of(a), ids_of(b));
+}
+
+// A table left out is its defaults: the same case as the table written out empty or at its
+// defaults. Before: an absent table logged nothing, a present one its defaults, so the two were
+// other ids (and other wave seeds) for the same physics.
+TEST(CaseIdentity, AnAbsentTableIsTheSameCaseAsOneAtItsDefaults) {
+  const std::string dir = scratch_dir("identity_absent_table");
+  const std::string base = tiny_campaign("absent", 2, 1);
+  const std::string other = replaced(base, "[template.wind]",
+                                     "[template.operation]\n[template.securing]\n"
+                                     "[template.solver]\nintegrator = \"dopri54\"\n"
+                                     "[template.output]\n[template.wind]");
+  ASSERT_NE(base, other);
+  write_text(dir + "/a.toml", base);
+  write_text(dir + "/b.toml", other);
+  const CampaignPlan a = plan_campaign(dir + "/a.toml");
+  const CampaignPlan b = plan_campaign(dir + "/b.toml");
+  ASSERT_EQ(a.cases.size(), 2u);
   EXPECT_EQ(ids_of(a), ids_of(b));
 }
 

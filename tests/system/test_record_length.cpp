@@ -39,13 +39,15 @@ std::string probe_sample(double duration_s, const std::string& record) {
   return t + record;
 }
 
-// 2,000 s cases judged every 200 s from 800 s on (4 blocks, the defaults' 2000 / 500 at a
-// fifth of the length; blocks much shorter hold too few wave groups to converge at all). The
+// 2,000 s cases judged every 100 s from 1,000 s on (the minimum of 10 blocks; the defaults'
+// 5000 / 500 at a fifth of the length). With 4 blocks of 200 s from 800 s, revision 6's seeds
+// stopped one case at 800 s with 9% of its 2,000 s damage rate: the sample's damage was 85%
+// low, outside the tolerance (record_length.hpp: why 10 batches). The
 // hotspots' damage-equivalent rate at m = 6, the first slope of post_probe_fatigue.toml's
 // curves. Tolerance 0.6 at 90%: what 2,000 s records reach (README "Record length by
 // convergence": the reference's own 10,000 s records hold the m = 6 rate to 30-75% at 95%).
 constexpr const char* kConverged =
-    "\n[campaign.record_length]\nmode = \"converged\"\nblock_s = 200.0\nmin_s = 800.0\n"
+    "\n[campaign.record_length]\nmode = \"converged\"\nblock_s = 100.0\nmin_s = 1000.0\n"
     "tolerance = 0.6\nconfidence = 0.9\nsn_slope = 6.0\nchannels = \"hotspot.*\"\n";
 constexpr double kTolerance = 0.6;
 constexpr double kDurationS = 2000.0;
@@ -203,10 +205,10 @@ TEST(RecordLength, RelationsAndChannelsAreCheckedAtPlanTime) {
   const std::string base = probe_sample(200.0, "");
   write_text(
       dir + "/short_min.toml",
-      base + "\n[campaign.record_length]\nmode = \"converged\"\nblock_s = 50.0\nmin_s = 60.0\n");
+      base + "\n[campaign.record_length]\nmode = \"converged\"\nblock_s = 50.0\nmin_s = 400.0\n");
   auto r = run_dicamp("plan short_min.toml", dir);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("campaign.record_length.min_s = 60: must be >= 2 x block_s = 100"),
+  EXPECT_NE(r.err.find("campaign.record_length.min_s = 400: must be >= 10 x block_s = 500"),
             std::string::npos)
       << r.err;
   write_text(dir + "/no_channel.toml",
