@@ -22,6 +22,12 @@ export DICAMP_EXE="$exe"
 cd "$work"
 cp -r "$src/configs" configs
 fail() { echo "FAILED: $*" >&2; exit 1; }
+# The quick-start campaign with 30 s records instead of its 120 s: this tier is about the
+# scripts, the launch and the resume, not the demo's numbers (5 runs of it here).
+sed -i 's/^duration_s = .*/duration_s = 30.0/' configs/quickstart.toml
+cases=$("$exe" plan configs/quickstart.toml --no-calibrate |
+  sed -n 's/^combinations [0-9]*, distinct cases \([0-9]*\),.*/\1/p')
+[ -n "$cases" ] || fail "dicamp plan configs/quickstart.toml printed no case count"
 
 # Every case of folder(s) done exactly once: (done, attempts>1) counts from the stores.
 once() {
@@ -64,7 +70,7 @@ job=$(sbatch --parsable --nodes=1 --ntasks=2 --ntasks-per-node=2 --cpus-per-task
 wait_job "$job"
 grep -q "on 2 ranks" mpi-"$job".log || fail "MPI job: $(cat mpi-"$job".log)"
 read -r done rerun < <(once out_mpi)
-[ "$done" = 48 ] && [ "$rerun" = 0 ] || fail "MPI job: $done done, $rerun cases not run exactly once"
+[ "$done" = "$cases" ] && [ "$rerun" = 0 ] || fail "MPI job: $done done, $rerun cases not run exactly once"
 "$exe" post out_mpi --config configs/post_quickstart.toml >/dev/null
 [ "$(tables out_mpi/post)" = "$ref" ] || fail "MPI job: post differs from the single-process run"
 
@@ -73,7 +79,7 @@ job=$(sbatch --parsable --array=0-2 --cpus-per-task=1 --time=10 --output=arr-%A_
   "$src/scripts/slurm_array.sbatch" configs/quickstart.toml out_arr 3)
 wait_job "$job"
 read -r done rerun < <(once out_arr/shard-0 out_arr/shard-1 out_arr/shard-2)
-[ "$done" = 48 ] && [ "$rerun" = 0 ] || fail "array: $done done, $rerun not run exactly once ($(cat arr-*.log))"
+[ "$done" = "$cases" ] && [ "$rerun" = 0 ] || fail "array: $done done, $rerun not run exactly once ($(cat arr-*.log))"
 "$exe" post out_arr/shard-0 out_arr/shard-1 out_arr/shard-2 --config configs/post_quickstart.toml --out arr_post >/dev/null
 [ "$(tables arr_post/post)" = "$ref" ] || fail "array: post differs from the single-process run"
 
@@ -88,12 +94,12 @@ done
 scancel "$job"
 wait_job "$job"
 read -r done_before _ < <(once out_cancel)
-[ "$done_before" -lt 48 ] || echo "note: the job finished before scancel reached it"
+[ "$done_before" -lt "$cases" ] || echo "note: the job finished before scancel reached it"
 job=$(sbatch --parsable --nodes=1 --ntasks=2 --ntasks-per-node=2 --cpus-per-task=1 --time=10 \
   --output=resume-%j.log "$src/scripts/slurm_campaign.sbatch" configs/quickstart.toml out_cancel)
 wait_job "$job"
 read -r done _ < <(once out_cancel)
-[ "$done" = 48 ] || fail "resubmitted: $done of 48 done ($(cat resume-"$job".log))"
+[ "$done" = "$cases" ] || fail "resubmitted: $done of $cases done ($(cat resume-"$job".log))"
 "$exe" post out_cancel --config configs/post_quickstart.toml >/dev/null
 [ "$(tables out_cancel/post)" = "$ref" ] || fail "resubmitted: post differs from the single-process run"
-echo "cluster tier: passed (cancelled after $done_before of 48 cases, resumed to the same tables)"
+echo "cluster tier: passed (cancelled after $done_before of $cases cases, resumed to the same tables)"

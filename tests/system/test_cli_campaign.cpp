@@ -46,7 +46,7 @@ int ran_count(const std::string& out) {
 // The quick-start campaign with its cases shortened 6x, so the determinism check stays fast.
 std::string short_quickstart(const std::string& dir) {
   std::string text = slurp(source_path("configs/quickstart.toml"));
-  text = std::regex_replace(text, std::regex("duration_s = 30.0"), "duration_s = 4.0");
+  text = std::regex_replace(text, std::regex("duration_s = 120.0"), "duration_s = 4.0");
   text = std::regex_replace(text, std::regex("ramp_s = 10.0"), "ramp_s = 2.0");
   // (append, not operator+ on a literal: GCC 12 reports a false -Wrestrict for the latter)
   text = std::regex_replace(text, std::regex("\"aircraft/"),
@@ -65,14 +65,14 @@ TEST(CliCampaign, PlanReportsCountsWeightsAndWritesTheCaseTable) {
   const auto r = run_dicamp("plan '" + source_path("configs/quickstart.toml") + "' --list '" + dir +
                             "/cases.csv' --no-calibrate");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("combinations 48, distinct cases 48, weight sum 1.000000000000"),
+  EXPECT_NE(r.out.find("combinations 84, distinct cases 84, weight sum 1.000000000000"),
             std::string::npos)
       << r.out;
-  EXPECT_NE(r.out.find("traverse                 300.0           16 1.000000000000"),
+  EXPECT_NE(r.out.find("traverse                 300.0           28 1.000000000000"),
             std::string::npos)
       << r.out;
   const std::string csv = slurp(dir + "/cases.csv");
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 49);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 85);
   const auto p =
       run_dicamp("plan '" + source_path("configs/probe_fatigue.toml") + "' --no-calibrate");
   ASSERT_EQ(p.exit_code, 0) << p.err;
@@ -85,10 +85,10 @@ TEST(CliCampaign, PlanReportsCountsWeightsAndWritesTheCaseTable) {
 TEST(CliCampaign, PlanEstimatesFromTheCpuTimeOfAFixedSample) {
   const auto r = run_dicamp("plan '" + source_path("configs/quickstart.toml") + "' --jobs 2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::smatch m;
+  std::smatch m;  // 84 cases: 84 / 20 = 4 shards
   ASSERT_TRUE(std::regex_search(
       r.out, m,
-      std::regex("calibration: 3 cases of shard 0/2, CPU ([0-9.]+) ms set-up per case and "
+      std::regex("calibration: 3 cases of shard 0/4, CPU ([0-9.]+) ms set-up per case and "
                  "([0-9.e+-]+) s per 1000 simulated s")))
       << r.out;
   EXPECT_GT(std::stod(m[1]), 0.0);
@@ -108,7 +108,7 @@ TEST(CliCampaign, ResultsAreIdenticalForOneAndTwoThreads) {
   ASSERT_TRUE(a.exit_code == 0 || a.exit_code == 1) << a.out << a.err;
   const auto b = run_dicamp("run '" + campaign + "' --out '" + dir + "/j2' --jobs 2");
   ASSERT_EQ(b.exit_code, a.exit_code) << b.out << b.err;
-  EXPECT_EQ(ran_count(a.out), 48);
+  EXPECT_EQ(ran_count(a.out), 84);
   expect_same_results(dir + "/j1", dir + "/j2");
   const auto s1 = run_dicamp("status '" + dir + "/j1'");
   const auto s2 = run_dicamp("status '" + dir + "/j2'");
@@ -118,7 +118,7 @@ TEST(CliCampaign, ResultsAreIdenticalForOneAndTwoThreads) {
   ASSERT_TRUE(std::regex_search(s1.out, m1, counts)) << s1.out;
   ASSERT_TRUE(std::regex_search(s2.out, m2, counts)) << s2.out;
   EXPECT_EQ(m1.str(0), m2.str(0));
-  EXPECT_EQ(std::stoi(m2[1]) + std::stoi(m2[2]), 48) << s2.out;
+  EXPECT_EQ(std::stoi(m2[1]) + std::stoi(m2[2]), 84) << s2.out;
 }
 
 TEST(CliCampaign, KilledThreeTimesAndResumedEqualsAnUninterruptedRun) {

@@ -16,6 +16,7 @@
 #include <map>
 #include <regex>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "campaign/io/campaign_store.hpp"
@@ -28,15 +29,20 @@ namespace {
 
 // A copy of configs/ (the quickstart campaign and its aircraft and ship, by relative paths) in
 // `dir`, so that tests can edit the campaign file in place.
-// The records are cut from 30 s to 8 s: these tests are about post, and they run under the
-// sanitizers too.
+// The records are cut from 120 s to 8 s and the headings from 7 to 4 (48 cases instead of 84):
+// these tests are about post, and they run under the sanitizers too.
 std::string copy_configs(const std::string& dir) {
   fs::copy(std::string(DICAMP_SOURCE_DIR) + "/configs", dir + "/configs",
            fs::copy_options::recursive);
   const std::string qs = dir + "/configs/quickstart.toml";
   std::string text = slurp(qs);
-  const auto pos = text.find("duration_s = 30.0");
-  if (pos != std::string::npos) text.replace(pos, 17, "duration_s = 8.0");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"duration_s = 120.0", "duration_s = 8.0"},
+        {"values = [0, 30, 60, 90, 120, 150, 180]", "values = [0, 60, 120, 180]"}}) {
+    const auto pos = text.find(from);
+    EXPECT_NE(pos, std::string::npos) << from << " is no longer in configs/quickstart.toml";
+    if (pos != std::string::npos) text.replace(pos, from.size(), to);
+  }
   write_text(qs, text);
   return dir + "/configs";
 }
