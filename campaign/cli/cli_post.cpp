@@ -13,6 +13,7 @@
 #include "campaign/io/folder_lock.hpp"
 #include "campaign/io/h5_io.hpp"
 #include "campaign/post/post.hpp"
+#include "campaign/post/report.hpp"
 #include "core/error.hpp"
 #include "postproc/cycle_matrix.hpp"
 #include "postproc/rainflow.hpp"
@@ -116,16 +117,26 @@ int cmd_post(const std::vector<std::string>& args) {
 
 int cmd_report(const std::vector<std::string>& args) {
   po::options_description opts(
-      "dicamp report: one self-contained HTML page (inline SVG plots, damage and life per hotspot, "
-      "worst and\n"
-      "failed cases, campaign facts) that opens offline in any browser. Reads the folder only.\n\n"
+      "dicamp report: one self-contained HTML page that opens offline in any browser: a summary "
+      "(damage, life\n"
+      "and verdict per hotspot, the limits' verdicts), damage contributions by sea state, "
+      "heading, speed and\n"
+      "phase, the worst cases with their stored time series around the peak, every plot as "
+      "inline SVG, the\n"
+      "inputs' provenance, and with --compare the comparison with another post-processed "
+      "campaign. Reads the\n"
+      "folders only.\n\n"
       "usage: dicamp report dir -o report.html [--config post.toml] [--campaign c.toml] "
       "[--allow-missing]\n"
+      "                     [--compare other_dir]\n"
       "(without --config, the post.toml that the last `dicamp post dir` used)\n\noptions");
   opts.add_options()("help,h", "this help")("dir", po::value<std::string>(),
                                             "campaign output folder")(
       "out,o", po::value<std::string>(), "HTML file to write")("config", po::value<std::string>(),
-                                                               "post-processing file");
+                                                               "post-processing file")(
+      "compare", po::value<std::string>(),
+      "another campaign folder after `dicamp post` (or its post/ set): the section of "
+      "`dicamp compare dir other_dir` (dir's post set is A)");
   add_post_options(opts);
   const auto parsed =
       parse_subcommand(opts, args, "dir", "a campaign output folder", "report", "more");
@@ -149,7 +160,9 @@ int cmd_report(const std::vector<std::string>& args) {
   const PostConfig cfg = read_post_config(config);
   const PostResult r = run_post(dir, cfg, post_options(vm));
   print_excluded(r);
-  write_file_atomically(out, render_report(r, cfg));
+  ReportOptions ro;
+  if (vm.count("compare")) ro.compare_dir = post_path_arg(vm, "compare");
+  write_file_atomically(out, render_report(r, cfg, ro));
   std::printf("wrote %s (%zu cases, %zu hotspots)\n", out.c_str(), r.cases.size(),
               r.hotspots.size());
   return kExitOk;

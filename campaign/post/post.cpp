@@ -142,6 +142,22 @@ FatigueSums start_sums(const PostConfig& cfg, PostResult& res) {
   return sums;
 }
 
+// The case's campaign limits and the dicamp of its run (both only shown by the report).
+void case_limits_and_run(const H5Reader& r, CaseFacts& c) {
+  if (r.exists(kLimitChannel.path)) {
+    const auto ch = r.read_strings(kLimitChannel.path);
+    const auto lo = r.read_doubles(kLimitMin.path), hi = r.read_doubles(kLimitMax.path);
+    const auto vlo = r.read_doubles(kLimitValueMin.path), vhi = r.read_doubles(kLimitValueMax.path);
+    const auto ex = r.read_int64s(kLimitExceeded.path);
+    for (std::size_t i = 0; i < ch.size(); ++i)
+      c.limits.push_back({ch[i], lo.at(i), hi.at(i), vlo.at(i), vhi.at(i), ex.at(i) != 0});
+  }
+  if (r.has_attr(kDicampVersion.object, kDicampVersion.name))
+    c.dicamp_version = r.attr_string(kDicampVersion.object, kDicampVersion.name);
+  if (r.has_attr(kModelRevision.object, kModelRevision.name))
+    c.model_revision = std::to_string(r.attr_int(kModelRevision.object, kModelRevision.name));
+}
+
 // A case's weight, levels, phases, operating point (from /case), repeats a year and events.
 CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res) {
   const ResultCase rc = read_result_case(r);
@@ -174,6 +190,7 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
   c.relative_wind_kn = rw.speed;
   c.relative_wind_from_deg = std::isnan(c.true_wind_kn) ? nan : rw.from_deg;
   if (r.exists(kEventName.path)) c.events = r.read_strings(kEventName.path);
+  case_limits_and_run(r, c);
   return c;
 }
 

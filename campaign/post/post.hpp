@@ -147,6 +147,14 @@ struct HotspotResult {
   double del = 0.0;                   // damage-equivalent range over the design life (NaN: none)
 };
 
+// One campaign limit as a case recorded it (/limits): the channel, its bounds, the case's
+// extremes and whether it broke them.
+struct CaseLimit {
+  std::string channel;
+  double min = 0.0, max = 0.0, value_min = 0.0, value_max = 0.0;
+  bool exceeded = false;
+};
+
 struct CaseFacts {
   std::string id, file, levels, phases, sea_state;
   double weight = 0.0, heading_deg = 0.0, speed_kn = 0.0;
@@ -161,6 +169,9 @@ struct CaseFacts {
   double repeats_per_year = 0.0;    // how often its record repeats in a year of service
   std::vector<double> damage_life;  // per hotspot, design-life damage of this case
   std::vector<std::string> events;
+  std::vector<CaseLimit> limits;  // empty when the campaign states none
+  // Of the run that wrote the result (/run; "" where the file has none): the report's provenance.
+  std::string dicamp_version, model_revision;
 };
 
 struct PolarResult {
@@ -248,8 +259,5 @@ double weight_read_share(const PostResult& result);
 // previous complete set (or none). `parent` "" = the campaign folder. Returns the files written.
 std::vector<std::string> write_post_outputs(const PostResult& result, const PostConfig& config,
                                             const std::string& parent = "");
-
-// One self-contained HTML page (inline SVG, tables) from a post result.
-std::string render_report(const PostResult& result, const PostConfig& config);
 
 }  // namespace dicamp::campaign

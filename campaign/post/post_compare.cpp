@@ -155,6 +155,27 @@ void compare_envelopes(const PostSummary& a, const PostSummary& b, Comparison& c
   }
 }
 
+// A's and B's peaks of one polar on one chart, per sea state (A solid, B the next colour).
+std::string polar_overlay(const PostSummary& a, const PostSummary& b, const std::string& name) {
+  std::vector<svg::Series> series;
+  for (const PostSummary* s : {&a, &b})
+    for (const auto& p : s->polars) {
+      if (p.name != name) continue;
+      const std::size_t nh = p.heading_deg.size();
+      for (std::size_t k = 0; k < p.sea_state.size(); ++k) {
+        svg::Series sr{(s == &a ? "A SS " : "B SS ") + p.sea_state[k], p.heading_deg, {}};
+        for (std::size_t h = 0; h < nh; ++h) sr.y.push_back(p.peak.at(k * nh + h));
+        series.push_back(std::move(sr));
+      }
+    }
+  std::string unit;
+  for (const auto& p : a.polars)
+    if (p.name == name) unit = p.unit;
+  return "<figure class=\"compare-polar\">" +
+         svg::polar_chart(series, "Polar " + name + ": A and B", unit) +
+         "<figcaption>Peaks per heading and sea state in A and in B</figcaption></figure>\n";
+}
+
 }  // namespace
 
 PostSummary read_post_summary(const std::string& dir) {
@@ -183,18 +204,24 @@ Comparison compare_posts(const PostSummary& a, const PostSummary& b) {
 }
 
 std::string comparison_html(const PostSummary& a, const PostSummary& b, const Comparison& c) {
+  return "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>dicamp compare</title>"
+         "<style>body{font-family:sans-serif;max-width:1200px;margin:1em auto}"
+         "table{border-collapse:collapse;font-size:0.9em;max-width:100%;display:block;"
+         "overflow-x:auto}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
+         "svg{max-width:100%;height:auto}</style></head><body>\n" +
+         comparison_section(a, b, c) + "</body></html>\n";
+}
+
+std::string comparison_section(const PostSummary& a, const PostSummary& b, const Comparison& c,
+                               const std::string& preamble) {
   auto esc = [](const std::string& s) { return svg::escape(s); };
-  std::string h =
-      "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>dicamp compare</title>"
-      "<style>body{font-family:sans-serif;max-width:1200px;margin:1em auto}"
-      "table{border-collapse:collapse;font-size:0.9em;max-width:100%;display:block;"
-      "overflow-x:auto}td,th{border:1px solid #ccc;padding:2px 6px;text-align:right}"
-      "</style></head><body>\n<section id=\"compare\"><h2>Comparison</h2>\n";
+  std::string h = "<section id=\"compare\"><h2>Comparison</h2>\n" + preamble;
   h += "<p>A: " + esc(a.campaign) + " (" + esc(a.file) + ", campaign " + esc(a.campaign_hash) +
        ")<br>B: " + esc(b.campaign) + " (" + esc(b.file) + ", campaign " + esc(b.campaign_hash) +
        ")</p>\n<h3>Damage over the design life per hotspot</h3>\n" + c.damage.html();
-  for (const auto& [name, t] : c.polars)
-    h += "<h3>Polar " + esc(name) + ": peaks</h3>\n" + t.html();
+  for (const auto& [name, t] : c.polars) {
+    h += "<h3>Polar " + esc(name) + ": peaks</h3>\n" + polar_overlay(a, b, name) + t.html();
+  }
   for (const auto& [name, t] : c.envelopes)
     h += "<h3>Envelope " + esc(name) + ": cells whose verdict changed (" +
          std::to_string(t.rows.size()) + ")</h3>\n" + t.html();
@@ -203,7 +230,7 @@ std::string comparison_html(const PostSummary& a, const PostSummary& b, const Co
     for (const auto& n : c.notes) h += "<li>" + esc(n) + "</li>";
     h += "</ul>\n";
   }
-  return h + "</section></body></html>\n";
+  return h + "</section>\n";
 }
 
 std::vector<std::string> write_comparison(const std::string& out_dir, const PostSummary& a,

@@ -51,8 +51,13 @@ struct Comparison {
 
 Comparison compare_posts(const PostSummary& a, const PostSummary& b);
 
-// One self-contained HTML section (tables and notes) for the comparison.
+// One self-contained HTML page (compare.html) holding comparison_section.
 std::string comparison_html(const PostSummary& a, const PostSummary& b, const Comparison& c);
+
+// The comparison as one <section id="compare"> (tables, the polars of A and B overlaid, notes),
+// for compare.html and `dicamp report --compare`; `preamble` (HTML) follows its heading.
+std::string comparison_section(const PostSummary& a, const PostSummary& b, const Comparison& c,
+                               const std::string& preamble = "");
 
 // Writes compare_damage.csv, compare_polar_<name>.csv, compare_envelope_<name>.csv and
 // compare.html into `out_dir` (created); returns the paths written.

@@ -1,4 +1,4 @@
-// write_post_outputs (CSV, SVG, post.h5) and render_report (one self-contained HTML page).
+// write_post_outputs: the CSV tables, SVG plots, post.h5 and MANIFEST of a post output set.
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -16,6 +16,7 @@
 #include "campaign/post/post_envelope_output.hpp"
 #include "campaign/post/post_h5.hpp"
 #include "campaign/post/post_table.hpp"
+#include "campaign/post/post_tables.hpp"
 #include "campaign/post/svg_plot.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
@@ -33,12 +34,10 @@ std::string post_detail::safe(const std::string& name) {
   return o;
 }
 
-namespace {
-
 using namespace dicamp::postproc;
 using namespace post_detail;
 
-Table hotspot_table(const PostResult& r) {
+Table post_detail::hotspot_table(const PostResult& r) {
   Table t{{"hotspot", "channel", "damage_design_life", "damage_per_year", "life_years",
            "life_embarked_cycles", "cycles_design_life", "cycles_below_endurance",
            "static_failure_cycles", "del_range"},
@@ -49,6 +48,8 @@ Table hotspot_table(const PostResult& r) {
                       num(h.life.static_failure_cycles), num(h.del)});
   return t;
 }
+
+namespace {
 
 Table cases_table(const PostResult& r) {
   Table t{{"case_id", "weight", "sea_state", "heading_deg", "speed_kn", "repeats_per_year",
@@ -72,19 +73,27 @@ Table cases_table(const PostResult& r) {
   return t;
 }
 
-Table worst_table(const PostResult& r, int n) {
+}  // namespace
+
+std::vector<std::size_t> post_detail::worst_case_order(const PostResult& r, std::size_t h, int n) {
+  std::vector<std::size_t> idx(r.cases.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
+    return r.cases[a].damage_life[h] > r.cases[b].damage_life[h];
+  });
+  idx.resize(std::min(idx.size(), static_cast<std::size_t>(std::max(n, 0))));
+  return idx;
+}
+
+Table post_detail::worst_table(const PostResult& r, int n) {
   Table t{{"hotspot", "rank", "case_id", "share_of_damage_pct", "damage_design_life", "sea_state",
            "heading_deg", "speed_kn", "levels"},
           {}};
   for (std::size_t h = 0; h < r.hotspots.size(); ++h) {
-    std::vector<std::size_t> idx(r.cases.size());
-    std::iota(idx.begin(), idx.end(), 0);
-    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) {
-      return r.cases[a].damage_life[h] > r.cases[b].damage_life[h];
-    });
+    const std::vector<std::size_t> idx = worst_case_order(r, h, n);
     const double total = r.hotspots[h].life.damage;
-    for (int k = 0; k < n && k < static_cast<int>(idx.size()); ++k) {
-      const auto& c = r.cases[idx[static_cast<std::size_t>(k)]];
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      const auto& c = r.cases[idx[k]];
       t.rows.push_back({r.hotspots[h].name, std::to_string(k + 1), c.id,
                         num(total > 0 ? 100 * c.damage_life[h] / total : 0.0),
                         num(c.damage_life[h]), c.sea_state, num(c.heading_deg), num(c.speed_kn),
@@ -93,6 +102,8 @@ Table worst_table(const PostResult& r, int n) {
   }
   return t;
 }
+
+namespace {
 
 Table matrix_table(const CycleMatrix& year, const CycleMatrix& life) {
   const bool rm = year.kind == MatrixKind::range_mean;
@@ -118,7 +129,9 @@ Table polar_table(const PolarResult& p) {
   return t;
 }
 
-std::vector<Figure> figures(const PostResult& r) {
+}  // namespace
+
+std::vector<Figure> post_detail::figures(const PostResult& r) {
   std::vector<Figure> f;
   for (const auto& s : r.spectra) {
     const std::string u = s.unit.empty() ? "" : " (" + s.unit + ")";
@@ -162,8 +175,6 @@ std::vector<Figure> figures(const PostResult& r) {
     for (auto& fig : envelope_figures(e)) f.push_back(std::move(fig));
   return f;
 }
-
-}  // namespace
 
 namespace {
 
@@ -323,68 +334,6 @@ std::vector<std::string> write_post_outputs(const PostResult& r, const PostConfi
   swap_in(dir, final_dir);
   for (auto& f : written) f = (final_dir / fs::path(f).filename()).string();
   return written;
-}
-
-std::string render_report(const PostResult& r, const PostConfig& cfg) {
-  std::string h =
-      "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>dicamp report: " +
-      svg::escape(r.campaign) +
-      "</title>\n<style>body{font-family:sans-serif;max-width:1150px;margin:20px auto;color:#222}"
-      "table{border-collapse:collapse;margin:8px 0 18px}td,th{border:1px solid #bbb;padding:3px "
-      "7px;font-size:13px;text-align:right}"
-      "th{background:#eee}td:first-child{text-align:left}figure{display:inline-block;margin:8px;"
-      "vertical-align:top}"
-      "figcaption{font-size:13px;color:#555;max-width:640px}.bad{color:#b00}</style></"
-      "head><body>\n";
-  h += "<h1>dicamp campaign report: " + svg::escape(r.campaign) + "</h1>\n";
-  Table facts{{"fact", "value"}, {}};
-  facts.rows = {
-      {"campaign folder", r.dir},
-      {"post config", cfg.path},
-      {"cases in campaign", std::to_string(r.cases_total)},
-      {"cases read (done)", std::to_string(r.cases.size())},
-      {"failed cases", std::to_string(r.failed.size())},
-      {"pending cases", std::to_string(r.pending)},
-      {"damaged or missing results (not used)", std::to_string(r.excluded.size())},
-      {"results no longer in the campaign (ignored)", std::to_string(r.not_in_campaign)},
-      {"weight share of the cases read",
-       std::isnan(weight_read_share(r)) ? "unknown (no store)" : num(weight_read_share(r))},
-      {"weights and exposure from", r.weights_from_plan
-                                        ? "the campaign file " + r.campaign_path + " as it is now"
-                                        : "the result files (no store)"},
-      {"embarked cycles per year", num(r.cycles_per_year)},
-      {"design life (embarked cycles)", num(r.design_life_cycles)},
-      {"design life (years)", num(r.design_life_years)},
-      {"post-processing time (s)", num(r.seconds)}};
-  h += "<h2>Campaign</h2>\n" + facts.html();
-  if (!r.failed.empty() || r.pending || !r.excluded.empty())
-    h += "<p class=\"bad\">Results are incomplete: " + std::to_string(r.failed.size()) +
-         " failed, " + std::to_string(r.pending) + " pending and " +
-         std::to_string(r.excluded.size()) +
-         " damaged or missing cases are not in the totals below (the cases read carry " +
-         (r.weight_total > 0 ? num(100.0 * r.weight_read / r.weight_total) : std::string("-")) +
-         " % of the campaign's weight).</p>\n";
-  if (!r.excluded.empty()) {
-    Table xt{{"case_id", "file", "why not used"}, {}};
-    for (const auto& e : r.excluded) xt.rows.push_back({e.id, e.file, e.reason});
-    h += "<h2>Damaged or missing results</h2>\n" + xt.html(200);
-  }
-  if (!r.hotspots.empty()) {
-    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
-    h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" +
-         worst_table(r, cfg.worst_cases).html();
-  }
-  h += "<h2>Plots</h2>\n";
-  for (const auto& f : figures(r))
-    h += "<figure>" + f.svg + "<figcaption>" + svg::escape(f.caption) + "</figcaption></figure>\n";
-  for (const auto& e : r.envelopes) h += deck_limits_html(e);
-  if (!r.failed.empty()) {
-    Table ft{{"case_id", "termination", "error"}, {}};
-    for (const auto& f : r.failed) ft.rows.push_back({f.id, f.termination, f.error});
-    h += "<h2>Failed cases</h2>\n" + ft.html(200);
-  }
-  h += "<h2>post.toml</h2>\n<pre>" + svg::escape(cfg.text) + "</pre>\n</body></html>\n";
-  return h;
 }
 
 }  // namespace dicamp::campaign

@@ -2,7 +2,9 @@
 // coordinate text, the <svg> opening, text and line elements, and the polar charts' geometry.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <utility>
@@ -37,6 +39,25 @@ inline std::string line(double x1, double y1, double x2, double y2, const char* 
                         double width = 1) {
   return "<line x1=\"" + px(x1) + "\" y1=\"" + px(y1) + "\" x2=\"" + px(x2) + "\" y2=\"" + px(y2) +
          "\" stroke=\"" + stroke + "\" stroke-width=\"" + px(width) + "\"/>\n";
+}
+
+// White -> yellow -> red -> dark red for t in [0, 1].
+inline std::string heat_colour(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  double r, g, b;
+  if (t < 0.5) {
+    r = 1.0;
+    g = 1.0 - 0.2 * t / 0.5;
+    b = 0.6 * (1 - t / 0.5);
+  } else {
+    r = 1.0 - 0.5 * (t - 0.5) / 0.5;
+    g = 0.8 * (1 - (t - 0.5) / 0.5);
+    b = 0.0;
+  }
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(r * 255),
+                static_cast<int>(g * 255), static_cast<int>(b * 255));
+  return buf;
 }
 
 // Polar charts: centre and outer radius (px); heading 0 at the top, clockwise.

@@ -74,25 +74,6 @@ std::string frame(const Scale& x, const Scale& y, const Axes& a) {
   return s;
 }
 
-// White -> yellow -> red -> dark red for t in [0, 1].
-std::string heat_colour(double t) {
-  t = std::clamp(t, 0.0, 1.0);
-  double r, g, b;
-  if (t < 0.5) {
-    r = 1.0;
-    g = 1.0 - 0.2 * t / 0.5;
-    b = 0.6 * (1 - t / 0.5);
-  } else {
-    r = 1.0 - 0.5 * (t - 0.5) / 0.5;
-    g = 0.8 * (1 - (t - 0.5) / 0.5);
-    b = 0.0;
-  }
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(r * 255),
-                static_cast<int>(g * 255), static_cast<int>(b * 255));
-  return buf;
-}
-
 }  // namespace
 
 std::string escape(const std::string& s) {

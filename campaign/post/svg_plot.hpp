@@ -45,6 +45,12 @@ std::string shol_chart(
 std::string margin_chart(const postproc::MarginEnvelope& env, const std::string& title,
                          const std::string& unit, const std::string& axis_note);
 
+// Shares (0 to 1) over two categorical axes (svg_share.cpp): rows on y (the first at the top),
+// columns on x, values[row * cols.size() + col]; colour by share relative to the largest, the
+// percentage written in the cells wide enough for it and in each cell's tooltip.
+std::string share_map(const std::vector<std::string>& rows, const std::vector<std::string>& cols,
+                      const std::vector<double>& values, const Axes& axes);
+
 std::string escape(const std::string& text);  // XML text escaping
 
 }  // namespace dicamp::campaign::svg

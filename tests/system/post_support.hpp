@@ -3,8 +3,10 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,7 +33,46 @@ struct SyntheticCase {
   double peak_load = 0.0;              // /summary peak and max of "load"
   double slide = 0.0;                  // /summary peak of aircraft.slide_distance
   std::vector<std::string> events;
+  // /timeseries: time_s and these channels (unit "N" for load, "m" for the others); none when
+  // series_t is empty. peak_window_s > 0: written as the group's peak_window_s.
+  std::vector<double> series_t;
+  std::vector<std::pair<std::string, std::vector<double>>> series;
+  double peak_window_s = 0.0;
+  // /limits on aircraft.slide_distance with this max (NaN: a campaign without limits).
+  double slide_limit_m = std::nan("");
+  // /run's dicamp_version and model_revision (none when the version is empty).
+  std::string dicamp_version;
+  std::int64_t model_revision = 0;
 };
+
+// The optional groups of a synthetic case: time series, limits, run facts.
+inline void write_synthetic_extras(campaign::H5Writer& h5, const SyntheticCase& c) {
+  if (!c.series_t.empty()) {
+    h5.create_group("/timeseries");
+    if (c.peak_window_s > 0) h5.set_attr("/timeseries", "peak_window_s", c.peak_window_s);
+    h5.write("/timeseries/time_s", c.series_t);
+    for (const auto& [name, v] : c.series) {
+      h5.write("/timeseries/" + name, v);
+      h5.set_attr("/timeseries/" + name, "unit", name == "load" ? "N" : "m");
+    }
+  }
+  if (!std::isnan(c.slide_limit_m)) {
+    h5.create_group("/limits");
+    h5.set_attr("/limits", "count", std::size_t{1});
+    h5.write_strings("/limits/channel", {"aircraft.slide_distance"});
+    h5.write("/limits/min", std::vector<double>{-1000.0});
+    h5.write("/limits/max", std::vector<double>{c.slide_limit_m});
+    h5.write("/limits/value_min", std::vector<double>{0.0});
+    h5.write("/limits/value_max", std::vector<double>{c.slide});
+    h5.write("/limits/exceeded",
+             std::span<const std::int64_t>(std::vector<std::int64_t>{c.slide > c.slide_limit_m}));
+  }
+  if (!c.dicamp_version.empty()) {
+    h5.create_group("/run");
+    h5.set_attr("/run", "dicamp_version", c.dicamp_version);
+    h5.set_attr("/run", "model_revision", c.model_revision);
+  }
+}
 
 // Campaign facts as write_result stores them: 480 embarked cycles a year, 12,000 over the
 // design life, 600 s of on-deck time per cycle.
@@ -99,6 +140,7 @@ inline void write_synthetic_case(const std::string& dir, const SyntheticCase& c)
   h5.set_attr("/turning_points", "gate", 0.0);
   h5.write("/turning_points/load", c.turning_points);
   h5.set_attr("/turning_points/load", "unit", "N");
+  write_synthetic_extras(h5, c);
   h5.close();
 }
 
