@@ -32,9 +32,10 @@ constexpr const char* kStyle =
     "body{font-family:sans-serif;max-width:1200px;margin:20px auto;padding:0 16px;color:#222;"
     "overflow-wrap:anywhere}"
     "table{border-collapse:collapse;margin:8px 0 18px;max-width:100%}"
-    "td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:right;"
+    "td,th{border:1px solid #bbb;padding:3px 7px;font-size:13px;text-align:left;"
     "overflow-wrap:anywhere;word-break:break-word}"
-    "th{background:#eee}td:first-child{text-align:left}"
+    "th{background:#eee;overflow-wrap:normal;word-break:normal}"
+    "td.n{text-align:right;white-space:nowrap}td.k{white-space:nowrap}"
     "figure{display:inline-block;margin:8px;vertical-align:top;max-width:calc(100% - 16px)}"
     "svg{max-width:100%;height:auto}"
     "figure.ts{display:block}figure.ts svg{width:49%;min-width:280px}"
@@ -77,6 +78,9 @@ Table envelope_verdicts(const PostResult& r) {
   return t;
 }
 
+// A limit's bound: "none" for the +-1e300 (or infinite) of a side the limit leaves open.
+std::string bound(double v) { return std::isfinite(v) && std::abs(v) < 1e300 ? num(v) : "none"; }
+
 // The campaign's limits ([[campaign.limit]], recorded per case in /limits): per channel and
 // bounds, how many cases broke them and the extremes reached.
 Table limit_verdicts(const PostResult& r) {
@@ -96,7 +100,7 @@ Table limit_verdicts(const PostResult& r) {
   Table t{{"channel", "min", "max", "cases exceeding", "cases", "lowest value", "highest value"},
           {}};
   for (const auto& [key, k] : by)
-    t.rows.push_back({std::get<0>(key), num(std::get<1>(key)), num(std::get<2>(key)),
+    t.rows.push_back({std::get<0>(key), bound(std::get<1>(key)), bound(std::get<2>(key)),
                       std::to_string(k.exceeded), std::to_string(k.cases), num(k.lo), num(k.hi)});
   return t;
 }
@@ -111,7 +115,7 @@ std::string summary_html(const PostResult& r) {
                   num(r.design_life_cycles) + " embarked cycles).</p>\n";
   if (!r.hotspots.empty()) {
     Table t = hotspot_verdicts(r);
-    std::string rows = t.html();
+    std::string rows = report_table(t);
     h += "<h3>Hotspots</h3>\n" + rows;
     for (const auto& hs : r.hotspots)
       if (hs.life_years < r.design_life_years)
@@ -121,12 +125,12 @@ std::string summary_html(const PostResult& r) {
   if (r.envelopes.empty())
     h += "<p class=\"note\">post.toml states no envelope.</p>\n";
   else
-    h += envelope_verdicts(r).html();
+    h += report_table(envelope_verdicts(r));
   const Table lim = limit_verdicts(r);
-  h += lim.rows.empty()
-           ? "<p class=\"note\">The campaign states no limit ([[campaign.limit]]) "
-             "or its results do not record them.</p>\n"
-           : "<p>Campaign limits ([[campaign.limit]]), over the cases read:</p>\n" + lim.html();
+  h += lim.rows.empty() ? "<p class=\"note\">The campaign states no limit ([[campaign.limit]]) "
+                          "or its results do not record them.</p>\n"
+                        : "<p>Campaign limits ([[campaign.limit]]), over the cases read:</p>\n" +
+                              report_table(lim);
   return h + "</section>\n";
 }
 
@@ -175,7 +179,7 @@ std::string provenance_html(const PostResult& r, const PostConfig& cfg, const Re
       {"post computed", (o.post_time.empty() ? utc_now() : o.post_time) + " by this report, in " +
                             num(r.seconds) + " s"},
       {"the folder's post set", post_set_facts(r, cfg)}};
-  std::string h = "<section id=\"provenance\"><h2>Provenance</h2>\n" + t.html();
+  std::string h = "<section id=\"provenance\"><h2>Provenance</h2>\n" + report_table(t);
   for (const auto& c : r.cases)
     if (!c.model_revision.empty() && c.model_revision != std::to_string(core::kModelRevision)) {
       h += "<p class=\"bad\">Some results are of another model revision than this dicamp's: "
@@ -220,7 +224,7 @@ std::string incomplete_html(const PostResult& r) {
   if (!r.excluded.empty()) {
     Table xt{{"case_id", "file", "why not used"}, {}};
     for (const auto& e : r.excluded) xt.rows.push_back({e.id, e.file, e.reason});
-    h += "<h2>Damaged or missing results</h2>\n" + xt.html(200);
+    h += "<h2>Damaged or missing results</h2>\n" + report_table(xt, 200);
   }
   return h;
 }
@@ -243,19 +247,19 @@ std::string render_report(const PostResult& r, const PostConfig& cfg, const Repo
   h += "<h1>dicamp campaign report: " + esc(r.campaign) + "</h1>\n";
   h += summary_html(r) + incomplete_html(r);
   if (!r.hotspots.empty()) {
-    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
+    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + report_table(hotspot_table(r));
     h += contributions_html(r, cfg);
     h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" +
-         worst_table(r, cfg.worst_cases).html();
+         report_table(worst_table(r, cfg.worst_cases));
     h += worst_series_html(r, cfg);
   }
   h += plots_html(r);
   if (!o.compare_dir.empty()) h += compare_html(r, cfg, o.compare_dir);
-  h += "<h2>Campaign</h2>\n" + campaign_facts(r, cfg).html();
+  h += "<h2>Campaign</h2>\n" + report_table(campaign_facts(r, cfg));
   if (!r.failed.empty()) {
     Table ft{{"case_id", "termination", "error"}, {}};
     for (const auto& f : r.failed) ft.rows.push_back({f.id, f.termination, f.error});
-    h += "<h2>Failed cases</h2>\n" + ft.html(200);
+    h += "<h2>Failed cases</h2>\n" + report_table(ft, 200);
   }
   h += provenance_html(r, cfg, o);
   h += "<h2>post.toml</h2>\n<pre>" + esc(cfg.text) + "</pre>\n</body></html>\n";

@@ -1,6 +1,7 @@
 // The report's damage contributions, worst-case time series and comparison sections.
 #include "campaign/post/report_sections.hpp"
 
+#include <charconv>
 #include <cmath>
 
 #include "campaign/post/post_compare.hpp"
@@ -11,30 +12,59 @@
 #include "campaign/post/report_timeseries.hpp"
 #include "campaign/post/svg_plot.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign::post_detail {
 namespace {
 
 std::string esc(const std::string& s) { return svg::escape(s); }
 
+// Shares: four significant digits, as the charts label them.
+std::string svg_num(double v) { return core::significant_text(v, 4); }
+
+bool numeric_cell(const std::string& s) {
+  if (s == "inf" || s == "-inf" || s == "nan") return true;
+  double v = 0;
+  const char* end = s.data() + s.size();
+  const auto [p, ec] = std::from_chars(s.data(), end, v);
+  return !s.empty() && ec == std::errc() && p == end;
+}
+
+// Numbers ("n") and short single words such as case ids ("k", at most 16 characters: a case id)
+// stay on one line; longer text wraps, preferably after '_', ',' and '/'.
+const char* cell_class(const std::string& s) {
+  if (numeric_cell(s)) return " class=\"n\"";
+  if (s.size() <= 16 && s.find_first_of(" ,") == std::string::npos) return " class=\"k\"";
+  return "";
+}
+
+std::string breakable(const std::string& text) {
+  std::string o;
+  for (char c : esc(text))
+    o += (c == '_' || c == ',' || c == '/') ? c + std::string("<wbr>") : std::string(1, c);
+  return o;
+}
+
 Table factor_table(const FactorShares& f) {
   Table t{{f.factor, "cases", "damage over the design life", "share (%)"}, {}};
   for (const auto& l : f.levels)
     t.rows.push_back({l.level == "-" ? "- (axis does not apply)" : l.level, std::to_string(l.cases),
-                      num(l.damage), num(100.0 * l.share)});
+                      num(l.damage), svg_num(100.0 * l.share)});
   return t;
 }
 
 std::string hotspot_contributions(const HotspotContributions& hc, const HotspotResult& h,
                                   const PostHotspot& ph) {
   std::string s = "<h3>Hotspot " + esc(hc.hotspot) + ": where its damage comes from</h3>\n";
+  if (!(hc.case_sum > 0))
+    return s + "<p class=\"note\">No case damages this hotspot: nothing to apportion.</p>\n";
   if (ph.miner == postproc::MinerRule::consistent)
     s += "<p class=\"note\">This hotspot's total (D = " + num(h.life.damage) +
          ") follows the consistent Miner rule, which is not a sum over cases: the shares below "
          "are of its cases' original-rule damages (sum D = " +
          num(hc.case_sum) + ").</p>\n";
   s += "<div class=\"factors\">\n";
-  for (const auto& f : hc.factors) s += "<div>" + factor_table(f).html() + "</div>\n";
+  for (const auto& f : hc.factors) s += "<div>" + report_table(factor_table(f)) + "</div>\n";
   s += "</div>\n";
   const std::string svg =
       svg::share_map(hc.sea_states, hc.headings, hc.grid_share,
@@ -97,6 +127,21 @@ std::string worst_case_figure(const CaseFacts& c, std::size_t rank, std::size_t 
 
 }  // namespace
 
+std::string report_table(const Table& t, std::size_t max_rows) {
+  std::string s = "<table><tr>";
+  for (const auto& h : t.header) s += "<th>" + breakable(h) + "</th>";
+  s += "</tr>\n";
+  for (std::size_t k = 0; k < t.rows.size() && k < max_rows; ++k) {
+    s += "<tr>";
+    for (const auto& c : t.rows[k]) {
+      const char* cls = cell_class(c);
+      s += std::string("<td") + cls + ">" + (*cls ? esc(c) : breakable(c)) + "</td>";
+    }
+    s += "</tr>\n";
+  }
+  return s + "</table>\n";
+}
+
 std::string contributions_html(const PostResult& r, const PostConfig& cfg) {
   std::string s =
       "<section id=\"contributions\"><h2>Damage contributions by sea state, heading, speed and "
@@ -114,8 +159,11 @@ std::string worst_series_html(const PostResult& r, const PostConfig& cfg) {
   for (std::size_t h = 0; h < r.hotspots.size(); ++h) {
     s += "<h3>Hotspot " + esc(r.hotspots[h].name) + "</h3>\n";
     const auto order = worst_case_order(r, h, cfg.worst_cases);
+    std::size_t shown = 0;
     for (std::size_t k = 0; k < order.size(); ++k)
-      s += worst_case_figure(r.cases[order[k]], k + 1, h, r);
+      if (r.cases[order[k]].damage_life[h] > 0)
+        s += worst_case_figure(r.cases[order[k]], k + 1, h, r), ++shown;
+    if (!shown) s += "<p class=\"note\">No case damages this hotspot.</p>\n";
   }
   return s + "</section>\n";
 }

@@ -26,6 +26,28 @@ std::vector<std::string> stored_channels(const H5Reader& r, std::size_t samples)
   return out;
 }
 
+// The stored series that stands for the hotspot's channel: the channel itself; else the first
+// stored term of its formula (a derived channel's `derived` attribute names its channels); else
+// the first stored channel of its unit; else the first stored.
+std::string centre_channel(const H5Reader& r, const std::string& hotspot_channel,
+                           const std::vector<std::string>& names) {
+  if (std::find(names.begin(), names.end(), hotspot_channel) != names.end()) return hotspot_channel;
+  const std::string tp = turning_points(hotspot_channel);
+  if (r.exists(tp) && r.has_attr(tp, kDerivedAttr)) {
+    // append: GCC 12 reports a false -Wrestrict for a literal + std::string.
+    const std::string formula = std::string(" ").append(r.attr_string(tp, kDerivedAttr)) + " ";
+    for (const std::string& n : names)
+      if (formula.find(std::string(" ").append(n) + " ") != std::string::npos) return n;
+  }
+  if (r.exists(tp) && r.has_attr(tp, kUnitAttr)) {
+    const std::string unit = r.attr_string(tp, kUnitAttr);
+    for (const std::string& n : names)
+      if (r.has_attr(timeseries(n), kUnitAttr) && r.attr_string(timeseries(n), kUnitAttr) == unit)
+        return n;
+  }
+  return names.front();
+}
+
 // Index of the largest |value| at or after from_t (the ramp-in excluded, as the peak
 // statistics exclude it); npos when no sample qualifies.
 std::size_t peak_index(const H5Reader& r, const std::string& path, const std::vector<double>& t,
@@ -73,9 +95,10 @@ void read_window(const H5Reader& r, const std::string& hotspot_channel, double d
     w.note = "no time series stored (the campaign's timeseries_channels is empty)";
     return;
   }
-  const auto own = std::find(names.begin(), names.end(), hotspot_channel);
-  w.hotspot_stored = own != names.end();
-  if (w.hotspot_stored) std::rotate(names.begin(), own, own + 1);
+  const auto centre =
+      std::find(names.begin(), names.end(), centre_channel(r, hotspot_channel, names));
+  w.hotspot_stored = *centre == hotspot_channel;
+  std::rotate(names.begin(), centre, centre + 1);
   w.centre = names.front();
   const double from_t = r.has_attr(kTpFromT.object, kTpFromT.name)
                             ? r.attr_double(kTpFromT.object, kTpFromT.name)

@@ -12,7 +12,8 @@ namespace dicamp::campaign {
 struct PeakWindow {
   std::string note;  // why there is no plot ("" when there is one)
   // The channel whose peak centres the window: the hotspot's own where it is stored as a time
-  // series, else the first stored series (hotspot_stored false).
+  // series; else (hotspot_stored false) the first stored term of the hotspot's derived channel,
+  // the first stored channel of its unit, or the first stored series.
   std::string centre;
   bool hotspot_stored = false;
   double t_peak = 0.0, value_peak = 0.0, t_from = 0.0, t_to = 0.0;

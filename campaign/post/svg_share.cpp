@@ -21,7 +21,10 @@ std::string cell(double x, double y, double w, double h, double v, double vmax,
                   "\" height=\"" + px(h) + "\" fill=\"" + fill + "\" stroke=\"#ccc\"><title>" +
                   escape(tip) + "</title></rect>\n";
   // 34 px holds "12.3 %" at the 12 px font; narrower cells keep the number in the tooltip.
-  if (w >= 34 && h >= 14) s += text(x + w / 2, y + h / 2 + 4, num(100.0 * v));
+  // White on the dark end of the scale, so that the number stays legible.
+  if (w >= 34 && h >= 14)
+    s += (vmax > 0 && v / vmax > 0.6 ? "<g fill=\"#fff\">" : "<g>") +
+         text(x + w / 2, y + h / 2 + 4, num(100.0 * v)) + "</g>\n";
   return s;
 }
 
@@ -58,7 +61,7 @@ std::string share_map(const std::vector<std::string>& rows, const std::vector<st
          "\" width=\"14\" height=\"" + px(bh / 20.0 + 0.5) + "\" fill=\"" + heat_colour(k / 19.0) +
          "\"/>\n";
   s += text(bx + 7, kT - 6, percent(vmax)) + text(bx + 7, kT + bh + 14, "0");
-  s += text(bx + 36, kT + bh / 2, "share of damage", "middle", 90);
+  s += text(bx + 36, kT + bh / 2, "share of damage (%)", "middle", 90);
   return s + "</svg>\n";
 }
 

@@ -33,7 +33,7 @@ struct SyntheticCase {
   double peak_load = 0.0;              // /summary peak and max of "load"
   double slide = 0.0;                  // /summary peak of aircraft.slide_distance
   std::vector<std::string> events;
-  // /timeseries: time_s and these channels (unit "N" for load, "m" for the others); none when
+  // /timeseries: time_s and these channels (unit "N" for a name with "load", else "m"); none when
   // series_t is empty. peak_window_s > 0: written as the group's peak_window_s.
   std::vector<double> series_t;
   std::vector<std::pair<std::string, std::vector<double>>> series;
@@ -53,7 +53,8 @@ inline void write_synthetic_extras(campaign::H5Writer& h5, const SyntheticCase& 
     h5.write("/timeseries/time_s", c.series_t);
     for (const auto& [name, v] : c.series) {
       h5.write("/timeseries/" + name, v);
-      h5.set_attr("/timeseries/" + name, "unit", name == "load" ? "N" : "m");
+      const bool load = name.find("load") != std::string::npos;
+      h5.set_attr("/timeseries/" + name, "unit", load ? "N" : "m");
     }
   }
   if (!std::isnan(c.slide_limit_m)) {

@@ -11,6 +11,7 @@
 
 #include "campaign_support.hpp"
 #include "cli_runner.hpp"
+#include "core/simulation.hpp"
 
 namespace fs = std::filesystem;
 using namespace dicamp::test;
@@ -90,6 +91,36 @@ TEST(CliCompare, DoubledStressMultipliesDamageByTwoToTheSlope) {
   }
   EXPECT_GT(rows, 0) << polar;
   EXPECT_NE(slurp(dir + "/cmp/compare.html").find("<section id=\"compare\">"), std::string::npos);
+
+  // The same comparison inside the report: `report out --compare b` with out's own post set
+  // (made with post_a.toml) as A.
+  ASSERT_EQ(run_dicamp("post '" + dir + "/out' --config '" + dir + "/post_a.toml'").exit_code, 0);
+  const auto rep =
+      run_dicamp("report '" + dir + "/out' -o '" + dir + "/report.html' --compare '" + dir + "/b'");
+  ASSERT_EQ(rep.exit_code, 0) << rep.out << rep.err;
+  const std::string html = slurp(dir + "/report.html");
+  const std::size_t section = html.find("<section id=\"compare\">");
+  ASSERT_NE(section, std::string::npos);
+  EXPECT_NE(html.find("<td>main_left</td>", section), std::string::npos);
+  EXPECT_NE(html.find("<td>" + csv_cell(damage, "main_left", 5) + "</td>", section),
+            std::string::npos)
+      << "B / A of compare_damage.csv";
+  EXPECT_NE(html.find("class=\"compare-polar\"", section), std::string::npos);
+  EXPECT_EQ(html.find("not this report's"), std::string::npos);  // A is the report's own post
+  // Provenance of a real run: the campaign file's hash and the results' model revision.
+  EXPECT_NE(html.find("<td>campaign file content hash</td><td>fnv1a64:"), std::string::npos);
+  EXPECT_NE(html.find("<td>results' model revision</td><td>" +
+                      std::to_string(dicamp::core::kModelRevision) + " (6 cases)</td>"),
+            std::string::npos);
+  // A report made with another post config than out's post set says so beside the comparison.
+  const auto other = run_dicamp("report '" + dir + "/out' -o '" + dir + "/r2.html' --config '" +
+                                dir + "/post_b.toml' --compare '" + dir + "/a'");
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_NE(slurp(dir + "/r2.html").find("not this report's"), std::string::npos);
+  const auto missing =
+      run_dicamp("report '" + dir + "/out' -o '" + dir + "/r3.html' --compare '" + dir + "/nope'");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("no post/post.h5"), std::string::npos) << missing.err;
 }
 
 TEST(CliCompare, ADamagedPostSetIsRefusedByName) {

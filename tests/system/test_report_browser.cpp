@@ -119,7 +119,8 @@ TEST(ReportBrowser, ChromiumRendersTheSelfContainedReport) {
   EXPECT_GE(count(dom, "class=\"share\""), 8u);  // the heading x sea state cells
   EXPECT_GE(count(dom, "<figure class=\"ts\">"), 4u);
   EXPECT_GE(count(dom, "class=\"no-series\""), 1u);  // the worst cases without series say so
-  EXPECT_NE(dom.find("<td>aircraft.slide_distance</td>"), std::string::npos);  // limits' verdict
+  EXPECT_NE(dom.find("<td>aircraft.slide_<wbr>distance</td>"),
+            std::string::npos);  // limits' verdict
   // No element wider than the 1280 px page.
   std::smatch m;
   const std::regex probe("page=(\\d+) scroll=(\\d+) wide=(\\d+)([^<]*)");

@@ -139,9 +139,9 @@ std::vector<double> series_time() {
   for (int i = 0; i <= 200; ++i) t.push_back(0.5 * i);
   return t;
 }
-std::vector<double> series_load(const std::vector<double>& t, double peak) {
+std::vector<double> series_load(const std::vector<double>& t, double peak, double at = 50.0) {
   std::vector<double> v;
-  for (double x : t) v.push_back(x == 50.0 ? peak : 100.0 * std::sin(x));
+  for (double x : t) v.push_back(x == at ? peak : 100.0 * std::sin(x));
   return v;
 }
 
@@ -153,11 +153,12 @@ TEST(ReportContent, WorstCasesShowTheirTimeSeriesAroundThePeakOrSayTheyHaveNone)
   with.series_t = series_time();
   with.series = {{"load", series_load(with.series_t, 5000.0)},
                  {"aircraft.slide_distance", std::vector<double>(with.series_t.size(), 0.01)}};
-  other.id = "other";  // stores only another channel: centred on its peak
+  other.id = "other";  // stores other channels only: centred on the one of the load's unit
   other.heading_deg = 90.0;
   other.turning_points = cycles_of(2000.0);
   other.series_t = series_time();
-  other.series = {{"aircraft.slide_distance", series_load(other.series_t, 0.2)}};
+  other.series = {{"aircraft.slide_distance", series_load(other.series_t, 0.2)},
+                  {"side_load", series_load(other.series_t, 3000.0, 60.0)}};
   none.id = "none";
   none.heading_deg = 180.0;
   none.turning_points = cycles_of(1000.0);
@@ -172,7 +173,8 @@ TEST(ReportContent, WorstCasesShowTheirTimeSeriesAroundThePeakOrSayTheyHaveNone)
   EXPECT_NE(html.find("The 40 s from t = 30 to 70 s around the peak of load (5000 at t = 50 s)"),
             std::string::npos)
       << html.substr(html.find("worst-series"), 3000);
-  EXPECT_NE(html.find("the hotspot's channel load is not stored as a time series"),
+  EXPECT_NE(html.find("around the peak of side_load (3000 at t = 60 s); the hotspot's channel "
+                      "load is not stored as a time series"),
             std::string::npos);
   EXPECT_NE(html.find("#3 none: sea state 5, heading 180 deg"), std::string::npos);
   EXPECT_NE(html.find("no time series stored"), std::string::npos);
@@ -197,11 +199,12 @@ TEST(ReportContent, SummaryStatesVerdictsAndProvenanceTheHashes) {
   const std::string html = campaign::render_report(r, cfg, {"", "2026-12-17 08:00:00 UTC"});
   ASSERT_NE(html.find("<section id=\"summary\">"), std::string::npos);
   EXPECT_LT(html.find("<section id=\"summary\">"), html.find("<h2>Plots"));  // at the top
-  EXPECT_NE(html.find("<td>lug</td><td>load</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"k\">lug</td><td class=\"k\">load</td>"), std::string::npos);
   EXPECT_NE(html.find("meets the design life of 25 years"), std::string::npos);
   // aircraft.slide_distance, max 0.015: 2 of 4 cases exceed, the highest value 0.03.
-  EXPECT_NE(html.find("<td>aircraft.slide_distance</td><td>-1000</td><td>0.015</td><td>2</td>"
-                      "<td>4</td><td>0</td><td>0.03</td>"),
+  EXPECT_NE(html.find("<td>aircraft.slide_<wbr>distance</td><td class=\"n\">-1000</td><td "
+                      "class=\"n\">0.015</td><td class=\"n\">2</td><td class=\"n\">4</td><td "
+                      "class=\"n\">0</td><td class=\"n\">0.03</td>"),
             std::string::npos)
       << html.substr(html.find("<section id=\"summary\">"), 2500);
   ASSERT_NE(html.find("<section id=\"provenance\">"), std::string::npos);
