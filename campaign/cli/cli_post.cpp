@@ -144,6 +144,8 @@ int cmd_report(const std::vector<std::string>& args) {
   const po::variables_map& vm = *parsed;
   if (!vm.count("out")) throw InputError("-o report.html is required (see `dicamp report --help`)");
   const std::string out = post_path_arg(vm, "out");
+  ReportOptions ro;
+  if (vm.count("compare")) ro.compare_dir = post_path_arg(vm, "compare");
   const std::string dir = vm["dir"].as<std::string>();
   std::string config;
   if (vm.count("config")) {
@@ -160,8 +162,6 @@ int cmd_report(const std::vector<std::string>& args) {
   const PostConfig cfg = read_post_config(config);
   const PostResult r = run_post(dir, cfg, post_options(vm));
   print_excluded(r);
-  ReportOptions ro;
-  if (vm.count("compare")) ro.compare_dir = post_path_arg(vm, "compare");
   write_file_atomically(out, render_report(r, cfg, ro));
   std::printf("wrote %s (%zu cases, %zu hotspots)\n", out.c_str(), r.cases.size(),
               r.hotspots.size());

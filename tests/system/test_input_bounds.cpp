@@ -223,7 +223,8 @@ TEST(InputBounds, EmptyPathArgumentsAreUsageErrors) {
   write_text(dir + "/c.toml", tiny_campaign("empty", 1, 1));
   for (const char* args :
        {"run c.toml --out ''", "run c.toml -o ''", "plan c.toml --list '' --no-calibrate",
-        "report out -o ''", "status ''", "simulate ''", "simulate c.toml --out ''"}) {
+        "report out -o ''", "report out -o r.html --compare ''", "status ''", "simulate ''",
+        "simulate c.toml --out ''"}) {
     const CliResult r = run_dicamp(args, dir);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_TRUE(contains(r.err, "empty")) << args << ": " << r.err;
