@@ -109,7 +109,7 @@ std::string worst_case_figure(const CaseFacts& c, std::size_t rank, std::size_t 
   // append: GCC 12 reports a false -Wrestrict for a literal + std::to_string.
   const std::string head = std::string("#").append(std::to_string(rank)) + " " + c.id + ": " +
                            case_factors(c) + "; D = " + num(c.damage_life[h]) + " (" +
-                           num(total > 0 ? 100.0 * c.damage_life[h] / total : 0.0) +
+                           svg_num(total > 0 ? 100.0 * c.damage_life[h] / total : 0.0) +
                            " % of the hotspot's damage)";
   const PeakWindow w = read_peak_window(c.file, hs.channel, kReportWindowS);
   if (!w.note.empty())
