@@ -13,10 +13,14 @@
 //   significant_text(v, n): n significant digits, printf's %.<n>g ("0.3333", "1e+05"): human
 //     tables and chart labels, and the %.17g texts already stored in result files;
 //   fixed_text(v, n): n decimals, printf's %.<n>f ("12.50"): SVG coordinates and durations.
+// significant9_chars writes significant_text(v, 9)'s text into a caller's buffer, about 3x as
+// fast as std::to_chars' shortest form (the per-cycle rainflow table's bottleneck):
+// 9 significant digits read back within 5e-9 relative and round-trip every float exactly.
 // NaN prints as "nan" in every style (its sign means nothing); infinities as "inf", "-inf".
 // All three are locale-independent (std::to_chars), unlike printf and iostreams.
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace dicamp::core {
@@ -28,5 +32,14 @@ std::string significant_text(double value, int digits);
 
 // `decimals` in [0, 17].
 std::string fixed_text(double value, int decimals);
+
+// Room significant9_chars may use ("-1.23456789e-308" is 16 characters).
+inline constexpr std::size_t kSignificant9Max = 24;
+
+// The text of significant_text(value, 9) (the same characters, value for value) at `first`,
+// which must have kSignificant9Max characters of room; returns the end. Values of magnitude
+// about 1e-14 to 1e30 take a fast path of one exact scaling by a power of ten; the rest, and values
+// whose 10th digit is too close to a rounding tie for that scaling to decide, std::to_chars.
+char* significant9_chars(char* first, double value);
 
 }  // namespace dicamp::core
