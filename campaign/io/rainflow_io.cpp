@@ -12,6 +12,7 @@
 #include "campaign/io/csv_io.hpp"
 #include "campaign/io/h5_io.hpp"
 #include "core/error.hpp"
+#include "core/number_text.hpp"
 
 namespace dicamp::campaign {
 namespace {
@@ -175,7 +176,7 @@ CycleTableWriter::CycleTableWriter(const std::string& path, bool with_index)
 }
 
 void CycleTableWriter::put(double v, char end) {
-  pos_ = std::to_chars(pos_, end_, v).ptr;
+  pos_ = core::significant9_chars(pos_, v);
   *pos_++ = end;
 }
 

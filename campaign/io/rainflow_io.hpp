@@ -1,7 +1,7 @@
 // `dicamp rainflow`'s streaming parts: the signal read in blocks (HDF5 dataset or CSV column,
 // memory independent of the record length) and the per-cycle table written with a buffered
-// formatter (std::to_chars into one 1 MiB buffer: the same text as CsvWriter, without its
-// per-row checks).
+// formatter (core::significant9_chars into one 1 MiB buffer, without CsvWriter's per-row
+// checks: 9 significant digits, not the shortest round-trip text, see README "dicamp rainflow").
 #pragma once
 
 #include <cstddef>
@@ -36,7 +36,7 @@ class CycleTableWriter {
   void add(const postproc::Cycle& c) {
     if (end_ - pos_ < kRowMax) flush();
     put(c.range), put(c.mean);
-    // Counts are 1 or 0.5 (std::to_chars' text for them, without the call).
+    // Counts are 1 or 0.5 (their text, without the call).
     if (c.count == 1.0) {
       *pos_++ = '1', *pos_++ = ',';
     } else if (c.count == 0.5) {

@@ -1,8 +1,10 @@
 // `dicamp rainflow` end to end: methods, residue modes and indices through the CLI equal the
 // library's, indices point at the input's reversals, CSV and HDF5 stream the same cycles, the
 // damage history sums each cycle's count / N on the library curve.
-// Tolerance: exact (the table is written in shortest round-trip form), except the damage sum
-// (1e-12 relative: a sum in a different order).
+// Tolerance: the table has 9 significant digits (README "dicamp rainflow"): from and to, the
+// signal's values of at most 4 digits, and the counts and indices come back exactly; range and
+// mean, computed in binary, within 5e-9 relative (half a unit of the 9th digit); the damage
+// sum 1e-12 relative (a sum in a different order).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -105,8 +107,8 @@ TEST(CliRainflow, Hdf5AndCsvStreamTheSameCyclesAndMatrix) {
   const auto want = postproc::rainflow(x);
   ASSERT_EQ(t.rows.size(), want.size());
   for (std::size_t i = 0; i < want.size(); ++i) {
-    EXPECT_EQ(t.rows[i][0], want[i].range);
-    EXPECT_EQ(t.rows[i][1], want[i].mean);
+    EXPECT_NEAR(t.rows[i][0], want[i].range, 5e-9 * std::abs(want[i].range));
+    EXPECT_NEAR(t.rows[i][1], want[i].mean, 5e-9 * std::abs(want[i].mean));
   }
 }
 
