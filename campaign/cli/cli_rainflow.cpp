@@ -164,22 +164,37 @@ void span_of(std::span<const double> block, Summary& s) {
   for (const double v : block) s.lo = std::min(s.lo, v), s.hi = std::max(s.hi, v);
 }
 
+// The fast path (ASTM, no indices): the summary and the matrix, then `extra` (the table, or
+// the cycles kept for the terminal), one instantiation each, so that the counter's inner loop
+// of a matrix-only run carries no code for the others (it cost that run a fifth more
+// instructions, callgrind).
+template <class Extra>
+Summary count_fast(const Args& a, const Outputs& o, Extra extra) {
+  Summary s;
+  RainflowStream stream(RainflowOptions{a.counting.gate, a.counting.residual});
+  auto sink = [&](const Cycle& c) {
+    ++s.entries;
+    s.cycles += c.count;
+    s.rmax = std::max(s.rmax, c.range);
+    if (o.matrix) (*o.matrix)(c);
+    extra(c);
+  };
+  s.samples = read_signal_prefetched(a.file, a.column, kBlock, [&](std::span<const double> b) {
+    if (o.span) span_of(b, s);
+    stream.push(b, sink);
+  });
+  stream.finish(sink);
+  return s;
+}
+
 // One streaming pass over the signal.
 Summary count_pass(const Args& a, const Outputs& o) {
-  Summary s;
   if (a.fast()) {
-    RainflowStream stream(RainflowOptions{a.counting.gate, a.counting.residual});
-    auto sink = [&](const Cycle& c) {
-      take(c, s, o);
-      if (o.table) o.table->add(c);
-    };
-    s.samples = read_signal_prefetched(a.file, a.column, kBlock, [&](std::span<const double> b) {
-      if (o.span) span_of(b, s);
-      stream.push(b, sink);
-    });
-    stream.finish(sink);
-    return s;
+    if (o.table) return count_fast(a, o, [&](const Cycle& c) { o.table->add(c); });
+    if (o.kept) return count_fast(a, o, [&](const Cycle& c) { o.kept->push_back(c); });
+    return count_fast(a, o, [](const Cycle&) {});
   }
+  Summary s;
   IndexedTurningPoints tp(a.counting.gate);
   MethodCounter counter(a.counting.method, a.counting.residual);
   std::vector<IndexedPoint> points;

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <ctime>
 #include <filesystem>
 #include <numbers>
 #include <string>
@@ -166,10 +167,14 @@ void kinds(benchmark::internal::Benchmark* b) {
 //   - runs `dicamp rainflow rec.h5 --column x --matrix m.csv --range-bins .. --mean-bins ..` as a
 //     child process: cli_samples_per_s (wall), cli_cpu_s (user + system of the child) and
 //     cli_peak_rss_mb (the child's own ru_maxrss from wait4);
-//   - cli_over_lib = cli_samples_per_s / lib_samples_per_s (target >= 0.7), load1 the load
-//     average at the end (the machine is shared: compare figures of one run only).
+//   - cli_over_lib = cli_samples_per_s / lib_samples_per_s (target >= 0.7), in wall time, and
+//     cli_over_lib_cpu = lib_cpu_s / cli_cpu_s, the same in CPU time (the counting's thread
+//     CPU, the child's user + system of all its threads), each the least of the iterations
+//     (lib and child alternate): on a shared machine the wall ratio moves with the load, the
+//     CPU ratio less (a busy sibling hyperthread still slows both). load1: the load at the end.
 // BM_CycleTableWriter: the per-cycle CSV (range, mean, count, from, to) of a 1e7-sample
-// white-noise history written by campaign::CycleTableWriter: items_per_second = cycles/s.
+// white-noise history written by campaign::CycleTableWriter: items_per_second = cycles/s in
+// wall time, cycles_per_cpu_s in the writing thread's CPU time (its write(2)s included).
 
 std::string bench_dir() {
   const auto d = std::filesystem::temp_directory_path() / "dicamp_bench_rainflow";
@@ -190,19 +195,31 @@ std::string write_record(std::size_t samples) {
   return path;
 }
 
-double library_seconds(std::size_t samples) {
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+struct Seconds {
+  double wall = 0.0, cpu = 0.0;
+};
+
+Seconds library_seconds(std::size_t samples) {
   HistoryGenerator gen(kWhite);
   std::vector<double> chunk(kChunk);
   auto matrix = pp::make_range_mean_matrix(range_bins(kWhite), mean_bins(kWhite));
   pp::CycleMatrixSink sink(matrix);
   pp::RainflowStream stream;
-  double seconds = 0.0;
+  Seconds seconds;
   for (std::size_t done = 0; done < samples; done += kChunk) {
     chunk.resize(std::min(kChunk, samples - done));
     gen.fill(chunk);
     const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = thread_cpu_seconds();
     stream.push(std::span<const double>(chunk), sink);
-    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    seconds.cpu += thread_cpu_seconds() - c0;
+    seconds.wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
   stream.finish(sink);
   benchmark::DoNotOptimize(matrix.counts.data());
@@ -254,14 +271,15 @@ void BM_CliMatrixHdf5(benchmark::State& state) {
                                      "0:2:64",
                                      "--mean-bins",
                                      "-1:1:64"};
-  double lib = 0.0, cli = 0.0, cpu = 0.0, rss = 0.0;
+  double lib = 0.0, cli = 0.0, rss = 0.0, lib_cpu = 1e300, cpu = 1e300;
   for (auto _ : state) {
     state.PauseTiming();
-    lib += library_seconds(samples);
+    const Seconds l = library_seconds(samples);
+    lib += l.wall, lib_cpu = std::min(lib_cpu, l.cpu);
     state.ResumeTiming();
     const ChildRun r = run_child(cmd);
     if (!r.ok) state.SkipWithError("dicamp rainflow failed");
-    cli += r.wall_s, cpu += r.cpu_s, rss = std::max(rss, r.peak_rss_mb);
+    cli += r.wall_s, cpu = std::min(cpu, r.cpu_s), rss = std::max(rss, r.peak_rss_mb);
   }
   const double n = static_cast<double>(state.iterations());
   double load[1] = {0.0};
@@ -270,7 +288,9 @@ void BM_CliMatrixHdf5(benchmark::State& state) {
   state.counters["lib_samples_per_s"] = n * static_cast<double>(samples) / lib;
   state.counters["cli_samples_per_s"] = n * static_cast<double>(samples) / cli;
   state.counters["cli_over_lib"] = lib / cli;
-  state.counters["cli_cpu_s"] = cpu / n;
+  state.counters["cli_over_lib_cpu"] = lib_cpu / cpu;
+  state.counters["lib_cpu_s"] = lib_cpu;
+  state.counters["cli_cpu_s"] = cpu;
   state.counters["cli_peak_rss_mb"] = rss;
   state.counters["load1"] = load[0];
 }
@@ -281,12 +301,17 @@ void BM_CycleTableWriter(benchmark::State& state) {
   gen.fill(x);
   const std::vector<pp::Cycle> cycles = pp::rainflow(x);
   const std::string path = bench_dir() + "/cycles.csv";
+  double cpu = 0.0;
   for (auto _ : state) {
+    const double c0 = thread_cpu_seconds();
     dicamp::campaign::CycleTableWriter w(path, false);
     for (const pp::Cycle& c : cycles) w.add(c);
     w.commit();
+    cpu += thread_cpu_seconds() - c0;
   }
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * cycles.size()));
+  state.counters["cycles_per_cpu_s"] =
+      static_cast<double>(state.iterations() * cycles.size()) / cpu;
   state.counters["bytes_per_cycle"] =
       static_cast<double>(std::filesystem::file_size(path)) / static_cast<double>(cycles.size());
 }
@@ -297,7 +322,7 @@ BENCHMARK(BM_CliMatrixHdf5)
     ->ArgName("samples")
     ->Arg(10'000'000)
     ->Arg(100'000'000)
-    ->Iterations(2)
+    ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 BENCHMARK(BM_CycleTableWriter)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
