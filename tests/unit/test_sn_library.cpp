@@ -64,6 +64,11 @@ const double kCpLogA1[] = {14.917, 14.685, 12.192, 12.049, 11.901, 11.764, 11.61
 const double kFreeCorrosionLogA[] = {12.436, 12.262, 12.115, 11.972, 11.824, 11.687,
                                      11.533, 11.378, 11.222, 11.068, 10.921, 10.784,
                                      10.630, 10.493, 11.687, 11.687};
+// Table 2-4's thickness exponents: C and C1 are 0.15 in seawater without protection, not the
+// 0.05 and 0.10 of tables 2-1 and 2-2 (as [EQUINORFAT] transcribes table 2-4). Before: the air
+// values, copied.
+const double kFreeCorrosionK[] = {0.00, 0.00, 0.15, 0.15, 0.15, 0.20, 0.20, 0.25,
+                                  0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.25, 0.30};
 
 const cp::SnLibraryEntry& entry(const std::string& id) {
   const cp::SnLibraryEntry* e = cp::find_library_curve(id);
@@ -141,9 +146,11 @@ TEST(SnLibrary, DnvFreeCorrosionMatchesTable24AtTwoPoints) {
 
 TEST(SnLibrary, DnvThicknessExponentsAndReferenceThicknessesMatchTheTables) {
   for (const char* env : {":air", ":seawater_cp", ":free_corrosion"})
-    for (const DnvRow& r : kAir) {
+    for (std::size_t i = 0; i < std::size(kAir); ++i) {
+      const DnvRow& r = kAir[i];
       const cp::SnLibraryEntry& e = entry(std::string("DNV-RP-C203:") + r.curve + env);
-      EXPECT_EQ(e.lines.thickness_exponent, r.k) << e.id;
+      const double k = std::string(env) == ":free_corrosion" ? kFreeCorrosionK[i] : r.k;
+      EXPECT_EQ(e.lines.thickness_exponent, k) << e.id;
       EXPECT_EQ(e.lines.reference_thickness_mm, r.t_ref_mm) << e.id;
     }
 }
