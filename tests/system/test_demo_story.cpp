@@ -67,7 +67,8 @@ void expect_envelopes_have_both_verdicts(const H5Reader& r) {
     SCOPED_TRACE(e);
     std::vector<std::size_t> dims;
     const auto v = r.read_int64s("/envelopes/" + e + "/verdict", &dims);
-    ASSERT_EQ(dims, (std::vector<std::size_t>{2, 12, 2}));  // sea states 4, 5; 12 headings; 2 speeds
+    ASSERT_EQ(dims,
+              (std::vector<std::size_t>{2, 12, 2}));  // sea states 4, 5; 12 headings; 2 speeds
     EXPECT_EQ(r.read_strings("/envelopes/" + e + "/sea_state"),
               (std::vector<std::string>{"4", "5"}));
     EXPECT_EQ(std::count(v.begin(), v.end(), 0), 0) << "every cell has its cases";
@@ -93,8 +94,8 @@ TEST(DemoStory, QuickstartShowsDamageEnvelopesAndPolars) {
   GTEST_SKIP() << "configuration test: run in the Release tier";
 #endif
   const std::string dir = scratch_dir("demo_story");
-  const auto run = run_dicamp("run '" + source_path("configs/quickstart.toml") + "' --out '" +
-                              dir + "/qs' --jobs 2");
+  const auto run = run_dicamp("run '" + source_path("configs/quickstart.toml") + "' --out '" + dir +
+                              "/qs' --jobs 2");
   ASSERT_EQ(run.exit_code, 0) << run.out << run.err;  // no failed case leaves a hole
   const auto post = run_dicamp("post '" + dir + "/qs' --config '" +
                                source_path("configs/post_quickstart.toml") + "'");
@@ -117,9 +118,9 @@ TEST(DemoStory, QuickstartShowsDamageEnvelopesAndPolars) {
                               .append("' '" + dir + "/qs/post' > '" + summary + "' 2>&1");
   ASSERT_EQ(std::system(cmd.c_str()), 0) << slurp(summary);
   const std::string text = slurp(summary);
-  for (const char* line : {"hotspots: ", "\n  main_gear_beam ", "\n  nose_gear_lug ",
-                           "\n  main_left_oleo_lug ", "polars: ", "\n  main_left_oleo ",
-                           "envelopes: ", "\n  slide                sea state 5: "})
+  for (const char* line :
+       {"hotspots: ", "\n  main_gear_beam ", "\n  nose_gear_lug ", "\n  main_left_oleo_lug ",
+        "polars: ", "\n  main_left_oleo ", "envelopes: ", "\n  slide                sea state 5: "})
     EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
   EXPECT_EQ(text.find(" inf "), std::string::npos) << text;
 }
