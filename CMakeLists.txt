@@ -158,12 +158,17 @@ if(DICAMP_BUILD_TESTS)
   endif()
 endif()
 
+# The benchmarks are built by `scripts/bench` (target `benchmarks`), not by the default build:
+# eleven programs of Google Benchmark templates, ~2 min of a 2-core build that scripts/test
+# (25 min budget) does not need.
 if(DICAMP_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   file(GLOB bench_files CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/bench/bench_*.cpp)
+  add_custom_target(benchmarks)
   foreach(f ${bench_files})
     get_filename_component(stem ${f} NAME_WE)
-    add_executable(${stem} ${f})
+    add_executable(${stem} EXCLUDE_FROM_ALL ${f})
+    add_dependencies(benchmarks ${stem})
     target_link_libraries(${stem} PRIVATE dicamp_campaign benchmark::benchmark)
     target_compile_definitions(${stem} PRIVATE DICAMP_SOURCE_DIR="${CMAKE_SOURCE_DIR}" DICAMP_EXE="$<TARGET_FILE:dicamp>")
   endforeach()

@@ -17,7 +17,7 @@ using post_detail::num;
 using post_detail::Table;
 
 std::string post_h5_of(const std::string& dir) {
-  for (const fs::path p : {fs::path(dir) / "post" / "post.h5", fs::path(dir) / "post.h5"})
+  for (const fs::path& p : {fs::path(dir) / "post" / "post.h5", fs::path(dir) / "post.h5"})
     if (fs::is_regular_file(p)) return p.string();
   throw InputError(dir + ": no post/post.h5 (nor post.h5): run `dicamp post " + dir +
                    " --config post.toml` first");

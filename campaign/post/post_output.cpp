@@ -87,7 +87,7 @@ std::vector<std::size_t> post_detail::worst_case_order(const PostResult& r, std:
 
 Table post_detail::worst_table(const PostResult& r, int n) {
   Table t{{"hotspot", "rank", "case_id", "share_of_damage_pct", "damage_design_life", "sea_state",
-           "heading_deg", "speed_kn", "levels"},
+           "heading_deg", "speed_kn", "phases", "levels"},
           {}};
   for (std::size_t h = 0; h < r.hotspots.size(); ++h) {
     const std::vector<std::size_t> idx = worst_case_order(r, h, n);
@@ -97,7 +97,7 @@ Table post_detail::worst_table(const PostResult& r, int n) {
       t.rows.push_back({r.hotspots[h].name, std::to_string(k + 1), c.id,
                         num(total > 0 ? 100 * c.damage_life[h] / total : 0.0),
                         num(c.damage_life[h]), c.sea_state, num(c.heading_deg), num(c.speed_kn),
-                        c.levels});
+                        c.phases, c.levels});
     }
   }
   return t;
