@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <utility>
 
 #include "campaign/plan/campaign_plan.hpp"
 #include "core/error.hpp"
@@ -26,6 +27,14 @@ std::set<std::string> ids_of(const CampaignPlan& p) {
   std::set<std::string> out;
   for (const auto& c : p.cases) out.insert(c.id);
   return out;
+}
+
+// The two campaign texts written to dir as a.toml and b.toml, each planned.
+std::pair<CampaignPlan, CampaignPlan> plan_both(const std::string& dir, const std::string& a,
+                                                const std::string& b) {
+  write_text(dir + "/a.toml", a);
+  write_text(dir + "/b.toml", b);
+  return {plan_campaign(dir + "/a.toml"), plan_campaign(dir + "/b.toml")};
 }
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
@@ -67,10 +76,7 @@ TEST(CaseIdentity, SpellingDoesNotChangeTheIds) {
   other = replaced(other, "heading_deg = 0.0", "heading_deg = 0");
   // binning's default.
   other = replaced(other, "[template.wind]", "binning = \"equal_energy\"\n[template.wind]");
-  write_text(dir + "/a.toml", base);
-  write_text(dir + "/b.toml", other);
-  const CampaignPlan a = plan_campaign(dir + "/a.toml");
-  const CampaignPlan b = plan_campaign(dir + "/b.toml");
+  const auto [a, b] = plan_both(dir, base, other);
   ASSERT_EQ(a.cases.size(), 6u);
   EXPECT_EQ(ids_of(a), ids_of(b));
 }
@@ -86,10 +92,7 @@ TEST(CaseIdentity, AnAbsentTableIsTheSameCaseAsOneAtItsDefaults) {
                                      "[template.solver]\nintegrator = \"dopri54\"\n"
                                      "[template.output]\n[template.wind]");
   ASSERT_NE(base, other);
-  write_text(dir + "/a.toml", base);
-  write_text(dir + "/b.toml", other);
-  const CampaignPlan a = plan_campaign(dir + "/a.toml");
-  const CampaignPlan b = plan_campaign(dir + "/b.toml");
+  const auto [a, b] = plan_both(dir, base, other);
   ASSERT_EQ(a.cases.size(), 2u);
   EXPECT_EQ(ids_of(a), ids_of(b));
 }
