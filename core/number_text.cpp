@@ -7,6 +7,10 @@
 #include <cstdint>
 #include <cstring>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace dicamp::core {
 namespace {
 
@@ -75,8 +79,10 @@ std::uint64_t eight_digits(std::uint32_t r) {
 
 // printf's %.9g layout of the digits `lead` (a character) and `rest` (eight characters, one
 // word) with decimal exponent e, n of the nine significant (the others '0'), by fixed-size
-// stores: what lies past the returned end is scratch.
-char* layout9(char* out, char lead, std::uint64_t rest, int n, int e) {
+// stores: what lies past the returned end is scratch. (A branch-free version of the two fixed
+// layouts measured 8% slower on a load signal: its extra stores cost more than the branch.)
+[[gnu::always_inline]] inline char* layout9(char* out, char lead, std::uint64_t rest, int n,
+                                            int e) {
   if (e >= 9 || e < -4) {
     out[0] = lead, out[1] = '.';
     std::memcpy(out + 2, &rest, 8);
@@ -139,6 +145,123 @@ char* significant9_chars(char* first, double value) {
   *first = '-';
   first += bits >> 63;
   return layout9(first, char('0' + lead), digits + 0x3030303030303030u, n, e10);
+}
+
+// ---- significant9_pair ----------------------------------------------------------------------
+//
+// significant9_chars for two values at once in SSE2 (every x86-64 has it): the scaling,
+// rounding and digit split are the same steps, one instruction for both lanes: a third less
+// time per value (the per-cycle table writes four values a row: 39 against 59 ns a row). The
+// scaling multiplies by a power of ten, an exact one for 10^0..10^22 and the correctly rounded
+// reciprocal below: within 2.3e-16 relative, 4.5e-16 after the decade step's 0.1, 4.5e-7
+// absolute on s < 1e9, still far inside kTieMargin. Anything either lane cannot do on the fast
+// path (a decade outside it, a near-tie, a carry into 10^9) sends both lanes to
+// significant9_chars, so the text is the same as two calls, value for value.
+
+namespace {
+
+[[gnu::noinline, gnu::cold]] char* scalar_pair(char* out, double x, double y, char x_end,
+                                               char y_end) {
+  out = significant9_chars(out, x);
+  *out++ = x_end;
+  out = significant9_chars(out, y);
+  *out++ = y_end;
+  return out;
+}
+
+#if defined(__SSE2__)
+
+constexpr auto kScale = [] {  // kScale[kMaxE10 - e10] = 10^(8 - e10)
+  std::array<double, kMaxE10 - kMinE10 + 1> t{};
+  for (int k = 8 - kMaxE10; k <= 8 - kMinE10; ++k)
+    t[static_cast<std::size_t>(k - (8 - kMaxE10))] = k >= 0 ? kPow10[k] : 1.0 / kPow10[-k];
+  return t;
+}();
+
+int decade_estimate(std::uint64_t bits) {
+  const int e2 = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+  return (e2 * 78913) >> 18;
+}
+
+bool on_fast_path(int e10) {
+  return static_cast<unsigned>(e10 - kMinE10) <= static_cast<unsigned>(kMaxE10 - kMinE10);
+}
+
+// Lanes 0 and 1 of the leading digits and the eight that follow, as in eight_digits: the two
+// 4-digit halves by a 64-bit multiply-shift, then 2-digit and 1-digit parts in 16-bit lanes
+// (x / 100 = (x 5243) >> 19 for x < 43699, y / 10 = (y 6554) >> 16 for y < 16389).
+struct DigitPair {
+  __m128i lead;  // 64-bit lanes
+  __m128i
+      digits;  // bytes 0-7 the first value's eight digits (first digit lowest), 8-15 the second's
+};
+
+DigitPair split_digits(__m128i m32) {
+  const __m128i m = _mm_unpacklo_epi32(m32, _mm_setzero_si128());  // 64-bit lanes
+  const __m128i lead = _mm_srli_epi64(_mm_mul_epu32(m, _mm_set1_epi32(1441151881)), 57);
+  const __m128i rest = _mm_sub_epi64(m, _mm_mul_epu32(lead, _mm_set1_epi32(100'000'000)));
+  const __m128i hi = _mm_srli_epi64(_mm_mul_epu32(rest, _mm_set1_epi32(109951163)), 40);
+  const __m128i lo = _mm_sub_epi64(rest, _mm_mul_epu32(hi, _mm_set1_epi32(10'000)));
+  const __m128i quads = _mm_or_si128(hi, _mm_slli_epi64(lo, 32));  // 32-bit lanes < 10^4
+  const __m128i q100 = _mm_srli_epi16(_mm_mulhi_epu16(quads, _mm_set1_epi16(5243)), 3);
+  // x - 100 q as one multiply-add of the 16-bit pair (x, q) by (1, -100): GCC spells a
+  // multiply by a constant as shifts and adds, three times the instructions.
+  const __m128i r100 = _mm_madd_epi16(_mm_or_si128(quads, _mm_slli_epi32(q100, 16)),
+                                      _mm_set1_epi32(static_cast<int>(0xFF9C0001u)));
+  const __m128i pairs = _mm_or_si128(q100, _mm_slli_epi32(r100, 16));  // 16-bit lanes < 100
+  const __m128i q10 = _mm_mulhi_epu16(pairs, _mm_set1_epi16(6554));
+  const __m128i r10 = _mm_sub_epi16(pairs, _mm_mullo_epi16(q10, _mm_set1_epi16(10)));
+  return {lead, _mm_or_si128(q10, _mm_slli_epi16(r10, 8))};
+}
+
+[[gnu::always_inline]] inline char* place(char* out, std::uint64_t bits, int lead,
+                                          std::uint64_t digits, int e10, char end) {
+  // 9 less the high zero bytes; 2 digits + 1 has the bit width of digits and is never zero
+  // (countl_zero's test for zero costs as much as the count).
+  const int n = 1 + (70 - __builtin_clzll(2 * digits + 1)) / 8;
+  *out = '-';
+  out += bits >> 63;
+  out = layout9(out, char('0' + lead), digits + 0x3030303030303030u, n, e10);
+  *out++ = end;
+  return out;
+}
+
+#endif
+
+}  // namespace
+
+char* significant9_pair(char* out, double x, double y, char x_end, char y_end) {
+#if defined(__SSE2__)
+  const auto bx = std::bit_cast<std::uint64_t>(x), by = std::bit_cast<std::uint64_t>(y);
+  int ex = decade_estimate(bx), ey = decade_estimate(by);
+  if (!on_fast_path(ex) || !on_fast_path(ey)) return scalar_pair(out, x, y, x_end, y_end);
+  const __m128d abs_mask = _mm_castsi128_pd(_mm_set1_epi64x(0x7fffffffffffffff));
+  const __m128d a = _mm_and_pd(_mm_set_pd(y, x), abs_mask);
+  __m128d s = _mm_mul_pd(a, _mm_set_pd(kScale[static_cast<std::size_t>(kMaxE10 - ey)],
+                                       kScale[static_cast<std::size_t>(kMaxE10 - ex)]));
+  const __m128d up = _mm_cmpge_pd(s, _mm_set1_pd(1e9));
+  s = _mm_mul_pd(s,
+                 _mm_or_pd(_mm_and_pd(up, _mm_set1_pd(0.1)), _mm_andnot_pd(up, _mm_set1_pd(1.0))));
+  const int up_bits = _mm_movemask_pd(up);
+  ex += up_bits & 1, ey += up_bits >> 1;
+  const __m128i truncated = _mm_cvttpd_epi32(s);  // s < 1e9 < 2^31
+  const __m128d off = _mm_sub_pd(_mm_sub_pd(s, _mm_cvtepi32_pd(truncated)), _mm_set1_pd(0.5));
+  if (_mm_movemask_pd(_mm_cmplt_pd(_mm_and_pd(off, abs_mask), _mm_set1_pd(kTieMargin))))
+    return scalar_pair(out, x, y, x_end, y_end);
+  // Round half up: subtract the all-ones mask (dwords 0 and 2 of the 64-bit lanes).
+  const __m128i rounds = _mm_castpd_si128(_mm_cmpgt_pd(off, _mm_setzero_pd()));
+  const __m128i m = _mm_sub_epi32(truncated, _mm_shuffle_epi32(rounds, _MM_SHUFFLE(3, 3, 2, 0)));
+  if (_mm_movemask_epi8(_mm_cmpeq_epi32(m, _mm_set1_epi32(1'000'000'000))) & 0xff)
+    return scalar_pair(out, x, y, x_end, y_end);  // 9.999999995 -> 10: a new decade
+  const DigitPair d = split_digits(m);
+  const auto dx = static_cast<std::uint64_t>(_mm_cvtsi128_si64(d.digits));
+  const auto dy =
+      static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_unpackhi_epi64(d.digits, d.digits)));
+  out = place(out, bx, _mm_cvtsi128_si32(d.lead), dx, ex, x_end);
+  return place(out, by, _mm_extract_epi16(d.lead, 4), dy, ey, y_end);
+#else
+  return scalar_pair(out, x, y, x_end, y_end);
+#endif
 }
 
 }  // namespace dicamp::core

@@ -42,4 +42,9 @@ inline constexpr std::size_t kSignificant9Max = 24;
 // whose 10th digit is too close to a rounding tie for that scaling to decide, std::to_chars.
 char* significant9_chars(char* first, double value);
 
+// significant9_chars(x), x_end, significant9_chars(y), y_end at `first` (2 kSignificant9Max + 2
+// characters of room), two values at a time in SSE2 where the machine has it: the per-cycle
+// table's four values a row in two thirds of the time of four calls.
+char* significant9_pair(char* first, double x, double y, char x_end, char y_end);
+
 }  // namespace dicamp::core

@@ -1,7 +1,8 @@
 // `dicamp rainflow`'s streaming parts: the signal read in blocks (HDF5 dataset or CSV column,
 // memory independent of the record length) and the per-cycle table written with a buffered
-// formatter (core::significant9_chars into one 1 MiB buffer, without CsvWriter's per-row
-// checks: 9 significant digits, not the shortest round-trip text, see README "dicamp rainflow").
+// formatter (core::significant9_pair, two values at a time, into one 1 MiB buffer, without
+// CsvWriter's per-row checks: 9 significant digits, not the shortest round-trip text, see README
+// "dicamp rainflow").
 #pragma once
 
 #include <cstddef>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "campaign/io/atomic_file.hpp"
+#include "core/number_text.hpp"
 #include "postproc/rainflow.hpp"
 
 namespace dicamp::campaign {
@@ -35,7 +37,7 @@ class CycleTableWriter {
   CycleTableWriter(const std::string& path, bool with_index);
   void add(const postproc::Cycle& c) {
     if (end_ - pos_ < kRowMax) flush();
-    put(c.range), put(c.mean);
+    pos_ = core::significant9_pair(pos_, c.range, c.mean, ',', ',');
     // Counts are 1 or 0.5 (their text, without the call).
     if (c.count == 1.0) {
       *pos_++ = '1', *pos_++ = ',';
@@ -44,7 +46,7 @@ class CycleTableWriter {
     } else {
       put(c.count);
     }
-    put(c.from), put(c.to, '\n');
+    pos_ = core::significant9_pair(pos_, c.from, c.to, ',', '\n');
     ++rows_;
   }
   void add(const postproc::Cycle& c, std::size_t from_index, std::size_t to_index);

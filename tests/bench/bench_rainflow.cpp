@@ -28,8 +28,10 @@
 #include <string>
 #include <vector>
 
+#include "campaign/io/atomic_file.hpp"
 #include "campaign/io/h5_io.hpp"
 #include "campaign/io/rainflow_io.hpp"
+#include "core/number_text.hpp"
 #include "postproc/cycle_matrix.hpp"
 #include "postproc/rainflow.hpp"
 
@@ -174,7 +176,10 @@ void kinds(benchmark::internal::Benchmark* b) {
 //     CPU ratio less (a busy sibling hyperthread still slows both). load1: the load at the end.
 // BM_CycleTableWriter: the per-cycle CSV (range, mean, count, from, to) of a 1e7-sample
 // white-noise history written by campaign::CycleTableWriter: items_per_second = cycles/s in
-// wall time, cycles_per_cpu_s in the writing thread's CPU time (its write(2)s included).
+// wall time (its fsync included), cycles_per_cpu_s in the writing thread's CPU time (its
+// write(2)s and fsync included); one_value_a_call_cycles_per_cpu_s the same rows through the
+// same buffer and file one value a call (significant9_chars, the writer before
+// significant9_pair), alternating with it in each iteration, and speedup_cpu their ratio.
 
 std::string bench_dir() {
   const auto d = std::filesystem::temp_directory_path() / "dicamp_bench_rainflow";
@@ -295,25 +300,55 @@ void BM_CliMatrixHdf5(benchmark::State& state) {
   state.counters["load1"] = load[0];
 }
 
+// The same rows one value a call (core::significant9_chars, the writer before significant9_pair)
+// through the same 1 MiB buffer and AtomicFile: the side-by-side reference.
+double one_value_a_call_cpu(const std::vector<pp::Cycle>& cycles, const std::string& path) {
+  const double c0 = thread_cpu_seconds();
+  dicamp::campaign::AtomicFile file(path);
+  std::string buffer(std::size_t{1} << 20, '\0');
+  char* p = buffer.data();
+  auto put = [&p](double v, char end) {
+    p = dicamp::core::significant9_chars(p, v);
+    *p++ = end;
+  };
+  for (const pp::Cycle& c : cycles) {
+    if (buffer.data() + buffer.size() - p < 256) {
+      file.write(std::string_view(buffer.data(), static_cast<std::size_t>(p - buffer.data())));
+      p = buffer.data();
+    }
+    put(c.range, ','), put(c.mean, ','), put(c.count, ','), put(c.from, ','), put(c.to, '\n');
+  }
+  file.write(std::string_view(buffer.data(), static_cast<std::size_t>(p - buffer.data())));
+  file.commit();
+  return thread_cpu_seconds() - c0;
+}
+
 void BM_CycleTableWriter(benchmark::State& state) {
   HistoryGenerator gen(kWhite);
   std::vector<double> x(10'000'000);
   gen.fill(x);
   const std::vector<pp::Cycle> cycles = pp::rainflow(x);
   const std::string path = bench_dir() + "/cycles.csv";
-  double cpu = 0.0;
+  double cpu = 0.0, reference_cpu = 0.0;
   for (auto _ : state) {
     const double c0 = thread_cpu_seconds();
     dicamp::campaign::CycleTableWriter w(path, false);
     for (const pp::Cycle& c : cycles) w.add(c);
     w.commit();
     cpu += thread_cpu_seconds() - c0;
+    state.PauseTiming();
+    reference_cpu += one_value_a_call_cpu(cycles, bench_dir() + "/cycles_reference.csv");
+    state.ResumeTiming();
   }
+  const auto n = static_cast<double>(state.iterations() * cycles.size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * cycles.size()));
-  state.counters["cycles_per_cpu_s"] =
-      static_cast<double>(state.iterations() * cycles.size()) / cpu;
+  state.counters["cycles_per_cpu_s"] = n / cpu;
+  state.counters["one_value_a_call_cycles_per_cpu_s"] = n / reference_cpu;
+  state.counters["speedup_cpu"] = reference_cpu / cpu;
   state.counters["bytes_per_cycle"] =
       static_cast<double>(std::filesystem::file_size(path)) / static_cast<double>(cycles.size());
+  double load[1] = {0.0};
+  if (getloadavg(load, 1) == 1) state.counters["load1"] = load[0];
 }
 
 }  // namespace

@@ -138,7 +138,9 @@ TEST(NumberText, Significant9RandomValuesAsPrintfGAndReadBack) {
     if (std::isnan(v)) continue;
     const std::string text = sig9(v);
     ASSERT_EQ(text, significant_text(v, 9)) << v;
-    if (std::isfinite(v)) EXPECT_LE(std::abs(parsed(text) - v), 5.0000001e-9 * std::abs(v)) << v;
+    if (std::isfinite(v)) {
+      EXPECT_LE(std::abs(parsed(text) - v), 5.0000001e-9 * std::abs(v)) << v;
+    }
     const auto f = static_cast<float>(v);
     if (std::isfinite(f)) {
       float back = 0.0f;
@@ -146,5 +148,47 @@ TEST(NumberText, Significant9RandomValuesAsPrintfGAndReadBack) {
       std::from_chars(ft.data(), ft.data() + ft.size(), back);
       EXPECT_EQ(back, f) << ft;
     }
+  }
+}
+
+// ---- significant9_pair: two values a call, the same text ---------------------------------------
+
+namespace {
+
+std::string sig9_pair(double x, double y) {
+  char b[2 * dicamp::core::kSignificant9Max + 2];
+  return std::string(b, dicamp::core::significant9_pair(b, x, y, ',', '\n'));
+}
+
+}  // namespace
+
+// Each lane against printf's %.9g, over values that take the SIMD path in both lanes (load
+// signals of every decade the fixed and exponent layouts have), and pairs where one lane must
+// leave it (zero, subnormal, inf, nan, a near-tie, a carry into a new decade, a decade past the
+// scaling's range): the lane that could have stayed must still print its own text.
+TEST(NumberText, Significant9PairIsTwoValuesAsPrintfG) {
+  std::uint64_t s = 0xD1B54A32D192ED03u;
+  auto next = [&] {
+    s ^= s >> 12, s ^= s << 25, s ^= s >> 27;
+    return s * 0x2545F4914F6CDD1Du;
+  };
+  auto uniform = [&] { return static_cast<double>(next() >> 11) * 0x1.0p-52 - 1.0; };
+  const std::vector<double> leaves{0.0,  -0.0,         5e-324,       kInf,  -kInf,
+                                   kNaN, 9.9999999995, 999999999.5,  1e-15, 1e31,
+                                   0.5,  123456.7895,  -99999999.95, 1e300, 1.0000000005};
+  auto expected = [](double x, double y) {
+    return significant_text(x, 9) + "," + significant_text(y, 9) + "\n";
+  };
+  for (int i = 0; i < 200000; ++i) {
+    const double x = uniform() * std::pow(10.0, static_cast<int>(next() % 44) - 14);
+    const double y = uniform() * std::pow(10.0, static_cast<int>(next() % 44) - 14);
+    ASSERT_EQ(sig9_pair(x, y), expected(x, y)) << x << " " << y;
+    const double z = leaves[i % leaves.size()];
+    if (std::isnan(z)) {
+      ASSERT_EQ(sig9_pair(x, z), significant_text(x, 9) + ",nan\n");
+      continue;
+    }
+    ASSERT_EQ(sig9_pair(x, z), expected(x, z)) << x << " " << z;
+    ASSERT_EQ(sig9_pair(z, y), expected(z, y)) << z << " " << y;
   }
 }
