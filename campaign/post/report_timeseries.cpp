@@ -147,7 +147,9 @@ PeakWindow read_peak_window(const std::string& file, const std::string& hotspot_
                             std::size_t max_points) {
   PeakWindow w;
   try {
-    const H5Reader r(file);
+    // Checked again here, not only by post: the report reads the files after post's check
+    // (another step, maybe another day), and a plot of damaged samples would look like data.
+    const H5Reader r(file, H5Open::sealed);
     read_window(r, hotspot_channel, default_window_s, max_channels, max_points, w);
   } catch (const std::exception& e) {
     w = PeakWindow{};

@@ -1,6 +1,7 @@
 // The stored time series of a case around a peak, for the report's worst cases: read from the
 // case file's /timeseries (README "HDF5 layout") through H5Reader, never a failure of the
-// report (a file without time series, or one that cannot be read, gives a note instead).
+// report (a file without time series, or one that cannot be read or whose seal does not hold,
+// gives a note instead).
 #pragma once
 
 #include <cstddef>

@@ -6,6 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "campaign/io/atomic_file.hpp"
@@ -178,6 +181,43 @@ TEST(ReportContent, WorstCasesShowTheirTimeSeriesAroundThePeakOrSayTheyHaveNone)
             std::string::npos);
   EXPECT_NE(html.find("#3 none: sea state 5, heading 180 deg"), std::string::npos);
   EXPECT_NE(html.find("no time series stored"), std::string::npos);
+}
+
+// Every stored copy of `from` (its 8 bytes) in `file` becomes `to`: damage in the data, which
+// HDF5 reads without complaint. Returns how many it changed.
+int overwrite_double(const std::string& file, double from, double to) {
+  std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  char a[8], b[8];
+  std::memcpy(a, &from, 8), std::memcpy(b, &to, 8);
+  int n = 0;
+  for (std::size_t at = bytes.find(std::string_view(a, 8)); at != std::string::npos;
+       at = bytes.find(std::string_view(a, 8), at + 8), ++n) {
+    f.seekp(static_cast<std::streamoff>(at));
+    f.write(b, 8);
+  }
+  return n;
+}
+
+// A case file damaged after post checked it (the report is another step, maybe another day):
+// its peak window is not plotted from the damaged samples; the report says the file is damaged.
+// Before the report checked seals itself it plotted "7777 at t = 50 s" as if it were data.
+TEST(ReportContent, AWorstCaseFileDamagedAfterPostIsNamedNotPlotted) {
+  const std::string dir = scratch_dir("report_series_damaged");
+  SyntheticCase with;
+  with.id = "with";
+  with.turning_points = cycles_of(3000.0);
+  with.series_t = series_time();
+  with.series = {{"load", series_load(with.series_t, 5000.0)}};
+  write_synthetic_case(dir, with);
+  write_text(dir + "/post.toml", power_law_toml());
+  const auto cfg = campaign::read_post_config(dir + "/post.toml");
+  const campaign::PostResult result = campaign::run_post(dir, cfg);
+  ASSERT_GE(overwrite_double(dir + "/cases/with.h5", 5000.0, 7777.0), 1);
+  const std::string html = campaign::render_report(result, cfg);
+  EXPECT_EQ(html.find("7777"), std::string::npos);
+  EXPECT_NE(html.find("with.h5: damaged or unsealed"), std::string::npos)
+      << html.substr(html.find("worst-series"), 2000);
 }
 
 TEST(ReportContent, SummaryStatesVerdictsAndProvenanceTheHashes) {
