@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <cstring>
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
 #include <emmintrin.h>
 #endif
 
@@ -149,10 +149,11 @@ char* significant9_chars(char* first, double value) {
 
 // ---- significant9_pair ----------------------------------------------------------------------
 //
-// significant9_chars for two values at once in SSE2 (every x86-64 has it): the scaling,
-// rounding and digit split are the same steps, one instruction for both lanes: a third less
-// time per value (the per-cycle table writes four values a row: 39 against 59 ns a row). The
-// scaling multiplies by a power of ten, an exact one for 10^0..10^22 and the correctly rounded
+// significant9_chars for two values at once in SSE2 (every x86-64 has it; elsewhere two
+// calls): the scaling, rounding and digit split are the same steps, one instruction for both
+// lanes. The per-cycle table (four values a row) is written in 0.57-0.60 of the CPU time of one
+// value a call (bench_rainflow's speedup_cpu, the two alternating in one run). The scaling
+// multiplies by a power of ten, an exact one for 10^0..10^22 and the correctly rounded
 // reciprocal below: within 2.3e-16 relative, 4.5e-16 after the decade step's 0.1, 4.5e-7
 // absolute on s < 1e9, still far inside kTieMargin. Anything either lane cannot do on the fast
 // path (a decade outside it, a near-tie, a carry into 10^9) sends both lanes to
@@ -169,7 +170,7 @@ namespace {
   return out;
 }
 
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
 
 constexpr auto kScale = [] {  // kScale[kMaxE10 - e10] = 10^(8 - e10)
   std::array<double, kMaxE10 - kMinE10 + 1> t{};
@@ -231,7 +232,7 @@ DigitPair split_digits(__m128i m32) {
 }  // namespace
 
 char* significant9_pair(char* out, double x, double y, char x_end, char y_end) {
-#if defined(__SSE2__)
+#if defined(__SSE2__) && defined(__x86_64__)
   const auto bx = std::bit_cast<std::uint64_t>(x), by = std::bit_cast<std::uint64_t>(y);
   int ex = decade_estimate(bx), ey = decade_estimate(by);
   if (!on_fast_path(ex) || !on_fast_path(ey)) return scalar_pair(out, x, y, x_end, y_end);

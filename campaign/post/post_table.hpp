@@ -20,7 +20,8 @@ inline std::string csv_field(const std::string& s) {
   return o + "\"";
 }
 
-// A CSV table of text and numbers (RFC 4180 quoting), written atomically.
+// A CSV table of text and numbers (RFC 4180 quoting), written atomically; its HTML in
+// post_table.cpp.
 struct Table {
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
@@ -35,17 +36,10 @@ struct Table {
     }
     return s;
   }
-  std::string html(std::size_t max_rows = 1000) const {
-    std::string s = "<table><tr>";
-    for (const auto& h : header) s += "<th>" + svg::escape(h) + "</th>";
-    s += "</tr>\n";
-    for (std::size_t k = 0; k < rows.size() && k < max_rows; ++k) {
-      s += "<tr>";
-      for (const auto& c : rows[k]) s += "<td>" + svg::escape(c) + "</td>";
-      s += "</tr>\n";
-    }
-    return s + "</table>\n";
-  }
+  // The table as every HTML page shows it (the report, compare.html, the envelope pages):
+  // numbers (class "n") and short single words (class "k", a case id) kept on one line, other
+  // text cells and headers wrapping (preferably after '_', ',' and '/') so that it fits the page.
+  std::string html(std::size_t max_rows = 1000) const;
 };
 
 struct Figure {

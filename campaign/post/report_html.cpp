@@ -115,7 +115,7 @@ std::string summary_html(const PostResult& r) {
                   num(r.design_life_cycles) + " embarked cycles).</p>\n";
   if (!r.hotspots.empty()) {
     Table t = hotspot_verdicts(r);
-    std::string rows = report_table(t);
+    std::string rows = t.html();
     h += "<h3>Hotspots</h3>\n" + rows;
     for (const auto& hs : r.hotspots)
       if (hs.life_years < r.design_life_years)
@@ -125,12 +125,12 @@ std::string summary_html(const PostResult& r) {
   if (r.envelopes.empty())
     h += "<p class=\"note\">post.toml states no envelope.</p>\n";
   else
-    h += report_table(envelope_verdicts(r));
+    h += envelope_verdicts(r).html();
   const Table lim = limit_verdicts(r);
-  h += lim.rows.empty() ? "<p class=\"note\">The campaign states no limit ([[campaign.limit]]) "
-                          "or its results do not record them.</p>\n"
-                        : "<p>Campaign limits ([[campaign.limit]]), over the cases read:</p>\n" +
-                              report_table(lim);
+  h += lim.rows.empty()
+           ? "<p class=\"note\">The campaign states no limit ([[campaign.limit]]) "
+             "or its results do not record them.</p>\n"
+           : "<p>Campaign limits ([[campaign.limit]]), over the cases read:</p>\n" + lim.html();
   return h + "</section>\n";
 }
 
@@ -179,7 +179,7 @@ std::string provenance_html(const PostResult& r, const PostConfig& cfg, const Re
       {"post computed", (o.post_time.empty() ? utc_now() : o.post_time) + " by this report, in " +
                             num(r.seconds) + " s"},
       {"the folder's post set", post_set_facts(r, cfg)}};
-  std::string h = "<section id=\"provenance\"><h2>Provenance</h2>\n" + report_table(t);
+  std::string h = "<section id=\"provenance\"><h2>Provenance</h2>\n" + t.html();
   for (const auto& c : r.cases)
     if (!c.model_revision.empty() && c.model_revision != std::to_string(core::kModelRevision)) {
       h += "<p class=\"bad\">Some results are of another model revision than this dicamp's: "
@@ -224,7 +224,7 @@ std::string incomplete_html(const PostResult& r) {
   if (!r.excluded.empty()) {
     Table xt{{"case_id", "file", "why not used"}, {}};
     for (const auto& e : r.excluded) xt.rows.push_back({e.id, e.file, e.reason});
-    h += "<h2>Damaged or missing results</h2>\n" + report_table(xt, 200);
+    h += "<h2>Damaged or missing results</h2>\n" + xt.html(200);
   }
   return h;
 }
@@ -247,19 +247,19 @@ std::string render_report(const PostResult& r, const PostConfig& cfg, const Repo
   h += "<h1>dicamp campaign report: " + esc(r.campaign) + "</h1>\n";
   h += summary_html(r) + incomplete_html(r);
   if (!r.hotspots.empty()) {
-    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + report_table(hotspot_table(r));
+    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
     h += contributions_html(r, cfg);
     h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" +
-         report_table(worst_table(r, cfg.worst_cases));
+         worst_table(r, cfg.worst_cases).html();
     h += worst_series_html(r, cfg);
   }
   h += plots_html(r);
   if (!o.compare_dir.empty()) h += compare_html(r, cfg, o.compare_dir);
-  h += "<h2>Campaign</h2>\n" + report_table(campaign_facts(r, cfg));
+  h += "<h2>Campaign</h2>\n" + campaign_facts(r, cfg).html();
   if (!r.failed.empty()) {
     Table ft{{"case_id", "termination", "error"}, {}};
     for (const auto& f : r.failed) ft.rows.push_back({f.id, f.termination, f.error});
-    h += "<h2>Failed cases</h2>\n" + report_table(ft, 200);
+    h += "<h2>Failed cases</h2>\n" + ft.html(200);
   }
   h += provenance_html(r, cfg, o);
   h += "<h2>post.toml</h2>\n<pre>" + esc(cfg.text) + "</pre>\n</body></html>\n";

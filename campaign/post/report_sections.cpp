@@ -1,7 +1,6 @@
 // The report's damage contributions, worst-case time series and comparison sections.
 #include "campaign/post/report_sections.hpp"
 
-#include <charconv>
 #include <cmath>
 
 #include "campaign/post/post_compare.hpp"
@@ -22,29 +21,6 @@ std::string esc(const std::string& s) { return svg::escape(s); }
 // Shares: four significant digits, as the charts label them.
 std::string svg_num(double v) { return core::significant_text(v, 4); }
 
-bool numeric_cell(const std::string& s) {
-  if (s == "inf" || s == "-inf" || s == "nan") return true;
-  double v = 0;
-  const char* end = s.data() + s.size();
-  const auto [p, ec] = std::from_chars(s.data(), end, v);
-  return !s.empty() && ec == std::errc() && p == end;
-}
-
-// Numbers ("n") and short single words such as case ids ("k", at most 16 characters: a case id)
-// stay on one line; longer text wraps, preferably after '_', ',' and '/'.
-const char* cell_class(const std::string& s) {
-  if (numeric_cell(s)) return " class=\"n\"";
-  if (s.size() <= 16 && s.find_first_of(" ,") == std::string::npos) return " class=\"k\"";
-  return "";
-}
-
-std::string breakable(const std::string& text) {
-  std::string o;
-  for (char c : esc(text))
-    o += (c == '_' || c == ',' || c == '/') ? c + std::string("<wbr>") : std::string(1, c);
-  return o;
-}
-
 Table factor_table(const FactorShares& f) {
   Table t{{f.factor, "cases", "damage over the design life", "share (%)"}, {}};
   for (const auto& l : f.levels)
@@ -64,7 +40,7 @@ std::string hotspot_contributions(const HotspotContributions& hc, const HotspotR
          "are of its cases' original-rule damages (sum D = " +
          num(hc.case_sum) + ").</p>\n";
   s += "<div class=\"factors\">\n";
-  for (const auto& f : hc.factors) s += "<div>" + report_table(factor_table(f)) + "</div>\n";
+  for (const auto& f : hc.factors) s += "<div>" + factor_table(f).html() + "</div>\n";
   s += "</div>\n";
   const std::string svg =
       svg::share_map(hc.sea_states, hc.headings, hc.grid_share,
@@ -126,21 +102,6 @@ std::string worst_case_figure(const CaseFacts& c, std::size_t rank, std::size_t 
 }
 
 }  // namespace
-
-std::string report_table(const Table& t, std::size_t max_rows) {
-  std::string s = "<table><tr>";
-  for (const auto& h : t.header) s += "<th>" + breakable(h) + "</th>";
-  s += "</tr>\n";
-  for (std::size_t k = 0; k < t.rows.size() && k < max_rows; ++k) {
-    s += "<tr>";
-    for (const auto& c : t.rows[k]) {
-      const char* cls = cell_class(c);
-      s += std::string("<td") + cls + ">" + (*cls ? esc(c) : breakable(c)) + "</td>";
-    }
-    s += "</tr>\n";
-  }
-  return s + "</table>\n";
-}
 
 std::string contributions_html(const PostResult& r, const PostConfig& cfg) {
   std::string s =

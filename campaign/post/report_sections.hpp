@@ -9,10 +9,6 @@
 
 namespace dicamp::campaign::post_detail {
 
-// A table as the report shows it: numbers (class "n") kept on one line, text cells and headers
-// wrapping (headers preferably after '_'), so that the table fits the page.
-std::string report_table(const Table& t, std::size_t max_rows = 1000);
-
 // Per hotspot, its damage by sea state, heading, speed, phase and the other axes (tables) and
 // the heading x sea state share map.
 std::string contributions_html(const PostResult& r, const PostConfig& cfg);

@@ -122,9 +122,9 @@ TEST(CliDeckLimits, ReportStatesTheLimitsBesideTheShol) {
   EXPECT_NE(html.find("<td>30.96 (slide)</td>"), std::string::npos);  // calm, wet deck
   // SS 5: significant roll 2 x the largest std (1.75 + 180/120 = 3.25 deg) = 6.5 deg, then the
   // largest peak 6 deg; significant pitch 2 x 0.25 = 0.5 deg.
-  EXPECT_NE(html.find("<td>5</td><td>6.5</td>"), std::string::npos);
-  EXPECT_NE(html.find("</td><td>6</td>"), std::string::npos);
-  EXPECT_NE(html.find("<td>0.5</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"n\">5</td><td class=\"n\">6.5</td>"), std::string::npos);
+  EXPECT_NE(html.find("</td><td class=\"n\">6</td>"), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"n\">0.5</td>"), std::string::npos);
   // The overlay: the calm boundary of deck_boundary.csv with the sea states' peak boxes.
   const std::string overlay = slurp(d + "/post/deck_motion_wod.svg");
   EXPECT_NE(overlay.find("static limit, calm"), std::string::npos);

@@ -101,8 +101,8 @@ TEST(CliCompare, DoubledStressMultipliesDamageByTwoToTheSlope) {
   const std::string html = slurp(dir + "/report.html");
   const std::size_t section = html.find("<section id=\"compare\">");
   ASSERT_NE(section, std::string::npos);
-  EXPECT_NE(html.find("<td>main_left</td>", section), std::string::npos);
-  EXPECT_NE(html.find("<td>" + csv_cell(damage, "main_left", 5) + "</td>", section),
+  EXPECT_NE(html.find("<td class=\"k\">main_left</td>", section), std::string::npos);
+  EXPECT_NE(html.find("<td class=\"n\">" + csv_cell(damage, "main_left", 5) + "</td>", section),
             std::string::npos)
       << "B / A of compare_damage.csv";
   EXPECT_NE(html.find("class=\"compare-polar\"", section), std::string::npos);
