@@ -18,6 +18,7 @@
 #include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -179,7 +180,8 @@ void kinds(benchmark::internal::Benchmark* b) {
 // wall time (its fsync included), cycles_per_cpu_s in the writing thread's CPU time (its
 // write(2)s and fsync included); one_value_a_call_cycles_per_cpu_s the same rows through the
 // same buffer and file one value a call (significant9_chars, the writer before
-// significant9_pair), alternating with it in each iteration, and speedup_cpu their ratio.
+// significant9_pair), alternating with it in each iteration, and speedup_cpu their ratio; each
+// the least of the iterations.
 
 std::string bench_dir() {
   const auto d = std::filesystem::temp_directory_path() / "dicamp_bench_rainflow";
@@ -329,18 +331,21 @@ void BM_CycleTableWriter(benchmark::State& state) {
   gen.fill(x);
   const std::vector<pp::Cycle> cycles = pp::rainflow(x);
   const std::string path = bench_dir() + "/cycles.csv";
-  double cpu = 0.0, reference_cpu = 0.0;
+  // Each the least of the iterations, as BM_CliMatrixHdf5's: the load of a shared machine only
+  // ever adds CPU time (a busy sibling hyperthread, evicted caches).
+  double cpu = 1e300, reference_cpu = 1e300;
   for (auto _ : state) {
     const double c0 = thread_cpu_seconds();
     dicamp::campaign::CycleTableWriter w(path, false);
     for (const pp::Cycle& c : cycles) w.add(c);
     w.commit();
-    cpu += thread_cpu_seconds() - c0;
+    cpu = std::min(cpu, thread_cpu_seconds() - c0);
     state.PauseTiming();
-    reference_cpu += one_value_a_call_cpu(cycles, bench_dir() + "/cycles_reference.csv");
+    reference_cpu = std::min(reference_cpu,
+                             one_value_a_call_cpu(cycles, bench_dir() + "/cycles_reference.csv"));
     state.ResumeTiming();
   }
-  const auto n = static_cast<double>(state.iterations() * cycles.size());
+  const auto n = static_cast<double>(cycles.size());
   state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * cycles.size()));
   state.counters["cycles_per_cpu_s"] = n / cpu;
   state.counters["one_value_a_call_cycles_per_cpu_s"] = n / reference_cpu;
@@ -360,7 +365,7 @@ BENCHMARK(BM_CliMatrixHdf5)
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_CycleTableWriter)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_CycleTableWriter)->Iterations(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_RainflowIntoMatrix)
     ->Apply(kinds_and_gates)
     ->Iterations(2)
