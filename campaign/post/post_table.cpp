@@ -5,9 +5,7 @@
 namespace dicamp::campaign::post_detail {
 namespace {
 
-std::string esc(const std::string& s) { return svg::escape(s); }
-
-bool numeric_cell(const std::string& s) {
+bool table_numeric_cell(const std::string& s) {
   if (s == "inf" || s == "-inf" || s == "nan") return true;
   double v = 0;
   const char* end = s.data() + s.size();
@@ -17,15 +15,15 @@ bool numeric_cell(const std::string& s) {
 
 // Numbers ("n") and short single words such as case ids ("k", at most 16 characters: a case id)
 // stay on one line; longer text wraps, preferably after '_', ',' and '/'.
-const char* cell_class(const std::string& s) {
-  if (numeric_cell(s)) return " class=\"n\"";
+const char* table_cell_class(const std::string& s) {
+  if (table_numeric_cell(s)) return " class=\"n\"";
   if (s.size() <= 16 && s.find_first_of(" ,") == std::string::npos) return " class=\"k\"";
   return "";
 }
 
-std::string breakable(const std::string& text) {
+std::string table_breakable(const std::string& text) {
   std::string o;
-  for (char c : esc(text))
+  for (char c : svg::escape(text))
     o += (c == '_' || c == ',' || c == '/') ? c + std::string("<wbr>") : std::string(1, c);
   return o;
 }
@@ -34,13 +32,13 @@ std::string breakable(const std::string& text) {
 
 std::string Table::html(std::size_t max_rows) const {
   std::string s = "<table><tr>";
-  for (const auto& h : header) s += "<th>" + breakable(h) + "</th>";
+  for (const auto& h : header) s += "<th>" + table_breakable(h) + "</th>";
   s += "</tr>\n";
   for (std::size_t k = 0; k < rows.size() && k < max_rows; ++k) {
     s += "<tr>";
     for (const auto& c : rows[k]) {
-      const char* cls = cell_class(c);
-      s += std::string("<td") + cls + ">" + (*cls ? esc(c) : breakable(c)) + "</td>";
+      const char* cls = table_cell_class(c);
+      s += std::string("<td") + cls + ">" + (*cls ? svg::escape(c) : table_breakable(c)) + "</td>";
     }
     s += "</tr>\n";
   }
