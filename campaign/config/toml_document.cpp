@@ -105,9 +105,7 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
 
 }  // namespace
 
-namespace detail {
-
-std::string key_part(std::string_view key) {
+std::string toml_key_text(std::string_view key) {
   const bool bare = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
     return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_' ||
            c == '-';
@@ -115,17 +113,15 @@ std::string key_part(std::string_view key) {
   return bare ? std::string(key) : toml_quoted(key);
 }
 
+namespace detail {
+
 int line_of_node(const toml::node& node, int fallback) {
   const auto line = static_cast<int>(node.source().begin.line);
   return line > 0 ? line : fallback;
 }
 
 std::string dotted_of(const TomlTableState& s, std::string_view key) {
-  return s.prefix.empty() ? key_part(key) : s.prefix + "." + key_part(key);
-}
-
-std::string location(const TomlTableState& s, int line) {
-  return s.doc->path + ":" + std::to_string(line) + ": ";
+  return s.prefix.empty() ? toml_key_text(key) : s.prefix + "." + toml_key_text(key);
 }
 
 const toml::node* lookup(TomlTableState& s, std::string_view key) {
@@ -134,9 +130,9 @@ const toml::node* lookup(TomlTableState& s, std::string_view key) {
 }
 
 [[noreturn]] void fail_value(const TomlTableState& s, const std::string& dotted,
-                             const toml::node& node, std::string_view rule) {
-  throw InputError(location(s, line_of_node(node, s.line)) + dotted + " = " + render(node) + ": " +
-                   std::string(rule));
+                             const toml::node& node, std::string_view rule, int element) {
+  throw KeyError(s.doc->path, line_of_node(node, s.line), dotted, element,
+                 " = " + render(node) + ": " + std::string(rule));
 }
 
 [[noreturn]] void fail_missing(const TomlTableState& s, std::string_view key) {
@@ -153,20 +149,20 @@ const toml::node* lookup(TomlTableState& s, std::string_view key) {
              std::to_string(line_of_node(node, s.line)) + ": misspelt?)";
     }
   }
-  throw InputError(location(s, s.line) + dotted_of(s, key) + ": missing required key" + hint);
+  throw KeyError(s.doc->path, s.line, dotted_of(s, key), -1, ": missing required key" + hint);
 }
 
 double number_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,
-                 const Rule& rule) {
+                 const Rule& rule, int element) {
   double v;
   if (const auto* i = node.as_integer())
     v = static_cast<double>(i->get());
   else if (const auto* f = node.as_floating_point())
     v = f->get();
   else
-    fail_value(s, dotted, node, "expected a number");
-  if (!std::isfinite(v)) fail_value(s, dotted, node, "must be a finite number");
-  if (!rule.allows(v)) fail_value(s, dotted, node, rule.describe());
+    fail_value(s, dotted, node, "expected a number", element);
+  if (!std::isfinite(v)) fail_value(s, dotted, node, "must be a finite number", element);
+  if (!rule.allows(v)) fail_value(s, dotted, node, rule.describe(), element);
   return v;
 }
 

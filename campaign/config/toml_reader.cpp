@@ -135,7 +135,7 @@ std::vector<double> TomlTableReader::double_array(std::string_view key, std::siz
   std::vector<double> out;
   out.reserve(array->size());
   for (std::size_t i = 0; i < array->size(); ++i)
-    out.push_back(number_of(*state_, name + "[" + std::to_string(i) + "]", *array->get(i), rule));
+    out.push_back(number_of(*state_, name, *array->get(i), rule, static_cast<int>(i)));
   if (state_->doc->log.log) log_literal(key, number_list_text(out));
   return out;
 }
@@ -150,8 +150,7 @@ std::vector<std::string> TomlTableReader::string_array(std::string_view key) con
   for (std::size_t i = 0; i < array->size(); ++i) {
     const auto* str = array->get(i)->as_string();
     if (str == nullptr)
-      fail_value(*state_, name + "[" + std::to_string(i) + "]", *array->get(i),
-                 "expected a string");
+      fail_value(*state_, name, *array->get(i), "expected a string", static_cast<int>(i));
     out.push_back(str->get());
   }
   if (state_->doc->log.log) {
@@ -306,7 +305,7 @@ int TomlTableReader::line_of(std::string_view key) const {
 void TomlTableReader::fail(std::string_view key, std::string_view rule) const {
   const toml::node* node = state_->table->get(key);
   if (node != nullptr) fail_value(*state_, dotted(key), *node, rule);
-  throw InputError(location(*state_, state_->line) + dotted(key) + ": " + std::string(rule));
+  throw KeyError(file(), state_->line, dotted(key), -1, ": " + std::string(rule));
 }
 
 void TomlTableReader::finish() const {
@@ -325,19 +324,19 @@ void TomlTableReader::finish() const {
   if (!unknown.empty()) {
     std::stable_sort(unknown.begin(), unknown.end(),
                      [](const Unknown& a, const Unknown& b) { return a.line < b.line; });
-    std::string msg =
-        location(s, unknown.front().line) + dotted(unknown.front().key) + ": unknown key (";
+    std::string msg = ": unknown key (";
     if (s.used.empty()) {
       msg += "no keys are expected here";
     } else {
       msg += "valid keys: ";
-      for (std::size_t i = 0; i < s.used.size(); ++i) msg += (i ? ", " : "") + key_part(s.used[i]);
+      for (std::size_t i = 0; i < s.used.size(); ++i)
+        msg += (i ? ", " : "") + toml_key_text(s.used[i]);
     }
     msg += ")";
     for (std::size_t i = 1; i < unknown.size(); ++i)
       msg += (i == 1 ? "; also unknown: " : ", ") + dotted(unknown[i].key) + " (line " +
              std::to_string(unknown[i].line) + ")";
-    throw InputError(msg);
+    throw KeyError(s.doc->path, unknown.front().line, dotted(unknown.front().key), -1, msg);
   }
   // Then every table handed out, in file order so the first error reported is the first one.
   std::vector<std::shared_ptr<TomlTableState>> children;

@@ -1,5 +1,6 @@
-// Strict TOML configuration reading on toml++ (kept out of this header): every error is an
-// InputError naming file, line and dotted key, in the form
+// Strict TOML configuration reading on toml++ (kept out of this header): every error at a key
+// is a KeyError (key_error.hpp: an InputError that keeps file, line and dotted key as fields),
+// in the form
 //   configs/quickstart.toml:14: sea_states[2].hs_m = -1: must be > 0
 //   case.toml:7: hull.lenght_m: unknown key (valid keys: length_m, beam_m)
 //   case.toml:3: hull.beam_m: missing required key

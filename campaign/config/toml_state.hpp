@@ -23,6 +23,7 @@
 #include <string_view>
 #include <vector>
 
+#include "campaign/config/key_error.hpp"
 #include "campaign/config/parameter_log.hpp"
 #include "campaign/config/toml_reader.hpp"
 
@@ -44,22 +45,19 @@ struct TomlTableState {
   std::map<std::string, std::vector<std::shared_ptr<TomlTableState>>, std::less<>> child_arrays;
 };
 
-// A key as it appears in a dotted path: bare if it can be, quoted otherwise.
-std::string key_part(std::string_view key);
 // The node's line in its file, or fallback where toml++ has none.
 int line_of_node(const toml::node& node, int fallback);
 std::string dotted_of(const TomlTableState& s, std::string_view key);
-// "file:line: "
-std::string location(const TomlTableState& s, int line);
 // Marks the key as valid and returns its node, or nullptr if absent.
 const toml::node* lookup(TomlTableState& s, std::string_view key);
-// "file:line: dotted = value: rule" for a present value.
+// KeyError "file:line: dotted = value: rule" for a present value; "dotted[element] = ..." for
+// an element of the array at `dotted`.
 [[noreturn]] void fail_value(const TomlTableState& s, const std::string& dotted,
-                             const toml::node& node, std::string_view rule);
+                             const toml::node& node, std::string_view rule, int element = -1);
 // "file:line: dotted: missing required key", with a hint at a misspelt key near it.
 [[noreturn]] void fail_missing(const TomlTableState& s, std::string_view key);
 double number_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,
-                 const Rule& rule);
+                 const Rule& rule, int element = -1);
 std::int64_t integer_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,
                         const Rule& rule);
 bool bool_of(const TomlTableState& s, const std::string& dotted, const toml::node& node);

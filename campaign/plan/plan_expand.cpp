@@ -67,11 +67,11 @@ Combination Planner::combine(const std::vector<int>& chosen, std::size_t phase) 
   auto apply_all = [&](const std::vector<Override>& list) {
     for (const Override& o : list) {
       k.applied.push_back(&o);
-      if (auto it = k.origins.find(o.target); it != k.origins.end())
+      if (auto it = k.origins.find(o.key_text); it != k.origins.end())
         fail_at(path_, o.origin,
                 "contradicts " + it->second.display + " (line " + std::to_string(it->second.line) +
                     "): both set " + o.target + " in one case; make their conditions exclusive");
-      k.origins[o.target] = o.origin;
+      k.origins[o.key_text] = o.origin;
       if (o.file == 1 && !k.air) k.air = base_aircraft_;
       if (o.file == 2 && !k.ship) k.ship = base_ship_;
       apply_override(path_, o.file == 0 ? k.cas : o.file == 1 ? *k.air : *k.ship, o);

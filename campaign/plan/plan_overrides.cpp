@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "campaign/config/key_error.hpp"
 #include "campaign/config/parameter_log.hpp"
 #include "core/error.hpp"
 
@@ -106,6 +107,12 @@ Override make_override(const std::string& file, std::string target, std::string 
               "cannot replace the [case] table (set its keys: case.duration_s, ...)");
   }
   o.parts = parse_path(file, o.origin, rest);
+  o.key_text = std::string(target.substr(0, target.size() - rest.size()));
+  for (std::size_t i = 0; i < o.parts.size(); ++i) {
+    if (i) o.key_text += '.';
+    o.key_text += toml_key_text(o.parts[i].key);
+    o.key_text += element_text(o.parts[i].index);
+  }
   o.target = std::move(target);
   if (scale) {
     if (!v || !(v->is_integer() || v->is_floating_point()))

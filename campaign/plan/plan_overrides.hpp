@@ -39,7 +39,10 @@ struct PathPart {
 struct Override {
   std::string target;           // "case.duration_s", "aircraft_file.station[0].oleo.gas_volume_m3"
   std::vector<PathPart> parts;  // target without the file prefix
-  int file = 0;                 // 0 case, 1 aircraft, 2 ship
+  // The target as the case reader names it in its errors (KeyError::key, with the file
+  // prefix): its keys quoted where they must be, `motion."a b"` for "motion.a b".
+  std::string key_text;
+  int file = 0;  // 0 case, 1 aircraft, 2 ship
   bool scale = false;
   const toml::node* value = nullptr;  // set
   double factor = 1.0;                // scale

@@ -1,7 +1,6 @@
 // Reading every planned combination through the case reader, with its messages mapped
 // back to the campaign file's line and key (a level, a phase or the template).
-#include <algorithm>
-#include <cctype>
+#include <optional>
 
 #include "campaign/config/case_config.hpp"
 #include "campaign/plan/planner.hpp"
@@ -23,12 +22,8 @@ void Planner::validate_template_values(const std::vector<const Override*>& appli
       shadowed = true;
       continue;
     }
-    if (o->file == 0) {
-      apply_override(path_, cas, *o);
-      origins[o->target] = o->origin;
-    } else {
-      origins[o->target] = o->origin;
-    }
+    if (o->file == 0) apply_override(path_, cas, *o);
+    origins[o->key_text] = o->origin;
   }
   if (!shadowed) return;  // the first case read the template's values already
   toml::table& c = *cas["case"].as_table();
@@ -39,42 +34,26 @@ void Planner::validate_template_values(const std::vector<const Override*>& appli
   read_combination(serialize(cas), air_text, ship_text, origins);
 }
 
-// Rewrites "<vpath>:<line>: <key> = v: rule" from the case reader into the campaign file's
-// terms: the line and key where the value was set (a level, a phase or the template).
-std::string Planner::map_error(const std::string& msg, const std::string& vpath,
-                               const std::string& prefix,
-                               const std::map<std::string, Origin>& origins) const {
-  if (!msg.starts_with(vpath + ":")) return msg;
-  std::size_t pos = vpath.size() + 1;
-  while (pos < msg.size() && std::isdigit(static_cast<unsigned char>(msg[pos]))) ++pos;
-  if (msg.compare(pos, 2, ": ") != 0) return msg;
-  pos += 2;
-  std::size_t end = msg.find(" = ", pos);
-  const std::size_t colon = msg.find(": ", pos);
-  if (end == std::string::npos || (colon != std::string::npos && colon < end)) end = colon;
-  if (end == std::string::npos) end = msg.size();
-  std::string key = msg.substr(pos, end - pos);
-  std::string rest = msg.substr(end);
+// The reader's error at `key` of a file the planner wrote, in the campaign file's terms: the
+// line and key where the value was set (a level, a phase or the template).
+std::optional<KeyError> Planner::map_error(const KeyError& e, const std::string& prefix,
+                                           const std::map<std::string, Origin>& origins) const {
+  const std::string key = prefix + e.key();
+  const std::string element = element_text(e.element());
+  const auto found = [&](const std::string& k) {
+    const auto it = origins.find(k);
+    return it == origins.end() ? nullptr : &it->second;
+  };
+  // A level that set this one element of the array: its line, as it is.
+  if (const Origin* o = element.empty() ? nullptr : found(key + element))
+    return KeyError(path_, o->line, o->display, -1, e.detail());
   // One element of an array the override set ("attach_m[0] = 150"): the override's line, with
   // the element named after the level ("axis[0].values[0][0] = 150").
-  if (!origins.count(prefix + key) && key.ends_with(']')) {
-    const std::size_t open = key.rfind('[');
-    const bool index = open != std::string::npos && open + 2 < key.size() &&
-                       std::all_of(key.begin() + static_cast<long>(open) + 1, key.end() - 1,
-                                   [](unsigned char ch) { return std::isdigit(ch); });
-    if (index && origins.count(prefix + key.substr(0, open))) {
-      rest = key.substr(open) + rest;
-      key.resize(open);
-    }
-  }
-  Origin o;
-  if (auto it = origins.find(prefix + key); it != origins.end())
-    o = it->second;
-  else if (prefix.empty())
-    o = template_origin(key);
-  else
-    return msg;  // an aircraft/ship file value not overridden: the file's own line is right
-  return path_ + ":" + std::to_string(o.line) + ": " + o.display + rest;
+  if (const Origin* o = found(key))
+    return KeyError(path_, o->line, o->display, e.element(), e.detail());
+  if (!prefix.empty()) return std::nullopt;  // an aircraft or ship file's own value: its line
+  const Origin o = template_origin(e.key());
+  return KeyError(path_, o.line, o.display, e.element(), e.detail());
 }
 
 void Planner::read_combination(const std::string& case_text, const std::string& air_text,
@@ -93,12 +72,16 @@ void Planner::read_combination(const std::string& case_text, const std::string& 
     root.finish();
     if ((!plan_.derived.empty() || plan_.record_length.converged()) && !derived_checked_)
       check_derived_channels(spec);
-  } catch (const InputError& e) {
-    std::string m = map_error(e.what(), plan_.case_virtual_path, "", origins);
-    if (resolved.aircraft)
-      m = map_error(m, resolved.aircraft_path, std::string(kAircraftPrefix), origins);
-    if (resolved.ship) m = map_error(m, resolved.ship_path, std::string(kShipPrefix), origins);
-    throw InputError(m);
+  } catch (const KeyError& e) {
+    std::optional<KeyError> mapped;
+    if (e.file() == plan_.case_virtual_path)
+      mapped = map_error(e, "", origins);
+    else if (resolved.aircraft && e.file() == resolved.aircraft_path)
+      mapped = map_error(e, std::string(kAircraftPrefix), origins);
+    else if (resolved.ship && e.file() == resolved.ship_path)
+      mapped = map_error(e, std::string(kShipPrefix), origins);
+    if (mapped) throw *mapped;
+    throw;
   }
 }
 

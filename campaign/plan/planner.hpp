@@ -11,6 +11,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "campaign/config/key_error.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/plan/plan_overrides.hpp"
@@ -49,7 +50,8 @@ struct Phase {
 bool holds(const Condition& c, const std::vector<int>& chosen, std::size_t phase);
 
 // One combination's files: the template and, where a level or phase overrides them, the base
-// aircraft and ship files, with the overrides applied; each target's origin for messages.
+// aircraft and ship files, with the overrides applied; each target's origin for messages, by
+// the key the case reader names (Override::key_text).
 struct Combination {
   toml::table cas;
   std::optional<toml::table> air, ship;
@@ -102,8 +104,11 @@ class Planner {
                         ParameterLog* log = nullptr);
   void check_derived_channels(const CaseSpec& spec);
   void read_record_length(const TomlTableReader& c);
-  std::string map_error(const std::string& msg, const std::string& vpath, const std::string& prefix,
-                        const std::map<std::string, Origin>& origins) const;
+  // The campaign file's error for the reader's error `e` at a value of the file read under key
+  // prefix `prefix` ("" for the case, kAircraftPrefix, kShipPrefix); nullopt where that file's
+  // own line is right (an aircraft or ship value no level set).
+  std::optional<KeyError> map_error(const KeyError& e, const std::string& prefix,
+                                    const std::map<std::string, Origin>& origins) const;
   void validate_template_values(const std::vector<const Override*>& applied,
                                 const std::string& air_text, const std::string& ship_text);
 
