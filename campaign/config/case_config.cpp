@@ -4,6 +4,7 @@
 #include <map>
 
 #include "campaign/config/aircraft_config.hpp"
+#include "campaign/config/case_motion_params.hpp"
 #include "campaign/config/motion_setup.hpp"
 #include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
@@ -20,11 +21,6 @@ namespace {
 using namespace dicamp::core;
 namespace rg = dicamp::campaign::ranges;
 
-constexpr std::array<std::pair<std::string_view, MotionKind>, 3> kMotionKindNames{
-    {{"seaway", MotionKind::seaway},
-     {"measured", MotionKind::measured},
-     {"sinusoidal", MotionKind::sinusoidal}}};
-
 // core::kMaxWaveOmega (no ship-motion sea has periods below 0.2 s) keeps the motion evaluator's
 // automatic node interval (0.25 / highest encounter frequency, core/ship_motion.hpp) above
 // ~1e-4 s even at 60 kn, so that its 64-bit node index t / h of any run stays exact; unbounded, a
@@ -39,31 +35,29 @@ double upper_energy_frequency(const SpectrumParams& p) { return known_energy_ban
 
 void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
   const auto table = builtin_sea_states();
-  const bool named = m.has("sea_state");
-  if (named) {  // the table's Hs and Tp, which hs_m / tp_s below may still override
-    const std::string name = m.required_string("sea_state");
-    const SeaState* ss = find_sea_state(table, name);
+  SeaStateName named;
+  read_described(m, named);
+  if (named.sea_state) {  // the table's Hs and Tp, which hs_m / tp_s below may still override
+    const SeaState* ss = find_sea_state(table, *named.sea_state);
     if (!ss)
-      m.fail("sea_state", "\"" + name + "\": unknown sea state (valid values are " +
+      m.fail("sea_state", "\"" + *named.sea_state + "\": unknown sea state (valid values are " +
                               sea_state_names(table) + ")");
     sw.spectrum.hs_m = ss->hs_m;
     sw.spectrum.tp_s = ss->tp_s;
   }
   read_described(m, sw.spectrum);
-  if (!named && sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
+  // Without a named sea state, Hs and a period are required (a rule over several keys).
+  if (!named.sea_state && sw.spectrum.kind != SpectrumKind::pierson_moskowitz) {
     (void)m.required_double("hs_m", rg::wave_height_m());  // "missing required key" when absent
     if (!m.has("tp_s") && !m.has("tz_s") && !m.has("t1_s"))
       m.fail("tp_s", "missing required key (or tz_s / t1_s)");
   }
-  if (m.has("tz_s"))
-    sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz,
-                                        m.required_double("tz_s", rg::wave_period_s()));
-  if (m.has("t1_s"))
-    sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1,
-                                        m.required_double("t1_s", rg::wave_period_s()));
-  if (sw.spectrum.kind == SpectrumKind::pierson_moskowitz)
-    sw.spectrum = pierson_moskowitz_from_wind(
-        knots2ms(m.required_double("wind_speed_kn", rg::wind_speed_kn())));
+  SeaPeriods periods;
+  periods.from_wind = sw.spectrum.kind == SpectrumKind::pierson_moskowitz;
+  read_described(m, periods);
+  if (periods.tz_s) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::tz, *periods.tz_s);
+  if (periods.t1_s) sw.spectrum.tp_s = peak_period_from(sw.spectrum, PeriodKind::t1, *periods.t1_s);
+  if (periods.from_wind) sw.spectrum = pierson_moskowitz_from_wind(periods.wind_speed_m_s);
   read_described(m, sw);
   if (!(sw.omega_max > 0)) {  // the spectrum's own upper frequency, as discretize_seaway() takes it
     const double hi = upper_energy_frequency(sw.spectrum);
@@ -82,25 +76,33 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
 }
 
 void read_motion(const TomlTableReader& m, CaseSpec& c) {
-  const std::string kind = m.required_string("kind");
-  if (kind == "fixed") {
+  MotionKeys keys;
+  read_described(m, keys);
+  if (keys.kind == MotionTableKind::fixed) {
     c.fixed_ship = true;
-    c.fixed_pose.q[kRoll] = deg2rad(m.optional_double("roll_deg", 0.0, Rule::range(-60, 60)));
-    c.fixed_pose.q[kPitch] = deg2rad(m.optional_double("pitch_deg", 0.0, Rule::range(-30, 30)));
+    FixedPose pose;
+    read_described(m, pose);
+    c.fixed_pose.q[kRoll] = pose.roll_rad;
+    c.fixed_pose.q[kPitch] = pose.pitch_rad;
     m.finish();
     return;
   }
-  c.motion.kind = m.required_enum("kind", kMotionKindNames);
-  c.motion.node_interval_s = m.optional_double("node_interval_s", 0.0, Rule::range(0.0, 1.0));
+  c.motion.kind = keys.kind == MotionTableKind::measured     ? MotionKind::measured
+                  : keys.kind == MotionTableKind::sinusoidal ? MotionKind::sinusoidal
+                                                             : MotionKind::seaway;
+  c.motion.node_interval_s = keys.node_interval_s;
   if (c.motion.node_interval_s > 0 && c.motion.node_interval_s < kMinNodeInterval)
     m.fail("node_interval_s", "must be 0 (automatic) or in [1e-05, 1]");
   switch (c.motion.kind) {
     case MotionKind::seaway:
       read_seaway(m, c.motion.seaway, c.ship);
       break;
-    case MotionKind::measured:
-      c.motion.measured_file = m.existing_file("file");
+    case MotionKind::measured: {
+      MeasuredMotionFile record;
+      read_described(m, record);
+      c.motion.measured_file = record.file;
       break;
+    }
     case MotionKind::sinusoidal:
       for (int d = 0; d < 6; ++d) {
         const auto t = m.optional_table(kDofNames[d]);
@@ -119,10 +121,10 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
   describe_solver(params, o);
   // -1 is unlimited; 0 steps would end every case before it starts.
   if (o.integrator.max_steps == 0) s.fail("max_steps", "must be -1 (unlimited) or in [1, 1e+12]");
-  // DOF subsets: freeze = ["aircraft_x", "aircraft_y", "aircraft_z", "aircraft_roll",
-  // "aircraft_pitch", "aircraft_yaw", "aircraft_translation", "aircraft_rotation",
-  // "stations", "station:<name>"]
-  for (const std::string& f : s.string_array("freeze")) {
+  // DOF subsets (SolverFreeze): which names exist is known once the aircraft is read.
+  SolverFreeze frozen;
+  read_described(s, frozen);
+  for (const std::string& f : frozen.freeze.value_or(std::vector<std::string>{})) {
     static constexpr std::array<std::string_view, 6> axes{"aircraft_x",     "aircraft_y",
                                                           "aircraft_z",     "aircraft_roll",
                                                           "aircraft_pitch", "aircraft_yaw"};

@@ -2,11 +2,13 @@
 
 #include <array>
 #include <cstdlib>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <utility>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/config/case_motion_params.hpp"
 #include "campaign/config/case_overrides.hpp"
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/config/ship_config.hpp"
@@ -47,6 +49,18 @@ class RowCollector {
   }
   void name(const core::Param& p, std::string& x) { add(p, ParamKind::name, quoted(x), ""); }
   void text(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
+  // Optional keys with no default (case_motion_params.hpp): the default is Param::default_doc.
+  void number(const core::Param& p, std::optional<double>&) { add(p, ParamKind::number, "", ""); }
+  template <std::size_t N>
+  void numbers(const core::Param& p, std::optional<std::array<double, N>>&) {
+    add(p, ParamKind::numbers, "", "");
+    rows_.back().count = static_cast<int>(N);
+  }
+  void text(const core::Param& p, std::optional<std::string>&) { add(p, ParamKind::text, "", ""); }
+  void texts(const core::Param& p, std::optional<std::vector<std::string>>&) {
+    add(p, ParamKind::texts, "", "");
+  }
+  void file(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
   template <class Int>
   void integer(const core::Param& p, Int& x) {
     add(p, ParamKind::integer, std::to_string(x), "");
@@ -123,10 +137,12 @@ void add_ship_file_rows(std::vector<ParamRow>& rows) {
   const auto any = [](auto& v, auto& s) { describe(v, s); };
   collect<ShipHeader>(rows, table("ship", "[ship]", "", "ship_file.ship."), any);
   collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
-  collect<RaoFileOptions>(
-      rows, table("ship", "[hull]", "beside rao_file (a measured RAO table)", "ship_file.hull."),
-      any);
+  const ParamRow measured = table("ship", "[hull]", "a measured RAO table", "ship_file.hull.");
+  collect<HullRaoFile>(rows, measured, any);
+  collect<RaoFileOptions>(rows, measured, any);
   collect<DeckSpot>(rows, table("ship", "[deck]", "optional", "ship_file.deck."), any);
+  collect<DeckPositions>(
+      rows, table("ship", "[deck.positions]", "optional", "ship_file.deck.positions."), any);
   collect<DeckPoint>(
       rows, table("ship", "[[deck.point]]", "any number", "ship_file.deck.point[0]."), any);
   collect<DeckObject>(
@@ -220,8 +236,14 @@ std::vector<ParamRow> described_parameters() {
       rows, table("aircraft", "[[point]]", "any number", "aircraft_file.point[0]."), any);
   add_ship_file_rows(rows);
   // The case file (and a campaign's [template.*] tables).
+  collect<MotionKeys>(rows, table("case", "[motion]", "", "motion."), any);
+  collect<FixedPose>(rows, table("case", "[motion]", "kind = \"fixed\"", "motion."), any);
+  collect<MeasuredMotionFile>(rows, table("case", "[motion]", "kind = \"measured\"", "motion."),
+                              any);
+  collect<SeaStateName>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
   collect<core::SpectrumParams>(
       rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<SeaPeriods>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
   collect<core::SeawayParams>(
       rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
   collect<CaseSpec>(rows, table("case", "[case]", "", "case."),
@@ -241,6 +263,7 @@ std::vector<ParamRow> described_parameters() {
                     [](auto& v, auto& s) { describe_output(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[solver]", "", "solver."),
                                    [](auto& v, auto& s) { core::describe_solver(v, s); });
+  collect<SolverFreeze>(rows, table("case", "[solver]", "", "solver."), any);
   add_post_file_rows(rows);
   add_campaign_file_rows(rows);
   return rows;
@@ -300,6 +323,7 @@ std::string markdown_row(const ParamRow& r, const std::string& first_cell, bool 
     rule = std::to_string(r.count) + " numbers" +
            (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
   if (r.kind == ParamKind::name) rule = "a name";
+  if (r.kind == ParamKind::texts) rule = "a list of strings";
   std::string doc;
   for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
   if (!r.condition.empty()) doc += " (when " + r.condition + ")";

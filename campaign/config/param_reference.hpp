@@ -13,7 +13,8 @@
 
 namespace dicamp::campaign {
 
-enum class ParamKind { number, integer, choice, flag, numbers, name, text };
+// texts: a list of strings ("[\"a\", \"b\"]"); a file is a text.
+enum class ParamKind { number, integer, choice, flag, numbers, name, text, texts };
 
 struct ParamRow {
   std::string file;   // "aircraft", "case", "ship", "post"

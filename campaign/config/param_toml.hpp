@@ -9,7 +9,9 @@
 //   describe(in, o);      // every key of the [station.oleo] table the description names
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -69,6 +71,32 @@ class TomlParams {
       x = t_.required_string(p.key);
     else
       log_default(p, {LoggedValue::string, 0, 0.0, x});
+  }
+  // Optional keys with no default (campaign/config/case_motion_params.hpp): an absent key
+  // leaves the value empty and enters no parameter log.
+  void number(const core::Param& p, std::optional<double>& x) const {
+    if (p.required || t_.has(p.key)) x = core::to_si(p.unit, t_.required_double(p.key, p.rule));
+  }
+  template <std::size_t N>
+  void numbers(const core::Param& p, std::optional<std::array<double, N>>& x) const {
+    if (!p.required && !t_.has(p.key)) return;
+    const auto v = t_.double_array(p.key, N, p.rule);
+    x.emplace();
+    for (std::size_t i = 0; i < N; ++i) (*x)[i] = core::to_si(p.unit, v[i]);
+  }
+  void text(const core::Param& p, std::optional<std::string>& x) const {
+    if (p.required || t_.has(p.key)) x = t_.required_string(p.key);
+  }
+  void texts(const core::Param& p, std::optional<std::vector<std::string>>& x) const {
+    if (!t_.has(p.key)) {
+      if (p.required) t_.fail(p.key, "missing required key");
+      return;
+    }
+    x = t_.string_array(p.key);
+  }
+  // A file the case reads: it must exist, and the log holds its content (existing_file).
+  void file(const core::Param& p, std::string& x) const {
+    if (p.required || t_.has(p.key)) x = t_.existing_file(p.key);
   }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) const {

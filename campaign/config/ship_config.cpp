@@ -24,10 +24,12 @@ namespace {
 void read_hull(const TomlTableReader& hull, core::ShipModel& s) {
   auto& h = s.hull;
   read_described(hull, h);
-  // rao_file is read by hand: a path from the file's folder that must exist, logged by its
-  // content (toml_reader.hpp existing_file); the options beside it are described.
-  if (hull.has("rao_file")) {
-    s.rao_file = hull.existing_file("rao_file");
+  // A measured table when rao_file is given: a path from the file's folder that must exist,
+  // logged by its content; the options beside it are read only then.
+  HullRaoFile measured;
+  read_described(hull, measured);
+  if (!measured.rao_file.empty()) {
+    s.rao_file = measured.rao_file;
     RaoFileOptions opt;
     read_described(hull, opt);
     s.rao = std::make_shared<core::RaoTable>(read_rao_file(s.rao_file, opt));
@@ -78,11 +80,12 @@ void read_deck(const TomlTableReader& deck, core::ShipModel& s) {
   read_described(deck, spot);
   s.landing_spot_S = spot.landing_spot;
   if (const auto pos = deck.optional_table("positions")) {
-    for (const char* name : {"dla", "traverse", "hangar", "launch", "recovery"}) {
-      if (!pos->has(name)) continue;
-      const auto xy = pos->double_array(name, 2, rg::ship_coordinate_m());
-      s.positions.emplace_back(name, core::Vec3(xy[0], xy[1], s.landing_spot_S.z()));
-    }
+    DeckPositions named;
+    read_described(*pos, named);
+    for (std::size_t i = 0; i < named.xy.size(); ++i)
+      if (const auto& xy = named.xy[i])
+        s.positions.emplace_back(DeckPositions::kNames[i],
+                                 core::Vec3((*xy)[0], (*xy)[1], s.landing_spot_S.z()));
     pos->finish();
   }
   read_deck_points(deck, s);

@@ -2,7 +2,10 @@
 // hull particulars for the parametric RAO model or an RAO table, and named deck points.
 #pragma once
 
+#include <array>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "campaign/config/parameter_log.hpp"
@@ -29,6 +32,22 @@ void describe(V& v, ShipHeader& s) {
            s.displacement_t);
 }
 
+// [hull] rao_file: a measured RAO table instead of the parametric hull's RAOs (read by its
+// extension, rao_formats.hpp, with the RaoFileOptions beside it).
+struct HullRaoFile {
+  std::string rao_file;
+};
+template <class V>
+void describe(V& v, HullRaoFile& h) {
+  v.file({"rao_file",
+          "a measured RAO table (.csv, WAMIT .4, Capytaine .nc), relative to this file",
+          {},
+          false,
+          core::KeyUnit::si,
+          "none (the parametric hull's RAOs)"},
+         h.rao_file);
+}
+
 struct DeckSpot {  // [deck]
   core::Vec3 landing_spot = core::Vec3::Zero();
 };
@@ -37,6 +56,29 @@ void describe(V& v, DeckSpot& d) {
   v.numbers({"landing_spot_m", "the landing spot's centre in ship axes (z: the deck's height)",
              core::ranges::ship_coordinate_m(), core::kRequired},
             core::coordinates(d.landing_spot));
+}
+
+// [deck.positions]: named aircraft positions (x, y) a case's [operation] position picks; each
+// optional with no default (case_motion_params.hpp: absent, it is not a position of the ship).
+struct DeckPositions {
+  static constexpr std::array<const char*, 5> kNames{"dla", "traverse", "hangar", "launch",
+                                                     "recovery"};
+  std::array<std::optional<std::array<double, 2>>, 5> xy;  // by kNames
+};
+template <class V>
+void describe(V& v, DeckPositions& d) {
+  namespace rg = core::ranges;
+  constexpr std::string_view kNone = "none (not a position of this ship)";
+  const auto pos = [&](std::size_t i, std::string_view doc) {
+    v.numbers(
+        {DeckPositions::kNames[i], doc, rg::ship_coordinate_m(), false, core::KeyUnit::si, kNone},
+        d.xy[i]);
+  };
+  pos(0, "the deck-landing area's aircraft CG position (x, y ship axes, m)");
+  pos(1, "a traverse position along the track (x, y ship axes, m)");
+  pos(2, "the hangar position (x, y ship axes, m)");
+  pos(3, "the launch position (x, y ship axes, m)");
+  pos(4, "the recovery position (x, y ship axes, m)");
 }
 
 struct DeckPoint {  // [[deck.point]]

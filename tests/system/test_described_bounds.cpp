@@ -122,6 +122,29 @@ std::string case_text(const std::string& aircraft, const std::string& ship = kSh
   return t;
 }
 
+// The [motion] keys a row's condition needs ("" when the reference case's seaway does): a
+// fixed ship for its heel and trim, a Pierson-Moskowitz sea for its wind.
+std::string motion_for(const ParamRow& r) {
+  if (r.file != "case" || r.table != "[motion]") return "";
+  if (r.where == "kind = \"fixed\"") return "kind = \"fixed\"";
+  if (r.condition == "spectrum = \"pierson_moskowitz\"")
+    return "kind = \"seaway\"\nspectrum = \"pierson_moskowitz\"\nheading_deg = 0.0";
+  return "";
+}
+
+// `text` with its [motion] table's keys replaced by `keys` (unchanged when keys is "").
+std::string with_motion(const std::string& text, const std::string& keys) {
+  if (keys.empty()) return text;
+  auto lines = lines_of(text);
+  std::size_t h = 0;
+  while (h < lines.size() && lines[h] != "[motion]") ++h;
+  std::size_t end = h + 1;
+  while (end < lines.size() && !is_header(lines[end])) ++end;
+  lines.erase(lines.begin() + static_cast<long>(h) + 1, lines.begin() + static_cast<long>(end));
+  lines.insert(lines.begin() + static_cast<long>(h) + 1, keys + "\n");
+  return joined(lines_of(joined(lines)));
+}
+
 // The parent table a missing table is created under (sub-tables of station 0's strut).
 std::string parent_of(const ParamRow& r) {
   if (r.table.rfind("[[station.oleo.", 0) == 0 || r.table.rfind("[station.oleo.", 0) == 0)
@@ -249,7 +272,7 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       write_text(file, p.text);
       write_text(d + "/case.toml", case_text(aircraft, file));
     } else {
-      p = place(case_text(aircraft), r, value, all, "");
+      p = place(with_motion(case_text(aircraft), motion_for(r)), r, value, all, "");
       write_text(d + "/case.toml", p.text);
       file = d + "/case.toml";
     }
@@ -284,14 +307,16 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
     // A campaign derives case seeds: a level setting one is refused before its value is read.
     if (r.override_key == "case.seed") continue;
     const std::string value = literal(r, *r.rule.outside_value());
+    const std::string motion = motion_for(r).empty()
+                                   ? "kind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0"
+                                   : motion_for(r);
     const std::string campaign =
         "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
         "[template.case]\naircraft = \"" +
         kAircraft + "\"\nship = \"" + kShip +
         "\"\n"
-        "duration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n"
-        "heading_deg = 0.0\n\n[[axis]]\nname = \"bad\"\nkey = \"" +
-        r.override_key +
+        "duration_s = 10.0\n\n[template.motion]\n" +
+        motion + "\n\n[[axis]]\nname = \"bad\"\nkey = \"" + r.override_key +
         "\"\n"
         "values = [" +
         value + "]\np = [1.0]\n";

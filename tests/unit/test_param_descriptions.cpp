@@ -74,6 +74,9 @@ bool dimensionless_by_name(const std::string& key) {
     if (key.ends_with(word)) return true;
   return false;
 }
+// [deck.positions]' keys are the positions' names (dla, traverse...): metres, as their doc
+// lines say.
+const std::set<std::string> kPositionNames{"dla", "traverse", "hangar", "launch", "recovery"};
 // Keys whose unit depends on another key, stated in their doc line instead.
 const std::set<std::string> kUnitInDoc{
     "coefficient",  // N / (m/s)^exponent
@@ -97,10 +100,12 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
     const bool unit_named = !unit_of_key(r.key).empty();
     const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag ||
-                               r.kind == ParamKind::name || r.kind == ParamKind::text;
+                               r.kind == ParamKind::name || r.kind == ParamKind::text ||
+                               r.kind == ParamKind::texts;
     EXPECT_TRUE(unit_named || unitless_kind || dimensionless_by_name(r.key) ||
                 kDimensionless.count(r.key) || kPostDimensionless.count(r.key) ||
-                kUnitInDoc.count(r.key))
+                kUnitInDoc.count(r.key) ||
+                (r.table == "[deck.positions]" && kPositionNames.count(r.key)))
         << where << ": no unit suffix and not dimensionless by name";
     EXPECT_FALSE(unit_named && (kDimensionless.count(r.key) || kPostDimensionless.count(r.key)))
         << where << ": listed dimensionless";
