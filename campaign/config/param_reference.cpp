@@ -188,6 +188,32 @@ void add_campaign_file_rows(std::vector<ParamRow>& rows) {
       [](auto& v, auto& s) { describe(v, s); });
 }
 
+// The case file's [motion] (campaign/config/case_motion_params.hpp, core/spectrum.hpp,
+// core/seaway.hpp): its own keys, then those of each kind.
+void add_motion_rows(std::vector<ParamRow>& rows) {
+  const auto any = [](auto& v, auto& s) { describe(v, s); };
+  collect<MotionKeys>(rows, table("case", "[motion]", "", "motion."), any);
+  collect<FixedPose>(rows, table("case", "[motion]", "kind = \"fixed\"", "motion."), any);
+  collect<MeasuredMotionFile>(rows, table("case", "[motion]", "kind = \"measured\"", "motion."),
+                              any);
+  collect<SeaStateName>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
+  collect<core::SpectrumParams>(
+      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<SeaPeriods>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
+  collect<core::SeawayParams>(
+      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  // kind = "sinusoidal": one optional table per DOF (core::kDofNames), heave and roll standing
+  // for the translations and the rotations.
+  collect<core::Sinusoid>(
+      rows,
+      table("case", "[motion.heave]", "kind = \"sinusoidal\"; also surge, sway", "motion.heave."),
+      [](auto& v, auto& s) { core::describe_sinusoid(v, s, false); });
+  collect<core::Sinusoid>(
+      rows,
+      table("case", "[motion.roll]", "kind = \"sinusoidal\"; also pitch, yaw", "motion.roll."),
+      [](auto& v, auto& s) { core::describe_sinusoid(v, s, true); });
+}
+
 }  // namespace
 
 std::vector<ParamRow> described_parameters() {
@@ -236,16 +262,7 @@ std::vector<ParamRow> described_parameters() {
       rows, table("aircraft", "[[point]]", "any number", "aircraft_file.point[0]."), any);
   add_ship_file_rows(rows);
   // The case file (and a campaign's [template.*] tables).
-  collect<MotionKeys>(rows, table("case", "[motion]", "", "motion."), any);
-  collect<FixedPose>(rows, table("case", "[motion]", "kind = \"fixed\"", "motion."), any);
-  collect<MeasuredMotionFile>(rows, table("case", "[motion]", "kind = \"measured\"", "motion."),
-                              any);
-  collect<SeaStateName>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
-  collect<core::SpectrumParams>(
-      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
-  collect<SeaPeriods>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
-  collect<core::SeawayParams>(
-      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  add_motion_rows(rows);
   collect<CaseSpec>(rows, table("case", "[case]", "", "case."),
                     [](auto& v, auto& s) { describe_case_table(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[operation]", "", "operation."),

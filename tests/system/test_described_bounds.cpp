@@ -123,10 +123,14 @@ std::string case_text(const std::string& aircraft, const std::string& ship = kSh
 }
 
 // The [motion] keys a row's condition needs ("" when the reference case's seaway does): a
-// fixed ship for its heel and trim, a Pierson-Moskowitz sea for its wind.
+// fixed ship for its heel and trim, sinusoids (heave and roll tables) for theirs, a
+// Pierson-Moskowitz sea for its wind.
 std::string motion_for(const ParamRow& r) {
-  if (r.file != "case" || r.table != "[motion]") return "";
+  if (r.file != "case" || r.table.rfind("[motion", 0) != 0) return "";
   if (r.where == "kind = \"fixed\"") return "kind = \"fixed\"";
+  if (r.where.rfind("kind = \"sinusoidal\"", 0) == 0)
+    return "kind = \"sinusoidal\"\n\n[motion.heave]\namplitude_m = 0.5\nperiod_s = 10.0\n\n"
+           "[motion.roll]\namplitude_deg = 1.0\nperiod_s = 10.0";
   if (r.condition == "spectrum = \"pierson_moskowitz\"")
     return "kind = \"seaway\"\nspectrum = \"pierson_moskowitz\"\nheading_deg = 0.0";
   return "";
@@ -307,9 +311,11 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
     // A campaign derives case seeds: a level setting one is refused before its value is read.
     if (r.override_key == "case.seed") continue;
     const std::string value = literal(r, *r.rule.outside_value());
-    const std::string motion = motion_for(r).empty()
-                                   ? "kind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0"
-                                   : motion_for(r);
+    std::string motion = motion_for(r).empty()
+                             ? "kind = \"seaway\"\nsea_state = \"5\"\nheading_deg = 0.0"
+                             : motion_for(r);
+    for (std::size_t at; (at = motion.find("\n[motion.")) != std::string::npos;)
+      motion.replace(at + 1, 8, "[template.motion.");
     const std::string campaign =
         "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
         "[template.case]\naircraft = \"" +
