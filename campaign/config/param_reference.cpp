@@ -47,6 +47,11 @@ class RowCollector {
     add(p, ParamKind::numbers, d + "]", "");
     rows_.back().count = static_cast<int>(x.size());
   }
+  void number_list(const core::Param& p, std::vector<double>& x) {
+    std::string d = "[";
+    for (std::size_t i = 0; i < x.size(); ++i) d += (i ? ", " : "") + default_number(p.unit, x[i]);
+    add(p, ParamKind::number_list, d + "]", "");
+  }
   void name(const core::Param& p, std::string& x) { add(p, ParamKind::name, quoted(x), ""); }
   void text(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
   // Optional keys with no default (case_motion_params.hpp): the default is Param::default_doc.
@@ -159,11 +164,15 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
       table("post", "[spectrum.range_bins]", "also mean_bins; from_to_bins optional",
             "post.spectrum[0].range_bins."),
       any);
+  collect<SnCurveHeader>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."), any);
   collect<postproc::SnTailParams>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
                                   any);
-  collect<postproc::BasquinParams>(
-      rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
-      [](auto& v, auto& s) { v.when(true, "form = \"basquin\"", [&] { describe(v, s); }); });
+  const auto basquin = [](auto& v, auto& s) {
+    v.when(true, "form = \"basquin\"", [&] { describe(v, s); });
+  };
+  collect<postproc::BasquinParams>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
+                                   basquin);
+  collect<BasquinArrays>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."), basquin);
   collect<LibrarySnParams>(
       rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
       [](auto& v, auto& s) { v.when(true, "form = \"library\"", [&] { describe(v, s); }); });
@@ -338,6 +347,9 @@ std::string markdown_row(const ParamRow& r, const std::string& first_cell, bool 
   std::string rule = r.kind == ParamKind::choice ? "one of " + r.choices : r.rule.describe();
   if (r.kind == ParamKind::numbers)
     rule = std::to_string(r.count) + " numbers" +
+           (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
+  if (r.kind == ParamKind::number_list)
+    rule = "numbers" +
            (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
   if (r.kind == ParamKind::name) rule = "a name";
   if (r.kind == ParamKind::texts) rule = "a list of strings";

@@ -13,8 +13,9 @@
 
 namespace dicamp::campaign {
 
-// texts: a list of strings ("[\"a\", \"b\"]"); a file is a text.
-enum class ParamKind { number, integer, choice, flag, numbers, name, text, texts };
+// number_list: an array of numbers of any length; texts: a list of strings ("[\"a\", \"b\"]");
+// a file is a text.
+enum class ParamKind { number, integer, choice, flag, numbers, number_list, name, text, texts };
 
 struct ParamRow {
   std::string file;   // "aircraft", "case", "ship", "post"

@@ -60,6 +60,19 @@ class TomlParams {
     const auto v = t_.double_array(p.key, x.size(), p.rule);
     for (std::size_t i = 0; i < x.size(); ++i) x[i] = core::to_si(p.unit, v[i]);
   }
+  // An array of any length (the rule and the unit on each element); the empty array too.
+  void number_list(const core::Param& p, std::vector<double>& x) const {
+    if (!p.required && !t_.has(p.key)) {
+      if (t_.log_target().log) {
+        std::vector<double> as_written(x);
+        for (double& v : as_written) v = core::from_si(p.unit, v);
+        log_default(p, {LoggedValue::literal, 0, 0.0, number_list_text(as_written)});
+      }
+      return;
+    }
+    x = t_.double_array(p.key, 0, p.rule);
+    for (double& v : x) v = core::to_si(p.unit, v);
+  }
   void name(const core::Param& p, std::string& x) const {
     if (p.required || t_.has(p.key))
       x = t_.required_name(p.key);

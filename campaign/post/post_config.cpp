@@ -146,20 +146,22 @@ SnCurve read_library_sn(const TomlTableReader& t) {
 
 PostSnCurve read_sn(const TomlTableReader& t) {
   PostSnCurve c;
-  c.name = t.required_string("name");
-  const std::string form = t.required_string("form");
+  SnCurveHeader header;
+  read_described(t, header);
+  c.name = header.name;
   SnTailParams tail;
   read_described(t, tail);
-  if (form == "basquin") {
+  if (header.form == SnForm::basquin) {
     BasquinParams p;
     read_described(t, p);
-    p.slopes = t.double_array("slopes", 0, ranges::sn_slope());
-    p.knee_cycles = t.has("knee_cycles") ? t.double_array("knee_cycles", 0, ranges::sn_cycles())
-                                         : std::vector<double>{};
+    BasquinArrays arrays;
+    read_described(t, arrays);
+    p.slopes = std::move(arrays.slopes);
+    p.knee_cycles = std::move(arrays.knee_cycles);
     p.tail = tail;
     check(t, validate(p, t.prefix()));
     c.curve = make_sn_curve(p);
-  } else if (form == "table") {
+  } else if (header.form == SnForm::table) {
     SnTableParams p;
     p.tail = tail;
     if (t.has("file")) {
@@ -178,10 +180,8 @@ PostSnCurve read_sn(const TomlTableReader& t) {
       check(t, validate(p, t.prefix()));
     }
     c.curve = make_sn_curve(p);
-  } else if (form == "library") {
-    c.curve = read_library_sn(t);
   } else {
-    t.fail("form", "unknown value (valid values are basquin, table, library)");
+    c.curve = read_library_sn(t);
   }
   if (const auto m = t.optional_table("modifiers")) {
     read_described(*m, c.modifiers);

@@ -3,13 +3,14 @@
 //
 // They live here and not beside their structs: postproc/ is a library of its own, independent
 // of core (README "Layout"), so postproc's structs (BinSpec, SnModifiers, ...) are described by
-// free functions in campaign, which depends on both. Keys that are not 1:1 with a field (the
-// S-N curve's form and its arrays, a polar's or an envelope's channel and statistic, the event
-// of an envelope) are read by hand in post_config.cpp, as before.
+// free functions in campaign, which depends on both. Keys that are not 1:1 with a field (a
+// table curve's file or arrays, a polar's or an envelope's channel and statistic, the event of
+// an envelope) are read by hand in post_config.cpp, as before.
 #pragma once
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "campaign/post/post.hpp"
 #include "core/name_table.hpp"
@@ -111,8 +112,42 @@ void describe(V& v, postproc::SnTailParams& t) {
            t.cutoff_cycles);
 }
 
-// form = "basquin": the anchor point of the first segment (its slopes and knee_cycles are
-// arrays of any length, read by hand).
+// A [[sn_curve]]'s name and form: a Basquin curve of segments, a table of points, or a curve
+// of the library.
+enum class SnForm { basquin, table, library };
+inline constexpr core::NameTable<SnForm, 3> kSnFormNames{
+    {{"basquin", SnForm::basquin}, {"table", SnForm::table}, {"library", SnForm::library}}};
+struct SnCurveHeader {
+  std::string name;
+  SnForm form = SnForm::basquin;
+};
+template <class V>
+void describe(V& v, SnCurveHeader& h) {
+  v.text({"name", "what a hotspot's sn_curve calls it", {}, core::kRequired}, h.name);
+  v.choice({"form",
+            "the curve's form: Basquin segments, a table of points or a library curve",
+            {},
+            core::kRequired},
+           h.form, kSnFormNames);
+}
+
+// form = "basquin": the slopes of its segments from the anchor point on, and the cycles of the
+// knees between them (arrays of any length: v.number_list).
+struct BasquinArrays {
+  std::vector<double> slopes, knee_cycles;
+};
+template <class V>
+void describe(V& v, BasquinArrays& a) {
+  namespace rg = core::ranges;
+  v.number_list({"slopes", "S-N slope m of each segment, from the anchor point on", rg::sn_slope(),
+                 core::kRequired},
+                a.slopes);
+  v.number_list({"knee_cycles", "cycles at the knee after each segment but the last",
+                 rg::sn_cycles(), false, core::KeyUnit::si, "none (one segment)"},
+                a.knee_cycles);
+}
+
+// form = "basquin": the anchor point of the first segment.
 template <class V>
 void describe(V& v, postproc::BasquinParams& p) {
   namespace rg = core::ranges;

@@ -59,6 +59,7 @@ double inside_value(const core::Rule& rule) {
 std::string literal(const ParamRow& r, double v) {
   if (r.kind == ParamKind::integer) return std::to_string(static_cast<std::int64_t>(v));
   if (r.kind == ParamKind::name || r.kind == ParamKind::text) return "\"x\"";
+  if (r.kind == ParamKind::number_list) return "[" + core::number_text(v) + "]";
   if (r.kind == ParamKind::numbers) {
     std::string a = "[" + core::number_text(v);
     for (int i = 1; i < r.count; ++i) a += ", " + core::number_text(inside_value(r.rule));
@@ -69,7 +70,7 @@ std::string literal(const ParamRow& r, double v) {
 
 // The key as an error names the bad value: an array's first element ("tip_m[0]").
 std::string bad_key(const ParamRow& r) {
-  return r.kind == ParamKind::numbers ? r.key + "[0]" : r.key;
+  return r.kind == ParamKind::numbers || r.kind == ParamKind::number_list ? r.key + "[0]" : r.key;
 }
 
 struct Placed {
@@ -163,7 +164,8 @@ std::string parent_of(const ParamRow& r) {
 std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
   std::vector<ParamRow> out;
   for (const ParamRow& r : rows) {
-    if (r.kind != ParamKind::number && r.kind != ParamKind::integer && r.kind != ParamKind::numbers)
+    if (r.kind != ParamKind::number && r.kind != ParamKind::integer &&
+        r.kind != ParamKind::numbers && r.kind != ParamKind::number_list)
       continue;
     if (!r.rule.outside_value()) continue;
     if (r.condition == "spring = \"linear\"") continue;

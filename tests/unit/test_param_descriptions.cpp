@@ -57,6 +57,8 @@ const std::set<std::string> kPostDimensionless{"n",
                                                "cycles_per_year",
                                                "design_life_cycles",
                                                "slope",
+                                               "slopes",
+                                               "knee_cycles",
                                                "surface",
                                                "size",
                                                "impact",
@@ -112,7 +114,7 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_TRUE(r.required || !r.default_text.empty())
         << where << ": neither required nor a default";
     if (r.kind == ParamKind::number || r.kind == ParamKind::integer ||
-        r.kind == ParamKind::numbers) {
+        r.kind == ParamKind::numbers || r.kind == ParamKind::number_list) {
       EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
     }
     if (r.kind == ParamKind::choice) {
