@@ -92,7 +92,8 @@ std::optional<std::string> validate(const SimulationOptions& o);
 inline constexpr NameTable<bool, 2> kStationModelNames{
     {{"unsprung_mass", false}, {"massless", true}}};
 
-// The [solver] table's described keys (core/param.hpp); its `freeze` list is read by hand.
+// The [solver] table's described keys (core/param.hpp); its `freeze` list, names checked
+// against the aircraft's stations, is described in campaign/config/case_motion_params.hpp.
 template <class V>
 void describe_solver(V& v, SimulationOptions& o) {
   IntegratorOptions& in = o.integrator;
