@@ -159,6 +159,7 @@ void add_ship_file_rows(std::vector<ParamRow>& rows) {
 void add_post_file_rows(std::vector<ParamRow>& rows) {
   const auto any = [](auto& v, auto& s) { describe(v, s); };
   collect<PostTableParams>(rows, table("post", "[post]", "optional", "post.post."), any);
+  collect<SpectrumChannel>(rows, table("post", "[[spectrum]]", "", "post.spectrum[0]."), any);
   collect<postproc::BinSpec>(
       rows,
       table("post", "[spectrum.range_bins]", "also mean_bins; from_to_bins optional",
@@ -183,7 +184,10 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
       rows, table("post", "[hotspot.mean_stress]", "", "post.hotspot[0].mean_stress."), any);
   collect<postproc::DamageEquivalentParams>(
       rows, table("post", "[hotspot.del]", "optional", "post.hotspot[0].del."), any);
+  collect<PolarKeys>(rows, table("post", "[[polar]]", "", "post.polar[0]."), any);
   collect<postproc::HeadingGrid>(rows, table("post", "[[polar]]", "", "post.polar[0]."), any);
+  collect<EnvelopeTarget>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
+  collect<EnvelopeLimit>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
   collect<EnvelopeGridKeys>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
 }
 

@@ -22,11 +22,6 @@ namespace {
 
 using namespace dicamp::postproc;
 
-constexpr std::array kStatisticNames{
-    std::pair<std::string_view, PeakStatistic>{"peak", PeakStatistic::peak},
-    std::pair<std::string_view, PeakStatistic>{"max", PeakStatistic::max},
-    std::pair<std::string_view, PeakStatistic>{"min", PeakStatistic::min}};
-
 // A postproc validate() message "prefix.key[2] = v: rule" raised at the line of `key` in `t`.
 [[noreturn]] void fail_validation(const TomlTableReader& t, const std::string& message) {
   std::string key;
@@ -202,7 +197,9 @@ void read_post_table(const TomlTableReader& p, PostConfig& cfg) {
 
 PostSpectrum read_spectrum(const TomlTableReader& t, const PostConfig& cfg) {
   PostSpectrum s;
-  s.channel = t.required_string("channel");
+  SpectrumChannel k;
+  read_described(t, k);
+  s.channel = k.channel;
   s.where = where(t, "channel");
   for (const auto& o : cfg.spectra)
     if (o.channel == s.channel)
@@ -257,30 +254,37 @@ PostHotspot read_hotspot(const TomlTableReader& t, PostConfig& cfg) {
 
 PostPolar read_polar(const TomlTableReader& t, const PostConfig& cfg) {
   PostPolar p;
-  p.channel = t.required_string("channel");
+  PolarKeys k;
+  read_described(t, k);
+  p.channel = k.channel;
   p.where = where(t, "channel");
-  p.name = t.optional_string("name", p.channel);
-  check_output_name(t, t.has("name") ? "name" : "channel", p.name);
-  check_unique(t, t.has("name") ? "name" : "channel", cfg.polars, p.name, "polar");
-  p.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
+  p.name = k.name.value_or(p.channel);
+  check_output_name(t, k.name ? "name" : "channel", p.name);
+  check_unique(t, k.name ? "name" : "channel", cfg.polars, p.name, "polar");
+  p.statistic = k.statistic;
   p.headings = read_headings(t);
   return p;
 }
 
 PostEnvelope read_envelope(const TomlTableReader& t, const PostConfig& cfg) {
   PostEnvelope e;
-  e.name = t.required_string("name");
+  EnvelopeTarget target;
+  read_described(t, target);
+  e.name = target.name;
   check_output_name(t, "name", e.name);
   check_unique(t, "name", cfg.envelopes, e.name, "envelope");
-  if (t.has("event") == t.has("channel")) t.fail("event", "give exactly one of event or channel");
-  if (t.has("event")) {
-    e.event = t.required_string("event");
+  if (target.event.has_value() == target.channel.has_value())
+    t.fail("event", "give exactly one of event or channel");
+  if (target.event) {
+    e.event = *target.event;
     e.where = where(t, "event");
   } else {
-    e.channel = t.required_string("channel");
+    e.channel = *target.channel;
     e.where = where(t, "channel");
-    e.statistic = t.optional_enum("statistic", PeakStatistic::peak, kStatisticNames);
-    e.allowable = t.required_double("allowable", ranges::channel_value());
+    EnvelopeLimit limit;
+    read_described(t, limit);
+    e.statistic = limit.statistic;
+    e.allowable = limit.allowable;
   }
   EnvelopeGridKeys k;
   read_described(t, k);

@@ -3,12 +3,12 @@
 //
 // They live here and not beside their structs: postproc/ is a library of its own, independent
 // of core (README "Layout"), so postproc's structs (BinSpec, SnModifiers, ...) are described by
-// free functions in campaign, which depends on both. Keys that are not 1:1 with a field (a
-// table curve's file or arrays, a polar's or an envelope's channel and statistic, the event of
-// an envelope) are read by hand in post_config.cpp, as before.
+// free functions in campaign, which depends on both. A table curve's file or arrays are read by
+// hand in post_config.cpp, as before.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -262,6 +262,82 @@ void describe(V& v, postproc::DamageEquivalentParams& p) {
   v.number({"reference_cycles", "cycles N_ref the equivalent range is stated at", rg::sn_cycles(),
             core::kRequired},
            p.reference_cycles);
+}
+
+// A [[spectrum]]'s channel (its bins: BinSpec).
+struct SpectrumChannel {
+  std::string channel;
+};
+template <class V>
+void describe(V& v, SpectrumChannel& s) {
+  v.text({"channel",
+          "the stored channel whose rainflow cycles are binned (one [[spectrum]] each)",
+          {},
+          core::kRequired},
+         s.channel);
+}
+
+// The per-case value a [[polar]] plots or an [[envelope]] judges.
+inline constexpr core::NameTable<PeakStatistic, 3> kStatisticNames{
+    {{"peak", PeakStatistic::peak}, {"max", PeakStatistic::max}, {"min", PeakStatistic::min}}};
+
+// A [[polar]]'s channel, name and statistic (its grid: HeadingGrid). The name's characters and
+// uniqueness are checked by the reader.
+struct PolarKeys {
+  std::string channel;
+  std::optional<std::string> name;  // absent: the channel's
+  PeakStatistic statistic = PeakStatistic::peak;
+};
+template <class V>
+void describe(V& v, PolarKeys& p) {
+  v.text({"channel",
+          "the stored channel whose per-case statistic is plotted over heading",
+          {},
+          core::kRequired},
+         p.channel);
+  v.text({"name", "names the polar's output files", {}, false, core::KeyUnit::si, "the channel"},
+         p.name);
+  v.choice({"statistic", "the per-case value: peak (largest magnitude), max or min"}, p.statistic,
+           kStatisticNames);
+}
+
+// An [[envelope]]'s name and what it judges: an event, or a channel's statistic against an
+// allowable (exactly one of event and channel: the reader checks it).
+struct EnvelopeTarget {
+  std::string name;
+  std::optional<std::string> event, channel;
+};
+template <class V>
+void describe(V& v, EnvelopeTarget& e) {
+  v.text({"name", "names the envelope's output files", {}, core::kRequired}, e.name);
+  v.text({"event",
+          "a case is outside the envelope when it has this event (first_slide, ...)",
+          {},
+          false,
+          core::KeyUnit::si,
+          "none (give channel)"},
+         e.event);
+  v.text({"channel",
+          "or: a case is outside when the statistic of this channel exceeds allowable",
+          {},
+          false,
+          core::KeyUnit::si,
+          "none (give event)"},
+         e.channel);
+}
+struct EnvelopeLimit {
+  PeakStatistic statistic = PeakStatistic::peak;
+  double allowable = 0.0;
+};
+template <class V>
+void describe(V& v, EnvelopeLimit& l) {
+  v.when(true, "channel is given", [&] {
+    v.choice({"statistic", "the per-case value: peak (largest magnitude), max or min"}, l.statistic,
+             kStatisticNames);
+    v.number({"allowable", "the largest allowed statistic, in the channel's unit",
+              core::ranges::channel_value(), core::kRequired},
+             l.allowable);
+  });
 }
 
 // The heading grid of a [[polar]] or an [[envelope]] (the step must divide 360: the reader).

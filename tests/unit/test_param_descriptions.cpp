@@ -86,6 +86,7 @@ const std::set<std::string> kUnitInDoc{
     "lo",           // a post file's bin edges: in the channel's unit
     "hi",
     "pa_per_unit",   // Pa per the channel's unit
+    "allowable",     // an envelope's: in its channel's unit
     "fatigue_gate",  // a campaign's: in each fatigue channel's unit
 };
 
