@@ -2,11 +2,13 @@
 
 #include <array>
 #include <cstdlib>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <utility>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/config/case_motion_params.hpp"
 #include "campaign/config/case_overrides.hpp"
 #include "campaign/config/rao_formats.hpp"
 #include "campaign/config/ship_config.hpp"
@@ -45,8 +47,25 @@ class RowCollector {
     add(p, ParamKind::numbers, d + "]", "");
     rows_.back().count = static_cast<int>(x.size());
   }
+  void number_list(const core::Param& p, std::vector<double>& x) {
+    std::string d = "[";
+    for (std::size_t i = 0; i < x.size(); ++i) d += (i ? ", " : "") + default_number(p.unit, x[i]);
+    add(p, ParamKind::number_list, d + "]", "");
+  }
   void name(const core::Param& p, std::string& x) { add(p, ParamKind::name, quoted(x), ""); }
   void text(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
+  // Optional keys with no default (case_motion_params.hpp): the default is Param::default_doc.
+  void number(const core::Param& p, std::optional<double>&) { add(p, ParamKind::number, "", ""); }
+  template <std::size_t N>
+  void numbers(const core::Param& p, std::optional<std::array<double, N>>&) {
+    add(p, ParamKind::numbers, "", "");
+    rows_.back().count = static_cast<int>(N);
+  }
+  void text(const core::Param& p, std::optional<std::string>&) { add(p, ParamKind::text, "", ""); }
+  void texts(const core::Param& p, std::optional<std::vector<std::string>>&) {
+    add(p, ParamKind::texts, "", "");
+  }
+  void file(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
   template <class Int>
   void integer(const core::Param& p, Int& x) {
     add(p, ParamKind::integer, std::to_string(x), "");
@@ -123,10 +142,12 @@ void add_ship_file_rows(std::vector<ParamRow>& rows) {
   const auto any = [](auto& v, auto& s) { describe(v, s); };
   collect<ShipHeader>(rows, table("ship", "[ship]", "", "ship_file.ship."), any);
   collect<core::HullParams>(rows, table("ship", "[hull]", "", "ship_file.hull."), any);
-  collect<RaoFileOptions>(
-      rows, table("ship", "[hull]", "beside rao_file (a measured RAO table)", "ship_file.hull."),
-      any);
+  const ParamRow measured = table("ship", "[hull]", "a measured RAO table", "ship_file.hull.");
+  collect<HullRaoFile>(rows, measured, any);
+  collect<RaoFileOptions>(rows, measured, any);
   collect<DeckSpot>(rows, table("ship", "[deck]", "optional", "ship_file.deck."), any);
+  collect<DeckPositions>(
+      rows, table("ship", "[deck.positions]", "optional", "ship_file.deck.positions."), any);
   collect<DeckPoint>(
       rows, table("ship", "[[deck.point]]", "any number", "ship_file.deck.point[0]."), any);
   collect<DeckObject>(
@@ -138,16 +159,21 @@ void add_ship_file_rows(std::vector<ParamRow>& rows) {
 void add_post_file_rows(std::vector<ParamRow>& rows) {
   const auto any = [](auto& v, auto& s) { describe(v, s); };
   collect<PostTableParams>(rows, table("post", "[post]", "optional", "post.post."), any);
+  collect<SpectrumChannel>(rows, table("post", "[[spectrum]]", "", "post.spectrum[0]."), any);
   collect<postproc::BinSpec>(
       rows,
       table("post", "[spectrum.range_bins]", "also mean_bins; from_to_bins optional",
             "post.spectrum[0].range_bins."),
       any);
+  collect<SnCurveHeader>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."), any);
   collect<postproc::SnTailParams>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
                                   any);
-  collect<postproc::BasquinParams>(
-      rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
-      [](auto& v, auto& s) { v.when(true, "form = \"basquin\"", [&] { describe(v, s); }); });
+  const auto basquin = [](auto& v, auto& s) {
+    v.when(true, "form = \"basquin\"", [&] { describe(v, s); });
+  };
+  collect<postproc::BasquinParams>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
+                                   basquin);
+  collect<BasquinArrays>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."), basquin);
   collect<LibrarySnParams>(
       rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
       [](auto& v, auto& s) { v.when(true, "form = \"library\"", [&] { describe(v, s); }); });
@@ -158,7 +184,10 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
       rows, table("post", "[hotspot.mean_stress]", "", "post.hotspot[0].mean_stress."), any);
   collect<postproc::DamageEquivalentParams>(
       rows, table("post", "[hotspot.del]", "optional", "post.hotspot[0].del."), any);
+  collect<PolarKeys>(rows, table("post", "[[polar]]", "", "post.polar[0]."), any);
   collect<postproc::HeadingGrid>(rows, table("post", "[[polar]]", "", "post.polar[0]."), any);
+  collect<EnvelopeTarget>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
+  collect<EnvelopeLimit>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
   collect<EnvelopeGridKeys>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
 }
 
@@ -170,6 +199,32 @@ void add_campaign_file_rows(std::vector<ParamRow>& rows) {
       rows,
       table("campaign", "[campaign.record_length]", "optional", "campaign.campaign.record_length."),
       [](auto& v, auto& s) { describe(v, s); });
+}
+
+// The case file's [motion] (campaign/config/case_motion_params.hpp, core/spectrum.hpp,
+// core/seaway.hpp): its own keys, then those of each kind.
+void add_motion_rows(std::vector<ParamRow>& rows) {
+  const auto any = [](auto& v, auto& s) { describe(v, s); };
+  collect<MotionKeys>(rows, table("case", "[motion]", "", "motion."), any);
+  collect<FixedPose>(rows, table("case", "[motion]", "kind = \"fixed\"", "motion."), any);
+  collect<MeasuredMotionFile>(rows, table("case", "[motion]", "kind = \"measured\"", "motion."),
+                              any);
+  collect<SeaStateName>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
+  collect<core::SpectrumParams>(
+      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  collect<SeaPeriods>(rows, table("case", "[motion]", "kind = \"seaway\"", "motion."), any);
+  collect<core::SeawayParams>(
+      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  // kind = "sinusoidal": one optional table per DOF (core::kDofNames), heave and roll standing
+  // for the translations and the rotations.
+  collect<core::Sinusoid>(
+      rows,
+      table("case", "[motion.heave]", "kind = \"sinusoidal\"; also surge, sway", "motion.heave."),
+      [](auto& v, auto& s) { core::describe_sinusoid(v, s, false); });
+  collect<core::Sinusoid>(
+      rows,
+      table("case", "[motion.roll]", "kind = \"sinusoidal\"; also pitch, yaw", "motion.roll."),
+      [](auto& v, auto& s) { core::describe_sinusoid(v, s, true); });
 }
 
 }  // namespace
@@ -220,10 +275,7 @@ std::vector<ParamRow> described_parameters() {
       rows, table("aircraft", "[[point]]", "any number", "aircraft_file.point[0]."), any);
   add_ship_file_rows(rows);
   // The case file (and a campaign's [template.*] tables).
-  collect<core::SpectrumParams>(
-      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
-  collect<core::SeawayParams>(
-      rows, table("case", "[motion]", "kind = \"seaway\"", "motion.", "seaway"), any);
+  add_motion_rows(rows);
   collect<CaseSpec>(rows, table("case", "[case]", "", "case."),
                     [](auto& v, auto& s) { describe_case_table(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[operation]", "", "operation."),
@@ -241,6 +293,7 @@ std::vector<ParamRow> described_parameters() {
                     [](auto& v, auto& s) { describe_output(v, s); });
   collect<core::SimulationOptions>(rows, table("case", "[solver]", "", "solver."),
                                    [](auto& v, auto& s) { core::describe_solver(v, s); });
+  collect<SolverFreeze>(rows, table("case", "[solver]", "", "solver."), any);
   add_post_file_rows(rows);
   add_campaign_file_rows(rows);
   return rows;
@@ -299,7 +352,11 @@ std::string markdown_row(const ParamRow& r, const std::string& first_cell, bool 
   if (r.kind == ParamKind::numbers)
     rule = std::to_string(r.count) + " numbers" +
            (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
+  if (r.kind == ParamKind::number_list)
+    rule = "numbers" +
+           (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
   if (r.kind == ParamKind::name) rule = "a name";
+  if (r.kind == ParamKind::texts) rule = "a list of strings";
   std::string doc;
   for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
   if (!r.condition.empty()) doc += " (when " + r.condition + ")";

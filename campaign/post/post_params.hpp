@@ -3,13 +3,14 @@
 //
 // They live here and not beside their structs: postproc/ is a library of its own, independent
 // of core (README "Layout"), so postproc's structs (BinSpec, SnModifiers, ...) are described by
-// free functions in campaign, which depends on both. Keys that are not 1:1 with a field (the
-// S-N curve's form and its arrays, a polar's or an envelope's channel and statistic, the event
-// of an envelope) are read by hand in post_config.cpp, as before.
+// free functions in campaign, which depends on both. A table curve's file or arrays are read by
+// hand in post_config.cpp, as before.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "campaign/post/post.hpp"
 #include "core/name_table.hpp"
@@ -111,8 +112,42 @@ void describe(V& v, postproc::SnTailParams& t) {
            t.cutoff_cycles);
 }
 
-// form = "basquin": the anchor point of the first segment (its slopes and knee_cycles are
-// arrays of any length, read by hand).
+// A [[sn_curve]]'s name and form: a Basquin curve of segments, a table of points, or a curve
+// of the library.
+enum class SnForm { basquin, table, library };
+inline constexpr core::NameTable<SnForm, 3> kSnFormNames{
+    {{"basquin", SnForm::basquin}, {"table", SnForm::table}, {"library", SnForm::library}}};
+struct SnCurveHeader {
+  std::string name;
+  SnForm form = SnForm::basquin;
+};
+template <class V>
+void describe(V& v, SnCurveHeader& h) {
+  v.text({"name", "what a hotspot's sn_curve calls it", {}, core::kRequired}, h.name);
+  v.choice({"form",
+            "the curve's form: Basquin segments, a table of points or a library curve",
+            {},
+            core::kRequired},
+           h.form, kSnFormNames);
+}
+
+// form = "basquin": the slopes of its segments from the anchor point on, and the cycles of the
+// knees between them (arrays of any length: v.number_list).
+struct BasquinArrays {
+  std::vector<double> slopes, knee_cycles;
+};
+template <class V>
+void describe(V& v, BasquinArrays& a) {
+  namespace rg = core::ranges;
+  v.number_list({"slopes", "S-N slope m of each segment, from the anchor point on", rg::sn_slope(),
+                 core::kRequired},
+                a.slopes);
+  v.number_list({"knee_cycles", "cycles at the knee after each segment but the last",
+                 rg::sn_cycles(), false, core::KeyUnit::si, "none (one segment)"},
+                a.knee_cycles);
+}
+
+// form = "basquin": the anchor point of the first segment.
 template <class V>
 void describe(V& v, postproc::BasquinParams& p) {
   namespace rg = core::ranges;
@@ -227,6 +262,82 @@ void describe(V& v, postproc::DamageEquivalentParams& p) {
   v.number({"reference_cycles", "cycles N_ref the equivalent range is stated at", rg::sn_cycles(),
             core::kRequired},
            p.reference_cycles);
+}
+
+// A [[spectrum]]'s channel (its bins: BinSpec).
+struct SpectrumChannel {
+  std::string channel;
+};
+template <class V>
+void describe(V& v, SpectrumChannel& s) {
+  v.text({"channel",
+          "the stored channel whose rainflow cycles are binned (one [[spectrum]] each)",
+          {},
+          core::kRequired},
+         s.channel);
+}
+
+// The per-case value a [[polar]] plots or an [[envelope]] judges.
+inline constexpr core::NameTable<PeakStatistic, 3> kStatisticNames{
+    {{"peak", PeakStatistic::peak}, {"max", PeakStatistic::max}, {"min", PeakStatistic::min}}};
+
+// A [[polar]]'s channel, name and statistic (its grid: HeadingGrid). The name's characters and
+// uniqueness are checked by the reader.
+struct PolarKeys {
+  std::string channel;
+  std::optional<std::string> name;  // absent: the channel's
+  PeakStatistic statistic = PeakStatistic::peak;
+};
+template <class V>
+void describe(V& v, PolarKeys& p) {
+  v.text({"channel",
+          "the stored channel whose per-case statistic is plotted over heading",
+          {},
+          core::kRequired},
+         p.channel);
+  v.text({"name", "names the polar's output files", {}, false, core::KeyUnit::si, "the channel"},
+         p.name);
+  v.choice({"statistic", "the per-case value: peak (largest magnitude), max or min"}, p.statistic,
+           kStatisticNames);
+}
+
+// An [[envelope]]'s name and what it judges: an event, or a channel's statistic against an
+// allowable (exactly one of event and channel: the reader checks it).
+struct EnvelopeTarget {
+  std::string name;
+  std::optional<std::string> event, channel;
+};
+template <class V>
+void describe(V& v, EnvelopeTarget& e) {
+  v.text({"name", "names the envelope's output files", {}, core::kRequired}, e.name);
+  v.text({"event",
+          "a case is outside the envelope when it has this event (first_slide, ...)",
+          {},
+          false,
+          core::KeyUnit::si,
+          "none (give channel)"},
+         e.event);
+  v.text({"channel",
+          "or: a case is outside when the statistic of this channel exceeds allowable",
+          {},
+          false,
+          core::KeyUnit::si,
+          "none (give event)"},
+         e.channel);
+}
+struct EnvelopeLimit {
+  PeakStatistic statistic = PeakStatistic::peak;
+  double allowable = 0.0;
+};
+template <class V>
+void describe(V& v, EnvelopeLimit& l) {
+  v.when(true, "channel is given", [&] {
+    v.choice({"statistic", "the per-case value: peak (largest magnitude), max or min"}, l.statistic,
+             kStatisticNames);
+    v.number({"allowable", "the largest allowed statistic, in the channel's unit",
+              core::ranges::channel_value(), core::kRequired},
+             l.allowable);
+  });
 }
 
 // The heading grid of a [[polar]] or an [[envelope]] (the step must divide 360: the reader).
