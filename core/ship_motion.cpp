@@ -8,14 +8,15 @@ namespace dicamp::core {
 
 HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_interval)
     : harmonics_(std::move(harmonics)) {
-  for (auto& v : re_) v.reserve(harmonics_.size());
-  for (auto& v : im_) v.reserve(harmonics_.size());
   for (const auto& h : harmonics_) {
     we_.push_back(h.omega_e);
+    we2_.push_back(h.omega_e * h.omega_e);
+    FillAmplitudes a{};
     for (int c = 0; c < kMotionChannels; ++c) {
-      re_[c].push_back(h.amp[c].real());
-      im_[c].push_back(h.amp[c].imag());
+      a.re[c] = h.amp[c].real();
+      a.im[c] = h.amp[c].imag();
     }
+    amp_.push_back(a);
   }
   if (node_interval > 0.0) {
     h_ = node_interval;
@@ -35,6 +36,13 @@ HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_inte
   h_ = we_max > 0 ? std::min(0.1, 0.5 / we_max) : 0.1;
 }
 
+namespace {
+// Two channels per operation (GCC/Clang vector extension: lane-wise IEEE arithmetic, the same
+// operations in the same order per channel as a scalar loop, so the sums are bit for bit those
+// of one channel at a time).
+typedef double Lanes2 __attribute__((vector_size(16)));
+}  // namespace
+
 void HarmonicSource::fill_nodes(std::int64_t first, int count, MotionNode* out) const {
   const std::size_t n = we_.size();
   // Phasors e^{i we t} at the first node, exact; then rotated by e^{i we h} per node.
@@ -50,21 +58,29 @@ void HarmonicSource::fill_nodes(std::int64_t first, int count, MotionNode* out) 
     rr[i] = std::cos(we_[i] * h_);
     ri[i] = std::sin(we_[i] * h_);
   }
+  constexpr int kPairs = kLanes / 2;
   for (int k = 0; k < count; ++k) {
-    auto& node = out[k].v;
-    for (int c = 0; c < kMotionChannels; ++c) {
-      const double* ar = re_[c].data();
-      const double* ai = im_[c].data();
-      double q = 0.0, qd = 0.0, qdd = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double xr = ar[i] * pr[i] - ai[i] * pi[i];
-        const double xi = ar[i] * pi[i] + ai[i] * pr[i];
-        q += xr;
-        qd -= we_[i] * xi;
-        qdd -= we_[i] * we_[i] * xr;
+    // Per channel: q = sum Re(a p), qd = -sum we Im(a p), qdd = -sum we^2 Re(a p), summed over
+    // the components in order.
+    Lanes2 q[kPairs] = {}, qd[kPairs] = {}, qdd[kPairs] = {};
+    for (std::size_t i = 0; i < n; ++i) {
+      const Lanes2 p_r = {pr[i], pr[i]}, p_i = {pi[i], pi[i]};
+      const Lanes2 w = {we_[i], we_[i]}, w2 = {we2_[i], we2_[i]};
+      const FillAmplitudes& a = amp_[i];
+      for (int c = 0; c < kPairs; ++c) {
+        Lanes2 ar, ai;
+        __builtin_memcpy(&ar, &a.re[2 * c], sizeof ar);
+        __builtin_memcpy(&ai, &a.im[2 * c], sizeof ai);
+        const Lanes2 xr = ar * p_r - ai * p_i;
+        const Lanes2 xi = ar * p_i + ai * p_r;
+        q[c] += xr;
+        qd[c] -= w * xi;
+        qdd[c] -= w2 * xr;
       }
-      node[c] = {q, qd, qdd};
     }
+    auto& node = out[k].v;
+    for (int c = 0; c < kMotionChannels; ++c)
+      node[c] = {q[c / 2][c % 2], qd[c / 2][c % 2], qdd[c / 2][c % 2]};
     for (std::size_t i = 0; i < n; ++i) {
       const double a = pr[i] * rr[i] - pi[i] * ri[i];
       pi[i] = pr[i] * ri[i] + pi[i] * rr[i];

@@ -58,9 +58,16 @@ class HarmonicSource final : public MotionSource {
   const std::vector<Harmonic>& harmonics() const { return harmonics_; }
 
  private:
+  // A component's amplitudes laid out for the fill loop: the channels side by side (padded to
+  // an even count), so one pass over the components accumulates every channel at once, two
+  // channels per vector operation.
+  static constexpr int kLanes = (kMotionChannels + 1) / 2 * 2;
+  struct FillAmplitudes {
+    alignas(16) std::array<double, kLanes> re, im;
+  };
   std::vector<Harmonic> harmonics_;
-  std::vector<double> we_;  // SoA copies for the fill loop
-  std::array<std::vector<double>, kMotionChannels> re_, im_;
+  std::vector<double> we_, we2_;  // we and we^2 per component, for the fill loop
+  std::vector<FillAmplitudes> amp_;
 };
 
 // A measured 6-DOF record as read from its file (campaign/io/motion_io.hpp): times strictly
