@@ -8,37 +8,16 @@ namespace {
 
 using namespace state_index;
 
-// Wheel kinematics that do not depend on the station rate qd (the force balance varies only qd):
-// contact geometry, and the hub and patch velocities at qd = 0. Both velocities are affine in qd
-// with slope J in ship axes.
+// Wheel kinematics and tire parts that do not depend on the station rate qd (the force balance
+// varies only qd): contact geometry, the hub and patch velocities at qd = 0 (both affine in qd
+// with slope J in ship axes), the tire's spring and its horizontal model's fixed part.
 struct WheelFrame {
   Vec3 pc_S, pc_E, arm_E, v_rel0, u0;
   double defl;
+  TireVerticalSpring vertical;     // the tire's spring at defl
+  TireHorizontalFrame horizontal;  // its horizontal model at the wheel plane and force state
 };
 using WheelFrames = std::array<WheelFrame, kMaxWheelsPerStation>;
-
-WheelFrames wheel_frames(const DynamicsContext& ctx, const BodyState& B, const StationParams& st,
-                         const Vec3& r) {
-  const ShipKinematics& K = B.K;
-  WheelFrames wf;
-  const Vec3 v_axle0 = B.v + B.w.cross(r);
-  for (int j = 0; j < st.wheels; ++j) {
-    WheelFrame& f = wf[static_cast<std::size_t>(j)];
-    const Vec3 off = B.R * wheel_offset_A(st, j);
-    const Vec3 p_w = B.p + r + off;
-    const Vec3 v_w0 = v_axle0 + B.w.cross(off);
-    const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
-    f.v_rel0 = K.R_ES.transpose() * (v_w0 - K.v_E) - K.w_S.cross(r_S);
-    f.defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
-    f.pc_S = Vec3(r_S.x(), r_S.y(), ctx.deck.z_S);
-    f.pc_E = K.p_E + K.R_ES * f.pc_S;
-    f.arm_E = f.pc_E - (B.p + r);
-    // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
-    const Vec3 v_c_E0 = v_w0 + B.w.cross(f.pc_E - p_w);
-    f.u0 = K.R_ES.transpose() * (v_c_E0 - K.v_E) - K.w_S.cross(f.pc_S);
-  }
-  return wf;
-}
 
 // The wheel plane over the deck: its heading, and the heading's rate from the relative angular
 // velocity of aircraft and ship.
@@ -59,6 +38,33 @@ WheelPlane wheel_plane(const DynamicsContext& ctx, const BodyState& B, const Sta
   return {mode, heading, heading_rate};
 }
 
+WheelFrames wheel_frames(const DynamicsContext& ctx, const BodyState& B, const StationParams& st,
+                         const Vec3& r, const WheelPlane& plane, const State& x, int i) {
+  const ShipKinematics& K = B.K;
+  WheelFrames wf;
+  const Vec3 v_axle0 = B.v + B.w.cross(r);
+  for (int j = 0; j < st.wheels; ++j) {
+    WheelFrame& f = wf[static_cast<std::size_t>(j)];
+    const Vec3 off = B.R * wheel_offset_A(st, j);
+    const Vec3 p_w = B.p + r + off;
+    const Vec3 v_w0 = v_axle0 + B.w.cross(off);
+    const Vec3 r_S = K.R_ES.transpose() * (p_w - K.p_E);
+    f.v_rel0 = K.R_ES.transpose() * (v_w0 - K.v_E) - K.w_S.cross(r_S);
+    f.defl = r_S.z() + st.tire.radius_m - ctx.deck.z_S;
+    f.pc_S = Vec3(r_S.x(), r_S.y(), ctx.deck.z_S);
+    f.pc_E = K.p_E + K.R_ES * f.pc_S;
+    f.arm_E = f.pc_E - (B.p + r);
+    // The contact patch moves with the wheel hub rotated about the body rates (braked wheel).
+    const Vec3 v_c_E0 = v_w0 + B.w.cross(f.pc_E - p_w);
+    f.u0 = K.R_ES.transpose() * (v_c_E0 - K.v_E) - K.w_S.cross(f.pc_S);
+    f.vertical = tire_vertical_spring(st.tire, f.defl);
+    f.horizontal = tire_horizontal_frame(st.tire, ctx.deck.friction, plane.mode, plane.heading,
+                                         plane.heading_rate,
+                                         x.segment<2>(kTire + 2 * (i * kMaxWheelsPerStation + j)));
+  }
+  return wf;
+}
+
 // The deck's force on a station's wheels and its moment about the axle, for a station rate qd.
 // The tire-state rates and wheel outputs are stored at each evaluation, so the last
 // evaluation's are the ones kept (last_qd says which qd that was).
@@ -70,7 +76,6 @@ struct StationGround {
   const WheelFrames& wf;
   WheelPlane plane;
   Vec3 J_S;  // dr/dq, ship axes: the slope of the wheel velocities in qd
-  const State& x;
   State& dx;
   Evaluation* eval;
   Vec3 force = Vec3::Zero(), moment = Vec3::Zero();
@@ -85,10 +90,8 @@ struct StationGround {
       const int k = i * kMaxWheelsPerStation + j;
       const Vec3 v_rel = f.v_rel0 + qd * J_S;
       const Vec2 u = f.u0.head<2>() + qd * J_S.head<2>();
-      const double fz = tire_vertical_force(st.tire, f.defl, v_rel.z());
-      const Vec2 fs = x.segment<2>(kTire + 2 * k);
-      const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, plane.mode,
-                                                plane.heading, plane.heading_rate, fs, u, fz);
+      const double fz = tire_vertical_force(st.tire, f.vertical, v_rel.z());
+      const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, f.horizontal, u, fz);
       const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
       force += F_E;
       moment += f.arm_E.cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
@@ -152,9 +155,9 @@ StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, co
   s.r = B.R * s.g.axle_A;
   s.J = B.R * s.g.J_A;
   s.dJ = B.R * s.g.dJ_A;
-  const WheelFrames wf = wheel_frames(ctx, B, st, s.r);
-  StationGround ground{ctx, B.K, st,  i, wf, wheel_plane(ctx, B, st), B.K.R_ES.transpose() * s.J,
-                       x,   dx,  eval};
+  const WheelPlane plane = wheel_plane(ctx, B, st);
+  const WheelFrames wf = wheel_frames(ctx, B, st, s.r, plane, x, i);
+  StationGround ground{ctx, B.K, st, i, wf, plane, B.K.R_ES.transpose() * s.J, dx, eval};
   const Vec3 Jn = s.J.normalized();
   // The gas spring depends on the stroke only: once per station, not per residual.
   const OleoForces spring_only = oleo_spring_part(st.oleo, s.g.stroke);

@@ -87,12 +87,24 @@ int stage_of(const TireParams& p, double d, double& f0) {
 }  // namespace
 
 double tire_vertical_force(const TireParams& p, double d, double rate) {
-  if (d <= 0.0) return 0.0;
+  return tire_vertical_force(p, tire_vertical_spring(p, d), rate);
+}
+
+TireVerticalSpring tire_vertical_spring(const TireParams& p, double d) {
+  TireVerticalSpring s;
+  if (d <= 0.0) return s;
   double f0;
   const int i = stage_of(p, d, f0);
-  const double spring = f0 + stage_force(p.stages[i], d - p.stages[i].start_m);
-  const double damping = p.vertical_damping_n_s_m * rate * smoothstep(d / p.damping_ramp_m);
-  return std::max(0.0, spring + damping);  // the deck never pulls the tire down
+  s.contact = true;
+  s.spring = f0 + stage_force(p.stages[i], d - p.stages[i].start_m);
+  s.fade = smoothstep(d / p.damping_ramp_m);
+  return s;
+}
+
+double tire_vertical_force(const TireParams& p, const TireVerticalSpring& s, double rate) {
+  if (!s.contact) return 0.0;
+  const double damping = p.vertical_damping_n_s_m * rate * s.fade;
+  return std::max(0.0, s.spring + damping);  // the deck never pulls the tire down
 }
 
 double tire_vertical_stiffness(const TireParams& p, double d) {
@@ -161,20 +173,50 @@ std::optional<std::string> validate(const DeckFriction& f) {
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
                                const Vec2& heading, double heading_rate, const Vec2& f,
                                const Vec2& u, double fz) {
+  return tire_horizontal(p, deck, tire_horizontal_frame(p, deck, mode, heading, heading_rate, f), u,
+                         fz);
+}
+
+TireHorizontalFrame tire_horizontal_frame(const TireParams& p, const DeckFriction& deck,
+                                          WheelMode mode, const Vec2& heading, double heading_rate,
+                                          const Vec2& f) {
+  TireHorizontalFrame w;
+  w.mode = mode;
+  w.f = f;
+  w.ex = heading;
+  w.ey = Vec2(-heading.y(), heading.x());  // wheel axes in deck axes
+  w.kx = mode == WheelMode::braked ? p.longitudinal_stiffness_n_m : 0.0;
+  w.ky = mode == WheelMode::free_castor ? 0.0 : p.lateral_stiffness_n_m;
+  const double kx = w.kx, ky = w.ky;
+  const Vec2 &ex = w.ex, &ey = w.ey;
+  w.fx = ex.dot(f);
+  w.fy = ey.dot(f);
+  const double fx = w.fx, fy = w.fy;
+  const double dx = kx > 0 ? fx / kx : 0.0, dy = ky > 0 ? fy / ky : 0.0;  // -d in wheel axes
+  w.turn = heading_rate * (kx - ky) * (dy * ex + dx * ey);
+  w.release_x = fx / deck.release_s * ex;
+  w.release_y = fy / deck.release_s * ey;
+  w.fn = f.norm();
+  w.n = w.fn > 0.0 ? Vec2(f / w.fn) : Vec2::Zero();
+  w.yaw_moment = kx > 0.0 && ky > 0.0 ? fx * fy * (1.0 / kx - 1.0 / ky) : 0.0;
+  w.tx = kx > 0 ? p.longitudinal_damping_n_s_m / kx : 0.0;
+  w.ty = ky > 0 ? p.lateral_damping_n_s_m / ky : 0.0;
+  return w;
+}
+
+TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
+                               const TireHorizontalFrame& w, const Vec2& u, double fz) {
   TireHorizontal out{Vec2::Zero(), 0.0, Vec2::Zero(), false, 0.0};
-  const Vec2 ex = heading, ey(-heading.y(), heading.x());  // wheel axes in deck axes
-  const double kx = mode == WheelMode::braked ? p.longitudinal_stiffness_n_m : 0.0;
-  const double ky = mode == WheelMode::free_castor ? 0.0 : p.lateral_stiffness_n_m;
+  const Vec2 &ex = w.ex, &ey = w.ey, &f = w.f;
+  const double kx = w.kx, ky = w.ky;
   const double ux = ex.dot(u), uy = ey.dot(u);
   // Sticking rate in deck axes: f = -K d with d the contact point's displacement from its anchor
   // and K = kx ex ex^T + ky ey ey^T, so df/dt = -K u - dK/dt d.
   Vec2 rate = -(kx * ux) * ex - (ky * uy) * ey;
-  const double fx = ex.dot(f), fy = ey.dot(f);
-  const double dx = kx > 0 ? fx / kx : 0.0, dy = ky > 0 ? fy / ky : 0.0;  // -d in wheel axes
-  rate += heading_rate * (kx - ky) * (dy * ex + dx * ey);
+  rate += w.turn;
   // A direction without stiffness holds no force (free rolling: longitudinal).
-  if (kx == 0.0) rate -= fx / deck.release_s * ex;
-  if (ky == 0.0) rate -= fy / deck.release_s * ey;
+  if (kx == 0.0) rate -= w.release_x;
+  if (ky == 0.0) rate -= w.release_y;
 
   if (!(fz > 0.0)) {
     // Airborne: no contact force at all, and the residual deformation is released so that a
@@ -186,9 +228,9 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, Wh
                                           std::exp(-u.norm() / deck.stribeck_velocity_m_s);
   const double limit = mu * std::max(fz, 0.0);
   out.limit = limit;
-  const double fn = f.norm();
+  const double fn = w.fn;
   if (fn > 0.0) {
-    const Vec2 n = f / fn;
+    const Vec2& n = w.n;
     // Elastic up to 90% of the limit, then the outward rate is blended out over the last 10%.
     constexpr double kElastic = 0.9;
     const double ratio = limit > 0.0 ? fn / limit : 2.0;
@@ -199,16 +241,14 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, Wh
     out.sliding = alpha > 0.5 && u.norm() > deck.stribeck_velocity_m_s;
   }
   out.f_rate = rate;
-  if (kx > 0.0 && ky > 0.0) out.yaw_moment = fx * fy * (1.0 / kx - 1.0 / ky);
+  out.yaw_moment = w.yaw_moment;
   // Damping acts on the deformation rate (so a sliding tire is not loaded beyond mu Fz).
-  const double tx = kx > 0 ? p.longitudinal_damping_n_s_m / kx : 0.0;
-  const double ty = ky > 0 ? p.lateral_damping_n_s_m / ky : 0.0;
-  out.force = f + tx * ex.dot(rate) * ex + ty * ey.dot(rate) * ey;
+  out.force = f + w.tx * ex.dot(rate) * ex + w.ty * ey.dot(rate) * ey;
   // Rolling resistance opposes rolling (smoothed through zero speed).
   constexpr double kRollSmoothing = 0.05;  // m/s
-  if (mode == WheelMode::free_rolling && fz > 0) {
+  if (w.mode == WheelMode::free_rolling && fz > 0) {
     out.force -= p.rolling_resistance * fz * std::tanh(ux / kRollSmoothing) * ex;
-  } else if (mode == WheelMode::free_castor && fz > 0) {
+  } else if (w.mode == WheelMode::free_castor && fz > 0) {
     out.force -= p.rolling_resistance * fz /
                  std::sqrt(u.squaredNorm() + kRollSmoothing * kRollSmoothing) * u;
   }

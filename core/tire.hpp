@@ -93,6 +93,17 @@ void describe(V& v, TireParams& p) {
 
 // Vertical force (>= 0, N) for a deflection (m, > 0 in contact) and its rate (m/s).
 double tire_vertical_force(const TireParams& p, double deflection, double deflection_rate);
+// The same in two parts, for a deflection held while its rate varies (the station force
+// balance varies only the rates): what depends on the deflection alone, then the force at a rate
+// (bit for bit tire_vertical_force).
+struct TireVerticalSpring {
+  bool contact = false;  // deflection > 0
+  double spring = 0.0;   // the stiffness curve's force
+  double fade = 0.0;     // the damping's fade-in over damping_ramp_m
+};
+TireVerticalSpring tire_vertical_spring(const TireParams& p, double deflection);
+double tire_vertical_force(const TireParams& p, const TireVerticalSpring& s,
+                           double deflection_rate);
 double tire_vertical_stiffness(const TireParams& p, double deflection);  // dF/d(deflection)
 double tire_vertical_energy(const TireParams& p, double deflection);     // integral of F(d) dd
 // Deflection carrying a static load (Newton on the stiffness curve).
@@ -141,5 +152,27 @@ struct TireHorizontal {
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck, WheelMode mode,
                                const Vec2& heading, double heading_rate, const Vec2& f,
                                const Vec2& u, double fz);
+
+// tire_horizontal in two parts: what does not depend on the contact-point velocity u or the
+// normal load fz (wheel axes, stiffnesses, the elastic state's components, the rotation of the
+// deformation with the wheel, the release of directions without stiffness), fixed while the
+// station force balance varies u and fz; then the force at (u, fz), bit for bit the one-call
+// result.
+struct TireHorizontalFrame {
+  WheelMode mode;
+  Vec2 f, ex, ey;
+  double kx, ky, fx, fy;
+  Vec2 turn;                  // heading_rate (kx - ky) (dy ex + dx ey)
+  Vec2 release_x, release_y;  // fx / release_s ex, fy / release_s ey (used where k = 0)
+  double fn;                  // |f|
+  Vec2 n;                     // f / |f| (fn > 0)
+  double yaw_moment;
+  double tx, ty;  // damping time constants along ex, ey
+};
+TireHorizontalFrame tire_horizontal_frame(const TireParams& p, const DeckFriction& deck,
+                                          WheelMode mode, const Vec2& heading, double heading_rate,
+                                          const Vec2& f);
+TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
+                               const TireHorizontalFrame& frame, const Vec2& u, double fz);
 
 }  // namespace dicamp::core
