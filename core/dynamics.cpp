@@ -120,12 +120,26 @@ MotionSample ship_motion_at(const DynamicsContext& ctx, double t) {
   return m;
 }
 
+MotionSample ship_pose_rate_at(const DynamicsContext& ctx, double t) {
+  if (!ctx.motion) return ctx.fixed_ship;
+  MotionSample m = ctx.motion->pose_rate(t);
+  if (ctx.ramp_s > 0.0 && t < ctx.ramp_s) {
+    double r, rd, rdd;
+    ramp(t, ctx.ramp_s, r, rd, rdd);
+    const Vec6 q = m.q, qd = m.qd;
+    m.q = r * q;
+    m.qd = r * qd + rd * q;
+  }
+  return m;
+}
+
 namespace {
 
-// The body's pose and rates from the state, and the ship's kinematics at t.
+// The body's pose and rates from the state, and the ship's kinematics at t (positions and
+// velocities: nothing here reads the ship's accelerations).
 BodyState body_state(const DynamicsContext& ctx, double t, const State& x) {
   BodyState B;
-  B.K = ship_kinematics(ship_motion_at(ctx, t));
+  B.K = ship_pose_kinematics(ship_pose_rate_at(ctx, t));
   B.p = x.segment<3>(kPosition);
   const Quat quat(x[kQuat], x[kQuat + 1], x[kQuat + 2], x[kQuat + 3]);
   B.R = quat.normalized().toRotationMatrix();

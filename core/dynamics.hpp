@@ -110,7 +110,7 @@ struct StationState {
 
 // Everything an output sample needs, computed along with the derivative.
 struct Evaluation {
-  ShipKinematics ship;
+  ShipKinematics ship;  // positions and velocities (a_E and dw_S are not evaluated: zero)
   Mat3 R_EA;
   Vec3 accel_E = Vec3::Zero(), alpha_E = Vec3::Zero();
   std::array<StationState, kMaxStations> stations{};
@@ -134,6 +134,9 @@ double lashing_length(const DynamicsContext& ctx, double t, const State& x, cons
 bool any_wheel_in_contact(const DynamicsContext& ctx, double t, const State& x);
 
 MotionSample ship_motion_at(const DynamicsContext& ctx, double t);
+// The same with q and qd alone (bit for bit; qdd, wave and wave_rate zero for a moving ship):
+// what the equations of motion read (MotionEvaluator::pose_rate).
+MotionSample ship_pose_rate_at(const DynamicsContext& ctx, double t);
 
 // dx/dt at (t, x); `eval` (optional) receives the forces and kinematics. Reads and updates the
 // warm starts in `ws`.

@@ -36,6 +36,20 @@ ShipKinematics ship_kinematics(const MotionSample& m) {
   return k;
 }
 
+ShipKinematics ship_pose_kinematics(const MotionSample& m) {
+  ShipKinematics k;
+  const double phi = m.q[kRoll], th = m.q[kPitch], psi = m.q[kYaw];
+  const double dphi = m.qd[kRoll], dth = m.qd[kPitch], dpsi = m.qd[kYaw];
+  k.R_ES = rotation_from_euler(phi, th, psi);
+  k.p_E = m.q.head<3>();
+  k.v_E = m.qd.head<3>();
+  k.a_E.setZero();
+  const double sf = std::sin(phi), cf = std::cos(phi), st = std::sin(th), ct = std::cos(th);
+  k.w_S = Vec3(dphi - dpsi * st, dth * cf + dpsi * ct * sf, -dth * sf + dpsi * ct * cf);
+  k.dw_S.setZero();
+  return k;
+}
+
 PointKinematics point_kinematics(const ShipKinematics& k, const Vec3& r_S) {
   PointKinematics p;
   const Vec3 wxr = k.w_S.cross(r_S);

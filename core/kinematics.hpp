@@ -23,6 +23,9 @@ Mat3 rotation_from_euler(double roll, double pitch, double yaw);
 // The inverse: (roll, pitch, yaw) of R = Rz(yaw) Ry(pitch) Rx(roll), pitch in [-90, 90] deg.
 Vec3 euler_from_rotation(const Mat3& R);
 ShipKinematics ship_kinematics(const MotionSample& m);
+// R_ES, p_E, v_E and w_S alone (bit for bit ship_kinematics'; a_E and dw_S left zero): what the
+// equations of motion read (core/dynamics.cpp).
+ShipKinematics ship_pose_kinematics(const MotionSample& m);
 
 struct PointKinematics {
   Vec3 p_E, v_E, a_E;  // earth axes

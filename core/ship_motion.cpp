@@ -10,13 +10,14 @@ HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_inte
     : harmonics_(std::move(harmonics)) {
   for (const auto& h : harmonics_) {
     we_.push_back(h.omega_e);
-    we2_.push_back(h.omega_e * h.omega_e);
-    FillAmplitudes a{};
+    FillComponent a{};
     for (int c = 0; c < kMotionChannels; ++c) {
       a.re[c] = h.amp[c].real();
       a.im[c] = h.amp[c].imag();
     }
-    amp_.push_back(a);
+    a.we = {h.omega_e, h.omega_e};
+    a.we2 = {h.omega_e * h.omega_e, h.omega_e * h.omega_e};
+    fill_.push_back(a);
   }
   if (node_interval > 0.0) {
     h_ = node_interval;
@@ -37,55 +38,58 @@ HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_inte
 }
 
 namespace {
-// Two channels per operation (GCC/Clang vector extension: lane-wise IEEE arithmetic, the same
-// operations in the same order per channel as a scalar loop, so the sums are bit for bit those
-// of one channel at a time).
+// Two doubles per operation (GCC/Clang vector extension): lane-wise IEEE arithmetic, the same
+// operations in the same order per lane as scalar code, so every sum is bit for bit the scalar
+// one. Loads through memcpy: no alignment assumed.
 typedef double Lanes2 __attribute__((vector_size(16)));
+Lanes2 load2(const double* p) {
+  Lanes2 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
 }  // namespace
 
 void HarmonicSource::fill_nodes(std::int64_t first, int count, MotionNode* out) const {
   const std::size_t n = we_.size();
-  // Phasors e^{i we t} at the first node, exact; then rotated by e^{i we h} per node.
-  thread_local std::vector<double> pr, pi, rr, ri;
+  // Phasors e^{i we t} at the first node, exact; then rotated by e^{i we h} per node. Each is
+  // held twice (one per lane), so the loop over the components needs no broadcasts.
+  thread_local std::vector<Lanes2> pr, pi, rr, ri;
   pr.resize(n);
   pi.resize(n);
   rr.resize(n);
   ri.resize(n);
   const double t0 = static_cast<double>(first) * h_;
   for (std::size_t i = 0; i < n; ++i) {
-    pr[i] = std::cos(we_[i] * t0);
-    pi[i] = std::sin(we_[i] * t0);
-    rr[i] = std::cos(we_[i] * h_);
-    ri[i] = std::sin(we_[i] * h_);
+    const double c0 = std::cos(we_[i] * t0), s0 = std::sin(we_[i] * t0);
+    const double c1 = std::cos(we_[i] * h_), s1 = std::sin(we_[i] * h_);
+    pr[i] = Lanes2{c0, c0};
+    pi[i] = Lanes2{s0, s0};
+    rr[i] = Lanes2{c1, c1};
+    ri[i] = Lanes2{s1, s1};
   }
   constexpr int kPairs = kLanes / 2;
   for (int k = 0; k < count; ++k) {
     // Per channel: q = sum Re(a p), qd = -sum we Im(a p), qdd = -sum we^2 Re(a p), summed over
-    // the components in order.
+    // the components in order; then each phasor turns on to the next node.
     Lanes2 q[kPairs] = {}, qd[kPairs] = {}, qdd[kPairs] = {};
     for (std::size_t i = 0; i < n; ++i) {
-      const Lanes2 p_r = {pr[i], pr[i]}, p_i = {pi[i], pi[i]};
-      const Lanes2 w = {we_[i], we_[i]}, w2 = {we2_[i], we2_[i]};
-      const FillAmplitudes& a = amp_[i];
+      const FillComponent& a = fill_[i];
+      const Lanes2 p_r = pr[i], p_i = pi[i];
+      const Lanes2 w = load2(a.we.data()), w2 = load2(a.we2.data());
       for (int c = 0; c < kPairs; ++c) {
-        Lanes2 ar, ai;
-        __builtin_memcpy(&ar, &a.re[2 * c], sizeof ar);
-        __builtin_memcpy(&ai, &a.im[2 * c], sizeof ai);
+        const Lanes2 ar = load2(&a.re[2 * c]), ai = load2(&a.im[2 * c]);
         const Lanes2 xr = ar * p_r - ai * p_i;
         const Lanes2 xi = ar * p_i + ai * p_r;
         q[c] += xr;
         qd[c] -= w * xi;
         qdd[c] -= w2 * xr;
       }
+      pr[i] = p_r * rr[i] - p_i * ri[i];
+      pi[i] = p_r * ri[i] + p_i * rr[i];
     }
     auto& node = out[k].v;
     for (int c = 0; c < kMotionChannels; ++c)
       node[c] = {q[c / 2][c % 2], qd[c / 2][c % 2], qdd[c / 2][c % 2]};
-    for (std::size_t i = 0; i < n; ++i) {
-      const double a = pr[i] * rr[i] - pi[i] * ri[i];
-      pi[i] = pr[i] * ri[i] + pi[i] * rr[i];
-      pr[i] = a;
-    }
   }
 }
 
@@ -174,6 +178,7 @@ MotionEvaluator::MotionEvaluator(std::shared_ptr<const MotionSource> source, int
 }
 
 void MotionEvaluator::refill(std::int64_t first_node) {
+  memo_t_ = std::numeric_limits<double>::quiet_NaN();
   first_ = first_node;
   source_->fill_nodes(first_, static_cast<int>(window_.size()), window_.data());
   ++refills_;
@@ -234,6 +239,51 @@ MotionSample MotionEvaluator::operator()(double t) {
     s.qd[d] = r[1 + d][1];
     s.qdd[d] = r[1 + d][2];
   }
+  return s;
+}
+
+}  // namespace dicamp::core
+
+namespace dicamp::core {
+
+MotionSample MotionEvaluator::pose_rate(double t) {
+  if (t == memo_t_) return memo_;
+  // operator()'s arithmetic for the values and slopes of channels 1-6.
+  const double x = t * inv_h_;
+  const double fl = std::floor(x);
+  const std::int64_t seg = static_cast<std::int64_t>(fl);
+  const std::int64_t last = first_ + static_cast<std::int64_t>(window_.size()) - 2;
+  if (seg < first_ || seg > last) refill(seg - static_cast<std::int64_t>(window_.size() / 16));
+  const MotionNode& n0 = window_[static_cast<std::size_t>(seg - first_)];
+  const MotionNode& n1 = window_[static_cast<std::size_t>(seg - first_ + 1)];
+  const double u = x - fl;
+  const double h = source_->node_interval();
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+  const double b[6] = {1 - 10 * u3 + 15 * u4 - 6 * u5,    u - 6 * u3 + 8 * u4 - 3 * u5,
+                       0.5 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5,
+                       -4 * u3 + 7 * u4 - 3 * u5,         0.5 * (u3 - 2 * u4 + u5)};
+  const double d1[6] = {-30 * u2 + 60 * u3 - 30 * u4,
+                        1 - 18 * u2 + 32 * u3 - 15 * u4,
+                        0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4),
+                        30 * u2 - 60 * u3 + 30 * u4,
+                        -12 * u2 + 28 * u3 - 15 * u4,
+                        0.5 * (3 * u2 - 8 * u3 + 5 * u4)};
+  const double ih = 1.0 / h;
+  MotionSample s;
+  for (int d = 0; d < 6; ++d) {
+    const auto& a = n0.v[1 + d];
+    const auto& z = n1.v[1 + d];
+    const double p[6] = {a[0], h * a[1], h * h * a[2], z[0], h * z[1], h * h * z[2]};
+    double v = 0, vd = 0;
+    for (int j = 0; j < 6; ++j) {
+      v += b[j] * p[j];
+      vd += d1[j] * p[j];
+    }
+    s.q[d] = v;
+    s.qd[d] = vd * ih;
+  }
+  memo_t_ = t;
+  memo_ = s;
   return s;
 }
 

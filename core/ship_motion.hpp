@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -62,12 +63,13 @@ class HarmonicSource final : public MotionSource {
   // an even count), so one pass over the components accumulates every channel at once, two
   // channels per vector operation.
   static constexpr int kLanes = (kMotionChannels + 1) / 2 * 2;
-  struct FillAmplitudes {
+  struct FillComponent {
     alignas(16) std::array<double, kLanes> re, im;
+    alignas(16) std::array<double, 2> we, we2;  // we and we^2, once per lane
   };
   std::vector<Harmonic> harmonics_;
-  std::vector<double> we_, we2_;  // we and we^2 per component, for the fill loop
-  std::vector<FillAmplitudes> amp_;
+  std::vector<double> we_;
+  std::vector<FillComponent> fill_;
 };
 
 // A measured 6-DOF record as read from its file (campaign/io/motion_io.hpp): times strictly
@@ -100,6 +102,9 @@ class MotionEvaluator {
  public:
   explicit MotionEvaluator(std::shared_ptr<const MotionSource> source, int window_nodes = 2048);
   MotionSample operator()(double t);
+  // The six DOFs' displacements and velocities alone (q and qd, bit for bit operator()'s; qdd,
+  // wave and wave_rate left zero): what the equations of motion read, at under half the cost.
+  MotionSample pose_rate(double t);
   const MotionSource& source() const { return *source_; }
   std::int64_t refills() const { return refills_; }
 
@@ -110,6 +115,11 @@ class MotionEvaluator {
   std::int64_t first_ = 0;
   double inv_h_;
   std::int64_t refills_ = 0;
+  // pose_rate's last query and its sample: the integrator asks twice for a step's end (its last
+  // stage and the next step's first), an output once more. A refill forgets it (the nodes
+  // change).
+  double memo_t_ = std::numeric_limits<double>::quiet_NaN();
+  MotionSample memo_;
 };
 
 }  // namespace dicamp::core

@@ -299,7 +299,7 @@ void Simulation::channel_values(double t, const State& x, std::span<double> out)
   State dx;
   Evaluation ev;
   evaluate_dynamics(ctx_, ws_, t, x, dx, &ev);
-  const MotionSample ship = ship_motion_at(ctx_, t);
+  const MotionSample ship = ship_pose_rate_at(ctx_, t);
   int k = idx_.ship;
   for (int d = 0; d < 6; ++d) out[k++] = d < 3 ? ship.q[d] : rad2deg(ship.q[d]);
   const Vec3 r_S = ev.ship.R_ES.transpose() * (x.segment<3>(kPosition) - ev.ship.p_E);
