@@ -146,6 +146,13 @@ BodyState body_state(const DynamicsContext& ctx, double t, const State& x) {
   B.v = x.segment<3>(kVelocity);
   B.w_A = x.segment<3>(kOmega);
   B.w = B.R * B.w_A;
+  // The wheel planes' heading over the deck and its rate, from the relative angular velocity of
+  // aircraft and ship.
+  const Vec3 x_S = B.K.R_ES.transpose() * B.R.col(0);  // aircraft x axis in ship axes
+  B.deck_heading = x_S.head<2>().normalized();
+  const Vec3 xd_S = (B.K.R_ES.transpose() * B.w - B.K.w_S).cross(x_S);
+  B.deck_heading_rate =
+      (x_S.x() * xd_S.y() - x_S.y() * xd_S.x()) / (x_S.x() * x_S.x() + x_S.y() * x_S.y());
   return B;
 }
 
@@ -218,7 +225,8 @@ void add_station(const DynamicsContext& ctx, const BodyState& B, int i, const St
   const double qdi = s.q_rate;
   const double mu = massless ? 0.0 : st.unsprung_mass_kg;  // inertia at the axle
   const Vec3 G = s.ground_force_E + st.unsprung_mass_kg * gz;
-  const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + s.dJ * (qdi * qdi);
+  const Vec3 dJ = B.R * s.g.dJ_A;  // only this model reads it: not in StationForces
+  const Vec3 c = w.cross(w.cross(r)) + 2.0 * w.cross(J * qdi) + dJ * (qdi * qdi);
 
   const Mat3 rx = skew(r);
   M.block<3, 3>(0, 0) += mu * Mat3::Identity();

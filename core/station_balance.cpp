@@ -28,14 +28,7 @@ struct WheelPlane {
 };
 
 WheelPlane wheel_plane(const DynamicsContext& ctx, const BodyState& B, const StationParams& st) {
-  const ShipKinematics& K = B.K;
-  const WheelMode mode = wheel_mode(ctx, st);
-  const Vec3 x_S = K.R_ES.transpose() * B.R.col(0);  // aircraft x axis in ship axes
-  const Vec2 heading = wheel_heading(st, x_S);
-  const Vec3 xd_S = (K.R_ES.transpose() * B.w - K.w_S).cross(x_S);
-  const double heading_rate =
-      (x_S.x() * xd_S.y() - x_S.y() * xd_S.x()) / (x_S.x() * x_S.x() + x_S.y() * x_S.y());
-  return {mode, heading, heading_rate};
+  return {wheel_mode(ctx, st), wheel_heading_of(st, B.deck_heading), B.deck_heading_rate};
 }
 
 WheelFrames wheel_frames(const DynamicsContext& ctx, const BodyState& B, const StationParams& st,
@@ -154,7 +147,6 @@ StationForces station_forces(const DynamicsContext& ctx, RootWarmStart& warm, co
   s.g = station_geometry(st, x[kStation + i]);
   s.r = B.R * s.g.axle_A;
   s.J = B.R * s.g.J_A;
-  s.dJ = B.R * s.g.dJ_A;
   const WheelPlane plane = wheel_plane(ctx, B, st);
   const WheelFrames wf = wheel_frames(ctx, B, st, s.r, plane, x, i);
   StationGround ground{ctx, B.K, st, i, wf, plane, B.K.R_ES.transpose() * s.J, dx, eval};

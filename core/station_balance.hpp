@@ -19,12 +19,16 @@ struct BodyState {
   ShipKinematics K;
   Vec3 p, v, w_A, w;
   Mat3 R;
+  // The aircraft's x axis over the deck, the same for every station's wheel plane: its unit
+  // direction in the deck plane (ship axes) and the rate of its angle.
+  Vec2 deck_heading;
+  double deck_heading_rate = 0.0;
 };
 
 // What a station puts into the body's equations.
 struct StationForces {
   StationGeometry g;     // at the state's station coordinate q
-  Vec3 r, J, dJ;         // axle from the reference point and its q-derivatives, earth axes
+  Vec3 r, J;             // axle from the reference point and its q-derivative, earth axes
   double q_rate = 0.0;   // the state's rate, or the force balance's root (force element)
   Vec3 ground_force_E;   // deck on the wheels
   Vec3 ground_moment_E;  // of the deck's forces about the axle (plus the tires' yaw moments)
@@ -56,13 +60,16 @@ inline Vec3 wheel_offset_A(const StationParams& s, int j) {
   return Vec3(0.0, (j == 0 ? -0.5 : 0.5) * s.wheel_spacing_m, 0.0);
 }
 
-// Unit direction of the wheel plane over the deck: the aircraft's x axis projected onto the deck
-// plane, turned by a locked swivel's angle.
-inline Vec2 wheel_heading(const StationParams& s, const Vec3& x_S) {
-  const Vec2 h = x_S.head<2>().normalized();
+// Unit direction of the wheel plane over the deck from the aircraft's unit heading h there (its
+// x axis projected onto the deck plane), turned by a locked swivel's angle.
+inline Vec2 wheel_heading_of(const StationParams& s, const Vec2& h) {
   if (s.swivel != Swivel::locked) return h;
   const double c = std::cos(s.swivel_angle_rad), sn = std::sin(s.swivel_angle_rad);
   return Vec2(c * h.x() - sn * h.y(), sn * h.x() + c * h.y());
+}
+// The same from the aircraft's x axis in ship axes.
+inline Vec2 wheel_heading(const StationParams& s, const Vec3& x_S) {
+  return wheel_heading_of(s, x_S.head<2>().normalized());
 }
 
 inline WheelMode wheel_mode(const DynamicsContext& ctx, const StationParams& s) {
