@@ -1,7 +1,9 @@
 // Deck-point kinematics: velocity and acceleration against finite differences of position.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "core/kinematics.hpp"
 #include "core/seaway.hpp"
@@ -76,6 +78,54 @@ TEST(MotionTable, QuinticHermiteIsExactForQuinticsAcrossSegments) {
     EXPECT_NEAR((a.qdd - b.qdd).norm(), 0.0, 1e-7);
   }
   EXPECT_GT(ev.refills(), 5);  // the 64-node window was refilled along the way
+}
+
+namespace {
+// Bit for bit, not within a tolerance: the equations of motion read the lean queries, and
+// results must not move when they replace the full ones.
+void expect_same_bits(const Vec6& a, const Vec6& b) {
+  for (int d = 0; d < 6; ++d)
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(a[d]), std::bit_cast<std::uint64_t>(b[d])) << d;
+}
+}  // namespace
+
+TEST(MotionTable, PoseRateIsTheFullQueryBitForBitAcrossRepeatsAndRefills) {
+  // pose_rate repeats operator()'s arithmetic for q and qd and remembers its last query: a
+  // repeated time (its memo), a jump far ahead and back (two refills, which must forget it) give
+  // the full query's bits, and the accelerations and wave it leaves out are zero.
+  auto src = std::make_shared<HarmonicSource>(wild_motion()->harmonics(), 0.02);
+  MotionEvaluator full(src, 64), lean(src, 64);
+  std::vector<double> times;
+  for (double t = 0; t < 30; t += 0.0137) times.insert(times.end(), {t, t});
+  times.insert(times.end(), {25.0, 5.0, 5.0, 25.0});
+  for (double t : times) {
+    const MotionSample a = full(t), b = lean.pose_rate(t);
+    expect_same_bits(a.q, b.q);
+    expect_same_bits(a.qd, b.qd);
+    EXPECT_EQ(b.qdd, Vec6::Zero());
+    EXPECT_EQ(b.wave, 0.0);
+  }
+  EXPECT_EQ(full.refills(), lean.refills());
+  EXPECT_GT(lean.refills(), 5);
+}
+
+TEST(Kinematics, PoseKinematicsAreTheFullKinematicsBitForBit) {
+  auto src = wild_motion();
+  for (double t = 0; t < 20; t += 0.73) {
+    const MotionSample m = src->evaluate_exact(t);
+    const ShipKinematics a = ship_kinematics(m), b = ship_pose_kinematics(m);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(a.R_ES(r, c)),
+                  std::bit_cast<std::uint64_t>(b.R_ES(r, c)));
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.p_E[k]), std::bit_cast<std::uint64_t>(b.p_E[k]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.v_E[k]), std::bit_cast<std::uint64_t>(b.v_E[k]));
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(a.w_S[k]), std::bit_cast<std::uint64_t>(b.w_S[k]));
+    }
+    EXPECT_EQ(b.a_E, Vec3::Zero());
+    EXPECT_EQ(b.dw_S, Vec3::Zero());
+  }
 }
 
 TEST(MotionTable, MeasuredRecordSplineInterpolatesSamples) {
