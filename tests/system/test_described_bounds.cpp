@@ -59,7 +59,10 @@ double inside_value(const core::Rule& rule) {
 std::string literal(const ParamRow& r, double v) {
   if (r.kind == ParamKind::integer) return std::to_string(static_cast<std::int64_t>(v));
   if (r.kind == ParamKind::name || r.kind == ParamKind::text) return "\"x\"";
-  if (r.kind == ParamKind::number_list) return "[" + core::number_text(v) + "]";
+  if (r.kind == ParamKind::number_list) {
+    std::string a = "[";  // appended, not "[" + text + "]": GCC 12's false -Wrestrict on that
+    return a.append(core::number_text(v)).append("]");
+  }
   if (r.kind == ParamKind::numbers) {
     std::string a = "[" + core::number_text(v);
     for (int i = 1; i < r.count; ++i) a += ", " + core::number_text(inside_value(r.rule));
