@@ -6,8 +6,12 @@
 // bit for bit.
 //
 // The campaign is configs/probe_fatigue.toml with fewer levels (sea states 3 and 5, headings
-// 0/90/180, one speed, one weight, aligned wind, misalignment 0/30 deg) and 30 s cases: 48
-// cases with the study's aircraft, ship, phases, templates, derived channels and limits.
+// 0/90/180, one speed, one weight, aligned wind, misalignment 0/30 deg) and 30 s cases: 54
+// combinations, 42 cases with the study's aircraft, ship, phases, templates, derived channels
+// and limits. launch_1 and recovery_2 (brakes on, rotor stopped) are one case where the
+// misalignment axis does not apply or sets its default 0, and so are launch_2 and recovery_1
+// (rotor turning): 12 combinations merge (6 before model revision 6, when a table left out and
+// one spelt out at its defaults were two cases).
 //
 // The kill schedule is drawn from a seed printed in the test log; DICAMP_KILL_SEED=<n>
 // replays the same schedule (kill kinds, case counts, delays; the moments themselves still
@@ -39,7 +43,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-// configs/probe_fatigue.toml cut down to 48 short cases; every edit must match exactly once, so
+// configs/probe_fatigue.toml cut down to 42 short cases; every edit must match exactly once, so
 // an edit of the reference campaign that breaks the derivation fails here loudly.
 std::string soak_campaign(const std::string& dir) {
   std::string t = slurp(source_path("configs/probe_fatigue.toml"));
@@ -183,7 +187,7 @@ TEST(CampaignKillLong, ProbeFatigueKilledAtRandomMomentsResumesToTheUninterrupte
   const auto ref = run_dicamp("run '" + campaign + "' --out '" + dir + "/ref' --jobs 2");
   ASSERT_EQ(ref.exit_code, 0) << ref.out << ref.err;
   const auto ref_rows = store_rows(dir + "/ref");
-  ASSERT_EQ(ref_rows.size(), 48u);
+  ASSERT_EQ(ref_rows.size(), 42u);
   std::cout << "uninterrupted run: " << std::chrono::duration<double>(Clock::now() - t_ref).count()
             << " s\n";
 
@@ -282,7 +286,7 @@ TEST(CampaignKillLong, ProbeFatigueKilledAtRandomMomentsResumesToTheUninterrupte
     std::cout << "round " << round << ": " << kill_name(kind)
               << (target_case.empty() ? "" : " of case " + target_case) << " after "
               << std::chrono::duration<double>(Clock::now() - t0).count() << " s; "
-              << done_at_kill.size() << "/48 done or failed, " << files.size() << " result files\n";
+              << done_at_kill.size() << "/42 done or failed, " << files.size() << " result files\n";
     if (HasFatalFailure()) return;
   }
   if (!finished) {
@@ -309,7 +313,7 @@ TEST(CampaignKillLong, ProbeFatigueKilledAtRandomMomentsResumesToTheUninterrupte
   const auto files = committed_files(out);
   for (const auto& [name, was] : files_at_kill)
     EXPECT_TRUE(files.count(name) && files.at(name) == was) << name;
-  EXPECT_EQ(files.size(), 48u);
+  EXPECT_EQ(files.size(), 42u);
   EXPECT_TRUE(writing(out).empty()) << "a temporary was left behind";
   EXPECT_FALSE(fs::exists(out + "/.scratch"));
 }
