@@ -65,6 +65,15 @@ double illinois_root(Residual& residual, double tol, double centre) {
       ra = residual(a);
     }
   }
+  // No sign change over the whole grown interval (a residual that saturates: a gear topped out
+  // in the air), or a flat one: no root to find. The end nearest to balance, evaluated last, is
+  // what a falling residual allows; before, the regula falsi divided 0 by 0 and the case failed
+  // as a non-finite state (the mutation study's SS5 head-seas case after a 1 s ramp).
+  if (ra * rb > 0.0 || ra == rb) {
+    const double best = std::abs(ra) <= std::abs(rb) ? a : b;
+    residual(best);
+    return best;
+  }
   double c = centre;
   int side = 0;
   for (int it = 0; it < 80; ++it) {

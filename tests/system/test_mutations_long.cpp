@@ -807,7 +807,12 @@ TEST(MutationsLong, EveryMutationOfEveryInputIsCleanlyRejectedOrHarmless) {
               tally.accepted_extremes.push_back(m->what + " (" + c.name + ")");
           }
         } else {
-          tally.bad.push_back({m->what, c.name, why, excerpt(message(r.err), 240)});
+          // The mutated file is kept beside the log, to replay the command on it.
+          const std::string kept = dir + "/unclean_" + std::to_string(tally.bad.size()) + "_" +
+                                   fs::path(s.path).filename().string();
+          write_text(kept, m->text);
+          tally.bad.push_back(
+              {m->what + " (kept as " + kept + ")", c.name, why, excerpt(message(r.err), 240)});
         }
       }
     }
