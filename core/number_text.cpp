@@ -151,9 +151,9 @@ char* significant9_chars(char* first, double value) {
 //
 // significant9_chars for two values at once in SSE2 (every x86-64 has it; elsewhere two
 // calls): the scaling, rounding and digit split are the same steps, one instruction for both
-// lanes. The per-cycle table (four values a row) is written in 0.57-0.60 of the CPU time of one
-// value a call (bench_rainflow's speedup_cpu, the two alternating in one run). The scaling
-// multiplies by a power of ten, an exact one for 10^0..10^22 and the correctly rounded
+// lanes. The per-cycle table (four values a row) is written in about 0.57 of the CPU time of
+// one value a call (bench_rainflow's speedup_cpu 1.75 at load 1.5, both in one run). The
+// scaling multiplies by a power of ten, an exact one for 10^0..10^22 and the correctly rounded
 // reciprocal below: within 2.3e-16 relative, 4.5e-16 after the decade step's 0.1, 4.5e-7
 // absolute on s < 1e9, still far inside kTieMargin. Anything either lane cannot do on the fast
 // path (a decade outside it, a near-tie, a carry into 10^9) sends both lanes to
@@ -193,8 +193,8 @@ bool on_fast_path(int e10) {
 // (x / 100 = (x 5243) >> 19 for x < 43699, y / 10 = (y 6554) >> 16 for y < 16389).
 struct DigitPair {
   __m128i lead;  // 64-bit lanes
-  __m128i
-      digits;  // bytes 0-7 the first value's eight digits (first digit lowest), 8-15 the second's
+  // Bytes 0-7 the first value's eight digits (its first digit lowest), bytes 8-15 the second's.
+  __m128i digits;
 };
 
 DigitPair split_digits(__m128i m32) {
@@ -249,7 +249,8 @@ char* significant9_pair(char* out, double x, double y, char x_end, char y_end) {
   const __m128d off = _mm_sub_pd(_mm_sub_pd(s, _mm_cvtepi32_pd(truncated)), _mm_set1_pd(0.5));
   if (_mm_movemask_pd(_mm_cmplt_pd(_mm_and_pd(off, abs_mask), _mm_set1_pd(kTieMargin))))
     return scalar_pair(out, x, y, x_end, y_end);
-  // Round half up: subtract the all-ones mask (dwords 0 and 2 of the 64-bit lanes).
+  // Round up past one half (ties went to the scalar path): subtract the all-ones mask of the
+  // lanes that do (dwords 0 and 2 of the 64-bit lanes).
   const __m128i rounds = _mm_castpd_si128(_mm_cmpgt_pd(off, _mm_setzero_pd()));
   const __m128i m = _mm_sub_epi32(truncated, _mm_shuffle_epi32(rounds, _MM_SHUFFLE(3, 3, 2, 0)));
   if (_mm_movemask_epi8(_mm_cmpeq_epi32(m, _mm_set1_epi32(1'000'000'000))) & 0xff)
