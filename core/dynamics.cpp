@@ -105,31 +105,35 @@ void prepare_context(DynamicsContext& ctx) {
   ctx.inertia_body_inv_A = I.inverse();
 }
 
+namespace {
+
+// The ramp-in's scaling of a ship-motion sample within ramp_s: q and qd always, qdd and the
+// wave where the sample has them (`full`; pose_rate leaves them zero).
+void ramp_in(const DynamicsContext& ctx, double t, bool full, MotionSample& m) {
+  if (!(ctx.ramp_s > 0.0 && t < ctx.ramp_s)) return;
+  double r, rd, rdd;
+  ramp(t, ctx.ramp_s, r, rd, rdd);
+  const Vec6 q = m.q, qd = m.qd;
+  m.q = r * q;
+  m.qd = r * qd + rd * q;
+  if (!full) return;
+  m.qdd = r * m.qdd + 2 * rd * qd + rdd * q;
+  m.wave *= r;
+}
+
+}  // namespace
+
 MotionSample ship_motion_at(const DynamicsContext& ctx, double t) {
   if (!ctx.motion) return ctx.fixed_ship;
   MotionSample m = (*ctx.motion)(t);
-  if (ctx.ramp_s > 0.0 && t < ctx.ramp_s) {
-    double r, rd, rdd;
-    ramp(t, ctx.ramp_s, r, rd, rdd);
-    const Vec6 q = m.q, qd = m.qd;
-    m.q = r * q;
-    m.qd = r * qd + rd * q;
-    m.qdd = r * m.qdd + 2 * rd * qd + rdd * q;
-    m.wave *= r;
-  }
+  ramp_in(ctx, t, true, m);
   return m;
 }
 
 MotionSample ship_pose_rate_at(const DynamicsContext& ctx, double t) {
   if (!ctx.motion) return ctx.fixed_ship;
   MotionSample m = ctx.motion->pose_rate(t);
-  if (ctx.ramp_s > 0.0 && t < ctx.ramp_s) {
-    double r, rd, rdd;
-    ramp(t, ctx.ramp_s, r, rd, rdd);
-    const Vec6 q = m.q, qd = m.qd;
-    m.q = r * q;
-    m.qd = r * qd + rd * q;
-  }
+  ramp_in(ctx, t, false, m);
   return m;
 }
 

@@ -184,7 +184,41 @@ void MotionEvaluator::refill(std::int64_t first_node) {
   ++refills_;
 }
 
-MotionSample MotionEvaluator::operator()(double t) {
+namespace {
+
+// Quintic Hermite basis on [0, 1] and its first and second derivatives.
+void quintic_basis(double u, double (&b)[6]) {
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
+  b[0] = 1 - 10 * u3 + 15 * u4 - 6 * u5, b[1] = u - 6 * u3 + 8 * u4 - 3 * u5;
+  b[2] = 0.5 * (u2 - 3 * u3 + 3 * u4 - u5), b[3] = 10 * u3 - 15 * u4 + 6 * u5;
+  b[4] = -4 * u3 + 7 * u4 - 3 * u5, b[5] = 0.5 * (u3 - 2 * u4 + u5);
+}
+
+void quintic_slopes(double u, double (&d1)[6]) {
+  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u;
+  d1[0] = -30 * u2 + 60 * u3 - 30 * u4, d1[1] = 1 - 18 * u2 + 32 * u3 - 15 * u4;
+  d1[2] = 0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4), d1[3] = 30 * u2 - 60 * u3 + 30 * u4;
+  d1[4] = -12 * u2 + 28 * u3 - 15 * u4, d1[5] = 0.5 * (3 * u2 - 8 * u3 + 5 * u4);
+}
+
+void quintic_curvatures(double u, double (&d2)[6]) {
+  const double u2 = u * u, u3 = u2 * u;
+  d2[0] = -60 * u + 180 * u2 - 120 * u3, d2[1] = -36 * u + 96 * u2 - 60 * u3;
+  d2[2] = 0.5 * (2 - 18 * u + 36 * u2 - 20 * u3), d2[3] = 60 * u - 180 * u2 + 120 * u3;
+  d2[4] = -24 * u + 84 * u2 - 60 * u3, d2[5] = 0.5 * (6 * u - 24 * u2 + 20 * u3);
+}
+
+// Hermite data of one channel scaled to the unit interval: value, h * slope, h^2 * curvature.
+void unit_data(const MotionNode& n0, const MotionNode& n1, int c, double h, double (&p)[6]) {
+  const auto& a = n0.v[c];
+  const auto& z = n1.v[c];
+  p[0] = a[0], p[1] = h * a[1], p[2] = h * h * a[2];
+  p[3] = z[0], p[4] = h * z[1], p[5] = h * h * z[2];
+}
+
+}  // namespace
+
+MotionEvaluator::Segment MotionEvaluator::segment(double t) {
   const double x = t * inv_h_;
   const double fl = std::floor(x);
   const std::int64_t seg = static_cast<std::int64_t>(fl);
@@ -193,34 +227,20 @@ MotionSample MotionEvaluator::operator()(double t) {
     // Keep a margin behind t: rejected steps and dense output look back a little.
     refill(seg - static_cast<std::int64_t>(window_.size() / 16));
   }
-  const MotionNode& n0 = window_[static_cast<std::size_t>(seg - first_)];
-  const MotionNode& n1 = window_[static_cast<std::size_t>(seg - first_ + 1)];
-  const double u = x - fl;
+  return {&window_[static_cast<std::size_t>(seg - first_)],
+          &window_[static_cast<std::size_t>(seg - first_ + 1)], x - fl};
+}
+
+MotionSample MotionEvaluator::operator()(double t) {
+  const Segment g = segment(t);
   const double h = source_->node_interval();
-  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-  // Quintic Hermite basis on [0, 1] and its first and second derivatives.
-  const double b[6] = {1 - 10 * u3 + 15 * u4 - 6 * u5,    u - 6 * u3 + 8 * u4 - 3 * u5,
-                       0.5 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5,
-                       -4 * u3 + 7 * u4 - 3 * u5,         0.5 * (u3 - 2 * u4 + u5)};
-  const double d1[6] = {-30 * u2 + 60 * u3 - 30 * u4,
-                        1 - 18 * u2 + 32 * u3 - 15 * u4,
-                        0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4),
-                        30 * u2 - 60 * u3 + 30 * u4,
-                        -12 * u2 + 28 * u3 - 15 * u4,
-                        0.5 * (3 * u2 - 8 * u3 + 5 * u4)};
-  const double d2[6] = {-60 * u + 180 * u2 - 120 * u3,
-                        -36 * u + 96 * u2 - 60 * u3,
-                        0.5 * (2 - 18 * u + 36 * u2 - 20 * u3),
-                        60 * u - 180 * u2 + 120 * u3,
-                        -24 * u + 84 * u2 - 60 * u3,
-                        0.5 * (6 * u - 24 * u2 + 20 * u3)};
+  double b[6], d1[6], d2[6];
+  quintic_basis(g.u, b), quintic_slopes(g.u, d1), quintic_curvatures(g.u, d2);
   const double ih = 1.0 / h, ih2 = ih * ih;
   double r[kMotionChannels][3];
   for (int c = 0; c < kMotionChannels; ++c) {
-    const auto& a = n0.v[c];
-    const auto& z = n1.v[c];
-    // Hermite data scaled to the unit interval: value, h * slope, h^2 * curvature.
-    const double p[6] = {a[0], h * a[1], h * h * a[2], z[0], h * z[1], h * h * z[2]};
+    double p[6];
+    unit_data(*g.n0, *g.n1, c, h, p);
     double v = 0, vd = 0, vdd = 0;
     for (int j = 0; j < 6; ++j) {
       v += b[j] * p[j];
@@ -242,38 +262,18 @@ MotionSample MotionEvaluator::operator()(double t) {
   return s;
 }
 
-}  // namespace dicamp::core
-
-namespace dicamp::core {
-
+// operator()'s arithmetic for the values and slopes of channels 1-6 only.
 MotionSample MotionEvaluator::pose_rate(double t) {
   if (t == memo_t_) return memo_;
-  // operator()'s arithmetic for the values and slopes of channels 1-6.
-  const double x = t * inv_h_;
-  const double fl = std::floor(x);
-  const std::int64_t seg = static_cast<std::int64_t>(fl);
-  const std::int64_t last = first_ + static_cast<std::int64_t>(window_.size()) - 2;
-  if (seg < first_ || seg > last) refill(seg - static_cast<std::int64_t>(window_.size() / 16));
-  const MotionNode& n0 = window_[static_cast<std::size_t>(seg - first_)];
-  const MotionNode& n1 = window_[static_cast<std::size_t>(seg - first_ + 1)];
-  const double u = x - fl;
+  const Segment g = segment(t);
   const double h = source_->node_interval();
-  const double u2 = u * u, u3 = u2 * u, u4 = u3 * u, u5 = u4 * u;
-  const double b[6] = {1 - 10 * u3 + 15 * u4 - 6 * u5,    u - 6 * u3 + 8 * u4 - 3 * u5,
-                       0.5 * (u2 - 3 * u3 + 3 * u4 - u5), 10 * u3 - 15 * u4 + 6 * u5,
-                       -4 * u3 + 7 * u4 - 3 * u5,         0.5 * (u3 - 2 * u4 + u5)};
-  const double d1[6] = {-30 * u2 + 60 * u3 - 30 * u4,
-                        1 - 18 * u2 + 32 * u3 - 15 * u4,
-                        0.5 * (2 * u - 9 * u2 + 12 * u3 - 5 * u4),
-                        30 * u2 - 60 * u3 + 30 * u4,
-                        -12 * u2 + 28 * u3 - 15 * u4,
-                        0.5 * (3 * u2 - 8 * u3 + 5 * u4)};
+  double b[6], d1[6];
+  quintic_basis(g.u, b), quintic_slopes(g.u, d1);
   const double ih = 1.0 / h;
   MotionSample s;
   for (int d = 0; d < 6; ++d) {
-    const auto& a = n0.v[1 + d];
-    const auto& z = n1.v[1 + d];
-    const double p[6] = {a[0], h * a[1], h * h * a[2], z[0], h * z[1], h * h * z[2]};
+    double p[6];
+    unit_data(*g.n0, *g.n1, 1 + d, h, p);
     double v = 0, vd = 0;
     for (int j = 0; j < 6; ++j) {
       v += b[j] * p[j];

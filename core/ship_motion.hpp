@@ -109,6 +109,12 @@ class MotionEvaluator {
   std::int64_t refills() const { return refills_; }
 
  private:
+  // The two nodes around t (the window refilled when t is outside it) and t's place between.
+  struct Segment {
+    const MotionNode *n0, *n1;
+    double u;
+  };
+  Segment segment(double t);
   void refill(std::int64_t first_node);
   std::shared_ptr<const MotionSource> source_;
   std::vector<MotionNode> window_;
