@@ -1,5 +1,6 @@
 #include "postproc/batch_means.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -67,6 +68,44 @@ BatchMeansInterval batch_means(std::span<const double> batch_values, double conf
   out.std_dev = std::sqrt(ss / static_cast<double>(k - 1));
   out.half_width = student_t_two_sided_quantile(confidence, out.batches - 1) * out.std_dev /
                    std::sqrt(static_cast<double>(k));
+  return out;
+}
+
+double SumInterval::relative_half_width() const {
+  if (half_width == 0.0) return 0.0;
+  return total > 0.0 ? half_width / total : std::numeric_limits<double>::infinity();
+}
+
+void WeightedBatchSum::add(double weight, std::span<const double> batches, double fixed_part) {
+  ++cases_;
+  const std::size_t k = batches.size();
+  double sum = 0.0;
+  for (const double v : batches) sum += v;
+  total_ += weight * (sum + fixed_part);
+  if (k < 2) {
+    ++without_batches_;
+    return;
+  }
+  const double mean = sum / static_cast<double>(k);
+  double ss = 0.0;
+  for (const double v : batches) ss += (v - mean) * (v - mean);
+  // Var(sum of k batches) = k s^2 with s^2 = ss / (k - 1).
+  const double v = weight * weight * static_cast<double>(k) * ss / static_cast<double>(k - 1);
+  variance_ += v;
+  dof_denominator_ += v * v / static_cast<double>(k - 1);
+}
+
+SumInterval WeightedBatchSum::interval(double confidence) const {
+  SumInterval out;
+  out.total = total_;
+  out.cases = cases_;
+  out.cases_without_batches = without_batches_;
+  if (!(variance_ > 0.0)) return out;
+  out.dof = variance_ * variance_ / dof_denominator_;
+  // The closed-form t costs O(dof) a call; beyond 1e4 degrees of freedom it is the normal
+  // quantile to 1e-4 relative, so the count is capped there.
+  const int dof = static_cast<int>(std::clamp(std::floor(out.dof), 1.0, 1e4));
+  out.half_width = student_t_two_sided_quantile(confidence, dof) * std::sqrt(variance_);
   return out;
 }
 

@@ -39,6 +39,34 @@ struct BatchMeansInterval {
 // fewer batches or a confidence outside (0, 1).
 BatchMeansInterval batch_means(std::span<const double> batch_values, double confidence);
 
+// The confidence interval of a weighted sum of independent cases' totals (a campaign's
+// design-life damage: the sum over cases of yearly repeats x design life x the case's damage),
+// each case's total the sum of its k batch values plus a part without spread. A case's
+// variance is k s^2 (s the batches' sample deviation, the batches nearly independent:
+// [LAWKELTON00 9.5.3]), the sum's the weighted sum of those (the cases run on independent wave
+// seeds), and its degrees of freedom Welch-Satterthwaite's [SATTERTHWAITE46]
+// (sum v_i)^2 / sum v_i^2 / (k_i - 1): few spread cases give a wide t, many the normal limit.
+struct SumInterval {
+  double total = 0.0;
+  double half_width = 0.0;  // 0: no case has spread (or none has 2 batches)
+  double dof = 0.0;         // Welch-Satterthwaite's, before rounding down (0: no spread)
+  int cases = 0, cases_without_batches = 0;
+  // half_width / total; 0 when there is no spread, +inf for a total <= 0 with spread.
+  double relative_half_width() const;
+};
+
+class WeightedBatchSum {
+ public:
+  // A case: `weight` x (sum of `batches` + `fixed_part`). A case with fewer than 2 batches adds
+  // its total without spread and is counted in cases_without_batches.
+  void add(double weight, std::span<const double> batches, double fixed_part);
+  SumInterval interval(double confidence) const;
+
+ private:
+  double total_ = 0.0, variance_ = 0.0, dof_denominator_ = 0.0;
+  int cases_ = 0, without_batches_ = 0;
+};
+
 // Damage-equivalent sums per block of a record: sum over rainflow cycles (ASTM E1049 5.4.4,
 // one count over the whole record) of count x range^m, a cycle put in the block in which it
 // closes (the leading half cycles of the start-point rule too; the residue at the record's

@@ -107,9 +107,18 @@ int cmd_post(const std::vector<std::string>& args) {
       "no longer in the campaign ignored) in %.2f s (%.2f s verifying); design life %.6g years\n",
       r.dir.c_str(), r.cases.size(), r.failed.size(), r.pending, r.excluded.size(),
       r.not_in_campaign, r.seconds, r.verify_seconds, r.design_life_years);
-  for (const auto& h : r.hotspots)
-    std::printf("  hotspot %-24s damage %.6g over the design life, life %.6g years\n",
-                h.name.c_str(), h.life.damage, h.life_years);
+  for (const auto& h : r.hotspots) {
+    std::printf("  hotspot %-24s damage %.6g over the design life, life %.6g years", h.name.c_str(),
+                h.life.damage, h.life_years);
+    // The records' scatter beside the damage, so that a sample's or a short record's damage is
+    // not read as exact (README "Precision of the design-life damage").
+    const postproc::SumInterval& iv = h.life_interval;
+    if (iv.cases > iv.cases_without_batches && h.life.damage > 0) {
+      const double pct = 100.0 * iv.half_width / h.life.damage;
+      std::printf(" (+-%.*f%% at 95%% from the records' scatter)", pct < 10 ? 1 : 0, pct);
+    }
+    std::printf("\n");
+  }
   std::printf("wrote %zu files in %s\n", files.size(),
               fs::path(files.front()).parent_path().c_str());
   return kExitOk;

@@ -55,6 +55,8 @@ struct FatigueSums {
   std::vector<double> del_sum;                // per hotspot
   // Per hotspot with miner = "consistent": the campaign's weighted spectrum.
   std::vector<std::optional<ConsistentMinerSpectrum>> consistent;
+  // Per hotspot: the design-life damage's batches over the cases, for its interval.
+  std::vector<WeightedBatchSum> life_interval;
 };
 
 // Checks the channels against the first case's stored channels.
@@ -139,6 +141,7 @@ FatigueSums start_sums(const PostConfig& cfg, PostResult& res) {
     res.hotspots.push_back(hr);
   }
   sums.del_sum.assign(cfg.hotspots.size(), 0.0);
+  sums.life_interval.resize(cfg.hotspots.size());
   return sums;
 }
 
@@ -179,6 +182,7 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
                             ? r.attr_double(kTpFromT.object, kTpFromT.name)
                             : 0.0;
   const double record_s = t_end - from_t;
+  c.record_s = record_s;
   c.repeats_per_year = record_s > 0 ? res.cycles_per_year * exposure / record_s : 0.0;
   c.sea_state = rc.sea_state;
   c.heading_deg = rc.heading_deg;
@@ -223,6 +227,73 @@ void count_points(const H5Reader& r, const std::string& path, const PostConfig& 
     count();
     counter.finish(cycles);
   }
+}
+
+// Equal-count batches of a case's turning points, for the interval of the campaign's damage
+// (README "Precision of the design-life damage"): one per 500 s of record (the record-length
+// monitor's default block, long against the loads' correlation time), 2 to 20 of them.
+// Turning points come at a steady rate in a stationary record, so equal counts are nearly
+// equal times.
+constexpr double kBatchS = 500.0;
+constexpr int kMaxBatches = 20;
+
+int batch_count(double record_s) {
+  return std::clamp(static_cast<int>(std::floor(record_s / kBatchS)), 2, kMaxBatches);
+}
+
+// The damage of each batch of a case's record for hotspots `hotspots` on one stored channel:
+// a second, indexed count of its turning points (post.toml's method and residue), each cycle
+// half in the batch of each of its two reversals. Both halves, not the closing point's batch,
+// because the residue's cycles (with residual = "repeat": the record's largest ranges, 30-60%
+// of the reference probe's damage) join reversals far apart in the record. Kept apart from
+// count_channel's pass so that the totals are summed as before.
+std::vector<std::vector<double>> batch_damages(const H5Reader& r, const std::string& path,
+                                               const PostConfig& cfg, const FatigueSums& sums,
+                                               std::span<const std::size_t> hotspots, int batches) {
+  const std::size_t n = r.dataset_size(path);
+  auto batch_of = [&](std::size_t index) {
+    return n ? static_cast<std::size_t>(index * static_cast<std::size_t>(batches) / n) : 0;
+  };
+  std::vector<std::vector<double>> damage(hotspots.size(),
+                                          std::vector<double>(static_cast<std::size_t>(batches)));
+  // Per hotspot and batch, buffered half cycles (kCycleBlock at most each).
+  std::vector<std::vector<std::vector<StressCycle>>> buffers(
+      hotspots.size(), std::vector<std::vector<StressCycle>>(static_cast<std::size_t>(batches)));
+  auto flush = [&](std::size_t j, std::size_t b) {
+    damage[j][b] += miner_damage(buffers[j][b], sums.models[hotspots[j]]).damage;
+    buffers[j][b].clear();
+  };
+  const IndexedSink sink = [&](const IndexedCycle& ic) {
+    Cycle half = ic.cycle;
+    half.count *= 0.5;
+    for (std::size_t j = 0; j < hotspots.size(); ++j) {
+      const PostHotspot& h = cfg.hotspots[hotspots[j]];
+      const StressCycle sc = stress_cycle(half, h.pa_per_unit, h.offset_pa);
+      for (const std::size_t b : {batch_of(ic.from_index), batch_of(ic.to_index)}) {
+        buffers[j][b].push_back(sc);
+        if (buffers[j][b].size() == kCycleBlock) flush(j, b);
+      }
+    }
+  };
+  MethodCounter counter(cfg.method, cfg.residual);
+  IndexedTurningPoints reversals(0.0);
+  std::vector<IndexedPoint> points;
+  auto count = [&] {
+    for (const IndexedPoint& p : points) counter.push(p, sink);
+    points.clear();
+  };
+  std::size_t index = 0;
+  r.read_doubles_blocked(path, kReadBlock, [&](std::span<const double> block) {
+    reversals.push(block, index, points);
+    index += block.size();
+    count();
+  });
+  reversals.finish(points);
+  count();
+  counter.finish(sink);
+  for (std::size_t j = 0; j < hotspots.size(); ++j)
+    for (std::size_t b = 0; b < static_cast<std::size_t>(batches); ++b) flush(j, b);
+  return damage;
 }
 
 // One streaming rainflow pass over a stored channel of a case, shared by its consumers
@@ -287,6 +358,11 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
     sums.del_sum[h] += w_year * case_del[j];
     c.damage_life[h] = w_year * res.design_life_years * case_damage[j].damage;
   }
+  if (!use.second.empty()) {
+    const auto batches = batch_damages(r, path, cfg, sums, use.second, batch_count(c.record_s));
+    for (std::size_t j = 0; j < use.second.size(); ++j)
+      sums.life_interval[use.second[j]].add(w_year * res.design_life_years, batches[j], 0.0);
+  }
 }
 
 // Design-life totals and life.
@@ -306,6 +382,8 @@ void design_life_totals(const PostConfig& cfg, const FatigueSums& sums, PostResu
     if (const auto& spectrum = sums.consistent[h]) hr.year.damage = spectrum->result().damage;
     add_scaled(hr.life, hr.year, res.design_life_years);
     hr.life_years = fatigue_life(res.design_life_years, hr.life);
+    // The consistent rule's damage is not a sum over cases: no interval from the case batches.
+    if (!sums.consistent[h]) hr.life_interval = sums.life_interval[h].interval(kIntervalConfidence);
     hr.life_cycles = fatigue_life(res.design_life_cycles, hr.life);
     const auto& del = cfg.hotspots[h].del;
     hr.del = del ? std::pow(res.design_life_years * sums.del_sum[h] / del->reference_cycles,

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "postproc/batch_means.hpp"
 #include "postproc/cycle_matrix.hpp"
 #include "postproc/envelope.hpp"
 #include "postproc/fatigue.hpp"
@@ -145,7 +146,11 @@ struct HotspotResult {
   double life_years = 0.0;            // design life / damage (inf: no damage)
   double life_cycles = 0.0;           // in embarked cycles
   double del = 0.0;                   // damage-equivalent range over the design life (NaN: none)
+  // The design-life damage's 95% interval from the cases' record batches (README "Precision of
+  // the design-life damage"); no spread (half_width 0, dof 0) for the consistent Miner rule.
+  postproc::SumInterval life_interval;
 };
+inline constexpr double kIntervalConfidence = 0.95;
 
 // One campaign limit as a case recorded it (/limits): the channel, its bounds, the case's
 // extremes and whether it broke them.
@@ -167,6 +172,7 @@ struct CaseFacts {
   double ship_roll_peak_deg = 0.0, ship_pitch_peak_deg = 0.0;
   double ship_roll_significant_deg = 0.0, ship_pitch_significant_deg = 0.0;  // 2 sigma
   double repeats_per_year = 0.0;    // how often its record repeats in a year of service
+  double record_s = 0.0;            // its counted record (after the ramp-in, s)
   std::vector<double> damage_life;  // per hotspot, design-life damage of this case
   std::vector<std::string> events;
   std::vector<CaseLimit> limits;  // empty when the campaign states none

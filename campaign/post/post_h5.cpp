@@ -3,6 +3,7 @@
 #include "campaign/post/post_h5.hpp"
 
 #include <filesystem>
+#include <limits>
 
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/io/h5_io.hpp"
@@ -59,11 +60,14 @@ void h5_spectra(H5Writer& h5, const PostResult& r) {
 void h5_hotspots(H5Writer& h5, const PostResult& r) {
   if (r.hotspots.empty()) return;
   std::vector<std::string> names, channels;
-  std::vector<double> dl, dy, ly, lc, del;
+  std::vector<double> dl, dy, ly, lc, del, hw;
   for (const auto& h : r.hotspots) {
     names.push_back(h.name), channels.push_back(h.channel), dl.push_back(h.life.damage),
         dy.push_back(h.year.damage);
     ly.push_back(h.life_years), lc.push_back(h.life_cycles), del.push_back(h.del);
+    const postproc::SumInterval& iv = h.life_interval;
+    hw.push_back(iv.cases > iv.cases_without_batches ? iv.half_width
+                                                     : std::numeric_limits<double>::quiet_NaN());
   }
   h5.write_strings("/hotspots/name", names);
   h5.write_strings("/hotspots/channel", channels);
@@ -72,6 +76,7 @@ void h5_hotspots(H5Writer& h5, const PostResult& r) {
   h5.write("/hotspots/life_years", ly);
   h5.write("/hotspots/life_embarked_cycles", lc);
   h5.write("/hotspots/del_range", del);
+  h5.write("/hotspots/damage_half_width_95", hw);
 }
 
 void h5_cases(H5Writer& h5, const PostResult& r) {

@@ -40,12 +40,21 @@ using namespace post_detail;
 Table post_detail::hotspot_table(const PostResult& r) {
   Table t{{"hotspot", "channel", "damage_design_life", "damage_per_year", "life_years",
            "life_embarked_cycles", "cycles_design_life", "cycles_below_endurance",
-           "static_failure_cycles", "del_range"},
+           "static_failure_cycles", "del_range", "damage_half_width_95", "damage_relative_95",
+           "interval_dof"},
           {}};
-  for (const auto& h : r.hotspots)
+  for (const auto& h : r.hotspots) {
+    // The interval is named "n/a" where it cannot be had (the consistent rule, or no case with
+    // two batches), not 0, which would read as an exact damage.
+    const postproc::SumInterval& iv = h.life_interval;
+    const bool has = iv.cases > iv.cases_without_batches;
+    const std::string na = "n/a";
     t.rows.push_back({h.name, h.channel, num(h.life.damage), num(h.year.damage), num(h.life_years),
                       num(h.life_cycles), num(h.life.cycles), num(h.life.cycles_below_endurance),
-                      num(h.life.static_failure_cycles), num(h.del)});
+                      num(h.life.static_failure_cycles), num(h.del), has ? num(iv.half_width) : na,
+                      has ? num(h.life.damage > 0 ? iv.half_width / h.life.damage : 0.0) : na,
+                      has ? num(iv.dof) : na});
+  }
   return t;
 }
 

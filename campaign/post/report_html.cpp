@@ -248,6 +248,10 @@ std::string render_report(const PostResult& r, const PostConfig& cfg, const Repo
   h += summary_html(r) + incomplete_html(r);
   if (!r.hotspots.empty()) {
     h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
+    h += "<p class=\"note\">damage_half_width_95: the 95% confidence half-width of the "
+         "design-life damage from the scatter of the wave records (the batches of each case's "
+         "record; not the S-N curve's scatter, not the model); n/a where there is none "
+         "(consistent Miner rule).</p>\n";
     h += contributions_html(r, cfg);
     h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" +
          worst_table(r, cfg.worst_cases).html();

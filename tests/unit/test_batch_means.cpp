@@ -70,6 +70,62 @@ TEST(BatchMeans, CoversTheMeanAtTheStatedConfidence) {
   EXPECT_NEAR(covered / static_cast<double>(trials), 0.9, 0.015);
 }
 
+// Two cases by hand: weights 2 and 1, batches {1, 2, 3} (s^2 = 1, k = 3: Var = 3) and {4, 6}
+// (s^2 = 2, k = 2: Var = 4), fixed parts 0.5 and 0. Total 2 (6 + 0.5) + 10 = 23; Var = 4 x 3 +
+// 4 = 16; Satterthwaite dof 16^2 / (12^2 / 2 + 4^2 / 1) = 256 / 88 = 2.909 -> t at 2 dof
+// (4.302653 for 95%, the printed table); a case of one batch adds its total, no spread.
+TEST(WeightedBatchSum, IntervalByHand) {
+  WeightedBatchSum sum;
+  sum.add(2.0, std::vector<double>{1, 2, 3}, 0.5);
+  sum.add(1.0, std::vector<double>{4, 6}, 0.0);
+  sum.add(3.0, std::vector<double>{7}, 0.0);
+  const SumInterval iv = sum.interval(0.95);
+  EXPECT_DOUBLE_EQ(iv.total, 23.0 + 21.0);
+  EXPECT_NEAR(iv.dof, 256.0 / 88.0, 1e-12);
+  EXPECT_NEAR(iv.half_width, 4.302653 * 4.0, 1e-5);
+  EXPECT_EQ(iv.cases, 3);
+  EXPECT_EQ(iv.cases_without_batches, 1);
+  EXPECT_NEAR(iv.relative_half_width(), iv.half_width / 44.0, 1e-15);
+  EXPECT_EQ(WeightedBatchSum{}.interval(0.95).relative_half_width(), 0.0);
+}
+
+// Coverage of the campaign's interval, checked against what it claims: 300 cases of skewed
+// (gamma, shape 0.5: a few large cycles make most damage) batch sums, 4 to 20 batches each,
+// weights over 3 decades; the 95% interval of the weighted total holds the true total
+// sum w_i k_i mu_i in 95% of 2000 trials (binomial sd 0.49%: 2% is 4 sd; the sum of 300
+// skewed cases is near normal, which is what the interval assumes).
+TEST(WeightedBatchSum, CoversTheWeightedTotalAtTheStatedConfidence) {
+  std::mt19937_64 rng(16);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  struct Case {
+    double w, mu;
+    int k;
+  };
+  std::vector<Case> cases;
+  double truth = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    const Case c{std::pow(10.0, 3.0 * u(rng)), 1.0 + 9.0 * u(rng),
+                 4 + static_cast<int>(17 * u(rng))};
+    cases.push_back(c);
+    truth += c.w * c.k * c.mu;
+  }
+  int covered = 0;
+  const int trials = 2000;
+  std::vector<double> b;
+  for (int t = 0; t < trials; ++t) {
+    WeightedBatchSum sum;
+    for (const Case& c : cases) {
+      std::gamma_distribution<double> g(0.5, c.mu / 0.5);
+      b.assign(static_cast<std::size_t>(c.k), 0.0);
+      for (double& v : b) v = g(rng);
+      sum.add(c.w, b, 0.0);
+    }
+    const SumInterval iv = sum.interval(0.95);
+    covered += std::abs(iv.total - truth) <= iv.half_width;
+  }
+  EXPECT_NEAR(covered / static_cast<double>(trials), 0.95, 0.02);
+}
+
 // The blocks' sums are the record's rainflow cycles (one count over the whole record) less
 // the residue, wherever the blocks are cut: sum count x range^m of count_cycles less the
 // residue's half cycles. Hand case first (ASTM E1049 5.4.4, m = 1): 0 3 1 | 2 0 4 closes
