@@ -101,6 +101,7 @@ SumInterval WeightedBatchSum::interval(double confidence) const {
   out.cases = cases_;
   out.cases_without_batches = without_batches_;
   if (!(variance_ > 0.0)) return out;
+  out.variance = variance_;
   out.dof = variance_ * variance_ / dof_denominator_;
   // The closed-form t costs O(dof) a call; beyond 1e4 degrees of freedom it is the normal
   // quantile to 1e-4 relative, so the count is capped there.

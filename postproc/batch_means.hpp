@@ -50,6 +50,7 @@ struct SumInterval {
   double total = 0.0;
   double half_width = 0.0;  // 0: no case has spread (or none has 2 batches)
   double dof = 0.0;         // Welch-Satterthwaite's, before rounding down (0: no spread)
+  double variance = 0.0;    // of total
   int cases = 0, cases_without_batches = 0;
   // half_width / total; 0 when there is no spread, +inf for a total <= 0 with spread.
   double relative_half_width() const;

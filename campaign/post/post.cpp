@@ -360,8 +360,12 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
   }
   if (!use.second.empty()) {
     const auto batches = batch_damages(r, path, cfg, sums, use.second, batch_count(c.record_s));
-    for (std::size_t j = 0; j < use.second.size(); ++j)
+    for (std::size_t j = 0; j < use.second.size(); ++j) {
       sums.life_interval[use.second[j]].add(w_year * res.design_life_years, batches[j], 0.0);
+      WeightedBatchSum alone;
+      alone.add(w_year * res.design_life_years, batches[j], 0.0);
+      c.damage_variance_life[use.second[j]] = alone.interval(kIntervalConfidence).variance;
+    }
   }
 }
 
@@ -420,6 +424,7 @@ PostResult run_post(const std::string& dir, const PostConfig& cfg, const PostOpt
     CaseFacts c = case_facts(r, f, res);
     res.weight_read += c.weight;
     c.damage_life.assign(cfg.hotspots.size(), 0.0);
+    c.damage_variance_life.assign(cfg.hotspots.size(), 0.0);
     for (const auto& [channel, use] : sums.consumers)
       count_channel(r, f, channel, use, cfg, sums, res, c);
     env_data.push_back(envelope_data(r, cfg, c, res));

@@ -174,6 +174,9 @@ struct CaseFacts {
   double repeats_per_year = 0.0;    // how often its record repeats in a year of service
   double record_s = 0.0;            // its counted record (after the ramp-in, s)
   std::vector<double> damage_life;  // per hotspot, design-life damage of this case
+  // Per hotspot, that damage's variance from its record's batches (0: none); the campaign's
+  // interval sums these.
+  std::vector<double> damage_variance_life;
   std::vector<std::string> events;
   std::vector<CaseLimit> limits;  // empty when the campaign states none
   // Of the run that wrote the result (/run; "" where the file has none): the report's provenance.

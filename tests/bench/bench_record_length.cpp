@@ -181,9 +181,60 @@ void BM_RecordLengthSaving(benchmark::State& state) {
     const double df = pf.hotspots[k].life.damage, dc = pc.hotspots[k].life.damage;
     const double rel = df > 0 ? (dc - df) / df : 0.0;
     worst = std::max(worst, std::abs(rel));
+    // The fixed sample's own 95% interval from its records' scatter (post's
+    // damage_half_width_95): a converged damage within it is as good as another draw of seeds.
+    const double hw = pf.hotspots[k].life_interval.half_width;
     std::printf(
-        "post_probe_fatigue hotspot %-20s sample damage fixed %.4e converged %.4e (%+.1f%%)\n",
-        pf.hotspots[k].name.c_str(), df, dc, 100.0 * rel);
+        "post_probe_fatigue hotspot %-20s sample damage fixed %.4e (+-%.0f%% at 95%%) converged "
+        "%.4e (%+.1f%%, %s the fixed sample's interval; converged +-%.0f%%)\n",
+        pf.hotspots[k].name.c_str(), df, df > 0 ? 100.0 * hw / df : 0.0, dc, 100.0 * rel,
+        std::abs(dc - df) <= hw ? "within" : "OUTSIDE",
+        dc > 0 ? 100.0 * pc.hotspots[k].life_interval.half_width / dc : 0.0);
+  }
+  // What a campaign-level allocation could save: each case's record length set so that the
+  // sample's design-life damage keeps the fixed run's variance, the least total seconds
+  // (Neyman's allocation [COCHRAN77 5.5]: T_i proportional to the case's damage sd at the
+  // fixed length, clamped to [t_min, the fixed length]). An oracle figure: the sd come from the
+  // full 10,000 s records, which a real rule would have to estimate from a shorter pilot.
+  for (const double t_min : {1000.0, 5000.0}) {
+    std::vector<double> t_case(pf.cases.size(), t_min);
+    for (std::size_t k = 0; k < pf.hotspots.size(); ++k) {
+      double v_total = 0.0;
+      for (const CaseFacts& c : pf.cases) v_total += c.damage_variance_life[k];
+      if (!(v_total > 0.0)) continue;
+      auto allocation = [&](double scale, std::vector<double>& t) {
+        double v = 0.0;
+        for (std::size_t i = 0; i < pf.cases.size(); ++i) {
+          const CaseFacts& c = pf.cases[i];
+          t[i] = std::clamp(scale * std::sqrt(c.damage_variance_life[k]), t_min, c.record_s);
+          v += c.damage_variance_life[k] * c.record_s / t[i];
+        }
+        return v;
+      };
+      std::vector<double> t(pf.cases.size());
+      double lo = 0.0, hi = 1.0;
+      while (allocation(hi, t) > v_total * (1.0 + 1e-9)) hi *= 2.0;
+      for (int it = 0; it < 100; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (allocation(mid, t) > v_total * (1.0 + 1e-9) ? lo : hi) = mid;
+      }
+      allocation(hi, t);
+      double sum = 0.0, full = 0.0;
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        sum += t[i], full += pf.cases[i].record_s;
+        t_case[i] = std::max(t_case[i], t[i]);
+      }
+      std::printf(
+          "campaign-level allocation, t_min %.0f s, hotspot %-20s: %.1f%% of the fixed "
+          "seconds at the fixed run's precision\n",
+          t_min, pf.hotspots[k].name.c_str(), 100.0 * sum / full);
+    }
+    double sum = 0.0, full = 0.0;
+    for (std::size_t i = 0; i < t_case.size(); ++i) sum += t_case[i], full += pf.cases[i].record_s;
+    std::printf(
+        "campaign-level allocation, t_min %.0f s, every hotspot at once: %.1f%% of the "
+        "fixed seconds\n",
+        t_min, 100.0 * sum / full);
   }
   const double mean_stop = stop_sum / static_cast<double>(mf.size());
   const double run_tolerance = std::stod(env_or("DICAMP_RL_TOLERANCE", "0.1"));
