@@ -263,16 +263,20 @@ std::vector<std::vector<double>> batch_damages(const H5Reader& r, const std::str
     damage[j][b] += miner_damage(buffers[j][b], sums.models[hotspots[j]]).damage;
     buffers[j][b].clear();
   };
+  auto put = [&](std::size_t j, std::size_t b, const StressCycle& sc) {
+    buffers[j][b].push_back(sc);
+    if (buffers[j][b].size() == kCycleBlock) flush(j, b);
+  };
   const IndexedSink sink = [&](const IndexedCycle& ic) {
-    Cycle half = ic.cycle;
-    half.count *= 0.5;
+    const std::size_t from = batch_of(ic.from_index), to = batch_of(ic.to_index);
+    // Most cycles close within one batch: whole there (Miner's damage is linear in the count).
+    Cycle cy = ic.cycle;
+    if (from != to) cy.count *= 0.5;
     for (std::size_t j = 0; j < hotspots.size(); ++j) {
       const PostHotspot& h = cfg.hotspots[hotspots[j]];
-      const StressCycle sc = stress_cycle(half, h.pa_per_unit, h.offset_pa);
-      for (const std::size_t b : {batch_of(ic.from_index), batch_of(ic.to_index)}) {
-        buffers[j][b].push_back(sc);
-        if (buffers[j][b].size() == kCycleBlock) flush(j, b);
-      }
+      const StressCycle sc = stress_cycle(cy, h.pa_per_unit, h.offset_pa);
+      put(j, from, sc);
+      if (from != to) put(j, to, sc);
     }
   };
   MethodCounter counter(cfg.method, cfg.residual);
