@@ -66,6 +66,13 @@ class RowCollector {
     add(p, ParamKind::texts, "", "");
   }
   void file(const core::Param& p, std::string& x) { add(p, ParamKind::text, quoted(x), ""); }
+  void number_table(const core::Param& p, std::vector<std::pair<std::string, double>>&) {
+    add(p, ParamKind::number_table, "{}", "");
+  }
+  void nested(const core::Param& p, bool&, std::string_view shape) {
+    add(p, ParamKind::nested, "none", "");
+    rows_.back().shape = std::string(shape);
+  }
   template <class Int>
   void integer(const core::Param& p, Int& x) {
     add(p, ParamKind::integer, std::to_string(x), "");
@@ -191,14 +198,32 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
   collect<EnvelopeGridKeys>(rows, table("post", "[[envelope]]", "", "post.envelope[0]."), any);
 }
 
-// The campaign file's [campaign] (campaign/plan/campaign_params.hpp): not overridable either.
+// The campaign file's own tables (campaign/plan/campaign_params.hpp, record_length.hpp): not
+// overridable either.
 void add_campaign_file_rows(std::vector<ParamRow>& rows) {
-  collect<CampaignHeader>(rows, table("campaign", "[campaign]", "", "campaign.campaign."),
-                          [](auto& v, auto& s) { describe(v, s); });
+  const auto any = [](auto& v, auto& s) { describe(v, s); };
+  collect<CampaignHeader>(rows, table("campaign", "[campaign]", "", "campaign.campaign."), any);
   collect<RecordLength>(
       rows,
       table("campaign", "[campaign.record_length]", "optional", "campaign.campaign.record_length."),
-      [](auto& v, auto& s) { describe(v, s); });
+      any);
+  collect<LimitKeys>(
+      rows, table("campaign", "[[campaign.limit]]", "any number", "campaign.campaign.limit[0]."),
+      any);
+  collect<DerivedKeys>(
+      rows,
+      table("campaign", "[[campaign.derived]]", "any number", "campaign.campaign.derived[0]."),
+      any);
+  collect<PhaseKeys>(
+      rows,
+      table("campaign", "[[phase]]", "any number; none: one phase \"all\"", "campaign.phase[0]."),
+      any);
+  collect<AxisKeys>(rows, table("campaign", "[[axis]]", "any number", "campaign.axis[0]."), any);
+  collect<LevelKeys>(
+      rows,
+      table("campaign", "[[axis.levels]]", "an axis's levels as tables, instead of values",
+            "campaign.axis[0].levels[0]."),
+      any);
 }
 
 // The case file's [motion] (campaign/config/case_motion_params.hpp, core/spectrum.hpp,
@@ -357,6 +382,10 @@ std::string markdown_row(const ParamRow& r, const std::string& first_cell, bool 
            (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
   if (r.kind == ParamKind::name) rule = "a name";
   if (r.kind == ParamKind::texts) rule = "a list of strings";
+  if (r.kind == ParamKind::number_table)
+    rule = "a table of numbers" +
+           (rule.empty() ? "" : ", each " + rule.substr(std::string_view("must be ").size()));
+  if (r.kind == ParamKind::nested) rule = r.shape;
   std::string doc;
   for (const char c : r.doc) doc += c == '|' ? std::string("\\|") : std::string(1, c);
   if (!r.condition.empty()) doc += " (when " + r.condition + ")";

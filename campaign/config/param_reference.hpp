@@ -1,5 +1,5 @@
-// Every described parameter (core/param.hpp) of the aircraft, ship, case and post files as
-// rows: the generated configuration reference (docs/config-reference.md, `dicamp
+// Every described parameter (core/param.hpp) of the aircraft, ship, case, post and campaign
+// files as rows: the generated configuration reference (docs/config-reference.md, `dicamp
 // config-reference`) and the tests that walk every parameter and generate bad values for each
 // rule (tests/unit/test_param_descriptions.cpp, tests/system/test_described_bounds.cpp) read
 // them. A table described in core joins by one line in param_reference.cpp's table list.
@@ -14,11 +14,24 @@
 namespace dicamp::campaign {
 
 // number_list: an array of numbers of any length; texts: a list of strings ("[\"a\", \"b\"]");
-// a file is a text.
-enum class ParamKind { number, integer, choice, flag, numbers, number_list, name, text, texts };
+// a file is a text; number_table: a table of numbers by data keys ("{ \"probe.radial\" = 2 }");
+// nested: a value its file's reader interprets (ParamRow::shape says what it holds).
+enum class ParamKind {
+  number,
+  integer,
+  choice,
+  flag,
+  numbers,
+  number_list,
+  name,
+  text,
+  texts,
+  number_table,
+  nested
+};
 
 struct ParamRow {
-  std::string file;   // "aircraft", "case", "ship", "post"
+  std::string file;   // "aircraft", "case", "ship", "post", "campaign"
   std::string table;  // as written in the file: "[station.oleo]", "[motion]"
   std::string where;  // "" or the condition under which the table applies (kind = "seaway")
   std::string key;
@@ -30,6 +43,7 @@ struct ParamRow {
   int count = 1;                      // numbers: how many ("[x, y, z]": 3)
   core::Rule rule;                    // on the value as written
   std::string choices;                // "gas, linear" for a choice
+  std::string shape;                  // nested: "a table of dotted keys = values"
   std::string condition;              // "" or the key's own condition ("spring = \"gas\"")
   std::string doc;
   // Where a generated test puts a value: the dotted key of a campaign override

@@ -16,6 +16,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "campaign/config/toml_reader.hpp"
@@ -110,6 +111,21 @@ class TomlParams {
   // A file the case reads: it must exist, and the log holds its content (existing_file).
   void file(const core::Param& p, std::string& x) const {
     if (p.required || t_.has(p.key)) x = t_.existing_file(p.key);
+  }
+  // A table whose keys are data, each a number under the rule ("terms = { \"probe.radial\" =
+  // 2.0e3 }"), in file order.
+  void number_table(const core::Param& p, std::vector<std::pair<std::string, double>>& x) const {
+    if (!p.required && !t_.has(p.key)) return;
+    const TomlTableReader sub = t_.required_table(p.key);
+    x.clear();
+    for (const std::string& k : sub.keys())
+      x.emplace_back(k, core::to_si(p.unit, sub.required_double(k, p.rule)));
+  }
+  // A key whose value the file's reader interprets itself (`shape` says what it holds, for the
+  // reference): its presence, and a required one's absence is refused at the table.
+  void nested(const core::Param& p, bool& present, std::string_view /*shape*/) const {
+    present = t_.has(p.key);
+    if (p.required && !present) t_.fail(p.key, "missing required key");
   }
   template <class E, std::size_t K>
   void choice(const core::Param& p, E& x, const core::NameTable<E, K>& names) const {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "campaign/config/param_toml.hpp"
+#include "campaign/plan/campaign_params.hpp"
 #include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
@@ -18,31 +20,30 @@ void Planner::read_axes(const TomlTableReader& root) {
 }
 
 Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
+  AxisKeys k;
+  read_described(t, k);
   Axis ax;
   ax.line = t.line();
-  ax.name = t.required_string("name");
+  ax.name = k.name;
   if (ax.name == "phase")
     t.fail("name", "\"phase\" is reserved (conditions on the phase use when.phase)");
   for (const auto& other : axes_)
     if (other.name == ax.name) t.fail("name", "duplicate axis name");
-  const std::string key = t.optional_string("key", "");
-  const bool has_values = t.has("values");
   const auto level_tables = t.table_array("levels");
-  const std::string fold = t.optional_string("fold", "");
-  if (!fold.empty() && fold != "port_starboard")
-    t.fail("fold", "unknown value (valid values are port_starboard)");
+  const bool has_values = k.has_values;
+  const bool fold = k.fold != AxisFold::none;
   if (has_values == !level_tables.empty())
     t.fail(has_values ? "levels" : "values",
            "give either values (with p or fold) or [[axis.levels]]");
   if (has_values)
-    read_value_levels(t, rt, key, fold, ax);
+    read_value_levels(t, rt, k, ax);
   else
-    read_table_levels(t, rt, key, level_tables, ax);
+    read_table_levels(t, rt, k.key, level_tables, ax);
   double sum = 0.0;
   for (const auto& lv : ax.levels) sum += lv.p;
   if (std::abs(sum - 1.0) > 1e-9) {
     const std::string last = has_values ? t.dotted("p") : level_tables.back().dotted("p");
-    const int line = has_values ? (fold.empty() ? t.line_of("p") : t.line_of("values"))
+    const int line = has_values ? (fold ? t.line_of("values") : t.line_of("p"))
                                 : level_tables.back().line_of("p");
     throw InputError(path_ + ":" + std::to_string(line) + ": " + last + ": probabilities of axis " +
                      ax.name + " sum to " + core::number_text(sum) +
@@ -50,22 +51,26 @@ Axis Planner::read_axis(const TomlTableReader& t, const toml::table& rt) {
   }
   // when = { phase = ["recovery_1", ...], sea_state = "5" }: conditions on the phase and on
   // earlier axes (their level names); the axis applies only when all hold.
-  if (t.has("when")) read_when(t, rt, ax);
+  if (k.has_when) read_when(t, rt, ax);
   return ax;
 }
 
 // `values = [...]` with `p = [...]` or `fold`: one level per value, each setting the axis key.
 void Planner::read_value_levels(const TomlTableReader& t, const toml::table& rt,
-                                const std::string& key, const std::string& fold, Axis& ax) {
+                                const AxisKeys& keys, Axis& ax) {
+  const std::string& key = keys.key;
   if (key.empty()) t.fail("key", "missing required key (values set this key)");
   const toml::array* vals = rt["values"].as_array();
   if (!vals || vals->empty()) t.fail("values", "must be a non-empty array");
-  std::vector<double> p;
-  if (!fold.empty()) {
+  std::vector<double> p = keys.p;
+  if (keys.fold != AxisFold::none) {
     if (t.has("p")) t.fail("p", "not allowed with fold (fold computes the probabilities)");
     p = fold_probabilities(t, *vals);
-  } else {
-    p = t.double_array("p", vals->size(), Rule::range(0.0, 1.0));
+  } else if (!t.has("p")) {
+    t.fail("p", "missing required key (one probability per value, or fold)");
+  } else if (p.size() != vals->size()) {
+    t.fail("p", "expected " + std::to_string(vals->size()) + " numbers (one per value), got " +
+                    std::to_string(p.size()));
   }
   for (std::size_t k = 0; k < vals->size(); ++k) {
     const toml::node& v = *vals->get(k);
@@ -108,15 +113,15 @@ void Planner::read_table_levels(const TomlTableReader& t, const toml::table& rt,
   const toml::array* rl = rt["levels"].as_array();
   for (std::size_t k = 0; k < level_tables.size(); ++k) {
     const TomlTableReader& l = level_tables[k];
+    LevelKeys keys;
+    read_described(l, keys);
     Level lv;
-    lv.name = l.required_string("name");
+    lv.name = keys.name;
     for (const auto& other : ax.levels)
       if (other.name == lv.name) l.fail("name", "duplicate level name");
-    lv.p = l.required_double("p", Rule::range(0.0, 1.0));
-    (void)l.has("set");
-    (void)l.has("scale");
+    lv.p = keys.p;
     const toml::table* lt = rl->get(k)->as_table();
-    if (l.has("value")) {
+    if (keys.has_value) {
       if (key.empty()) l.fail("value", "needs the axis key (axis." + ax.name + ".key)");
       lv.overrides.push_back(make_override(path_, key, l.dotted("value"), l.line_of("value"),
                                            lt->get("value"), false));

@@ -3,7 +3,6 @@
 #include <filesystem>
 
 #include "campaign/config/param_toml.hpp"
-#include "campaign/config/physical_ranges.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "campaign/plan/campaign_params.hpp"
 #include "campaign/plan/planner.hpp"
@@ -68,12 +67,13 @@ void Planner::read_record_length(const TomlTableReader& c) {
 
 void Planner::read_limits(const TomlTableReader& c) {
   for (const TomlTableReader& l : c.table_array("limit")) {
+    LimitKeys k;
+    read_described(l, k);
+    if (!k.min && !k.max) l.fail("max", "missing required key (a limit needs min or max)");
     Limit lim;
-    lim.channels = l.required_string("channels");
-    if (!l.has("min") && !l.has("max"))
-      l.fail("max", "missing required key (a limit needs min or max)");
-    lim.min = l.optional_double("min", lim.min, ranges::channel_value());
-    lim.max = l.optional_double("max", lim.max, ranges::channel_value());
+    lim.channels = k.channels;
+    lim.min = k.min.value_or(lim.min);
+    lim.max = k.max.value_or(lim.max);
     if (lim.min > lim.max) l.fail("min", "must not exceed max");
     plan_.limits.push_back(lim);
   }
@@ -81,18 +81,18 @@ void Planner::read_limits(const TomlTableReader& c) {
 
 void Planner::read_derived(const TomlTableReader& c) {
   for (const TomlTableReader& d : c.table_array("derived")) {
+    DerivedKeys k;
+    read_described(d, k);
     DerivedChannel dc;
-    dc.name = d.required_string("name");
+    dc.name = k.name;
     if (dc.name.empty() || dc.name.find_first_of("/ ,*?") != std::string::npos)
       d.fail("name", "must be a non-empty channel name without '/', ' ', ',', '*' or '?'");
     for (const auto& other : plan_.derived)
       if (other.name == dc.name) d.fail("name", "duplicate derived channel name");
-    dc.unit = d.optional_string("unit", "1");
-    dc.offset = d.optional_double("offset", 0.0, ranges::channel_value());
-    dc.gate = d.optional_double("gate", 0.0, ranges::channel_magnitude());
-    const TomlTableReader terms = d.required_table("terms");
-    for (const std::string& k : terms.keys())
-      dc.terms.emplace_back(k, terms.required_double(k, ranges::channel_value()));
+    dc.unit = k.unit;
+    dc.offset = k.offset;
+    dc.gate = k.gate;
+    dc.terms = std::move(k.terms);
     if (dc.terms.empty()) d.fail("terms", "needs at least one \"channel\" = factor");
     dc.where = d.file() + ":" + std::to_string(d.line_of("terms")) + ": " + d.dotted("terms");
     plan_.derived.push_back(std::move(dc));
@@ -169,13 +169,13 @@ void Planner::read_phases(const TomlTableReader& root) {
   const toml::array* raw = raw_["phase"].as_array();
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const TomlTableReader& t = arr[i];
+    PhaseKeys k;
+    read_described(t, k);
     Phase ph;
-    ph.name = t.required_string("name");
+    ph.name = k.name;
     for (const auto& other : phases_)
       if (other.name == ph.name) t.fail("name", "duplicate phase name");
-    ph.time_s = t.required_double("time_s", ranges::phase_time_s());
-    (void)t.has("set");
-    (void)t.has("scale");
+    ph.time_s = k.time_s;
     ph.overrides = read_overrides(raw->get(i)->as_table(), t.prefix(), t.line());
     phases_.push_back(std::move(ph));
   }

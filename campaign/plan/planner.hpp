@@ -13,6 +13,7 @@
 
 #include "campaign/config/key_error.hpp"
 #include "campaign/config/toml_reader.hpp"
+#include "campaign/plan/campaign_params.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "campaign/plan/plan_overrides.hpp"
 
@@ -79,8 +80,8 @@ class Planner {
   // plan_axes.cpp
   void read_axes(const TomlTableReader& root);
   Axis read_axis(const TomlTableReader& t, const toml::table& rt);
-  void read_value_levels(const TomlTableReader& t, const toml::table& rt, const std::string& key,
-                         const std::string& fold, Axis& ax);
+  void read_value_levels(const TomlTableReader& t, const toml::table& rt, const AxisKeys& keys,
+                         Axis& ax);
   std::vector<double> fold_probabilities(const TomlTableReader& t, const toml::array& vals);
   void read_table_levels(const TomlTableReader& t, const toml::table& rt, const std::string& key,
                          const std::vector<TomlTableReader>& level_tables, Axis& ax);

@@ -63,6 +63,10 @@ std::string literal(const ParamRow& r, double v) {
     std::string a = "[";  // appended, not "[" + text + "]": GCC 12's false -Wrestrict on that
     return a.append(core::number_text(v)).append("]");
   }
+  if (r.kind == ParamKind::number_table) {
+    std::string a = "{ x = ";
+    return a.append(core::number_text(v)).append(" }");
+  }
   if (r.kind == ParamKind::numbers) {
     std::string a = "[" + core::number_text(v);
     for (int i = 1; i < r.count; ++i) a += ", " + core::number_text(inside_value(r.rule));
@@ -71,8 +75,10 @@ std::string literal(const ParamRow& r, double v) {
   return core::number_text(v);
 }
 
-// The key as an error names the bad value: an array's first element ("tip_m[0]").
+// The key as an error names the bad value: an array's first element ("tip_m[0]"), a table's
+// entry ("terms.x").
 std::string bad_key(const ParamRow& r) {
+  if (r.kind == ParamKind::number_table) return r.key + ".x";
   return r.kind == ParamKind::numbers || r.kind == ParamKind::number_list ? r.key + "[0]" : r.key;
 }
 
@@ -168,7 +174,8 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
   std::vector<ParamRow> out;
   for (const ParamRow& r : rows) {
     if (r.kind != ParamKind::number && r.kind != ParamKind::integer &&
-        r.kind != ParamKind::numbers && r.kind != ParamKind::number_list)
+        r.kind != ParamKind::numbers && r.kind != ParamKind::number_list &&
+        r.kind != ParamKind::number_table)
       continue;
     if (!r.rule.outside_value()) continue;
     if (r.condition == "spring = \"linear\"") continue;
@@ -196,12 +203,18 @@ std::string expected_rule(const ParamRow& r) { return r.rule.describe(); }
 // flag sets them.
 bool overridable(const ParamRow& r) { return r.file != "post" && r.file != "campaign"; }
 
-// A campaign file for the [campaign] rows (`dicamp plan` reads its header first).
+// A campaign file for the campaign file's own rows, with every described table written as a
+// header table (so that place() finds each), valid as it stands (`dicamp plan` reads it).
 std::string campaign_text() {
   return "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
+         "[[campaign.limit]]\nchannels = \"gear.nose.stroke\"\nmax = 1.0e6\n\n"
+         "[[campaign.derived]]\nname = \"d\"\nterms = { \"gear.nose.stroke\" = 1.0 }\n\n"
          "[template.case]\naircraft = \"" +
          kAircraft + "\"\nship = \"" + kShip +
-         "\"\nduration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n";
+         "\"\nduration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = "
+         "\"5\"\nheading_deg = 0.0\n\n"
+         "[[phase]]\nname = \"all\"\ntime_s = 1.0\n\n"
+         "[[axis]]\nname = \"a\"\n[[axis.levels]]\nname = \"l\"\np = 1.0\n";
 }
 
 // A post file with every described table written as a header table (so that place() finds
@@ -248,6 +261,15 @@ name = "e"
 channel = "probe.radial"
 allowable = 1.0e5
 )";
+
+// The files the generated values go into are valid as they stand: a refusal is the value's.
+TEST(DescribedBounds, TheGeneratedFilesAreValidAsTheyStand) {
+  const std::string d = scratch_dir("described_bounds_valid");
+  write_text(d + "/campaign.toml", campaign_text());
+  const auto plan = run_dicamp("plan '" + d + "/campaign.toml'");
+  EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  // (`dicamp post` needs results: its file is checked by the refusals naming each key.)
+}
 
 TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
   const auto all = campaign::described_parameters();

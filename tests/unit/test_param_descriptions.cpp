@@ -69,7 +69,8 @@ const std::set<std::string> kPostDimensionless{"n",
                                                "life_reduction",
                                                "tolerance",
                                                "confidence",
-                                               "sn_slope"};
+                                               "sn_slope",
+                                               "p"};  // an axis level's probability
 // A ratio, a coefficient or an exponent is dimensionless by its name's last word.
 bool dimensionless_by_name(const std::string& key) {
   for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
@@ -88,6 +89,10 @@ const std::set<std::string> kUnitInDoc{
     "pa_per_unit",   // Pa per the channel's unit
     "allowable",     // an envelope's: in its channel's unit
     "fatigue_gate",  // a campaign's: in each fatigue channel's unit
+    "min",           // a campaign limit's: in each channel's unit
+    "max",
+    "offset",  // a derived channel's: in its unit; its terms' factors per channel unit
+    "gate",         "terms",
 };
 
 TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
@@ -104,7 +109,7 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     const bool unit_named = !unit_of_key(r.key).empty();
     const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag ||
                                r.kind == ParamKind::name || r.kind == ParamKind::text ||
-                               r.kind == ParamKind::texts;
+                               r.kind == ParamKind::texts || r.kind == ParamKind::nested;
     EXPECT_TRUE(unit_named || unitless_kind || dimensionless_by_name(r.key) ||
                 kDimensionless.count(r.key) || kPostDimensionless.count(r.key) ||
                 kUnitInDoc.count(r.key) ||
@@ -115,8 +120,12 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_TRUE(r.required || !r.default_text.empty())
         << where << ": neither required nor a default";
     if (r.kind == ParamKind::number || r.kind == ParamKind::integer ||
-        r.kind == ParamKind::numbers || r.kind == ParamKind::number_list) {
+        r.kind == ParamKind::numbers || r.kind == ParamKind::number_list ||
+        r.kind == ParamKind::number_table) {
       EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
+    }
+    if (r.kind == ParamKind::nested) {
+      EXPECT_FALSE(r.shape.empty()) << where << ": what it holds";
     }
     if (r.kind == ParamKind::choice) {
       EXPECT_FALSE(r.choices.empty()) << where;
