@@ -181,6 +181,9 @@ void add_post_file_rows(std::vector<ParamRow>& rows) {
   collect<postproc::BasquinParams>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
                                    basquin);
   collect<BasquinArrays>(rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."), basquin);
+  collect<SnTablePoints>(
+      rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
+      [](auto& v, auto& s) { v.when(true, "form = \"table\"", [&] { describe(v, s); }); });
   collect<LibrarySnParams>(
       rows, table("post", "[[sn_curve]]", "", "post.sn_curve[0]."),
       [](auto& v, auto& s) { v.when(true, "form = \"library\"", [&] { describe(v, s); }); });

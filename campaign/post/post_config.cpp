@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <utility>
 
+#include "campaign/config/param_csv.hpp"
 #include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/toml_reader.hpp"
@@ -139,6 +140,35 @@ SnCurve read_library_sn(const TomlTableReader& t) {
   return make_library_curve(e, 1e3 * p.thickness_m);  // the standard's t in mm
 }
 
+// form = "table": the points as arrays, or the columns of their CSV file (named at the file's
+// line, then at the row's).
+SnTableParams read_table_sn(const TomlTableReader& t, const SnTailParams& tail) {
+  SnTablePoints pts;
+  read_described(t, pts);
+  SnTableParams p;
+  p.tail = tail;
+  if (pts.file.empty()) {
+    if (!t.has("stress_pa")) t.fail("stress_pa", "missing required key (or give file)");
+    if (!t.has("cycles")) t.fail("cycles", "missing required key (or give file)");
+    p.stress_pa = std::move(pts.stress_pa);
+    p.cycles = std::move(pts.cycles);
+    check(t, validate(p, t.prefix()));
+    return p;
+  }
+  if (t.has("stress_pa") || t.has("cycles"))
+    t.fail("file", "give either file or the arrays stress_pa and cycles");
+  try {
+    CsvColumns in(read_numeric_csv(pts.file));
+    describe(in, pts);
+  } catch (const InputError& e) {
+    t.fail("file", e.what());
+  }
+  p.stress_pa = std::move(pts.stress_pa);
+  p.cycles = std::move(pts.cycles);
+  if (auto e = validate(p, t.prefix())) t.fail("file", pts.file + ": " + *e);
+  return p;
+}
+
 PostSnCurve read_sn(const TomlTableReader& t) {
   PostSnCurve c;
   SnCurveHeader header;
@@ -157,24 +187,7 @@ PostSnCurve read_sn(const TomlTableReader& t) {
     check(t, validate(p, t.prefix()));
     c.curve = make_sn_curve(p);
   } else if (header.form == SnForm::table) {
-    SnTableParams p;
-    p.tail = tail;
-    if (t.has("file")) {
-      const std::string file = t.path_relative_to_file("file");
-      const CsvTable csv = read_numeric_csv(file);
-      const int s = csv.column("stress_pa"), n = csv.column("cycles");
-      if (s < 0 || n < 0) t.fail("file", "the table needs columns stress_pa and cycles");
-      for (const auto& row : csv.rows) {
-        p.stress_pa.push_back(row[static_cast<std::size_t>(s)]);
-        p.cycles.push_back(row[static_cast<std::size_t>(n)]);
-      }
-      if (auto e = validate(p, t.prefix())) t.fail("file", file + ": " + *e);
-    } else {
-      p.stress_pa = t.double_array("stress_pa", 0, ranges::stress_pa());
-      p.cycles = t.double_array("cycles", 0, ranges::sn_cycles());
-      check(t, validate(p, t.prefix()));
-    }
-    c.curve = make_sn_curve(p);
+    c.curve = make_sn_curve(read_table_sn(t, tail));
   } else {
     c.curve = read_library_sn(t);
   }

@@ -157,6 +157,33 @@ void describe(V& v, postproc::BasquinParams& p) {
   v.number({"cycles", "cycles N_0 at stress_pa", rg::sn_cycles(), core::kRequired}, p.cycles);
 }
 
+// form = "table": the curve's points, as the arrays or as a CSV file whose columns are named by
+// the same keys and read under the same rules (campaign/config/param_csv.hpp): a value in the
+// file is named at its line there. Points must be at least 2, stresses decreasing and cycles
+// increasing (postproc validate(SnTableParams), named at the element).
+struct SnTablePoints {
+  std::string file;
+  std::vector<double> stress_pa, cycles;
+};
+template <class V>
+void describe(V& v, SnTablePoints& t) {
+  namespace rg = core::ranges;
+  v.file({"file",
+          "a CSV file of the points, columns stress_pa and cycles (relative to this file), "
+          "instead of the arrays",
+          {},
+          false,
+          core::KeyUnit::si,
+          "none: the arrays"},
+         t.file);
+  v.number_list({"stress_pa", "stress of each point, decreasing (or the file's column)",
+                 rg::stress_pa(), false, core::KeyUnit::si, "the file's column"},
+                t.stress_pa);
+  v.number_list({"cycles", "cycles to failure at each point's stress (or the file's column)",
+                 rg::sn_cycles(), false, core::KeyUnit::si, "the file's column"},
+                t.cycles);
+}
+
 // form = "library": a standard curve by name (campaign/post/sn_library.hpp) and the detail's
 // thickness for its thickness effect.
 struct LibrarySnParams {

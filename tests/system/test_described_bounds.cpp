@@ -2,7 +2,8 @@
 // a value outside it, put where a user puts it, is refused with exit 2 naming the file, line
 // and key (or the flag). The cases are generated from the descriptions, not written by hand, so
 // a parameter described tomorrow is tested tomorrow:
-//   - in a case, aircraft, ship, post or campaign file, at the line where the value is written;
+//   - in a case, aircraft, ship, post or campaign file, at the line where the value is written
+//     (and in a table S-N curve's CSV file, at the row);
 //   - as a campaign override (an axis setting the key), at the campaign line of the value;
 //   - as a flag of the command that takes it (`dicamp seaway`, and the flags of `dicamp
 //     simulate` and `dicamp quasistatic` over a case file, listed by described_flags()).
@@ -10,6 +11,7 @@
 // rounding brings it back in).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -181,9 +183,6 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
     if (r.condition == "spring = \"linear\"") continue;
     // The reference aircraft's stations are cantilevers (no arm keys to break in its file).
     if (r.condition.rfind("kind = \"trailing_arm\"", 0) == 0) continue;
-    // The reference post file's curve is a Basquin one (thickness_m of form = "library": its
-    // range is checked at its line by tests/unit/test_sn_library.cpp).
-    if (r.condition == "form = \"library\"") continue;
     // The reference frigate is parametric: no rao_file for the keys beside it (their ranges are
     // checked at their line by tests/unit/test_rao_formats.cpp).
     if (r.table == "[hull]" && r.key.rfind("rao_", 0) == 0) continue;
@@ -263,6 +262,21 @@ allowable = 1.0e5
 )";
 
 // The files the generated values go into are valid as they stand: a refusal is the value's.
+// kPostText with its S-N curve in the form a row's condition names (Basquin otherwise).
+std::string post_text_for(const ParamRow& r) {
+  std::string t = kPostText;
+  const std::string basquin =
+      "form = \"basquin\"\nstress_pa = 7.0e8\ncycles = 1.0e4\nslopes = [6.0]\n";
+  const auto form = [&](const std::string& keys) {
+    t.replace(t.find(basquin), basquin.size(), keys);
+  };
+  if (r.condition == "form = \"table\"")
+    form("form = \"table\"\nstress_pa = [7.0e8, 1.0e8]\ncycles = [1.0e4, 1.0e7]\n");
+  if (r.condition == "form = \"library\"")
+    form("form = \"library\"\ncurve = \"DNV-RP-C203:D:air\"\n");
+  return t;
+}
+
 TEST(DescribedBounds, TheGeneratedFilesAreValidAsTheyStand) {
   const std::string d = scratch_dir("described_bounds_valid");
   write_text(d + "/campaign.toml", campaign_text());
@@ -291,7 +305,7 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       file = aircraft;
     } else if (r.file == "post") {
       file = d + "/post.toml";
-      p = place(kPostText, r, value, all, "");
+      p = place(post_text_for(r), r, value, all, "");
       write_text(file, p.text);
     } else if (r.file == "campaign") {
       file = d + "/campaign.toml";
@@ -373,6 +387,43 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
     ++checked;
   }
   EXPECT_GT(checked, 30);
+}
+
+// A table S-N curve's file (post file `file = "curve.csv"`): its columns are the described
+// arrays, each value under the array's rule, refused at the file's line and at the row's.
+TEST(DescribedBounds, EveryRangeOfATableFilesColumnIsRefusedAtItsRow) {
+  const std::string d = scratch_dir("described_bounds_csv");
+  int checked = 0;
+  for (const ParamRow& r : bounded_rows()) {
+    if (r.file != "post" || r.condition != "form = \"table\"" || r.kind != ParamKind::number_list)
+      continue;
+    const std::string value = core::number_text(*r.rule.outside_value());
+    std::string post = post_text_for(r);
+    const std::string arrays = "stress_pa = [7.0e8, 1.0e8]\ncycles = [1.0e4, 1.0e7]\n";
+    post.replace(post.find(arrays), arrays.size(), "file = \"curve.csv\"\n");
+    write_text(d + "/post.toml", post);
+    const int file_line =
+        static_cast<int>(std::count(post.begin(),
+                                    post.begin() + static_cast<long>(post.find("file = ")), '\n')) +
+        1;
+    const bool stress = r.key == "stress_pa";
+    write_text(d + "/curve.csv", "# a table S-N curve\nstress_pa,cycles\n" +
+                                     (stress ? value : std::string("7.0e8")) + "," +
+                                     (stress ? std::string("1.0e4") : value) + "\n1.0e8,1.0e7\n");
+    const auto res = run_dicamp("post '" + d + "/no_results' --config '" + d + "/post.toml'");
+    const std::string where = "curve.csv " + r.key + " = " + value;
+    EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(d + "/post.toml:" + std::to_string(file_line) + ": sn_curve[0].file = "),
+              std::string::npos)
+        << where << "\n"
+        << res.err;
+    EXPECT_NE(res.err.find(d + "/curve.csv:3: " + r.key + " = " + value + ": " + expected_rule(r)),
+              std::string::npos)
+        << where << "\n"
+        << res.err;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);  // stress_pa, cycles
 }
 
 // The command line that gives `flag value` to the row's command: the seaway flags on a sea

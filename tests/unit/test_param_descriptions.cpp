@@ -105,7 +105,10 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
   for (const ParamRow& r : rows) {
     const std::string where = r.file + " " + r.table + " " + r.key;
     EXPECT_FALSE(r.key.empty()) << where;
-    EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
+    // (A key may mean one thing under one condition and another under another: an S-N
+    // curve's stress_pa is a number for form = "basquin" and an array for form = "table".)
+    EXPECT_TRUE(seen.insert(r.table + "/" + r.condition + "/" + r.key).second)
+        << where << ": described twice";
     const bool unit_named = !unit_of_key(r.key).empty();
     const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag ||
                                r.kind == ParamKind::name || r.kind == ParamKind::text ||
