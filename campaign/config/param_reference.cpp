@@ -22,6 +22,7 @@
 #include "core/oleo.hpp"
 #include "core/quasistatic.hpp"
 #include "core/rao.hpp"
+#include "core/sea_state.hpp"
 #include "core/seaway.hpp"
 #include "core/simulation.hpp"
 #include "core/spectrum.hpp"
@@ -324,6 +325,12 @@ std::vector<ParamRow> described_parameters() {
   collect<SolverFreeze>(rows, table("case", "[solver]", "", "solver."), any);
   add_post_file_rows(rows);
   add_campaign_file_rows(rows);
+  // `dicamp seaway --sea-state-table FILE` (core/sea_state.hpp): read from that file only.
+  collect<core::SeaState>(
+      rows,
+      table("sea-state table", "[[sea_state]]",
+            "any number: `dicamp seaway --sea-state-table FILE`", "sea_state_table.sea_state[0]."),
+      any);
   return rows;
 }
 

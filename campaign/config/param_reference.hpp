@@ -1,5 +1,5 @@
-// Every described parameter (core/param.hpp) of the aircraft, ship, case, post and campaign
-// files as rows: the generated configuration reference (docs/config-reference.md, `dicamp
+// Every described parameter (core/param.hpp) of the aircraft, ship, case, post, campaign and
+// sea-state files as rows: the generated configuration reference (docs/config-reference.md, `dicamp
 // config-reference`) and the tests that walk every parameter and generate bad values for each
 // rule (tests/unit/test_param_descriptions.cpp, tests/system/test_described_bounds.cpp) read
 // them. A table described in core joins by one line in param_reference.cpp's table list.
@@ -31,7 +31,7 @@ enum class ParamKind {
 };
 
 struct ParamRow {
-  std::string file;   // "aircraft", "case", "ship", "post", "campaign"
+  std::string file;   // "aircraft", "case", "ship", "post", "campaign", "sea-state table"
   std::string table;  // as written in the file: "[station.oleo]", "[motion]"
   std::string where;  // "" or the condition under which the table applies (kind = "seaway")
   std::string key;

@@ -119,11 +119,7 @@ std::vector<core::SeaState> read_sea_state_table(const TomlTableReader& root,
   std::vector<core::SeaState> out;
   for (auto& t : root.table_array(key)) {
     core::SeaState s;
-    s.name = t.required_name("name");
-    s.hs_m = t.required_double("hs_m", rg::wave_height_m());
-    s.tp_s = t.required_double("tp_s", rg::wave_period_s());
-    s.wind_speed_m_s =
-        core::knots2ms(t.optional_double("wind_speed_kn", 0.0, Rule::range(0.0, 200.0)));
+    read_described(t, s);
     for (const auto& prev : out)
       if (prev.name == s.name) t.fail("name", "\"" + s.name + "\": duplicate sea state name");
     t.finish();

@@ -2,8 +2,8 @@
 // a value outside it, put where a user puts it, is refused with exit 2 naming the file, line
 // and key (or the flag). The cases are generated from the descriptions, not written by hand, so
 // a parameter described tomorrow is tested tomorrow:
-//   - in a case, aircraft, ship, post or campaign file, at the line where the value is written
-//     (and in a table S-N curve's CSV file, at the row);
+//   - in a case, aircraft, ship, post, campaign or sea-state file, at the line where the value is
+//     written (and in a table S-N curve's CSV file, at the row);
 //   - as a campaign override (an axis setting the key), at the campaign line of the value;
 //   - as a flag of the command that takes it (`dicamp seaway`, and the flags of `dicamp
 //     simulate` and `dicamp quasistatic` over a case file, listed by described_flags()).
@@ -198,9 +198,11 @@ std::vector<ParamRow> bounded_rows() { return bounded_rows(campaign::described_p
 
 std::string expected_rule(const ParamRow& r) { return r.rule.describe(); }
 
-// The post and campaign files' keys are read from those files only: no campaign override or
-// flag sets them.
-bool overridable(const ParamRow& r) { return r.file != "post" && r.file != "campaign"; }
+// The post, campaign and sea-state files' keys are read from those files only: no campaign override
+// or flag sets them.
+bool overridable(const ParamRow& r) {
+  return r.file != "post" && r.file != "campaign" && r.file != "sea-state table";
+}
 
 // A campaign file for the campaign file's own rows, with every described table written as a
 // header table (so that place() finds each), valid as it stands (`dicamp plan` reads it).
@@ -277,11 +279,19 @@ std::string post_text_for(const ParamRow& r) {
   return t;
 }
 
+// A sea-state table for its [[sea_state]] rows (`dicamp seaway --sea-state-table`).
+const char* const kSeaStateText =
+    "[[sea_state]]\nname = \"x\"\nhs_m = 2.0\ntp_s = 8.0\nwind_speed_kn = 10.0\n";
+
 TEST(DescribedBounds, TheGeneratedFilesAreValidAsTheyStand) {
   const std::string d = scratch_dir("described_bounds_valid");
   write_text(d + "/campaign.toml", campaign_text());
   const auto plan = run_dicamp("plan '" + d + "/campaign.toml'");
   EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  write_text(d + "/sea_states.toml", kSeaStateText);
+  const auto sea = run_dicamp("seaway --sea-state-table '" + d +
+                              "/sea_states.toml' --sea-state x --duration-s 10 --stats");
+  EXPECT_EQ(sea.exit_code, 0) << sea.err;
   // (`dicamp post` needs results: its file is checked by the refusals naming each key.)
 }
 
@@ -307,6 +317,10 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       file = d + "/post.toml";
       p = place(post_text_for(r), r, value, all, "");
       write_text(file, p.text);
+    } else if (r.file == "sea-state table") {
+      file = d + "/sea_states.toml";
+      p = place(kSeaStateText, r, value, all, "");
+      write_text(file, p.text);
     } else if (r.file == "campaign") {
       file = d + "/campaign.toml";
       p = place(campaign_text(), r, value, all, "");
@@ -324,7 +338,9 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
     const auto res =
         r.file == "post"       ? run_dicamp("post '" + d + "/no_results' --config '" + file + "'")
         : r.file == "campaign" ? run_dicamp("plan '" + file + "'")
-                               : run_dicamp("simulate '" + d + "/case.toml' --duration-s 1");
+        : r.file == "sea-state table"
+            ? run_dicamp("seaway --sea-state-table '" + file + "' --sea-state x --stats")
+            : run_dicamp("simulate '" + d + "/case.toml' --duration-s 1");
     const std::string where = r.table + " " + r.key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
