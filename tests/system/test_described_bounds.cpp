@@ -2,7 +2,8 @@
 // a value outside it, put where a user puts it, is refused with exit 2 naming the file, line
 // and key (or the flag). The cases are generated from the descriptions, not written by hand, so
 // a parameter described tomorrow is tested tomorrow:
-//   - in a case, aircraft, ship, post or campaign file, at the line where the value is written;
+//   - in a case, aircraft, ship, post, campaign or sea-state file, at the line where the value is
+//     written (and in a table S-N curve's CSV file, at the row);
 //   - as a campaign override (an axis setting the key), at the campaign line of the value;
 //   - as a flag of the command that takes it (`dicamp seaway`, and the flags of `dicamp
 //     simulate` and `dicamp quasistatic` over a case file, listed by described_flags()).
@@ -10,6 +11,7 @@
 // rounding brings it back in).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <sstream>
@@ -63,6 +65,10 @@ std::string literal(const ParamRow& r, double v) {
     std::string a = "[";  // appended, not "[" + text + "]": GCC 12's false -Wrestrict on that
     return a.append(core::number_text(v)).append("]");
   }
+  if (r.kind == ParamKind::number_table) {
+    std::string a = "{ x = ";
+    return a.append(core::number_text(v)).append(" }");
+  }
   if (r.kind == ParamKind::numbers) {
     std::string a = "[" + core::number_text(v);
     for (int i = 1; i < r.count; ++i) a += ", " + core::number_text(inside_value(r.rule));
@@ -71,8 +77,10 @@ std::string literal(const ParamRow& r, double v) {
   return core::number_text(v);
 }
 
-// The key as an error names the bad value: an array's first element ("tip_m[0]").
+// The key as an error names the bad value: an array's first element ("tip_m[0]"), a table's
+// entry ("terms.x").
 std::string bad_key(const ParamRow& r) {
+  if (r.kind == ParamKind::number_table) return r.key + ".x";
   return r.kind == ParamKind::numbers || r.kind == ParamKind::number_list ? r.key + "[0]" : r.key;
 }
 
@@ -168,15 +176,13 @@ std::vector<ParamRow> bounded_rows(const std::vector<ParamRow>& rows) {
   std::vector<ParamRow> out;
   for (const ParamRow& r : rows) {
     if (r.kind != ParamKind::number && r.kind != ParamKind::integer &&
-        r.kind != ParamKind::numbers && r.kind != ParamKind::number_list)
+        r.kind != ParamKind::numbers && r.kind != ParamKind::number_list &&
+        r.kind != ParamKind::number_table)
       continue;
     if (!r.rule.outside_value()) continue;
     if (r.condition == "spring = \"linear\"") continue;
     // The reference aircraft's stations are cantilevers (no arm keys to break in its file).
     if (r.condition.rfind("kind = \"trailing_arm\"", 0) == 0) continue;
-    // The reference post file's curve is a Basquin one (thickness_m of form = "library": its
-    // range is checked at its line by tests/unit/test_sn_library.cpp).
-    if (r.condition == "form = \"library\"") continue;
     // The reference frigate is parametric: no rao_file for the keys beside it (their ranges are
     // checked at their line by tests/unit/test_rao_formats.cpp).
     if (r.table == "[hull]" && r.key.rfind("rao_", 0) == 0) continue;
@@ -192,16 +198,24 @@ std::vector<ParamRow> bounded_rows() { return bounded_rows(campaign::described_p
 
 std::string expected_rule(const ParamRow& r) { return r.rule.describe(); }
 
-// The post and campaign files' keys are read from those files only: no campaign override or
-// flag sets them.
-bool overridable(const ParamRow& r) { return r.file != "post" && r.file != "campaign"; }
+// The post, campaign and sea-state files' keys are read from those files only: no campaign override
+// or flag sets them.
+bool overridable(const ParamRow& r) {
+  return r.file != "post" && r.file != "campaign" && r.file != "sea-state table";
+}
 
-// A campaign file for the [campaign] rows (`dicamp plan` reads its header first).
+// A campaign file for the campaign file's own rows, with every described table written as a
+// header table (so that place() finds each), valid as it stands (`dicamp plan` reads it).
 std::string campaign_text() {
   return "[campaign]\nname = \"bounds\"\nseed = 1\nfatigue_channels = \"probe.radial\"\n\n"
+         "[[campaign.limit]]\nchannels = \"gear.nose.stroke\"\nmax = 1.0e6\n\n"
+         "[[campaign.derived]]\nname = \"d\"\nterms = { \"gear.nose.stroke\" = 1.0 }\n\n"
          "[template.case]\naircraft = \"" +
          kAircraft + "\"\nship = \"" + kShip +
-         "\"\nduration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = \"5\"\n";
+         "\"\nduration_s = 10.0\n\n[template.motion]\nkind = \"seaway\"\nsea_state = "
+         "\"5\"\nheading_deg = 0.0\n\n"
+         "[[phase]]\nname = \"all\"\ntime_s = 1.0\n\n"
+         "[[axis]]\nname = \"a\"\n[[axis.levels]]\nname = \"l\"\np = 1.0\n";
 }
 
 // A post file with every described table written as a header table (so that place() finds
@@ -249,6 +263,38 @@ channel = "probe.radial"
 allowable = 1.0e5
 )";
 
+// The files the generated values go into are valid as they stand: a refusal is the value's.
+// kPostText with its S-N curve in the form a row's condition names (Basquin otherwise).
+std::string post_text_for(const ParamRow& r) {
+  std::string t = kPostText;
+  const std::string basquin =
+      "form = \"basquin\"\nstress_pa = 7.0e8\ncycles = 1.0e4\nslopes = [6.0]\n";
+  const auto form = [&](const std::string& keys) {
+    t.replace(t.find(basquin), basquin.size(), keys);
+  };
+  if (r.condition == "form = \"table\"")
+    form("form = \"table\"\nstress_pa = [7.0e8, 1.0e8]\ncycles = [1.0e4, 1.0e7]\n");
+  if (r.condition == "form = \"library\"")
+    form("form = \"library\"\ncurve = \"DNV-RP-C203:D:air\"\n");
+  return t;
+}
+
+// A sea-state table for its [[sea_state]] rows (`dicamp seaway --sea-state-table`).
+const char* const kSeaStateText =
+    "[[sea_state]]\nname = \"x\"\nhs_m = 2.0\ntp_s = 8.0\nwind_speed_kn = 10.0\n";
+
+TEST(DescribedBounds, TheGeneratedFilesAreValidAsTheyStand) {
+  const std::string d = scratch_dir("described_bounds_valid");
+  write_text(d + "/campaign.toml", campaign_text());
+  const auto plan = run_dicamp("plan '" + d + "/campaign.toml'");
+  EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  write_text(d + "/sea_states.toml", kSeaStateText);
+  const auto sea = run_dicamp("seaway --sea-state-table '" + d +
+                              "/sea_states.toml' --sea-state x --duration-s 10 --stats");
+  EXPECT_EQ(sea.exit_code, 0) << sea.err;
+  // (`dicamp post` needs results: its file is checked by the refusals naming each key.)
+}
+
 TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
   const auto all = campaign::described_parameters();
   const auto rows = bounded_rows();
@@ -269,7 +315,11 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
       file = aircraft;
     } else if (r.file == "post") {
       file = d + "/post.toml";
-      p = place(kPostText, r, value, all, "");
+      p = place(post_text_for(r), r, value, all, "");
+      write_text(file, p.text);
+    } else if (r.file == "sea-state table") {
+      file = d + "/sea_states.toml";
+      p = place(kSeaStateText, r, value, all, "");
       write_text(file, p.text);
     } else if (r.file == "campaign") {
       file = d + "/campaign.toml";
@@ -288,7 +338,9 @@ TEST(DescribedBounds, EveryRangeIsRefusedInAFileAtTheKeysLine) {
     const auto res =
         r.file == "post"       ? run_dicamp("post '" + d + "/no_results' --config '" + file + "'")
         : r.file == "campaign" ? run_dicamp("plan '" + file + "'")
-                               : run_dicamp("simulate '" + d + "/case.toml' --duration-s 1");
+        : r.file == "sea-state table"
+            ? run_dicamp("seaway --sea-state-table '" + file + "' --sea-state x --stats")
+            : run_dicamp("simulate '" + d + "/case.toml' --duration-s 1");
     const std::string where = r.table + " " + r.key + " = " + value;
     EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
     EXPECT_NE(res.err.find(file + ":" + std::to_string(p.line) + ": "), std::string::npos)
@@ -351,6 +403,43 @@ TEST(DescribedBounds, EveryRangeIsRefusedAsACampaignOverrideAtItsLine) {
     ++checked;
   }
   EXPECT_GT(checked, 30);
+}
+
+// A table S-N curve's file (post file `file = "curve.csv"`): its columns are the described
+// arrays, each value under the array's rule, refused at the file's line and at the row's.
+TEST(DescribedBounds, EveryRangeOfATableFilesColumnIsRefusedAtItsRow) {
+  const std::string d = scratch_dir("described_bounds_csv");
+  int checked = 0;
+  for (const ParamRow& r : bounded_rows()) {
+    if (r.file != "post" || r.condition != "form = \"table\"" || r.kind != ParamKind::number_list)
+      continue;
+    const std::string value = core::number_text(*r.rule.outside_value());
+    std::string post = post_text_for(r);
+    const std::string arrays = "stress_pa = [7.0e8, 1.0e8]\ncycles = [1.0e4, 1.0e7]\n";
+    post.replace(post.find(arrays), arrays.size(), "file = \"curve.csv\"\n");
+    write_text(d + "/post.toml", post);
+    const int file_line =
+        static_cast<int>(std::count(post.begin(),
+                                    post.begin() + static_cast<long>(post.find("file = ")), '\n')) +
+        1;
+    const bool stress = r.key == "stress_pa";
+    write_text(d + "/curve.csv", "# a table S-N curve\nstress_pa,cycles\n" +
+                                     (stress ? value : std::string("7.0e8")) + "," +
+                                     (stress ? std::string("1.0e4") : value) + "\n1.0e8,1.0e7\n");
+    const auto res = run_dicamp("post '" + d + "/no_results' --config '" + d + "/post.toml'");
+    const std::string where = "curve.csv " + r.key + " = " + value;
+    EXPECT_EQ(res.exit_code, 2) << where << "\n" << res.err;
+    EXPECT_NE(res.err.find(d + "/post.toml:" + std::to_string(file_line) + ": sn_curve[0].file = "),
+              std::string::npos)
+        << where << "\n"
+        << res.err;
+    EXPECT_NE(res.err.find(d + "/curve.csv:3: " + r.key + " = " + value + ": " + expected_rule(r)),
+              std::string::npos)
+        << where << "\n"
+        << res.err;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 2);  // stress_pa, cycles
 }
 
 // The command line that gives `flag value` to the row's command: the seaway flags on a sea

@@ -69,7 +69,8 @@ const std::set<std::string> kPostDimensionless{"n",
                                                "life_reduction",
                                                "tolerance",
                                                "confidence",
-                                               "sn_slope"};
+                                               "sn_slope",
+                                               "p"};  // an axis level's probability
 // A ratio, a coefficient or an exponent is dimensionless by its name's last word.
 bool dimensionless_by_name(const std::string& key) {
   for (const char* word : {"_ratio", "_coefficient", "_coeff", "_exponent"})
@@ -88,6 +89,10 @@ const std::set<std::string> kUnitInDoc{
     "pa_per_unit",   // Pa per the channel's unit
     "allowable",     // an envelope's: in its channel's unit
     "fatigue_gate",  // a campaign's: in each fatigue channel's unit
+    "min",           // a campaign limit's: in each channel's unit
+    "max",
+    "offset",  // a derived channel's: in its unit; its terms' factors per channel unit
+    "gate",         "terms",
 };
 
 TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
@@ -100,11 +105,14 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
   for (const ParamRow& r : rows) {
     const std::string where = r.file + " " + r.table + " " + r.key;
     EXPECT_FALSE(r.key.empty()) << where;
-    EXPECT_TRUE(seen.insert(r.table + "/" + r.key).second) << where << ": described twice";
+    // (A key may mean one thing under one condition and another under another: an S-N
+    // curve's stress_pa is a number for form = "basquin" and an array for form = "table".)
+    EXPECT_TRUE(seen.insert(r.table + "/" + r.condition + "/" + r.key).second)
+        << where << ": described twice";
     const bool unit_named = !unit_of_key(r.key).empty();
     const bool unitless_kind = r.kind == ParamKind::choice || r.kind == ParamKind::flag ||
                                r.kind == ParamKind::name || r.kind == ParamKind::text ||
-                               r.kind == ParamKind::texts;
+                               r.kind == ParamKind::texts || r.kind == ParamKind::nested;
     EXPECT_TRUE(unit_named || unitless_kind || dimensionless_by_name(r.key) ||
                 kDimensionless.count(r.key) || kPostDimensionless.count(r.key) ||
                 kUnitInDoc.count(r.key) ||
@@ -115,8 +123,12 @@ TEST(ParamDescriptions, EveryParameterHasItsUnitDefaultRuleAndDoc) {
     EXPECT_TRUE(r.required || !r.default_text.empty())
         << where << ": neither required nor a default";
     if (r.kind == ParamKind::number || r.kind == ParamKind::integer ||
-        r.kind == ParamKind::numbers || r.kind == ParamKind::number_list) {
+        r.kind == ParamKind::numbers || r.kind == ParamKind::number_list ||
+        r.kind == ParamKind::number_table) {
       EXPECT_TRUE(r.rule.bounded()) << where << ": a number without a range";
+    }
+    if (r.kind == ParamKind::nested) {
+      EXPECT_FALSE(r.shape.empty()) << where << ": what it holds";
     }
     if (r.kind == ParamKind::choice) {
       EXPECT_FALSE(r.choices.empty()) << where;
