@@ -242,8 +242,9 @@ int batch_count(double record_s) {
 }
 
 // The damage of each batch of a case's record for hotspots `hotspots` on one stored channel:
-// a second, indexed count of its turning points (post.toml's method and residue), each cycle
-// half in the batch of each of its two reversals. Both halves, not the closing point's batch,
+// a second, indexed count of its turning points (post.toml's method and residue), each cycle in
+// the batch of its two reversals, or half in each where they lie in two. Not the closing
+// point's batch alone,
 // because the residue's cycles (with residual = "repeat": the record's largest ranges, 30-60%
 // of the reference probe's damage) join reversals far apart in the record. Kept apart from
 // count_channel's pass so that the totals are summed as before.
@@ -256,7 +257,7 @@ std::vector<std::vector<double>> batch_damages(const H5Reader& r, const std::str
   };
   std::vector<std::vector<double>> damage(hotspots.size(),
                                           std::vector<double>(static_cast<std::size_t>(batches)));
-  // Per hotspot and batch, buffered half cycles (kCycleBlock at most each).
+  // Per hotspot and batch, buffered cycles and half cycles (kCycleBlock at most each).
   std::vector<std::vector<std::vector<StressCycle>>> buffers(
       hotspots.size(), std::vector<std::vector<StressCycle>>(static_cast<std::size_t>(batches)));
   auto flush = [&](std::size_t j, std::size_t b) {
