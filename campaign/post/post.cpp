@@ -244,10 +244,9 @@ int batch_count(double record_s) {
 // The damage of each batch of a case's record for hotspots `hotspots` on one stored channel:
 // a second, indexed count of its turning points (post.toml's method and residue), each cycle in
 // the batch of its two reversals, or half in each where they lie in two. Not the closing
-// point's batch alone,
-// because the residue's cycles (with residual = "repeat": the record's largest ranges, 30-60%
-// of the reference probe's damage) join reversals far apart in the record. Kept apart from
-// count_channel's pass so that the totals are summed as before.
+// point's batch alone, because the residue's cycles (with residual = "repeat": the record's
+// largest ranges, 30-60% of the reference probe's damage) join reversals far apart in the
+// record. Kept apart from count_channel's pass so that the totals are summed as before.
 std::vector<std::vector<double>> batch_damages(const H5Reader& r, const std::string& path,
                                                const PostConfig& cfg, const FatigueSums& sums,
                                                std::span<const std::size_t> hotspots, int batches) {
