@@ -97,7 +97,6 @@ struct WheelState {
   double fz = 0.0;                        // N, >= 0
   double fx_wheel = 0.0, fy_wheel = 0.0;  // horizontal force in wheel axes (long, lat)
   bool sliding = false;
-  double friction_limit = 0.0;
   Vec3 force_E = Vec3::Zero();    // on the tire from the deck
   Vec3 contact_S = Vec3::Zero();  // contact point, ship axes
 };

@@ -103,7 +103,6 @@ struct StationGround {
     ws.fx_wheel = heading.dot(th.force);
     ws.fy_wheel = heading.x() * th.force.y() - heading.y() * th.force.x();
     ws.sliding = th.sliding;
-    ws.friction_limit = th.limit;
     ws.force_E = F_E;
     ws.contact_S = f.pc_S;
   }

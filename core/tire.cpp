@@ -206,7 +206,7 @@ TireHorizontalFrame tire_horizontal_frame(const TireParams& p, const DeckFrictio
 
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
                                const TireHorizontalFrame& w, const Vec2& u, double fz) {
-  TireHorizontal out{Vec2::Zero(), 0.0, Vec2::Zero(), false, 0.0};
+  TireHorizontal out{Vec2::Zero(), 0.0, Vec2::Zero(), false};
   const Vec2 &ex = w.ex, &ey = w.ey, &f = w.f;
   const double kx = w.kx, ky = w.ky;
   const double ux = ex.dot(u), uy = ey.dot(u);
@@ -224,15 +224,17 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
     out.f_rate = -f / deck.release_s;
     return out;
   }
-  const double mu = deck.mu_dynamic + (deck.mu_static - deck.mu_dynamic) *
-                                          std::exp(-u.norm() / deck.stribeck_velocity_m_s);
-  const double limit = mu * std::max(fz, 0.0);
-  out.limit = limit;
   const double fn = w.fn;
-  if (fn > 0.0) {
+  // Elastic up to 90% of the limit, then the outward rate is blended out over the last 10%.
+  constexpr double kElastic = 0.9;
+  // Inside 99% of that elastic bound for the smallest limit (mu_dynamic Fz) the blend is
+  // exactly 0 and the circle far, at any slip speed: the Stribeck law's exp is skipped there,
+  // bit for bit the same force and rate (the margin keeps the ratio's rounding below 0.9).
+  if (fn > 0.0 && !(fn <= 0.99 * kElastic * deck.mu_dynamic * fz)) {
+    const double mu = deck.mu_dynamic + (deck.mu_static - deck.mu_dynamic) *
+                                            std::exp(-u.norm() / deck.stribeck_velocity_m_s);
+    const double limit = mu * std::max(fz, 0.0);
     const Vec2& n = w.n;
-    // Elastic up to 90% of the limit, then the outward rate is blended out over the last 10%.
-    constexpr double kElastic = 0.9;
     const double ratio = limit > 0.0 ? fn / limit : 2.0;
     const double alpha = smoothstep((ratio - kElastic) / (1.0 - kElastic));
     const double outward = n.dot(rate);

@@ -138,7 +138,6 @@ struct TireHorizontal {
   double yaw_moment;  // about the deck normal (z down), N m: the work of anisotropic stiffness
   Vec2 f_rate;        // d(state)/dt
   bool sliding;       // at the friction limit and slipping
-  double limit;       // mu Fz
 };
 
 // heading: unit vector of the wheel plane's direction in the deck plane (deck axes: cos, sin of
