@@ -127,3 +127,35 @@ TEST(TireHorizontal, AnisotropicElementIsConservativeWhileTheWheelYaws) {
   EXPECT_NEAR(energy(f, psi) - e0, -work, 1e-7 * e0);
   EXPECT_GT(std::abs(work), 1e-3 * e0) << "the test must exercise the anisotropy";
 }
+
+// Inside the elastic bound the friction law's exp is skipped (|f| <= 0.99 x 0.9 mu_dynamic Fz):
+// on both sides of that cut, and at 0.9 mu_dynamic Fz itself where the Stribeck law still
+// runs, the blend is exactly 0, so the rate is the sticking -K u bit for bit and the damped
+// force is f plus the damping of that rate, whatever the slip speed (here 0 and 5 Stribeck
+// speeds); beyond 0.9 mu Fz the blend starts.
+TEST(TireHorizontal, InsideTheElasticBoundTheRateIsTheStickingOneAtAnySlipSpeed) {
+  TireParams p = two_stage();
+  p.longitudinal_stiffness_n_m = 4e5;
+  p.lateral_stiffness_n_m = 3e5;
+  p.longitudinal_damping_n_s_m = 800.0;
+  p.lateral_damping_n_s_m = 600.0;
+  const DeckFriction deck{0.8, 0.7, 0.02, 0.005};
+  const double fz = 20000.0;
+  for (double share : {0.5, 0.99 * 0.9 - 1e-12, 0.99 * 0.9 + 1e-12, 0.9}) {
+    const Vec2 f(share * 0.7 * fz, 0.0);
+    for (const Vec2& u : {Vec2(0.0, 0.0), Vec2(0.06, 0.08)}) {
+      const TireHorizontal t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, f, u, fz);
+      const Vec2 sticking(-4e5 * u.x(), -3e5 * u.y());
+      EXPECT_EQ(t.f_rate, sticking) << share;
+      EXPECT_EQ(t.force, Vec2(f.x() + 800.0 / 4e5 * sticking.x(), 600.0 / 3e5 * sticking.y()))
+          << share;
+      EXPECT_FALSE(t.sliding);
+    }
+  }
+  // Past the bound at the slip speed where mu has fallen to mu_dynamic, the outward rate is
+  // blended out: no longer the sticking rate.
+  const Vec2 f(0.95 * 0.7 * fz, 0.0);
+  const Vec2 u(-0.5, 0.0);  // pushes f outwards (rate -K u > 0 along f)
+  const TireHorizontal t = tire_horizontal(p, deck, WheelMode::braked, kAlongX, 0.0, f, u, fz);
+  EXPECT_LT(t.f_rate.x(), 4e5 * 0.5);
+}
