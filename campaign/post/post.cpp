@@ -198,6 +198,29 @@ CaseFacts case_facts(const H5Reader& r, const CaseFile& f, const PostResult& res
   return c;
 }
 
+// post.toml's method and residue over a stored channel's turning points, each cycle with the
+// indices of its reversals. The stored points are turning points (the case run's gate); the
+// gate-0 pass only guarantees the counter strict reversals.
+void count_indexed(const H5Reader& r, const std::string& path, const PostConfig& cfg,
+                   const IndexedSink& sink) {
+  MethodCounter counter(cfg.method, cfg.residual);
+  IndexedTurningPoints reversals(0.0);
+  std::vector<IndexedPoint> points;
+  auto count = [&] {
+    for (const IndexedPoint& p : points) counter.push(p, sink);
+    points.clear();
+  };
+  std::size_t index = 0;
+  r.read_doubles_blocked(path, kReadBlock, [&](std::span<const double> block) {
+    reversals.push(block, index, points);
+    index += block.size();
+    count();
+  });
+  reversals.finish(points);
+  count();
+  counter.finish(sink);
+}
+
 // One pass of post.toml's counting (method, residue) over a stored channel's turning points.
 template <class Sink>
 void count_points(const H5Reader& r, const std::string& path, const PostConfig& cfg, Sink& sink) {
@@ -207,25 +230,7 @@ void count_points(const H5Reader& r, const std::string& path, const PostConfig& 
                            [&](std::span<const double> block) { counter.push(block, sink); });
     counter.finish(sink);
   } else {
-    // The stored points are turning points (the case run's gate); the gate-0 pass only
-    // guarantees the counter strict reversals.
-    MethodCounter counter(cfg.method, cfg.residual);
-    IndexedTurningPoints reversals(0.0);
-    std::vector<IndexedPoint> points;
-    const IndexedSink cycles = [&](const IndexedCycle& ic) { sink(ic.cycle); };
-    auto count = [&] {
-      for (const IndexedPoint& p : points) counter.push(p, cycles);
-      points.clear();
-    };
-    std::size_t index = 0;
-    r.read_doubles_blocked(path, kReadBlock, [&](std::span<const double> block) {
-      reversals.push(block, index, points);
-      index += block.size();
-      count();
-    });
-    reversals.finish(points);
-    count();
-    counter.finish(cycles);
+    count_indexed(r, path, cfg, [&](const IndexedCycle& ic) { sink(ic.cycle); });
   }
 }
 
@@ -279,22 +284,7 @@ std::vector<std::vector<double>> batch_damages(const H5Reader& r, const std::str
       if (from != to) put(j, to, sc);
     }
   };
-  MethodCounter counter(cfg.method, cfg.residual);
-  IndexedTurningPoints reversals(0.0);
-  std::vector<IndexedPoint> points;
-  auto count = [&] {
-    for (const IndexedPoint& p : points) counter.push(p, sink);
-    points.clear();
-  };
-  std::size_t index = 0;
-  r.read_doubles_blocked(path, kReadBlock, [&](std::span<const double> block) {
-    reversals.push(block, index, points);
-    index += block.size();
-    count();
-  });
-  reversals.finish(points);
-  count();
-  counter.finish(sink);
+  count_indexed(r, path, cfg, sink);
   for (std::size_t j = 0; j < hotspots.size(); ++j)
     for (std::size_t b = 0; b < static_cast<std::size_t>(batches); ++b) flush(j, b);
   return damage;
