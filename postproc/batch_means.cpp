@@ -76,23 +76,30 @@ double SumInterval::relative_half_width() const {
   return total > 0.0 ? half_width / total : std::numeric_limits<double>::infinity();
 }
 
-void WeightedBatchSum::add(double weight, std::span<const double> batches, double fixed_part) {
-  ++cases_;
+double weighted_batch_variance(double weight, std::span<const double> batches) {
   const std::size_t k = batches.size();
+  if (k < 2) return 0.0;
   double sum = 0.0;
   for (const double v : batches) sum += v;
-  total_ += weight * (sum + fixed_part);
-  if (k < 2) {
-    ++without_batches_;
-    return;
-  }
   const double mean = sum / static_cast<double>(k);
   double ss = 0.0;
   for (const double v : batches) ss += (v - mean) * (v - mean);
   // Var(sum of k batches) = k s^2 with s^2 = ss / (k - 1).
-  const double v = weight * weight * static_cast<double>(k) * ss / static_cast<double>(k - 1);
+  return weight * weight * static_cast<double>(k) * ss / static_cast<double>(k - 1);
+}
+
+void WeightedBatchSum::add(double weight, std::span<const double> batches, double fixed_part) {
+  ++cases_;
+  double sum = 0.0;
+  for (const double v : batches) sum += v;
+  total_ += weight * (sum + fixed_part);
+  if (batches.size() < 2) {
+    ++without_batches_;
+    return;
+  }
+  const double v = weighted_batch_variance(weight, batches);
   variance_ += v;
-  dof_denominator_ += v * v / static_cast<double>(k - 1);
+  dof_denominator_ += v * v / static_cast<double>(batches.size() - 1);
 }
 
 SumInterval WeightedBatchSum::interval(double confidence) const {
@@ -101,7 +108,6 @@ SumInterval WeightedBatchSum::interval(double confidence) const {
   out.cases = cases_;
   out.cases_without_batches = without_batches_;
   if (!(variance_ > 0.0)) return out;
-  out.variance = variance_;
   out.dof = variance_ * variance_ / dof_denominator_;
   // The closed-form t costs O(dof) a call; beyond 1e4 degrees of freedom it is the normal
   // quantile to 1e-4 relative, so the count is capped there.

@@ -50,11 +50,16 @@ struct SumInterval {
   double total = 0.0;
   double half_width = 0.0;  // 0: no case has spread (or none has 2 batches)
   double dof = 0.0;         // Welch-Satterthwaite's, before rounding down (0: no spread)
-  double variance = 0.0;    // of total
   int cases = 0, cases_without_batches = 0;
   // half_width / total; 0 when there is no spread, +inf for a total <= 0 with spread.
   double relative_half_width() const;
+  // Some case had the batches to estimate a spread from (else there is no interval at all,
+  // which is not an exact total).
+  bool estimated() const { return cases > cases_without_batches; }
 };
+
+// One case's share of the variance: weight^2 k s^2 for k >= 2 batches, 0 for fewer.
+double weighted_batch_variance(double weight, std::span<const double> batches);
 
 class WeightedBatchSum {
  public:

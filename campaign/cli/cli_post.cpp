@@ -113,7 +113,7 @@ int cmd_post(const std::vector<std::string>& args) {
     // The records' scatter beside the damage, so that a sample's or a short record's damage is
     // not read as exact (README "Precision of the design-life damage").
     const postproc::SumInterval& iv = h.life_interval;
-    if (iv.cases > iv.cases_without_batches && h.life.damage > 0) {
+    if (iv.estimated() && h.life.damage > 0) {
       const double pct = 100.0 * iv.half_width / h.life.damage;
       std::printf(" (+-%.*f%% at 95%% from the records' scatter)", pct < 10 ? 1 : 0, pct);
     }

@@ -355,10 +355,9 @@ void count_channel(const H5Reader& r, const CaseFile& f, const std::string& chan
   if (!use.second.empty()) {
     const auto batches = batch_damages(r, path, cfg, sums, use.second, batch_count(c.record_s));
     for (std::size_t j = 0; j < use.second.size(); ++j) {
-      sums.life_interval[use.second[j]].add(w_year * res.design_life_years, batches[j], 0.0);
-      WeightedBatchSum alone;
-      alone.add(w_year * res.design_life_years, batches[j], 0.0);
-      c.damage_variance_life[use.second[j]] = alone.interval(kIntervalConfidence).variance;
+      const double w_life = w_year * res.design_life_years;
+      sums.life_interval[use.second[j]].add(w_life, batches[j], 0.0);
+      c.damage_variance_life[use.second[j]] = weighted_batch_variance(w_life, batches[j]);
     }
   }
 }

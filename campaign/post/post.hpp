@@ -147,7 +147,7 @@ struct HotspotResult {
   double life_cycles = 0.0;           // in embarked cycles
   double del = 0.0;                   // damage-equivalent range over the design life (NaN: none)
   // The design-life damage's 95% interval from the cases' record batches (README "Precision of
-  // the design-life damage"); no spread (half_width 0, dof 0) for the consistent Miner rule.
+  // the design-life damage"); not estimated() for the consistent Miner rule.
   postproc::SumInterval life_interval;
 };
 inline constexpr double kIntervalConfidence = 0.95;

@@ -66,8 +66,7 @@ void h5_hotspots(H5Writer& h5, const PostResult& r) {
         dy.push_back(h.year.damage);
     ly.push_back(h.life_years), lc.push_back(h.life_cycles), del.push_back(h.del);
     const postproc::SumInterval& iv = h.life_interval;
-    hw.push_back(iv.cases > iv.cases_without_batches ? iv.half_width
-                                                     : std::numeric_limits<double>::quiet_NaN());
+    hw.push_back(iv.estimated() ? iv.half_width : std::numeric_limits<double>::quiet_NaN());
   }
   h5.write_strings("/hotspots/name", names);
   h5.write_strings("/hotspots/channel", channels);

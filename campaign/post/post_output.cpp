@@ -47,7 +47,7 @@ Table post_detail::hotspot_table(const PostResult& r) {
     // The interval is named "n/a" where it cannot be had (the consistent rule, or no case with
     // two batches), not 0, which would read as an exact damage.
     const postproc::SumInterval& iv = h.life_interval;
-    const bool has = iv.cases > iv.cases_without_batches;
+    const bool has = iv.estimated();
     const std::string na = "n/a";
     t.rows.push_back({h.name, h.channel, num(h.life.damage), num(h.year.damage), num(h.life_years),
                       num(h.life_cycles), num(h.life.cycles), num(h.life.cycles_below_endurance),
