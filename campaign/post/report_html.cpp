@@ -66,6 +66,32 @@ Table hotspot_verdicts(const PostResult& r) {
   return t;
 }
 
+// The report's hotspot table: damage.csv's figures to 4 significant digits (the CSV keeps 10),
+// and the interval as one cell, "+-42% (6 dof)", so that the 13 columns fit the page (the browser
+// test measures it at 1280 px); the absolute half-width stays in damage.csv and post.h5.
+Table hotspot_report_table(const PostResult& r) {
+  Table t{{"hotspot", "channel", "damage over the design life", "95% interval (records' scatter)",
+           "damage per year", "life (years)", "life (embarked cycles)",
+           "cycles over the design life", "cycles below endurance", "static-failure cycles",
+           "DEL range"},
+          {}};
+  const auto short_num = [](double v) { return core::significant_text(v, 4); };
+  for (const auto& h : r.hotspots) {
+    const postproc::SumInterval& iv = h.life_interval;
+    const std::string interval =
+        !iv.estimated() ? "n/a"
+                        : "+-" + short_num(h.life.damage > 0 ? 100.0 * iv.half_width / h.life.damage
+                                                             : 0.0) +
+                              "% (" + short_num(iv.dof) + " dof)";
+    t.rows.push_back({h.name, h.channel, short_num(h.life.damage), interval,
+                      short_num(h.year.damage), short_num(h.life_years),
+                      short_num(h.life_cycles), short_num(h.life.cycles),
+                      short_num(h.life.cycles_below_endurance),
+                      short_num(h.life.static_failure_cycles), short_num(h.del)});
+  }
+  return t;
+}
+
 Table envelope_verdicts(const PostResult& r) {
   Table t{{"envelope", "limit", "cells allowed", "cells forbidden", "cells without a case"}, {}};
   for (const auto& e : r.envelopes) {
@@ -247,11 +273,12 @@ std::string render_report(const PostResult& r, const PostConfig& cfg, const Repo
   h += "<h1>dicamp campaign report: " + esc(r.campaign) + "</h1>\n";
   h += summary_html(r) + incomplete_html(r);
   if (!r.hotspots.empty()) {
-    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_table(r).html();
-    h += "<p class=\"note\">damage_half_width_95: the 95% confidence half-width of the "
-         "design-life damage from the scatter of the wave records (the batches of each case's "
-         "record; not the S-N curve's scatter, not the model); n/a where there is none "
-         "(consistent Miner rule).</p>\n";
+    h += "<h2>Fatigue damage and life per hotspot</h2>\n" + hotspot_report_table(r).html();
+    h += "<p class=\"note\">95% interval: the confidence half-width of the design-life damage "
+         "from the scatter of the wave records (the batches of each case's record; not the S-N "
+         "curve's scatter, not the model), over the damage, with its degrees of freedom; n/a "
+         "where there is none (consistent Miner rule). damage.csv holds these figures to 10 "
+         "digits and the half-width itself (damage_half_width_95).</p>\n";
     h += contributions_html(r, cfg);
     h += "<h2>Worst cases (share of each hotspot's design-life damage)</h2>\n" +
          worst_table(r, cfg.worst_cases).html();
