@@ -70,23 +70,22 @@ Table hotspot_verdicts(const PostResult& r) {
 // and the interval as one cell, "+-42% (6 dof)", so that the 13 columns fit the page (the browser
 // test measures it at 1280 px); the absolute half-width stays in damage.csv and post.h5.
 Table hotspot_report_table(const PostResult& r) {
-  Table t{{"hotspot", "channel", "damage over the design life", "95% interval (records' scatter)",
-           "damage per year", "life (years)", "life (embarked cycles)",
-           "cycles over the design life", "cycles below endurance", "static-failure cycles",
-           "DEL range"},
-          {}};
+  Table t{
+      {"hotspot", "channel", "damage over the design life", "95% interval (records' scatter)",
+       "damage per year", "life (years)", "life (embarked cycles)", "cycles over the design life",
+       "cycles below endurance", "static-failure cycles", "DEL range"},
+      {}};
   const auto short_num = [](double v) { return core::significant_text(v, 4); };
   for (const auto& h : r.hotspots) {
     const postproc::SumInterval& iv = h.life_interval;
     const std::string interval =
-        !iv.estimated() ? "n/a"
-                        : "+-" + short_num(h.life.damage > 0 ? 100.0 * iv.half_width / h.life.damage
-                                                             : 0.0) +
-                              "% (" + short_num(iv.dof) + " dof)";
+        !iv.estimated()
+            ? "n/a"
+            : "+-" + short_num(h.life.damage > 0 ? 100.0 * iv.half_width / h.life.damage : 0.0) +
+                  "% (" + short_num(iv.dof) + " dof)";
     t.rows.push_back({h.name, h.channel, short_num(h.life.damage), interval,
-                      short_num(h.year.damage), short_num(h.life_years),
-                      short_num(h.life_cycles), short_num(h.life.cycles),
-                      short_num(h.life.cycles_below_endurance),
+                      short_num(h.year.damage), short_num(h.life_years), short_num(h.life_cycles),
+                      short_num(h.life.cycles), short_num(h.life.cycles_below_endurance),
                       short_num(h.life.static_failure_cycles), short_num(h.del)});
   }
   return t;
