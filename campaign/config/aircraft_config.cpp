@@ -236,10 +236,11 @@ std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::strin
   return load_aircraft_config_text(read_input_file(path), path, std::move(log));
 }
 
-std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(const std::string& text,
-                                                                     const std::string& path,
-                                                                     LogTarget log) {
-  const TomlDocument doc = TomlDocument::parse_string(text, path, std::move(log));
+std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(
+    const std::string& text, const std::string& path, LogTarget log,
+    std::shared_ptr<const TomlOverlay> overlay) {
+  const TomlDocument doc =
+      TomlDocument::parse_string(text, path, std::move(log), std::move(overlay));
   const TomlTableReader root = doc.root();
   auto m = std::make_shared<core::AircraftModel>(read_aircraft(root));
   root.finish();

@@ -12,6 +12,8 @@
 
 namespace dicamp::campaign {
 
+class TomlOverlay;  // toml_overlay.hpp
+
 class TomlTableReader;
 
 core::AircraftModel read_aircraft(const TomlTableReader& root);
@@ -30,8 +32,8 @@ std::optional<FootprintProblem> footprint_problem(const core::AircraftModel& m);
 std::shared_ptr<const core::AircraftModel> load_aircraft_config(const std::string& path,
                                                                 LogTarget log = {});
 // The same from text already in memory (a campaign's resolved file); `path` names it in errors.
-std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(const std::string& text,
-                                                                     const std::string& path,
-                                                                     LogTarget log = {});
+std::shared_ptr<const core::AircraftModel> load_aircraft_config_text(
+    const std::string& text, const std::string& path, LogTarget log = {},
+    std::shared_ptr<const TomlOverlay> overlay = nullptr);
 
 }  // namespace dicamp::campaign

@@ -9,6 +9,7 @@
 #include "campaign/config/param_toml.hpp"
 #include "campaign/config/physical_ranges.hpp"
 #include "campaign/config/ship_config.hpp"
+#include "campaign/config/toml_overlay.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/io/atomic_file.hpp"
 #include "core/error.hpp"
@@ -279,58 +280,46 @@ LogTarget log_under(const TomlTableReader& t, const char* prefix) {
 // its values logged under `prefix`.
 template <class Model, class Load>
 Model read_file_text(const TomlTableReader& cs, const char* prefix, const std::string& text,
-                     const std::string& path, CaseFileCache::ByText<Model>* cache, Load load) {
+                     const std::string& path, const std::shared_ptr<const TomlOverlay>& overlay,
+                     CaseFileCache::ByText<Model>* cache, Load load) {
   LogTarget target = log_under(cs, prefix);
-  if (!cache) return load(text, path, std::move(target));
-  const std::string key = path + '\0' + text;
+  if (!cache) return load(text, path, std::move(target), overlay);
+  const std::string key = path + '\0' + text + '\0' + (overlay ? overlay->signature() : "");
   auto it = cache->find(key);
   if (it == cache->end()) {
     CaseFileCache::Read<Model> read;
-    read.model = load(text, path, {&read.log, target.prefix});
+    read.model = load(text, path, {&read.log, target.prefix}, overlay);
     it = cache->emplace(key, std::move(read)).first;
   }
   if (target.log) target.log->merge(it->second.log);
   return it->second.model;
 }
 
-std::shared_ptr<const AircraftModel> read_aircraft_text(const TomlTableReader& cs,
-                                                        const std::string& text,
+std::shared_ptr<const AircraftModel> read_aircraft_file(const TomlTableReader& cs,
                                                         const std::string& path,
-                                                        CaseFileCache* cache) {
-  return read_file_text(cs, "aircraft_file.", text, path, cache ? &cache->aircraft : nullptr,
+                                                        const ResolvedFiles& resolved) {
+  return read_file_text(cs, "aircraft_file.", read_input_file(path), path, resolved.aircraft,
+                        resolved.cache ? &resolved.cache->aircraft : nullptr,
                         load_aircraft_config_text);
 }
 
-ShipModel read_ship_text(const TomlTableReader& cs, const std::string& text,
-                         const std::string& path, CaseFileCache* cache) {
-  return read_file_text(cs, "ship_file.", text, path, cache ? &cache->ship : nullptr,
-                        load_ship_config_text);
+ShipModel read_ship_file(const TomlTableReader& cs, const std::string& path,
+                         const ResolvedFiles& resolved) {
+  return read_file_text(cs, "ship_file.", read_input_file(path), path, resolved.ship,
+                        resolved.cache ? &resolved.cache->ship : nullptr, load_ship_config_text);
 }
 
-// [case]: the name, the aircraft and ship files (or their texts already read) and the
+// [case]: the name, the aircraft and ship files (with the campaign's values over them) and the
 // described [case] keys.
 void read_case_table(const TomlTableReader& root, const ResolvedFiles& resolved, CaseSpec& c) {
   const TomlTableReader cs = root.required_table("case");
   // A campaign names its cases "<campaign>/<id>": '/' is allowed here, and the length holds
   // a campaign name, the '/' and the 16-digit id.
   c.name = cs.optional_name("name", "case", kMaxNameLength + 17, true);
-  if (resolved.aircraft) {
-    (void)cs.required_string("aircraft");
-    c.aircraft_file = resolved.aircraft_path;
-    c.aircraft = read_aircraft_text(cs, *resolved.aircraft, c.aircraft_file, resolved.cache);
-  } else {
-    c.aircraft_file = cs.existing_file("aircraft");
-    c.aircraft =
-        read_aircraft_text(cs, read_input_file(c.aircraft_file), c.aircraft_file, resolved.cache);
-  }
-  if (resolved.ship) {
-    (void)cs.required_string("ship");
-    c.ship_file = resolved.ship_path;
-    c.ship = read_ship_text(cs, *resolved.ship, c.ship_file, resolved.cache);
-  } else {
-    c.ship_file = cs.existing_file("ship");
-    c.ship = read_ship_text(cs, read_input_file(c.ship_file), c.ship_file, resolved.cache);
-  }
+  c.aircraft_file = cs.existing_file("aircraft");
+  c.aircraft = read_aircraft_file(cs, c.aircraft_file, resolved);
+  c.ship_file = cs.existing_file("ship");
+  c.ship = read_ship_file(cs, c.ship_file, resolved);
   TomlParams case_params(cs);
   describe_case_table(case_params, c);
   cs.finish();

@@ -25,6 +25,7 @@
 namespace dicamp::campaign {
 
 class TomlTableReader;
+class TomlOverlay;
 
 struct CaseSpec {
   std::string path;  // the case file (or a description of where the case came from)
@@ -251,17 +252,13 @@ void describe_output(V& v, CaseSpec& c) {
   v.text({"peak_channels", "the channels whose peaks frame the windows (globs)"}, c.peak_channels);
 }
 
-// A campaign case's aircraft and ship files as resolved by its levels, in memory: when given,
-// they stand for the files the [case] aircraft/ship keys name (the keys are read, their values
-// not opened). `*_path` names the text in errors and is where its relative paths start from
-// (beside the file it was resolved from).
+// A campaign case's values over its aircraft and ship files (its levels' and phases'
+// `aircraft_file.`/`ship_file.` keys, toml_overlay.hpp): read where the reader reads those keys,
+// the files themselves read as they are on disk.
 struct CaseFileCache;
 struct ResolvedFiles {
-  const std::string* aircraft = nullptr;
-  std::string aircraft_path;
-  const std::string* ship = nullptr;
-  std::string ship_path;
-  CaseFileCache* cache = nullptr;  // optional: files read once for many cases
+  std::shared_ptr<const TomlOverlay> aircraft, ship;  // or none
+  CaseFileCache* cache = nullptr;                     // optional: files read once for many cases
 };
 
 // The aircraft and ship files a reader of many cases reads once (the planner reads a campaign's
@@ -274,7 +271,8 @@ struct CaseFileCache {
     ParameterLog log;
   };
   template <class Model>
-  using ByText = std::map<std::string, Read<Model>, std::less<>>;  // by path + '\0' + text
+  // By path, text and overlay signature (toml_overlay.hpp), '\0'-separated.
+  using ByText = std::map<std::string, Read<Model>, std::less<>>;
   ByText<std::shared_ptr<const core::AircraftModel>> aircraft;
   ByText<core::ShipModel> ship;
 };

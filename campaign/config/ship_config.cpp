@@ -95,8 +95,9 @@ void read_deck(const TomlTableReader& deck, core::ShipModel& s) {
 }  // namespace
 
 core::ShipModel load_ship_config_text(const std::string& text, const std::string& path,
-                                      LogTarget log) {
-  const TomlDocument doc = TomlDocument::parse_string(text, path, std::move(log));
+                                      LogTarget log, std::shared_ptr<const TomlOverlay> overlay) {
+  const TomlDocument doc =
+      TomlDocument::parse_string(text, path, std::move(log), std::move(overlay));
   TomlTableReader root = doc.root();
   core::ShipModel s;
   s.source_path = path;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -15,6 +16,8 @@
 #include "core/ship_model.hpp"
 
 namespace dicamp::campaign {
+
+class TomlOverlay;  // toml_overlay.hpp
 
 class TomlTableReader;
 
@@ -114,7 +117,8 @@ core::ShipModel load_ship_config(const std::string& path, LogTarget log = {});
 // The same from text already in memory (a campaign's resolved file); `path` names it in errors
 // and is the folder its relative paths (rao_file) are taken from.
 core::ShipModel load_ship_config_text(const std::string& text, const std::string& path,
-                                      LogTarget log = {});
+                                      LogTarget log = {},
+                                      std::shared_ptr<const TomlOverlay> overlay = nullptr);
 
 // A user sea-state table: [[sea_state]] entries with name, hs_m, tp_s, wind_speed_kn.
 std::vector<core::SeaState> read_sea_state_table(const TomlTableReader& root,

@@ -124,15 +124,27 @@ std::string dotted_of(const TomlTableState& s, std::string_view key) {
   return s.prefix.empty() ? toml_key_text(key) : s.prefix + "." + toml_key_text(key);
 }
 
+const toml::node* peek(const TomlTableState& s, std::string_view key) {
+  const toml::node* node = s.table->get(key);
+  return s.doc->overlay ? s.doc->overlay->resolve(dotted_of(s, key), node) : node;
+}
+
 const toml::node* lookup(TomlTableState& s, std::string_view key) {
   mark(s, key);
-  return s.table->get(key);
+  return peek(s, key);
 }
 
 [[noreturn]] void fail_value(const TomlTableState& s, const std::string& dotted,
                              const toml::node& node, std::string_view rule, int element) {
-  throw KeyError(s.doc->path, line_of_node(node, s.line), dotted, element,
-                 " = " + render(node) + ": " + std::string(rule));
+  const std::string detail = " = " + render(node) + ": " + std::string(rule);
+  // A value an overlay set is wrong where the campaign set it: its line and key.
+  int line = line_of_node(node, s.line);
+  if (s.doc->overlay) {
+    if (const OverlayOrigin* o = s.doc->overlay->origin_of(dotted, element))
+      throw KeyError(o->file, o->line, o->display, element, detail);
+    if (const int l = s.doc->overlay->document_line(node)) line = l;
+  }
+  throw KeyError(s.doc->path, line, dotted, element, detail);
 }
 
 [[noreturn]] void fail_missing(const TomlTableState& s, std::string_view key) {
@@ -219,22 +231,37 @@ TomlDocument TomlDocument::parse_string(std::string_view text, const std::string
 }
 
 TomlDocument TomlDocument::parse_string(std::string_view text, const std::string& path,
-                                        LogTarget target) {
+                                        LogTarget target,
+                                        std::shared_ptr<const TomlOverlay> overlay) {
   auto doc = std::make_shared<detail::TomlDoc>();
   doc->path = path;
   doc->log = std::move(target);
+  doc->overlay = std::move(overlay);
   try {
-    doc->root = toml::parse(text, std::string_view(path));
+    doc->parsed = toml::parse(text, std::string_view(path));
   } catch (const toml::parse_error& e) {
     throw InputError(path + ":" + std::to_string(e.source().begin.line) + ":" +
                      std::to_string(e.source().begin.column) + ": " + std::string(e.description()));
   }
-  TomlDocument out;
-  out.root_ = std::make_shared<TomlTableState>();
-  out.root_->doc = doc;
-  out.root_->table = &doc->root;
-  out.root_->line = 1;
-  return out;
+  return TomlDocument(std::move(doc));
+}
+
+TomlDocument TomlDocument::view(const TomlTableRef& root, const std::string& path, LogTarget target,
+                                std::shared_ptr<const TomlOverlay> overlay) {
+  auto doc = std::make_shared<detail::TomlDoc>();
+  doc->path = path;
+  doc->root = root.table;
+  doc->keep = root.owner;
+  doc->log = std::move(target);
+  doc->overlay = std::move(overlay);
+  return TomlDocument(std::move(doc));
+}
+
+TomlDocument::TomlDocument(std::shared_ptr<const detail::TomlDoc> doc) {
+  root_ = std::make_shared<TomlTableState>();
+  root_->table = doc->root;
+  root_->doc = std::move(doc);
+  root_->line = 1;
 }
 
 TomlDocument TomlDocument::parse_file(const std::string& path) {

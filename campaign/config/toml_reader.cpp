@@ -169,6 +169,9 @@ std::vector<std::string> TomlTableReader::keys() const {
                    [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<std::string> out;
   for (auto& f : found) out.push_back(std::move(f.second));
+  if (const auto& overlay = state_->doc->overlay)
+    for (const auto& a : overlay->added_under(state_->prefix))
+      if (!state_->table->contains(a.key)) out.push_back(a.key);
   return out;
 }
 
@@ -298,12 +301,12 @@ TomlKind TomlTableReader::kind(std::string_view key) const {
 }
 
 int TomlTableReader::line_of(std::string_view key) const {
-  const toml::node* node = state_->table->get(key);
+  const toml::node* node = peek(*state_, key);
   return node == nullptr ? state_->line : line_of_node(*node, state_->line);
 }
 
 void TomlTableReader::fail(std::string_view key, std::string_view rule) const {
-  const toml::node* node = state_->table->get(key);
+  const toml::node* node = peek(*state_, key);
   if (node != nullptr) fail_value(*state_, dotted(key), *node, rule);
   throw KeyError(file(), state_->line, dotted(key), -1, ": " + std::string(rule));
 }
@@ -321,9 +324,14 @@ void TomlTableReader::finish() const {
     unknown.push_back(
         {std::string(key.str()), key_line > 0 ? key_line : line_of_node(node, s.line)});
   }
-  if (!unknown.empty()) {
-    std::stable_sort(unknown.begin(), unknown.end(),
-                     [](const Unknown& a, const Unknown& b) { return a.line < b.line; });
+  // The keys an overlay gives this table that no reader asked about: named first, where the
+  // campaign set them (the file's own lines are of another file).
+  std::vector<TomlOverlay::Added> unknown_set;
+  if (s.doc->overlay)
+    for (auto& a : s.doc->overlay->added_under(s.prefix))
+      if (std::find(s.used.begin(), s.used.end(), a.key) == s.used.end())
+        unknown_set.push_back(std::move(a));
+  const auto unknown_key_text = [&s] {
     std::string msg = ": unknown key (";
     if (s.used.empty()) {
       msg += "no keys are expected here";
@@ -332,7 +340,16 @@ void TomlTableReader::finish() const {
       for (std::size_t i = 0; i < s.used.size(); ++i)
         msg += (i ? ", " : "") + toml_key_text(s.used[i]);
     }
-    msg += ")";
+    return msg + ")";
+  };
+  if (!unknown_set.empty()) {
+    const OverlayOrigin& o = *unknown_set.front().origin;
+    throw KeyError(o.file, o.line, o.display, -1, unknown_key_text());
+  }
+  if (!unknown.empty()) {
+    std::stable_sort(unknown.begin(), unknown.end(),
+                     [](const Unknown& a, const Unknown& b) { return a.line < b.line; });
+    std::string msg = unknown_key_text();
     for (std::size_t i = 1; i < unknown.size(); ++i)
       msg += (i == 1 ? "; also unknown: " : ", ") + dotted(unknown[i].key) + " (line " +
              std::to_string(unknown[i].line) + ")";

@@ -51,6 +51,9 @@ struct TomlDoc;
 struct TomlTableState;
 }  // namespace detail
 
+class TomlOverlay;
+struct TomlTableRef;  // toml_overlay.hpp
+
 class TomlTableReader;
 
 // Which read of TomlTableReader accepts a key's value (TomlTableReader::kind):
@@ -81,15 +84,20 @@ class TomlDocument {
   static TomlDocument parse_string(std::string_view text, const std::string& path);
   // The same, with every value its readers return (defaults of absent keys included) recorded
   // in `target` under its dotted key (parameter_log.hpp).
-  static TomlDocument parse_string(std::string_view text, const std::string& path,
-                                   LogTarget target);
+  static TomlDocument parse_string(std::string_view text, const std::string& path, LogTarget target,
+                                   std::shared_ptr<const TomlOverlay> overlay = nullptr);
+  // A table parsed elsewhere (the campaign's template, a file read once), read as a document
+  // at `path` (its messages, its relative paths), with `overlay`'s values over its own (the
+  // planner's levels and phases: toml_overlay.hpp).
+  static TomlDocument view(const TomlTableRef& root, const std::string& path, LogTarget target,
+                           std::shared_ptr<const TomlOverlay> overlay);
 
   const std::string& path() const;
   // The root table. Every call returns a handle on the same reader state.
   TomlTableReader root() const;
 
  private:
-  TomlDocument() = default;
+  explicit TomlDocument(std::shared_ptr<const detail::TomlDoc> doc);
   std::shared_ptr<detail::TomlTableState> root_;
 };
 

@@ -25,14 +25,18 @@
 
 #include "campaign/config/key_error.hpp"
 #include "campaign/config/parameter_log.hpp"
+#include "campaign/config/toml_overlay.hpp"
 #include "campaign/config/toml_reader.hpp"
 
 namespace dicamp::campaign::detail {
 
 struct TomlDoc {
   std::string path;
-  toml::table root;
-  LogTarget log;  // where the values read go (none: log.log == nullptr)
+  toml::table parsed;                 // the parsed text (parse_string)
+  const toml::table* root = &parsed;  // or a table parsed elsewhere (view)
+  std::shared_ptr<const void> keep;   // what keeps a viewed table alive
+  LogTarget log;                      // where the values read go (none: log.log == nullptr)
+  std::shared_ptr<const TomlOverlay> overlay;  // values set over the document's (or none)
 };
 
 struct TomlTableState {
@@ -48,8 +52,11 @@ struct TomlTableState {
 // The node's line in its file, or fallback where toml++ has none.
 int line_of_node(const toml::node& node, int fallback);
 std::string dotted_of(const TomlTableState& s, std::string_view key);
-// Marks the key as valid and returns its node, or nullptr if absent.
+// Marks the key as valid and returns its node (the overlay's where it sets one), or nullptr if
+// absent.
 const toml::node* lookup(TomlTableState& s, std::string_view key);
+// The same without marking it.
+const toml::node* peek(const TomlTableState& s, std::string_view key);
 // KeyError "file:line: dotted = value: rule" for a present value; "dotted[element] = ..." for
 // an element of the array at `dotted`.
 [[noreturn]] void fail_value(const TomlTableState& s, const std::string& dotted,

@@ -51,25 +51,22 @@ CampaignPlan shard_of(const CampaignPlan& plan, const Shard& shard) {
   return p;
 }
 
-ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c) {
-  ResolvedFiles r;
-  if (c.aircraft_text >= 0) {
-    r.aircraft = &plan.resolved_files[static_cast<std::size_t>(c.aircraft_text)];
-    r.aircraft_path = plan.aircraft_virtual_path;
-  }
-  if (c.ship_text >= 0) {
-    r.ship = &plan.resolved_files[static_cast<std::size_t>(c.ship_text)];
-    r.ship_path = plan.ship_virtual_path;
-  }
-  return r;
-}
-
 CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c) {
+  const plan_detail::PlanSource& src = *plan.source;
+  const plan_detail::CaseOverlays k =
+      plan_detail::overlays_of(src.path, src.phases, src.axes, c.chosen, c.phase);
+  // The name and the wave seed the planner gave the case (its record's [case] has them).
+  const OverlayOrigin planner{plan.path, 0, "the planner's"};
+  k.cas->set_owned({{"case"}, {"name"}},
+                   std::make_unique<toml::value<std::string>>(plan.name + "/" + c.id), planner);
+  k.cas->set_owned(
+      {{"case"}, {"seed"}},
+      std::make_unique<toml::value<std::int64_t>>(static_cast<std::int64_t>(c.wave_seed)), planner);
   ParameterLog log;
-  const TomlDocument doc =
-      TomlDocument::parse_string(c.case_text, plan.case_virtual_path, LogTarget{&log, {}});
+  const TomlDocument doc = TomlDocument::view({src.raw, src.template_table}, plan.case_virtual_path,
+                                              LogTarget{&log, {}}, k.cas);
   const TomlTableReader root = doc.root();
-  CaseSpec spec = read_case(root, resolved_files_of(plan, c));
+  CaseSpec spec = read_case(root, ResolvedFiles{k.air, k.ship, nullptr});
   root.finish();
   // The planner's id is the parameters it read; read again here they must give it back, or a
   // file the case reads (an RAO table, a measured record) changed since the campaign was planned.

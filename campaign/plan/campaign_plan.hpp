@@ -23,6 +23,10 @@
 
 namespace dicamp::campaign {
 
+namespace plan_detail {
+struct PlanSource;
+}
+
 struct PlannedCase {
   std::string id;  // 16 lower-case hex digits
   std::uint64_t wave_seed = 0;
@@ -32,9 +36,15 @@ struct PlannedCase {
   std::string phases;                 // contributing phases, "launch_1+recovery_2"
   std::vector<std::string> levels;    // per axis, the level of the first combination ("-": n/a)
   double duration_s = 0.0, ramp_s = 0.0;
-  std::string case_text;   // resolved case file (TOML), relative paths against the campaign
+  // The record of the case its results carry (/case/toml): the resolved case file (TOML),
+  // relative paths against the campaign; the solver's case is read over the parsed files
+  // (read_planned_case), not from this text.
+  std::string case_text;
   int aircraft_text = -1;  // index into CampaignPlan::resolved_files; -1: the base file
   int ship_text = -1;
+  // Its first combination: the level of each axis (-1: not applied) and the phase.
+  std::vector<int> chosen;
+  std::size_t phase = 0;
 };
 
 struct PlannedPhase {
@@ -96,10 +106,9 @@ struct CampaignPlan {
   std::size_t combinations = 0;
   std::vector<PlannedCase> cases;           // distinct cases, sorted by id
   std::vector<std::string> resolved_files;  // resolved aircraft/ship TOML texts (overridden only)
-  std::string case_virtual_path;  // path given to the resolved case text (campaign's directory)
-  // The names the resolved texts go by in errors: "<template's file> (resolved by <campaign>)",
-  // so that their relative paths (a ship's rao_file) start from the template file's folder.
-  std::string aircraft_virtual_path, ship_virtual_path;
+  std::string case_virtual_path;  // path the template is read at (the campaign's directory)
+  // The campaign file as parsed and its overrides, to read the cases again (planner.hpp).
+  std::shared_ptr<const plan_detail::PlanSource> source;
   // Set by shard_of: this plan holds shard `shard` ("I/N") of the campaign's cases only.
   std::string shard;
   double simulated_s() const;
@@ -125,13 +134,10 @@ struct PlanOptions {
 // Throws InputError "campaign.toml:12: axis[0].levels[2].p = 0.3: ..." on bad input.
 CampaignPlan plan_campaign(const std::string& path, const PlanOptions& options = {});
 
-// The in-memory aircraft/ship files of `c` for read_case (none where it uses the template's
-// files as they are). The case reaches the solver without a file written: no scratch folder
-// that ranks with equal PIDs could share.
-ResolvedFiles resolved_files_of(const CampaignPlan& plan, const PlannedCase& c);
-
-// The case of `c` read from memory (read_case on its text and resolved files), with every
-// key checked (finish()). InputError names the case's file and line.
+// The case of `c` read from memory: read_case over the campaign's template and the aircraft
+// and ship files as they are, with its phase's and levels' values where it reads those keys
+// (toml_overlay.hpp), every key checked (finish()). No text is parsed and no file written (no
+// scratch folder that ranks with equal PIDs could share). InputError names the file and line.
 CaseSpec read_planned_case(const CampaignPlan& plan, const PlannedCase& c);
 
 // A case's id (README "Case identity") from its parameters as read: the canonical dump

@@ -14,7 +14,7 @@ namespace dicamp::campaign::plan_detail {
 
 void Planner::read_axes(const TomlTableReader& root) {
   const auto arr = root.table_array("axis");
-  const toml::array* raw = raw_["axis"].as_array();
+  const toml::array* raw = (*raw_)["axis"].as_array();
   for (std::size_t i = 0; i < arr.size(); ++i)
     axes_.push_back(read_axis(arr[i], *raw->get(i)->as_table()));
 }

@@ -62,16 +62,51 @@ void Planner::expand(std::size_t axis, std::vector<int>& chosen, double p, std::
   chosen[axis] = -1;
 }
 
-Combination Planner::combine(const std::vector<int>& chosen, std::size_t phase) const {
-  Combination k{*template_, {}, {}, {}, {}};
-  auto apply_all = [&](const std::vector<Override>& list) {
+CaseOverlays overlays_of(const std::string& file, const std::vector<Phase>& phases,
+                         const std::vector<Axis>& axes, const std::vector<int>& chosen,
+                         std::size_t phase) {
+  CaseOverlays k;
+  k.cas = std::make_shared<TomlOverlay>();
+  auto add_all = [&](const std::vector<Override>& list) {
     for (const Override& o : list) {
       k.applied.push_back(&o);
       if (auto it = k.origins.find(o.key_text); it != k.origins.end())
-        fail_at(path_, o.origin,
+        fail_at(file, o.origin,
                 "contradicts " + it->second.display + " (line " + std::to_string(it->second.line) +
                     "): both set " + o.target + " in one case; make their conditions exclusive");
       k.origins[o.key_text] = o.origin;
+      std::shared_ptr<TomlOverlay>& target = o.file == 0 ? k.cas : o.file == 1 ? k.air : k.ship;
+      if (!target) target = std::make_shared<TomlOverlay>();
+      add_to_overlay(*target, file, o);
+    }
+  };
+  add_all(phases[phase].overrides);
+  for (std::size_t a = 0; a < axes.size(); ++a)
+    if (chosen[a] >= 0) add_all(axes[a].levels[static_cast<std::size_t>(chosen[a])].overrides);
+  return k;
+}
+
+// Every override against the file it changes, once (the files are the same for every
+// combination): what apply_override would refuse is refused before any case is read.
+void Planner::check_overrides() const {
+  auto check_all = [&](const std::vector<Override>& list) {
+    for (const Override& o : list)
+      check_override(path_,
+                     o.file == 0   ? *template_
+                     : o.file == 1 ? base_aircraft_
+                                   : base_ship_,
+                     o);
+  };
+  for (const Phase& ph : phases_) check_all(ph.overrides);
+  for (const Axis& ax : axes_)
+    for (const Level& l : ax.levels) check_all(l.overrides);
+}
+
+// (Its overrides were checked against each other by overlays_of, for the case's read.)
+Combination Planner::combine(const std::vector<int>& chosen, std::size_t phase) const {
+  Combination k{*template_, {}, {}};
+  auto apply_all = [&](const std::vector<Override>& list) {
+    for (const Override& o : list) {
       if (o.file == 1 && !k.air) k.air = base_aircraft_;
       if (o.file == 2 && !k.ship) k.ship = base_ship_;
       apply_override(path_, o.file == 0 ? k.cas : o.file == 1 ? *k.air : *k.ship, o);
@@ -97,8 +132,8 @@ bool Planner::merge_into_known(const std::string& id_hex, double weight,
   return true;
 }
 
-// A combination whose levels changed the aircraft or ship file names the resolved text (read
-// from memory, ResolvedFiles) instead of the template's file.
+// A record whose levels changed the aircraft or ship file names the resolved text it carries
+// (/case/aircraft_toml, /case/ship_toml) instead of the template's file.
 void name_resolved_files(Combination& k) {
   toml::table& c = *k.cas["case"].as_table();
   if (k.air) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
@@ -123,21 +158,14 @@ bool Planner::first_of_a_level(const std::vector<int>& chosen, std::size_t phase
 void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phase) {
   if (covering_pass_) {
     if (!first_of_a_level(chosen, phase)) return;
-    Combination k = combine(chosen, phase);
-    name_resolved_files(k);
-    read_combination(serialize(k.cas), k.air ? serialize(*k.air) : std::string(),
-                     k.ship ? serialize(*k.ship) : std::string(), k.origins);
+    read_combination(overlays_of(path_, phases_, axes_, chosen, phase));
     return;
   }
-  Combination k = combine(chosen, phase);
-  const std::string air_text = k.air ? serialize(*k.air) : std::string();
-  const std::string ship_text = k.ship ? serialize(*k.ship) : std::string();
-  name_resolved_files(k);
-  toml::table& c = *k.cas["case"].as_table();
+  const CaseOverlays k = overlays_of(path_, phases_, axes_, chosen, phase);
   // Every combination is read (its errors named at the campaign's lines): the id is its
   // parameters as read, not its text.
   ParameterLog log;
-  read_combination(serialize(k.cas), air_text, ship_text, k.origins, &log);
+  read_combination(k, &log);
   // The aircraft and ship files' values are in it under their override prefixes, read files by
   // content; the case's name and wave seed derive from the id, its files' names are not
   // parameters (case_identity leaves them out).
@@ -157,8 +185,6 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   plan_.combinations++;
   if (merge_into_known(id_hex, weight, ph.name)) return;
 
-  c.insert_or_assign("name", plan_.name + "/" + id_hex);
-  c.insert_or_assign("seed", static_cast<std::int64_t>(wave_seed));
   PlannedCase pc;
   pc.id = id_hex;
   pc.wave_seed = wave_seed;
@@ -166,9 +192,32 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   pc.exposure_s_per_cycle = weight;
   pc.combinations = 1;
   pc.phases = ph.name;
+  pc.chosen = chosen;
+  pc.phase = phase;
   for (std::size_t a = 0; a < axes_.size(); ++a)
     pc.levels.push_back(chosen[a] < 0 ? "-"
                                       : axes_[a].levels[static_cast<std::size_t>(chosen[a])].name);
+  record_texts(chosen, phase, pc);
+  if (options_.validate && !template_checked_) {
+    validate_template_values(k);
+    template_checked_ = true;
+  }
+  by_id_.emplace(id_hex, plan_.cases.size());
+  plan_.cases.push_back(std::move(pc));
+}
+
+// The texts a case's results carry (/case/toml and the resolved aircraft and ship files, README
+// "HDF5 layout"): the template and files with the case's overrides written in, its name and
+// wave seed in [case]. For the record only: the solver's case is read over the parsed files
+// (read_planned_case).
+void Planner::record_texts(const std::vector<int>& chosen, std::size_t phase, PlannedCase& pc) {
+  Combination k = combine(chosen, phase);
+  const std::string air_text = k.air ? serialize(*k.air) : std::string();
+  const std::string ship_text = k.ship ? serialize(*k.ship) : std::string();
+  name_resolved_files(k);
+  toml::table& c = *k.cas["case"].as_table();
+  c.insert_or_assign("name", plan_.name + "/" + pc.id);
+  c.insert_or_assign("seed", static_cast<std::int64_t>(pc.wave_seed));
   pc.duration_s = c["duration_s"].value<double>().value_or(0.0);
   pc.ramp_s = c["ramp_s"].value<double>().value_or(20.0);
   pc.case_text = serialize(k.cas);
@@ -179,12 +228,6 @@ void Planner::resolve(const std::vector<int>& chosen, double p, std::size_t phas
   };
   if (k.air) pc.aircraft_text = intern(air_text);
   if (k.ship) pc.ship_text = intern(ship_text);
-  if (options_.validate && !template_checked_) {
-    validate_template_values(k.applied, air_text, ship_text);
-    template_checked_ = true;
-  }
-  by_id_.emplace(id_hex, plan_.cases.size());
-  plan_.cases.push_back(std::move(pc));
 }
 
 // The plan's phases (with their time shares) and axes as read; returns the total phase time.
@@ -230,7 +273,7 @@ CampaignPlan Planner::run() {
   const fs::path p(path_);
   plan_.case_virtual_path = (p.parent_path() / (p.stem().string() + ".case.toml")).string();
   const TomlDocument doc = TomlDocument::parse_string(plan_.config_text, path_);
-  raw_ = toml::parse(plan_.config_text, path_);
+  raw_ = std::make_shared<toml::table>(toml::parse(plan_.config_text, path_));
   const TomlTableReader root = doc.root();
   read_header(root);
   read_template(root);
@@ -240,6 +283,7 @@ CampaignPlan Planner::run() {
 
   const double total_time = summarise_phases_and_axes();
   check_combination_count();
+  check_overrides();
   std::vector<int> chosen(axes_.size(), -1);
   for (const bool covering : {true, false}) {
     covering_pass_ = covering;
@@ -250,6 +294,13 @@ CampaignPlan Planner::run() {
   }
   std::sort(plan_.cases.begin(), plan_.cases.end(),
             [](const PlannedCase& a, const PlannedCase& b) { return a.id < b.id; });
+  auto source = std::make_shared<PlanSource>();
+  source->raw = raw_;
+  source->template_table = template_;
+  source->path = path_;
+  source->phases = std::move(phases_);
+  source->axes = std::move(axes_);
+  plan_.source = std::move(source);
   return std::move(plan_);
 }
 

@@ -175,6 +175,57 @@ void apply_override(const std::string& file, toml::table& root, const Override& 
   }
 }
 
+void check_override(const std::string& file, const toml::table& root, const Override& o) {
+  const toml::table* t = &root;
+  auto fail = [&](const std::string& what) { fail_at(file, o.origin, what); };
+  for (std::size_t i = 0; i < o.parts.size(); ++i) {
+    const PathPart& p = o.parts[i];
+    const bool last = i + 1 == o.parts.size();
+    const toml::node* n = t->get(p.key);
+    if (p.index >= 0) {
+      const toml::array* a = n ? n->as_array() : nullptr;
+      if (!a)
+        fail("'" + p.key + "' is not an array of tables in the " +
+             std::string(o.file == 1   ? "aircraft"
+                         : o.file == 2 ? "ship"
+                                       : "case") +
+             " file");
+      if (static_cast<std::size_t>(p.index) >= a->size())
+        fail("index " + std::to_string(p.index) + " out of range ('" + p.key + "' has " +
+             std::to_string(a->size()) + " entries)");
+      if (last) {
+        if (o.scale) fail("cannot scale a table");
+        return;
+      }
+      t = a->get(static_cast<std::size_t>(p.index))->as_table();
+      if (!t) fail("'" + p.key + "[" + std::to_string(p.index) + "]' is not a table");
+      continue;
+    }
+    if (last) {
+      if (o.scale) {
+        if (!n) fail("cannot scale '" + o.target + "': not set in the template or file");
+        if (!(n->is_integer() || n->is_floating_point()))
+          fail("cannot scale '" + o.target + "': not a number");
+      }
+      return;
+    }
+    if (!n) {
+      if (o.scale) fail("cannot scale '" + o.target + "': not set in the template or file");
+      return;  // a set creates the tables from here on: nothing below can be refused
+    }
+    t = n->as_table();
+    if (!t) fail("'" + p.key + "' is not a table");
+  }
+}
+
+void add_to_overlay(TomlOverlay& overlay, const std::string& file, const Override& o) {
+  OverlayOrigin origin{file, o.origin.line, o.origin.display};
+  if (o.scale)
+    overlay.scale(o.parts, o.factor, std::move(origin));
+  else
+    overlay.set(o.parts, *o.value, std::move(origin));
+}
+
 bool template_sets(const toml::table* tmpl, const Override& o) {
   if (o.file != 0) return false;
   const toml::node* n = tmpl;

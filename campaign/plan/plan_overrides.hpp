@@ -1,6 +1,8 @@
 // The planner's overrides (README "Campaigns"): a level's or a phase's `set`/`scale` keys, each
-// a dotted path into the case template, the aircraft file or the ship file, applied to a copy
-// of that file's TOML table. Internal to campaign/plan: campaign_plan.hpp is the interface.
+// a dotted path into the case template, the aircraft file or the ship file. A case is read with
+// them as an overlay (add_to_overlay, toml_overlay.hpp); applied to a copy of the file's TOML
+// table (apply_override) they make the text of the case's record. Internal to campaign/plan:
+// campaign_plan.hpp is the interface.
 #pragma once
 
 // toml++ is configured by its CMake target for every source of dicamp_campaign (see
@@ -12,6 +14,8 @@
 #include <string_view>
 #include <tuple>
 #include <vector>
+
+#include "campaign/config/toml_overlay.hpp"
 
 namespace dicamp::campaign::plan_detail {
 
@@ -31,10 +35,7 @@ struct Origin {
 };
 
 // One path element: a key, optionally indexed into an array of tables ("station[1]").
-struct PathPart {
-  std::string key;
-  int index = -1;
-};
+using PathPart = KeyPart;
 
 struct Override {
   std::string target;           // "case.duration_s", "aircraft_file.station[0].oleo.gas_volume_m3"
@@ -66,6 +67,15 @@ Override make_override(const std::string& file, std::string target, std::string 
 
 // Walks to the parent table of the override's last element, creating tables when setting.
 void apply_override(const std::string& file, toml::table& root, const Override& o);
+// The same walk over the file as it is, without changing it: InputError where apply_override
+// would refuse the override (an absent or non-numeric value to scale, an index out of range,
+// a key that is not a table or array), so that a case read through an overlay
+// (toml_overlay.hpp) has the same errors as one read from the patched file.
+void check_override(const std::string& file, const toml::table& root, const Override& o);
+
+// The override as an overlay value (set or scale) at its key path, its origin in campaign file
+// `file`.
+void add_to_overlay(TomlOverlay& overlay, const std::string& file, const Override& o);
 
 // True if the template itself gives the value that case-file override `o` replaces.
 bool template_sets(const toml::table* tmpl, const Override& o);

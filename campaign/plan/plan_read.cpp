@@ -103,7 +103,7 @@ void Planner::read_template(const TomlTableReader& root) {
   if (!root.has("template"))
     root.fail("template",
               "missing required key (the case template: [template.case], [template.motion], ...)");
-  const toml::node* t = raw_.get("template");
+  const toml::node* t = raw_->get("template");
   template_ = t->as_table();
   template_line_ = line_of(*t, 1);
   if (!template_)
@@ -115,9 +115,6 @@ void Planner::read_template(const TomlTableReader& root) {
             "not allowed: case seeds are derived from [campaign] seed and the case id");
   load_base_file("aircraft", base_aircraft_, aircraft_file_, base_aircraft_hash_);
   load_base_file("ship", base_ship_, ship_file_, base_ship_hash_);
-  const std::string by = " (resolved by " + fs::path(path_).filename().string() + ")";
-  plan_.aircraft_virtual_path = aircraft_file_ + by;
-  plan_.ship_virtual_path = ship_file_ + by;
 }
 
 // The base aircraft or ship file that [template.case] `key` names (relative to the campaign
@@ -166,7 +163,7 @@ Origin Planner::template_origin(const std::string& key) const {
 
 void Planner::read_phases(const TomlTableReader& root) {
   const auto arr = root.table_array("phase");
-  const toml::array* raw = raw_["phase"].as_array();
+  const toml::array* raw = (*raw_)["phase"].as_array();
   for (std::size_t i = 0; i < arr.size(); ++i) {
     const TomlTableReader& t = arr[i];
     PhaseKeys k;

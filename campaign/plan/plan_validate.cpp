@@ -3,6 +3,7 @@
 #include <optional>
 
 #include "campaign/config/case_config.hpp"
+#include "campaign/config/toml_overlay.hpp"
 #include "campaign/plan/planner.hpp"
 #include "core/error.hpp"
 
@@ -12,30 +13,27 @@ namespace dicamp::campaign::plan_detail {
 // reads it; it is still a number in the file, and a wrong one (NaN, 1e308) is bad input.
 // The first case is read again with the template's own values where it has them (the
 // overrides only where it has none): an error names the template's line.
-void Planner::validate_template_values(const std::vector<const Override*>& applied,
-                                       const std::string& air_text, const std::string& ship_text) {
-  toml::table cas = *template_;
+void Planner::validate_template_values(const CaseOverlays& first) {
+  CaseOverlays k;
+  k.cas = std::make_shared<TomlOverlay>();
+  k.air = first.air;
+  k.ship = first.ship;
   bool shadowed = false;
-  std::map<std::string, Origin> origins;
-  for (const Override* o : applied) {
+  for (const Override* o : first.applied) {
+    if (o->file != 0) continue;
     if (template_sets(template_, *o)) {
       shadowed = true;
       continue;
     }
-    if (o->file == 0) apply_override(path_, cas, *o);
-    origins[o->key_text] = o->origin;
+    add_to_overlay(*k.cas, path_, *o);
   }
   if (!shadowed) return;  // the first case read the template's values already
-  toml::table& c = *cas["case"].as_table();
-  c.insert_or_assign("name", plan_.name + "/template");
-  c.insert_or_assign("seed", static_cast<std::int64_t>(1));
-  if (!air_text.empty()) c.insert_or_assign("aircraft", std::string(kAircraftPlaceholder));
-  if (!ship_text.empty()) c.insert_or_assign("ship", std::string(kShipPlaceholder));
-  read_combination(serialize(cas), air_text, ship_text, origins);
+  read_combination(k);
 }
 
-// The reader's error at `key` of a file the planner wrote, in the campaign file's terms: the
-// line and key where the value was set (a level, a phase or the template).
+// The reader's error at `key` of the template (read as the case file, at the campaign's
+// virtual case path), in the campaign file's terms: the template's line and key. The values a
+// phase or level set are named at their own lines by the reader itself (the overlay's origin).
 std::optional<KeyError> Planner::map_error(const KeyError& e, const std::string& prefix,
                                            const std::map<std::string, Origin>& origins) const {
   const std::string key = prefix + e.key();
@@ -51,36 +49,27 @@ std::optional<KeyError> Planner::map_error(const KeyError& e, const std::string&
   // the element named after the level ("axis[0].values[0][0] = 150").
   if (const Origin* o = found(key))
     return KeyError(path_, o->line, o->display, e.element(), e.detail());
-  if (!prefix.empty()) return std::nullopt;  // an aircraft or ship file's own value: its line
+  if (!prefix.empty()) return std::nullopt;
   const Origin o = template_origin(e.key());
   return KeyError(path_, o.line, o.display, e.element(), e.detail());
 }
 
-void Planner::read_combination(const std::string& case_text, const std::string& air_text,
-                               const std::string& ship_text,
-                               const std::map<std::string, Origin>& origins, ParameterLog* log) {
+void Planner::read_combination(const CaseOverlays& k, ParameterLog* log) {
   ResolvedFiles resolved;
   resolved.cache = &file_cache_;
-  if (!air_text.empty())
-    resolved.aircraft = &air_text, resolved.aircraft_path = plan_.aircraft_virtual_path;
-  if (!ship_text.empty()) resolved.ship = &ship_text, resolved.ship_path = plan_.ship_virtual_path;
+  resolved.aircraft = k.air;
+  resolved.ship = k.ship;
   try {
     const TomlDocument doc =
-        TomlDocument::parse_string(case_text, plan_.case_virtual_path, LogTarget{log, {}});
+        TomlDocument::view({raw_, template_}, plan_.case_virtual_path, LogTarget{log, {}}, k.cas);
     const TomlTableReader root = doc.root();
     const CaseSpec spec = read_case(root, resolved);
     root.finish();
     if ((!plan_.derived.empty() || plan_.record_length.converged()) && !derived_checked_)
       check_derived_channels(spec);
   } catch (const KeyError& e) {
-    std::optional<KeyError> mapped;
     if (e.file() == plan_.case_virtual_path)
-      mapped = map_error(e, "", origins);
-    else if (resolved.aircraft && e.file() == resolved.aircraft_path)
-      mapped = map_error(e, std::string(kAircraftPrefix), origins);
-    else if (resolved.ship && e.file() == resolved.ship_path)
-      mapped = map_error(e, std::string(kShipPrefix), origins);
-    if (mapped) throw *mapped;
+      if (std::optional<KeyError> mapped = map_error(e, "", k.origins)) throw *mapped;
     throw;
   }
 }

@@ -1,11 +1,14 @@
 // The planner behind plan_campaign (campaign_plan.hpp): reads a campaign file into phases and
 // axes (plan_read.cpp, plan_axes.cpp), expands their combinations into resolved cases
-// (plan_expand.cpp), reading each through the case reader (its id is the parameters read),
-// its errors mapped to the campaign file's lines (plan_validate.cpp). Internal to campaign/plan.
+// (plan_expand.cpp), reading each through the case reader over the template and files parsed
+// once, with its levels' values where the reader reads their keys (toml_overlay.hpp; its id is
+// the parameters read), a template value's errors mapped to the campaign file's lines
+// (plan_validate.cpp). Internal to campaign/plan.
 #pragma once
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -50,14 +53,36 @@ struct Phase {
 
 bool holds(const Condition& c, const std::vector<int>& chosen, std::size_t phase);
 
-// One combination's files: the template and, where a level or phase overrides them, the base
-// aircraft and ship files, with the overrides applied; each target's origin for messages, by
-// the key the case reader names (Override::key_text).
+// One combination's values over the template and the aircraft and ship files (its phase's and
+// levels' overrides, toml_overlay.hpp): what the case reader reads over the files as parsed
+// once; each target's origin by the key the case reader names (Override::key_text).
+struct CaseOverlays {
+  std::shared_ptr<TomlOverlay> cas, air, ship;  // air, ship: null where no override sets them
+  std::map<std::string, Origin> origins;
+  std::vector<const Override*> applied;
+};
+// InputError where two of the combination's overrides set the same key (campaign file
+// `file`).
+CaseOverlays overlays_of(const std::string& file, const std::vector<Phase>& phases,
+                         const std::vector<Axis>& axes, const std::vector<int>& chosen,
+                         std::size_t phase);
+
+// What a plan keeps to read its cases again (read_planned_case): the campaign file as parsed,
+// its template, and its phases' and levels' overrides (their values are nodes of `raw`).
+struct PlanSource {
+  std::shared_ptr<const toml::table> raw;
+  const toml::table* template_table = nullptr;
+  std::string path;  // the campaign file as given (its messages)
+  std::vector<Phase> phases;
+  std::vector<Axis> axes;
+};
+
+// One combination's files as text, for the record a case's results carry (/case/toml and the
+// resolved aircraft and ship files): the template and, where a level or phase overrides them,
+// the base aircraft and ship files, with the overrides applied.
 struct Combination {
   toml::table cas;
   std::optional<toml::table> air, ship;
-  std::map<std::string, Origin> origins;
-  std::vector<const Override*> applied;
 };
 
 class Planner {
@@ -97,12 +122,11 @@ class Planner {
   bool first_of_a_level(const std::vector<int>& chosen, std::size_t phase);
   Combination combine(const std::vector<int>& chosen, std::size_t phase) const;
   bool merge_into_known(const std::string& id_hex, double weight, const std::string& phase_name);
+  void record_texts(const std::vector<int>& chosen, std::size_t phase, PlannedCase& pc);
   // plan_validate.cpp
   // Reads a combination's case (its values into `log` if given); InputError at the campaign
   // file's line and key that set the bad value.
-  void read_combination(const std::string& case_text, const std::string& air_text,
-                        const std::string& ship_text, const std::map<std::string, Origin>& origins,
-                        ParameterLog* log = nullptr);
+  void read_combination(const CaseOverlays& k, ParameterLog* log = nullptr);
   void check_derived_channels(const CaseSpec& spec);
   void read_record_length(const TomlTableReader& c);
   // The campaign file's error for the reader's error `e` at a value of the file read under key
@@ -110,13 +134,13 @@ class Planner {
   // own line is right (an aircraft or ship value no level set).
   std::optional<KeyError> map_error(const KeyError& e, const std::string& prefix,
                                     const std::map<std::string, Origin>& origins) const;
-  void validate_template_values(const std::vector<const Override*>& applied,
-                                const std::string& air_text, const std::string& ship_text);
+  void validate_template_values(const CaseOverlays& first);
+  void check_overrides() const;
 
   std::string path_;
   PlanOptions options_;
   CampaignPlan plan_;
-  toml::table raw_;
+  std::shared_ptr<toml::table> raw_;
   const toml::table* template_ = nullptr;
   int template_line_ = 1;
   toml::table base_aircraft_, base_ship_;

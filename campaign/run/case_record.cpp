@@ -3,7 +3,6 @@
 #include <optional>
 
 #include "campaign/config/case_config.hpp"
-#include "campaign/config/toml_reader.hpp"
 #include "campaign/plan/campaign_plan.hpp"
 #include "core/error.hpp"
 #include "core/number_text.hpp"
@@ -16,17 +15,27 @@ using result_schema::ResultCase;
 
 std::string format_hs(double hs) { return "Hs " + core::fixed_text(hs, 2) + " m"; }
 
-// The sea state a case is grouped by in post's polars and envelopes, its heading and ship speed.
-void operating_point(const TomlTableReader& root, ResultCase& rc) {
+// The sea state a case is grouped by in post's polars and envelopes, its heading and ship speed:
+// from its parameters as read (a seaway's [motion] keys; none for other motions).
+void operating_point(const ParameterLog& log, ResultCase& rc) {
+  const auto& e = log.entries();
+  const auto find = [&e](std::string_view key) {
+    const auto it = e.find(key);
+    return it == e.end() ? nullptr : &it->second;
+  };
   rc.sea_state.clear();
-  if (const auto m = root.optional_table("motion")) {
-    if (m->has("sea_state"))
-      rc.sea_state = m->required_string("sea_state");
-    else if (m->has("hs_m"))
-      rc.sea_state = format_hs(m->required_double("hs_m"));
-    rc.heading_deg = m->optional_double("heading_deg", 0.0);
-    rc.speed_kn = m->optional_double("speed_kn", 0.0);
-  }
+  if (const LoggedValue* v = find("motion.sea_state"))
+    rc.sea_state = v->text_value;
+  else if (const LoggedValue* h = find("motion.hs_m"))
+    rc.sea_state = format_hs(h->number_value);
+  const auto number = [&](std::string_view key) {
+    const LoggedValue* v = find(key);
+    if (!v) return 0.0;
+    return v->kind == LoggedValue::integer ? static_cast<double>(v->integer_value)
+                                           : v->number_value;
+  };
+  rc.heading_deg = number("motion.heading_deg");
+  rc.speed_kn = number("motion.speed_kn");
   if (rc.sea_state.empty()) rc.sea_state.assign(1, '-');
 }
 
@@ -68,9 +77,7 @@ ResultCase case_record(const CampaignPlan& plan, const PlannedCase& c, const Cas
   rc.phases = c.phases;
   for (std::size_t a = 0; a < c.levels.size(); ++a)
     rc.levels.emplace_back(plan.axes[a].name, c.levels[a]);
-  const TomlDocument doc = TomlDocument::parse_string(c.case_text, plan.case_virtual_path);
-  const TomlTableReader root = doc.root();
-  operating_point(root, rc);
+  operating_point(spec.parameters, rc);
   rc.parameters = parameters_of(spec.parameters);
   return rc;
 }

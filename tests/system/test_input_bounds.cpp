@@ -159,6 +159,27 @@ TEST(InputBounds, BadAircraftValueIsOneErrorAtPlanTimeAndNothingIsWritten) {
   EXPECT_FALSE(fs::exists(dir + "/out"));
 }
 
+// The same bad value when every combination sets another key of the aircraft file: still the
+// file's own line. Before: the planner read a re-written copy of the file, and the error named
+// "aircraft.toml (resolved by c.toml):11", a line of that copy (the file has it at line 9).
+TEST(InputBounds, BadAircraftValueUnderALevelIsNamedAtTheFilesOwnLine) {
+  const std::string dir = scratch_dir("bounds_plan_level");
+  const std::string air_text = replaced(kHelo, "mass_kg = 10000.0", "mass_kg = 1e308");
+  write_text(dir + "/aircraft.toml", air_text);
+  write_text(dir + "/c.toml",
+             campaign_on(dir + "/aircraft.toml",
+                         "[[axis]]\nname = \"pre\"\n"
+                         "key = \"aircraft_file.station[0].oleo.precharge_pressure_pa\"\n"
+                         "values = [1.9e6, 2.0e6]\np = [0.5, 0.5]\n"));
+  const std::string where =
+      dir + "/aircraft.toml:" + std::to_string(line_of(air_text, "mass_kg = 1e308")) +
+      ": aircraft.mass_kg = 1e+308: must be in [1, 1e+05]";
+  const CliResult plan = run_dicamp("plan c.toml --no-calibrate", dir);
+  EXPECT_EQ(plan.exit_code, 2) << plan.err;
+  EXPECT_TRUE(contains(plan.err, where)) << plan.err;
+  EXPECT_FALSE(contains(plan.err, "resolved by")) << plan.err;
+}
+
 // Level values go through the case reader's rules, and the error names the campaign file's line.
 TEST(InputBounds, OverriddenValuesAreCheckedAgainstTheCampaignLine) {
   const std::string dir = scratch_dir("bounds_override");

@@ -1,0 +1,167 @@
+#include "campaign/config/toml_overlay.hpp"
+
+#include <cstdio>
+#include <sstream>
+
+#include "campaign/config/key_error.hpp"
+#include "core/error.hpp"
+
+namespace dicamp::campaign {
+namespace {
+
+[[noreturn]] void fail_at(const OverlayOrigin& o, const std::string& what) {
+  throw InputError(o.file + ":" + std::to_string(o.line) + ": " + o.display + ": " + what);
+}
+
+// A node as text that reads back to the same value (toml++ writes doubles round-trip exact).
+std::string exact_text(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&](auto&& v) { os << v; });
+  return os.str();
+}
+
+}  // namespace
+
+TomlOverlay::Entry& TomlOverlay::entry(const std::vector<KeyPart>& path,
+                                       const OverlayOrigin& origin, int& element) {
+  if (path.empty()) fail_at(origin, "empty key path");
+  std::string dotted;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const bool last = i + 1 == path.size();
+    const std::string parent = dotted;
+    if (i) dotted += '.';
+    dotted += toml_key_text(path[i].key);
+    // A table the reader must find even where the document has none: each whole key before
+    // the last, where it names a table (not an array: an element of one must exist).
+    if (!last && path[i].index < 0) {
+      auto [it, fresh] = tables_.try_emplace(dotted, origin);
+      if (fresh) table_parts_.emplace(dotted, std::pair{parent, path[i].key});
+    }
+    if (!last) dotted += element_text(path[i].index);
+  }
+  element = path.back().index;
+  auto [it, fresh] = entries_.try_emplace(dotted);
+  if (fresh) {
+    std::string parent = dotted.substr(0, dotted.size() - toml_key_text(path.back().key).size());
+    if (!parent.empty()) parent.pop_back();  // the '.'
+    it->second.parent = std::move(parent);
+    it->second.leaf = path.back().key;
+  }
+  return it->second;
+}
+
+void TomlOverlay::set(const std::vector<KeyPart>& path, const toml::node& value,
+                      OverlayOrigin origin) {
+  int element = -1;
+  Entry& e = entry(path, origin, element);
+  if (element >= 0) {
+    e.elements.insert_or_assign(element, std::pair{&value, std::move(origin)});
+    return;
+  }
+  e.value = &value;
+  e.origin = std::move(origin);
+}
+
+void TomlOverlay::set_owned(const std::vector<KeyPart>& path, std::unique_ptr<toml::node> value,
+                            OverlayOrigin origin) {
+  const toml::node& v = *value;
+  owned_.push_back(std::move(value));
+  set(path, v, std::move(origin));
+}
+
+void TomlOverlay::scale(const std::vector<KeyPart>& path, double factor, OverlayOrigin origin) {
+  int element = -1;
+  Entry& e = entry(path, origin, element);
+  if (element >= 0) fail_at(origin, "cannot scale an element of an array");
+  e.factor = factor;
+  e.origin = std::move(origin);
+}
+
+std::string TomlOverlay::signature() const {
+  std::string s;
+  for (const auto& [key, e] : entries_) {
+    s += key;
+    if (e.value) s += " = " + exact_text(*e.value);
+    if (e.factor) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, " *= %.17g", *e.factor);
+      s += buf;
+    }
+    for (const auto& [i, v] : e.elements) s += element_text(i) + " = " + exact_text(*v.first);
+    s += '\n';
+  }
+  return s;
+}
+
+const toml::node* TomlOverlay::resolve(const std::string& dotted, const toml::node* base) const {
+  const auto it = entries_.find(dotted);
+  if (it == entries_.end()) {
+    if (base == nullptr && tables_.count(dotted)) return &empty_[dotted];
+    return base;
+  }
+  const Entry& e = it->second;
+  if (e.factor) {
+    if (!e.made) {
+      if (base == nullptr)
+        fail_at(e.origin, "cannot scale '" + dotted + "': not set in the template or file");
+      if (!(base->is_integer() || base->is_floating_point()))
+        fail_at(e.origin, "cannot scale '" + dotted + "': not a number");
+      // The arithmetic of a scale written into the file: the value as a double, times the
+      // factor, once.
+      e.made =
+          std::make_unique<toml::value<double>>(base->value<double>().value_or(0.0) * *e.factor);
+    }
+    return e.made.get();
+  }
+  if (e.elements.empty()) return e.value;
+  if (!e.made) {
+    const toml::node* whole = e.value ? e.value : base;
+    const toml::array* a = whole ? whole->as_array() : nullptr;
+    const OverlayOrigin& first = e.elements.begin()->second.second;
+    if (a == nullptr) fail_at(first, "'" + e.leaf + "' is not an array");
+    auto copy = std::make_unique<toml::array>(*a);
+    for (std::size_t i = 0; i < a->size(); ++i)
+      copied_lines_[copy->get(i)] = static_cast<int>(a->get(i)->source().begin.line);
+    for (const auto& [i, v] : e.elements) {
+      if (static_cast<std::size_t>(i) >= copy->size())
+        fail_at(v.second, "index " + std::to_string(i) + " out of range ('" + e.leaf + "' has " +
+                              std::to_string(copy->size()) + " entries)");
+      v.first->visit([&](auto&& x) { copy->replace(copy->cbegin() + i, x); });
+    }
+    e.made = std::move(copy);
+  }
+  return e.made.get();
+}
+
+int TomlOverlay::document_line(const toml::node& element) const {
+  const auto it = copied_lines_.find(&element);
+  return it == copied_lines_.end() ? 0 : it->second;
+}
+
+const OverlayOrigin* TomlOverlay::origin_of(const std::string& dotted, int& element) const {
+  const auto it = entries_.find(dotted);
+  if (it == entries_.end()) return nullptr;
+  const Entry& e = it->second;
+  if (element >= 0) {
+    if (const auto el = e.elements.find(element); el != e.elements.end()) {
+      element = -1;
+      return &el->second.second;
+    }
+  }
+  return e.value || e.factor ? &e.origin : nullptr;
+}
+
+std::vector<TomlOverlay::Added> TomlOverlay::added_under(const std::string& prefix) const {
+  std::vector<Added> out;
+  for (const auto& [key, e] : entries_)
+    if (e.parent == prefix && (e.value || e.factor))
+      out.push_back({e.leaf, &e.origin, e.origin.line});
+  for (const auto& [key, parts] : table_parts_)
+    if (parts.first == prefix) {
+      const OverlayOrigin& o = tables_.find(key)->second;
+      out.push_back({parts.second, &o, o.line});
+    }
+  return out;
+}
+
+}  // namespace dicamp::campaign
