@@ -62,6 +62,26 @@ std::optional<std::string> station_problem(const AircraftModel& m, std::size_t i
 
 }  // namespace
 
+std::optional<FieldProblem> relation_problem(const InertiaParams& i) {
+  Eigen::SelfAdjointEigenSolver<Mat3> eig(inertia_tensor(i));
+  if (eig.eigenvalues().minCoeff() > 0) return std::nullopt;
+  struct Product {
+    const char* key;
+    double value, ratio;  // |I_ab| / sqrt(I_aa I_bb)
+  };
+  const Product all[] = {
+      {"ixy_kg_m2", i.ixy_kg_m2, std::abs(i.ixy_kg_m2) / std::sqrt(i.ixx_kg_m2 * i.iyy_kg_m2)},
+      {"ixz_kg_m2", i.ixz_kg_m2, std::abs(i.ixz_kg_m2) / std::sqrt(i.ixx_kg_m2 * i.izz_kg_m2)},
+      {"iyz_kg_m2", i.iyz_kg_m2, std::abs(i.iyz_kg_m2) / std::sqrt(i.iyy_kg_m2 * i.izz_kg_m2)}};
+  const Product* worst = &all[0];
+  for (const Product& p : all)
+    if (p.ratio > worst->ratio) worst = &p;
+  return FieldProblem{worst->key, worst->value,
+                      "makes the inertia tensor not positive definite (smallest principal "
+                      "moment " +
+                          significant_text(eig.eigenvalues().minCoeff(), 6) + " kg m2)"};
+}
+
 std::optional<std::string> validate(const AircraftModel& m) {
   std::ostringstream os;
   if (!(m.mass_kg > 0)) {

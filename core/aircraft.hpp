@@ -182,6 +182,10 @@ void describe(V& v, InertiaParams& i) {
       i.iyz_kg_m2);
 }
 
+// The tensor of `i` must be positive definite (a rule over all six): named at the product of
+// inertia largest against its diagonal terms, the one to change.
+std::optional<FieldProblem> relation_problem(const InertiaParams& i);
+
 struct AircraftModel {
   std::string name;
   double mass_kg = 10000.0;                 // total, unsprung masses included

@@ -61,6 +61,13 @@ std::optional<std::string> validate(const SeawayParams& p) {
                   p.omega_max > 0 ? p.omega_max : WaveSpectrum(p.spectrum).energy_quantile(0.999));
 }
 
+std::optional<FieldProblem> relation_problem(const SeawayParams& p) {
+  if (p.omega_max > 0.0 && !(p.omega_min < p.omega_max))
+    return FieldProblem{"omega_min_rad_s", p.omega_min,
+                        "must be < omega_max_rad_s = " + number_text(p.omega_max)};
+  return std::nullopt;
+}
+
 std::optional<std::string> validate(const SeawayParams& p, double upper_energy_omega) {
   if (auto e = validate(p.spectrum)) return e;
   std::ostringstream os;

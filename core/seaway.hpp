@@ -22,6 +22,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/param.hpp"
 #include "core/rao.hpp"
 #include "core/spectrum.hpp"
 
@@ -54,6 +55,9 @@ std::optional<std::string> validate(const SeawayParams& p);
 // The same given the spectrum's 99.9 % energy frequency already found (a reader that checks it
 // at its own key, once per spectrum: the quantile costs ~2 ms, a campaign reads every case).
 std::optional<std::string> validate(const SeawayParams& p, double upper_energy_omega);
+// The rule over two of the [motion] keys, named at omega_min_rad_s (so a reader reports it at
+// that key's line): omega_min_rad_s < omega_max_rad_s where the latter is set.
+std::optional<FieldProblem> relation_problem(const SeawayParams& p);
 
 // Described keys (core/param.hpp) besides the spectrum's (describe(v, p.spectrum), read first
 // by the readers). The seed is the case's (derived from the campaign seed), not a [motion] key.

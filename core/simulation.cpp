@@ -41,6 +41,12 @@ double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
 
 }  // namespace
 
+std::optional<FieldProblem> relation_problem(const IntegratorOptions& o) {
+  if (!(o.h_max >= o.h_min))
+    return FieldProblem{"h_max_s", o.h_max, "must be >= h_min_s = " + number_text(o.h_min)};
+  return std::nullopt;
+}
+
 std::optional<std::string> validate(const SimulationOptions& o) {
   std::ostringstream os;
   if (auto e = validate(o.integrator)) return "integrator." + *e;

@@ -92,13 +92,19 @@ std::optional<std::string> validate(const SimulationOptions& o);
 inline constexpr NameTable<bool, 2> kStationModelNames{
     {{"unsprung_mass", false}, {"massless", true}}};
 
+// The rule over two of the [solver] keys, named at h_max_s (so a reader reports it at that
+// key's line): h_max_s >= h_min_s.
+std::optional<FieldProblem> relation_problem(const IntegratorOptions& o);
+
 // The [solver] table's described keys (core/param.hpp); its `freeze` list, names checked
 // against the aircraft's stations, is described in campaign/config/case_motion_params.hpp.
 template <class V>
 void describe_solver(V& v, SimulationOptions& o) {
   IntegratorOptions& in = o.integrator;
   v.choice({"integrator", "time integrator"}, in.method, kIntegratorNames);
-  v.number({"rel_tol", "relative error tolerance per step", Rule::range(1e-14, 1e-1)}, in.rel_tol);
+  // 1e-13: the smallest validate(IntegratorOptions) takes (below, double precision cannot hold
+  // the step's error to it).
+  v.number({"rel_tol", "relative error tolerance per step", Rule::range(1e-13, 1e-1)}, in.rel_tol);
   v.number({"abs_tol", "absolute error tolerance per step", Rule::range(1e-16, 1e-1)}, in.abs_tol);
   v.number({"h_initial_s", "first step, clamped into [h_min_s, h_max_s]", ranges::h_initial_s()},
            in.h_initial);

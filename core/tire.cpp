@@ -25,14 +25,50 @@ double smoothstep(double x) {
 
 }  // namespace
 
+std::optional<FieldProblem> relation_problem(const TireParams& p) {
+  if (!(p.max_deflection_m < p.radius_m))
+    return FieldProblem{"max_deflection_m", p.max_deflection_m,
+                        "must be < radius_m = " + number_text(p.radius_m)};
+  return std::nullopt;
+}
+
+std::optional<FieldProblem> stage_problem(const TireParams& p, int k) {
+  const TireStage& s = p.stages[static_cast<std::size_t>(k)];
+  if (k == 0 && s.start_m != 0.0)
+    return FieldProblem{"start_m", s.start_m, "must be 0 (the first stage starts at contact)"};
+  if (k > 0) {
+    const double previous = p.stages[static_cast<std::size_t>(k - 1)].start_m;
+    if (!(s.start_m > previous))
+      return FieldProblem{"start_m", s.start_m,
+                          "must be > the previous stage's start_m = " + number_text(previous) +
+                              " (stage starts must increase)"};
+  }
+  // Stiffness must stay positive over the stage (checked at its ends and a few points); named
+  // at the term that turns it negative, k1 where none of the others is negative.
+  const double end = k + 1 < p.stage_count
+                         ? p.stages[static_cast<std::size_t>(k + 1)].start_m - s.start_m
+                         : std::max(p.max_deflection_m - s.start_m, 1e-3);
+  for (int i = 0; i <= 8; ++i) {
+    const double d = end * i / 8.0;
+    if (!(stage_stiffness(s, d) > 0)) {
+      const auto [key, value] = s.k3 < 0   ? std::pair{"k3_n_m3", s.k3}
+                                : s.k2 < 0 ? std::pair{"k2_n_m2", s.k2}
+                                           : std::pair{"k1_n_m", s.k1};
+      return FieldProblem{
+          key, value,
+          "the stiffness k1 + 2 k2 d + 3 k3 d^2 = " + significant_text(stage_stiffness(s, d), 6) +
+              " at d = " + significant_text(d, 6) + " m into the stage: must be > 0"};
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> validate(const TireParams& p) {
   std::ostringstream os;
   if (!(p.radius_m > 0))
     os << "radius_m = " << number_text(p.radius_m) << ": must be > 0";
   else if (p.stage_count < 1 || p.stage_count > 4)
     os << "stages: " << p.stage_count << " given, 1 to 4 allowed";
-  else if (p.stages[0].start_m != 0.0)
-    os << "stages[0].start_m = " << number_text(p.stages[0].start_m) << ": must be 0";
   else if (!(p.vertical_damping_n_s_m >= 0))
     os << "vertical_damping_n_s_m = " << number_text(p.vertical_damping_n_s_m) << ": must be >= 0";
   else if (!(p.damping_ramp_m > 0))
@@ -46,28 +82,16 @@ std::optional<std::string> validate(const TireParams& p) {
     os << "horizontal damping: must be >= 0";
   else if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 1))
     os << "rolling_resistance = " << number_text(p.rolling_resistance) << ": must be in [0, 1)";
-  else if (!(p.max_deflection_m > 0 && p.max_deflection_m < p.radius_m))
-    os << "max_deflection_m = " << number_text(p.max_deflection_m) << ": must be in (0, radius_m)";
+  else if (!(p.max_deflection_m > 0))
+    os << "max_deflection_m = " << number_text(p.max_deflection_m) << ": must be > 0";
+  else if (auto f = relation_problem(p))
+    os << f->message();
   else {
-    for (int i = 0; i < p.stage_count; ++i) {
-      const TireStage& s = p.stages[i];
-      if (i > 0 && !(s.start_m > p.stages[i - 1].start_m)) {
-        os << "stages[" << i << "].start_m = " << number_text(s.start_m)
-           << ": stage starts must increase";
+    for (int i = 0; i < p.stage_count; ++i)
+      if (auto f = stage_problem(p, i)) {
+        os << "stages[" << i << "]." << f->message();
         return os.str();
       }
-      // Stiffness must stay positive over the stage (checked at its ends and a few points).
-      const double end = i + 1 < p.stage_count ? p.stages[i + 1].start_m - s.start_m
-                                               : std::max(p.max_deflection_m - s.start_m, 1e-3);
-      for (int k = 0; k <= 8; ++k) {
-        if (!(stage_stiffness(s, end * k / 8.0) > 0)) {
-          os << "stages[" << i << "]: stiffness k1 + 2 k2 d + 3 k3 d^2 = "
-             << significant_text(stage_stiffness(s, end * k / 8.0), 6)
-             << " at d = " << significant_text(end * k / 8.0, 6) << ": must be > 0";
-          return os.str();
-        }
-      }
-    }
     return std::nullopt;
   }
   return os.str();

@@ -49,6 +49,12 @@ struct TireParams {
 };
 
 std::optional<std::string> validate(const TireParams& p);
+// The rules over several fields, each named at the field to change (so that a reader reports
+// it at that key's line): max_deflection_m below radius_m; and stiffness stage k's start (0 for
+// the first, above the previous one's) and its stiffness, positive over the stage (named at
+// the term that turns it negative).
+std::optional<FieldProblem> relation_problem(const TireParams& p);
+std::optional<FieldProblem> stage_problem(const TireParams& p, int k);
 
 // ---- descriptions (core/param.hpp): the stages are a table array of their own
 // ([[...tire.stiffness_stage]], 1 to 4, the first at 0).

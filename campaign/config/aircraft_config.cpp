@@ -68,7 +68,11 @@ core::TireParams read_tire(const TomlTableReader& t) {
     read_described(s, p.stages[static_cast<std::size_t>(p.stage_count++)]);
     s.finish();
   }
-  if (auto e = core::validate(p)) t.fail("radius_m", *e);
+  if (auto f = core::relation_problem(p)) t.fail(f->key, f->rule);
+  for (int k = 0; k < p.stage_count; ++k)
+    if (auto f = core::stage_problem(p, k))
+      stages[static_cast<std::size_t>(k)].fail(f->key, f->rule);
+  if (auto e = core::validate(p)) t.fail("radius_m", *e);  // unreachable: every rule is above
   t.finish();
   return p;
 }
@@ -157,6 +161,7 @@ void read_aircraft_table(const TomlTableReader& root, core::AircraftModel& m) {
   const TomlTableReader in = a.required_table("inertia");
   core::InertiaParams inertia;
   read_described(in, inertia);
+  if (auto f = core::relation_problem(inertia)) in.fail(f->key, f->rule);
   m.inertia_A = core::inertia_tensor(inertia);
   in.finish();
   a.finish();
@@ -221,13 +226,17 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
   if (stations.size() > static_cast<std::size_t>(core::kMaxStations))
     root.fail("station", "at most 3 suspension stations");
   for (const auto& s : stations) m.stations.push_back(read_station(s, m.stations));
+  if (!(m.sprung_mass() > 0.5 * m.mass_kg))  // a rule over mass_kg and the stations' masses
+    root.required_table("aircraft")
+        .fail("mass_kg", "must be more than twice the unsprung masses (" +
+                             core::significant_text(m.unsprung_mass(), 6) + " kg)");
   if (auto p = footprint_problem(m)) stations[p->station].fail("attach_m", p->message);
   read_optional(root, "probe", m.probe);
   read_optional(root, "aero", m.aero);
   read_optional(root, "rotor", m.rotor);
   read_optional(root, "limits", m.limits);
   read_points(root, m);
-  if (auto e = core::validate(m)) root.fail("aircraft", *e);
+  if (auto e = core::validate(m)) root.fail("aircraft", *e);  // unreachable: every rule is above
   return m;
 }
 

@@ -72,6 +72,8 @@ void read_seaway(const TomlTableReader& m, SeawayParams& sw, const ShipModel&) {
                       " rad/s: not a ship-motion sea (or set omega_max_rad_s)");
     }
   }
+  if (auto f = relation_problem(sw)) m.fail(f->key, f->rule);
+  // Unreachable: the described rules and the two checks above hold all of it.
   if (auto e = validate(sw, sw.omega_max > 0 ? sw.omega_max : upper_energy_frequency(sw.spectrum)))
     m.fail("heading_deg", *e);
 }
@@ -162,7 +164,8 @@ void read_solver(const TomlTableReader& s, SimulationOptions& o, const AircraftM
                            "\": unknown DOF (valid: aircraft_x/y/z/roll/pitch/yaw, "
                            "aircraft_translation, aircraft_rotation, stations, station:<name>)");
   }
-  if (auto e = validate(o.integrator)) s.fail("rel_tol", *e);
+  if (auto f = relation_problem(o.integrator)) s.fail(f->key, f->rule);
+  if (auto e = validate(o.integrator)) s.fail("rel_tol", *e);  // unreachable: the rules above
   s.finish();
 }
 
@@ -224,7 +227,14 @@ void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
     s.swivel = Swivel::locked;
     s.swivel_angle_rad = set.swivel == SwivelSetting::aligned ? 0.0 : set.swivel_angle_rad;
   }
-  if (auto e = validate(a)) op.fail("mass_kg", *e);
+  // The operation's factors against the file's other values, each named at the factor.
+  for (const auto& s : a.stations)
+    if (auto f = core::relation_problem(s.oleo))
+      op.fail("oleo_servicing", "makes station '" + s.name + "': " + f->message());
+  if (!(a.sprung_mass() > 0.5 * a.mass_kg))
+    op.fail("mass_kg", "must be more than twice the unsprung masses (" +
+                           significant_text(a.unsprung_mass(), 6) + " kg)");
+  if (auto e = validate(a)) op.fail("mass_kg", *e);  // unreachable: the rules above
   // A CG moved out of the gear's footprint: the aircraft could not stand.
   if (op.has("cg_offset_m"))
     if (auto p = footprint_problem(a)) op.fail("cg_offset_m", p->message);
@@ -450,7 +460,7 @@ CaseSpec read_case(const TomlTableReader& root, const ResolvedFiles& resolved) {
   read_clearances(root, c);
   read_solver(root.table_or_defaults("solver"), o, *c.aircraft);
   read_output(root.table_or_defaults("output"), c);
-  if (auto e = validate(o)) root.fail("case", *e);
+  if (auto e = validate(o)) root.fail("case", *e);  // unreachable: every rule is a key's above
   return c;
 }
 
