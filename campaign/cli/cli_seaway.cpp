@@ -191,6 +191,7 @@ void seaway_from_flags(const po::variables_map& vm, SeawayParams& sw) {
   }
   describe(flags, sw);
   sw.seed = vm["seed"].as<std::uint64_t>();
+  if (auto f = relation_problem(sw)) fail_relation(*f);
   if (auto e = validate(sw)) throw InputError("seaway: " + *e);
 }
 

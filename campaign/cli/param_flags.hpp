@@ -164,4 +164,10 @@ class FlagValues {
   const boost::program_options::variables_map& vm_;
 };
 
+// A rule over several flags' values (core's relation_problem), named at the flag to change:
+// "--omega-min-rad-s 2: must be < omega_max_rad_s = 1".
+[[noreturn]] inline void fail_relation(const core::FieldProblem& f) {
+  throw InputError("--" + option_of_key(f.key) + " " + core::number_text(f.value) + ": " + f.rule);
+}
+
 }  // namespace dicamp::campaign

@@ -108,3 +108,13 @@ TEST(RelationRules, EachIsRefusedAtTheLineOfTheKeyToChange) {
         << r.what << ": expected " << where << ": " << r.message << "\ngot: " << res.err;
   }
 }
+
+// The same rule over two flags of `dicamp seaway`: named at the flag. Before: "seaway: omega
+// range [2, 1]: must be 0 <= min < max", naming no flag.
+TEST(RelationRules, OverFlagsIsRefusedAtTheFlagToChange) {
+  const CliResult res =
+      run_dicamp("seaway --sea-state 5 --omega-min-rad-s 2 --omega-max-rad-s 1 --stats");
+  EXPECT_EQ(res.exit_code, 2) << res.err;
+  EXPECT_NE(res.err.find("--omega-min-rad-s 2: must be < omega_max_rad_s = 1"), std::string::npos)
+      << res.err;
+}
