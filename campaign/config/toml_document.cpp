@@ -136,13 +136,20 @@ const toml::node* lookup(TomlTableState& s, std::string_view key) {
 
 [[noreturn]] void fail_value(const TomlTableState& s, const std::string& dotted,
                              const toml::node& node, std::string_view rule, int element) {
-  const std::string detail = " = " + render(node) + ": " + std::string(rule);
-  // A value an overlay set is wrong where the campaign set it: its line and key.
   int line = line_of_node(node, s.line);
-  if (s.doc->overlay) {
-    if (const OverlayOrigin* o = s.doc->overlay->origin_of(dotted, element))
-      throw KeyError(o->file, o->line, o->display, element, detail);
+  if (s.doc->overlay)
     if (const int l = s.doc->overlay->document_line(node)) line = l;
+  throw_key_error(s, line, dotted, element, " = " + render(node) + ": " + std::string(rule));
+}
+
+// A value an overlay set (or one inside it) is wrong where the campaign set it: its line and
+// key.
+[[noreturn]] void throw_key_error(const TomlTableState& s, int line, const std::string& dotted,
+                                  int element, const std::string& detail) {
+  if (s.doc->overlay) {
+    const TomlOverlay::Within w = s.doc->overlay->origin_of(dotted, element);
+    if (w.origin)
+      throw KeyError(w.origin->file, w.origin->line, w.origin->display + w.rest, element, detail);
   }
   throw KeyError(s.doc->path, line, dotted, element, detail);
 }
@@ -152,16 +159,26 @@ const toml::node* lookup(TomlTableState& s, std::string_view key) {
   // its misspelling: say so, with its line, instead of only "missing".
   std::string hint;
   std::size_t best = std::max<std::size_t>(2, key.size() / 4) + 1;
-  for (const auto& [k, node] : *s.table) {
-    const std::string_view name = k.str();
-    if (std::find(s.used.begin(), s.used.end(), name) != s.used.end()) continue;
+  const auto candidate = [&](std::string_view name, const std::string& where) {
+    if (std::find(s.used.begin(), s.used.end(), name) != s.used.end()) return;
     if (const std::size_t d = edit_distance(name, key); d < best) {
       best = d;
-      hint = " (found unknown key '" + std::string(name) + "' at line " +
-             std::to_string(line_of_node(node, s.line)) + ": misspelt?)";
+      hint = " (found unknown key '" + std::string(name) + "' at " + where + ": misspelt?)";
     }
+  };
+  for (const auto& [k, node] : *s.table)
+    candidate(k.str(), "line " + std::to_string(line_of_node(node, s.line)));
+  if (const auto& overlay = s.doc->overlay) {
+    // The campaign's keys of this table are candidates too, at their lines; and a table only
+    // the campaign makes lacks the key where the campaign made it.
+    for (const auto& a : overlay->added_under(s.prefix))
+      candidate(a.key, a.origin->file + ":" + std::to_string(a.line));
+    if (const OverlayOrigin* t = overlay->created_table(s.prefix))
+      throw KeyError(t->file, t->line, t->display, -1,
+                     ": makes [" + s.prefix + "], which the file lacks, without its " +
+                         std::string(toml_key_text(key)) + ": missing required key" + hint);
   }
-  throw KeyError(s.doc->path, s.line, dotted_of(s, key), -1, ": missing required key" + hint);
+  throw_key_error(s, s.line, dotted_of(s, key), -1, ": missing required key" + hint);
 }
 
 double number_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,

@@ -1,5 +1,6 @@
 #include "campaign/config/toml_overlay.hpp"
 
+#include <charconv>
 #include <cstdio>
 #include <sstream>
 
@@ -72,7 +73,7 @@ void TomlOverlay::set_owned(const std::vector<KeyPart>& path, std::unique_ptr<to
 void TomlOverlay::scale(const std::vector<KeyPart>& path, double factor, OverlayOrigin origin) {
   int element = -1;
   Entry& e = entry(path, origin, element);
-  if (element >= 0) fail_at(origin, "cannot scale an element of an array");
+  if (element >= 0) fail_at(origin, "cannot scale one element (set it, or scale the whole key)");
   e.factor = factor;
   e.origin = std::move(origin);
 }
@@ -96,8 +97,11 @@ std::string TomlOverlay::signature() const {
 const toml::node* TomlOverlay::resolve(const std::string& dotted, const toml::node* base) const {
   const auto it = entries_.find(dotted);
   if (it == entries_.end()) {
-    if (base == nullptr && tables_.count(dotted)) return &empty_[dotted];
-    return base;
+    if (base != nullptr) return base;
+    const auto t = tables_.find(dotted);
+    if (t == tables_.end()) return nullptr;
+    created_.emplace(dotted, &t->second);
+    return &empty_[dotted];
   }
   const Entry& e = it->second;
   if (e.factor) {
@@ -123,7 +127,7 @@ const toml::node* TomlOverlay::resolve(const std::string& dotted, const toml::no
     for (std::size_t i = 0; i < a->size(); ++i)
       copied_lines_[copy->get(i)] = static_cast<int>(a->get(i)->source().begin.line);
     for (const auto& [i, v] : e.elements) {
-      if (static_cast<std::size_t>(i) >= copy->size())
+      if (i >= static_cast<int>(copy->size()))
         fail_at(v.second, "index " + std::to_string(i) + " out of range ('" + e.leaf + "' has " +
                               std::to_string(copy->size()) + " entries)");
       v.first->visit([&](auto&& x) { copy->replace(copy->cbegin() + i, x); });
@@ -133,22 +137,46 @@ const toml::node* TomlOverlay::resolve(const std::string& dotted, const toml::no
   return e.made.get();
 }
 
+const OverlayOrigin* TomlOverlay::created_table(const std::string& dotted) const {
+  const auto it = created_.find(dotted);
+  return it == created_.end() ? nullptr : it->second;
+}
+
 int TomlOverlay::document_line(const toml::node& element) const {
   const auto it = copied_lines_.find(&element);
   return it == copied_lines_.end() ? 0 : it->second;
 }
 
-const OverlayOrigin* TomlOverlay::origin_of(const std::string& dotted, int& element) const {
-  const auto it = entries_.find(dotted);
-  if (it == entries_.end()) return nullptr;
-  const Entry& e = it->second;
-  if (element >= 0) {
-    if (const auto el = e.elements.find(element); el != e.elements.end()) {
-      element = -1;
-      return &el->second.second;
-    }
+TomlOverlay::Within TomlOverlay::origin_of(const std::string& dotted, int& element) const {
+  if (const auto it = entries_.find(dotted); it != entries_.end()) {
+    const Entry& e = it->second;
+    if (element >= 0)
+      if (const auto el = e.elements.find(element); el != e.elements.end()) {
+        element = -1;
+        return {&el->second.second, {}};
+      }
+    if (e.value || e.factor) return {&e.origin, {}};
   }
-  return e.value || e.factor ? &e.origin : nullptr;
+  // A value inside one the overlay set: the longest key above it that is an overlay value, or
+  // an element of one ("lashing[1]" of "lashing[1].deck_m").
+  for (std::size_t p = dotted.size(); p-- > 0;) {
+    if (dotted[p] != '.' && dotted[p] != '[') continue;
+    const auto it = entries_.find(std::string_view(dotted).substr(0, p));
+    if (it == entries_.end()) continue;
+    const Entry& e = it->second;
+    if (dotted[p] == '[') {
+      const std::size_t close = dotted.find(']', p);
+      int i = -1;
+      if (close != std::string::npos) {
+        const auto r = std::from_chars(dotted.data() + p + 1, dotted.data() + close, i);
+        if (r.ec != std::errc{}) i = -1;
+      }
+      if (const auto el = e.elements.find(i); i >= 0 && el != e.elements.end())
+        return {&el->second.second, dotted.substr(close + 1)};
+    }
+    if (e.value) return {&e.origin, dotted.substr(p)};
+  }
+  return {};
 }
 
 std::vector<TomlOverlay::Added> TomlOverlay::added_under(const std::string& prefix) const {

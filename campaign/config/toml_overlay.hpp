@@ -71,10 +71,20 @@ class TomlOverlay {
   // what is not an array, out of its range).
   const toml::node* resolve(const std::string& dotted, const toml::node* base) const;
 
-  // The origin of the value at `dotted` (a whole value, or element `element` of an array the
-  // overlay changed), for the reader's errors; nullptr where the document's own value is read.
-  // `element` is cleared where the overlay set that one element (its origin names it).
-  const OverlayOrigin* origin_of(const std::string& dotted, int& element) const;
+  // Where the value at `dotted` (element `element` of it, or -1) comes from, for the reader's
+  // errors: the overlay value that is it or holds it (a table or array of tables the overlay
+  // set: `rest` is the path below the override, ".deck_m" or "[0].deck_m", to name after its
+  // key); nullptr where the document's own value is read. `element` is cleared where the
+  // overlay set that one element (its origin names it).
+  struct Within {
+    const OverlayOrigin* origin = nullptr;
+    std::string rest;
+  };
+  Within origin_of(const std::string& dotted, int& element) const;
+
+  // The origin of the first key that needs the table at `dotted` where the document lacks it
+  // (the overlay made it, empty), else nullptr: a key missing from it is missing there.
+  const OverlayOrigin* created_table(const std::string& dotted) const;
 
   // The line in the document of an element of an array the overlay copied to change other
   // elements of (toml++ copies no source positions), or 0.
@@ -109,6 +119,7 @@ class TomlOverlay {
   std::vector<std::unique_ptr<toml::node>> owned_;
   mutable std::map<std::string, toml::table, std::less<>> empty_;
   mutable std::map<const toml::node*, int> copied_lines_;
+  mutable std::map<std::string, const OverlayOrigin*, std::less<>> created_;
 };
 
 }  // namespace dicamp::campaign

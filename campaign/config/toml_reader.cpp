@@ -308,7 +308,7 @@ int TomlTableReader::line_of(std::string_view key) const {
 void TomlTableReader::fail(std::string_view key, std::string_view rule) const {
   const toml::node* node = peek(*state_, key);
   if (node != nullptr) fail_value(*state_, dotted(key), *node, rule);
-  throw KeyError(file(), state_->line, dotted(key), -1, ": " + std::string(rule));
+  throw_key_error(*state_, state_->line, dotted(key), -1, ": " + std::string(rule));
 }
 
 void TomlTableReader::finish() const {
@@ -353,7 +353,7 @@ void TomlTableReader::finish() const {
     for (std::size_t i = 1; i < unknown.size(); ++i)
       msg += (i == 1 ? "; also unknown: " : ", ") + dotted(unknown[i].key) + " (line " +
              std::to_string(unknown[i].line) + ")";
-    throw KeyError(s.doc->path, unknown.front().line, dotted(unknown.front().key), -1, msg);
+    throw_key_error(s, unknown.front().line, dotted(unknown.front().key), -1, msg);
   }
   // Then every table handed out, in file order so the first error reported is the first one.
   std::vector<std::shared_ptr<TomlTableState>> children;

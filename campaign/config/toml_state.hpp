@@ -61,6 +61,10 @@ const toml::node* peek(const TomlTableState& s, std::string_view key);
 // an element of the array at `dotted`.
 [[noreturn]] void fail_value(const TomlTableState& s, const std::string& dotted,
                              const toml::node& node, std::string_view rule, int element = -1);
+// KeyError at `dotted` (element `element`) of the document, at `line`; at the campaign's line
+// and key instead where an overlay value is it or holds it.
+[[noreturn]] void throw_key_error(const TomlTableState& s, int line, const std::string& dotted,
+                                  int element, const std::string& detail);
 // "file:line: dotted: missing required key", with a hint at a misspelt key near it.
 [[noreturn]] void fail_missing(const TomlTableState& s, std::string_view key);
 double number_of(const TomlTableState& s, const std::string& dotted, const toml::node& node,

@@ -67,13 +67,28 @@ CaseOverlays overlays_of(const std::string& file, const std::vector<Phase>& phas
                          std::size_t phase) {
   CaseOverlays k;
   k.cas = std::make_shared<TomlOverlay>();
+  // One key set twice, or a key and a value inside it (an array and one of its elements, a
+  // table of an array and one of its keys): which one holds would depend on the order of the
+  // phases and axes.
+  const auto overlapping = [](const std::string& a, const std::string& b) {
+    const std::string& shorter = a.size() <= b.size() ? a : b;
+    const std::string& longer = a.size() <= b.size() ? b : a;
+    return longer.compare(0, shorter.size(), shorter) == 0 &&
+           (longer.size() == shorter.size() || longer[shorter.size()] == '.' ||
+            longer[shorter.size()] == '[');
+  };
   auto add_all = [&](const std::vector<Override>& list) {
     for (const Override& o : list) {
       k.applied.push_back(&o);
-      if (auto it = k.origins.find(o.key_text); it != k.origins.end())
-        fail_at(file, o.origin,
-                "contradicts " + it->second.display + " (line " + std::to_string(it->second.line) +
-                    "): both set " + o.target + " in one case; make their conditions exclusive");
+      for (const auto& [key, origin] : k.origins)
+        if (overlapping(key, o.key_text))
+          fail_at(file, o.origin,
+                  "contradicts " + origin.display + " (line " + std::to_string(origin.line) +
+                      "): both set " +
+                      (key == o.key_text                ? o.target
+                       : key.size() < o.key_text.size() ? key
+                                                        : o.key_text) +
+                      " in one case; make their conditions exclusive");
       k.origins[o.key_text] = o.origin;
       std::shared_ptr<TomlOverlay>& target = o.file == 0 ? k.cas : o.file == 1 ? k.air : k.ship;
       if (!target) target = std::make_shared<TomlOverlay>();

@@ -134,7 +134,7 @@ void apply_override(const std::string& file, toml::table& root, const Override& 
     if (p.index >= 0) {
       toml::array* a = t->get(p.key) ? t->get(p.key)->as_array() : nullptr;
       if (!a)
-        fail("'" + p.key + "' is not an array of tables in the " +
+        fail("'" + p.key + "' is not an array in the " +
              std::string(o.file == 1   ? "aircraft"
                          : o.file == 2 ? "ship"
                                        : "case") +
@@ -144,7 +144,7 @@ void apply_override(const std::string& file, toml::table& root, const Override& 
              std::to_string(a->size()) + " entries)");
       toml::node* e = a->get(static_cast<std::size_t>(p.index));
       if (last) {
-        if (o.scale) fail("cannot scale a table");
+        if (o.scale) fail("cannot scale one element (set it, or scale the whole key)");
         o.value->visit([&](auto&& v) { a->replace(a->cbegin() + p.index, v); });
         return;
       }
@@ -185,7 +185,7 @@ void check_override(const std::string& file, const toml::table& root, const Over
     if (p.index >= 0) {
       const toml::array* a = n ? n->as_array() : nullptr;
       if (!a)
-        fail("'" + p.key + "' is not an array of tables in the " +
+        fail("'" + p.key + "' is not an array in the " +
              std::string(o.file == 1   ? "aircraft"
                          : o.file == 2 ? "ship"
                                        : "case") +
@@ -194,7 +194,7 @@ void check_override(const std::string& file, const toml::table& root, const Over
         fail("index " + std::to_string(p.index) + " out of range ('" + p.key + "' has " +
              std::to_string(a->size()) + " entries)");
       if (last) {
-        if (o.scale) fail("cannot scale a table");
+        if (o.scale) fail("cannot scale one element (set it, or scale the whole key)");
         return;
       }
       t = a->get(static_cast<std::size_t>(p.index))->as_table();

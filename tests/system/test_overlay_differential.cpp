@@ -29,6 +29,7 @@
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/plan/campaign_plan.hpp"
+#include "tests/support/input_error.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
 
@@ -447,7 +448,7 @@ Campaign draw_campaign(Draws& d, const std::string& name, const Item* bad = null
   c.last_axis = 1 + n_axes;
   if (bad && n_phases > 0 && d.coin()) c.bad_phase = d.below(n_phases);
   // Slot 0 the phases', slot 1 + a axis a's; a knob that overlaps one of another slot (an
-  // element and its whole array) is left out: see DISABLED_AnElement... below.
+  // element and its whole array) is left out: a contradiction (AnArrayAndItsElementInOneCase...).
   const std::size_t per = deck.size() / static_cast<std::size_t>(n_axes + 1);
   std::vector<std::vector<const Knob*>> pools(static_cast<std::size_t>(n_axes + 1));
   for (std::size_t i = 0; i < per * pools.size(); ++i) {
@@ -685,51 +686,40 @@ std::pair<std::string, std::string> both_at(const CampaignPlan& p, const std::st
 
 }  // namespace
 
-// An array set whole before one of its elements (the phase's, then the level's), and two
-// elements of one array set by two overrides: both ways give the elements over the whole.
-TEST(OverlayDifferential, AnArrayThenItsElementsReadTheSameValues) {
-  const std::string dir = scratch_dir("overlay_array_then_element");
+// Two elements of one array set by two overrides of one case: both ways give both elements
+// over the file's array.
+TEST(OverlayDifferential, ElementsOfOneArrayReadTheSameValues) {
+  const std::string dir = scratch_dir("overlay_two_elements");
   const std::string key = "aircraft_file.station[0].attach_m";
-  auto [record, read] = both_at(
-      plan_of_two(dir, "\"" + key + "\" = [4.1, 0.0, 0.8]", "\"" + key + "[2]\" = 0.9"), dir, key);
-  EXPECT_EQ(record, "[4.1, 0, 0.9]");
-  EXPECT_EQ(read, record);
-  std::tie(record, read) =
+  auto [record, read] =
       both_at(plan_of_two(dir, "\"" + key + "[0]\" = 4", "\"" + key + "[2]\" = 1"), dir, key);
   EXPECT_EQ(record, "[4, 0, 1]");
   EXPECT_EQ(read, record);
-  const std::string damping = "aircraft_file.station[1].oleo.compression_damping";
-  std::tie(record, read) = both_at(
-      plan_of_two(dir, "\"" + damping + "\" = [{ v_start_m_s = 0.0, coefficient = 35000.0 }]",
-                  "\"" + damping + "[0].exponent\" = 1.5"),
-      dir, damping + "[0].exponent");
-  EXPECT_EQ(record, "1.5");
-  EXPECT_EQ(read, record);
 }
 
-// The other order: an element (or a key inside an element of an array of tables) set first,
-// its whole array by a later override of the same case (a later axis's level, or a level after
-// the phase). Their keys differ, so overlays_of finds no contradiction; the record text applies
-// the overrides in order (apply_override: the whole array replaces the element set before it),
-// the overlay applies an entry's elements over its whole value whatever came first
-// (TomlOverlay::resolve), and a key inside an element (`compression_damping[0].exponent`) is an
-// entry of its own that the reader finds inside the new whole array. The solver's case and the
-// record its results carry disagree. Disabled: the report of session 12 (h1) describes it; one
-// order must give one value, or the pair be refused as a contradiction.
-TEST(OverlayDifferential, DISABLED_AnElementThenItsWholeArrayReadTheSameValues) {
-  const std::string dir = scratch_dir("overlay_element_then_array");
+// An array and one of its elements (or a key inside an element of an array of tables) set by
+// two overrides of one case, in either order: which one holds would depend on the order of the
+// phases and axes, so the planner refuses the pair as a contradiction, at the later override's
+// line. Before (session 12, found by this test): not refused; the record text applied them in
+// order while the overlay read the element over the array whatever came first, so the solver's
+// case and the record its results carry disagreed.
+TEST(OverlayDifferential, AnArrayAndItsElementInOneCaseAreAContradiction) {
+  const std::string dir = scratch_dir("overlay_array_and_element");
   const std::string key = "aircraft_file.station[0].attach_m";
-  auto [record, read] = both_at(
-      plan_of_two(dir, "\"" + key + "[2]\" = 0.9", "\"" + key + "\" = [4.1, 0.0, 0.8]"), dir, key);
-  EXPECT_EQ(record, "[4.1, 0, 0.8]");
-  EXPECT_EQ(read, record);  // the overlay reads [4.1, 0, 0.9]
   const std::string damping = "aircraft_file.station[1].oleo.compression_damping";
-  std::tie(record, read) =
-      both_at(plan_of_two(dir, "\"" + damping + "[0].exponent\" = 1.5",
-                          "\"" + damping + "\" = [{ v_start_m_s = 0.0, coefficient = 35000.0 }]"),
-              dir, damping + "[0].exponent");
-  EXPECT_EQ(record, "1");   // the new array's first stage, its exponent by default
-  EXPECT_EQ(read, record);  // the overlay reads 1.5
+  const std::string stages = "[{ v_start_m_s = 0.0, coefficient = 35000.0 }]";
+  for (const auto& [phase, level] : std::vector<std::pair<std::string, std::string>>{
+           {"\"" + key + "\" = [4.1, 0.0, 0.8]", "\"" + key + "[2]\" = 0.9"},
+           {"\"" + key + "[2]\" = 0.9", "\"" + key + "\" = [4.1, 0.0, 0.8]"},
+           {"\"" + damping + "\" = " + stages, "\"" + damping + "[0].exponent\" = 1.5"},
+           {"\"" + damping + "[0].exponent\" = 1.5", "\"" + damping + "\" = " + stages}}) {
+    const std::string message =
+        dicamp::test::input_error([&] { (void)plan_of_two(dir, phase, level); });
+    EXPECT_NE(message.find("c.toml:"), std::string::npos) << message;
+    EXPECT_NE(message.find(": contradicts phase[0].set."), std::string::npos) << message;
+    EXPECT_NE(message.find("in one case; make their conditions exclusive"), std::string::npos)
+        << message;
+  }
 }
 
 namespace {
@@ -828,15 +818,13 @@ TEST(OverlayDifferential, ABadOverrideIsNamedAtItsLineOfTheCampaign) {
 }
 
 // Bad values inside what an override alone makes: a whole array of tables it sets, a table it
-// creates. The reader's error names no override: TomlOverlay::origin_of matches an entry's own
-// key (or one element of it), not keys inside its value, so fail_value (toml_document.cpp)
-// names the aircraft or ship file with the campaign file's line of the value
-// ("helo_10t.toml:<campaign line>: point[0].position_m[2] = 500"), and a case key falls through
-// map_error (plan_validate.cpp) to template_origin: the [template] table's line and
-// "template.securing.lashing[0]...". A required key missing from a table only the override
-// creates is named at the file's line of the table above it (fail_missing: the created table
-// has no line of its own). Disabled: the report of session 12 (h1) describes it.
-TEST(OverlayDifferential, DISABLED_ABadValueInsideAnOverridesTablesIsNamedAtItsLine) {
+// creates. Each is named at the override's line and key, the path below it after the key
+// ("...set.\"aircraft_file.point\"[0].position_m[2] = 500"); a required key missing from a
+// table only the override creates, at the override that creates it, with the campaign's
+// misspelt key as the hint. Before (session 12, found by this test): the aircraft or ship
+// file's name with the campaign's line, or the template's [template] line, or the file's line
+// of the table above.
+TEST(OverlayDifferential, ABadValueInsideAnOverridesTablesIsNamedAtItsLine) {
   const std::string lashing =
       "[{ name = \"l\", aircraft_point = \"lash_fwd_left\", deck_point = "
       "\"eye_fwd_left\", stiffness_n_m = ";
