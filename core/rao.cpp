@@ -182,8 +182,8 @@ std::optional<std::string> validate(const HullParams& h) {
     os << "beam_m = " << number_text(h.beam_m) << ": must be > 0";
   else if (!(h.draught_m > 0))
     os << "draught_m = " << number_text(h.draught_m) << ": must be > 0";
-  else if (!(h.block_coefficient > 0.3 && h.block_coefficient <= 1.0))
-    os << "block_coefficient = " << number_text(h.block_coefficient) << ": must be in (0.3, 1]";
+  else if (!(h.block_coefficient >= 0.3 && h.block_coefficient <= 1.0))  // the description's
+    os << "block_coefficient = " << number_text(h.block_coefficient) << ": must be in [0.3, 1]";
   else if (!(cwp >= h.block_coefficient && cwp <= 1.0))
     os << "waterplane_coefficient = " << significant_text(cwp, 6)
        << ": must be in [block_coefficient, 1]";

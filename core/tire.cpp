@@ -179,8 +179,8 @@ DeckFriction deck_friction(DeckSurface s) {
 
 std::optional<std::string> validate(const DeckFriction& f) {
   std::ostringstream os;
-  if (!(f.mu_static > 0 && f.mu_static < 3))
-    os << "mu_static = " << number_text(f.mu_static) << ": must be in (0, 3)";
+  if (!(f.mu_static > 0 && f.mu_static <= 3))  // [operation] mu_static's description
+    os << "mu_static = " << number_text(f.mu_static) << ": must be in (0, 3]";
   else if (!(f.mu_dynamic > 0 && f.mu_dynamic <= f.mu_static))
     os << "mu_dynamic = " << number_text(f.mu_dynamic) << ": must be in (0, mu_static]";
   else if (!(f.stribeck_velocity_m_s > 0))

@@ -1,6 +1,5 @@
 // Reading every planned combination through the case reader, with its messages mapped
 // back to the campaign file's line and key (a level, a phase or the template).
-#include <optional>
 
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/toml_overlay.hpp"
@@ -31,25 +30,11 @@ void Planner::validate_template_values(const CaseOverlays& first) {
   read_combination(k);
 }
 
-// The reader's error at `key` of the template (read as the case file, at the campaign's
+// The reader's error at a key of the template (read as the case file, at the campaign's
 // virtual case path), in the campaign file's terms: the template's line and key. The values a
-// phase or level set are named at their own lines by the reader itself (the overlay's origin).
-std::optional<KeyError> Planner::map_error(const KeyError& e, const std::string& prefix,
-                                           const std::map<std::string, Origin>& origins) const {
-  const std::string key = prefix + e.key();
-  const std::string element = element_text(e.element());
-  const auto found = [&](const std::string& k) {
-    const auto it = origins.find(k);
-    return it == origins.end() ? nullptr : &it->second;
-  };
-  // A level that set this one element of the array: its line, as it is.
-  if (const Origin* o = element.empty() ? nullptr : found(key + element))
-    return KeyError(path_, o->line, o->display, -1, e.detail());
-  // One element of an array the override set ("attach_m[0] = 150"): the override's line, with
-  // the element named after the level ("axis[0].values[0][0] = 150").
-  if (const Origin* o = found(key))
-    return KeyError(path_, o->line, o->display, e.element(), e.detail());
-  if (!prefix.empty()) return std::nullopt;
+// phase or level set, and those inside them, are named at their own lines by the reader itself
+// (the overlay's origins).
+KeyError Planner::template_error(const KeyError& e) const {
   const Origin o = template_origin(e.key());
   return KeyError(path_, o.line, o.display, e.element(), e.detail());
 }
@@ -68,8 +53,7 @@ void Planner::read_combination(const CaseOverlays& k, ParameterLog* log) {
     if ((!plan_.derived.empty() || plan_.record_length.converged()) && !derived_checked_)
       check_derived_channels(spec);
   } catch (const KeyError& e) {
-    if (e.file() == plan_.case_virtual_path)
-      if (std::optional<KeyError> mapped = map_error(e, "", k.origins)) throw *mapped;
+    if (e.file() == plan_.case_virtual_path) throw template_error(e);
     throw;
   }
 }

@@ -129,11 +129,8 @@ class Planner {
   void read_combination(const CaseOverlays& k, ParameterLog* log = nullptr);
   void check_derived_channels(const CaseSpec& spec);
   void read_record_length(const TomlTableReader& c);
-  // The campaign file's error for the reader's error `e` at a value of the file read under key
-  // prefix `prefix` ("" for the case, kAircraftPrefix, kShipPrefix); nullopt where that file's
-  // own line is right (an aircraft or ship value no level set).
-  std::optional<KeyError> map_error(const KeyError& e, const std::string& prefix,
-                                    const std::map<std::string, Origin>& origins) const;
+  // The campaign file's error for the reader's error `e` at a value of the template.
+  KeyError template_error(const KeyError& e) const;
   void validate_template_values(const CaseOverlays& first);
   void check_overrides() const;
 

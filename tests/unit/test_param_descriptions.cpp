@@ -5,13 +5,16 @@
 // do (the polytropic exponent was [1, 1.67] in the reader and [1, 1.4] in validate()).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "campaign/config/param_reference.hpp"
 #include "core/oleo.hpp"
+#include "core/rao.hpp"
 #include "core/seaway.hpp"
 #include "core/simulation.hpp"
 #include "core/tire.hpp"
@@ -224,6 +227,50 @@ TEST(ParamDescriptions, ValidateAppliesTheDescribedRules) {
   linear.spring_model = core::OleoSpringModel::linear;
   linear.linear_stiffness_n_m = 0.0;
   EXPECT_EQ(core::validate(linear), "linear_stiffness_n_m = 0: must be in (0, 1e+10]");
+}
+
+// The other way: every value a description allows, up to its bounds, is one validate() takes
+// too (a rule over several fields may still refuse it: its message names the other field).
+// Before: the hull's block_coefficient = 0.3, allowed by [hull]'s [0.3, 1], was refused by
+// validate()'s (0.3, 1]; and [operation] mu_static = 3, allowed by (0, 3], by (0, 3) (at the
+// [case] table's line).
+template <class S, class Validate>
+int expect_bounds_taken(const std::string& table, const S& good, Validate validate) {
+  EXPECT_EQ(validate(good), std::nullopt) << table;
+  int checked = 0;
+  for (const ParamRow& r : described_parameters()) {
+    if (r.table != table || r.kind != ParamKind::number || !r.condition.empty()) continue;
+    std::vector<double> bounds;
+    if (r.rule.min)
+      bounds.push_back(r.rule.min_exclusive ? std::nextafter(*r.rule.min, 1e300) : *r.rule.min);
+    if (r.rule.max)
+      bounds.push_back(r.rule.max_exclusive ? std::nextafter(*r.rule.max, -1e300) : *r.rule.max);
+    for (const double b : bounds) {
+      S p = good;
+      Setter set{r.key, b};
+      describe(set, p);
+      const std::optional<std::string> e = validate(p);
+      const bool own_range = e && e->rfind(r.key + " = ", 0) == 0 &&
+                             e->substr(e->find(": ")).find('_') == std::string::npos;
+      EXPECT_FALSE(own_range) << table << " " << r.key << " = " << b << ": " << *e;
+      ++checked;
+    }
+  }
+  return checked;
+}
+
+TEST(ParamDescriptions, ValidateTakesEveryValueTheDescriptionsAllow) {
+  int checked = 0;
+  checked += expect_bounds_taken("[station.oleo]", test::sample_oleo(),
+                                 [](const core::OleoParams& p) { return core::validate(p); });
+  checked += expect_bounds_taken("[station.tire]", core::TireParams{},
+                                 [](const core::TireParams& p) { return core::validate(p); });
+  checked += expect_bounds_taken("[hull]", core::HullParams{},
+                                 [](const core::HullParams& p) { return core::validate(p); });
+  EXPECT_GE(checked, 40);
+  core::DeckFriction f;
+  f.mu_static = 3.0;  // [operation] mu_static: (0, 3]
+  EXPECT_EQ(core::validate(f), std::nullopt);
 }
 
 }  // namespace
