@@ -22,16 +22,12 @@ std::optional<std::string> station_problem(const AircraftModel& m, std::size_t i
     os << rest;
     return os.str();
   };
-  if (s.wheels < 1 || s.wheels > kMaxWheelsPerStation)
-    return fail("wheels", " = " + std::to_string(s.wheels) + ": must be 1 or 2");
+  // The single keys' rules are the description's (one rule, as the aircraft file reads it);
+  // the rest here are rules over several.
+  if (auto e = check_rules(s)) return fail("", *e);
   if (s.wheels == 2 && !(s.wheel_spacing_m > 0)) {
     at("wheel_spacing_m");
     os << " = " << number_text(s.wheel_spacing_m) << ": must be > 0 for twin wheels";
-    return os.str();
-  }
-  if (!(s.unsprung_mass_kg > 0)) {
-    at("unsprung_mass_kg");
-    os << " = " << number_text(s.unsprung_mass_kg) << ": must be > 0";
     return os.str();
   }
   if (s.kind == StationKind::cantilever) {
@@ -39,17 +35,6 @@ std::optional<std::string> station_problem(const AircraftModel& m, std::size_t i
     if (!(s.extended_length_m > s.oleo.stroke_max_m)) {
       at("extended_length_m");
       os << " = " << number_text(s.extended_length_m) << ": must exceed the oleo's full stroke";
-      return os.str();
-    }
-  } else {
-    if (!(s.arm_length_m > 0)) {
-      at("arm_length_m");
-      os << " = " << number_text(s.arm_length_m) << ": must be > 0";
-      return os.str();
-    }
-    if (!(s.stroke_per_rad_m > 0)) {
-      at("stroke_per_rad_m");
-      os << " = " << number_text(s.stroke_per_rad_m) << ": must be > 0";
       return os.str();
     }
   }
@@ -84,10 +69,7 @@ std::optional<FieldProblem> relation_problem(const InertiaParams& i) {
 
 std::optional<std::string> validate(const AircraftModel& m) {
   std::ostringstream os;
-  if (!(m.mass_kg > 0)) {
-    os << "mass_kg = " << number_text(m.mass_kg) << ": must be > 0";
-    return os.str();
-  }
+  if (auto e = check_rules(m)) return e;
   if (m.stations.empty() || m.stations.size() > kMaxStations) {
     os << "stations: " << m.stations.size() << " given, 1 to " << kMaxStations << " allowed";
     return os.str();

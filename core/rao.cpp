@@ -176,30 +176,14 @@ std::optional<std::string> validate(const HullParams& h) {
   const double cwp = waterplane_coefficient(h);
   const double kappa = h.roll_aft_beam_ratio > 0 ? h.roll_aft_beam_ratio : cwp;
   const double b1 = std::max(kappa / (1.0 - std::max(cwp - kappa, 0.0)), 1.0 / 6.0) * h.beam_m;
-  if (!(h.length_m > 0))
-    os << "length_m = " << number_text(h.length_m) << ": must be > 0";
-  else if (!(h.beam_m > 0))
-    os << "beam_m = " << number_text(h.beam_m) << ": must be > 0";
-  else if (!(h.draught_m > 0))
-    os << "draught_m = " << number_text(h.draught_m) << ": must be > 0";
-  else if (!(h.block_coefficient >= 0.3 && h.block_coefficient <= 1.0))  // the description's
-    os << "block_coefficient = " << number_text(h.block_coefficient) << ": must be in [0.3, 1]";
-  else if (!(cwp >= h.block_coefficient && cwp <= 1.0))
+  // The single keys' rules are the description's (one rule, as the ship file reads it); the
+  // rest here are rules over several.
+  if (auto e = check_rules(h)) return e;
+  if (!(cwp >= h.block_coefficient && cwp <= 1.0))
     os << "waterplane_coefficient = " << significant_text(cwp, 6)
        << ": must be in [block_coefficient, 1]";
-  else if (!(h.gm_m > 0))
-    os << "gm_m = " << number_text(h.gm_m) << ": must be > 0 (stable ship)";
-  else if (!(h.roll_damping_ratio >= 0 && h.roll_damping_ratio < 1))
-    os << "roll_damping_ratio = " << number_text(h.roll_damping_ratio) << ": must be in [0, 1)";
-  else if (!(h.roll_period_s >= 0))
-    os << "roll_period_s = " << number_text(h.roll_period_s) << ": must be >= 0";
   else if (!(h.roll_gyradius_m >= 0 && h.roll_gyradius_m <= h.beam_m))
     os << "roll_gyradius_m = " << number_text(h.roll_gyradius_m) << ": must be in [0, beam_m]";
-  else if (!(h.roll_added_inertia_ratio >= 0 && h.roll_added_inertia_ratio <= 1))
-    os << "roll_added_inertia_ratio = " << number_text(h.roll_added_inertia_ratio)
-       << ": must be in [0, 1]";
-  else if (!(h.roll_quadratic_damping >= 0 && std::isfinite(h.roll_quadratic_damping)))
-    os << "roll_quadratic_damping = " << number_text(h.roll_quadratic_damping) << ": must be >= 0";
   else if (!(kappa > 0 && kappa <= cwp))
     os << "roll_aft_beam_ratio = " << significant_text(kappa, 6)
        << ": must be in (0, waterplane_coefficient]";

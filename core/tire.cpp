@@ -64,37 +64,18 @@ std::optional<FieldProblem> stage_problem(const TireParams& p, int k) {
 }
 
 std::optional<std::string> validate(const TireParams& p) {
-  std::ostringstream os;
-  if (!(p.radius_m > 0))
-    os << "radius_m = " << number_text(p.radius_m) << ": must be > 0";
-  else if (p.stage_count < 1 || p.stage_count > 4)
-    os << "stages: " << p.stage_count << " given, 1 to 4 allowed";
-  else if (!(p.vertical_damping_n_s_m >= 0))
-    os << "vertical_damping_n_s_m = " << number_text(p.vertical_damping_n_s_m) << ": must be >= 0";
-  else if (!(p.damping_ramp_m > 0))
-    os << "damping_ramp_m = " << number_text(p.damping_ramp_m) << ": must be > 0";
-  else if (!(p.longitudinal_stiffness_n_m >= 0))
-    os << "longitudinal_stiffness_n_m = " << number_text(p.longitudinal_stiffness_n_m)
-       << ": must be >= 0";
-  else if (!(p.lateral_stiffness_n_m >= 0))
-    os << "lateral_stiffness_n_m = " << number_text(p.lateral_stiffness_n_m) << ": must be >= 0";
-  else if (!(p.longitudinal_damping_n_s_m >= 0 && p.lateral_damping_n_s_m >= 0))
-    os << "horizontal damping: must be >= 0";
-  else if (!(p.rolling_resistance >= 0 && p.rolling_resistance < 1))
-    os << "rolling_resistance = " << number_text(p.rolling_resistance) << ": must be in [0, 1)";
-  else if (!(p.max_deflection_m > 0))
-    os << "max_deflection_m = " << number_text(p.max_deflection_m) << ": must be > 0";
-  else if (auto f = relation_problem(p))
-    os << f->message();
-  else {
-    for (int i = 0; i < p.stage_count; ++i)
-      if (auto f = stage_problem(p, i)) {
-        os << "stages[" << i << "]." << f->message();
-        return os.str();
-      }
-    return std::nullopt;
-  }
-  return os.str();
+  // The single keys' rules are the descriptions' (one rule, as the aircraft file reads it); the
+  // stage count and the relations are the rest.
+  if (auto e = check_rules(p)) return e;
+  if (p.stage_count < 1 || p.stage_count > 4)
+    return "stages: " + std::to_string(p.stage_count) + " given, 1 to 4 allowed";
+  for (int i = 0; i < p.stage_count; ++i)
+    if (auto e = check_rules(p.stages[static_cast<std::size_t>(i)]))
+      return "stages[" + std::to_string(i) + "]." + *e;
+  if (auto f = relation_problem(p)) return f->message();
+  for (int i = 0; i < p.stage_count; ++i)
+    if (auto f = stage_problem(p, i)) return "stages[" + std::to_string(i) + "]." + f->message();
+  return std::nullopt;
 }
 
 namespace {
