@@ -187,7 +187,7 @@ struct Setter {
   const std::string& key;
   double value;
   void number(const core::Param& q, double& x) const {
-    if (q.key == key) x = value;
+    if (q.key == key) x = core::to_si(q.unit, value);  // the value as written, SI inside
   }
   template <class Int>
   void integer(const core::Param&, Int&) const {}
@@ -267,7 +267,12 @@ TEST(ParamDescriptions, ValidateTakesEveryValueTheDescriptionsAllow) {
                                  [](const core::TireParams& p) { return core::validate(p); });
   checked += expect_bounds_taken("[hull]", core::HullParams{},
                                  [](const core::HullParams& p) { return core::validate(p); });
-  EXPECT_GE(checked, 40);
+  // [motion] of a seaway: its own keys and its spectrum's, each struct through its description.
+  checked += expect_bounds_taken("[motion]", core::SeawayParams{},
+                                 [](const core::SeawayParams& p) { return core::validate(p); });
+  checked += expect_bounds_taken("[motion]", core::SpectrumParams{},
+                                 [](const core::SpectrumParams& p) { return core::validate(p); });
+  EXPECT_GE(checked, 60);
   core::DeckFriction f;
   f.mu_static = 3.0;  // [operation] mu_static: (0, 3]
   EXPECT_EQ(core::validate(f), std::nullopt);
