@@ -8,7 +8,10 @@
 //   TomlOverlay o;
 //   o.set({{"motion"}, {"heading_deg"}}, node, {"c.toml", 14, "axis[0].values[2]"});
 //   o.scale({{"station", 1}, {"oleo"}, {"gas_volume_m3"}}, 1.1, origin);
-//   TomlDocument::view(owner, template_table, path, log, overlay)
+//   TomlDocument::view({owner, &template_table}, path, log, overlay_ptr)
+//
+// An overlay remembers what it made for a read (a scaled value, a patched array, an empty
+// table): one per case read, not shared between threads (the run builds one per case).
 //
 // A path's last part may index an element of an array (`attach_m[0]`, a table of `lashing[1]`).
 // Tables a path needs that the document lacks exist, empty, for the reader (as a file that
