@@ -126,52 +126,28 @@ Override make_override(const std::string& file, std::string target, std::string 
 }
 
 void apply_override(const std::string& file, toml::table& root, const Override& o) {
+  // The refusals are check_override's, on the table as it is now (earlier overrides of the case
+  // applied): past it every step below exists, or is a table a set creates.
+  check_override(file, root, o);
   toml::table* t = &root;
-  auto fail = [&](const std::string& what) { fail_at(file, o.origin, what); };
-  for (std::size_t i = 0; i + 1 <= o.parts.size(); ++i) {
+  for (std::size_t i = 0; i + 1 < o.parts.size(); ++i) {
     const PathPart& p = o.parts[i];
-    const bool last = i + 1 == o.parts.size();
+    toml::node* n = t->get(p.key);
     if (p.index >= 0) {
-      toml::array* a = t->get(p.key) ? t->get(p.key)->as_array() : nullptr;
-      if (!a)
-        fail("'" + p.key + "' is not an array in the " +
-             std::string(o.file == 1   ? "aircraft"
-                         : o.file == 2 ? "ship"
-                                       : "case") +
-             " file");
-      if (static_cast<std::size_t>(p.index) >= a->size())
-        fail("index " + std::to_string(p.index) + " out of range ('" + p.key + "' has " +
-             std::to_string(a->size()) + " entries)");
-      toml::node* e = a->get(static_cast<std::size_t>(p.index));
-      if (last) {
-        if (o.scale) fail("cannot scale one element (set it, or scale the whole key)");
-        o.value->visit([&](auto&& v) { a->replace(a->cbegin() + p.index, v); });
-        return;
-      }
-      t = e->as_table();
-      if (!t) fail("'" + p.key + "[" + std::to_string(p.index) + "]' is not a table");
+      t = n->as_array()->get(static_cast<std::size_t>(p.index))->as_table();
       continue;
     }
-    if (last) {
-      if (o.scale) {
-        toml::node* n = t->get(p.key);
-        if (!n) fail("cannot scale '" + o.target + "': not set in the template or file");
-        if (!(n->is_integer() || n->is_floating_point()))
-          fail("cannot scale '" + o.target + "': not a number");
-        t->insert_or_assign(p.key, n->value<double>().value_or(0.0) * o.factor);
-      } else {
-        o.value->visit([&](auto&& v) { t->insert_or_assign(p.key, v); });
-      }
-      return;
-    }
-    toml::node* n = t->get(p.key);
-    if (!n) {
-      if (o.scale) fail("cannot scale '" + o.target + "': not set in the template or file");
-      t->insert_or_assign(p.key, toml::table{});
-      n = t->get(p.key);
-    }
+    if (!n) n = t->insert_or_assign(p.key, toml::table{}).first->second.as_table();
     t = n->as_table();
-    if (!t) fail("'" + p.key + "' is not a table");
+  }
+  const PathPart& p = o.parts.back();
+  if (p.index >= 0) {
+    toml::array* a = t->get(p.key)->as_array();
+    o.value->visit([&](auto&& v) { a->replace(a->cbegin() + p.index, v); });
+  } else if (o.scale) {
+    t->insert_or_assign(p.key, t->get(p.key)->value<double>().value_or(0.0) * o.factor);
+  } else {
+    o.value->visit([&](auto&& v) { t->insert_or_assign(p.key, v); });
   }
 }
 

@@ -65,13 +65,13 @@ void flatten(const toml::table& t, const std::string& prefix, const std::string&
 Override make_override(const std::string& file, std::string target, std::string display, int line,
                        const toml::node* v, bool scale);
 
-// Walks to the parent table of the override's last element, creating tables when setting.
-void apply_override(const std::string& file, toml::table& root, const Override& o);
-// The same walk over the file as it is, without changing it: InputError where apply_override
-// would refuse the override (an absent or non-numeric value to scale, an index out of range,
-// a key that is not a table or array), so that a case read through an overlay
-// (toml_overlay.hpp) has the same errors as one read from the patched file.
+// InputError where the override cannot be applied to `root` (an absent or non-numeric value to
+// scale, an index out of range, a key that is not a table or array): the planner checks every
+// override against its file once, before a case is read through an overlay (toml_overlay.hpp).
 void check_override(const std::string& file, const toml::table& root, const Override& o);
+// Applies it (after check_override): walks to the parent table of its last element, creating
+// tables when setting.
+void apply_override(const std::string& file, toml::table& root, const Override& o);
 
 // The override as an overlay value (set or scale) at its key path, its origin in campaign file
 // `file`.
