@@ -35,8 +35,7 @@ TomlOverlay::Entry& TomlOverlay::entry(const std::vector<KeyPart>& path,
     // A table the reader must find even where the document has none: each whole key before
     // the last, where it names a table (not an array: an element of one must exist).
     if (!last && path[i].index < 0) {
-      auto [it, fresh] = tables_.try_emplace(dotted, origin);
-      if (fresh) table_parts_.emplace(dotted, std::pair{parent, path[i].key});
+      tables_.try_emplace(dotted, Table{parent, path[i].key, origin, {}});
     }
     if (!last) dotted += element_text(path[i].index);
   }
@@ -100,8 +99,8 @@ const toml::node* TomlOverlay::resolve(const std::string& dotted, const toml::no
     if (base != nullptr) return base;
     const auto t = tables_.find(dotted);
     if (t == tables_.end()) return nullptr;
-    created_.emplace(dotted, &t->second);
-    return &empty_[dotted];
+    if (!t->second.made) t->second.made.emplace();
+    return &*t->second.made;
   }
   const Entry& e = it->second;
   if (e.factor) {
@@ -138,8 +137,8 @@ const toml::node* TomlOverlay::resolve(const std::string& dotted, const toml::no
 }
 
 const OverlayOrigin* TomlOverlay::created_table(const std::string& dotted) const {
-  const auto it = created_.find(dotted);
-  return it == created_.end() ? nullptr : it->second;
+  const auto it = tables_.find(dotted);
+  return it != tables_.end() && it->second.made ? &it->second.origin : nullptr;
 }
 
 int TomlOverlay::document_line(const toml::node& element) const {
@@ -184,11 +183,8 @@ std::vector<TomlOverlay::Added> TomlOverlay::added_under(const std::string& pref
   for (const auto& [key, e] : entries_)
     if (e.parent == prefix && (e.value || e.factor))
       out.push_back({e.leaf, &e.origin, e.origin.line});
-  for (const auto& [key, parts] : table_parts_)
-    if (parts.first == prefix) {
-      const OverlayOrigin& o = tables_.find(key)->second;
-      out.push_back({parts.second, &o, o.line});
-    }
+  for (const auto& [key, t] : tables_)
+    if (t.parent == prefix) out.push_back({t.leaf, &t.origin, t.origin.line});
   return out;
 }
 

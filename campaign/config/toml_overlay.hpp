@@ -112,17 +112,21 @@ class TomlOverlay {
     OverlayOrigin origin;
     mutable std::unique_ptr<toml::node> made;  // a scaled value or a patched array, once read
   };
+  // A table a key needs: where it sits, the first origin that needs it, and the empty table the
+  // reader got where the document lacks it (then the overlay made it).
+  struct Table {
+    std::string parent, leaf;
+    OverlayOrigin origin;
+    mutable std::optional<toml::table> made;
+  };
   // The entry of the path's key (its last part's index cut off into `element`), with the tables
   // before it recorded as needed.
   Entry& entry(const std::vector<KeyPart>& path, const OverlayOrigin& origin, int& element);
 
-  std::map<std::string, Entry, std::less<>> entries_;         // by dotted key (no element)
-  std::map<std::string, OverlayOrigin, std::less<>> tables_;  // needed tables: first origin
-  std::map<std::string, std::pair<std::string, std::string>, std::less<>> table_parts_;
+  std::map<std::string, Entry, std::less<>> entries_;  // by dotted key (no element)
+  std::map<std::string, Table, std::less<>> tables_;   // by dotted key
   std::vector<std::unique_ptr<toml::node>> owned_;
-  mutable std::map<std::string, toml::table, std::less<>> empty_;
   mutable std::map<const toml::node*, int> copied_lines_;
-  mutable std::map<std::string, const OverlayOrigin*, std::less<>> created_;
 };
 
 }  // namespace dicamp::campaign
