@@ -13,6 +13,7 @@
 #include "campaign/plan/campaign_plan.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
+#include "tests/system/record_support.hpp"
 
 using namespace dicamp::test;
 using namespace dicamp::campaign;
@@ -36,17 +37,6 @@ std::string campaign(const std::string& dir) {
   return dir + "/c.toml";
 }
 
-std::string canonical(ParameterLog log) {
-  for (const char* k : {"case.aircraft", "case.ship"}) log.erase(k);  // file names, not values
-  return log.canonical_text();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
 }  // namespace
 
 TEST(CaseOverlay, TheRunReadsTheCaseWithoutItsText) {
@@ -66,26 +56,9 @@ TEST(CaseOverlay, TheRecordTextReadsBackToTheCasesParameters) {
   ASSERT_EQ(p.cases.size(), 8u);
   int with_aircraft = 0, with_ship = 0;
   for (const PlannedCase& c : p.cases) {
-    // The record as a case file of its own: its resolved files where it names them.
-    std::string text = c.case_text;
-    if (c.aircraft_text >= 0) {
-      write_text(dir + "/air_" + c.id + ".toml",
-                 p.resolved_files[static_cast<std::size_t>(c.aircraft_text)]);
-      text = replaced(text, "@dicamp:resolved-aircraft@", "air_" + c.id + ".toml");
-      ++with_aircraft;
-    }
-    if (c.ship_text >= 0) {
-      write_text(dir + "/ship_" + c.id + ".toml",
-                 p.resolved_files[static_cast<std::size_t>(c.ship_text)]);
-      text = replaced(text, "@dicamp:resolved-ship@", "ship_" + c.id + ".toml");
-      ++with_ship;
-    }
-    ParameterLog log;
-    const TomlDocument doc =
-        TomlDocument::parse_string(text, dir + "/record.toml", LogTarget{&log, {}});
-    const TomlTableReader root = doc.root();
-    (void)read_case(root);
-    root.finish();
+    with_aircraft += c.aircraft_text >= 0;
+    with_ship += c.ship_text >= 0;
+    const ParameterLog log = record_parameters(p, c, dir);
     EXPECT_EQ(canonical(log), canonical(read_planned_case(p, c).parameters)) << c.id;
   }
   EXPECT_EQ(with_aircraft, 8);  // every case: a level sets each one's aircraft file

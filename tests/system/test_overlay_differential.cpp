@@ -32,6 +32,7 @@
 #include "tests/support/input_error.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
+#include "tests/system/record_support.hpp"
 
 using namespace dicamp::test;
 using namespace dicamp::campaign;
@@ -484,41 +485,6 @@ const Written& bad_of(const Campaign& c) {
       for (const Written& w : b)
         if (w.bad) return w;
   throw std::logic_error("no bad override placed");
-}
-
-std::string canonical(ParameterLog log) {
-  for (const char* k : {"case.aircraft", "case.ship"}) log.erase(k);  // file names, not values
-  return log.canonical_text();
-}
-
-std::string replaced(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  if (at != std::string::npos) text.replace(at, from.size(), to);
-  return text;
-}
-
-// The record of `c` read as a case file of its own, its resolved files written beside it (as
-// CaseOverlay.TheRecordTextReadsBackToTheCasesParameters does).
-ParameterLog record_parameters(const CampaignPlan& p, const PlannedCase& c,
-                               const std::string& dir) {
-  std::string text = c.case_text;
-  if (c.aircraft_text >= 0) {
-    write_text(dir + "/air_" + c.id + ".toml",
-               p.resolved_files[static_cast<std::size_t>(c.aircraft_text)]);
-    text = replaced(text, "@dicamp:resolved-aircraft@", "air_" + c.id + ".toml");
-  }
-  if (c.ship_text >= 0) {
-    write_text(dir + "/ship_" + c.id + ".toml",
-               p.resolved_files[static_cast<std::size_t>(c.ship_text)]);
-    text = replaced(text, "@dicamp:resolved-ship@", "ship_" + c.id + ".toml");
-  }
-  ParameterLog log;
-  const TomlDocument doc =
-      TomlDocument::parse_string(text, dir + "/record.toml", LogTarget{&log, {}});
-  const TomlTableReader root = doc.root();
-  (void)read_case(root);
-  root.finish();
-  return log;
 }
 
 // The entries in which two logs differ, "key: a | b" a line ("" if none): a whole dump is
