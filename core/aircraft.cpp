@@ -67,6 +67,13 @@ std::optional<FieldProblem> relation_problem(const InertiaParams& i) {
                           significant_text(eig.eigenvalues().minCoeff(), 6) + " kg m2)"};
 }
 
+std::optional<FieldProblem> mass_problem(const AircraftModel& m) {
+  if (m.sprung_mass() > 0.5 * m.mass_kg) return std::nullopt;
+  return FieldProblem{"mass_kg", m.mass_kg,
+                      "must be more than twice the unsprung masses (" +
+                          significant_text(m.unsprung_mass(), 6) + " kg)"};
+}
+
 std::optional<std::string> validate(const AircraftModel& m) {
   std::ostringstream os;
   if (auto e = check_rules(m)) return e;
@@ -74,11 +81,7 @@ std::optional<std::string> validate(const AircraftModel& m) {
     os << "stations: " << m.stations.size() << " given, 1 to " << kMaxStations << " allowed";
     return os.str();
   }
-  if (!(m.sprung_mass() > 0.5 * m.mass_kg)) {
-    os << "unsprung masses (" << significant_text(m.unsprung_mass(), 6)
-       << " kg) must be less than half of mass_kg";
-    return os.str();
-  }
+  if (auto f = mass_problem(m)) return f->message();
   Eigen::SelfAdjointEigenSolver<Mat3> eig(m.inertia_A);
   if (!(eig.eigenvalues().minCoeff() > 0) ||
       !(m.inertia_A - m.inertia_A.transpose()).isZero(1e-9)) {

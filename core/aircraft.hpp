@@ -219,6 +219,9 @@ void describe(V& v, AircraftModel& m) {
 }
 
 std::optional<std::string> validate(const AircraftModel& m);
+// The stations' unsprung masses must be under half of mass_kg (a rule over the aircraft and its
+// stations): named at mass_kg, the [aircraft]'s or an [operation]'s.
+std::optional<FieldProblem> mass_problem(const AircraftModel& m);
 
 // Axle position (aircraft axes, from CG) of a station at generalized coordinate q (stroke in m
 // for cantilever, arm rotation in rad for arms; q = 0 fully extended, > 0 compressing), its

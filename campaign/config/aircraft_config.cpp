@@ -226,10 +226,7 @@ core::AircraftModel read_aircraft(const TomlTableReader& root) {
   if (stations.size() > static_cast<std::size_t>(core::kMaxStations))
     root.fail("station", "at most 3 suspension stations");
   for (const auto& s : stations) m.stations.push_back(read_station(s, m.stations));
-  if (!(m.sprung_mass() > 0.5 * m.mass_kg))  // a rule over mass_kg and the stations' masses
-    root.required_table("aircraft")
-        .fail("mass_kg", "must be more than twice the unsprung masses (" +
-                             core::significant_text(m.unsprung_mass(), 6) + " kg)");
+  if (auto f = core::mass_problem(m)) root.required_table("aircraft").fail(f->key, f->rule);
   if (auto p = footprint_problem(m)) stations[p->station].fail("attach_m", p->message);
   read_optional(root, "probe", m.probe);
   read_optional(root, "aero", m.aero);

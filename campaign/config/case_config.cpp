@@ -231,9 +231,7 @@ void read_operation_aircraft(const TomlTableReader& op, AircraftModel& a) {
   for (const auto& s : a.stations)
     if (auto f = core::relation_problem(s.oleo))
       op.fail("oleo_servicing", "makes station '" + s.name + "': " + f->message());
-  if (!(a.sprung_mass() > 0.5 * a.mass_kg))
-    op.fail("mass_kg", "must be more than twice the unsprung masses (" +
-                           significant_text(a.unsprung_mass(), 6) + " kg)");
+  if (auto f = core::mass_problem(a)) op.fail(f->key, f->rule);
   if (auto e = validate(a)) op.fail("mass_kg", *e);  // unreachable: the rules above
   // A CG moved out of the gear's footprint: the aircraft could not stand.
   if (op.has("cg_offset_m"))
