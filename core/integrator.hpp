@@ -17,9 +17,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/output_clock.hpp"
 
 namespace dicamp::core {
 
@@ -55,6 +57,9 @@ struct IntegratorOptions {
   double fac_min = 0.2;
   double fac_max = 10.0;
   double pi_beta = 0.04;
+  // dopri54 shortens a step to end on an output time where that saves evaluations (see
+  // OdeSolver::landing_time); false keeps every step the controller's and interpolates all outputs.
+  bool land_on_outputs = true;
 };
 
 // Names the first field that breaks its rule: "rel_tol = -1: must be > 0".
@@ -108,6 +113,11 @@ struct NoAfterStep {
   }
 };
 
+// Tag of the evaluation at a dopri54 trial step's end point (the FSAL stage): an rhs that also
+// accepts rhs(t, x, dxdt, StepEnd{}) is called so there, and an output landing on that point
+// (the same t, the same x bit for bit) may reuse what that evaluation computed.
+struct StepEnd {};
+
 struct NoOutput {
   template <class State>
   void operator()(double /*t*/, const State& /*x*/) const {}
@@ -121,32 +131,6 @@ std::string underflow_reason(double t, double h_min, double error_norm);
 std::string max_steps_reason(double t, std::int64_t max_steps);
 std::string stopped_reason(double t);
 void check_interval(double t0, double t1, double output_dt);  // throws InputError
-
-// Output times k * output_dt in (t0, t1]: whole multiples, so a run split into segments (a
-// resumed case) samples the same instants as an unbroken one. Each time is computed from k, not
-// accumulated, so 10^7 outputs do not drift; the last one is snapped onto t1 when rounding puts
-// it a hair beyond.
-class OutputClock {
- public:
-  OutputClock(double t0, double t1, double output_dt)
-      : t1_(t1),
-        dt_(output_dt),
-        k_(output_dt > 0.0 ? multiples_up_to(t0 / output_dt) + 1 : 1),
-        k_last_(output_dt > 0.0 ? multiples_up_to(t1 / output_dt) : 0) {}
-  bool due(double t) const { return k_ <= k_last_ && time() <= t; }
-  double time() const { return std::min(static_cast<double>(k_) * dt_, t1_); }
-  void advance() { ++k_; }
-
- private:
-  // floor(q), forgiving the relative rounding of the division t / dt (t = 2.0, dt = 0.01 must
-  // count 200 multiples even if 2.0 / 0.01 comes out as 199.99999999999997).
-  static std::int64_t multiples_up_to(double q) {
-    return static_cast<std::int64_t>(std::floor(q + 1e-12 * std::max(1.0, std::abs(q))));
-  }
-
-  double t1_, dt_;
-  std::int64_t k_, k_last_;
-};
 
 // Dormand-Prince 5(4) tableau (Hairer-Norsett-Wanner I, table II.5.2), error coefficients
 // e = b5 - b4, and the dense-output coefficients d of dopri5.f (continuous extension of order 4).
@@ -179,7 +163,8 @@ inline constexpr double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 
 //   after_step(double t, State& x) -> StepAction    after every accepted step, after the outputs
 //                                                  of that step (limit checks, discrete updates)
 //   output(double t, const State& x)               at k*output_dt in (t0, t1], from the
-//                                                  dense output; steps are never shortened for it
+//                                                  dense output or a step's end point (dopri54
+//                                                  with land_on_outputs: see landing_time)
 template <int N>
 class OdeSolver {
   static_assert(N > 0, "OdeSolver needs a compile-time state size");
@@ -217,7 +202,7 @@ class OdeSolver {
     } else if (options_.method == Integrator::rk4) {
       run_rk4(rhs, after_step, output, t0, t1, x, clock, stats);
     } else {
-      run_dopri(rhs, after_step, output, t0, t1, x, clock, stats);
+      run_dopri(rhs, after_step, output, t0, t1, x, clock, stats, output_dt);
     }
     return stats;
   }
@@ -268,9 +253,31 @@ class OdeSolver {
     return true;
   }
 
+  // The step's stages k2..k6, its solution x_new_ and the end-point derivative k7_ (the FSAL
+  // stage, told apart by StepEnd where the rhs takes it) at t_new = t + h up to rounding.
+  template <class Rhs>
+  void dopri_stages(Rhs& rhs, double t, double h, double t_new, const State& x) {
+    using namespace integrator_detail::dp;
+    x_stage_ = x + h * (a21 * k1_);
+    rhs(t + c2 * h, std::as_const(x_stage_), k2_);
+    x_stage_ = x + h * (a31 * k1_ + a32 * k2_);
+    rhs(t + c3 * h, std::as_const(x_stage_), k3_);
+    x_stage_ = x + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
+    rhs(t + c4 * h, std::as_const(x_stage_), k4_);
+    x_stage_ = x + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
+    rhs(t + c5 * h, std::as_const(x_stage_), k5_);
+    x_stage_ = x + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
+    rhs(t + h, std::as_const(x_stage_), k6_);
+    x_new_ = x + h * (a71 * k1_ + a73 * k3_ + a74 * k4_ + a75 * k5_ + a76 * k6_);
+    if constexpr (std::is_invocable_v<Rhs&, double, const State&, State&, StepEnd>)
+      rhs(t_new, std::as_const(x_new_), k7_, StepEnd{});
+    else
+      rhs(t_new, std::as_const(x_new_), k7_);
+  }
+
   template <class Rhs, class AfterStep, class Output>
   void run_dopri(Rhs& rhs, AfterStep& after_step, Output& output, double t0, double t1, State& x,
-                 integrator_detail::OutputClock& clock, IntegrationStats& stats) {
+                 integrator_detail::OutputClock& clock, IntegrationStats& stats, double output_dt) {
     using namespace integrator_detail::dp;
     const IntegratorOptions& o = options_;
     const double expo1 = 0.2 - 0.75 * o.pi_beta;
@@ -286,20 +293,13 @@ class OdeSolver {
       // Stretching the last step by up to 1 % avoids a sliver of a step just before t1.
       const bool last = t + 1.01 * h >= t1;
       if (last) h = t1 - t;
+      const double proposed = h;
+      const double landing =
+          last ? t1 : landing_time(clock, t, h, output_dt, !previous_rejected && err_old <= 0.8);
+      if (!last && landing == landing) h = landing - t;
 
-      x_stage_ = x + h * (a21 * k1_);
-      rhs(t + c2 * h, std::as_const(x_stage_), k2_);
-      x_stage_ = x + h * (a31 * k1_ + a32 * k2_);
-      rhs(t + c3 * h, std::as_const(x_stage_), k3_);
-      x_stage_ = x + h * (a41 * k1_ + a42 * k2_ + a43 * k3_);
-      rhs(t + c4 * h, std::as_const(x_stage_), k4_);
-      x_stage_ = x + h * (a51 * k1_ + a52 * k2_ + a53 * k3_ + a54 * k4_);
-      rhs(t + c5 * h, std::as_const(x_stage_), k5_);
-      x_stage_ = x + h * (a61 * k1_ + a62 * k2_ + a63 * k3_ + a64 * k4_ + a65 * k5_);
-      rhs(t + h, std::as_const(x_stage_), k6_);
-      x_new_ = x + h * (a71 * k1_ + a73 * k3_ + a74 * k4_ + a75 * k5_ + a76 * k6_);
-      const double t_new = last ? t1 : t + h;
-      rhs(t_new, std::as_const(x_new_), k7_);
+      const double t_new = last ? t1 : landing == landing ? landing : t + h;
+      dopri_stages(rhs, t, h, t_new, x);
       stats.rhs_evaluations += 6;
 
       // A non-finite trial is treated as an infinitely bad step: the model may be fine closer to
@@ -332,6 +332,10 @@ class OdeSolver {
       double h_new = std::clamp(h / fac, o.h_min, o.h_max);
       // Growing right after a rejection invites another rejection (dopri5.f).
       if (previous_rejected) h_new = std::min(h_new, h);
+      // A step shortened to land on an output says little about the next one: the proposal
+      // it was cut from still stands (else a short landing step would hold the next ones short).
+      else if (h < proposed)
+        h_new = std::max(h_new, proposed);
       err_old = std::max(err, 1e-4);
       previous_rejected = false;
 
@@ -345,6 +349,40 @@ class OdeSolver {
     }
     return finish(stats, Termination::completed, t);
   }
+
+  // Where the step of proposed length h from t should end instead: the latest output time
+  // within reach, or NaN to keep h. A dopri step costs 6 evaluations and an output inside a step
+  // one more (at the interpolated state), while an output on the step's end reuses the FSAL
+  // evaluation; so a step ends on an output when that keeps at least 6/7 of its length, or
+  // stretches it by at most kLandingStretch (never beyond h_max): the controller's safety
+  // factor leaves the proposed step's error at ~0.6 of the tolerance, so the stretched one
+  // still passes the error test nearly always, and the test still decides. Only while the
+  // errors are that smooth (the last step accepted at <= 0.8): near a kink the error jumps and
+  // a stretched step would be rejected (IntegratorBattery.RecoversFromAStiffnessJump...: 95
+  // rejections over 11 kinks with this rule, 121 without it, 81 without landing).
+  // When the step is held at h_max (the error would allow more) and h_max steps meet the
+  // outputs in a fixed pattern (dt within 6/7 of a whole number of h_max), it lands on any
+  // output it covers: one short step puts the grid back on the outputs, and every step after
+  // it lands whole.
+  double landing_time(const integrator_detail::OutputClock& clock, double t, double h,
+                      double output_dt, bool may_stretch) const {
+    if (!options_.land_on_outputs || !(output_dt > 0.0))
+      return std::numeric_limits<double>::quiet_NaN();
+    const double reach = may_stretch ? std::min(kLandingStretch * h, options_.h_max) : h;
+    const double t_out = clock.last_due_by(t + reach);
+    // Not onto an output a rounding error away: that step would be a sliver.
+    if (!(t_out - t > 1e-6 * h)) return std::numeric_limits<double>::quiet_NaN();
+    constexpr double kKeep = 6.0 / 7.0;
+    if (t_out - t >= kKeep * h) return t_out;
+    const double per_output = std::ceil(output_dt / options_.h_max - 1e-9);
+    const bool pinned = h == options_.h_max && output_dt >= kKeep * per_output * options_.h_max;
+    return pinned ? t_out : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // 1.15: the fewest instructions per simulated second on the SS5 probe case at the reference
+  // campaign's tolerances (1.10: +2%, 1.20: +1.2%, 1.30: +3.7%, with 4x and 8x the rejections;
+  // measured before the smoothness rule above, which costs +2%).
+  static constexpr double kLandingStretch = 1.15;
 
   // Outputs due in (t, t_new]: the step's end point itself, or interpolate(t_out) filling x_out_.
   template <class Output, class Interpolate>

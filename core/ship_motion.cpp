@@ -34,7 +34,11 @@ HarmonicSource::HarmonicSource(std::vector<Harmonic> harmonics, double node_inte
     for (int c = 0; c < kMotionChannels; ++c)
       if (peak[c] > 0 && std::abs(h.amp[c]) * h.omega_e * h.omega_e >= 1e-3 * peak[c])
         we_max = std::max(we_max, std::abs(h.omega_e));
-  h_ = we_max > 0 ? std::min(0.1, 0.5 / we_max) : 0.1;
+  // At most 0.3 s: the tail beyond we_max still moves with the table, and at 0.3 s its error
+  // stays near 1e-6 of each channel's standard deviation where encounter frequencies fold down
+  // (following-quartering seas; Synthesis.TableEvaluatorMatchesDirectSum: 1.3e-6 at 120 deg and
+  // 15 kn, 1.1e-5 at 0.5 s).
+  h_ = we_max > 0 ? std::min(0.3, 0.5 / we_max) : 0.3;
 }
 
 namespace {

@@ -52,7 +52,7 @@ class MotionSource {
 
 class HarmonicSource final : public MotionSource {
  public:
-  // node_interval 0 = automatic (0.25 / highest significant |we|, at most 0.1 s).
+  // node_interval 0 = automatic (0.5 / highest significant |we|, at most 0.3 s).
   explicit HarmonicSource(std::vector<Harmonic> harmonics, double node_interval = 0.0);
   void fill_nodes(std::int64_t first, int count, MotionNode* out) const override;
   MotionSample evaluate_exact(double t) const;  // direct sum: the accuracy reference

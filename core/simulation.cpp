@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <sstream>
 
 #include "core/event_monitor.hpp"
@@ -302,9 +303,14 @@ bool Simulation::settle(State& x) {
 }
 
 void Simulation::channel_values(double t, const State& x, std::span<double> out) {
-  State dx;
-  Evaluation ev;
-  evaluate_dynamics(ctx_, ws_, t, x, dx, &ev);
+  Evaluation fresh;
+  const bool at_step_end = t == end_t_ && x == end_x_;
+  if (!at_step_end) {
+    ++output_evaluations_;
+    State dx;
+    evaluate_dynamics(ctx_, ws_, t, x, dx, &fresh);
+  }
+  const Evaluation& ev = at_step_end ? end_ev_ : fresh;
   const MotionSample ship = ship_pose_rate_at(ctx_, t);
   int k = idx_.ship;
   for (int d = 0; d < 6; ++d) out[k++] = d < 3 ? ship.q[d] : rad2deg(ship.q[d]);
@@ -420,7 +426,17 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
                                idx_.slide, idx_.aircraft + 3, nose_station_, stats_from, descent},
                               values);
 
-  auto rhs = [this](double t, const State& s, State& d) { evaluate_dynamics(ctx_, ws_, t, s, d); };
+  auto rhs = [this](double t, const State& s, State& d, auto... step_end) {
+    if constexpr (sizeof...(step_end) > 0) {
+      // A fresh record, as channel_values() would start from (the securing force accumulates).
+      std::destroy_at(&end_ev_);
+      std::construct_at(&end_ev_);
+      evaluate_dynamics(ctx_, ws_, t, s, d, &end_ev_);
+      end_t_ = t, end_x_ = s;
+    } else {
+      evaluate_dynamics(ctx_, ws_, t, s, d);
+    }
+  };
   auto output = [&](double t, const State& s) {
     channel_values(t, s, values);
     if (sink) sink->on_sample(t, values);
@@ -456,6 +472,7 @@ SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
         "record ended by the sink at t = " + number_text(summary.integration.t_end) + " s";
   }
   summary.final_state = x;
+  summary.output_evaluations = output_evaluations_;
   summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return summary;
 }

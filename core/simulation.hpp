@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -52,7 +53,10 @@ struct ClearancePair {
 //      and rad/s instead of 1e-6 and 1e-7, tire forces to 0.1 N instead of 1e-3 N: 25% fewer
 //      steps), and a case-file table left out logs its defaults (as one spelt out at them
 //      does), so every campaign's ids and wave seeds change.
-inline constexpr int kModelRevision = 6;
+//   7: dopri54 steps end on output times where that saves evaluations (the output reuses the
+//      step's end-point evaluation), and ship-motion nodes lie up to 0.3 s apart instead of
+//      0.1 s: results move within the integration error; every campaign's ids change.
+inline constexpr int kModelRevision = 7;
 
 // Time budget of a case (README "Time budget"): a case ends with Termination::wall_time after
 // this much wall-clock time (settling included), and with Termination::max_steps after this
@@ -138,6 +142,9 @@ struct SimulationSummary {
   std::vector<Event> events;
   State final_state = State::Zero();  // state at integration.t_end (warm starts, checks)
   double simulated_s = 0.0;
+  // Output samples that evaluated the equations of motion themselves (the others are a step's
+  // end point and read its evaluation); integration.rhs_evaluations counts the steps' own.
+  std::int64_t output_evaluations = 0;
   double wall_s = 0.0;
   std::string stop_reason;  // limit or blow-up that ended the case early
   double real_time_factor() const { return wall_s > 0 ? simulated_s / wall_s : 0.0; }
@@ -202,6 +209,11 @@ class Simulation {
   std::shared_ptr<const MotionSource> motion_source_;
   std::unique_ptr<MotionEvaluator> motion_;
   DynamicsContext ctx_;
+  // The evaluation at the latest step end point (StepEnd): an output landing there reads it.
+  Evaluation end_ev_;
+  State end_x_ = State::Constant(std::numeric_limits<double>::quiet_NaN());
+  double end_t_ = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t output_evaluations_ = 0;
   DynamicsWorkspace ws_;  // shared by the integration and the output samples, as they alternate
   ChannelRegistry channels_;
   struct Index {

@@ -46,17 +46,21 @@ void expect_hotspots_use_up_life(const H5Reader& r) {
     EXPECT_GT(life[i], 25.0);
     EXPECT_LT(life[i], 1.0e5);
   }
-  // The case that does most of each hotspot's damage is one of the higher sea state: damage
-  // goes with the stress range to the power 3-5, which outweighs sea state 4's larger share.
+  // Sea state 5 does most of each hotspot's damage although it has the smaller share of the
+  // time (40%): damage goes with the stress range to the power 3-5. (Which single case does the
+  // most is the wave seeds' chance: at model revision 7 it is a sea state 4 case for the oleo
+  // lug, 13% against 12% for the next, sea state 5, one.)
   std::vector<std::size_t> dims;
   const auto per_case = r.read_doubles("/cases/damage_design_life", &dims);
   const auto sea_state = r.read_strings("/cases/sea_state");
   ASSERT_EQ(dims.size(), 2u);
   for (std::size_t h = 0; h < dims[1]; ++h) {
-    std::size_t worst = 0;
-    for (std::size_t c = 0; c < dims[0]; ++c)
-      if (per_case[c * dims[1] + h] > per_case[worst * dims[1] + h]) worst = c;
-    EXPECT_EQ(sea_state.at(worst), "5") << names[h];
+    double total = 0.0, in_5 = 0.0;
+    for (std::size_t c = 0; c < dims[0]; ++c) {
+      total += per_case[c * dims[1] + h];
+      if (sea_state.at(c) == "5") in_5 += per_case[c * dims[1] + h];
+    }
+    EXPECT_GT(in_5, 0.5 * total) << names[h];
   }
 }
 

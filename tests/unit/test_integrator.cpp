@@ -195,6 +195,7 @@ TEST_P(IntegratorBattery, OutputTimesAreExactMultiplesAndDoNotChangeTheSteps) {
   const Integrator method = GetParam();
   IntegratorOptions o;
   o.method = method;
+  o.land_on_outputs = false;  // dopri54's landing on outputs: IntegratorDopri54.StepsLand...
   OdeSolver<2> solver(o);
   Vec2 y_plain = smooth_exact(0.0);
   const IntegrationStats plain = solver.integrate(smooth_rhs, 0.0, 2.0, y_plain);
@@ -594,6 +595,52 @@ TEST(IntegratorDopri54, ErrorFollowsTheToleranceInASweep) {
   const double order = -std::log(errors[2] / errors[0]) / std::log(steps[2] / steps[0]);
   RecordProperty("observed_order", ::testing::PrintToString(order));
   EXPECT_NEAR(order, 5.0, 0.6);
+}
+
+// dopri54 with land_on_outputs (the default): a step held at h_max = dt ends on the outputs
+// (after one short step that puts the grid on them), and each such output is the step's end
+// point, bit for bit the state of the evaluation the rhs saw tagged StepEnd, so it may reuse
+// that evaluation; the outputs stay at exact multiples and the error within the tolerance's
+// bound. Without landing every output falls inside a step.
+TEST(IntegratorDopri54, StepsLandOnOutputsAndTheOutputIsTheStepEndEvaluation) {
+  for (bool land : {true, false}) {
+    SCOPED_TRACE(land ? "landing" : "no landing");
+    IntegratorOptions o;
+    o.rel_tol = 1e-5;
+    o.abs_tol = 1e-7;
+    o.h_initial = 0.013;  // off the output grid at the start
+    o.h_max = 0.05;
+    o.land_on_outputs = land;
+    OdeSolver<2> solver(o);
+    double end_t = -1.0;
+    Vec2 end_y = Vec2::Zero();
+    int step_end_calls = 0;
+    auto rhs = [&](double t, const Vec2& y, Vec2& dy, auto... step_end) {
+      smooth_rhs(t, y, dy);
+      if constexpr (sizeof...(step_end) > 0) end_t = t, end_y = y, ++step_end_calls;
+    };
+    int at_step_end = 0, outputs = 0;
+    double worst = 0.0;
+    auto output = [&](double t, const Vec2& y) {
+      ++outputs;
+      if (t == end_t && y == end_y) ++at_step_end;
+      EXPECT_DOUBLE_EQ(t, outputs * 0.05);
+      worst = std::max(worst, (y - smooth_exact(t)).cwiseAbs().maxCoeff());
+    };
+    Vec2 y = smooth_exact(0.0);
+    const IntegrationStats stats = solver.integrate(rhs, NoAfterStep{}, output, 0.0, 10.0, y, 0.05);
+    ASSERT_EQ(stats.termination, Termination::completed) << stats.reason;
+    EXPECT_EQ(outputs, 200);
+    EXPECT_EQ(step_end_calls, stats.steps_accepted + stats.steps_rejected);
+    if (land) {
+      // All but the outputs before the grid is reached (the first steps grow from 0.013 s).
+      EXPECT_GE(at_step_end, 195);
+    } else {
+      EXPECT_LE(at_step_end, 1);  // t1 itself is a step's end
+    }
+    // Each accepted step adds at most sqrt(2) (abs_tol + rel_tol |y|) of local error, |y| <= e.
+    EXPECT_LT(worst, static_cast<double>(stats.steps_accepted) * std::sqrt(2.0) * (1e-7 + 3e-5));
+  }
 }
 
 TEST(IntegratorNames, OneTableServesParsingHelpAndErrors) {

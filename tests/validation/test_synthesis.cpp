@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <vector>
 
@@ -126,11 +127,15 @@ TEST(Synthesis, FollowingSeasResponseVarianceMatchesWaveFrequencyIntegral) {
 
 TEST(Synthesis, TableEvaluatorMatchesDirectSum) {
   const HullParams hull;
-  for (double hdeg : {0.0, 120.0, 180.0}) {
+  // Head, quartering and following seas at 30 kn (the highest encounter frequencies, short node
+  // intervals), and following-quartering seas at 15 and 10 kn, where the encounter frequencies
+  // fold down and the nodes lie furthest apart.
+  const std::pair<double, double> cases[] = {{0, 30}, {120, 30}, {180, 30}, {120, 15}, {150, 10}};
+  for (auto [hdeg, kn] : cases) {
     SeawayParams p;
     p.spectrum = {SpectrumKind::bretschneider, 3.25, 9.7};
     p.heading_rad = deg2rad(hdeg);
-    p.speed_m_s = knots2ms(30);
+    p.speed_m_s = knots2ms(kn);
     const auto h = ship_response(
         discretize_seaway(p),
         [&](double w, double hd, double s) { return parametric_rao(hull, w, hd, s); }, p.speed_m_s);
@@ -157,6 +162,8 @@ TEST(Synthesis, TableEvaluatorMatchesDirectSum) {
     }
     // Errors relative to each quantity's standard deviation; 1e-5 is far below any load effect.
     EXPECT_LT(worst, 1e-5) << "heading " << hdeg << " node interval " << src->node_interval();
+    std::printf("heading %g deg, %g kn: node interval %g s, worst %.3g\n", hdeg, kn,
+                src->node_interval(), worst);
   }
 }
 
