@@ -101,13 +101,10 @@ double illinois_root(Residual& residual, double tol, double centre) {
 // from (and updating) `warm`. The LAST call of residual is at the returned abscissa, so a
 // residual that keeps side results (forces of the last evaluation) leaves those of the root.
 // Rates and slopes change little between evaluations: typically 1-2 residuals.
-// r_at_guess: the residual at warm.guess where the caller has it already (bit for bit what
-// residual(warm.guess) would return, and with the same side results left behind).
 template <class Residual>
-double find_falling_root(Residual&& residual, double tol, RootWarmStart& warm,
-                         const double* r_at_guess = nullptr) {
+double find_falling_root(Residual&& residual, double tol, RootWarmStart& warm) {
   const double q0 = warm.guess;
-  const double r0 = r_at_guess ? *r_at_guess : residual(q0);
+  const double r0 = residual(q0);
   double root = q0;
   if (!(std::abs(r0) <= tol)) {
     bool converged = false;

@@ -58,22 +58,6 @@ WheelFrames wheel_frames(const DynamicsContext& ctx, const BodyState& B, const S
   return wf;
 }
 
-// A wheel's vertical force and horizontal model at qd0 and their slopes in qd.
-struct WheelLine {
-  double fz = 0.0, dfz = 0.0;
-  TireHorizontal th;
-  TireHorizontalSlope slope;
-};
-
-// The ground's force, moment and tire-state rates through qd0, affine in qd while each wheel's
-// vertical force stays positive and its horizontal model affine (tire_horizontal_is_affine: a
-// braked tire sticking well inside its friction circle, the secured aircraft's usual state).
-struct GroundLine {
-  double qd0 = 0.0;
-  Vec3 force = Vec3::Zero(), dforce = Vec3::Zero(), moment = Vec3::Zero(), dmoment = Vec3::Zero();
-  std::array<WheelLine, kMaxWheelsPerStation> wheel;
-};
-
 // The deck's force on a station's wheels and its moment about the axle, for a station rate qd.
 // The tire-state rates and wheel outputs are stored at each evaluation, so the last
 // evaluation's are the ones kept (last_qd says which qd that was).
@@ -109,87 +93,6 @@ struct StationGround {
     }
   }
 
-  bool may_be_on_a_line() const {
-    for (int j = 0; j < st.wheels; ++j)
-      if (!tire_mode_may_be_affine(st.tire, wf[static_cast<std::size_t>(j)].horizontal.mode))
-        return false;
-    return true;
-  }
-
-  // The ground on the line through qd0 (see GroundLine): evaluates every wheel at qd0 as
-  // operator() does, and their slopes in qd; false, with the evaluation at qd0 still done,
-  // where a wheel is not on an affine piece of its model there.
-  bool line_at(double qd0, GroundLine& line) {
-    last_qd = qd0;
-    force.setZero();
-    moment.setZero();
-    line.qd0 = qd0;
-    line.dforce.setZero();
-    line.dmoment.setZero();
-    bool affine = true;
-    for (int j = 0; j < st.wheels; ++j) {
-      const WheelFrame& f = wf[static_cast<std::size_t>(j)];
-      WheelLine& w = line.wheel[static_cast<std::size_t>(j)];
-      const int k = i * kMaxWheelsPerStation + j;
-      const Vec3 v_rel = f.v_rel0 + qd0 * J_S;
-      const Vec2 u = f.u0.head<2>() + qd0 * J_S.head<2>();
-      const double fz = tire_vertical_force(st.tire, f.vertical, v_rel.z());
-      const TireHorizontal th = tire_horizontal(st.tire, ctx.deck.friction, f.horizontal, u, fz);
-      const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
-      force += F_E;
-      moment += f.arm_E.cross(F_E) + K.R_ES.col(2) * th.yaw_moment;
-      dx.segment<2>(kTire + 2 * k) = th.f_rate;
-      if (eval) record_wheel(eval->stations[i].wheels[j], f, v_rel, fz, th, F_E);
-      // fz is the spring plus the damping on the deflection rate while it is positive.
-      w.fz = fz;
-      w.dfz = st.tire.vertical_damping_n_s_m * f.vertical.fade * J_S.z();
-      w.th = th;
-      w.slope = tire_horizontal_slope(f.horizontal, J_S.head<2>());
-      const Vec3 dF_E = K.R_ES * Vec3(w.slope.force.x(), w.slope.force.y(), -w.dfz);
-      line.dforce += dF_E;
-      line.dmoment += f.arm_E.cross(dF_E);
-      affine = affine && f.vertical.contact && fz > 0.0 &&
-               tire_horizontal_is_affine(st.tire, ctx.deck.friction, f.horizontal, fz);
-    }
-    line.force = force;
-    line.moment = moment;
-    return affine;
-  }
-
-  // Whether every wheel is still on its affine piece at qd (the bound is linear in fz, fz
-  // affine in qd: holding at qd0 and at qd, it holds between them).
-  bool line_holds(const GroundLine& line, double qd) const {
-    for (int j = 0; j < st.wheels; ++j) {
-      const WheelFrame& f = wf[static_cast<std::size_t>(j)];
-      const WheelLine& w = line.wheel[static_cast<std::size_t>(j)];
-      const double fz = w.fz + (qd - line.qd0) * w.dfz;
-      if (!tire_horizontal_is_affine(st.tire, ctx.deck.friction, f.horizontal, fz)) return false;
-    }
-    return true;
-  }
-
-  // The ground's force on the line at qd, as operator() would leave it up to rounding.
-  void on_line(const GroundLine& line, double qd) {
-    last_qd = qd;
-    const double d = qd - line.qd0;
-    force = line.force + d * line.dforce;
-    moment = line.moment + d * line.dmoment;
-    for (int j = 0; j < st.wheels; ++j) {
-      const WheelLine& w = line.wheel[static_cast<std::size_t>(j)];
-      const int k = i * kMaxWheelsPerStation + j;
-      dx.segment<2>(kTire + 2 * k) = w.th.f_rate + d * w.slope.f_rate;
-      if (eval) {
-        const WheelFrame& f = wf[static_cast<std::size_t>(j)];
-        TireHorizontal th = w.th;
-        th.force += d * w.slope.force;
-        th.f_rate += d * w.slope.f_rate;
-        const double fz = w.fz + d * w.dfz;
-        const Vec3 F_E = K.R_ES * Vec3(th.force.x(), th.force.y(), -fz);
-        record_wheel(eval->stations[i].wheels[j], f, f.v_rel0 + qd * J_S, fz, th, F_E);
-      }
-    }
-  }
-
   void record_wheel(WheelState& ws, const WheelFrame& f, const Vec3& v_rel, double fz,
                     const TireHorizontal& th, const Vec3& F_E) const {
     const Vec2& heading = plane.heading;
@@ -222,38 +125,16 @@ double force_element_rate(const StationParams& st, const StationForces& s,
                           RootWarmStart& warm, OleoForces& last_oleo) {
   const Vec3 gz(0.0, 0.0, kGravity);
   const double weight_q = st.unsprung_mass_kg * s.J.dot(gz);
-  auto balance = [&](const Vec3& ground_force, double qd) {
-    last_oleo = oleo_at(st, s.g, spring_only, Jn, ground_force, qd);
-    return s.J.dot(ground_force) + weight_q - last_oleo.total * s.g.dstroke_dq;
+  auto residual = [&](double qd) {
+    ground(qd);
+    last_oleo = oleo_at(st, s.g, spring_only, Jn, ground.force, qd);
+    return s.J.dot(ground.force) + weight_q - last_oleo.total * s.g.dstroke_dq;
   };
   // 1e-6 of the spring force (~0.03 N on a main gear): the root's error moves the peak loads by
   // ~5e-5 relative, below the integration error at the campaign's rel_tol 1e-3 (~1e-4), and
   // takes ~half the residuals of 1e-9.
   const double tol = 1e-6 * (std::abs(spring_only.spring) + 1.0);
-  // On the ground's line through the last root the tires are evaluated once, not per residual
-  // (2.7 per station and evaluation on the SS5 probe case); off it, or where the root leaves
-  // it, every residual evaluates them.
-  auto residual = [&](double qd) {
-    ground(qd);
-    return balance(ground.force, qd);
-  };
-  if (!ground.may_be_on_a_line()) return find_falling_root(residual, tol, warm);
-  GroundLine line;
-  const double q0 = warm.guess;
-  if (ground.line_at(q0, line)) {
-    auto on_line = [&](double qd) {
-      return balance(line.force + (qd - line.qd0) * line.dforce, qd);
-    };
-    const double root = find_falling_root(on_line, tol, warm);
-    if (ground.line_holds(line, root)) {
-      ground.on_line(line, root);
-      return root;
-    }
-    return find_falling_root(residual, tol, warm);
-  }
-  // line_at evaluated the ground at the guess as residual(q0) would have.
-  const double r0 = balance(ground.force, q0);
-  return find_falling_root(residual, tol, warm, &r0);
+  return find_falling_root(residual, tol, warm);
 }
 
 }  // namespace

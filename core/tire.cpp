@@ -209,35 +209,6 @@ TireHorizontalFrame tire_horizontal_frame(const TireParams& p, const DeckFrictio
   return w;
 }
 
-namespace {
-// Elastic up to 90% of the limit, then the outward rate is blended out over the last 10%.
-constexpr double kElastic = 0.9;
-
-// Inside 99% of that elastic bound for the smallest limit (mu_dynamic Fz) the blend is exactly 0
-// and the circle far, at any slip speed: the Stribeck law's exp is skipped there, bit for bit the
-// same force and rate (the margin keeps the ratio's rounding below 0.9).
-bool inside_elastic_bound(const DeckFriction& deck, double fn, double fz) {
-  return fn <= 0.99 * kElastic * deck.mu_dynamic * fz;
-}
-}  // namespace
-
-bool tire_mode_may_be_affine(const TireParams& p, WheelMode mode) {
-  return mode == WheelMode::braked || p.rolling_resistance == 0.0;
-}
-
-bool tire_horizontal_is_affine(const TireParams& p, const DeckFriction& deck,
-                               const TireHorizontalFrame& w, double fz) {
-  return fz > 0.0 && (w.fn == 0.0 || inside_elastic_bound(deck, w.fn, fz)) &&
-         tire_mode_may_be_affine(p, w.mode);
-}
-
-TireHorizontalSlope tire_horizontal_slope(const TireHorizontalFrame& w, const Vec2& du) {
-  // The sticking rate's part in u (the turn and release terms do not depend on it), and the
-  // damping's on that rate.
-  const Vec2 rate = -(w.kx * w.ex.dot(du)) * w.ex - (w.ky * w.ey.dot(du)) * w.ey;
-  return {w.tx * w.ex.dot(rate) * w.ex + w.ty * w.ey.dot(rate) * w.ey, rate};
-}
-
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
                                const TireHorizontalFrame& w, const Vec2& u, double fz) {
   TireHorizontal out{Vec2::Zero(), 0.0, Vec2::Zero(), false};
@@ -259,7 +230,12 @@ TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
     return out;
   }
   const double fn = w.fn;
-  if (fn > 0.0 && !inside_elastic_bound(deck, fn, fz)) {
+  // Elastic up to 90% of the limit, then the outward rate is blended out over the last 10%.
+  constexpr double kElastic = 0.9;
+  // Inside 99% of that elastic bound for the smallest limit (mu_dynamic Fz) the blend is
+  // exactly 0 and the circle far, at any slip speed: the Stribeck law's exp is skipped there,
+  // bit for bit the same force and rate (the margin keeps the ratio's rounding below 0.9).
+  if (fn > 0.0 && !(fn <= 0.99 * kElastic * deck.mu_dynamic * fz)) {
     const double mu = deck.mu_dynamic + (deck.mu_static - deck.mu_dynamic) *
                                             std::exp(-u.norm() / deck.stribeck_velocity_m_s);
     const double limit = mu * std::max(fz, 0.0);

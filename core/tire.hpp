@@ -180,19 +180,4 @@ TireHorizontalFrame tire_horizontal_frame(const TireParams& p, const DeckFrictio
 TireHorizontal tire_horizontal(const TireParams& p, const DeckFriction& deck,
                                const TireHorizontalFrame& frame, const Vec2& u, double fz);
 
-// Where the horizontal model is affine in u: in contact (fz > 0), inside the elastic bound that
-// skips the friction law (|f| <= 0.99 x 0.9 mu_dynamic fz: no blend, no limit, at any slip
-// speed) and without the rolling resistance's smoothing (a braked wheel, or none). There
-// tire_horizontal(frame, u + du, fz) = tire_horizontal(frame, u, fz) + the slope at du, up to
-// rounding, and fz may change within the bound: the station force balance solves on that line
-// without evaluating the tire again.
-bool tire_horizontal_is_affine(const TireParams& p, const DeckFriction& deck,
-                               const TireHorizontalFrame& frame, double fz);
-// The part of that which depends on the wheel alone: never affine where it is false.
-bool tire_mode_may_be_affine(const TireParams& p, WheelMode mode);
-struct TireHorizontalSlope {
-  Vec2 force, f_rate;  // per unit of du
-};
-TireHorizontalSlope tire_horizontal_slope(const TireHorizontalFrame& frame, const Vec2& du);
-
 }  // namespace dicamp::core

@@ -133,48 +133,6 @@ TEST(TireHorizontal, AnisotropicElementIsConservativeWhileTheWheelYaws) {
 // runs, the blend is exactly 0, so the rate is the sticking -K u bit for bit and the damped
 // force is f plus the damping of that rate, whatever the slip speed (here 0 and 5 Stribeck
 // speeds); beyond 0.9 mu Fz the blend starts.
-// Where tire_horizontal_is_affine says so, the model is the line its slope gives (the station
-// force balance solves on it without evaluating the tire again): checked against the model
-// itself at other slip velocities and loads, for a turning anisotropic tire; and the cases it
-// must refuse (sliding, airborne, rolling resistance, outside the bound) are refused.
-TEST(TireHorizontal, AffineWhereItSaysSoAndTheSlopeIsTheModelsOwn) {
-  TireParams p = two_stage();
-  p.longitudinal_stiffness_n_m = 4e5;
-  p.lateral_stiffness_n_m = 3e5;
-  p.longitudinal_damping_n_s_m = 800.0;
-  p.lateral_damping_n_s_m = 600.0;
-  p.rolling_resistance = 0.02;
-  const DeckFriction deck{0.8, 0.7, 0.02, 0.005};
-  const Vec2 heading(std::cos(0.3), std::sin(0.3));
-  const Vec2 f(3000.0, -2500.0);  // |f| = 3.9 kN, inside the bound from fz = 6.3 kN
-  const TireHorizontalFrame w = tire_horizontal_frame(p, deck, WheelMode::braked, heading, 0.4, f);
-  const Vec2 u0(0.01, -0.02), du(0.3, 0.1);
-  for (double fz : {8000.0, 20000.0}) {
-    ASSERT_TRUE(tire_horizontal_is_affine(p, deck, w, fz));
-    const TireHorizontal a = tire_horizontal(p, deck, w, u0, fz);
-    const TireHorizontalSlope s = tire_horizontal_slope(w, du);
-    for (double k : {-2.0, 0.5, 3.0}) {
-      const TireHorizontal b = tire_horizontal(p, deck, w, u0 + k * du, fz);
-      // Rounding only: the forces are kN, the rates 1e5 N/s; 1e-9 relative is far above
-      // double rounding and far below any model term.
-      EXPECT_NEAR(b.force.x(), a.force.x() + k * s.force.x(), 1e-9 * a.force.norm());
-      EXPECT_NEAR(b.force.y(), a.force.y() + k * s.force.y(), 1e-9 * a.force.norm());
-      EXPECT_NEAR(b.f_rate.x(), a.f_rate.x() + k * s.f_rate.x(), 1e-9 * s.f_rate.norm());
-      EXPECT_NEAR(b.f_rate.y(), a.f_rate.y() + k * s.f_rate.y(), 1e-9 * s.f_rate.norm());
-      EXPECT_EQ(b.yaw_moment, a.yaw_moment);
-      EXPECT_FALSE(b.sliding);
-    }
-  }
-  EXPECT_FALSE(tire_horizontal_is_affine(p, deck, w, 5000.0));  // |f| past 0.99 x 0.9 x 0.7 fz
-  EXPECT_FALSE(tire_horizontal_is_affine(p, deck, w, 0.0));     // airborne
-  const TireHorizontalFrame rolling =
-      tire_horizontal_frame(p, deck, WheelMode::free_rolling, heading, 0.4, f);
-  EXPECT_FALSE(tire_mode_may_be_affine(p, WheelMode::free_rolling));
-  EXPECT_FALSE(tire_horizontal_is_affine(p, deck, rolling, 20000.0));
-  p.rolling_resistance = 0.0;
-  EXPECT_TRUE(tire_horizontal_is_affine(p, deck, rolling, 20000.0));
-}
-
 TEST(TireHorizontal, InsideTheElasticBoundTheRateIsTheStickingOneAtAnySlipSpeed) {
   TireParams p = two_stage();
   p.longitudinal_stiffness_n_m = 4e5;
