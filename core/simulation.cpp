@@ -406,6 +406,9 @@ void Simulation::securing_channel_values(const Evaluation& ev, const State& x,
 SimulationSummary Simulation::run_from(State x, ChannelSink* sink) {
   const auto wall0 = std::chrono::steady_clock::now();
   SimulationSummary summary;
+  // Nothing of an earlier run's last step is read by this one's outputs.
+  end_t_ = std::numeric_limits<double>::quiet_NaN();
+  output_evaluations_ = 0;
   const int nc = channels_.size();
   summary.stats.assign(static_cast<std::size_t>(nc), ChannelStats{});
   std::vector<double> values(static_cast<std::size_t>(nc));
