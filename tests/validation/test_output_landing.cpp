@@ -83,3 +83,20 @@ TEST(OutputLanding, FewerEvaluationsAndTheSameChannelsWithinTheIntegrationError)
     EXPECT_EQ(again.summary.stats[c].sum_sq, landed.summary.stats[c].sum_sq) << landed.names[c];
   }
 }
+
+// A second run on the same Simulation counts its own output evaluations, not the first run's
+// too. (Its results are not the first run's bit for bit: the force balance's warm starts carry
+// over; a campaign prepares every case afresh.)
+TEST(OutputLanding, ASecondRunCountsItsOwnOutputEvaluations) {
+  campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) +
+                                                     "/configs/cases/ss5_probe_campaign.toml");
+  spec.sim.duration_s = 30.0;
+  auto pc = campaign::prepare_case(spec);
+  const core::SimulationSummary first = pc.simulation->run();
+  const core::SimulationSummary second = pc.simulation->run();
+  ASSERT_TRUE(first.completed() && second.completed());
+  EXPECT_GT(first.output_evaluations, 0);
+  EXPECT_NEAR(static_cast<double>(second.output_evaluations),
+              static_cast<double>(first.output_evaluations),
+              0.2 * static_cast<double>(first.output_evaluations));
+}
