@@ -29,6 +29,7 @@
 #include "campaign/config/case_config.hpp"
 #include "campaign/config/toml_reader.hpp"
 #include "campaign/plan/campaign_plan.hpp"
+#include "core/seaway.hpp"
 #include "tests/support/input_error.hpp"
 #include "tests/system/campaign_support.hpp"
 #include "tests/system/cli_runner.hpp"
@@ -39,16 +40,12 @@ using namespace dicamp::campaign;
 
 namespace {
 
-// splitmix64: the same draws on every platform (std:: distributions are not portable).
+// The seaway's splitmix64: the same draws on every platform (std:: distributions are not
+// portable).
 class Draws {
  public:
-  explicit Draws(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
+  explicit Draws(std::uint64_t seed) : rng_(seed) {}
+  std::uint64_t next() { return rng_.next(); }
   int below(int n) { return static_cast<int>(next() % static_cast<std::uint64_t>(n)); }
   bool coin() { return below(2) == 1; }
   // How often each way of a knob was drawn (by its first item's key and set or scale): the
@@ -56,7 +53,7 @@ class Draws {
   std::map<std::string, int> used;
 
  private:
-  std::uint64_t s_;
+  dicamp::core::SplitMix64 rng_;
 };
 
 // One override: a dotted key (with its file prefix), set or scale, the value as TOML text.
