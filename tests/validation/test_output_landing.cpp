@@ -22,12 +22,17 @@ struct CaseRun {
   std::vector<std::string> names;
 };
 
-CaseRun run_probe_case(bool land) {
+// The SS5 probe case at the reference campaign's solver settings, for duration_s after its ramp.
+campaign::PreparedCase probe_case(double duration_s, bool land) {
   campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) +
                                                      "/configs/cases/ss5_probe_campaign.toml");
-  spec.sim.duration_s = 120.0;
+  spec.sim.duration_s = duration_s;
   spec.sim.integrator.land_on_outputs = land;
-  auto pc = campaign::prepare_case(spec);
+  return campaign::prepare_case(spec);
+}
+
+CaseRun run_probe_case(bool land) {
+  auto pc = probe_case(120.0, land);
   CaseRun r{pc.simulation->run(), {}};
   for (int c = 0; c < pc.simulation->channels().size(); ++c)
     r.names.push_back(pc.simulation->channels()[c].name);
@@ -88,10 +93,7 @@ TEST(OutputLanding, FewerEvaluationsAndTheSameChannelsWithinTheIntegrationError)
 // too. (Its results are not the first run's bit for bit: the force balance's warm starts carry
 // over; a campaign prepares every case afresh.)
 TEST(OutputLanding, ASecondRunCountsItsOwnOutputEvaluations) {
-  campaign::CaseSpec spec = campaign::load_case_file(std::string(DICAMP_SOURCE_DIR) +
-                                                     "/configs/cases/ss5_probe_campaign.toml");
-  spec.sim.duration_s = 30.0;
-  auto pc = campaign::prepare_case(spec);
+  auto pc = probe_case(30.0, true);
   const core::SimulationSummary first = pc.simulation->run();
   const core::SimulationSummary second = pc.simulation->run();
   ASSERT_TRUE(first.completed() && second.completed());
